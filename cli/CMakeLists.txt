@@ -1,0 +1,19 @@
+# cli/: the `stoft` executable. Problem I/O, JSON conversion, the dataset generator and the
+# bench loop live in stoft_cli_lib so that tests link them without running the binary.
+
+add_library(stoft_cli_lib STATIC
+  problem_io.cpp
+  kick_dataset.cpp
+  bench.cpp)
+add_library(stoft::cli ALIAS stoft_cli_lib)
+target_include_directories(stoft_cli_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+target_link_libraries(stoft_cli_lib
+  PUBLIC stoft::planners stoft::solvers nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp)
+stoft_target_defaults(stoft_cli_lib)
+
+add_executable(stoft main.cpp)
+target_link_libraries(stoft PRIVATE stoft::cli CLI11::CLI11)
+# Lets `stoft bench plan` find datasets/ of the source tree from any working directory.
+target_compile_definitions(stoft PRIVATE STOFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+stoft_target_defaults(stoft)

@@ -1,0 +1,52 @@
+#pragma once
+// `stoft bench plan`: solve a problem set many times per backend and summarize the timings.
+//
+// Timings are the wall time of one plan_swing call (setup, solve, feasibility check): what a
+// controller waits for. Backends are interleaved per problem and their order rotates per
+// repeat, so machine noise and cache state hit every backend alike and the ratio between
+// their medians, measured in the same run, means something on a shared machine.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "problem_io.h"
+
+namespace stoft::cli {
+
+struct BenchFailure {
+  std::string id;
+  std::string status;
+  std::string reason;
+};
+
+struct BenchResult {
+  std::string solver;
+  int problems = 0;
+  int solves = 0;
+  double success_rate = 0.0;  // fraction of problems whose every repeat gave plan.ok()
+  double median_us = 0.0;     // plan_swing wall time percentiles over all solves
+  double p90_us = 0.0;
+  double p99_us = 0.0;
+  double max_us = 0.0;
+  double solver_median_us = 0.0;  // Summary::wall_time_s only (the backend's own loop)
+  double mean_iterations = 0.0;
+  double mean_evaluations = 0.0;
+  std::vector<BenchFailure> failures;  // one entry per failing problem (first failing repeat)
+};
+
+// Nearest-rank percentile (p in (0, 100]) of unsorted samples; 0 for an empty set.
+double percentile(std::vector<double> samples, double p);
+
+// `progress(done, total)` is called after every problem, for a terminal display.
+std::vector<BenchResult> run_plan_bench(const std::vector<NamedProblem>& problems,
+                                        const std::vector<std::string>& solvers, int repeats,
+                                        const std::function<void(int, int)>& progress);
+
+// One result as JSON; `reference` (the lbfgs result of the same run, or nullptr) adds
+// ratio_to_lbfgs = median_us / reference->median_us.
+nlohmann::json bench_result_to_json(const BenchResult& result, const BenchResult* reference);
+
+}  // namespace stoft::cli

@@ -1,0 +1,418 @@
+// `stoft`: the command line of the toolkit. The only place that parses command lines.
+//
+// Exit codes: 0 success; 1 the plan ran but is infeasible or failed (its JSON still printed);
+// 2 bad input (one line on stderr naming the field, nothing on stdout).
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "bench.h"
+#include "kick_dataset.h"
+#include "problem_io.h"
+#include "stoft/planners/stoft.h"
+#include "stoft/solvers/registry.h"
+
+#ifndef STOFT_SOURCE_DIR
+#define STOFT_SOURCE_DIR "."
+#endif
+
+namespace {
+
+using stoft::planners::SwingMode;
+using stoft::planners::SwingSpec;
+
+constexpr int kExitInfeasible = 1;
+constexpr int kExitBadInput = 2;
+
+// Refusing input is the normal way out of every subcommand; carrying the message in an
+// exception keeps each check one line and guarantees nothing reached stdout before it.
+struct BadInput {
+  std::string message;
+};
+
+[[noreturn]] void refuse(const std::string& field, const std::string& reason) {
+  throw BadInput{field + ": " + reason};
+}
+
+std::string one_line(std::string text) {
+  for (char& c : text) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
+
+// A string-valued flag: numbers are parsed here rather than by CLI11 so that every refusal
+// names the flag in the same words, and NaN/inf never slip through.
+struct Flag {
+  std::string value;
+  CLI::Option* option = nullptr;
+  bool given() const { return option != nullptr && option->count() > 0; }
+  std::string name() const { return option->get_name(); }
+};
+
+Flag& add_flag(CLI::App* app, Flag& flag, const std::string& name, const std::string& help) {
+  flag.option = app->add_option(name, flag.value, help);
+  return flag;
+}
+
+Eigen::Vector3d vector_flag(const Flag& f) {
+  Eigen::Vector3d v;
+  if (!stoft::cli::parse_vector3(f.value, &v)) {
+    refuse(f.name(), "expected 3 comma-separated finite numbers, got '" + f.value + "'");
+  }
+  return v;
+}
+
+double number_flag(const Flag& f) {
+  double x = 0.0;
+  if (!stoft::cli::parse_finite(f.value, &x)) {
+    refuse(f.name(), "expected a finite number, got '" + f.value + "'");
+  }
+  return x;
+}
+
+double positive_flag(const Flag& f) {
+  const double x = number_flag(f);
+  if (!(x > 0.0)) refuse(f.name(), "must be positive, got " + f.value);
+  return x;
+}
+
+long long integer_flag(const Flag& f, long long lo, long long hi) {
+  long long x = 0;
+  const char* end = f.value.data() + f.value.size();
+  auto [ptr, ec] = std::from_chars(f.value.data(), end, x);
+  if (ec != std::errc() || ptr != end) {
+    refuse(f.name(), "expected an integer, got '" + f.value + "'");
+  }
+  if (x < lo || x > hi) {
+    refuse(f.name(), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                         f.value);
+  }
+  return x;
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+std::vector<std::string> solver_list(const Flag& f) {
+  std::vector<std::string> out;
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t comma = f.value.find(',', begin);
+    out.push_back(f.value.substr(begin, comma == std::string::npos ? comma : comma - begin));
+    if (comma == std::string::npos) break;
+    begin = comma + 1;
+  }
+  for (const auto& name : out) {
+    if (stoft::solvers::find_backend(name) == nullptr) {
+      refuse(f.name(), "unknown solver '" + name + "' (known: " +
+                           joined(stoft::solvers::backend_names()) + ")");
+    }
+  }
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (out[i] == out[j]) refuse(f.name(), "solver '" + out[i] + "' listed twice");
+    }
+  }
+  return out;
+}
+
+// SwingSpec::validate names the struct's fields; people typed the file keys or the flags.
+std::string in_user_terms(const std::string& why) {
+  static constexpr std::pair<std::string_view, std::string_view> kNames[] = {
+      {"via_velocity", "kick_vel (--kick-vel)"},
+      {"via", "kick_pos (--kick-pos)"},
+      {"end", "foothold (--foothold)"},
+      {"start.p", "start.p (--start-pos)"},
+      {"limits.v_max", "limits.v_max (--v-max)"},
+      {"limits.a_max", "limits.a_max (--a-max)"},
+      {"limits.t_max", "limits.t_max (--t-max)"},
+      {"rho", "rho (--rho)"},
+      {"extra_waypoints", "extra_waypoints (--extra-waypoints)"},
+  };
+  for (const auto& [field, user] : kNames) {
+    if (why.size() > field.size() && why.compare(0, field.size(), field) == 0) {
+      const char next = why[field.size()];
+      if (next == ':' || next == '.' || next == '[' || next == ' ') {
+        return std::string(user) + why.substr(field.size());
+      }
+    }
+  }
+  return why;
+}
+
+// --- stoft plan ------------------------------------------------------------------------------
+
+struct PlanArgs {
+  Flag kick_pos, kick_vel, start_pos, foothold, solver, samples, problem;
+  Flag v_max, a_max, t_max, rho, extra_waypoints, mode;
+};
+
+void add_plan_options(CLI::App* app, PlanArgs& a) {
+  add_flag(app, a.kick_pos, "--kick-pos",
+           "Kick point B (walk: the apex) X,Y,Z in the kicking leg's hip frame (m)");
+  add_flag(app, a.kick_vel, "--kick-vel", "Foot velocity at B, VX,VY,VZ (m/s; kick mode)");
+  add_flag(app, a.start_pos, "--start-pos", "Start foot position A, X,Y,Z (m)");
+  add_flag(app, a.foothold, "--foothold", "Foothold C after the swing, X,Y,Z (m)");
+  add_flag(app, a.solver, "--solver", "Solver backend (see `stoft solvers`; default lbfgs)");
+  add_flag(app, a.samples, "--samples",
+           "Add N trajectory states evenly spaced over the swing, both ends included (N >= 2)");
+  add_flag(app, a.problem, "--problem",
+           "Problem file (YAML or JSON; keys as in the output's \"problem\"); flags override it");
+  add_flag(app, a.v_max, "--v-max", "Foot speed limit (m/s)");
+  add_flag(app, a.a_max, "--a-max", "Foot acceleration limit (m/s^2)");
+  add_flag(app, a.t_max, "--t-max", "Bound on each segment duration (s)");
+  add_flag(app, a.rho, "--rho", "Time weight rho of the cost (per second of swing)");
+  add_flag(app, a.extra_waypoints, "--extra-waypoints",
+           "Free waypoints inserted inside each of the two segments");
+  add_flag(app, a.mode, "--mode",
+           "kick (default: the paper's 3.5 m/s toe kick, ball 0.3 m ahead) or walk (default: a "
+           "0.2 m forward step, 0.08 m apex)");
+}
+
+constexpr long long kMaxSamples = 1'000'000;
+
+int run_plan(const PlanArgs& a) {
+  // Flags first: they are cheap to check and an error there should not depend on the file.
+  std::optional<SwingMode> mode;
+  if (a.mode.given()) {
+    if (a.mode.value == "kick") {
+      mode = SwingMode::kick;
+    } else if (a.mode.value == "walk") {
+      mode = SwingMode::walk;
+    } else {
+      refuse(a.mode.name(), "expected 'kick' or 'walk', got '" + a.mode.value + "'");
+    }
+  }
+  stoft::solvers::Options options;
+  if (a.solver.given()) {
+    const auto names = solver_list(a.solver);
+    if (names.size() != 1) refuse(a.solver.name(), "plan takes one solver");
+    options.backend = names.front();
+  }
+  const int samples = a.samples.given() ? int(integer_flag(a.samples, 2, kMaxSamples)) : 0;
+
+  std::optional<Eigen::Vector3d> kick_pos, kick_vel, start_pos, foothold;
+  if (a.kick_pos.given()) kick_pos = vector_flag(a.kick_pos);
+  if (a.kick_vel.given()) kick_vel = vector_flag(a.kick_vel);
+  if (a.start_pos.given()) start_pos = vector_flag(a.start_pos);
+  if (a.foothold.given()) foothold = vector_flag(a.foothold);
+  std::optional<double> v_max, a_max, t_max, rho;
+  if (a.v_max.given()) v_max = positive_flag(a.v_max);
+  if (a.a_max.given()) a_max = positive_flag(a.a_max);
+  if (a.t_max.given()) t_max = positive_flag(a.t_max);
+  if (a.rho.given()) {
+    rho = number_flag(a.rho);
+    if (*rho < 0.0) refuse(a.rho.name(), "must be >= 0, got " + a.rho.value);
+  }
+  std::optional<int> extra_waypoints;
+  if (a.extra_waypoints.given()) {
+    extra_waypoints = int(integer_flag(a.extra_waypoints, 0, 1000));
+  }
+
+  SwingSpec spec = stoft::cli::default_spec(mode.value_or(SwingMode::kick));
+  if (a.problem.given()) {
+    nlohmann::json document;
+    std::string why;
+    if (!stoft::cli::read_document(a.problem.value, &document, &why)) {
+      refuse(a.problem.name(), why);
+    }
+    if (mode) {
+      spec = stoft::cli::default_spec(*mode);
+      if (!stoft::cli::problem_from_json(document, &spec, &why)) {
+        refuse("problem file", why);
+      }
+    } else if (!stoft::cli::spec_from_document(document, &spec, &why)) {
+      refuse("problem file", why);
+    }
+  }
+  if (mode) spec.mode = *mode;
+  if (kick_pos) spec.via = *kick_pos;
+  if (kick_vel) spec.via_velocity = *kick_vel;
+  if (start_pos) spec.start.p = *start_pos;
+  if (foothold) spec.end.p = *foothold;
+  if (v_max) spec.limits.v_max = *v_max;
+  if (a_max) spec.limits.a_max = *a_max;
+  if (t_max) spec.limits.t_max = *t_max;
+  if (rho) spec.rho = *rho;
+  if (extra_waypoints) spec.extra_waypoints = *extra_waypoints;
+
+  std::string why;
+  if (!spec.validate(&why)) throw BadInput{"invalid problem: " + in_user_terms(why)};
+
+  const auto plan = stoft::planners::plan_swing(spec, options);
+  if (plan.status == stoft::planners::PlanStatus::invalid_input) {
+    throw BadInput{"invalid problem: " + in_user_terms(plan.reason)};
+  }
+  std::cout << stoft::cli::plan_to_json(spec, options, plan, samples).dump(2) << '\n';
+  return plan.ok() ? 0 : kExitInfeasible;
+}
+
+// --- stoft bench plan ------------------------------------------------------------------------
+
+struct BenchArgs {
+  Flag solver, problems, repeats;
+};
+
+std::string default_problem_set() {
+  const std::filesystem::path source = std::filesystem::path(STOFT_SOURCE_DIR) / "datasets";
+  const std::string name = "kicks-200.json";
+  std::error_code ec;
+  if (std::filesystem::exists(source / name, ec)) return (source / name).string();
+  return (std::filesystem::path("datasets") / name).string();
+}
+
+int run_bench_plan(const BenchArgs& a) {
+  std::vector<std::string> solvers = {"lbfgs"};
+  if (a.solver.given()) solvers = solver_list(a.solver);
+  const std::string path = a.problems.given() ? a.problems.value : default_problem_set();
+  long long repeats = 0;
+  if (a.repeats.given()) repeats = integer_flag(a.repeats, 1, 100'000);
+
+  std::vector<stoft::cli::NamedProblem> problems;
+  std::string why;
+  if (!stoft::cli::load_problem_set(path, &problems, &why)) refuse("--problems", why);
+  if (problems.empty()) refuse("--problems", "'" + path + "' holds no problems");
+  if (repeats == 0) {
+    // Enough solves per backend for stable tail percentiles (p99 over >= 2000 samples).
+    constexpr long long kMinSolves = 2000;
+    const auto n = static_cast<long long>(problems.size());
+    repeats = std::max(3LL, (kMinSolves + n - 1) / n);
+  }
+
+  const bool show_progress = ::isatty(STDERR_FILENO) != 0;
+  auto progress = [show_progress](int done, int total) {
+    if (!show_progress) return;
+    std::fprintf(stderr, "\rbench plan: %d/%d problems", done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+  };
+  const auto results = stoft::cli::run_plan_bench(problems, solvers, int(repeats), progress);
+
+  const stoft::cli::BenchResult* reference = nullptr;
+  for (const auto& r : results) {
+    if (r.solver == "lbfgs") reference = &r;
+  }
+  nlohmann::json out;
+  if (results.size() == 1) {
+    out = stoft::cli::bench_result_to_json(results.front(), nullptr);
+  } else {
+    out = nlohmann::json{{"solvers", nlohmann::json::array()}};
+    for (const auto& r : results) {
+      out["solvers"].push_back(stoft::cli::bench_result_to_json(r, reference));
+    }
+  }
+  out["problems_file"] = path;
+  out["repeats"] = repeats;
+  out["timing"] = "wall time of one plan_swing call; percentiles nearest-rank over all solves";
+  std::cout << out.dump(2) << '\n';
+  return 0;
+}
+
+// --- stoft dataset kicks ---------------------------------------------------------------------
+
+struct DatasetArgs {
+  Flag count, seed, out;
+};
+
+int run_dataset_kicks(const DatasetArgs& a) {
+  const int count = a.count.given() ? int(integer_flag(a.count, 1, 1'000'000)) : 200;
+  std::uint64_t seed = 1;
+  if (a.seed.given()) {
+    const char* end = a.seed.value.data() + a.seed.value.size();
+    auto [ptr, ec] = std::from_chars(a.seed.value.data(), end, seed);
+    if (ec != std::errc() || ptr != end) {
+      refuse(a.seed.name(), "expected a non-negative integer, got '" + a.seed.value + "'");
+    }
+  }
+  const std::string text =
+      stoft::cli::kick_dataset_text(stoft::cli::generate_kick_dataset(count, seed));
+  std::ofstream out(a.out.value, std::ios::binary | std::ios::trunc);
+  if (!out) refuse(a.out.name(), "cannot write '" + a.out.value + "': " + std::strerror(errno));
+  out << text;
+  out.close();
+  if (!out) refuse(a.out.name(), "cannot write '" + a.out.value + "'");
+  return 0;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"stoft: STOFT swing-foot planning (kicks and walking swings) for a 5-DoF biped"};
+  app.require_subcommand(1);
+
+  PlanArgs plan_args;
+  CLI::App* plan = app.add_subcommand(
+      "plan",
+      "Plan one kick (or walking swing) and print it as one JSON object. Positions are in the "
+      "kicking (right) leg's hip frame: x forward, y left, z up; metres, m/s, m/s^2. Exit code "
+      "0 feasible, 1 infeasible/failed (JSON still printed), 2 bad input.");
+  add_plan_options(plan, plan_args);
+
+  CLI::App* solvers = app.add_subcommand("solvers", "List the solver backends, one per line");
+
+  BenchArgs bench_args;
+  CLI::App* bench = app.add_subcommand("bench", "Benchmarks");
+  bench->require_subcommand(1);
+  CLI::App* bench_plan = bench->add_subcommand(
+      "plan", "Solve a problem set many times per solver; print timing percentiles as JSON");
+  add_flag(bench_plan, bench_args.solver, "--solver",
+           "Solver, or a comma list (e.g. lbfgs,nlopt) interleaved per problem; default lbfgs");
+  add_flag(bench_plan, bench_args.problems, "--problems",
+           "Problem set (default: datasets/kicks-200.json of the source tree)");
+  add_flag(bench_plan, bench_args.repeats, "--repeats",
+           "Solves per problem and solver (default: enough for 2000 solves per solver)");
+
+  DatasetArgs dataset_args;
+  CLI::App* dataset = app.add_subcommand("dataset", "Generate problem sets");
+  dataset->require_subcommand(1);
+  CLI::App* kicks = dataset->add_subcommand(
+      "kicks", "Seeded set of varied kick problems (the generator of datasets/kicks-200.json)");
+  add_flag(kicks, dataset_args.count, "--count", "Number of problems (default 200)");
+  add_flag(kicks, dataset_args.seed, "--seed", "Seed of std::mt19937_64 (default 1)");
+  add_flag(kicks, dataset_args.out, "--out", "Output file (JSON)").option->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help: usage on stdout, exit 0
+    std::cerr << "stoft: " << one_line(e.what()) << " (see --help)\n";
+    return kExitBadInput;
+  }
+
+  if (plan->parsed()) return run_plan(plan_args);
+  if (solvers->parsed()) {
+    for (const auto& name : stoft::solvers::backend_names()) std::cout << name << '\n';
+    return 0;
+  }
+  if (bench_plan->parsed()) return run_bench_plan(bench_args);
+  if (kicks->parsed()) return run_dataset_kicks(dataset_args);
+  return kExitBadInput;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const BadInput& e) {
+    std::cerr << "stoft: " << one_line(e.message) << '\n';
+    return kExitBadInput;
+  }
+}
