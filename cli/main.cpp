@@ -16,6 +16,7 @@
 #include <iostream>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -136,26 +137,12 @@ std::vector<std::string> solver_list(const Flag& f) {
   return out;
 }
 
-// SwingSpec::validate names the struct's fields; people typed the file keys or the flags.
+// SwingSpec::validate speaks the file keys already, except that it calls a walk's via point
+// "apex", which the schema and the flags spell kick_pos.
 std::string in_user_terms(const std::string& why) {
-  static constexpr std::pair<std::string_view, std::string_view> kNames[] = {
-      {"via_velocity", "kick_vel (--kick-vel)"},
-      {"via", "kick_pos (--kick-pos)"},
-      {"end", "foothold (--foothold)"},
-      {"start.p", "start.p (--start-pos)"},
-      {"limits.v_max", "limits.v_max (--v-max)"},
-      {"limits.a_max", "limits.a_max (--a-max)"},
-      {"limits.t_max", "limits.t_max (--t-max)"},
-      {"rho", "rho (--rho)"},
-      {"extra_waypoints", "extra_waypoints (--extra-waypoints)"},
-  };
-  for (const auto& [field, user] : kNames) {
-    if (why.size() > field.size() && why.compare(0, field.size(), field) == 0) {
-      const char next = why[field.size()];
-      if (next == ':' || next == '.' || next == '[' || next == ' ') {
-        return std::string(user) + why.substr(field.size());
-      }
-    }
+  constexpr std::string_view kApex = "apex:";
+  if (why.compare(0, kApex.size(), kApex) == 0) {
+    return "kick_pos (the walking apex):" + why.substr(kApex.size());
   }
   return why;
 }
@@ -239,10 +226,10 @@ int run_plan(const PlanArgs& a) {
     if (mode) {
       spec = stoft::cli::default_spec(*mode);
       if (!stoft::cli::problem_from_json(document, &spec, &why)) {
-        refuse("problem file", why);
+        refuse("problem file '" + a.problem.value + "'", why);
       }
     } else if (!stoft::cli::spec_from_document(document, &spec, &why)) {
-      refuse("problem file", why);
+      refuse("problem file '" + a.problem.value + "'", why);
     }
   }
   if (mode) spec.mode = *mode;

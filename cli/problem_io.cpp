@@ -361,7 +361,13 @@ bool problem_from_json(const json& problem, SwingSpec* spec, std::string* why) {
     } else if (key == "workspace_radius") {
       ok = r.number(value, key, &s.workspace_radius);
     } else if (key == "floor_height") {
-      ok = r.number(value, key, &s.floor_height);
+      // JSON cannot spell -inf, the planner's "no floor": null stands for it.
+      if (value.is_null() ||
+          (value.is_number() && value.get<double>() == -std::numeric_limits<double>::infinity())) {
+        s.floor_height = -std::numeric_limits<double>::infinity();
+      } else {
+        ok = r.number(value, key, &s.floor_height);
+      }
     } else if (key == "extra_waypoints") {
       ok = r.integer(value, key, &s.extra_waypoints);
     } else if (key == "other_leg") {
@@ -450,7 +456,7 @@ json problem_to_json(const SwingSpec& spec) {
       {"foot_radius", spec.foot_radius},
       {"hip_center", vec(spec.hip_center)},
       {"workspace_radius", spec.workspace_radius},
-      {"floor_height", spec.floor_height},
+      {"floor_height", std::isinf(spec.floor_height) ? json(nullptr) : json(spec.floor_height)},
       {"extra_waypoints", spec.extra_waypoints},
       {"other_leg", std::move(other_leg)},
   };

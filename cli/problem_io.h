@@ -11,8 +11,8 @@
 //   limits:   {v_max, a_max, t_max}
 //   rho
 //   weights:  {time_bound, velocity, acceleration, collision, workspace, floor}
-//   samples_per_piece, foot_radius, hip_center: [3], workspace_radius, floor_height,
-//   extra_waypoints
+//   samples_per_piece, foot_radius, hip_center: [3], workspace_radius, extra_waypoints
+//   floor_height                              null (YAML also -.inf) means no floor
 //   other_leg: [{a: [3], b: [3], radius}, ...]  replaces the whole list; each capsule needs all
 //   name, id                                  dataset bookkeeping, ignored by the planner
 // Positions in metres in the kicking leg's hip frame, velocities m/s, accelerations m/s^2.

@@ -1,0 +1,16 @@
+# The `stoft` command line, exercised as a user runs it (the built binary, through
+# posix_spawn) plus the problem I/O library directly.
+add_executable(stoft_cli_tests
+  run_stoft.cpp
+  plan_command_test.cpp
+  bad_input_test.cpp
+  problem_io_test.cpp
+  dataset_test.cpp
+  bench_command_test.cpp)
+target_link_libraries(stoft_cli_tests PRIVATE stoft::cli GTest::gtest_main)
+target_compile_definitions(stoft_cli_tests PRIVATE
+  STOFT_EXE="$<TARGET_FILE:stoft>"
+  STOFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(stoft_cli_tests stoft)
+stoft_target_defaults(stoft_cli_tests)
+gtest_discover_tests(stoft_cli_tests DISCOVERY_TIMEOUT 60)

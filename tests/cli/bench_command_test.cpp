@@ -1,0 +1,71 @@
+// `stoft bench plan` on a small problem set.
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "bench.h"
+#include "run_stoft.h"
+
+namespace stoft::testing {
+namespace {
+
+using nlohmann::json;
+
+std::string small_set() {
+  return write_file("small.json", R"({"problems": [
+    {"id": "toe"},
+    {"id": "slow", "kick_pos": [0.25, 0.0, -0.64], "kick_vel": [1.0, 0.0, 0.0]},
+    {"id": "lofted", "kick_pos": [0.3, -0.05, -0.62], "kick_vel": [2.5, 0.5, 0.5]}]})");
+}
+
+void expect_bench_keys(const json& j, int problems, int solves) {
+  for (const char* key : {"solver", "problems", "solves", "success_rate", "median_us", "p90_us",
+                          "p99_us", "mean_iterations", "mean_evaluations"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_EQ(j["problems"], problems);
+  EXPECT_EQ(j["solves"], solves);
+  EXPECT_GE(j["success_rate"].get<double>(), 0.0);
+  EXPECT_LE(j["success_rate"].get<double>(), 1.0);
+  EXPECT_GT(j["median_us"].get<double>(), 0.0);
+  EXPECT_LE(j["median_us"].get<double>(), j["p90_us"].get<double>());
+  EXPECT_LE(j["p90_us"].get<double>(), j["p99_us"].get<double>());
+}
+
+TEST(BenchCommand, PrintsTheSummaryKeys) {
+  const RunResult r = run_stoft({"bench", "plan", "--repeats", "1", "--problems", small_set()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "") << "progress goes to a terminal only";
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["solver"], "lbfgs");
+  expect_bench_keys(j, 3, 3);
+}
+
+TEST(BenchCommand, ComparesSolversInOneRun) {
+  const RunResult r = run_stoft(
+      {"bench", "plan", "--repeats", "2", "--solver", "lbfgs,nlopt", "--problems", small_set()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  ASSERT_EQ(j["solvers"].size(), 2u);
+  EXPECT_EQ(j["solvers"][0]["solver"], "lbfgs");
+  EXPECT_EQ(j["solvers"][1]["solver"], "nlopt");
+  for (const json& s : j["solvers"]) {
+    expect_bench_keys(s, 3, 6);
+    EXPECT_TRUE(s.contains("ratio_to_lbfgs"));
+  }
+  EXPECT_EQ(j["solvers"][0]["ratio_to_lbfgs"], 1.0);
+}
+
+TEST(BenchPercentile, NearestRank) {
+  std::vector<double> v;
+  for (int i = 100; i >= 1; --i) v.push_back(i);
+  EXPECT_EQ(cli::percentile(v, 50), 50.0);
+  EXPECT_EQ(cli::percentile(v, 90), 90.0);
+  EXPECT_EQ(cli::percentile(v, 99), 99.0);
+  EXPECT_EQ(cli::percentile(v, 100), 100.0);
+  EXPECT_EQ(cli::percentile({7.0}, 99), 7.0);
+  EXPECT_EQ(cli::percentile({}, 50), 0.0);
+}
+
+}  // namespace
+}  // namespace stoft::testing
