@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(stoft VERSION 0.1.0 LANGUAGES CXX)
+
+# Layers (see DESIGN.md): model -> solvers -> planners -> ... -> cli.
+# Every layer is one target `stoft_<layer>` with an ALIAS `stoft::<layer>`.
+
+option(STOFT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(STOFT_BUILD_BENCHMARKS "Build the Google Benchmark micro benchmarks" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(StoftDependencies)
+include(StoftTarget)
+
+add_subdirectory(model)
+add_subdirectory(solvers)
+add_subdirectory(planners)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
+  add_subdirectory(cli)
+endif()
+
+if(STOFT_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+if(STOFT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,45 @@
+# stoft: top-level entry points (see README.md).
+# deps  : install every Debian package the project needs (idempotent, root or sudo).
+# build : configure + build Release into build/, binaries in build/bin/.
+# test  : deps + build + the whole ctest suite.
+# run   : deps + build + the main job on the built-in defaults.
+
+BUILD_DIR ?= build
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+
+APT_PACKAGES := build-essential cmake pkg-config \
+  libeigen3-dev libnlopt-cxx-dev libceres-dev coinor-libipopt-dev \
+  libmujoco-dev libqhull-dev liburdfdom-dev \
+  libgtest-dev libgmock-dev libbenchmark-dev \
+  libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libfmt-dev \
+  libegl-dev libegl-mesa0 libgl1-mesa-dri gnuplot-nox can-utils
+
+SUDO := $(shell [ "$$(id -u)" = "0" ] || echo sudo)
+
+.PHONY: deps build test run bench clean
+
+deps:
+	@missing=""; for p in $(APT_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "make deps: installing$$missing"; \
+	  $(SUDO) apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing; \
+	else echo "make deps: all packages present"; fi
+
+build:
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
+	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test: deps build
+	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+run: deps build
+	$(BUILD_DIR)/bin/stoft plan
+
+bench: build
+	$(BUILD_DIR)/bin/stoft bench plan
+
+clean:
+	rm -rf $(BUILD_DIR)

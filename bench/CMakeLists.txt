@@ -1,0 +1,3 @@
+add_executable(stoft_micro_bench planner_bench.cpp)
+target_link_libraries(stoft_micro_bench PRIVATE stoft::planners benchmark::benchmark)
+stoft_target_defaults(stoft_micro_bench)

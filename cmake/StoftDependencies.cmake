@@ -1,0 +1,34 @@
+# Finds every third-party library and fails with the Debian package to install.
+# `make deps` installs all of them.
+
+function(stoft_require_package name debian_package)
+  find_package(${name} ${ARGN} QUIET)
+  if(NOT ${name}_FOUND)
+    message(FATAL_ERROR
+      "stoft: ${name} not found. Install the Debian package '${debian_package}' "
+      "(or run `make deps`).")
+  endif()
+endfunction()
+
+stoft_require_package(Eigen3 libeigen3-dev 3.3 NO_MODULE)
+stoft_require_package(NLopt libnlopt-cxx-dev)
+stoft_require_package(Ceres libceres-dev)
+stoft_require_package(CLI11 libcli11-dev)
+stoft_require_package(nlohmann_json nlohmann-json3-dev)
+stoft_require_package(yaml-cpp libyaml-cpp-dev)
+
+find_package(PkgConfig QUIET)
+if(NOT PKG_CONFIG_FOUND)
+  message(FATAL_ERROR "stoft: pkg-config not found. Install the Debian package 'pkg-config'.")
+endif()
+pkg_check_modules(IPOPT QUIET IMPORTED_TARGET ipopt)
+if(NOT IPOPT_FOUND)
+  message(FATAL_ERROR "stoft: Ipopt not found by pkg-config. Install 'coinor-libipopt-dev'.")
+endif()
+
+if(STOFT_BUILD_TESTS)
+  stoft_require_package(GTest libgtest-dev)
+endif()
+if(STOFT_BUILD_BENCHMARKS)
+  stoft_require_package(benchmark libbenchmark-dev)
+endif()

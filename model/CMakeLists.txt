@@ -1,0 +1,3 @@
+stoft_layer(model
+  SOURCES src/leg.cpp
+  DEPS Eigen3::Eigen)

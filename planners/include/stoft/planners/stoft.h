@@ -1,0 +1,155 @@
+#pragma once
+// The STOFT planner (paper section III): a two-piece minimum-jerk (MINCO, s = 3) foot
+// trajectory A -> B -> C whose durations (and optional free waypoints) are optimized under
+// penalty integrals, eq. (obj_func):
+//
+//   J = sum_l int |phi_l'''|^2 dt + rho sum_l T_l + sum_* lambda_* I_*
+//
+// with I_* the trapezoid-quadrature time integrals of the penalty terms: time bound, speed,
+// acceleration, self-collision with the other leg (capsules), leg workspace (sphere about the
+// hip) and, added here, the floor (the paper does not list it; a swing foot must not dig into
+// the ground, and the kick lab executes these trajectories against a real floor).
+//
+// Kick mode pins B's position and velocity (eqs. phi_con, phi_con_v); walk mode pins only the
+// apex position, so walking and kicking share one planner. Everything is expressed in the
+// swinging leg's hip frame (DESIGN.md "Frames and units").
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "stoft/model/leg.h"
+#include "stoft/planners/trajectory.h"
+#include "stoft/solvers/options.h"
+
+namespace stoft::planners {
+
+struct Limits {
+  double v_max = 5.0;   // foot speed limit (m/s)
+  double a_max = 15.0;  // foot acceleration limit (m/s^2)
+  double t_max = 1.2;   // bound on each segment duration (s)
+};
+
+// Penalty weights lambda_* of eq. (obj_func). The penalties act on normalized violations (see
+// planners/penalty.h) so one set of weights serves slow and fast kicks.
+struct PenaltyWeights {
+  double time_bound = 1e6;
+  double velocity = 1e6;
+  double acceleration = 1e6;
+  double collision = 1e6;
+  double workspace = 1e6;
+  double floor = 1e6;
+};
+
+// A capsule: the segment a-b swept by a sphere of `radius`.
+struct Capsule {
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+};
+
+struct FootState {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();
+};
+
+enum class SwingMode { kick, walk };
+
+// Shape of the penalty on a normalized violation g (planners/penalty.h). The issue asks for a C2
+// penalty. The paper's max(g, 0)^3 is C2 but vanishes so fast near zero that holding a limit to
+// 1 % needs weights near 1e9 (NOTES.md: with weak weights the optimum cheats). The default is
+// the C2 "smoothed L1" of GCOPTER: cubic-quartic on (0, mu), linear beyond, an exact penalty
+// (a finite weight holds the limit to within mu) with bounded curvature.
+enum class PenaltyShape { smoothed_l1, cubic };
+std::string_view to_string(SwingMode mode);
+
+struct SwingSpec {
+  SwingMode mode = SwingMode::kick;
+  FootState start;                                      // A: the current foot state
+  Eigen::Vector3d via = Eigen::Vector3d::Zero();        // B: kick point, or walking apex
+  Eigen::Vector3d via_velocity = Eigen::Vector3d::Zero();  // B's pinned velocity (kick only)
+  FootState end;                                        // C: the foothold state
+  Limits limits;
+  // Time weight rho (cost per second of swing). Larger = faster, harsher swings.
+  double rho = 2000.0;
+  PenaltyWeights weights;
+  PenaltyShape penalty_shape = PenaltyShape::smoothed_l1;
+  double penalty_smoothing = 1e-2;  // mu of the smoothed L1, in normalized-violation units
+  int samples_per_piece = 16;  // kappa: quadrature intervals per piece
+  double foot_radius = 0.05;   // eps_r: the foot as a sphere about the planned point (m)
+  std::vector<Capsule> other_leg;  // obstacles for self-collision
+  Eigen::Vector3d hip_center = Eigen::Vector3d::Zero();
+  double workspace_radius = 0.78;  // eps_h (m)
+  // Lowest allowed z of the planned point (the foot sphere resting on the ground).
+  double floor_height = -0.69;
+  // Free waypoints inserted inside each of the two segments (0 = the paper's M = 2).
+  int extra_waypoints = 0;
+
+  // False with a reason naming the field (e.g. "via_velocity: speed 6 exceeds v_max 5").
+  bool validate(std::string* why) const;
+};
+
+// The paper's toe kick (ball 0.3 m ahead, 3.5 m/s) with the right foot, other leg standing.
+SwingSpec default_kick_spec();
+// A walking swing of the right foot: `step` is the foothold displacement, `apex` the height of
+// B above the start-end midpoint.
+SwingSpec default_walk_spec(const Eigen::Vector3d& step, double apex);
+// The other (left) leg's capsules (thigh, shank, foot) in the right hip frame for the given
+// joint angles of that leg.
+std::vector<Capsule> other_leg_capsules(const model::LegGeometry& geometry,
+                                        const model::LegJoints& joints);
+
+enum class PlanStatus {
+  converged,      // solver converged and every limit holds
+  feasible,       // solver stopped early but every limit holds
+  infeasible,     // a limit is violated (the reason says which)
+  failed,         // the solver failed (the reason says why)
+  invalid_input,  // the spec was refused (the reason names the field)
+};
+std::string_view to_string(PlanStatus status);
+
+// What a user checks on a plan, measured densely on the returned trajectory (not only at the
+// quadrature samples).
+struct PlanCheck {
+  double max_speed = 0.0;          // m/s
+  double max_accel = 0.0;          // m/s^2
+  double min_clearance = 0.0;      // foot sphere surface to the nearest capsule surface (m)
+  double max_hip_distance = 0.0;   // planned point to hip centre (m)
+  double min_floor_margin = 0.0;   // planned point height above floor_height (m)
+  double max_duration = 0.0;       // longest segment (s)
+  double backswing = 0.0;  // furthest travel against the kick direction before B (m, >= 0)
+};
+
+struct SwingPlan {
+  PlanStatus status = PlanStatus::failed;
+  std::string reason;
+  Trajectory trajectory;
+  std::vector<double> durations;  // every MINCO piece
+  double impact_time = 0.0;       // time at B
+  double swing_time = 0.0;        // total duration
+  double cost = 0.0;              // J at the optimum
+  PlanCheck check;
+  solvers::Summary summary;
+  bool ok() const { return status == PlanStatus::converged || status == PlanStatus::feasible; }
+};
+
+// Tolerances `plan_swing` uses to call a trajectory feasible.
+struct FeasibilityTolerance {
+  double speed = 0.01;      // relative over v_max
+  double accel = 0.02;      // relative over a_max
+  double clearance = 1e-3;  // m below zero
+  double workspace = 1e-3;  // m beyond eps_h
+  double floor = 1e-3;      // m below the floor
+  double duration = 1e-3;   // relative over t_max
+};
+
+PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, int impact_piece);
+
+// Plans one swing. Never throws; a refused spec gives PlanStatus::invalid_input.
+SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options = {},
+                     const FeasibilityTolerance& tolerance = {});
+
+}  // namespace stoft::planners

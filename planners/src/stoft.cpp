@@ -1,0 +1,319 @@
+#include "stoft/planners/stoft.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "stoft/planners/penalty.h"
+#include "stoft/planners/swing_problem.h"
+#include "stoft/solvers/registry.h"
+
+namespace stoft::planners {
+namespace {
+
+// Dense check resolution: the penalties see kappa samples per piece; the check looks between
+// them, so a limit that only holds at the samples is caught.
+constexpr int kCheckSamplesPerPiece = 200;
+
+std::string vec_str(const Eigen::Vector3d& v) {
+  std::ostringstream s;
+  s << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+  return s.str();
+}
+
+bool fail(std::string* why, const std::string& message) {
+  if (why) *why = message;
+  return false;
+}
+
+bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+double min_capsule_distance(const std::vector<Capsule>& capsules, const Eigen::Vector3d& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Capsule& c : capsules) best = std::min(best, capsule_distance(c, p, nullptr));
+  return best;
+}
+
+// Shared checks for a point the foot must occupy (start, kick point, apex, foothold).
+bool check_point(const SwingSpec& s, const std::string& field, const Eigen::Vector3d& p,
+                 std::string* why) {
+  const double hip = (p - s.hip_center).norm();
+  if (hip > s.workspace_radius + 1e-9) {
+    std::ostringstream m;
+    m << field << ": " << vec_str(p) << " is outside the leg workspace (" << hip
+      << " m from the hip, workspace_radius " << s.workspace_radius << ")";
+    return fail(why, m.str());
+  }
+  const double clearance = min_capsule_distance(s.other_leg, p) - s.foot_radius;
+  if (clearance < 0.0) {
+    std::ostringstream m;
+    m << field << ": " << vec_str(p) << " is inside the other leg (clearance " << clearance
+      << " m with foot_radius " << s.foot_radius << ")";
+    return fail(why, m.str());
+  }
+  if (p.z() < s.floor_height - 1e-9) {
+    std::ostringstream m;
+    m << field << ": " << vec_str(p) << " is below the floor (floor_height " << s.floor_height
+      << ")";
+    return fail(why, m.str());
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string_view to_string(SwingMode mode) {
+  return mode == SwingMode::kick ? "kick" : "walk";
+}
+
+std::string_view to_string(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::converged: return "converged";
+    case PlanStatus::feasible: return "feasible";
+    case PlanStatus::infeasible: return "infeasible";
+    case PlanStatus::failed: return "failed";
+    case PlanStatus::invalid_input: return "invalid_input";
+  }
+  return "unknown";
+}
+
+bool SwingSpec::validate(std::string* why) const {
+  const bool kick = mode == SwingMode::kick;
+  const std::string via_name = kick ? "kick_pos" : "apex";
+  struct NamedVector {
+    const char* name;
+    const Eigen::Vector3d* value;
+  };
+  const NamedVector vectors[] = {
+      {"start.p", &start.p},     {"start.v", &start.v},   {"start.a", &start.a},
+      {"foothold.p", &end.p},    {"foothold.v", &end.v},  {"foothold.a", &end.a},
+      {"hip_center", &hip_center},
+  };
+  for (const auto& v : vectors) {
+    if (!finite(*v.value)) return fail(why, std::string(v.name) + ": must be finite");
+  }
+  if (!finite(via)) return fail(why, via_name + ": must be finite");
+  if (kick && !finite(via_velocity)) return fail(why, "kick_vel: must be finite");
+
+  struct NamedScalar {
+    const char* name;
+    double value;
+    bool strictly_positive;
+  };
+  const NamedScalar scalars[] = {
+      {"limits.v_max", limits.v_max, true},
+      {"limits.a_max", limits.a_max, true},
+      {"limits.t_max", limits.t_max, true},
+      {"rho", rho, false},
+      {"weights.time_bound", weights.time_bound, false},
+      {"weights.velocity", weights.velocity, false},
+      {"weights.acceleration", weights.acceleration, false},
+      {"weights.collision", weights.collision, false},
+      {"weights.workspace", weights.workspace, false},
+      {"weights.floor", weights.floor, false},
+      {"foot_radius", foot_radius, false},
+      {"penalty_smoothing", penalty_smoothing, true},
+      {"workspace_radius", workspace_radius, true},
+  };
+  for (const auto& s : scalars) {
+    if (!std::isfinite(s.value)) return fail(why, std::string(s.name) + ": must be finite");
+    if (s.strictly_positive ? s.value <= 0.0 : s.value < 0.0) {
+      std::ostringstream m;
+      m << s.name << ": must be " << (s.strictly_positive ? "> 0" : ">= 0") << " (got "
+        << s.value << ")";
+      return fail(why, m.str());
+    }
+  }
+  if (std::isnan(floor_height) || floor_height == std::numeric_limits<double>::infinity()) {
+    return fail(why, "floor_height: must be finite or -inf (no floor)");
+  }
+  if (samples_per_piece < 2 || samples_per_piece > 1000) {
+    return fail(why, "samples_per_piece: must be in [2, 1000] (got " +
+                         std::to_string(samples_per_piece) + ")");
+  }
+  if (extra_waypoints < 0 || extra_waypoints > 8) {
+    return fail(why, "extra_waypoints: must be in [0, 8] (got " +
+                         std::to_string(extra_waypoints) + ")");
+  }
+  for (size_t k = 0; k < other_leg.size(); ++k) {
+    const Capsule& c = other_leg[k];
+    const std::string name = "other_leg[" + std::to_string(k) + "]";
+    if (!finite(c.a) || !finite(c.b) || !std::isfinite(c.radius)) {
+      return fail(why, name + ": must be finite");
+    }
+    if (c.radius < 0.0) return fail(why, name + ".radius: must be >= 0");
+  }
+
+  auto speed_check = [&](const char* name, const Eigen::Vector3d& v) {
+    if (v.norm() > limits.v_max) {
+      std::ostringstream m;
+      m << name << ": speed " << v.norm() << " m/s exceeds limits.v_max " << limits.v_max;
+      return fail(why, m.str());
+    }
+    return true;
+  };
+  auto accel_check = [&](const char* name, const Eigen::Vector3d& a) {
+    if (a.norm() > limits.a_max) {
+      std::ostringstream m;
+      m << name << ": acceleration " << a.norm() << " m/s^2 exceeds limits.a_max "
+        << limits.a_max;
+      return fail(why, m.str());
+    }
+    return true;
+  };
+  if (!speed_check("start.v", start.v) || !speed_check("foothold.v", end.v)) return false;
+  if (!accel_check("start.a", start.a) || !accel_check("foothold.a", end.a)) return false;
+  if (kick) {
+    if (via_velocity.norm() == 0.0) return fail(why, "kick_vel: must be nonzero for a kick");
+    if (!speed_check("kick_vel", via_velocity)) return false;
+  }
+  return check_point(*this, "start.p", start.p, why) && check_point(*this, via_name, via, why) &&
+         check_point(*this, "foothold.p", end.p, why);
+}
+
+std::vector<Capsule> other_leg_capsules(const model::LegGeometry& g, const model::LegJoints& q) {
+  // The other (left) hip sits hip_width to the left of the kicking (right) hip.
+  const model::LegPoints p = model::leg_points(g, q, Eigen::Vector3d(0.0, g.hip_width, 0.0));
+  return {
+      Capsule{p.hip, p.knee, g.thigh_radius},
+      Capsule{p.knee, p.ankle, g.shank_radius},
+      Capsule{p.heel, p.toe, g.foot_radius},
+  };
+}
+
+SwingSpec default_kick_spec() {
+  const model::LegGeometry g;
+  SwingSpec s;
+  s.mode = SwingMode::kick;
+  // The planned point is the centre of the foot sphere (radius eps_r) resting on the ground.
+  s.floor_height = -g.nominal_hip_height + s.foot_radius;
+  s.start.p = Eigen::Vector3d(0.0, 0.0, s.floor_height);
+  // A size-5 ball (r = 0.1125 m) 0.3 m ahead: the foot sphere meets it at its centre height.
+  const double ball_centre_z = -g.nominal_hip_height + 0.1125;
+  s.via = Eigen::Vector3d(0.30, 0.0, ball_centre_z);
+  s.via_velocity = Eigen::Vector3d(3.5, 0.0, 0.0);
+  s.end.p = Eigen::Vector3d(0.15, 0.0, s.floor_height);
+  s.other_leg = other_leg_capsules(g, model::standing_joints(g, g.nominal_hip_height));
+  return s;
+}
+
+SwingSpec default_walk_spec(const Eigen::Vector3d& step, double apex) {
+  SwingSpec s = default_kick_spec();
+  s.mode = SwingMode::walk;
+  s.via_velocity.setZero();
+  s.end.p = s.start.p + step;
+  s.via = 0.5 * (s.start.p + s.end.p) + Eigen::Vector3d(0.0, 0.0, apex);
+  return s;
+}
+
+PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, int impact_piece) {
+  PlanCheck check;
+  check.min_clearance = std::numeric_limits<double>::infinity();
+  check.min_floor_margin = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d direction = spec.mode == SwingMode::kick ? spec.via_velocity
+                                                           : Eigen::Vector3d(spec.end.p - spec.start.p);
+  if (spec.mode == SwingMode::walk) direction.z() = 0.0;
+  if (direction.norm() > 0.0) direction.normalize();
+
+  for (int i = 0; i < trajectory.piece_count(); ++i) {
+    const double T = trajectory.durations()[static_cast<size_t>(i)];
+    for (int j = 0; j <= kCheckSamplesPerPiece; ++j) {
+      const TrajectoryPoint s = trajectory.at_piece(i, T * j / kCheckSamplesPerPiece);
+      check.max_speed = std::max(check.max_speed, s.v.norm());
+      check.max_accel = std::max(check.max_accel, s.a.norm());
+      check.min_clearance =
+          std::min(check.min_clearance, min_capsule_distance(spec.other_leg, s.p) - spec.foot_radius);
+      check.max_hip_distance = std::max(check.max_hip_distance, (s.p - spec.hip_center).norm());
+      check.min_floor_margin = std::min(check.min_floor_margin, s.p.z() - spec.floor_height);
+      if (i <= impact_piece) {
+        check.backswing = std::max(check.backswing, -(s.p - spec.start.p).dot(direction));
+      }
+    }
+  }
+  // Segment durations (the time bound is per segment, not per MINCO piece).
+  const int per_segment = trajectory.piece_count() / 2;
+  double seg0 = 0.0, seg1 = 0.0;
+  for (int i = 0; i < trajectory.piece_count(); ++i) {
+    (i < per_segment ? seg0 : seg1) += trajectory.durations()[static_cast<size_t>(i)];
+  }
+  check.max_duration = std::max(seg0, seg1);
+  return check;
+}
+
+namespace {
+
+// First violated limit, or empty.
+std::string violated_limit(const SwingSpec& s, const PlanCheck& c, const FeasibilityTolerance& tol) {
+  std::ostringstream m;
+  if (c.max_speed > s.limits.v_max * (1.0 + tol.speed)) {
+    m << "max_speed " << c.max_speed << " m/s exceeds v_max " << s.limits.v_max;
+  } else if (c.max_accel > s.limits.a_max * (1.0 + tol.accel)) {
+    m << "max_accel " << c.max_accel << " m/s^2 exceeds a_max " << s.limits.a_max;
+  } else if (c.max_duration > s.limits.t_max * (1.0 + tol.duration)) {
+    m << "segment duration " << c.max_duration << " s exceeds t_max " << s.limits.t_max;
+  } else if (c.min_clearance < -tol.clearance) {
+    m << "min_clearance " << c.min_clearance << " m: the foot hits the other leg";
+  } else if (c.max_hip_distance > s.workspace_radius + tol.workspace) {
+    m << "max_hip_distance " << c.max_hip_distance << " m exceeds workspace_radius "
+      << s.workspace_radius;
+  } else if (c.min_floor_margin < -tol.floor) {
+    m << "min_floor_margin " << c.min_floor_margin << " m: the foot goes below the floor";
+  }
+  return m.str();
+}
+
+}  // namespace
+
+SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
+                     const FeasibilityTolerance& tolerance) {
+  SwingPlan plan;
+  std::string why;
+  if (!spec.validate(&why)) {
+    plan.status = PlanStatus::invalid_input;
+    plan.reason = why;
+    plan.summary.termination = solvers::Termination::invalid_input;
+    plan.summary.message = why;
+    plan.summary.backend = options.backend;
+    return plan;
+  }
+
+  SwingProblem problem(spec);
+  Eigen::VectorXd x = problem.initial_point();
+  plan.summary = solvers::minimize(problem, options, x);
+  if (plan.summary.termination == solvers::Termination::invalid_input) {
+    plan.status = PlanStatus::invalid_input;
+    plan.reason = plan.summary.message;
+    return plan;
+  }
+  if (!x.allFinite()) {
+    plan.status = PlanStatus::failed;
+    plan.reason = "solver returned a non-finite point: " + plan.summary.message;
+    return plan;
+  }
+
+  plan.trajectory = problem.trajectory(x);
+  plan.durations = plan.trajectory.durations();
+  plan.impact_time = plan.trajectory.piece_start(problem.impact_piece() + 1);
+  plan.swing_time = plan.trajectory.total_duration();
+  double cost = 0.0;
+  plan.cost = problem.evaluate(x.data(), &cost, nullptr) ? cost : plan.summary.final_cost;
+  plan.check = check_trajectory(spec, plan.trajectory, problem.impact_piece());
+
+  const std::string violation = violated_limit(spec, plan.check, tolerance);
+  if (!violation.empty()) {
+    plan.status = PlanStatus::infeasible;
+    plan.reason = violation + " (solver: " + std::string(solvers::to_string(plan.summary.termination)) + ")";
+  } else if (plan.summary.termination == solvers::Termination::converged) {
+    plan.status = PlanStatus::converged;
+    plan.reason = "solver converged and every limit holds";
+  } else {
+    plan.status = PlanStatus::feasible;
+    plan.reason = "every limit holds; solver ended with " +
+                  std::string(solvers::to_string(plan.summary.termination)) + ": " +
+                  plan.summary.message;
+  }
+  return plan;
+}
+
+}  // namespace stoft::planners

@@ -1,0 +1,6 @@
+include(GoogleTest)
+add_subdirectory(unit/solvers)
+add_subdirectory(unit/planners)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
+  add_subdirectory(cli)
+endif()

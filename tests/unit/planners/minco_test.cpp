@@ -1,0 +1,247 @@
+// MINCO (s = 3) against independent constructions: a dense 6x6 solve for the single quintic,
+// Hermite quintic pieces for optimality, numerical quadrature for the energy and central
+// differences for the adjoint gradients.
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include <Eigen/Dense>
+
+#include "stoft/planners/minco.h"
+
+namespace stoft::planners {
+namespace {
+
+double uniform(std::mt19937_64& rng, double lo, double hi) {
+  // Portable: built from the raw 64-bit draw, not std::uniform_real_distribution.
+  return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1.0p-53);
+}
+
+Eigen::Vector3d random_vec(std::mt19937_64& rng, double scale) {
+  return Eigen::Vector3d(uniform(rng, -scale, scale), uniform(rng, -scale, scale),
+                         uniform(rng, -scale, scale));
+}
+
+BoundaryState random_state(std::mt19937_64& rng) {
+  BoundaryState s;
+  s << random_vec(rng, 0.5), random_vec(rng, 2.0), random_vec(rng, 5.0);
+  return s;
+}
+
+// Quintic with the given p, v, a at 0 and T, from a dense solve (independent of the band LU).
+Trajectory::Coefficients hermite_quintic(const BoundaryState& a, const BoundaryState& b, double T) {
+  Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 3> rhs;
+  for (int k = 0; k < 3; ++k) {
+    for (int j = k; j < 6; ++j) {
+      double f = 1.0;
+      for (int m = 0; m < k; ++m) f *= j - m;
+      A(k, j) = j == k ? f : 0.0;
+      A(3 + k, j) = f * std::pow(T, j - k);
+    }
+    rhs.row(k) = a.col(k).transpose();
+    rhs.row(3 + k) = b.col(k).transpose();
+  }
+  return A.fullPivLu().solve(rhs).transpose();
+}
+
+double numeric_energy(const Trajectory& traj) {
+  // Composite Simpson on |jerk|^2 (a degree-4 polynomial per piece: Simpson is exact up to
+  // rounding only for cubics, so use many panels).
+  double e = 0.0;
+  const int n = 2000;
+  for (int i = 0; i < traj.piece_count(); ++i) {
+    const double T = traj.durations()[i];
+    const double h = T / n;
+    for (int k = 0; k <= n; ++k) {
+      const double w = (k == 0 || k == n) ? 1.0 : (k % 2 ? 4.0 : 2.0);
+      e += w * traj.at_piece(i, k * h).j.squaredNorm() * h / 3.0;
+    }
+  }
+  return e;
+}
+
+struct Case {
+  BoundaryState head, tail;
+  std::vector<bool> pinned;
+  Eigen::Matrix3Xd q, w;
+  Eigen::VectorXd T;
+};
+
+Case random_case(std::mt19937_64& rng, int pieces) {
+  Case c;
+  c.head = random_state(rng);
+  c.tail = random_state(rng);
+  c.pinned.resize(pieces - 1);
+  c.q.resize(3, pieces - 1);
+  c.w.resize(3, pieces - 1);
+  c.T.resize(pieces);
+  for (int i = 0; i < pieces - 1; ++i) {
+    c.pinned[i] = (rng() & 1u) != 0;
+    c.q.col(i) = random_vec(rng, 0.6);
+    c.w.col(i) = random_vec(rng, 3.0);
+  }
+  for (int i = 0; i < pieces; ++i) c.T(i) = uniform(rng, 0.08, 1.5);
+  return c;
+}
+
+TEST(Minco, SinglePieceEqualsClosedFormQuintic) {
+  std::mt19937_64 rng(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    Case c = random_case(rng, 1);
+    Minco minco;
+    minco.setup(c.head, c.tail, {});
+    minco.generate(c.q, c.w, c.T);
+    const Trajectory::Coefficients expected = hermite_quintic(c.head, c.tail, c.T(0));
+    const Trajectory::Coefficients got = minco.trajectory().pieces()[0];
+    EXPECT_LT((expected - got).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + expected.cwiseAbs().maxCoeff()));
+  }
+}
+
+TEST(Minco, BoundaryConditionsPinsAndContinuity) {
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int pieces = 1 + static_cast<int>(rng() % 6);
+    Case c = random_case(rng, pieces);
+    Minco minco;
+    minco.setup(c.head, c.tail, c.pinned);
+    minco.generate(c.q, c.w, c.T);
+    const Trajectory traj = minco.trajectory();
+    const double tol = 1e-9;
+    const TrajectoryPoint s0 = traj.at_piece(0, 0.0);
+    EXPECT_LT((s0.p - c.head.col(0)).norm(), tol);
+    EXPECT_LT((s0.v - c.head.col(1)).norm(), tol);
+    EXPECT_LT((s0.a - c.head.col(2)).norm(), tol);
+    const TrajectoryPoint s1 = traj.at_piece(pieces - 1, c.T(pieces - 1));
+    EXPECT_LT((s1.p - c.tail.col(0)).norm(), tol);
+    EXPECT_LT((s1.v - c.tail.col(1)).norm(), tol);
+    EXPECT_LT((s1.a - c.tail.col(2)).norm(), tol * 10);
+    for (int i = 0; i + 1 < pieces; ++i) {
+      const auto& ci = traj.pieces()[i];
+      const auto& cn = traj.pieces()[i + 1];
+      const TrajectoryPoint end = traj.at_piece(i, c.T(i));
+      const TrajectoryPoint begin = traj.at_piece(i + 1, 0.0);
+      EXPECT_LT((end.p - c.q.col(i)).norm(), tol) << "trial " << trial << " junction " << i;
+      EXPECT_LT((begin.p - c.q.col(i)).norm(), tol);
+      EXPECT_LT((end.a - begin.a).norm(), tol * 10);
+      EXPECT_LT((end.j - begin.j).norm(), tol * 100);
+      // Snap: 24 c4 + 120 c5 t.
+      const Eigen::Vector3d snap_end = 24.0 * ci.col(4) + 120.0 * c.T(i) * ci.col(5);
+      const Eigen::Vector3d snap_begin = 24.0 * cn.col(4);
+      if (c.pinned[i]) {
+        EXPECT_LT((end.v - c.w.col(i)).norm(), tol);
+        EXPECT_LT((begin.v - c.w.col(i)).norm(), tol);
+      } else {
+        EXPECT_LT((end.v - begin.v).norm(), tol);
+        EXPECT_LT((snap_end - snap_begin).norm(), 1e-9 * (1.0 + snap_end.norm()));
+      }
+    }
+  }
+}
+
+TEST(Minco, EnergyMatchesQuadrature) {
+  std::mt19937_64 rng(3);
+  for (int trial = 0; trial < 10; ++trial) {
+    Case c = random_case(rng, 1 + static_cast<int>(rng() % 4));
+    Minco minco;
+    minco.setup(c.head, c.tail, c.pinned);
+    minco.generate(c.q, c.w, c.T);
+    const double numeric = numeric_energy(minco.trajectory());
+    EXPECT_NEAR(minco.energy(), numeric, 1e-9 * numeric);
+  }
+}
+
+// The junction's free derivatives (v and a for a position pin; a for a position+velocity pin)
+// minimize the jerk energy of two Hermite quintics: perturbing them never lowers the energy.
+TEST(Minco, MinimizesJerkOverFreeJunctionDerivatives) {
+  std::mt19937_64 rng(5);
+  for (int trial = 0; trial < 20; ++trial) {
+    Case c = random_case(rng, 2);
+    Minco minco;
+    minco.setup(c.head, c.tail, c.pinned);
+    minco.generate(c.q, c.w, c.T);
+    const Trajectory traj = minco.trajectory();
+    const TrajectoryPoint mid = traj.at_piece(0, c.T(0));
+    auto energy_with = [&](const Eigen::Vector3d& v, const Eigen::Vector3d& a) {
+      BoundaryState m;
+      m << c.q.col(0), v, a;
+      Trajectory two({c.T(0), c.T(1)}, {hermite_quintic(c.head, m, c.T(0)),
+                                         hermite_quintic(m, c.tail, c.T(1))});
+      double e = 0.0;
+      for (int i = 0; i < 2; ++i) {
+        const auto& k = two.pieces()[i];
+        const double T = c.T(i);
+        for (int d = 0; d < 3; ++d) {
+          const double c3 = k(d, 3), c4 = k(d, 4), c5 = k(d, 5);
+          e += 36 * c3 * c3 * T + 144 * c3 * c4 * T * T + (192 * c4 * c4 + 240 * c3 * c5) * std::pow(T, 3) +
+               720 * c4 * c5 * std::pow(T, 4) + 720 * c5 * c5 * std::pow(T, 5);
+        }
+      }
+      return e;
+    };
+    const double e0 = energy_with(mid.v, mid.a);
+    EXPECT_NEAR(e0, minco.energy(), 1e-8 * e0);
+    for (int k = 0; k < 20; ++k) {
+      const Eigen::Vector3d dv = c.pinned[0] ? Eigen::Vector3d::Zero() : random_vec(rng, 0.05);
+      const Eigen::Vector3d da = random_vec(rng, 0.05);
+      EXPECT_GE(energy_with(mid.v + dv, mid.a + da), e0 * (1.0 - 1e-12));
+    }
+  }
+}
+
+// J(c, T) = sum_rows W .* c^2 + sum_i r_i T_i^2: adjoint gradients versus central differences.
+TEST(Minco, AdjointGradientMatchesFiniteDifferences) {
+  std::mt19937_64 rng(13);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int pieces = 1 + static_cast<int>(rng() % 5);
+    Case c = random_case(rng, pieces);
+    Eigen::MatrixX3d W(6 * pieces, 3);
+    for (int i = 0; i < W.size(); ++i) W.data()[i] = uniform(rng, 0.1, 1.0);
+    Eigen::VectorXd r(pieces);
+    for (int i = 0; i < pieces; ++i) r(i) = uniform(rng, 0.1, 1.0);
+
+    Minco minco;
+    minco.setup(c.head, c.tail, c.pinned);
+    auto cost = [&](const Case& k) {
+      Minco m;
+      m.setup(k.head, k.tail, k.pinned);
+      m.generate(k.q, k.w, k.T);
+      return (W.array() * m.coefficients().array().square()).sum() + r.dot(k.T.cwiseAbs2()) +
+             m.energy();
+    };
+    minco.generate(c.q, c.w, c.T);
+    Eigen::MatrixX3d gc = 2.0 * (W.array() * minco.coefficients().array()).matrix();
+    Eigen::VectorXd gT = 2.0 * r.cwiseProduct(c.T);
+    minco.add_energy_gradient(gc, gT);
+    Eigen::Matrix3Xd gq, gw;
+    Eigen::VectorXd gTt;
+    BoundaryState gh, gt;
+    minco.propagate_gradient(gc, gT, gq, gw, gTt, &gh, &gt);
+
+    const double h = 1e-6;
+    auto check = [&](double analytic, auto perturb) {
+      Case plus = c, minus = c;
+      perturb(plus, h);
+      perturb(minus, -h);
+      const double fd = (cost(plus) - cost(minus)) / (2 * h);
+      EXPECT_NEAR(analytic, fd, 1e-6 * std::max(1.0, std::abs(fd)));
+    };
+    for (int i = 0; i < pieces; ++i) check(gTt(i), [&](Case& k, double d) { k.T(i) += d; });
+    for (int i = 0; i + 1 < pieces; ++i) {
+      for (int d = 0; d < 3; ++d) {
+        check(gq(d, i), [&](Case& k, double e) { k.q(d, i) += e; });
+        check(gw(d, i), [&](Case& k, double e) { k.w(d, i) += e; });
+      }
+    }
+    for (int col = 0; col < 3; ++col) {
+      for (int d = 0; d < 3; ++d) {
+        check(gh(d, col), [&](Case& k, double e) { k.head(d, col) += e; });
+        check(gt(d, col), [&](Case& k, double e) { k.tail(d, col) += e; });
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace stoft::planners

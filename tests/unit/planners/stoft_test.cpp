@@ -1,0 +1,198 @@
+// The STOFT planner end to end: pins, limits, backswing, solver agreement and refusals.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <random>
+
+#include "stoft/planners/penalty.h"
+#include "stoft/planners/stoft.h"
+#include "stoft/solvers/registry.h"
+
+namespace stoft::planners {
+namespace {
+
+double uniform(std::mt19937_64& rng, double lo, double hi) {
+  return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1.0p-53);
+}
+
+// Independent of check_trajectory: samples the trajectory through Trajectory::at on a grid of
+// its own and asserts the limits.
+void expect_within_limits(const SwingSpec& spec, const SwingPlan& plan, const std::string& what) {
+  ASSERT_TRUE(plan.ok()) << what << ": " << to_string(plan.status) << " " << plan.reason;
+  const int n = 3001;
+  for (int k = 0; k < n; ++k) {
+    const double t = plan.swing_time * k / (n - 1);
+    const TrajectoryPoint s = plan.trajectory.at(t);
+    ASSERT_LE(s.v.norm(), 1.01 * spec.limits.v_max) << what << " t=" << t;
+    ASSERT_LE(s.a.norm(), 1.02 * spec.limits.a_max) << what << " t=" << t;
+    double clearance = std::numeric_limits<double>::infinity();
+    for (const Capsule& c : spec.other_leg) clearance = std::min(clearance, capsule_distance(c, s.p, nullptr));
+    ASSERT_GE(clearance - spec.foot_radius, -1e-3) << what << " t=" << t;
+    ASSERT_LE((s.p - spec.hip_center).norm(), spec.workspace_radius + 1e-3) << what;
+    ASSERT_GE(s.p.z(), spec.floor_height - 1e-3) << what << " t=" << t;
+  }
+  // The time bound is on each segment A-B and B-C.
+  EXPECT_LE(plan.impact_time, spec.limits.t_max * (1 + 1e-3)) << what;
+  EXPECT_LE(plan.swing_time - plan.impact_time, spec.limits.t_max * (1 + 1e-3)) << what;
+}
+
+void expect_pins(const SwingSpec& spec, const SwingPlan& plan) {
+  const TrajectoryPoint a = plan.trajectory.at(0.0);
+  const TrajectoryPoint b = plan.trajectory.at(plan.impact_time);
+  const TrajectoryPoint c = plan.trajectory.at(plan.swing_time);
+  EXPECT_LT((a.p - spec.start.p).norm(), 1e-9);
+  EXPECT_LT((a.v - spec.start.v).norm(), 1e-9);
+  EXPECT_LT((b.p - spec.via).norm(), 1e-9);
+  if (spec.mode == SwingMode::kick) {
+    EXPECT_LT((b.v - spec.via_velocity).norm(), 1e-9);
+  }
+  EXPECT_LT((c.p - spec.end.p).norm(), 1e-9);
+  EXPECT_LT((c.v - spec.end.v).norm(), 1e-9);
+}
+
+TEST(Stoft, DefaultToeKickMeetsLimitsWithBackswing) {
+  const SwingSpec spec = default_kick_spec();
+  const SwingPlan plan = plan_swing(spec);
+  expect_within_limits(spec, plan, "default kick");
+  expect_pins(spec, plan);
+  EXPECT_GT(plan.check.backswing, 0.05) << "a 3.5 m/s kick 0.3 m ahead needs a wind-up";
+  EXPECT_NEAR(plan.impact_time, plan.durations[0], 1e-12);
+  EXPECT_NEAR(plan.swing_time, plan.durations[0] + plan.durations[1], 1e-12);
+}
+
+TEST(Stoft, SlowCloseKickHasNoBackswing) {
+  SwingSpec spec = default_kick_spec();
+  spec.via_velocity = Eigen::Vector3d(0.5, 0.0, 0.0);
+  const SwingPlan plan = plan_swing(spec);
+  expect_within_limits(spec, plan, "slow kick");
+  EXPECT_LT(plan.check.backswing, 1e-3);
+}
+
+TEST(Stoft, WalkingSwingThroughApex) {
+  const SwingSpec spec = default_walk_spec(Eigen::Vector3d(0.2, 0.0, 0.0), 0.1);
+  const SwingPlan plan = plan_swing(spec);
+  expect_within_limits(spec, plan, "walk");
+  expect_pins(spec, plan);
+  EXPECT_LT(plan.check.backswing, 1e-3);
+}
+
+// A seeded set of varied kicks: speeds, directions, ball positions.
+std::vector<SwingSpec> varied_kicks(int count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<SwingSpec> out;
+  while (static_cast<int>(out.size()) < count) {
+    SwingSpec s = default_kick_spec();
+    const double speed = uniform(rng, 0.5, 3.5);
+    const double yaw = uniform(rng, -M_PI / 3, M_PI / 3);
+    s.via_velocity = speed * Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0);
+    s.via.x() = uniform(rng, 0.2, 0.35);
+    s.via.y() = uniform(rng, -0.1, 0.05);
+    std::string why;
+    if (s.validate(&why)) out.push_back(s);
+  }
+  return out;
+}
+
+TEST(Stoft, VariedKicksMeetLimits) {
+  const auto kicks = varied_kicks(25, 2024);
+  for (size_t i = 0; i < kicks.size(); ++i) {
+    const SwingPlan plan = plan_swing(kicks[i]);
+    expect_within_limits(kicks[i], plan, "kick " + std::to_string(i));
+    expect_pins(kicks[i], plan);
+  }
+}
+
+TEST(Stoft, LbfgsAndNloptAgree) {
+  const auto kicks = varied_kicks(15, 77);
+  solvers::Options lbfgs, nlopt;
+  lbfgs.backend = "lbfgs";
+  nlopt.backend = "nlopt";
+  for (solvers::Options* o : {&lbfgs, &nlopt}) {
+    o->gradient_tolerance = 1e-9;
+    o->relative_cost_tolerance = 1e-12;
+    o->max_iterations = 1000;
+    o->max_evaluations = 5000;
+  }
+  for (size_t i = 0; i < kicks.size(); ++i) {
+    const SwingPlan a = plan_swing(kicks[i], lbfgs);
+    const SwingPlan b = plan_swing(kicks[i], nlopt);
+    ASSERT_TRUE(a.ok()) << a.reason;
+    ASSERT_TRUE(b.ok()) << b.reason;
+    EXPECT_NEAR(a.cost, b.cost, 1e-4 * std::abs(a.cost)) << "kick " << i;
+  }
+}
+
+TEST(Stoft, ExtraWaypointsNeverWorse) {
+  SwingSpec spec = default_kick_spec();
+  const SwingPlan base = plan_swing(spec);
+  spec.extra_waypoints = 1;
+  const SwingPlan more = plan_swing(spec);
+  expect_within_limits(spec, more, "extra waypoint");
+  expect_pins(spec, more);
+  EXPECT_EQ(more.durations.size(), 4u);
+  EXPECT_LE(more.cost, base.cost * (1 + 1e-3));
+}
+
+TEST(Stoft, ReportsInfeasibleInsteadOfSilentBadTrajectory) {
+  // A 4.9 m/s kick with a tiny acceleration budget cannot meet a_max within t_max.
+  SwingSpec spec = default_kick_spec();
+  spec.via_velocity = Eigen::Vector3d(4.9, 0.0, 0.0);
+  spec.limits.a_max = 4.0;
+  spec.limits.t_max = 0.5;
+  const SwingPlan plan = plan_swing(spec);
+  EXPECT_EQ(plan.status, PlanStatus::infeasible) << plan.reason;
+  EXPECT_FALSE(plan.reason.empty());
+}
+
+struct BadCase {
+  const char* field;
+  std::function<void(SwingSpec&)> mutate;
+};
+
+TEST(Stoft, RefusesBadInputNamingTheField) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const BadCase cases[] = {
+      {"kick_pos", [=](SwingSpec& s) { s.via.x() = nan; }},
+      {"kick_vel", [=](SwingSpec& s) { s.via_velocity.y() = inf; }},
+      {"start.p", [=](SwingSpec& s) { s.start.p.z() = nan; }},
+      {"foothold.p", [=](SwingSpec& s) { s.end.p.x() = inf; }},
+      {"limits.v_max", [=](SwingSpec& s) { s.limits.v_max = 0.0; }},
+      {"limits.a_max", [=](SwingSpec& s) { s.limits.a_max = -1.0; }},
+      {"limits.t_max", [=](SwingSpec& s) { s.limits.t_max = nan; }},
+      {"kick_vel", [=](SwingSpec& s) { s.via_velocity = Eigen::Vector3d(5.5, 0, 0); }},
+      {"kick_vel", [=](SwingSpec& s) { s.via_velocity.setZero(); }},
+      {"kick_pos", [=](SwingSpec& s) { s.via = Eigen::Vector3d(0.9, 0.0, -0.3); }},    // out of reach
+      {"kick_pos", [=](SwingSpec& s) { s.via = Eigen::Vector3d(0.02, 0.2, -0.35); }},  // in the thigh
+      {"kick_pos", [=](SwingSpec& s) { s.via.z() = -0.9; }},                             // under the floor
+      {"samples_per_piece", [=](SwingSpec& s) { s.samples_per_piece = 1; }},
+      {"extra_waypoints", [=](SwingSpec& s) { s.extra_waypoints = -1; }},
+      {"rho", [=](SwingSpec& s) { s.rho = -5.0; }},
+      {"weights.velocity", [=](SwingSpec& s) { s.weights.velocity = nan; }},
+      {"workspace_radius", [=](SwingSpec& s) { s.workspace_radius = 0.0; }},
+      {"other_leg[1].radius", [=](SwingSpec& s) { s.other_leg[1].radius = -0.1; }},
+  };
+  for (const BadCase& c : cases) {
+    SwingSpec spec = default_kick_spec();
+    c.mutate(spec);
+    std::string why;
+    EXPECT_FALSE(spec.validate(&why)) << c.field;
+    EXPECT_EQ(why.rfind(c.field, 0), 0u) << "expected the message to start with '" << c.field
+                                         << "', got: " << why;
+    const SwingPlan plan = plan_swing(spec);
+    EXPECT_EQ(plan.status, PlanStatus::invalid_input);
+    EXPECT_EQ(plan.reason, why);
+  }
+}
+
+TEST(Stoft, DefaultSpecIsValid) {
+  std::string why;
+  EXPECT_TRUE(default_kick_spec().validate(&why)) << why;
+  EXPECT_TRUE(default_walk_spec(Eigen::Vector3d(0.2, 0.0, 0.0), 0.1).validate(&why)) << why;
+}
+
+}  // namespace
+}  // namespace stoft::planners

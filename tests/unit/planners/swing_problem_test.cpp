@@ -1,0 +1,190 @@
+// Every STOFT cost term's gradient against central differences, through MINCO and the time
+// map, plus the small smooth pieces (penalty, time map, capsule distance).
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "stoft/planners/penalty.h"
+#include "stoft/planners/swing_problem.h"
+
+namespace stoft::planners {
+namespace {
+
+double uniform(std::mt19937_64& rng, double lo, double hi) {
+  return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1.0p-53);
+}
+
+TEST(Penalty, SmoothedL1IsC2AndMatchesDerivative) {
+  const Penalty p;
+  double d0 = 0.0, d1 = 0.0;
+  EXPECT_EQ(p.value(-1.0, &d0), 0.0);
+  EXPECT_EQ(d0, 0.0);
+  // Value, slope and curvature agree across g = 0 and g = mu.
+  for (double g0 : {0.0, p.mu}) {
+    const double e = 1e-7;
+    const double fm = p.value(g0 - e, &d0), fp = p.value(g0 + e, &d1);
+    EXPECT_NEAR(fm, fp, 1e-6);
+    EXPECT_NEAR(d0, d1, 1e-4);
+  }
+  EXPECT_NEAR(p.value(p.mu, &d0), 0.5 * p.mu, 1e-15);
+  EXPECT_NEAR(d0, 1.0, 1e-12);
+  EXPECT_NEAR(p.value(1.0, &d0), 1.0 - 0.5 * p.mu, 1e-15);
+  for (double g : {1e-3, 4e-3, 9e-3, 0.5}) {
+    const double h = 1e-8;
+    double unused = 0.0;
+    const double fd = (p.value(g + h, &unused) - p.value(g - h, &unused)) / (2 * h);
+    p.value(g, &d0);
+    EXPECT_NEAR(d0, fd, 1e-6);
+  }
+  const Penalty cubic{PenaltyShape::cubic, 0.0};
+  EXPECT_NEAR(cubic.value(0.3, &d0), 0.027, 1e-15);
+  EXPECT_NEAR(d0, 0.27, 1e-15);
+}
+
+TEST(TimeMap, PositiveMonotoneC2AndInvertible) {
+  double prev = 0.0;
+  for (double tau = -20.0; tau <= 20.0; tau += 0.37) {
+    double d = 0.0;
+    const double T = time_from_tau(tau, &d);
+    EXPECT_GT(T, 0.0);
+    EXPECT_GT(T, prev);
+    EXPECT_GT(d, 0.0);
+    prev = T;
+    EXPECT_NEAR(tau_from_time(T), tau, 1e-9 * std::max(1.0, std::abs(tau)));
+    const double h = 1e-6;
+    EXPECT_NEAR(d, (time_from_tau(tau + h, nullptr) - time_from_tau(tau - h, nullptr)) / (2 * h),
+                1e-6 * std::max(1.0, d));
+  }
+  // Across tau = 0: T = 1, T' = 1, T'' = 1 from both sides.
+  double dl = 0.0, dr = 0.0;
+  const double e = 1e-5;
+  time_from_tau(-e, &dl);
+  time_from_tau(e, &dr);
+  EXPECT_NEAR(time_from_tau(0.0, nullptr), 1.0, 1e-15);
+  EXPECT_NEAR((dr - dl) / (2 * e), 1.0, 1e-4);
+}
+
+TEST(CapsuleDistance, MatchesBruteForceAndGradient) {
+  std::mt19937_64 rng(17);
+  for (int trial = 0; trial < 200; ++trial) {
+    Capsule c{Eigen::Vector3d(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)),
+              Eigen::Vector3d(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1)),
+              uniform(rng, 0.0, 0.2)};
+    const Eigen::Vector3d p(uniform(rng, -1.5, 1.5), uniform(rng, -1.5, 1.5), uniform(rng, -1.5, 1.5));
+    double brute = 1e9;
+    for (int k = 0; k <= 20000; ++k) {
+      const double s = k / 20000.0;
+      brute = std::min(brute, (p - (c.a + s * (c.b - c.a))).norm());
+    }
+    Eigen::Vector3d g;
+    const double d = capsule_distance(c, p, &g);
+    EXPECT_NEAR(d, brute - c.radius, 1e-6);
+    const double h = 1e-6;
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector3d e = Eigen::Vector3d::Zero();
+      e(k) = h;
+      EXPECT_NEAR(g(k), (capsule_distance(c, p + e, nullptr) - capsule_distance(c, p - e, nullptr)) / (2 * h),
+                  1e-6);
+    }
+  }
+}
+
+// Random points where the penalties are active: short and long durations, waypoints scattered
+// around the hip so that workspace, floor and collision terms all see violations.
+Eigen::VectorXd random_point(std::mt19937_64& rng, const SwingProblem& problem) {
+  Eigen::VectorXd x(problem.dimension());
+  for (int i = 0; i < problem.piece_count(); ++i) x(i) = uniform(rng, -1.5, 1.0);
+  for (int i = problem.piece_count(); i < x.size(); i += 3) {
+    x(i) = uniform(rng, -0.6, 0.6);
+    x(i + 1) = uniform(rng, -0.3, 0.4);
+    x(i + 2) = uniform(rng, -0.9, -0.2);
+  }
+  return x;
+}
+
+void expect_gradient_matches(SwingProblem& problem, const Eigen::VectorXd& x, const char* what) {
+  const int n = problem.dimension();
+  Eigen::VectorXd g(n);
+  double f = 0.0;
+  ASSERT_TRUE(problem.evaluate(x.data(), &f, g.data()));
+  Eigen::VectorXd fd(n);
+  for (int i = 0; i < n; ++i) {
+    const double h = 1e-6 * std::max(1.0, std::abs(x(i)));
+    Eigen::VectorXd xp = x, xm = x;
+    xp(i) += h;
+    xm(i) -= h;
+    double fp = 0.0, fm = 0.0;
+    ASSERT_TRUE(problem.evaluate(xp.data(), &fp, nullptr));
+    ASSERT_TRUE(problem.evaluate(xm.data(), &fm, nullptr));
+    fd(i) = (fp - fm) / (2 * h);
+  }
+  const double scale = std::max(1.0, fd.cwiseAbs().maxCoeff());
+  EXPECT_LT((g - fd).cwiseAbs().maxCoeff() / scale, 1e-6)
+      << what << "\nanalytic " << g.transpose() << "\nnumeric  " << fd.transpose();
+}
+
+class TermGradient : public ::testing::TestWithParam<int> {};
+
+TEST_P(TermGradient, MatchesCentralDifferences) {
+  const CostTerm term = static_cast<CostTerm>(GetParam());
+  std::mt19937_64 rng(100 + GetParam());
+  const PenaltyShape shapes[] = {PenaltyShape::smoothed_l1, PenaltyShape::cubic};
+  for (int extra : {0, 1, 2}) {
+    for (SwingMode mode : {SwingMode::kick, SwingMode::walk}) {
+     for (PenaltyShape shape : shapes) {
+      SwingSpec spec = default_kick_spec();
+      if (mode == SwingMode::walk) spec = default_walk_spec(Eigen::Vector3d(0.25, 0.05, 0.0), 0.12);
+      spec.extra_waypoints = extra;
+      spec.penalty_shape = shape;
+      SwingProblem problem(spec);
+      std::array<bool, kCostTermCount> only{};
+      only[static_cast<size_t>(term)] = true;
+      problem.set_terms(only);
+      int active = 0;
+      for (int trial = 0; trial < 12; ++trial) {
+        const Eigen::VectorXd x = random_point(rng, problem);
+        double f = 0.0;
+        ASSERT_TRUE(problem.evaluate(x.data(), &f, nullptr));
+        if (f != 0.0) ++active;
+        expect_gradient_matches(problem, x, std::string(to_string(term)).c_str());
+      }
+      // Energy and time are always on; each penalty must be active somewhere in the draws.
+      EXPECT_GT(active, 0) << to_string(term) << " never active (extra " << extra << ")";
+     }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllTerms, TermGradient, ::testing::Range(0, kCostTermCount),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return std::string(to_string(static_cast<CostTerm>(info.param)));
+                         });
+
+TEST(SwingProblem, FullCostGradientAndTermsSum) {
+  std::mt19937_64 rng(9);
+  SwingSpec spec = default_kick_spec();
+  spec.extra_waypoints = 1;
+  SwingProblem problem(spec);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::VectorXd x = random_point(rng, problem);
+    double f = 0.0;
+    ASSERT_TRUE(problem.evaluate(x.data(), &f, nullptr));
+    double sum = 0.0;
+    for (double v : problem.term_values()) sum += v;
+    EXPECT_NEAR(sum, f, 1e-12 * std::abs(f));
+  }
+  const Eigen::VectorXd x0 = problem.initial_point();
+  expect_gradient_matches(problem, x0, "full cost at the initial point");
+}
+
+TEST(SwingProblem, RefusesNonFinitePoints) {
+  SwingProblem problem(default_kick_spec());
+  Eigen::VectorXd x = problem.initial_point();
+  x(0) = std::numeric_limits<double>::quiet_NaN();
+  double f = 0.0;
+  EXPECT_FALSE(problem.evaluate(x.data(), &f, nullptr));
+}
+
+}  // namespace
+}  // namespace stoft::planners
