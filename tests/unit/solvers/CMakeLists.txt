@@ -1,0 +1,5 @@
+add_executable(solvers_test solvers_test.cpp)
+target_link_libraries(solvers_test PRIVATE stoft::solvers GTest::gtest_main)
+stoft_target_defaults(solvers_test)
+include(GoogleTest)
+gtest_discover_tests(solvers_test)

@@ -1,0 +1,754 @@
+// Behaviour of every registered solver backend against expectations computed independently of
+// the solvers (closed forms, Eigen's dense LDLT), plus the options / summary / registry contract.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "stoft/solvers/options.h"
+#include "stoft/solvers/problem.h"
+#include "stoft/solvers/registry.h"
+
+namespace stoft::solvers {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Counts calls independently of the backend's own bookkeeping.
+class CountingProblem : public SmoothProblem {
+ public:
+  int calls = 0;
+};
+
+// 0.5 x'Ax - b'x with SPD A = M M' + n I; minimizer A^-1 b, minimum -0.5 b'A^-1 b.
+class Quadratic final : public CountingProblem {
+ public:
+  explicit Quadratic(int n, unsigned seed = 7) : a_(n, n), b_(n) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+    Eigen::MatrixXd m(n, n);
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) m(i, j) = uniform(rng);
+      b_[i] = 3.0 * uniform(rng);
+    }
+    a_ = m * m.transpose() + n * Eigen::MatrixXd::Identity(n, n);
+  }
+  int dimension() const override { return static_cast<int>(b_.size()); }
+  Eigen::VectorXd initial_point() const override { return Eigen::VectorXd::Zero(b_.size()); }
+  bool evaluate(const double* x, double* value, double* gradient) override {
+    ++calls;
+    const Eigen::Map<const Eigen::VectorXd> v(x, b_.size());
+    const Eigen::VectorXd av = a_ * v;
+    *value = 0.5 * v.dot(av) - b_.dot(v);
+    if (gradient != nullptr) Eigen::Map<Eigen::VectorXd>(gradient, b_.size()) = av - b_;
+    return true;
+  }
+  Eigen::VectorXd minimizer() const { return a_.ldlt().solve(b_); }
+  double minimum() const { return -0.5 * b_.dot(minimizer()); }
+
+ private:
+  Eigen::MatrixXd a_;
+  Eigen::VectorXd b_;
+};
+
+class Rosenbrock final : public CountingProblem {
+ public:
+  int dimension() const override { return 2; }
+  Eigen::VectorXd initial_point() const override { return Eigen::Vector2d(-1.2, 1.0); }
+  bool evaluate(const double* x, double* value, double* gradient) override {
+    ++calls;
+    const double a = 1.0 - x[0];
+    const double b = x[1] - x[0] * x[0];
+    *value = a * a + 100.0 * b * b;
+    if (gradient != nullptr) {
+      gradient[0] = -2.0 * a - 400.0 * x[0] * b;
+      gradient[1] = 200.0 * b;
+    }
+    return true;
+  }
+};
+
+// Pseudo-Huber in x0 plus a quadratic in x1, minimizer (1.9, 0), undefined for x0 > 2. Far from
+// the minimizer the curvature is tiny, so quasi-Newton steps overshoot into the undefined region
+// and the backend has to shorten them.
+class PartialDomain final : public CountingProblem {
+ public:
+  int refusals = 0;
+  int dimension() const override { return 2; }
+  Eigen::VectorXd initial_point() const override { return Eigen::Vector2d(-10.0, 3.0); }
+  bool evaluate(const double* x, double* value, double* gradient) override {
+    ++calls;
+    if (x[0] > 2.0) {
+      ++refusals;
+      return false;
+    }
+    const double u = x[0] - 1.9;
+    const double r = std::sqrt(1.0 + u * u);
+    *value = r + x[1] * x[1];
+    if (gradient != nullptr) {
+      gradient[0] = u / r;
+      gradient[1] = 2.0 * x[1];
+    }
+    return true;
+  }
+};
+
+// sum_i 0.5 (x_i - c_i)^2 + 5 max(x_i - 0.5, 0)^2: piecewise quadratic, C1 with a jump in the
+// curvature (1 -> 11) at x_i = 0.5, the kind of kink a sampled penalty integral produces.
+// Minimizer per coordinate: c_i when c_i <= 0.5, else (c_i + 5) / 11.
+class PiecewiseQuadratic final : public CountingProblem {
+ public:
+  PiecewiseQuadratic() : c_(1.0, 2.0, -1.0, 0.3) {}
+  int dimension() const override { return 4; }
+  Eigen::VectorXd initial_point() const override { return Eigen::Vector4d(-3.0, 4.0, 2.0, 0.0); }
+  bool evaluate(const double* x, double* value, double* gradient) override {
+    ++calls;
+    double f = 0.0;
+    for (int i = 0; i < 4; ++i) {
+      const double e = x[i] - c_[i];
+      const double over = std::max(x[i] - 0.5, 0.0);
+      f += 0.5 * e * e + 5.0 * over * over;
+      if (gradient != nullptr) gradient[i] = e + 10.0 * over;
+    }
+    *value = f;
+    return true;
+  }
+  Eigen::Vector4d minimizer() const {
+    Eigen::Vector4d x;
+    for (int i = 0; i < 4; ++i) x[i] = c_[i] <= 0.5 ? c_[i] : (c_[i] + 5.0) / 11.0;
+    return x;
+  }
+
+ private:
+  Eigen::Vector4d c_;
+};
+
+// Smooth but with a C2 kink (max(x,0)^3) at the minimizer's doorstep, coupled through a
+// quadratic. Its minimizer has no closed form; the stationarity residual is the check.
+class CubicKink final : public CountingProblem {
+ public:
+  int dimension() const override { return 3; }
+  Eigen::VectorXd initial_point() const override { return Eigen::Vector3d(2.0, -2.0, 1.0); }
+  bool evaluate(const double* x, double* value, double* gradient) override {
+    ++calls;
+    double f = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const double p = std::max(x[i], 0.0);
+      const double e = x[i] - 1.0;
+      f += p * p * p + 0.5 * e * e;
+      if (gradient != nullptr) gradient[i] = 3.0 * p * p + e;
+    }
+    const double coupling = x[0] - x[1];
+    f += 0.25 * coupling * coupling;
+    if (gradient != nullptr) {
+      gradient[0] += 0.5 * coupling;
+      gradient[1] -= 0.5 * coupling;
+    }
+    *value = f;
+    return true;
+  }
+};
+
+// Refuses everything with x0 > 2, started at x0 = 3.
+class FailsAtStart final : public CountingProblem {
+ public:
+  int dimension() const override { return 2; }
+  Eigen::VectorXd initial_point() const override { return Eigen::Vector2d(3.0, 0.0); }
+  bool evaluate(const double* x, double* value, double* gradient) override {
+    ++calls;
+    if (x[0] > 2.0) return false;
+    *value = x[0] * x[0] + x[1] * x[1];
+    if (gradient != nullptr) {
+      gradient[0] = 2.0 * x[0];
+      gradient[1] = 2.0 * x[1];
+    }
+    return true;
+  }
+};
+
+class NanAtStart final : public CountingProblem {
+ public:
+  int dimension() const override { return 1; }
+  Eigen::VectorXd initial_point() const override { return Eigen::VectorXd::Constant(1, 1.0); }
+  bool evaluate(const double*, double* value, double* gradient) override {
+    ++calls;
+    *value = kNaN;
+    if (gradient != nullptr) gradient[0] = 0.0;
+    return true;
+  }
+};
+
+class Throws final : public CountingProblem {
+ public:
+  int dimension() const override { return 2; }
+  Eigen::VectorXd initial_point() const override { return Eigen::Vector2d(-1.2, 1.0); }
+  bool evaluate(const double* x, double* value, double* gradient) override {
+    ++calls;
+    if (calls > 3) throw std::runtime_error("model blew up");
+    return rosenbrock_.evaluate(x, value, gradient);
+  }
+
+ private:
+  Rosenbrock rosenbrock_;
+};
+
+// f = |x|^2 reporting the negated gradient: every "descent" direction climbs, so no line search
+// can succeed and the honest outcome is `failed`, not a claim of convergence.
+class WrongGradient final : public CountingProblem {
+ public:
+  int dimension() const override { return 2; }
+  Eigen::VectorXd initial_point() const override { return Eigen::Vector2d(1.0, -0.5); }
+  bool evaluate(const double* x, double* value, double* gradient) override {
+    ++calls;
+    *value = x[0] * x[0] + x[1] * x[1];
+    if (gradient != nullptr) {
+      gradient[0] = -2.0 * x[0];
+      gradient[1] = -2.0 * x[1];
+    }
+    return true;
+  }
+};
+
+// f = -x: unbounded below, with a slope that never flattens enough for weak Wolfe.
+class UnboundedBelow final : public CountingProblem {
+ public:
+  int dimension() const override { return 1; }
+  Eigen::VectorXd initial_point() const override { return Eigen::VectorXd::Zero(1); }
+  bool evaluate(const double* x, double* value, double* gradient) override {
+    ++calls;
+    *value = -x[0];
+    if (gradient != nullptr) gradient[0] = -1.0;
+    return true;
+  }
+};
+
+// One inequality constraint the unconstrained backends must say they ignored.
+class ConstrainedQuadratic final : public CountingProblem {
+ public:
+  int dimension() const override { return 2; }
+  Eigen::VectorXd initial_point() const override { return Eigen::Vector2d(0.0, 0.0); }
+  bool evaluate(const double* x, double* value, double* gradient) override {
+    ++calls;
+    *value = (x[0] - 1.0) * (x[0] - 1.0) + (x[1] - 2.0) * (x[1] - 2.0);
+    if (gradient != nullptr) {
+      gradient[0] = 2.0 * (x[0] - 1.0);
+      gradient[1] = 2.0 * (x[1] - 2.0);
+    }
+    return true;
+  }
+  int constraint_count() const override { return 1; }
+  bool evaluate_constraints(const double* x, double* c, double* jacobian) override {
+    c[0] = x[0] + x[1] - 1.0;
+    if (jacobian != nullptr) jacobian[0] = jacobian[1] = 1.0;
+    return true;
+  }
+};
+
+// (x - 1)^2 per coordinate with x1 <= 0.5.
+class BoxedQuadratic final : public CountingProblem {
+ public:
+  int dimension() const override { return 2; }
+  Eigen::VectorXd initial_point() const override { return Eigen::Vector2d(0.0, 0.0); }
+  bool evaluate(const double* x, double* value, double* gradient) override {
+    ++calls;
+    *value = (x[0] - 1.0) * (x[0] - 1.0) + (x[1] - 1.0) * (x[1] - 1.0);
+    if (gradient != nullptr) {
+      gradient[0] = 2.0 * (x[0] - 1.0);
+      gradient[1] = 2.0 * (x[1] - 1.0);
+    }
+    return true;
+  }
+  void bounds(Eigen::VectorXd* lower, Eigen::VectorXd* upper) const override {
+    *lower = Eigen::Vector2d(-kInf, -kInf);
+    *upper = Eigen::Vector2d(kInf, 0.5);
+  }
+};
+
+// The test problems are only as good as their gradients: central differences at a few points.
+void expect_gradient_matches(SmoothProblem& problem, const Eigen::VectorXd& x) {
+  const int n = problem.dimension();
+  Eigen::VectorXd g(n);
+  double f = 0.0;
+  ASSERT_TRUE(problem.evaluate(x.data(), &f, g.data()));
+  for (int i = 0; i < n; ++i) {
+    const double h = 1e-6 * std::max(1.0, std::abs(x[i]));
+    Eigen::VectorXd xp = x;
+    Eigen::VectorXd xm = x;
+    xp[i] += h;
+    xm[i] -= h;
+    double fp = 0.0;
+    double fm = 0.0;
+    ASSERT_TRUE(problem.evaluate(xp.data(), &fp, nullptr));
+    ASSERT_TRUE(problem.evaluate(xm.data(), &fm, nullptr));
+    EXPECT_NEAR(g[i], (fp - fm) / (2.0 * h), 1e-5 * std::max(1.0, std::abs(g[i])))
+        << "coordinate " << i;
+  }
+}
+
+TEST(TestProblems, GradientsMatchCentralDifferences) {
+  Quadratic quadratic(5);
+  Rosenbrock rosenbrock;
+  PartialDomain partial;
+  PiecewiseQuadratic piecewise;
+  CubicKink cubic;
+  const std::vector<Eigen::VectorXd> points5{Eigen::VectorXd::LinSpaced(5, -1.0, 2.0),
+                                             Eigen::VectorXd::Constant(5, 0.3)};
+  for (const auto& x : points5) expect_gradient_matches(quadratic, x);
+  expect_gradient_matches(rosenbrock, Eigen::Vector2d(-1.2, 1.0));
+  expect_gradient_matches(rosenbrock, Eigen::Vector2d(0.7, 0.2));
+  expect_gradient_matches(partial, Eigen::Vector2d(-4.0, 1.5));
+  expect_gradient_matches(partial, Eigen::Vector2d(1.95, -0.1));
+  expect_gradient_matches(piecewise, Eigen::Vector4d(-3.0, 4.0, 2.0, 0.1));
+  expect_gradient_matches(piecewise, Eigen::Vector4d(0.7, 0.3, 0.6, 0.2));
+  expect_gradient_matches(cubic, Eigen::Vector3d(2.0, -2.0, 1.0));
+  expect_gradient_matches(cubic, Eigen::Vector3d(0.4, 0.3, -0.2));
+}
+
+Options tight_options(const std::string& backend) {
+  Options options;
+  options.backend = backend;
+  options.gradient_tolerance = 1e-10;
+  options.relative_cost_tolerance = 1e-15;
+  return options;
+}
+
+class EveryBackend : public ::testing::TestWithParam<std::string> {
+ protected:
+  Options options() const {
+    Options o;
+    o.backend = GetParam();
+    return o;
+  }
+};
+
+TEST_P(EveryBackend, ConvexQuadraticReachesClosedFormMinimizer) {
+  Quadratic problem(5);
+  Eigen::VectorXd x = problem.initial_point();
+  const Summary summary = minimize(problem, options(), x);
+  EXPECT_EQ(summary.termination, Termination::converged) << summary.brief();
+  EXPECT_TRUE(summary.usable());
+  EXPECT_EQ(summary.backend, GetParam());
+  EXPECT_LE((x - problem.minimizer()).lpNorm<Eigen::Infinity>(), 1e-6) << summary.brief();
+  EXPECT_NEAR(summary.final_cost, problem.minimum(), 1e-12 * std::abs(problem.minimum()));
+  EXPECT_LE(summary.gradient_norm,
+            options().gradient_tolerance * std::max(1.0, x.lpNorm<Eigen::Infinity>()));
+  EXPECT_EQ(summary.evaluations, problem.calls);
+  EXPECT_GT(summary.iterations, 0);
+  EXPECT_GE(summary.initial_cost, summary.final_cost);
+  EXPECT_GT(summary.wall_time_s, 0.0);
+}
+
+TEST_P(EveryBackend, RosenbrockWithDefaultOptions) {
+  Rosenbrock problem;
+  Eigen::VectorXd x = problem.initial_point();
+  const Summary summary = minimize(problem, options(), x);
+  EXPECT_EQ(summary.termination, Termination::converged) << summary.brief();
+  EXPECT_NEAR(x[0], 1.0, 1e-4) << summary.brief();
+  EXPECT_NEAR(x[1], 1.0, 1e-4) << summary.brief();
+  EXPECT_EQ(summary.evaluations, problem.calls);
+  EXPECT_LE(summary.iterations, options().max_iterations);
+  EXPECT_DOUBLE_EQ(summary.initial_cost, 24.2);
+}
+
+TEST_P(EveryBackend, ShortensStepsOutOfAnUndefinedRegion) {
+  PartialDomain problem;
+  Eigen::VectorXd x = problem.initial_point();
+  const Summary summary = minimize(problem, tight_options(GetParam()), x);
+  EXPECT_EQ(summary.termination, Termination::converged) << summary.brief();
+  EXPECT_NEAR(x[0], 1.9, 1e-6) << summary.brief();
+  EXPECT_NEAR(x[1], 0.0, 1e-6) << summary.brief();
+  // Otherwise this test would not exercise the refusal path at all.
+  EXPECT_GT(problem.refusals, 0);
+}
+
+TEST_P(EveryBackend, EvaluateRefusedAtStartFails) {
+  FailsAtStart problem;
+  Eigen::VectorXd x = problem.initial_point();
+  const Eigen::VectorXd x0 = x;
+  const Summary summary = minimize(problem, options(), x);
+  EXPECT_EQ(summary.termination, Termination::failed);
+  EXPECT_NE(summary.message.find("initial point"), std::string::npos) << summary.message;
+  EXPECT_FALSE(summary.usable());
+  EXPECT_EQ(x, x0);
+  EXPECT_EQ(summary.evaluations, 1);
+}
+
+TEST_P(EveryBackend, NonFiniteCostAtStartFails) {
+  NanAtStart problem;
+  Eigen::VectorXd x = problem.initial_point();
+  const Summary summary = minimize(problem, options(), x);
+  EXPECT_EQ(summary.termination, Termination::failed);
+  EXPECT_NE(summary.message.find("non-finite"), std::string::npos) << summary.message;
+  EXPECT_FALSE(summary.usable());
+  EXPECT_TRUE(x.allFinite());
+}
+
+TEST_P(EveryBackend, InconsistentGradientFailsHonestly) {
+  WrongGradient problem;
+  Eigen::VectorXd x = problem.initial_point();
+  const Summary summary = minimize(problem, options(), x);
+  EXPECT_EQ(summary.termination, Termination::failed) << summary.brief();
+  EXPECT_FALSE(summary.usable());
+  EXPECT_TRUE(x.allFinite());
+  EXPECT_LE(summary.final_cost, summary.initial_cost);
+  EXPECT_EQ(summary.evaluations, problem.calls);
+}
+
+TEST_P(EveryBackend, IterationCapIsHonoured) {
+  Rosenbrock problem;
+  Eigen::VectorXd x = problem.initial_point();
+  Options o = options();
+  o.max_iterations = 2;
+  const Summary summary = minimize(problem, o, x);
+  EXPECT_EQ(summary.termination, Termination::max_iterations) << summary.brief();
+  EXPECT_LE(summary.iterations, 2);
+  EXPECT_TRUE(summary.usable());
+  // The returned point is a descent from the start, never worse.
+  EXPECT_LT(summary.final_cost, summary.initial_cost);
+  double f = 0.0;
+  ASSERT_TRUE(problem.evaluate(x.data(), &f, nullptr));
+  EXPECT_DOUBLE_EQ(f, summary.final_cost);
+}
+
+TEST_P(EveryBackend, EvaluationCapIsHonoured) {
+  Rosenbrock problem;
+  Eigen::VectorXd x = problem.initial_point();
+  Options o = options();
+  o.max_evaluations = 5;
+  const Summary summary = minimize(problem, o, x);
+  EXPECT_EQ(summary.termination, Termination::max_iterations) << summary.brief();
+  EXPECT_LE(summary.evaluations, 5);
+  EXPECT_EQ(summary.evaluations, problem.calls);
+}
+
+TEST_P(EveryBackend, TimeLimitStops) {
+  Rosenbrock problem;
+  Eigen::VectorXd x = problem.initial_point();
+  Options o = options();
+  o.time_limit_s = 1e-12;
+  const Summary summary = minimize(problem, o, x);
+  EXPECT_EQ(summary.termination, Termination::stopped) << summary.brief();
+  EXPECT_TRUE(summary.usable());
+}
+
+TEST_P(EveryBackend, ThrowingProblemBecomesFailedSummary) {
+  Throws problem;
+  Eigen::VectorXd x = problem.initial_point();
+  Summary summary;
+  EXPECT_NO_THROW(summary = minimize(problem, options(), x));
+  EXPECT_EQ(summary.termination, Termination::failed);
+  EXPECT_NE(summary.message.find("model blew up"), std::string::npos) << summary.message;
+  EXPECT_TRUE(x.allFinite());
+}
+
+TEST_P(EveryBackend, RecordsOneNonIncreasingRecordPerIteration) {
+  Rosenbrock problem;
+  Eigen::VectorXd x = problem.initial_point();
+  Options o = options();
+  o.record_history = true;
+  const Summary summary = minimize(problem, o, x);
+  ASSERT_EQ(summary.termination, Termination::converged) << summary.brief();
+  ASSERT_EQ(static_cast<int>(summary.history.size()), summary.iterations);
+  ASSERT_FALSE(summary.history.empty());
+  double previous = summary.initial_cost;
+  int previous_evaluations = 0;
+  for (std::size_t k = 0; k < summary.history.size(); ++k) {
+    const IterationRecord& record = summary.history[k];
+    EXPECT_EQ(record.iteration, static_cast<int>(k) + 1);
+    EXPECT_LE(record.cost, previous) << "iteration " << record.iteration;
+    EXPECT_GE(record.evaluations, previous_evaluations);
+    EXPECT_GE(record.gradient_norm, 0.0);
+    previous = record.cost;
+    previous_evaluations = record.evaluations;
+  }
+  EXPECT_DOUBLE_EQ(summary.history.back().cost, summary.final_cost);
+  EXPECT_LE(summary.history.back().evaluations, summary.evaluations);
+
+  Rosenbrock again;
+  Eigen::VectorXd y = again.initial_point();
+  EXPECT_TRUE(minimize(again, options(), y).history.empty());
+}
+
+TEST_P(EveryBackend, SaysWhenItIgnoresConstraints) {
+  ConstrainedQuadratic problem;
+  Eigen::VectorXd x = problem.initial_point();
+  const Summary summary = minimize(problem, options(), x);
+  EXPECT_EQ(summary.termination, Termination::converged) << summary.brief();
+  EXPECT_NE(summary.message.find("constraint"), std::string::npos) << summary.message;
+}
+
+TEST_P(EveryBackend, RefusesInvalidOptionsNamingTheField) {
+  struct Case {
+    const char* field;
+    void (*spoil)(Options&);
+  };
+  const Case cases[] = {
+      {"max_iterations", [](Options& o) { o.max_iterations = 0; }},
+      {"max_evaluations", [](Options& o) { o.max_evaluations = -1; }},
+      {"gradient_tolerance", [](Options& o) { o.gradient_tolerance = -1e-6; }},
+      {"gradient_tolerance", [](Options& o) { o.gradient_tolerance = kNaN; }},
+      {"relative_cost_tolerance", [](Options& o) { o.relative_cost_tolerance = kNaN; }},
+      {"armijo", [](Options& o) { o.armijo = 0.95; }},
+      {"armijo", [](Options& o) { o.armijo = o.wolfe; }},
+      {"wolfe", [](Options& o) { o.wolfe = 1.0; }},
+      {"memory", [](Options& o) { o.memory = 0; }},
+      {"time_limit_s", [](Options& o) { o.time_limit_s = -1.0; }},
+      {"time_limit_s", [](Options& o) { o.time_limit_s = kNaN; }},
+      {"past", [](Options& o) { o.past = 0; }},
+      {"max_line_search", [](Options& o) { o.max_line_search = 0; }},
+      {"constraint_tolerance", [](Options& o) { o.constraint_tolerance = -1.0; }},
+  };
+  for (const Case& c : cases) {
+    Options o = options();
+    c.spoil(o);
+    std::string why;
+    EXPECT_FALSE(o.validate(&why)) << c.field;
+    EXPECT_EQ(why.rfind(c.field, 0), 0u) << "message should start with the field: " << why;
+    EXPECT_FALSE(o.validate(nullptr));
+
+    Rosenbrock problem;
+    Eigen::VectorXd x = problem.initial_point();
+    const Eigen::VectorXd x0 = x;
+    const Summary summary = minimize(problem, o, x);
+    EXPECT_EQ(summary.termination, Termination::invalid_input) << c.field;
+    EXPECT_NE(summary.message.find(c.field), std::string::npos) << summary.message;
+    EXPECT_EQ(problem.calls, 0) << "no evaluation before the options are accepted";
+    EXPECT_EQ(x, x0);
+  }
+}
+
+TEST_P(EveryBackend, RefusesWrongSizeAndNonFiniteStart) {
+  Rosenbrock problem;
+  Eigen::VectorXd wrong = Eigen::VectorXd::Zero(3);
+  Summary summary = minimize(problem, options(), wrong);
+  EXPECT_EQ(summary.termination, Termination::invalid_input);
+  EXPECT_NE(summary.message.find("x:"), std::string::npos) << summary.message;
+  EXPECT_NE(summary.message.find("3"), std::string::npos) << summary.message;
+
+  Eigen::VectorXd nan_start = Eigen::Vector2d(0.0, kNaN);
+  summary = minimize(problem, options(), nan_start);
+  EXPECT_EQ(summary.termination, Termination::invalid_input);
+  EXPECT_NE(summary.message.find("entry 1"), std::string::npos) << summary.message;
+  EXPECT_EQ(problem.calls, 0);
+}
+
+TEST_P(EveryBackend, StartAtTheMinimizerConvergesImmediately) {
+  Quadratic problem(4);
+  Eigen::VectorXd x = problem.minimizer();
+  const Summary summary = minimize(problem, options(), x);
+  EXPECT_EQ(summary.termination, Termination::converged) << summary.brief();
+  EXPECT_EQ(summary.iterations, 0);
+}
+
+TEST_P(EveryBackend, DescriptionIsNotEmpty) {
+  const Backend* backend = find_backend(GetParam());
+  ASSERT_NE(backend, nullptr);
+  EXPECT_EQ(backend->name(), GetParam());
+  EXPECT_FALSE(backend->description().empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(Registered, EveryBackend, ::testing::ValuesIn(backend_names()),
+                         [](const ::testing::TestParamInfo<std::string>& info) {
+                           return info.param;
+                         });
+
+TEST(Lbfgs, ConvergesOnPiecewiseQuadraticWithCurvatureJumps) {
+  PiecewiseQuadratic problem;
+  Eigen::VectorXd x = problem.initial_point();
+  const Summary summary = minimize(problem, tight_options("lbfgs"), x);
+  EXPECT_EQ(summary.termination, Termination::converged) << summary.brief();
+  EXPECT_LE((x - problem.minimizer()).lpNorm<Eigen::Infinity>(), 1e-7) << summary.brief();
+}
+
+TEST(Lbfgs, ConvergesOnCubicKink) {
+  CubicKink problem;
+  Eigen::VectorXd x = problem.initial_point();
+  Options o;
+  o.gradient_tolerance = 1e-9;
+  const Summary summary = minimize(problem, o, x);
+  EXPECT_EQ(summary.termination, Termination::converged) << summary.brief();
+  Eigen::VectorXd g(3);
+  double f = 0.0;
+  ASSERT_TRUE(problem.evaluate(x.data(), &f, g.data()));
+  EXPECT_LE(g.lpNorm<Eigen::Infinity>(), 1e-9);
+  EXPECT_DOUBLE_EQ(f, summary.final_cost);
+}
+
+TEST(Lbfgs, LineSearchFailureSaysHowManyTrials) {
+  WrongGradient problem;
+  Eigen::VectorXd x = problem.initial_point();
+  Options o;
+  const Summary summary = minimize(problem, o, x);
+  EXPECT_EQ(summary.termination, Termination::failed);
+  EXPECT_EQ(summary.message.rfind("line search failed after ", 0), 0u) << summary.message;
+  EXPECT_EQ(summary.iterations, 0);
+  EXPECT_LE(summary.evaluations, 1 + o.max_line_search);
+  EXPECT_EQ(x, problem.initial_point());
+}
+
+TEST(Lbfgs, UnboundedBelowSpendsTheTrialBudgetAndFails) {
+  UnboundedBelow problem;
+  Eigen::VectorXd x = problem.initial_point();
+  Options o;
+  o.max_line_search = 30;
+  // The gradient test is relative to max(1, ||x||_inf); for a linear cost it would pass once the
+  // doubling steps have made ||x|| huge, which is not what this test is about.
+  o.gradient_tolerance = 0.0;
+  const Summary summary = minimize(problem, o, x);
+  EXPECT_EQ(summary.termination, Termination::failed) << summary.brief();
+  EXPECT_NE(summary.message.find("after 30 trials"), std::string::npos) << summary.message;
+  // The best point seen (a long way down the slope) is returned, not the start.
+  EXPECT_LT(summary.final_cost, summary.initial_cost - 1e3);
+  EXPECT_TRUE(x.allFinite());
+}
+
+TEST(Lbfgs, AskingBeyondDoublePrecisionStillConverges) {
+  // No gradient test can pass (tolerance 0), and near the minimizer f no longer resolves the
+  // decrease; the solve must end converged at the best point, not report a line-search failure.
+  Quadratic problem(5);
+  Eigen::VectorXd x = problem.initial_point();
+  Options o;
+  o.gradient_tolerance = 0.0;
+  o.relative_cost_tolerance = 1e-14;
+  const Summary summary = minimize(problem, o, x);
+  EXPECT_EQ(summary.termination, Termination::converged) << summary.brief();
+  EXPECT_LE((x - problem.minimizer()).lpNorm<Eigen::Infinity>(), 1e-7) << summary.brief();
+}
+
+TEST(Lbfgs, FirstIterationStepIsAtMostUnitInInfinityNorm) {
+  // min(1, 1/||g||_inf) on the first step: from (-1.2, 1) Rosenbrock's ||g||_inf = 215.6.
+  Rosenbrock problem;
+  Eigen::VectorXd x = problem.initial_point();
+  Options o;
+  o.max_iterations = 1;
+  o.record_history = true;
+  const Summary summary = minimize(problem, o, x);
+  ASSERT_EQ(summary.history.size(), 1u);
+  EXPECT_LE((x - problem.initial_point()).lpNorm<Eigen::Infinity>(), 1.0 + 1e-12);
+}
+
+TEST(Nlopt, RespectsFiniteBounds) {
+  BoxedQuadratic problem;
+  Eigen::VectorXd x = problem.initial_point();
+  Options o;
+  o.backend = "nlopt";
+  const Summary summary = minimize(problem, o, x);
+  EXPECT_TRUE(summary.usable()) << summary.brief();
+  EXPECT_NEAR(x[0], 1.0, 1e-6);
+  EXPECT_LE(x[1], 0.5);
+  EXPECT_NEAR(x[1], 0.5, 1e-9);
+}
+
+TEST(Backends, AgreeOnTheQuadraticMinimum) {
+  std::vector<double> costs;
+  for (const std::string& name : backend_names()) {
+    Quadratic problem(5);
+    Eigen::VectorXd x = problem.initial_point();
+    const Summary summary = minimize(problem, tight_options(name), x);
+    ASSERT_EQ(summary.termination, Termination::converged) << summary.brief();
+    costs.push_back(summary.final_cost);
+  }
+  ASSERT_GE(costs.size(), 2u);
+  for (double cost : costs) {
+    EXPECT_NEAR(cost, costs.front(), 1e-8 * std::abs(costs.front()));
+  }
+}
+
+TEST(Registry, InTreeLbfgsIsFirstAndNamesAreUnique) {
+  const auto names = backend_names();
+  ASSERT_GE(names.size(), 2u);
+  EXPECT_EQ(names.front(), "lbfgs");
+  EXPECT_EQ(Options{}.backend, "lbfgs");
+  EXPECT_EQ(std::set<std::string>(names.begin(), names.end()).size(), names.size());
+  EXPECT_NE(find_backend("nlopt"), nullptr);
+  EXPECT_EQ(find_backend("foo"), nullptr);
+  EXPECT_EQ(backends().size(), names.size());
+}
+
+TEST(Registry, UnknownBackendIsRefusedListingValidNames) {
+  Rosenbrock problem;
+  Eigen::VectorXd x = problem.initial_point();
+  Options o;
+  o.backend = "foo";
+  const Summary summary = minimize(problem, o, x);
+  EXPECT_EQ(summary.termination, Termination::invalid_input);
+  EXPECT_EQ(summary.message.rfind("backend:", 0), 0u) << summary.message;
+  EXPECT_NE(summary.message.find("'foo'"), std::string::npos) << summary.message;
+  for (const std::string& name : backend_names()) {
+    EXPECT_NE(summary.message.find(name), std::string::npos) << summary.message;
+  }
+  EXPECT_EQ(problem.calls, 0);
+}
+
+TEST(Options, DefaultsAreValid) {
+  std::string why = "untouched";
+  EXPECT_TRUE(Options{}.validate(&why));
+  EXPECT_EQ(why, "untouched");
+}
+
+TEST(Options, MessageShowsTheRejectedValue) {
+  Options o;
+  o.max_iterations = 0;
+  std::string why;
+  ASSERT_FALSE(o.validate(&why));
+  EXPECT_EQ(why, "max_iterations: must be >= 1 (got 0)");
+}
+
+TEST(Summary, TerminationNames) {
+  EXPECT_EQ(to_string(Termination::converged), "converged");
+  EXPECT_EQ(to_string(Termination::stopped), "stopped");
+  EXPECT_EQ(to_string(Termination::max_iterations), "max_iterations");
+  EXPECT_EQ(to_string(Termination::infeasible), "infeasible");
+  EXPECT_EQ(to_string(Termination::failed), "failed");
+  EXPECT_EQ(to_string(Termination::invalid_input), "invalid_input");
+}
+
+TEST(Summary, UsableOnlyForFiniteOutcomes) {
+  Summary s;
+  s.final_cost = 1.0;
+  s.termination = Termination::converged;
+  EXPECT_TRUE(s.usable());
+  s.termination = Termination::stopped;
+  EXPECT_TRUE(s.usable());
+  s.termination = Termination::max_iterations;
+  EXPECT_TRUE(s.usable());
+  s.final_cost = kNaN;
+  EXPECT_FALSE(s.usable());
+  s.final_cost = kInf;
+  EXPECT_FALSE(s.usable());
+  s.final_cost = 1.0;
+  for (Termination t : {Termination::infeasible, Termination::failed, Termination::invalid_input}) {
+    s.termination = t;
+    EXPECT_FALSE(s.usable()) << to_string(t);
+  }
+}
+
+TEST(Summary, BriefIsOneReadableLine) {
+  Summary s;
+  s.backend = "lbfgs";
+  s.termination = Termination::converged;
+  s.iterations = 23;
+  s.evaluations = 31;
+  s.final_cost = 1234.0;
+  s.wall_time_s = 42.1e-6;
+  s.message = "gradient tolerance reached";
+  EXPECT_EQ(s.brief(),
+            "lbfgs: converged after 23 iterations, 31 evaluations, cost 1.234e+03, 42.1 us "
+            "(gradient tolerance reached)");
+  s.wall_time_s = 2.5e-3;
+  EXPECT_NE(s.brief().find("2.5 ms"), std::string::npos) << s.brief();
+  EXPECT_EQ(s.brief().find('\n'), std::string::npos);
+}
+
+}  // namespace
+}  // namespace stoft::solvers
