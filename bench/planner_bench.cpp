@@ -18,14 +18,14 @@ void BM_MincoGenerate(benchmark::State& state) {
   BoundaryState head, tail;
   head << spec.start.p, spec.start.v, spec.start.a;
   tail << spec.end.p, spec.end.v, spec.end.a;
-  minco.setup(head, tail, {true});
-  Eigen::Matrix3Xd q(3, 1), w(3, 1);
+  minco.setup(head, tail, {Pin::acceleration});
+  Eigen::Matrix3Xd q(3, 1), w(3, 1), alpha = Eigen::Matrix3Xd::Zero(3, 1);
   q.col(0) = spec.via;
   w.col(0) = spec.via_velocity;
   Eigen::VectorXd T(2);
   T << 0.45, 0.35;
   for (auto _ : state) {
-    minco.generate(q, w, T);
+    minco.generate(q, w, alpha, T);
     benchmark::DoNotOptimize(minco.coefficients().data());
   }
 }

@@ -28,6 +28,10 @@ LegPoints leg_points(const LegGeometry& g, const LegJoints& q, const Eigen::Vect
   return p;
 }
 
+double foot_reach(const LegGeometry& g) {
+  return g.thigh_length + g.shank_length + std::hypot(g.toe_length, g.ankle_height);
+}
+
 LegJoints standing_joints(const LegGeometry& g, double hip_height) {
   // Equal thigh and shank angles beta from vertical: hip pitch -beta (thigh forward), knee
   // 2 beta, ankle -beta keeps the sole flat. Solves (l_t + l_s) cos(beta) = h - ankle height.

@@ -1,6 +1,7 @@
 #include "stoft/planners/minco.h"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <utility>
 
@@ -26,14 +27,53 @@ Eigen::RowVector3d piece_derivative(const Eigen::MatrixX3d& c, int i, int k, dou
   return derivative_row(k, t) * c.middleRows<6>(6 * i);
 }
 
+// One junction row: the k-th derivative of the current piece at its end (k < 0: none), minus or
+// plus a multiple of one coefficient of the next piece, equal to a waypoint value (or zero).
+enum class Rhs { zero, q, w, alpha };
+struct JunctionRow {
+  int k_current;
+  int next_column;  // coefficient index in the next piece, -1 for none
+  double next_value;
+  Rhs rhs;
+};
+using JunctionRows = std::array<JunctionRow, 6>;
+
+// Rows 0-2 have their pivots on the current piece's c3, c4, c5 and rows 3-5 on the next
+// piece's c0, c1, c2, so every pivot of the unpivoted band LU is a structural nonzero.
+const JunctionRows& junction_rows(Pin pin) {
+  static const JunctionRows position = {{{3, 3, -6.0, Rhs::zero},    // jerk continuity
+                                         {4, 4, -24.0, Rhs::zero},   // snap continuity
+                                         {0, -1, 0.0, Rhs::q},       // p_i(T) = q
+                                         {0, 0, -1.0, Rhs::zero},    // position continuity
+                                         {1, 1, -1.0, Rhs::zero},    // velocity continuity
+                                         {2, 2, -2.0, Rhs::zero}}};  // acceleration continuity
+  static const JunctionRows velocity = {{{3, 3, -6.0, Rhs::zero},    // jerk continuity
+                                         {1, -1, 0.0, Rhs::w},       // v_i(T) = w
+                                         {0, -1, 0.0, Rhs::q},       // p_i(T) = q
+                                         {-1, 0, 1.0, Rhs::q},       // p_{i+1}(0) = q
+                                         {-1, 1, 1.0, Rhs::w},       // v_{i+1}(0) = w
+                                         {2, 2, -2.0, Rhs::zero}}};  // acceleration continuity
+  static const JunctionRows acceleration = {{{2, -1, 0.0, Rhs::alpha},   // a_i(T) = alpha
+                                             {1, -1, 0.0, Rhs::w},       // v_i(T) = w
+                                             {0, -1, 0.0, Rhs::q},       // p_i(T) = q
+                                             {-1, 0, 1.0, Rhs::q},       // p_{i+1}(0) = q
+                                             {-1, 1, 1.0, Rhs::w},       // v_{i+1}(0) = w
+                                             {-1, 2, 2.0, Rhs::alpha}}};  // a_{i+1}(0) = alpha
+  switch (pin) {
+    case Pin::position: return position;
+    case Pin::velocity: return velocity;
+    case Pin::acceleration: return acceleration;
+  }
+  return position;
+}
+
 }  // namespace
 
-void Minco::setup(const BoundaryState& head, const BoundaryState& tail,
-                  const std::vector<bool>& velocity_pinned) {
+void Minco::setup(const BoundaryState& head, const BoundaryState& tail, const std::vector<Pin>& pins) {
   head_ = head;
   tail_ = tail;
-  pinned_ = velocity_pinned;
-  pieces_ = static_cast<int>(velocity_pinned.size()) + 1;
+  pins_ = pins;
+  pieces_ = static_cast<int>(pins.size()) + 1;
   n_ = 6 * pieces_;
   band_.setZero(n_, 2 * kBand + 1);
   b_.setZero(n_, 3);
@@ -44,41 +84,24 @@ void Minco::setup(const BoundaryState& head, const BoundaryState& tail,
 
 void Minco::fill_matrix() {
   band_.setZero();
+  auto set = [&](int row, int col, double value) { band_(row, col - row + kBand) = value; };
   auto set_row = [&](int row, int col0, const Eigen::Matrix<double, 1, 6>& values) {
     for (int j = 0; j < 6; ++j) {
-      if (values(j) != 0.0) band_(row, col0 + j - row + kBand) = values(j);
+      if (values(j) != 0.0) set(row, col0 + j, values(j));
     }
   };
-  auto set = [&](int row, int col, double value) { band_(row, col - row + kBand) = value; };
 
   // Head: p, v, a of piece 0 at t = 0.
   set(0, 0, 1.0);
   set(1, 1, 1.0);
   set(2, 2, 2.0);
   for (int i = 0; i + 1 < pieces_; ++i) {
-    const double T = T_(i);
-    const int r = 6 * i + 3;  // first row of junction i
-    const int cur = 6 * i;
-    const int nxt = 6 * (i + 1);
-    // Jerk continuity in both cases.
-    set_row(r, cur, derivative_row(3, T));
-    set(r, nxt + 3, -6.0);
-    if (!pinned_[static_cast<size_t>(i)]) {
-      set_row(r + 1, cur, derivative_row(4, T));  // snap continuity
-      set(r + 1, nxt + 4, -24.0);
-      set_row(r + 2, cur, derivative_row(0, T));  // p_i(T) = q_i
-      set_row(r + 3, cur, derivative_row(0, T));  // position continuity
-      set(r + 3, nxt + 0, -1.0);
-      set_row(r + 4, cur, derivative_row(1, T));  // velocity continuity
-      set(r + 4, nxt + 1, -1.0);
-    } else {
-      set_row(r + 1, cur, derivative_row(1, T));  // v_i(T) = w_i
-      set_row(r + 2, cur, derivative_row(0, T));  // p_i(T) = q_i
-      set(r + 3, nxt + 0, 1.0);                   // p_{i+1}(0) = q_i
-      set(r + 4, nxt + 1, 1.0);                   // v_{i+1}(0) = w_i
+    const JunctionRows& rows = junction_rows(pins_[static_cast<size_t>(i)]);
+    for (int j = 0; j < 6; ++j) {
+      const JunctionRow& row = rows[static_cast<size_t>(j)];
+      if (row.k_current >= 0) set_row(6 * i + 3 + j, 6 * i, derivative_row(row.k_current, T_(i)));
+      if (row.next_column >= 0) set(6 * i + 3 + j, 6 * (i + 1) + row.next_column, row.next_value);
     }
-    set_row(r + 5, cur, derivative_row(2, T));  // acceleration continuity
-    set(r + 5, nxt + 2, -2.0);
   }
   // Tail: p, v, a of the last piece at its end.
   const int last = 6 * (pieces_ - 1);
@@ -129,8 +152,9 @@ void Minco::solve_transposed_in_place(Eigen::MatrixX3d& b) const {
 }
 
 void Minco::generate(const Eigen::Matrix3Xd& q, const Eigen::Matrix3Xd& w,
-                     const Eigen::VectorXd& T) {
-  assert(q.cols() == pieces_ - 1 && w.cols() == pieces_ - 1 && T.size() == pieces_);
+                     const Eigen::Matrix3Xd& alpha, const Eigen::VectorXd& T) {
+  assert(q.cols() == pieces_ - 1 && w.cols() == pieces_ - 1 && alpha.cols() == pieces_ - 1);
+  assert(T.size() == pieces_);
   T_ = T;
   fill_matrix();
   factorize();
@@ -140,12 +164,14 @@ void Minco::generate(const Eigen::Matrix3Xd& q, const Eigen::Matrix3Xd& w,
   b_.row(1) = head_.col(1).transpose();
   b_.row(2) = head_.col(2).transpose();
   for (int i = 0; i + 1 < pieces_; ++i) {
-    const int r = 6 * i + 3;
-    b_.row(r + 2) = q.col(i).transpose();
-    if (pinned_[static_cast<size_t>(i)]) {
-      b_.row(r + 1) = w.col(i).transpose();
-      b_.row(r + 3) = q.col(i).transpose();
-      b_.row(r + 4) = w.col(i).transpose();
+    const JunctionRows& rows = junction_rows(pins_[static_cast<size_t>(i)]);
+    for (int j = 0; j < 6; ++j) {
+      switch (rows[static_cast<size_t>(j)].rhs) {
+        case Rhs::zero: break;
+        case Rhs::q: b_.row(6 * i + 3 + j) = q.col(i).transpose(); break;
+        case Rhs::w: b_.row(6 * i + 3 + j) = w.col(i).transpose(); break;
+        case Rhs::alpha: b_.row(6 * i + 3 + j) = alpha.col(i).transpose(); break;
+      }
     }
   }
   b_.row(n_ - 3) = tail_.col(0).transpose();
@@ -181,42 +207,40 @@ void Minco::add_energy_gradient(Eigen::MatrixX3d& dE_dc, Eigen::VectorXd& dE_dT)
 }
 
 void Minco::propagate_gradient(const Eigen::MatrixX3d& dJ_dc, const Eigen::VectorXd& dJ_dT_explicit,
-                               Eigen::Matrix3Xd& dJ_dq, Eigen::Matrix3Xd& dJ_dw,
-                               Eigen::VectorXd& dJ_dT, BoundaryState* dJ_dhead,
-                               BoundaryState* dJ_dtail) {
-  // c = A(T)^-1 b(q, w): with G = A^-T dJ/dc, dJ/db = G and dJ/dT = explicit - G^T (dA/dT) c.
+                               Gradient& g) {
+  // c = A(T)^-1 b(q, w, alpha): with G = A^-T dJ/dc, dJ/db = G and
+  // dJ/dT = explicit - G^T (dA/dT) c.
   adj_ = dJ_dc;
   solve_transposed_in_place(adj_);
 
-  dJ_dq.setZero(3, pieces_ - 1);
-  dJ_dw.setZero(3, pieces_ - 1);
-  dJ_dT = dJ_dT_explicit;
-  // Each row evaluating the k-th derivative of piece i at T_i contributes d/dT_i of that
+  g.q.setZero(3, pieces_ - 1);
+  g.w.setZero(3, pieces_ - 1);
+  g.alpha.setZero(3, pieces_ - 1);
+  g.T = dJ_dT_explicit;
+  // A row evaluating the k-th derivative of piece i at T_i contributes d/dT_i of that
   // evaluation, which is the (k+1)-th derivative there.
   auto row_term = [&](int row, int i, int k) {
     return adj_.row(row).dot(piece_derivative(c_, i, k + 1, T_(i)));
   };
   for (int i = 0; i + 1 < pieces_; ++i) {
-    const int r = 6 * i + 3;
-    double d = row_term(r, i, 3) + row_term(r + 2, i, 0) + row_term(r + 5, i, 2);
-    if (!pinned_[static_cast<size_t>(i)]) {
-      d += row_term(r + 1, i, 4) + row_term(r + 3, i, 0) + row_term(r + 4, i, 1);
-      dJ_dq.col(i) = adj_.row(r + 2).transpose();
-    } else {
-      d += row_term(r + 1, i, 1);
-      dJ_dq.col(i) = (adj_.row(r + 2) + adj_.row(r + 3)).transpose();
-      dJ_dw.col(i) = (adj_.row(r + 1) + adj_.row(r + 4)).transpose();
+    const JunctionRows& rows = junction_rows(pins_[static_cast<size_t>(i)]);
+    for (int j = 0; j < 6; ++j) {
+      const JunctionRow& row = rows[static_cast<size_t>(j)];
+      const int r = 6 * i + 3 + j;
+      if (row.k_current >= 0) g.T(i) -= row_term(r, i, row.k_current);
+      switch (row.rhs) {
+        case Rhs::zero: break;
+        case Rhs::q: g.q.col(i) += adj_.row(r).transpose(); break;
+        case Rhs::w: g.w.col(i) += adj_.row(r).transpose(); break;
+        case Rhs::alpha: g.alpha.col(i) += adj_.row(r).transpose(); break;
+      }
     }
-    dJ_dT(i) -= d;
   }
   const int m = pieces_ - 1;
-  dJ_dT(m) -= row_term(n_ - 3, m, 0) + row_term(n_ - 2, m, 1) + row_term(n_ - 1, m, 2);
-
-  if (dJ_dhead) {
-    for (int k = 0; k < 3; ++k) dJ_dhead->col(k) = adj_.row(k).transpose();
-  }
-  if (dJ_dtail) {
-    for (int k = 0; k < 3; ++k) dJ_dtail->col(k) = adj_.row(n_ - 3 + k).transpose();
+  g.T(m) -= row_term(n_ - 3, m, 0) + row_term(n_ - 2, m, 1) + row_term(n_ - 1, m, 2);
+  for (int k = 0; k < 3; ++k) {
+    g.head.col(k) = adj_.row(k).transpose();
+    g.tail.col(k) = adj_.row(n_ - 3 + k).transpose();
   }
 }
 

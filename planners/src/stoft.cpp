@@ -114,6 +114,7 @@ bool SwingSpec::validate(std::string* why) const {
       {"weights.floor", weights.floor, false},
       {"foot_radius", foot_radius, false},
       {"penalty_smoothing", penalty_smoothing, true},
+      {"penalty_growth", penalty_growth, true},
       {"workspace_radius", workspace_radius, true},
   };
   for (const auto& s : scalars) {
@@ -132,6 +133,10 @@ bool SwingSpec::validate(std::string* why) const {
     return fail(why, "samples_per_piece: must be in [2, 1000] (got " +
                          std::to_string(samples_per_piece) + ")");
   }
+  if (penalty_rounds < 1 || penalty_rounds > 20) {
+    return fail(why, "penalty_rounds: must be in [1, 20] (got " + std::to_string(penalty_rounds) + ")");
+  }
+  if (penalty_growth < 1.0) return fail(why, "penalty_growth: must be >= 1");
   if (extra_waypoints < 0 || extra_waypoints > 8) {
     return fail(why, "extra_waypoints: must be in [0, 8] (got " +
                          std::to_string(extra_waypoints) + ")");
@@ -189,12 +194,15 @@ SwingSpec default_kick_spec() {
   // The planned point is the centre of the foot sphere (radius eps_r) resting on the ground.
   s.floor_height = -g.nominal_hip_height + s.foot_radius;
   s.start.p = Eigen::Vector3d(0.0, 0.0, s.floor_height);
-  // A size-5 ball (r = 0.1125 m) 0.3 m ahead: the foot sphere meets it at its centre height.
-  const double ball_centre_z = -g.nominal_hip_height + 0.1125;
-  s.via = Eigen::Vector3d(0.30, 0.0, ball_centre_z);
+  // The paper's toe kick: a size-5 ball (r = 0.1125 m) with its centre 0.3 m ahead of the hip.
+  // The foot sphere touches it from behind, level with the ball's centre.
+  const double ball_radius = 0.1125;
+  s.via = Eigen::Vector3d(0.30 - ball_radius - s.foot_radius, 0.0,
+                          -g.nominal_hip_height + ball_radius);
   s.via_velocity = Eigen::Vector3d(3.5, 0.0, 0.0);
   s.end.p = Eigen::Vector3d(0.15, 0.0, s.floor_height);
   s.other_leg = other_leg_capsules(g, model::standing_joints(g, g.nominal_hip_height));
+  s.workspace_radius = model::foot_reach(g) - s.foot_radius;
   return s;
 }
 
@@ -243,24 +251,51 @@ PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, 
 
 namespace {
 
-// First violated limit, or empty.
-std::string violated_limit(const SwingSpec& s, const PlanCheck& c, const FeasibilityTolerance& tol) {
+// Which limits a trajectory breaks, beyond the tolerances.
+struct Violations {
+  bool speed = false, accel = false, duration = false, clearance = false, workspace = false,
+       floor = false;
+  bool any() const { return speed || accel || duration || clearance || workspace || floor; }
+};
+
+Violations violations(const SwingSpec& s, const PlanCheck& c, const FeasibilityTolerance& tol) {
+  Violations v;
+  v.speed = c.max_speed > s.limits.v_max * (1.0 + tol.speed);
+  v.accel = c.max_accel > s.limits.a_max * (1.0 + tol.accel);
+  v.duration = c.max_duration > s.limits.t_max * (1.0 + tol.duration);
+  v.clearance = c.min_clearance < -tol.clearance;
+  v.workspace = c.max_hip_distance > s.workspace_radius + tol.workspace;
+  v.floor = c.min_floor_margin < -tol.floor;
+  return v;
+}
+
+// The first violated limit, in words.
+std::string describe(const SwingSpec& s, const PlanCheck& c, const Violations& v) {
   std::ostringstream m;
-  if (c.max_speed > s.limits.v_max * (1.0 + tol.speed)) {
+  if (v.speed) {
     m << "max_speed " << c.max_speed << " m/s exceeds v_max " << s.limits.v_max;
-  } else if (c.max_accel > s.limits.a_max * (1.0 + tol.accel)) {
+  } else if (v.accel) {
     m << "max_accel " << c.max_accel << " m/s^2 exceeds a_max " << s.limits.a_max;
-  } else if (c.max_duration > s.limits.t_max * (1.0 + tol.duration)) {
+  } else if (v.duration) {
     m << "segment duration " << c.max_duration << " s exceeds t_max " << s.limits.t_max;
-  } else if (c.min_clearance < -tol.clearance) {
+  } else if (v.clearance) {
     m << "min_clearance " << c.min_clearance << " m: the foot hits the other leg";
-  } else if (c.max_hip_distance > s.workspace_radius + tol.workspace) {
+  } else if (v.workspace) {
     m << "max_hip_distance " << c.max_hip_distance << " m exceeds workspace_radius "
       << s.workspace_radius;
-  } else if (c.min_floor_margin < -tol.floor) {
+  } else if (v.floor) {
     m << "min_floor_margin " << c.min_floor_margin << " m: the foot goes below the floor";
   }
   return m.str();
+}
+
+void grow_weights(PenaltyWeights& w, const Violations& v, double growth) {
+  if (v.speed) w.velocity *= growth;
+  if (v.accel) w.acceleration *= growth;
+  if (v.duration) w.time_bound *= growth;
+  if (v.clearance) w.collision *= growth;
+  if (v.workspace) w.workspace *= growth;
+  if (v.floor) w.floor *= growth;
 }
 
 }  // namespace
@@ -278,40 +313,56 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
     return plan;
   }
 
-  SwingProblem problem(spec);
-  Eigen::VectorXd x = problem.initial_point();
-  plan.summary = solvers::minimize(problem, options, x);
-  if (plan.summary.termination == solvers::Termination::invalid_input) {
-    plan.status = PlanStatus::invalid_input;
-    plan.reason = plan.summary.message;
-    return plan;
+  SwingSpec round_spec = spec;
+  Eigen::VectorXd x;
+  int iterations = 0, evaluations = 0;
+  double wall_time = 0.0;
+  Violations violated;
+  for (int round = 0; round < spec.penalty_rounds; ++round) {
+    if (round > 0) grow_weights(round_spec.weights, violated, spec.penalty_growth);
+    SwingProblem problem(round_spec);
+    if (round == 0) x = problem.initial_point();
+    plan.summary = solvers::minimize(problem, options, x);
+    plan.penalty_rounds = round + 1;
+    iterations += plan.summary.iterations;
+    evaluations += plan.summary.evaluations;
+    wall_time += plan.summary.wall_time_s;
+    if (plan.summary.termination == solvers::Termination::invalid_input) {
+      plan.status = PlanStatus::invalid_input;
+      plan.reason = plan.summary.message;
+      return plan;
+    }
+    if (!x.allFinite()) {
+      plan.status = PlanStatus::failed;
+      plan.reason = "solver returned a non-finite point: " + plan.summary.message;
+      return plan;
+    }
+    plan.trajectory = problem.trajectory(x);
+    plan.check = check_trajectory(spec, plan.trajectory, problem.impact_piece());
+    plan.impact_time = plan.trajectory.piece_start(problem.impact_piece() + 1);
+    double cost = 0.0;
+    plan.cost = (problem.evaluate(x.data(), &cost, nullptr) ? cost : plan.summary.final_cost) /
+                problem.cost_scale();
+    violated = violations(spec, plan.check, tolerance);
+    if (!violated.any()) break;
   }
-  if (!x.allFinite()) {
-    plan.status = PlanStatus::failed;
-    plan.reason = "solver returned a non-finite point: " + plan.summary.message;
-    return plan;
-  }
-
-  plan.trajectory = problem.trajectory(x);
+  plan.summary.iterations = iterations;
+  plan.summary.evaluations = evaluations;
+  plan.summary.wall_time_s = wall_time;
   plan.durations = plan.trajectory.durations();
-  plan.impact_time = plan.trajectory.piece_start(problem.impact_piece() + 1);
   plan.swing_time = plan.trajectory.total_duration();
-  double cost = 0.0;
-  plan.cost = problem.evaluate(x.data(), &cost, nullptr) ? cost : plan.summary.final_cost;
-  plan.check = check_trajectory(spec, plan.trajectory, problem.impact_piece());
 
-  const std::string violation = violated_limit(spec, plan.check, tolerance);
-  if (!violation.empty()) {
+  const std::string termination(solvers::to_string(plan.summary.termination));
+  if (violated.any()) {
     plan.status = PlanStatus::infeasible;
-    plan.reason = violation + " (solver: " + std::string(solvers::to_string(plan.summary.termination)) + ")";
+    plan.reason = describe(spec, plan.check, violated) + " after " +
+                  std::to_string(plan.penalty_rounds) + " penalty rounds (solver: " + termination + ")";
   } else if (plan.summary.termination == solvers::Termination::converged) {
     plan.status = PlanStatus::converged;
     plan.reason = "solver converged and every limit holds";
   } else {
     plan.status = PlanStatus::feasible;
-    plan.reason = "every limit holds; solver ended with " +
-                  std::string(solvers::to_string(plan.summary.termination)) + ": " +
-                  plan.summary.message;
+    plan.reason = "every limit holds; solver ended with " + termination + ": " + plan.summary.message;
   }
   return plan;
 }

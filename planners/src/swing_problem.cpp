@@ -58,27 +58,51 @@ SwingProblem::SwingProblem(const SwingSpec& spec)
   pieces_ = 2 * per_segment_;
   impact_piece_ = per_segment_ - 1;
   free_count_ = 2 * spec_.extra_waypoints;
-  dimension_ = pieces_ + 3 * free_count_;
+  const bool kick = spec_.mode == SwingMode::kick;
+  accel_offset_ = kick ? pieces_ : -1;
+  free_offset_ = pieces_ + (kick ? 3 : 0);
+  dimension_ = free_offset_ + 3 * free_count_;
 
   BoundaryState head, tail;
   head << spec_.start.p, spec_.start.v, spec_.start.a;
   tail << spec_.end.p, spec_.end.v, spec_.end.a;
-  std::vector<bool> pinned(static_cast<size_t>(pieces_ - 1), false);
-  pinned[static_cast<size_t>(impact_piece_)] = spec_.mode == SwingMode::kick;
-  minco_.setup(head, tail, pinned);
+  std::vector<Pin> pins(static_cast<size_t>(pieces_ - 1), Pin::position);
+  pins[static_cast<size_t>(impact_piece_)] = kick ? Pin::acceleration : Pin::position;
+  minco_.setup(head, tail, pins);
+
+  for (const Capsule& capsule : spec_.other_leg) {
+    const Eigen::Vector3d centre = 0.5 * (capsule.a + capsule.b);
+    const double skip = 0.5 * (capsule.b - capsule.a).norm() + capsule.radius + spec_.foot_radius;
+    capsules_.push_back({capsule, centre, skip});
+  }
 
   q_.setZero(3, pieces_ - 1);
   w_.setZero(3, pieces_ - 1);
-  dq_.setZero(3, pieces_ - 1);
-  dw_.setZero(3, pieces_ - 1);
+  alpha_.setZero(3, pieces_ - 1);
   q_.col(impact_piece_) = spec_.via;
-  if (spec_.mode == SwingMode::kick) w_.col(impact_piece_) = spec_.via_velocity;
+  if (kick) w_.col(impact_piece_) = spec_.via_velocity;
+  grad_.q.setZero(3, pieces_ - 1);
+  grad_.w.setZero(3, pieces_ - 1);
+  grad_.alpha.setZero(3, pieces_ - 1);
+  grad_.T.setZero(pieces_);
   tau_.setZero(pieces_);
   T_.setZero(pieces_);
   dT_dtau_.setZero(pieces_);
   gT_explicit_.setZero(pieces_);
-  gT_.setZero(pieces_);
   gc_.setZero(6 * pieces_, 3);
+
+  // Scale the cost so that its smooth part (jerk energy and time) is O(1) at the initial point:
+  // the minimizer is unchanged, and solvers whose first step is the raw gradient (NLopt) start
+  // with a sensible step instead of one of 1e6.
+  std::array<bool, kCostTermCount> smooth{};
+  smooth[idx(CostTerm::energy)] = smooth[idx(CostTerm::time)] = true;
+  const std::array<bool, kCostTermCount> all = enabled_;
+  enabled_ = smooth;
+  const Eigen::VectorXd x0 = initial_point();
+  double smooth_value = 1.0;
+  evaluate(x0.data(), &smooth_value, nullptr);
+  enabled_ = all;
+  scale_ = 1.0 / std::max(1.0, smooth_value);
 }
 
 Eigen::VectorXd SwingProblem::initial_point() const {
@@ -90,11 +114,13 @@ Eigen::VectorXd SwingProblem::initial_point() const {
   for (int i = 0; i < pieces_; ++i) {
     x(i) = tau_from_time((i < per_segment_ ? t0 : t1) / per_segment_);
   }
-  // Free waypoints start evenly spaced on the straight lines A-B and B-C.
+  // The strike starts straight (a_B = 0); free waypoints start evenly spaced on the straight
+  // lines A-B and B-C.
+  if (accel_offset_ >= 0) x.segment<3>(accel_offset_).setZero();
   for (int k = 0; k < spec_.extra_waypoints; ++k) {
     const double s = static_cast<double>(k + 1) / per_segment_;
-    x.segment<3>(pieces_ + 3 * k) = spec_.start.p + s * (spec_.via - spec_.start.p);
-    x.segment<3>(pieces_ + 3 * (spec_.extra_waypoints + k)) =
+    x.segment<3>(free_offset_ + 3 * k) = spec_.start.p + s * (spec_.via - spec_.start.p);
+    x.segment<3>(free_offset_ + 3 * (spec_.extra_waypoints + k)) =
         spec_.via + s * (spec_.end.p - spec_.via);
   }
   return x;
@@ -105,13 +131,16 @@ void SwingProblem::decode(const double* x) {
     tau_(i) = x[i];
     T_(i) = time_from_tau(x[i], &dT_dtau_(i));
   }
+  if (accel_offset_ >= 0) {
+    alpha_.col(impact_piece_) = spec_.limits.a_max * Eigen::Map<const Eigen::Vector3d>(x + accel_offset_);
+  }
   // Interior waypoints: the segment-0 free ones, then B, then the segment-1 free ones.
   for (int k = 0; k < spec_.extra_waypoints; ++k) {
-    q_.col(k) = Eigen::Map<const Eigen::Vector3d>(x + pieces_ + 3 * k);
+    q_.col(k) = Eigen::Map<const Eigen::Vector3d>(x + free_offset_ + 3 * k);
     q_.col(impact_piece_ + 1 + k) =
-        Eigen::Map<const Eigen::Vector3d>(x + pieces_ + 3 * (spec_.extra_waypoints + k));
+        Eigen::Map<const Eigen::Vector3d>(x + free_offset_ + 3 * (spec_.extra_waypoints + k));
   }
-  minco_.generate(q_, w_, T_);
+  minco_.generate(q_, w_, alpha_, T_);
 }
 
 Eigen::VectorXd SwingProblem::durations(const Eigen::VectorXd& x) const {
@@ -126,14 +155,19 @@ Trajectory SwingProblem::trajectory(const Eigen::VectorXd& x) {
 }
 
 double SwingProblem::sample_penalties(const Eigen::Vector3d& p, const Eigen::Vector3d& v,
-                                      const Eigen::Vector3d& a, Eigen::Vector3d* dp,
-                                      Eigen::Vector3d* dv, Eigen::Vector3d* da) {
+                                      const Eigen::Vector3d& a, double T, double margin,
+                                      double dmargin_dT, Eigen::Vector3d* dp,
+                                      Eigen::Vector3d* dv, Eigen::Vector3d* da,
+                                      double* dT_margin) {
+  const double step = T / spec_.samples_per_piece;
+  const double step2 = step * step;
   const PenaltyWeights& w = spec_.weights;
   const Limits& lim = spec_.limits;
   double total = 0.0, d = 0.0;
   dp->setZero();
   dv->setZero();
   da->setZero();
+  *dT_margin = 0.0;
   sample_terms_.fill(0.0);
 
   if (on(CostTerm::velocity) && w.velocity > 0.0) {
@@ -151,32 +185,50 @@ double SwingProblem::sample_penalties(const Eigen::Vector3d& p, const Eigen::Vec
     *da += (w.acceleration * d * 2.0 * inv) * a;
   }
   if (on(CostTerm::collision) && w.collision > 0.0) {
-    // One penalty per capsule keeps the term smooth where two capsules are equally close.
-    for (const Capsule& capsule : spec_.other_leg) {
+    // One penalty per capsule keeps the term smooth where two capsules are equally close. A
+    // capsule whose bounding sphere is further than eps_r contributes nothing: skip it.
+    for (const BoundedCapsule& bc : capsules_) {
+      // The capsule is not convex from outside: a chord of length |v| h between two clear
+      // samples can still dip (|v| h)^2 / (8 R) into a cylinder of radius R, on top of the
+      // path's own a_max h^2 / 8 (see add_sampled_penalties).
+      const double reach = bc.capsule.radius + spec_.foot_radius;
+      const double chord = v.squaredNorm() * step2 / (8.0 * reach);
+      const double total_margin = margin + chord;
+      const double skip = bc.skip_distance + total_margin;
+      if ((p - bc.centre).squaredNorm() > skip * skip) continue;
       Eigen::Vector3d grad;
-      const double dist = capsule_distance(capsule, p, &grad);
-      const double f =
-          w.collision * penalty_.value((spec_.foot_radius - dist) / kLengthScale, &d);
-      if (f == 0.0 && d == 0.0) continue;
+      const double dist = capsule_distance(bc.capsule, p, &grad);
+      const double f = w.collision *
+                       penalty_.value((spec_.foot_radius + total_margin - dist) / kLengthScale, &d);
+      if (d == 0.0) continue;
+      const double slope = w.collision * d / kLengthScale;
       sample_terms_[idx(CostTerm::collision)] += f;
       total += f;
-      *dp -= (w.collision * d / kLengthScale) * grad;
+      *dp -= slope * grad;
+      *dv += (slope * 2.0 * step2 / (8.0 * reach)) * v;
+      *dT_margin += slope * (dmargin_dT + 2.0 * chord / T);
     }
   }
   if (on(CostTerm::workspace) && w.workspace > 0.0) {
     const Eigen::Vector3d r = p - spec_.hip_center;
-    const double n = r.norm();
-    const double f =
-        w.workspace * penalty_.value((n - spec_.workspace_radius) / kLengthScale, &d);
-    sample_terms_[idx(CostTerm::workspace)] = f;
-    total += f;
-    if (d != 0.0) *dp += (w.workspace * d / (kLengthScale * n)) * r;
+    const double n2 = r.squaredNorm();
+    const double bound = spec_.workspace_radius - margin;
+    if (n2 > bound * bound) {
+      const double n = std::sqrt(n2);
+      const double f = w.workspace * penalty_.value((n - bound) / kLengthScale, &d);
+      sample_terms_[idx(CostTerm::workspace)] = f;
+      total += f;
+      *dp += (w.workspace * d / (kLengthScale * n)) * r;
+      *dT_margin += w.workspace * d / kLengthScale * dmargin_dT;
+    }
   }
-  if (on(CostTerm::floor) && w.floor > 0.0) {
-    const double f = w.floor * penalty_.value((spec_.floor_height - p.z()) / kLengthScale, &d);
+  if (on(CostTerm::floor) && w.floor > 0.0 && p.z() < spec_.floor_height + margin) {
+    const double f =
+        w.floor * penalty_.value((spec_.floor_height + margin - p.z()) / kLengthScale, &d);
     sample_terms_[idx(CostTerm::floor)] = f;
     total += f;
     dp->z() -= w.floor * d / kLengthScale;
+    *dT_margin += w.floor * d / kLengthScale * dmargin_dT;
   }
   return total;
 }
@@ -188,7 +240,14 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
   for (int i = 0; i < pieces_; ++i) {
     const double T = T_(i);
     const double step = T / kappa;
-    const auto ci = c.middleRows<6>(6 * i);
+    // Between two samples h apart a path with |a| <= a_max strays at most a_max h^2 / 8 from
+    // their chord. The convex limits (workspace ball, floor) therefore hold everywhere when they
+    // hold at the samples with that margin; the capsules get the same margin.
+    const double margin = spec_.limits.a_max * step * step / 8.0;
+    const double dmargin_dT = spec_.limits.a_max * step / (4.0 * kappa);
+    const Eigen::Matrix<double, 6, 3> ci = c.middleRows<6>(6 * i);
+    Eigen::Matrix<double, 6, 3> gci = Eigen::Matrix<double, 6, 3>::Zero();
+    double gTi = 0.0;
     for (int j = 0; j <= kappa; ++j) {
       // Trapezoid weights (1/2, 1, ..., 1, 1/2).
       const double omega = (j == 0 || j == kappa) ? 0.5 : 1.0;
@@ -197,16 +256,23 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
       const Eigen::Vector3d p = (basis.p * ci).transpose();
       const Eigen::Vector3d v = (basis.v * ci).transpose();
       const Eigen::Vector3d a = (basis.a * ci).transpose();
-      const double f = sample_penalties(p, v, a, &dp, &dv, &da);
-      for (int t = 0; t < kCostTermCount; ++t) term_values_[t] += step * omega * sample_terms_[t];
-      if (!want_gradient || (f == 0.0 && dp.isZero() && dv.isZero() && da.isZero())) continue;
+      double dT_margin = 0.0;
+      const double f = sample_penalties(p, v, a, T, margin, dmargin_dT, &dp, &dv, &da, &dT_margin);
+      if (f == 0.0 && dp.isZero() && dv.isZero() && da.isZero()) continue;
       const double wgt = step * omega;
-      gc_.middleRows<6>(6 * i) += wgt * (basis.p.transpose() * dp.transpose() +
-                                         basis.v.transpose() * dv.transpose() +
-                                         basis.a.transpose() * da.transpose());
+      for (int t = 0; t < kCostTermCount; ++t) term_values_[t] += wgt * sample_terms_[t];
+      if (!want_gradient) continue;
+      gci.noalias() += wgt * (basis.p.transpose() * dp.transpose() +
+                              basis.v.transpose() * dv.transpose() +
+                              basis.a.transpose() * da.transpose());
       // The sample sits at s T: moving T moves it along the trajectory, and the step grows.
       const Eigen::Vector3d jerk = (basis.j * ci).transpose();
-      gT_explicit_(i) += omega * f / kappa + wgt * s * (dp.dot(v) + dv.dot(a) + da.dot(jerk));
+      gTi += omega * f / kappa + wgt * s * (dp.dot(v) + dv.dot(a) + da.dot(jerk)) +
+             wgt * dT_margin;
+    }
+    if (want_gradient) {
+      gc_.middleRows<6>(6 * i) += gci;
+      gT_explicit_(i) += gTi;
     }
   }
 }
@@ -248,15 +314,21 @@ bool SwingProblem::evaluate(const double* x, double* value, double* gradient) {
   double total = 0.0;
   for (double v : term_values_) total += v;
   if (!std::isfinite(total)) return false;
-  *value = total;
+  *value = scale_ * total;
   if (!want_gradient) return true;
 
-  minco_.propagate_gradient(gc_, gT_explicit_, dq_, dw_, gT_);
-  for (int i = 0; i < pieces_; ++i) gradient[i] = gT_(i) * dT_dtau_(i);
+  gc_ *= scale_;
+  gT_explicit_ *= scale_;
+  minco_.propagate_gradient(gc_, gT_explicit_, grad_);
+  for (int i = 0; i < pieces_; ++i) gradient[i] = grad_.T(i) * dT_dtau_(i);
+  if (accel_offset_ >= 0) {
+    Eigen::Map<Eigen::Vector3d>(gradient + accel_offset_) =
+        spec_.limits.a_max * grad_.alpha.col(impact_piece_);
+  }
   for (int k = 0; k < spec_.extra_waypoints; ++k) {
-    Eigen::Map<Eigen::Vector3d>(gradient + pieces_ + 3 * k) = dq_.col(k);
-    Eigen::Map<Eigen::Vector3d>(gradient + pieces_ + 3 * (spec_.extra_waypoints + k)) =
-        dq_.col(impact_piece_ + 1 + k);
+    Eigen::Map<Eigen::Vector3d>(gradient + free_offset_ + 3 * k) = grad_.q.col(k);
+    Eigen::Map<Eigen::Vector3d>(gradient + free_offset_ + 3 * (spec_.extra_waypoints + k)) =
+        grad_.q.col(impact_piece_ + 1 + k);
   }
   for (int i = 0; i < dimension_; ++i) {
     if (!std::isfinite(gradient[i])) return false;

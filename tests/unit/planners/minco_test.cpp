@@ -64,37 +64,43 @@ double numeric_energy(const Trajectory& traj) {
 
 struct Case {
   BoundaryState head, tail;
-  std::vector<bool> pinned;
-  Eigen::Matrix3Xd q, w;
+  std::vector<Pin> pins;
+  Eigen::Matrix3Xd q, w, alpha;
   Eigen::VectorXd T;
 };
 
-Case random_case(std::mt19937_64& rng, int pieces) {
+Case random_case(std::mt19937_64& rng, int pieces, double t_min = 0.08) {
   Case c;
   c.head = random_state(rng);
   c.tail = random_state(rng);
-  c.pinned.resize(pieces - 1);
+  c.pins.resize(pieces - 1);
   c.q.resize(3, pieces - 1);
   c.w.resize(3, pieces - 1);
+  c.alpha.resize(3, pieces - 1);
   c.T.resize(pieces);
   for (int i = 0; i < pieces - 1; ++i) {
-    c.pinned[i] = (rng() & 1u) != 0;
+    c.pins[i] = static_cast<Pin>(1 + rng() % 3);
     c.q.col(i) = random_vec(rng, 0.6);
     c.w.col(i) = random_vec(rng, 3.0);
+    c.alpha.col(i) = random_vec(rng, 10.0);
   }
-  for (int i = 0; i < pieces; ++i) c.T(i) = uniform(rng, 0.08, 1.5);
+  for (int i = 0; i < pieces; ++i) c.T(i) = uniform(rng, t_min, 1.5);
   return c;
+}
+
+Trajectory generate(const Case& c) {
+  Minco minco;
+  minco.setup(c.head, c.tail, c.pins);
+  minco.generate(c.q, c.w, c.alpha, c.T);
+  return minco.trajectory();
 }
 
 TEST(Minco, SinglePieceEqualsClosedFormQuintic) {
   std::mt19937_64 rng(7);
   for (int trial = 0; trial < 20; ++trial) {
     Case c = random_case(rng, 1);
-    Minco minco;
-    minco.setup(c.head, c.tail, {});
-    minco.generate(c.q, c.w, c.T);
     const Trajectory::Coefficients expected = hermite_quintic(c.head, c.tail, c.T(0));
-    const Trajectory::Coefficients got = minco.trajectory().pieces()[0];
+    const Trajectory::Coefficients got = generate(c).pieces()[0];
     EXPECT_LT((expected - got).cwiseAbs().maxCoeff(), 1e-9 * (1.0 + expected.cwiseAbs().maxCoeff()));
   }
 }
@@ -104,10 +110,7 @@ TEST(Minco, BoundaryConditionsPinsAndContinuity) {
   for (int trial = 0; trial < 60; ++trial) {
     const int pieces = 1 + static_cast<int>(rng() % 6);
     Case c = random_case(rng, pieces);
-    Minco minco;
-    minco.setup(c.head, c.tail, c.pinned);
-    minco.generate(c.q, c.w, c.T);
-    const Trajectory traj = minco.trajectory();
+    const Trajectory traj = generate(c);
     const double tol = 1e-9;
     const TrajectoryPoint s0 = traj.at_piece(0, 0.0);
     EXPECT_LT((s0.p - c.head.col(0)).norm(), tol);
@@ -124,17 +127,28 @@ TEST(Minco, BoundaryConditionsPinsAndContinuity) {
       const TrajectoryPoint begin = traj.at_piece(i + 1, 0.0);
       EXPECT_LT((end.p - c.q.col(i)).norm(), tol) << "trial " << trial << " junction " << i;
       EXPECT_LT((begin.p - c.q.col(i)).norm(), tol);
-      EXPECT_LT((end.a - begin.a).norm(), tol * 10);
-      EXPECT_LT((end.j - begin.j).norm(), tol * 100);
       // Snap: 24 c4 + 120 c5 t.
       const Eigen::Vector3d snap_end = 24.0 * ci.col(4) + 120.0 * c.T(i) * ci.col(5);
       const Eigen::Vector3d snap_begin = 24.0 * cn.col(4);
-      if (c.pinned[i]) {
-        EXPECT_LT((end.v - c.w.col(i)).norm(), tol);
-        EXPECT_LT((begin.v - c.w.col(i)).norm(), tol);
-      } else {
-        EXPECT_LT((end.v - begin.v).norm(), tol);
-        EXPECT_LT((snap_end - snap_begin).norm(), 1e-9 * (1.0 + snap_end.norm()));
+      switch (c.pins[i]) {
+        case Pin::position:
+          EXPECT_LT((end.v - begin.v).norm(), tol);
+          EXPECT_LT((end.a - begin.a).norm(), tol * 10);
+          EXPECT_LT((end.j - begin.j).norm(), tol * 100);
+          EXPECT_LT((snap_end - snap_begin).norm(), 1e-9 * (1.0 + snap_end.norm()));
+          break;
+        case Pin::velocity:
+          EXPECT_LT((end.v - c.w.col(i)).norm(), tol);
+          EXPECT_LT((begin.v - c.w.col(i)).norm(), tol);
+          EXPECT_LT((end.a - begin.a).norm(), tol * 10);
+          EXPECT_LT((end.j - begin.j).norm(), tol * 100);
+          break;
+        case Pin::acceleration:
+          EXPECT_LT((end.v - c.w.col(i)).norm(), tol);
+          EXPECT_LT((begin.v - c.w.col(i)).norm(), tol);
+          EXPECT_LT((end.a - c.alpha.col(i)).norm(), tol * 10);
+          EXPECT_LT((begin.a - c.alpha.col(i)).norm(), tol * 10);
+          break;
       }
     }
   }
@@ -145,8 +159,8 @@ TEST(Minco, EnergyMatchesQuadrature) {
   for (int trial = 0; trial < 10; ++trial) {
     Case c = random_case(rng, 1 + static_cast<int>(rng() % 4));
     Minco minco;
-    minco.setup(c.head, c.tail, c.pinned);
-    minco.generate(c.q, c.w, c.T);
+    minco.setup(c.head, c.tail, c.pins);
+    minco.generate(c.q, c.w, c.alpha, c.T);
     const double numeric = numeric_energy(minco.trajectory());
     EXPECT_NEAR(minco.energy(), numeric, 1e-9 * numeric);
   }
@@ -154,13 +168,14 @@ TEST(Minco, EnergyMatchesQuadrature) {
 
 // The junction's free derivatives (v and a for a position pin; a for a position+velocity pin)
 // minimize the jerk energy of two Hermite quintics: perturbing them never lowers the energy.
+// (A full-state pin leaves nothing free: the two pieces are the Hermite quintics themselves.)
 TEST(Minco, MinimizesJerkOverFreeJunctionDerivatives) {
   std::mt19937_64 rng(5);
   for (int trial = 0; trial < 20; ++trial) {
     Case c = random_case(rng, 2);
     Minco minco;
-    minco.setup(c.head, c.tail, c.pinned);
-    minco.generate(c.q, c.w, c.T);
+    minco.setup(c.head, c.tail, c.pins);
+    minco.generate(c.q, c.w, c.alpha, c.T);
     const Trajectory traj = minco.trajectory();
     const TrajectoryPoint mid = traj.at_piece(0, c.T(0));
     auto energy_with = [&](const Eigen::Vector3d& v, const Eigen::Vector3d& a) {
@@ -183,8 +198,12 @@ TEST(Minco, MinimizesJerkOverFreeJunctionDerivatives) {
     const double e0 = energy_with(mid.v, mid.a);
     EXPECT_NEAR(e0, minco.energy(), 1e-8 * e0);
     for (int k = 0; k < 20; ++k) {
-      const Eigen::Vector3d dv = c.pinned[0] ? Eigen::Vector3d::Zero() : random_vec(rng, 0.05);
-      const Eigen::Vector3d da = random_vec(rng, 0.05);
+      const Eigen::Vector3d dv = c.pins[0] == Pin::position ? random_vec(rng, 0.05) : Eigen::Vector3d::Zero();
+      const Eigen::Vector3d da = c.pins[0] == Pin::acceleration ? Eigen::Vector3d::Zero() : random_vec(rng, 0.05);
+      if (c.pins[0] == Pin::acceleration) {
+        EXPECT_LT((mid.a - c.alpha.col(0)).norm(), 1e-8);
+        break;
+      }
       EXPECT_GE(energy_with(mid.v + dv, mid.a + da), e0 * (1.0 - 1e-12));
     }
   }
@@ -195,49 +214,53 @@ TEST(Minco, AdjointGradientMatchesFiniteDifferences) {
   std::mt19937_64 rng(13);
   for (int trial = 0; trial < 20; ++trial) {
     const int pieces = 1 + static_cast<int>(rng() % 5);
-    Case c = random_case(rng, pieces);
+    // Durations >= 0.25 s keep the coefficients (and so the cost) small enough for central
+    // differences to resolve 1e-6 relative.
+    Case c = random_case(rng, pieces, 0.25);
     Eigen::MatrixX3d W(6 * pieces, 3);
     for (int i = 0; i < W.size(); ++i) W.data()[i] = uniform(rng, 0.1, 1.0);
     Eigen::VectorXd r(pieces);
     for (int i = 0; i < pieces; ++i) r(i) = uniform(rng, 0.1, 1.0);
 
     Minco minco;
-    minco.setup(c.head, c.tail, c.pinned);
+    minco.setup(c.head, c.tail, c.pins);
     auto cost = [&](const Case& k) {
       Minco m;
-      m.setup(k.head, k.tail, k.pinned);
-      m.generate(k.q, k.w, k.T);
+      m.setup(k.head, k.tail, k.pins);
+      m.generate(k.q, k.w, k.alpha, k.T);
       return (W.array() * m.coefficients().array().square()).sum() + r.dot(k.T.cwiseAbs2()) +
              m.energy();
     };
-    minco.generate(c.q, c.w, c.T);
+    minco.generate(c.q, c.w, c.alpha, c.T);
     Eigen::MatrixX3d gc = 2.0 * (W.array() * minco.coefficients().array()).matrix();
     Eigen::VectorXd gT = 2.0 * r.cwiseProduct(c.T);
     minco.add_energy_gradient(gc, gT);
-    Eigen::Matrix3Xd gq, gw;
-    Eigen::VectorXd gTt;
-    BoundaryState gh, gt;
-    minco.propagate_gradient(gc, gT, gq, gw, gTt, &gh, &gt);
+    Minco::Gradient g;
+    minco.propagate_gradient(gc, gT, g);
 
-    const double h = 1e-6;
+    // Fourth-order central differences (h = 1e-4) against the analytic gradient.
+    const double h = 1e-4;
     auto check = [&](double analytic, auto perturb) {
-      Case plus = c, minus = c;
-      perturb(plus, h);
-      perturb(minus, -h);
-      const double fd = (cost(plus) - cost(minus)) / (2 * h);
+      auto at = [&](double d) {
+        Case k = c;
+        perturb(k, d);
+        return cost(k);
+      };
+      const double fd = (8.0 * (at(h) - at(-h)) - (at(2 * h) - at(-2 * h))) / (12.0 * h);
       EXPECT_NEAR(analytic, fd, 1e-6 * std::max(1.0, std::abs(fd)));
     };
-    for (int i = 0; i < pieces; ++i) check(gTt(i), [&](Case& k, double d) { k.T(i) += d; });
+    for (int i = 0; i < pieces; ++i) check(g.T(i), [&](Case& k, double d) { k.T(i) += d; });
     for (int i = 0; i + 1 < pieces; ++i) {
       for (int d = 0; d < 3; ++d) {
-        check(gq(d, i), [&](Case& k, double e) { k.q(d, i) += e; });
-        check(gw(d, i), [&](Case& k, double e) { k.w(d, i) += e; });
+        check(g.q(d, i), [&](Case& k, double e) { k.q(d, i) += e; });
+        check(g.w(d, i), [&](Case& k, double e) { k.w(d, i) += e; });
+        check(g.alpha(d, i), [&](Case& k, double e) { k.alpha(d, i) += e; });
       }
     }
     for (int col = 0; col < 3; ++col) {
       for (int d = 0; d < 3; ++d) {
-        check(gh(d, col), [&](Case& k, double e) { k.head(d, col) += e; });
-        check(gt(d, col), [&](Case& k, double e) { k.tail(d, col) += e; });
+        check(g.head(d, col), [&](Case& k, double e) { k.head(d, col) += e; });
+        check(g.tail(d, col), [&](Case& k, double e) { k.tail(d, col) += e; });
       }
     }
   }

@@ -6,6 +6,7 @@
 #include <functional>
 #include <limits>
 #include <random>
+#include <sstream>
 
 #include "stoft/planners/penalty.h"
 #include "stoft/planners/stoft.h"
@@ -79,17 +80,23 @@ TEST(Stoft, WalkingSwingThroughApex) {
   EXPECT_LT(plan.check.backswing, 1e-3);
 }
 
-// A seeded set of varied kicks: speeds, directions, ball positions.
+// A seeded set of varied kicks with the right foot: a size-5 ball 0.2-0.35 m ahead of the hip
+// and up to 0.1 m to either side, struck from behind along the shot direction, 0.5-3.5 m/s,
+// shots from 30 degrees outwards (right) to 60 degrees inwards (left). Wider outward shots are
+// the other foot's (the paper kicks -90..-60 degrees with the left foot): their wind-up would
+// have to pass through the stance leg.
 std::vector<SwingSpec> varied_kicks(int count, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::vector<SwingSpec> out;
+  const double ball_radius = 0.1125;
   while (static_cast<int>(out.size()) < count) {
     SwingSpec s = default_kick_spec();
     const double speed = uniform(rng, 0.5, 3.5);
-    const double yaw = uniform(rng, -M_PI / 3, M_PI / 3);
-    s.via_velocity = speed * Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0);
-    s.via.x() = uniform(rng, 0.2, 0.35);
-    s.via.y() = uniform(rng, -0.1, 0.05);
+    const double yaw = uniform(rng, -M_PI / 6, M_PI / 3);
+    const Eigen::Vector3d direction(std::cos(yaw), std::sin(yaw), 0.0);
+    const Eigen::Vector3d ball(uniform(rng, 0.2, 0.35), uniform(rng, -0.1, 0.1), s.via.z());
+    s.via = ball - (ball_radius + s.foot_radius) * direction;
+    s.via_velocity = speed * direction;
     std::string why;
     if (s.validate(&why)) out.push_back(s);
   }
@@ -100,7 +107,10 @@ TEST(Stoft, VariedKicksMeetLimits) {
   const auto kicks = varied_kicks(25, 2024);
   for (size_t i = 0; i < kicks.size(); ++i) {
     const SwingPlan plan = plan_swing(kicks[i]);
-    expect_within_limits(kicks[i], plan, "kick " + std::to_string(i));
+    std::ostringstream what;
+    what << "kick " << i << " at " << kicks[i].via.transpose() << " with "
+         << kicks[i].via_velocity.transpose();
+    expect_within_limits(kicks[i], plan, what.str());
     expect_pins(kicks[i], plan);
   }
 }
@@ -166,7 +176,7 @@ TEST(Stoft, RefusesBadInputNamingTheField) {
       {"kick_vel", [=](SwingSpec& s) { s.via_velocity = Eigen::Vector3d(5.5, 0, 0); }},
       {"kick_vel", [=](SwingSpec& s) { s.via_velocity.setZero(); }},
       {"kick_pos", [=](SwingSpec& s) { s.via = Eigen::Vector3d(0.9, 0.0, -0.3); }},    // out of reach
-      {"kick_pos", [=](SwingSpec& s) { s.via = Eigen::Vector3d(0.02, 0.2, -0.35); }},  // in the thigh
+      {"kick_pos", [=](SwingSpec& s) { s.via = Eigen::Vector3d(0.074, 0.2, -0.175); }},  // in the thigh
       {"kick_pos", [=](SwingSpec& s) { s.via.z() = -0.9; }},                             // under the floor
       {"samples_per_piece", [=](SwingSpec& s) { s.samples_per_piece = 1; }},
       {"extra_waypoints", [=](SwingSpec& s) { s.extra_waypoints = -1; }},

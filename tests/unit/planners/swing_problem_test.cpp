@@ -90,17 +90,35 @@ TEST(CapsuleDistance, MatchesBruteForceAndGradient) {
   }
 }
 
-// Random points where the penalties are active: short and long durations, waypoints scattered
-// around the hip so that workspace, floor and collision terms all see violations.
+// Random points where the penalties are active: durations from 0.12 s to 5 s, the strike's
+// acceleration up to 2 a_max, waypoints scattered around the hip so that the workspace, floor
+// and collision terms all see violations.
 Eigen::VectorXd random_point(std::mt19937_64& rng, const SwingProblem& problem) {
   Eigen::VectorXd x(problem.dimension());
-  for (int i = 0; i < problem.piece_count(); ++i) x(i) = uniform(rng, -1.5, 1.0);
-  for (int i = problem.piece_count(); i < x.size(); i += 3) {
+  const int pieces = problem.piece_count();
+  for (int i = 0; i < pieces; ++i) x(i) = uniform(rng, -3.0, 2.0);
+  const int accel = problem.spec().mode == SwingMode::kick ? 3 : 0;
+  for (int i = pieces; i < pieces + accel; ++i) x(i) = uniform(rng, -2.0, 2.0);
+  for (int i = pieces + accel; i < x.size(); i += 3) {
     x(i) = uniform(rng, -0.6, 0.6);
     x(i + 1) = uniform(rng, -0.3, 0.4);
     x(i + 2) = uniform(rng, -0.9, -0.2);
   }
   return x;
+}
+
+// A spec with its kick point, speed and direction drawn at random (near the other leg at times)
+// so that every term of the cost is exercised; validity is not needed for the derivatives.
+SwingSpec random_spec(std::mt19937_64& rng, SwingMode mode) {
+  SwingSpec spec = mode == SwingMode::kick
+                       ? default_kick_spec()
+                       : default_walk_spec(Eigen::Vector3d(0.25, 0.05, 0.0), 0.12);
+  spec.via += Eigen::Vector3d(uniform(rng, -0.2, 0.2), uniform(rng, -0.05, 0.15), uniform(rng, -0.05, 0.3));
+  if (mode == SwingMode::kick) {
+    const double yaw = uniform(rng, -1.5, 1.5);
+    spec.via_velocity = uniform(rng, 0.5, 4.5) * Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.1);
+  }
+  return spec;
 }
 
 void expect_gradient_matches(SwingProblem& problem, const Eigen::VectorXd& x, const char* what) {
@@ -110,14 +128,16 @@ void expect_gradient_matches(SwingProblem& problem, const Eigen::VectorXd& x, co
   ASSERT_TRUE(problem.evaluate(x.data(), &f, g.data()));
   Eigen::VectorXd fd(n);
   for (int i = 0; i < n; ++i) {
-    const double h = 1e-6 * std::max(1.0, std::abs(x(i)));
-    Eigen::VectorXd xp = x, xm = x;
-    xp(i) += h;
-    xm(i) -= h;
-    double fp = 0.0, fm = 0.0;
-    ASSERT_TRUE(problem.evaluate(xp.data(), &fp, nullptr));
-    ASSERT_TRUE(problem.evaluate(xm.data(), &fm, nullptr));
-    fd(i) = (fp - fm) / (2 * h);
+    const double h = 1e-5 * std::max(1.0, std::abs(x(i)));
+    auto at = [&](double d) {
+      Eigen::VectorXd y = x;
+      y(i) += d;
+      double v = 0.0;
+      EXPECT_TRUE(problem.evaluate(y.data(), &v, nullptr));
+      return v;
+    };
+    // Fourth-order central differences.
+    fd(i) = (8.0 * (at(h) - at(-h)) - (at(2 * h) - at(-2 * h))) / (12.0 * h);
   }
   const double scale = std::max(1.0, fd.cwiseAbs().maxCoeff());
   EXPECT_LT((g - fd).cwiseAbs().maxCoeff() / scale, 1e-6)
@@ -133,16 +153,18 @@ TEST_P(TermGradient, MatchesCentralDifferences) {
   for (int extra : {0, 1, 2}) {
     for (SwingMode mode : {SwingMode::kick, SwingMode::walk}) {
      for (PenaltyShape shape : shapes) {
-      SwingSpec spec = default_kick_spec();
-      if (mode == SwingMode::walk) spec = default_walk_spec(Eigen::Vector3d(0.25, 0.05, 0.0), 0.12);
-      spec.extra_waypoints = extra;
-      spec.penalty_shape = shape;
-      SwingProblem problem(spec);
-      std::array<bool, kCostTermCount> only{};
-      only[static_cast<size_t>(term)] = true;
-      problem.set_terms(only);
       int active = 0;
       for (int trial = 0; trial < 12; ++trial) {
+        SwingSpec spec = random_spec(rng, mode);
+        spec.extra_waypoints = extra;
+        spec.penalty_shape = shape;
+        // A wide smoothing keeps the finite differences off the penalty's C2 seams (whose third
+        // derivative jumps by ~1/mu^2); the derivative code is the same for every mu.
+        spec.penalty_smoothing = 1.0;
+        SwingProblem problem(spec);
+        std::array<bool, kCostTermCount> only{};
+        only[static_cast<size_t>(term)] = true;
+        problem.set_terms(only);
         const Eigen::VectorXd x = random_point(rng, problem);
         double f = 0.0;
         ASSERT_TRUE(problem.evaluate(x.data(), &f, nullptr));
@@ -172,7 +194,7 @@ TEST(SwingProblem, FullCostGradientAndTermsSum) {
     ASSERT_TRUE(problem.evaluate(x.data(), &f, nullptr));
     double sum = 0.0;
     for (double v : problem.term_values()) sum += v;
-    EXPECT_NEAR(sum, f, 1e-12 * std::abs(f));
+    EXPECT_NEAR(sum * problem.cost_scale(), f, 1e-12 * std::abs(f));
   }
   const Eigen::VectorXd x0 = problem.initial_point();
   expect_gradient_matches(problem, x0, "full cost at the initial point");

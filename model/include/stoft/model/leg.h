@@ -48,6 +48,10 @@ struct LegPoints {
 LegPoints leg_points(const LegGeometry& geometry, const LegJoints& joints,
                      const Eigen::Vector3d& hip);
 
+// Furthest a point at the toe tip gets from the hip joint centre: knee straight, ankle pointed
+// (the sole in line with the shank, as in a toe kick).
+double foot_reach(const LegGeometry& geometry);
+
 // Symmetric knee bend that puts the hip at `hip_height` above a flat sole, foot flat.
 LegJoints standing_joints(const LegGeometry& geometry, double hip_height);
 

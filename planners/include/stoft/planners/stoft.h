@@ -82,11 +82,17 @@ struct SwingSpec {
   double foot_radius = 0.05;   // eps_r: the foot as a sphere about the planned point (m)
   std::vector<Capsule> other_leg;  // obstacles for self-collision
   Eigen::Vector3d hip_center = Eigen::Vector3d::Zero();
-  double workspace_radius = 0.78;  // eps_h (m)
+  double workspace_radius = 0.85;  // eps_h (m); default_kick_spec() derives it from the leg
   // Lowest allowed z of the planned point (the foot sphere resting on the ground).
   double floor_height = -0.69;
   // Free waypoints inserted inside each of the two segments (0 = the paper's M = 2).
   int extra_waypoints = 0;
+  // Continuation on the penalty weights: when a solve ends with a limit violated, the weights of
+  // the violated terms grow by penalty_growth and the solve resumes from where it stopped, up to
+  // penalty_rounds solves in all. An exact penalty holds a limit only once its weight exceeds the
+  // limit's multiplier, which varies with the kick; this finds it per problem.
+  int penalty_rounds = 4;
+  double penalty_growth = 10.0;
 
   // False with a reason naming the field (e.g. "via_velocity: speed 6 exceeds v_max 5").
   bool validate(std::string* why) const;
@@ -126,13 +132,14 @@ struct PlanCheck {
 struct SwingPlan {
   PlanStatus status = PlanStatus::failed;
   std::string reason;
+  int penalty_rounds = 0;         // solves run (continuation rounds)
   Trajectory trajectory;
   std::vector<double> durations;  // every MINCO piece
   double impact_time = 0.0;       // time at B
   double swing_time = 0.0;        // total duration
   double cost = 0.0;              // J at the optimum
   PlanCheck check;
-  solvers::Summary summary;
+  solvers::Summary summary;  // of the last round; iterations, evaluations and time summed
   bool ok() const { return status == PlanStatus::converged || status == PlanStatus::feasible; }
 };
 

@@ -2,14 +2,23 @@
 // The STOFT formulation as a solvers::SmoothProblem: eq. (obj_func) over the unconstrained time
 // variables tau (T = time_from_tau(tau)) and the free waypoints.
 //
-// Decision vector x = [tau_0 .. tau_{M-1}, q_free_0 (3), q_free_1 (3), ...]. The swing has two
-// segments A -> B -> C; each is split into extra_waypoints + 1 MINCO pieces by free waypoints,
-// so M = 2 (extra_waypoints + 1) and B is the interior waypoint after the first segment.
+// Decision vector x = [tau_0 .. tau_{M-1}, a_B / a_max (3, kick only), q_free_0 (3), ...].
+// The swing has two segments A -> B -> C; each is split into extra_waypoints + 1 MINCO pieces
+// by free waypoints, so M = 2 (extra_waypoints + 1) and B is the interior waypoint after the
+// first segment.
+//
+// In kick mode B pins p_B and v_B (eqs. phi_con, phi_con_v). The spatial freedom those pins
+// leave at B is its acceleration: minimum-jerk optimality alone would fix it (jerk continuity),
+// which bends the path through the ball so sharply that the centripetal acceleration breaks
+// a_max for any fast kick in a leg-sized workspace (measured: 27 m/s^2 for the default kick).
+// Making a_B a decision variable lets the penalties straighten the strike. It is scaled by
+// a_max so that every variable is O(1). Walk mode pins only the apex position.
 //
 // Setup allocates; evaluate() does not.
 
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -41,11 +50,13 @@ class SwingProblem final : public solvers::SmoothProblem {
 
   int dimension() const override { return dimension_; }
   Eigen::VectorXd initial_point() const override;
+  // Value and gradient of cost_scale() * J (eq. obj_func); see the constructor for the scale.
   bool evaluate(const double* x, double* value, double* gradient) override;
+  double cost_scale() const { return scale_; }
 
   // Restricts the cost to the given terms (all by default).
   void set_terms(const std::array<bool, kCostTermCount>& enabled) { enabled_ = enabled; }
-  // Per-term values at the last evaluate() call.
+  // Per-term values of J (unscaled) at the last evaluate() call.
   const std::array<double, kCostTermCount>& term_values() const { return term_values_; }
 
   int piece_count() const { return pieces_; }
@@ -60,25 +71,41 @@ class SwingProblem final : public solvers::SmoothProblem {
   void decode(const double* x);
   // Adds the penalty integrals over the samples (and their partials) for the enabled terms.
   void add_sampled_penalties(bool want_gradient);
+  // Penalties at one sample of a piece of duration T; `margin` (with its T-derivative
+  // dmargin_dT) tightens the length limits (see add_sampled_penalties). *dT_margin receives the
+  // derivative of the returned value with respect to T through the margins.
   double sample_penalties(const Eigen::Vector3d& p, const Eigen::Vector3d& v,
-                          const Eigen::Vector3d& a, Eigen::Vector3d* dp, Eigen::Vector3d* dv,
-                          Eigen::Vector3d* da);
+                          const Eigen::Vector3d& a, double T, double margin, double dmargin_dT,
+                          Eigen::Vector3d* dp, Eigen::Vector3d* dv, Eigen::Vector3d* da,
+                          double* dT_margin);
   bool on(CostTerm t) const { return enabled_[static_cast<size_t>(t)]; }
+
+  // A capsule with a bounding sphere: no penalty while |p - centre| > skip_distance + margin.
+  struct BoundedCapsule {
+    Capsule capsule;
+    Eigen::Vector3d centre;
+    double skip_distance;
+  };
 
   SwingSpec spec_;
   Penalty penalty_;
+  std::vector<BoundedCapsule> capsules_;
   int pieces_ = 0;
   int per_segment_ = 0;
   int impact_piece_ = 0;
   int free_count_ = 0;
   int dimension_ = 0;
+  double scale_ = 1.0;
   std::array<bool, kCostTermCount> enabled_{};
   std::array<double, kCostTermCount> term_values_{};
   std::array<double, kCostTermCount> sample_terms_{};
 
   Minco minco_;
-  Eigen::Matrix3Xd q_, w_, dq_, dw_;
-  Eigen::VectorXd tau_, T_, dT_dtau_, gT_explicit_, gT_;
+  int accel_offset_ = 0;  // index of a_B / a_max in x (kick), or -1
+  int free_offset_ = 0;   // index of the first free waypoint in x
+  Eigen::Matrix3Xd q_, w_, alpha_;
+  Minco::Gradient grad_;
+  Eigen::VectorXd tau_, T_, dT_dtau_, gT_explicit_;
   Eigen::MatrixX3d gc_;
 };
 
