@@ -72,8 +72,9 @@ SwingProblem::SwingProblem(const SwingSpec& spec)
 
   for (const Capsule& capsule : spec_.other_leg) {
     const Eigen::Vector3d centre = 0.5 * (capsule.a + capsule.b);
-    const double skip = 0.5 * (capsule.b - capsule.a).norm() + capsule.radius + spec_.foot_radius;
-    capsules_.push_back({capsule, centre, skip});
+    const double reach = capsule.radius + spec_.foot_radius;
+    const double skip = 0.5 * (capsule.b - capsule.a).norm() + reach;
+    capsules_.push_back({capsule, centre, skip, reach > 0.0 ? 1.0 / (8.0 * reach) : 0.0});
   }
 
   q_.setZero(3, pieces_ - 1);
@@ -154,121 +155,114 @@ Trajectory SwingProblem::trajectory(const Eigen::VectorXd& x) {
   return minco_.trajectory();
 }
 
-double SwingProblem::sample_penalties(const Eigen::Vector3d& p, const Eigen::Vector3d& v,
-                                      const Eigen::Vector3d& a, double T, double margin,
-                                      double dmargin_dT, Eigen::Vector3d* dp,
-                                      Eigen::Vector3d* dv, Eigen::Vector3d* da,
-                                      double* dT_margin) {
-  const double step = T / spec_.samples_per_piece;
-  const double step2 = step * step;
+bool SwingProblem::sample_penalties(const Sample& x, const PieceSampling& piece,
+                                    SampleGradient* g) {
   const PenaltyWeights& w = spec_.weights;
   const Limits& lim = spec_.limits;
-  double total = 0.0, d = 0.0;
-  dp->setZero();
-  dv->setZero();
-  da->setZero();
-  *dT_margin = 0.0;
-  sample_terms_.fill(0.0);
+  double d = 0.0;
+  bool active = false;
+  g->dp.setZero();
+  g->dv.setZero();
+  g->da.setZero();
+  g->value = 0.0;
+  g->dT_margin = 0.0;
+  // Every test below starts with the cheap check that the limit holds, which it does at most
+  // samples of a good plan.
+  auto add = [&](CostTerm term, double f) {
+    term_values_[idx(term)] += piece.weight * f;
+    g->value += f;
+    active = true;
+  };
 
-  if (on(CostTerm::velocity) && w.velocity > 0.0) {
+  const double v2 = x.v.squaredNorm();
+  if (on(CostTerm::velocity) && v2 > lim.v_max * lim.v_max) {
     const double inv = 1.0 / (lim.v_max * lim.v_max);
-    const double f = w.velocity * penalty_.value(v.squaredNorm() * inv - 1.0, &d);
-    sample_terms_[idx(CostTerm::velocity)] = f;
-    total += f;
-    *dv += (w.velocity * d * 2.0 * inv) * v;
+    add(CostTerm::velocity, w.velocity * penalty_.value(v2 * inv - 1.0, &d));
+    g->dv += (w.velocity * d * 2.0 * inv) * x.v;
   }
-  if (on(CostTerm::acceleration) && w.acceleration > 0.0) {
+  const double a2 = x.a.squaredNorm();
+  if (on(CostTerm::acceleration) && a2 > lim.a_max * lim.a_max) {
     const double inv = 1.0 / (lim.a_max * lim.a_max);
-    const double f = w.acceleration * penalty_.value(a.squaredNorm() * inv - 1.0, &d);
-    sample_terms_[idx(CostTerm::acceleration)] = f;
-    total += f;
-    *da += (w.acceleration * d * 2.0 * inv) * a;
+    add(CostTerm::acceleration, w.acceleration * penalty_.value(a2 * inv - 1.0, &d));
+    g->da += (w.acceleration * d * 2.0 * inv) * x.a;
   }
-  if (on(CostTerm::collision) && w.collision > 0.0) {
-    // One penalty per capsule keeps the term smooth where two capsules are equally close. A
-    // capsule whose bounding sphere is further than eps_r contributes nothing: skip it.
+  if (on(CostTerm::collision)) {
+    // One penalty per capsule keeps the term smooth where two capsules are equally close. The
+    // capsule is not convex from outside: a chord of length |v| h between two clear samples can
+    // still dip (|v| h)^2 / (8 R) into a cylinder of radius R, on top of the path's own
+    // a_max h^2 / 8 (see add_sampled_penalties). A capsule whose bounding sphere is further
+    // than that is skipped.
     for (const BoundedCapsule& bc : capsules_) {
-      // The capsule is not convex from outside: a chord of length |v| h between two clear
-      // samples can still dip (|v| h)^2 / (8 R) into a cylinder of radius R, on top of the
-      // path's own a_max h^2 / 8 (see add_sampled_penalties).
-      const double reach = bc.capsule.radius + spec_.foot_radius;
-      const double chord = v.squaredNorm() * step2 / (8.0 * reach);
-      const double total_margin = margin + chord;
-      const double skip = bc.skip_distance + total_margin;
-      if ((p - bc.centre).squaredNorm() > skip * skip) continue;
+      const double chord = v2 * piece.step2 * bc.inv_8_reach;
+      const double margin = piece.margin + chord;
+      const double skip = bc.skip_distance + margin;
+      if ((x.p - bc.centre).squaredNorm() > skip * skip) continue;
       Eigen::Vector3d grad;
-      const double dist = capsule_distance(bc.capsule, p, &grad);
-      const double f = w.collision *
-                       penalty_.value((spec_.foot_radius + total_margin - dist) / kLengthScale, &d);
-      if (d == 0.0) continue;
+      const double dist = capsule_distance(bc.capsule, x.p, &grad);
+      const double g_c = (spec_.foot_radius + margin - dist) / kLengthScale;
+      if (g_c <= 0.0) continue;
+      add(CostTerm::collision, w.collision * penalty_.value(g_c, &d));
       const double slope = w.collision * d / kLengthScale;
-      sample_terms_[idx(CostTerm::collision)] += f;
-      total += f;
-      *dp -= slope * grad;
-      *dv += (slope * 2.0 * step2 / (8.0 * reach)) * v;
-      *dT_margin += slope * (dmargin_dT + 2.0 * chord / T);
+      g->dp -= slope * grad;
+      g->dv += (slope * 2.0 * piece.step2 * bc.inv_8_reach) * x.v;
+      g->dT_margin += slope * (piece.dmargin_dT + 2.0 * chord / piece.T);
     }
   }
-  if (on(CostTerm::workspace) && w.workspace > 0.0) {
-    const Eigen::Vector3d r = p - spec_.hip_center;
+  if (on(CostTerm::workspace)) {
+    const Eigen::Vector3d r = x.p - spec_.hip_center;
     const double n2 = r.squaredNorm();
-    const double bound = spec_.workspace_radius - margin;
+    const double bound = spec_.workspace_radius - piece.margin;
     if (n2 > bound * bound) {
       const double n = std::sqrt(n2);
-      const double f = w.workspace * penalty_.value((n - bound) / kLengthScale, &d);
-      sample_terms_[idx(CostTerm::workspace)] = f;
-      total += f;
-      *dp += (w.workspace * d / (kLengthScale * n)) * r;
-      *dT_margin += w.workspace * d / kLengthScale * dmargin_dT;
+      add(CostTerm::workspace, w.workspace * penalty_.value((n - bound) / kLengthScale, &d));
+      g->dp += (w.workspace * d / (kLengthScale * n)) * r;
+      g->dT_margin += w.workspace * d / kLengthScale * piece.dmargin_dT;
     }
   }
-  if (on(CostTerm::floor) && w.floor > 0.0 && p.z() < spec_.floor_height + margin) {
-    const double f =
-        w.floor * penalty_.value((spec_.floor_height + margin - p.z()) / kLengthScale, &d);
-    sample_terms_[idx(CostTerm::floor)] = f;
-    total += f;
-    dp->z() -= w.floor * d / kLengthScale;
-    *dT_margin += w.floor * d / kLengthScale * dmargin_dT;
+  if (on(CostTerm::floor) && x.p.z() < spec_.floor_height + piece.margin) {
+    const double g_f = (spec_.floor_height + piece.margin - x.p.z()) / kLengthScale;
+    add(CostTerm::floor, w.floor * penalty_.value(g_f, &d));
+    g->dp.z() -= w.floor * d / kLengthScale;
+    g->dT_margin += w.floor * d / kLengthScale * piece.dmargin_dT;
   }
-  return total;
+  return active;
 }
 
 void SwingProblem::add_sampled_penalties(bool want_gradient) {
   const int kappa = spec_.samples_per_piece;
   const Eigen::MatrixX3d& c = minco_.coefficients();
-  Eigen::Vector3d dp, dv, da;
+  SampleGradient g;
   for (int i = 0; i < pieces_; ++i) {
-    const double T = T_(i);
-    const double step = T / kappa;
+    PieceSampling piece;
+    piece.T = T_(i);
+    const double step = piece.T / kappa;
+    piece.step2 = step * step;
     // Between two samples h apart a path with |a| <= a_max strays at most a_max h^2 / 8 from
     // their chord. The convex limits (workspace ball, floor) therefore hold everywhere when they
-    // hold at the samples with that margin; the capsules get the same margin.
-    const double margin = spec_.limits.a_max * step * step / 8.0;
-    const double dmargin_dT = spec_.limits.a_max * step / (4.0 * kappa);
+    // hold at the samples with that margin.
+    piece.margin = spec_.limits.a_max * piece.step2 / 8.0;
+    piece.dmargin_dT = spec_.limits.a_max * step / (4.0 * kappa);
     const Eigen::Matrix<double, 6, 3> ci = c.middleRows<6>(6 * i);
     Eigen::Matrix<double, 6, 3> gci = Eigen::Matrix<double, 6, 3>::Zero();
     double gTi = 0.0;
     for (int j = 0; j <= kappa; ++j) {
       // Trapezoid weights (1/2, 1, ..., 1, 1/2).
       const double omega = (j == 0 || j == kappa) ? 0.5 : 1.0;
+      piece.weight = step * omega;
       const double s = static_cast<double>(j) / kappa;
-      const Basis basis(s * T);
-      const Eigen::Vector3d p = (basis.p * ci).transpose();
-      const Eigen::Vector3d v = (basis.v * ci).transpose();
-      const Eigen::Vector3d a = (basis.a * ci).transpose();
-      double dT_margin = 0.0;
-      const double f = sample_penalties(p, v, a, T, margin, dmargin_dT, &dp, &dv, &da, &dT_margin);
-      if (f == 0.0 && dp.isZero() && dv.isZero() && da.isZero()) continue;
-      const double wgt = step * omega;
-      for (int t = 0; t < kCostTermCount; ++t) term_values_[t] += wgt * sample_terms_[t];
-      if (!want_gradient) continue;
-      gci.noalias() += wgt * (basis.p.transpose() * dp.transpose() +
-                              basis.v.transpose() * dv.transpose() +
-                              basis.a.transpose() * da.transpose());
+      const Basis basis(s * piece.T);
+      Sample x;
+      x.p = (basis.p * ci).transpose();
+      x.v = (basis.v * ci).transpose();
+      x.a = (basis.a * ci).transpose();
+      if (!sample_penalties(x, piece, &g) || !want_gradient) continue;
+      gci.noalias() += piece.weight * (basis.p.transpose() * g.dp.transpose() +
+                                       basis.v.transpose() * g.dv.transpose() +
+                                       basis.a.transpose() * g.da.transpose());
       // The sample sits at s T: moving T moves it along the trajectory, and the step grows.
       const Eigen::Vector3d jerk = (basis.j * ci).transpose();
-      gTi += omega * f / kappa + wgt * s * (dp.dot(v) + dv.dot(a) + da.dot(jerk)) +
-             wgt * dT_margin;
+      gTi += omega * g.value / kappa +
+             piece.weight * (s * (g.dp.dot(x.v) + g.dv.dot(x.a) + g.da.dot(jerk)) + g.dT_margin);
     }
     if (want_gradient) {
       gc_.middleRows<6>(6 * i) += gci;

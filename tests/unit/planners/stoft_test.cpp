@@ -84,7 +84,9 @@ TEST(Stoft, WalkingSwingThroughApex) {
 // and up to 0.1 m to either side, struck from behind along the shot direction, 0.5-3.5 m/s,
 // shots from 30 degrees outwards (right) to 60 degrees inwards (left). Wider outward shots are
 // the other foot's (the paper kicks -90..-60 degrees with the left foot): their wind-up would
-// have to pass through the stance leg.
+// have to pass through the stance leg. For the same reason an outward shot takes a ball that
+// is not inside the kicking foot's line (y <= 0): the foot approaches it from the inside, and a
+// ball in front of the stance foot leaves no room for that approach.
 std::vector<SwingSpec> varied_kicks(int count, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::vector<SwingSpec> out;
@@ -94,7 +96,8 @@ std::vector<SwingSpec> varied_kicks(int count, std::uint64_t seed) {
     const double speed = uniform(rng, 0.5, 3.5);
     const double yaw = uniform(rng, -M_PI / 6, M_PI / 3);
     const Eigen::Vector3d direction(std::cos(yaw), std::sin(yaw), 0.0);
-    const Eigen::Vector3d ball(uniform(rng, 0.2, 0.35), uniform(rng, -0.1, 0.1), s.via.z());
+    const double max_y = yaw < 0.0 ? 0.0 : 0.1;
+    const Eigen::Vector3d ball(uniform(rng, 0.2, 0.35), uniform(rng, -0.1, max_y), s.via.z());
     s.via = ball - (ball_radius + s.foot_radius) * direction;
     s.via_velocity = speed * direction;
     std::string why;

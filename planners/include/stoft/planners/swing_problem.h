@@ -71,13 +71,25 @@ class SwingProblem final : public solvers::SmoothProblem {
   void decode(const double* x);
   // Adds the penalty integrals over the samples (and their partials) for the enabled terms.
   void add_sampled_penalties(bool want_gradient);
-  // Penalties at one sample of a piece of duration T; `margin` (with its T-derivative
-  // dmargin_dT) tightens the length limits (see add_sampled_penalties). *dT_margin receives the
-  // derivative of the returned value with respect to T through the margins.
-  double sample_penalties(const Eigen::Vector3d& p, const Eigen::Vector3d& v,
-                          const Eigen::Vector3d& a, double T, double margin, double dmargin_dT,
-                          Eigen::Vector3d* dp, Eigen::Vector3d* dv, Eigen::Vector3d* da,
-                          double* dT_margin);
+  // One quadrature sample and the piece it belongs to.
+  struct Sample {
+    Eigen::Vector3d p, v, a;
+  };
+  struct PieceSampling {
+    double T = 0.0;           // piece duration
+    double step2 = 0.0;       // (T / kappa)^2
+    double margin = 0.0;      // a_max h^2 / 8 (see add_sampled_penalties)
+    double dmargin_dT = 0.0;
+    double weight = 0.0;      // trapezoid weight times the step
+  };
+  // The sample's penalty value and its partials (p, v, a; T through the margins).
+  struct SampleGradient {
+    double value = 0.0;
+    Eigen::Vector3d dp, dv, da;
+    double dT_margin = 0.0;
+  };
+  // Adds the sample's weighted penalties to term_values_; false when no penalty is active.
+  bool sample_penalties(const Sample& x, const PieceSampling& piece, SampleGradient* g);
   bool on(CostTerm t) const { return enabled_[static_cast<size_t>(t)]; }
 
   // A capsule with a bounding sphere: no penalty while |p - centre| > skip_distance + margin.
@@ -85,6 +97,7 @@ class SwingProblem final : public solvers::SmoothProblem {
     Capsule capsule;
     Eigen::Vector3d centre;
     double skip_distance;
+    double inv_8_reach;  // 1 / (8 (capsule radius + eps_r))
   };
 
   SwingSpec spec_;
@@ -98,7 +111,6 @@ class SwingProblem final : public solvers::SmoothProblem {
   double scale_ = 1.0;
   std::array<bool, kCostTermCount> enabled_{};
   std::array<double, kCostTermCount> term_values_{};
-  std::array<double, kCostTermCount> sample_terms_{};
 
   Minco minco_;
   int accel_offset_ = 0;  // index of a_B / a_max in x (kick), or -1
