@@ -24,15 +24,17 @@ struct Basis {
   }
 };
 
-// A duration guess for one segment: long enough for a rest-to-rest minimum-jerk move over the
-// distance (peak acceleration 5.77 d / T^2) and for the speed change at about 40 % of a_max.
+// A duration guess for one segment: part of a rest-to-rest minimum-jerk move over the distance
+// (peak acceleration 5.77 d / T^2 at a_max) plus the speed change at a third of a_max. Fitted by
+// eye to the optimal durations of varied kicks at the default weights; it only has to start the
+// solver in the right basin.
 double segment_time_guess(const Eigen::Vector3d& from, const Eigen::Vector3d& to,
                           const Eigen::Vector3d& v_from, const Eigen::Vector3d& v_to,
                           const Limits& limits) {
   const double distance = (to - from).norm();
-  const double by_distance = std::sqrt(6.0 * distance / limits.a_max);
-  const double by_speed = 2.5 * (v_to - v_from).norm() / limits.a_max;
-  return std::clamp(std::max({by_distance, by_speed, 0.1}), 0.05, limits.t_max);
+  const double by_distance = 0.6 * std::sqrt(6.0 * distance / limits.a_max);
+  const double by_speed = 3.0 * (v_to - v_from).norm() / limits.a_max;
+  return std::clamp(by_distance + by_speed, 0.1, limits.t_max);
 }
 
 }  // namespace

@@ -33,14 +33,16 @@ struct Limits {
 };
 
 // Penalty weights lambda_* of eq. (obj_func). The penalties act on normalized violations (see
-// planners/penalty.h) so one set of weights serves slow and fast kicks.
+// planners/penalty.h) so one set of weights serves slow and fast kicks; where a weight proves
+// too small for a kick, SwingSpec::penalty_rounds raises it. 1e5 was the fastest setting that
+// holds the limits on varied kicks (1e3-1e7 tried; larger weights cost more iterations).
 struct PenaltyWeights {
-  double time_bound = 1e6;
-  double velocity = 1e6;
-  double acceleration = 1e6;
-  double collision = 1e6;
-  double workspace = 1e6;
-  double floor = 1e6;
+  double time_bound = 1e5;
+  double velocity = 1e5;
+  double acceleration = 1e5;
+  double collision = 1e5;
+  double workspace = 1e5;
+  double floor = 1e5;
 };
 
 // A capsule: the segment a-b swept by a sphere of `radius`.
@@ -77,7 +79,9 @@ struct SwingSpec {
   double rho = 2000.0;
   PenaltyWeights weights;
   PenaltyShape penalty_shape = PenaltyShape::smoothed_l1;
-  double penalty_smoothing = 1e-2;  // mu of the smoothed L1, in normalized-violation units
+  // mu of the smoothed L1, in normalized-violation units (1 cm for lengths, so 0.3 mm; 3 % of
+  // v_max^2 for speeds). Wider is faster to solve; the optimum may sit up to mu past a limit.
+  double penalty_smoothing = 3e-2;
   int samples_per_piece = 16;  // kappa: quadrature intervals per piece
   double foot_radius = 0.05;   // eps_r: the foot as a sphere about the planned point (m)
   std::vector<Capsule> other_leg;  // obstacles for self-collision
