@@ -53,9 +53,10 @@ std::string_view to_string(CostTerm term) {
   return "unknown";
 }
 
-SwingProblem::SwingProblem(const SwingSpec& spec)
-    : spec_(spec), penalty_{spec.penalty_shape, spec.penalty_smoothing} {
-  enabled_.fill(true);
+SwingProblem::SwingProblem(const SwingSpec& spec, Formulation formulation)
+    : spec_(spec), penalty_{spec.penalty_shape, spec.penalty_smoothing}, formulation_(formulation) {
+  enabled_.fill(formulation == Formulation::penalty);
+  enabled_[idx(CostTerm::energy)] = enabled_[idx(CostTerm::time)] = true;
   per_segment_ = spec_.extra_waypoints + 1;
   pieces_ = 2 * per_segment_;
   impact_piece_ = per_segment_ - 1;
@@ -315,6 +316,10 @@ bool SwingProblem::evaluate(const double* x, double* value, double* gradient) {
 
   gc_ *= scale_;
   gT_explicit_ *= scale_;
+  return chain_to_x(gradient);
+}
+
+bool SwingProblem::chain_to_x(double* gradient) {
   minco_.propagate_gradient(gc_, gT_explicit_, grad_);
   for (int i = 0; i < pieces_; ++i) gradient[i] = grad_.T(i) * dT_dtau_(i);
   if (accel_offset_ >= 0) {
@@ -330,6 +335,121 @@ bool SwingProblem::evaluate(const double* x, double* value, double* gradient) {
     if (!std::isfinite(gradient[i])) return false;
   }
   return true;
+}
+
+SwingProblem::SampleFreedom SwingProblem::sample_freedom(int piece, int j) const {
+  // Constraints on what a sample cannot change are constant rows (the spec's validation
+  // already checked them), and a piece's first sample repeats the previous piece's last.
+  SampleFreedom f;
+  const int kappa = spec_.samples_per_piece;
+  if (j == 0 && piece > 0) return f;                       // duplicate of the junction sample
+  if (j == 0 || (piece == pieces_ - 1 && j == kappa)) return f;  // A or C: fully pinned
+  const bool at_b = piece == impact_piece_ && j == kappa;
+  f.position = !at_b;
+  f.velocity = !(at_b && spec_.mode == SwingMode::kick);
+  f.acceleration = true;
+  return f;
+}
+
+int SwingProblem::constraint_count() const {
+  if (formulation_ != Formulation::constrained) return 0;
+  const int position_rows = 2 + static_cast<int>(spec_.other_leg.size());
+  int count = 2;
+  for (int i = 0; i < pieces_; ++i) {
+    for (int j = 0; j <= spec_.samples_per_piece; ++j) {
+      const SampleFreedom f = sample_freedom(i, j);
+      count += (f.velocity ? 1 : 0) + (f.acceleration ? 1 : 0) + (f.position ? position_rows : 0);
+    }
+  }
+  return count;
+}
+
+bool SwingProblem::evaluate_constraints(const double* x, double* c, double* jacobian) {
+  if (formulation_ != Formulation::constrained) return true;
+  for (int i = 0; i < dimension_; ++i) {
+    if (!std::isfinite(x[i])) return false;
+  }
+  decode(x);
+  const int n = dimension_;
+  int row = 0;
+  // One constraint with its partials: dc/dC on piece `piece` (6 x 3, may be empty) and the
+  // explicit dc/dT (size M); its row of the Jacobian comes from the same adjoint as the cost.
+  auto emit = [&](double value, int piece, const Eigen::Matrix<double, 6, 3>* dC,
+                  const Eigen::VectorXd* dT) {
+    c[row] = value;
+    if (jacobian) {
+      gc_.setZero();
+      gT_explicit_.setZero();
+      if (dC) gc_.middleRows<6>(6 * piece) = *dC;
+      if (dT) gT_explicit_ = *dT;
+      if (!chain_to_x(jacobian + static_cast<size_t>(row) * n)) return false;
+    }
+    ++row;
+    return true;
+  };
+
+  Eigen::VectorXd dT(pieces_);
+  for (int segment = 0; segment < 2; ++segment) {
+    dT.setZero();
+    dT.segment(segment * per_segment_, per_segment_).setConstant(1.0 / spec_.limits.t_max);
+    const double duration = T_.segment(segment * per_segment_, per_segment_).sum();
+    if (!emit(duration / spec_.limits.t_max - 1.0, 0, nullptr, &dT)) return false;
+  }
+
+  const int kappa = spec_.samples_per_piece;
+  const Eigen::MatrixX3d& coefficients = minco_.coefficients();
+  const double inv_v2 = 1.0 / (spec_.limits.v_max * spec_.limits.v_max);
+  const double inv_a2 = 1.0 / (spec_.limits.a_max * spec_.limits.a_max);
+  for (int i = 0; i < pieces_; ++i) {
+    const Eigen::Matrix<double, 6, 3> ci = coefficients.middleRows<6>(6 * i);
+    for (int j = 0; j <= kappa; ++j) {
+      const SampleFreedom freedom = sample_freedom(i, j);
+      if (!freedom.any()) continue;
+      const double s = static_cast<double>(j) / kappa;
+      const Basis basis(s * T_(i));
+      const Eigen::Vector3d p = (basis.p * ci).transpose();
+      const Eigen::Vector3d v = (basis.v * ci).transpose();
+      const Eigen::Vector3d a = (basis.a * ci).transpose();
+      const Eigen::Vector3d jerk = (basis.j * ci).transpose();
+      // A constraint g(p, v, a) at t = s T_i: dg/dC through the basis, dg/dT_i along the path.
+      auto sample = [&](double value, const Eigen::Vector3d& gp, const Eigen::Vector3d& gv,
+                        const Eigen::Vector3d& ga) {
+        Eigen::Matrix<double, 6, 3> dC = basis.p.transpose() * gp.transpose() +
+                                         basis.v.transpose() * gv.transpose() +
+                                         basis.a.transpose() * ga.transpose();
+        dT.setZero();
+        dT(i) = s * (gp.dot(v) + gv.dot(a) + ga.dot(jerk));
+        return emit(value, i, &dC, &dT);
+      };
+      const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+      if (freedom.velocity && !sample(v.squaredNorm() * inv_v2 - 1.0, zero, 2.0 * inv_v2 * v, zero)) {
+        return false;
+      }
+      if (freedom.acceleration &&
+          !sample(a.squaredNorm() * inv_a2 - 1.0, zero, zero, 2.0 * inv_a2 * a)) {
+        return false;
+      }
+      if (!freedom.position) continue;
+      for (const BoundedCapsule& bc : capsules_) {
+        Eigen::Vector3d grad;
+        const double dist = capsule_distance(bc.capsule, p, &grad);
+        if (!sample((spec_.foot_radius - dist) / kLengthScale, -grad / kLengthScale, zero, zero)) {
+          return false;
+        }
+      }
+      const Eigen::Vector3d r = p - spec_.hip_center;
+      const double rn = std::max(r.norm(), 1e-12);
+      if (!sample((rn - spec_.workspace_radius) / kLengthScale, r / (rn * kLengthScale), zero, zero)) {
+        return false;
+      }
+      const double floor_value = (spec_.floor_height - p.z()) / kLengthScale;
+      if (!sample(std::isfinite(floor_value) ? floor_value : -1.0,
+                  Eigen::Vector3d(0.0, 0.0, -1.0 / kLengthScale), zero, zero)) {
+        return false;
+      }
+    }
+  }
+  return row == constraint_count();
 }
 
 }  // namespace stoft::planners

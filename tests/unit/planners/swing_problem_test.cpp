@@ -210,3 +210,60 @@ TEST(SwingProblem, RefusesNonFinitePoints) {
 
 }  // namespace
 }  // namespace stoft::planners
+
+namespace stoft::planners {
+namespace {
+
+// The hard-constrained formulation: its cost is only jerk + time, and every constraint's row
+// of the Jacobian matches fourth-order central differences.
+TEST(ConstrainedFormulation, JacobianMatchesFiniteDifferences) {
+  std::mt19937_64 rng(41);
+  for (int extra : {0, 1}) {
+    for (SwingMode mode : {SwingMode::kick, SwingMode::walk}) {
+      for (int trial = 0; trial < 4; ++trial) {
+        SwingSpec spec = random_spec(rng, mode);
+        spec.extra_waypoints = extra;
+        SwingProblem problem(spec, Formulation::constrained);
+        const int n = problem.dimension();
+        const int m = problem.constraint_count();
+        // Unique samples: kappa per piece plus the start, less A and C; B drops its position rows
+        // (and its speed row in kick mode).
+        const int unique = problem.piece_count() * spec.samples_per_piece - 1;
+        const int position_rows = 2 + static_cast<int>(spec.other_leg.size());
+        ASSERT_EQ(m, 2 + unique * (2 + position_rows) - position_rows - (mode == SwingMode::kick ? 1 : 0));
+        const Eigen::VectorXd x = random_point(rng, problem);
+        Eigen::VectorXd c(m);
+        Eigen::MatrixXd jac(n, m);  // column-major n x m holds the row-major m x n Jacobian
+        ASSERT_TRUE(problem.evaluate_constraints(x.data(), c.data(), jac.data()));
+        for (int k = 0; k < n; ++k) {
+          // Length constraints are normalized by 1 cm, so the 1e-12 m rounding of the MINCO
+          // solve becomes ~1e-5 after the division by h: that is the absolute slack below.
+          const double h = 1e-5 * std::max(1.0, std::abs(x(k)));
+          auto at = [&](double d) {
+            Eigen::VectorXd y = x, cy(m);
+            y(k) += d;
+            EXPECT_TRUE(problem.evaluate_constraints(y.data(), cy.data(), nullptr));
+            return cy;
+          };
+          const Eigen::VectorXd fd = (8.0 * (at(h) - at(-h)) - (at(2 * h) - at(-2 * h))) / (12.0 * h);
+          for (int r = 0; r < m; ++r) {
+            EXPECT_NEAR(jac(k, r), fd(r), 1e-6 * std::max(1.0, std::abs(fd(r))) + 2e-5)
+                << "constraint " << r << " variable " << k;
+          }
+        }
+        double f = 0.0;
+        ASSERT_TRUE(problem.evaluate(x.data(), &f, nullptr));
+        EXPECT_EQ(problem.term_values()[static_cast<size_t>(CostTerm::velocity)], 0.0);
+        EXPECT_GT(problem.term_values()[static_cast<size_t>(CostTerm::energy)], 0.0);
+      }
+    }
+  }
+}
+
+TEST(ConstrainedFormulation, PenaltyFormulationHasNoConstraints) {
+  SwingProblem problem(default_kick_spec());
+  EXPECT_EQ(problem.constraint_count(), 0);
+}
+
+}  // namespace
+}  // namespace stoft::planners

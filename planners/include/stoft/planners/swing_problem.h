@@ -43,16 +43,35 @@ enum class CostTerm : std::uint8_t {
 inline constexpr int kCostTermCount = 8;
 std::string_view to_string(CostTerm term);
 
+// How the limits enter the problem.
+enum class Formulation {
+  // Eq. (obj_func): the limits are penalty integrals in the cost (the paper's method).
+  penalty,
+  // The reference: minimize the jerk integral + rho sum T subject to the same limits as
+  // sampled hard constraints c(x) <= 0 (normalized like the penalties, no sampling margins),
+  // with exact Jacobians, for constrained backends (Ipopt, NLopt SLSQP).
+  constrained,
+};
+
 class SwingProblem final : public solvers::SmoothProblem {
  public:
   // `spec` must be valid (SwingSpec::validate). The spec is copied.
-  explicit SwingProblem(const SwingSpec& spec);
+  explicit SwingProblem(const SwingSpec& spec, Formulation formulation = Formulation::penalty);
 
   int dimension() const override { return dimension_; }
   Eigen::VectorXd initial_point() const override;
   // Value and gradient of cost_scale() * J (eq. obj_func); see the constructor for the scale.
   bool evaluate(const double* x, double* value, double* gradient) override;
   double cost_scale() const { return scale_; }
+
+  // Constrained formulation: per segment T/t_max - 1; per quadrature sample |v|^2/v_max^2 - 1,
+  // |a|^2/a_max^2 - 1, (eps_r - distance)/1 cm per capsule, (|p - hip| - eps_h)/1 cm,
+  // (floor - z)/1 cm, leaving out what the pins hold fixed (A and C entirely, B's position and,
+  // in kick mode, its velocity) and the duplicate sample where two pieces meet. Zero
+  // constraints in the penalty formulation.
+  int constraint_count() const override;
+  bool evaluate_constraints(const double* x, double* c, double* jacobian) override;
+  Formulation formulation() const { return formulation_; }
 
   // Restricts the cost to the given terms (all by default).
   void set_terms(const std::array<bool, kCostTermCount>& enabled) { enabled_ = enabled; }
@@ -69,6 +88,15 @@ class SwingProblem final : public solvers::SmoothProblem {
 
  private:
   void decode(const double* x);
+  // Which of a quadrature sample's position, velocity and acceleration the decision variables
+  // move (constrained formulation).
+  struct SampleFreedom {
+    bool position = false, velocity = false, acceleration = false;
+    bool any() const { return position || velocity || acceleration; }
+  };
+  SampleFreedom sample_freedom(int piece, int j) const;
+  // Propagates gc_ and gT_explicit_ through MINCO and the variable maps into gradient[0..n).
+  bool chain_to_x(double* gradient);
   // Adds the penalty integrals over the samples (and their partials) for the enabled terms.
   void add_sampled_penalties(bool want_gradient);
   // One quadrature sample and the piece it belongs to.
@@ -102,6 +130,7 @@ class SwingProblem final : public solvers::SmoothProblem {
 
   SwingSpec spec_;
   Penalty penalty_;
+  Formulation formulation_ = Formulation::penalty;
   std::vector<BoundedCapsule> capsules_;
   int pieces_ = 0;
   int per_segment_ = 0;
