@@ -1,0 +1,39 @@
+#pragma once
+// Backends chosen by name through one registry, so the CLI, the reports and the tests list the
+// same set.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "stoft/solvers/options.h"
+#include "stoft/solvers/problem.h"
+
+namespace stoft::solvers {
+
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  virtual std::string_view name() const = 0;
+  virtual std::string_view description() const = 0;
+  // True when the backend enforces SmoothProblem constraints and bounds itself.
+  virtual bool handles_constraints() const { return false; }
+  // Minimizes from x (size problem.dimension()); x holds the returned point afterwards.
+  // Options are already validated by `minimize`; a backend never overrides them.
+  virtual Summary solve(SmoothProblem& problem, const Options& options,
+                        Eigen::VectorXd& x) const = 0;
+};
+
+// Every registered backend, in a stable order (the in-tree L-BFGS first).
+const std::vector<const Backend*>& backends();
+std::vector<std::string> backend_names();
+// nullptr when unknown.
+const Backend* find_backend(std::string_view name);
+
+// Validates options and x, looks up options.backend, solves. Bad options or an unknown backend
+// return Termination::invalid_input with the field named in Summary::message.
+Summary minimize(SmoothProblem& problem, const Options& options, Eigen::VectorXd& x);
+
+}  // namespace stoft::solvers
