@@ -10,7 +10,7 @@
 // In kick mode B pins p_B and v_B (eqs. phi_con, phi_con_v). The spatial freedom those pins
 // leave at B is its acceleration: minimum-jerk optimality alone would fix it (jerk continuity),
 // which bends the path through the ball so sharply that the centripetal acceleration breaks
-// a_max for any fast kick in a leg-sized workspace (measured: 27 m/s^2 for the default kick).
+// a_max for fast kicks in a leg-sized workspace (measured: 19.6 m/s^2 for the default kick).
 // Making a_B a decision variable lets the penalties straighten the strike. It is scaled by
 // a_max so that every variable is O(1). Walk mode pins only the apex position.
 //
