@@ -67,6 +67,10 @@ std::string_view to_string(SwingMode mode) {
   return mode == SwingMode::kick ? "kick" : "walk";
 }
 
+std::string_view to_string(Formulation formulation) {
+  return formulation == Formulation::penalty ? "penalty" : "constrained";
+}
+
 std::string_view to_string(PlanStatus status) {
   switch (status) {
     case PlanStatus::converged: return "converged";
@@ -318,9 +322,17 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
   int iterations = 0, evaluations = 0;
   double wall_time = 0.0;
   Violations violated;
-  for (int round = 0; round < spec.penalty_rounds; ++round) {
+  // A backend that enforces constraints gets the hard-constrained formulation (one solve, no
+  // weights to grow); every other backend the penalty method of the paper.
+  const solvers::Backend* backend = solvers::find_backend(options.backend);
+  const Formulation formulation = backend != nullptr && backend->handles_constraints()
+                                      ? Formulation::constrained
+                                      : Formulation::penalty;
+  plan.formulation = formulation;
+  const int rounds = formulation == Formulation::constrained ? 1 : spec.penalty_rounds;
+  for (int round = 0; round < rounds; ++round) {
     if (round > 0) grow_weights(round_spec.weights, violated, spec.penalty_growth);
-    SwingProblem problem(round_spec);
+    SwingProblem problem(round_spec, formulation);
     if (round == 0) x = problem.initial_point();
     plan.summary = solvers::minimize(problem, options, x);
     plan.penalty_rounds = round + 1;
@@ -341,8 +353,12 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
     plan.check = check_trajectory(spec, plan.trajectory, problem.impact_piece());
     plan.impact_time = plan.trajectory.piece_start(problem.impact_piece() + 1);
     double cost = 0.0;
-    plan.cost = (problem.evaluate(x.data(), &cost, nullptr) ? cost : plan.summary.final_cost) /
-                problem.cost_scale();
+    const bool evaluated = problem.evaluate(x.data(), &cost, nullptr);
+    plan.cost = (evaluated ? cost : plan.summary.final_cost) / problem.cost_scale();
+    const auto& terms = problem.term_values();
+    plan.objective = evaluated ? terms[static_cast<size_t>(CostTerm::energy)] +
+                                     terms[static_cast<size_t>(CostTerm::time)]
+                               : plan.cost;
     violated = violations(spec, plan.check, tolerance);
     if (!violated.any()) break;
   }

@@ -112,6 +112,18 @@ SwingSpec default_walk_spec(const Eigen::Vector3d& step, double apex);
 std::vector<Capsule> other_leg_capsules(const model::LegGeometry& geometry,
                                         const model::LegJoints& joints);
 
+// How the limits enter the problem.
+enum class Formulation {
+  // Eq. (obj_func): the limits are penalty integrals in the cost (the paper's method).
+  penalty,
+  // The reference: minimize the jerk integral + rho sum T subject to the same limits as
+  // sampled hard constraints c(x) <= 0 (normalized like the penalties, no sampling margins),
+  // with exact Jacobians, for constrained backends (Ipopt, NLopt SLSQP). plan_swing picks it
+  // when the chosen backend handles constraints.
+  constrained,
+};
+std::string_view to_string(Formulation formulation);
+
 enum class PlanStatus {
   converged,      // solver converged and every limit holds
   feasible,       // solver stopped early but every limit holds
@@ -141,7 +153,10 @@ struct SwingPlan {
   std::vector<double> durations;  // every MINCO piece
   double impact_time = 0.0;       // time at B
   double swing_time = 0.0;        // total duration
-  double cost = 0.0;              // J at the optimum
+  double cost = 0.0;              // J at the optimum (penalties included)
+  // int |jerk|^2 + rho sum T: the objective without penalties, comparable across formulations.
+  double objective = 0.0;
+  Formulation formulation = Formulation::penalty;
   PlanCheck check;
   solvers::Summary summary;  // of the last round; iterations, evaluations and time summed
   bool ok() const { return status == PlanStatus::converged || status == PlanStatus::feasible; }

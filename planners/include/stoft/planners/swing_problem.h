@@ -43,16 +43,6 @@ enum class CostTerm : std::uint8_t {
 inline constexpr int kCostTermCount = 8;
 std::string_view to_string(CostTerm term);
 
-// How the limits enter the problem.
-enum class Formulation {
-  // Eq. (obj_func): the limits are penalty integrals in the cost (the paper's method).
-  penalty,
-  // The reference: minimize the jerk integral + rho sum T subject to the same limits as
-  // sampled hard constraints c(x) <= 0 (normalized like the penalties, no sampling margins),
-  // with exact Jacobians, for constrained backends (Ipopt, NLopt SLSQP).
-  constrained,
-};
-
 class SwingProblem final : public solvers::SmoothProblem {
  public:
   // `spec` must be valid (SwingSpec::validate). The spec is copied.
