@@ -330,8 +330,10 @@ int run_dataset_kicks(const DatasetArgs& a) {
       refuse(a.seed.name(), "expected a non-negative integer, got '" + a.seed.value + "'");
     }
   }
-  const std::string text =
-      stoft::cli::kick_dataset_text(stoft::cli::generate_kick_dataset(count, seed));
+  nlohmann::json dataset;
+  std::string why;
+  if (!stoft::cli::generate_kick_dataset(count, seed, &dataset, &why)) refuse("dataset kicks", why);
+  const std::string text = stoft::cli::kick_dataset_text(dataset);
   std::ofstream out(a.out.value, std::ios::binary | std::ios::trunc);
   if (!out) refuse(a.out.name(), "cannot write '" + a.out.value + "': " + std::strerror(errno));
   out << text;

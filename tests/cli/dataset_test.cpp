@@ -2,6 +2,7 @@
 // sampling rules it promises (datasets/README.md).
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -31,13 +32,44 @@ TEST(KickDataset, CommittedFileIsWhatTheGeneratorWrites) {
   EXPECT_TRUE(generated == committed) << "regenerated set differs from " << kCommitted;
 }
 
+json generate(int count, std::uint64_t seed) {
+  json dataset;
+  std::string why;
+  EXPECT_TRUE(cli::generate_kick_dataset(count, seed, &dataset, &why)) << why;
+  return dataset;
+}
+
 TEST(KickDataset, SameSeedSameSetOtherSeedOtherSet) {
-  const json a = cli::generate_kick_dataset(20, 7);
-  EXPECT_EQ(a, cli::generate_kick_dataset(20, 7));
-  EXPECT_NE(a["problems"], cli::generate_kick_dataset(20, 8)["problems"]);
+  const json a = generate(20, 7);
+  EXPECT_EQ(a, generate(20, 7));
+  EXPECT_NE(a["problems"], generate(20, 8)["problems"]);
   // A longer set starts with the shorter one: each problem depends only on the draws before.
-  const json longer = cli::generate_kick_dataset(30, 7);
+  const json longer = generate(30, 7);
   for (int i = 0; i < 20; ++i) EXPECT_EQ(a["problems"][i], longer["problems"][i]);
+}
+
+TEST(KickRoom, TheBoundSeesTheStoppingDistance) {
+  planners::SwingSpec s = planners::default_kick_spec();
+  s.hip_center = Eigen::Vector3d::Zero();
+  s.workspace_radius = 10.0;
+  s.other_leg.clear();
+  s.floor_height = -1.0;
+  s.via = Eigen::Vector3d(0.0, 0.0, -0.5);
+  s.via_velocity = Eigen::Vector3d(0.0, 0.0, 3.0);  // straight up, k = 9 / 30 = 0.3 m
+  const cli::KickRoom up = cli::kick_room(s, 15.0);
+  // Along u = -z the foot came from 0.5 + 0.3 m below the hip; along +z it rises to 0.3 - 0.5.
+  EXPECT_NEAR(up.workspace, 10.0 - 0.8, 1e-9);
+  EXPECT_NEAR(up.floor, 0.5 - 0.3, 1e-12);
+  EXPECT_EQ(up.other_leg, std::numeric_limits<double>::infinity());
+
+  s.via_velocity = Eigen::Vector3d(0.0, 3.0, 0.0);  // sideways through b normal to d
+  s.other_leg = {{{0.0, 0.2, 0.0}, {0.0, 0.2, -0.7}, 0.05}};
+  s.foot_radius = 0.05;
+  const cli::KickRoom side = cli::kick_room(s, 15.0);
+  // b_e = 0.5 < 2k = 0.6: the worst direction tilts, reach = k + b_e^2 / (4k).
+  EXPECT_NEAR(side.workspace, 10.0 - (0.3 + 0.25 / 1.2), 1e-9);
+  EXPECT_NEAR(side.other_leg, 0.2 - 0.05 - 0.05 - 0.3, 1e-12);
+  EXPECT_NEAR(side.floor, 0.5, 1e-12);
 }
 
 TEST(KickDataset, ProblemsAreVariedValidKicks) {
@@ -53,6 +85,8 @@ TEST(KickDataset, ProblemsAreVariedValidKicks) {
   for (const auto& p : problems) {
     const auto& s = p.spec;
     ASSERT_TRUE(s.validate(&why)) << p.id << ": " << why;
+    EXPECT_GE(cli::kick_room(s, cli::kRoomAccelerationShare * s.limits.a_max).min(), 0.0)
+        << p.id;
     EXPECT_EQ(s.mode, planners::SwingMode::kick);
     EXPECT_EQ(s.other_leg.size(), base.other_leg.size()) << p.id;
     EXPECT_EQ(s.floor_height, base.floor_height) << p.id;
@@ -82,8 +116,10 @@ TEST(KickDataset, ProblemsAreVariedValidKicks) {
     elevated += elevation > 1.0 ? 1 : 0;
   }
   // Varied: the set spans most of each range rather than clustering.
+  // The top of the 0.5-4.5 m/s draw range is beyond what the default leg can do (README.md);
+  // the set still reaches the fastest kicks that have room.
   EXPECT_LT(min_speed, 1.0);
-  EXPECT_GT(max_speed, 4.0);
+  EXPECT_GT(max_speed, 3.5);
   EXPECT_LT(min_yaw, -60.0);
   EXPECT_GT(max_yaw, 60.0);
   EXPECT_GT(max_x - min_x, 0.1);
