@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench.h"
+#include "calibrate_command.h"
 #include "kick_dataset.h"
 #include "problem_io.h"
 #include "stoft/planners/stoft.h"
@@ -377,6 +378,8 @@ int run(int argc, char** argv) {
   add_flag(kicks, dataset_args.seed, "--seed", "Seed of std::mt19937_64 (default 1)");
   add_flag(kicks, dataset_args.out, "--out", "Output file (JSON)").option->required();
 
+  stoft::cli::CalibrateCommand calibrate(app);  // cli/calibrate_command.h
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -392,6 +395,7 @@ int run(int argc, char** argv) {
   }
   if (bench_plan->parsed()) return run_bench_plan(bench_args);
   if (kicks->parsed()) return run_dataset_kicks(dataset_args);
+  if (calibrate.parsed()) return calibrate.run(std::cout, std::cerr);
   return kExitBadInput;
 }
 

@@ -333,10 +333,11 @@ bool problem_from_json(const json& problem, SwingSpec* spec, std::string* why) {
     } else if (key == "foothold") {
       ok = r.foot_state(value, key, &s.end);
     } else if (key == "limits") {
+      auto& l = s.limits;
       ok = r.object(value, key, {"v_max", "a_max", "t_max"}) &&
-           (!value.contains("v_max") || r.number(value["v_max"], "limits.v_max", &s.limits.v_max)) &&
-           (!value.contains("a_max") || r.number(value["a_max"], "limits.a_max", &s.limits.a_max)) &&
-           (!value.contains("t_max") || r.number(value["t_max"], "limits.t_max", &s.limits.t_max));
+           (!value.contains("v_max") || r.number(value["v_max"], "limits.v_max", &l.v_max)) &&
+           (!value.contains("a_max") || r.number(value["a_max"], "limits.a_max", &l.a_max)) &&
+           (!value.contains("t_max") || r.number(value["t_max"], "limits.t_max", &l.t_max));
     } else if (key == "rho") {
       ok = r.number(value, key, &s.rho);
     } else if (key == "weights") {
