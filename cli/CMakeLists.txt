@@ -13,6 +13,8 @@ target_link_libraries(stoft_cli_lib
 stoft_target_defaults(stoft_cli_lib)
 
 add_executable(stoft main.cpp)
+# `stoft calibrate` (the ball model's Ceres fit), kept in its own file.
+target_sources(stoft PRIVATE calibrate_command.cpp)
 target_link_libraries(stoft PRIVATE stoft::cli CLI11::CLI11)
 # Lets `stoft bench plan` find datasets/ of the source tree from any working directory.
 target_compile_definitions(stoft PRIVATE STOFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -5,4 +5,9 @@ stoft_layer(planners
     src/penalty.cpp
     src/swing_problem.cpp
     src/stoft.cpp
-  DEPS stoft::model stoft::solvers Eigen3::Eigen)
+    src/ball.cpp
+    src/kick_log.cpp
+    src/calibration.cpp
+  DEPS stoft::model stoft::solvers Eigen3::Eigen
+  # Ceres fits the ball model offline (calibration.h); no public header includes it.
+  PRIVATE_DEPS Ceres::ceres)

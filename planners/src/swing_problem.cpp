@@ -14,15 +14,35 @@ size_t idx(CostTerm t) { return static_cast<size_t>(t); }
 
 // Rows of the natural basis and its derivatives at local time t.
 struct Basis {
-  Eigen::Matrix<double, 1, 6> p, v, a, j;
+  Eigen::Matrix<double, 1, 6> p, v, a, j, s;
   explicit Basis(double t) {
     const double t2 = t * t, t3 = t2 * t, t4 = t3 * t, t5 = t4 * t;
     p << 1.0, t, t2, t3, t4, t5;
     v << 0.0, 1.0, 2.0 * t, 3.0 * t2, 4.0 * t3, 5.0 * t4;
     a << 0.0, 0.0, 2.0, 6.0 * t, 12.0 * t2, 20.0 * t3;
     j << 0.0, 0.0, 0.0, 6.0, 24.0 * t, 60.0 * t2;
+    s << 0.0, 0.0, 0.0, 0.0, 24.0, 120.0 * t;
   }
 };
+
+// |x| + m with m = |y| h^2 / 8: the bound on |x(t)| near a sample that a peak of |x| between
+// samples h apart can reach, y being x's second derivative there. Returns the bound and its
+// partials (d/dx, d/dy, d/dh^2).
+struct PeakBound {
+  double value = 0.0;
+  Eigen::Vector3d dx = Eigen::Vector3d::Zero();
+  Eigen::Vector3d dy = Eigen::Vector3d::Zero();
+  double dstep2 = 0.0;
+};
+PeakBound peak_bound(const Eigen::Vector3d& x, const Eigen::Vector3d& y, double step2) {
+  PeakBound b;
+  const double nx = x.norm(), ny = y.norm();
+  b.value = nx + ny * step2 / 8.0;
+  if (nx > 0.0) b.dx = x / nx;
+  if (ny > 0.0) b.dy = (step2 / (8.0 * ny)) * y;
+  b.dstep2 = ny / 8.0;
+  return b;
+}
 
 // A duration guess for one segment: part of a rest-to-rest minimum-jerk move over the distance
 // (peak acceleration 5.77 d / T^2 at a_max) plus the speed change at a third of a_max. Fitted by
@@ -167,6 +187,8 @@ bool SwingProblem::sample_penalties(const Sample& x, const PieceSampling& piece,
   g->dp.setZero();
   g->dv.setZero();
   g->da.setZero();
+  g->dj.setZero();
+  g->ds.setZero();
   g->value = 0.0;
   g->dT_margin = 0.0;
   // Every test below starts with the cheap check that the limit holds, which it does at most
@@ -177,17 +199,31 @@ bool SwingProblem::sample_penalties(const Sample& x, const PieceSampling& piece,
     active = true;
   };
 
+  // Speed and acceleration peaks can fall between samples: the limits apply to the peak bound
+  // |v| + |jerk| h^2/8 and |a| + |snap| h^2/8 (see peak_bound), so they hold between samples.
   const double v2 = x.v.squaredNorm();
-  if (on(CostTerm::velocity) && v2 > lim.v_max * lim.v_max) {
-    const double inv = 1.0 / (lim.v_max * lim.v_max);
-    add(CostTerm::velocity, w.velocity * penalty_.value(v2 * inv - 1.0, &d));
-    g->dv += (w.velocity * d * 2.0 * inv) * x.v;
+  if (on(CostTerm::velocity)) {
+    const PeakBound b = peak_bound(x.v, x.j, piece.step2);
+    if (b.value > lim.v_max) {
+      const double inv = 1.0 / (lim.v_max * lim.v_max);
+      add(CostTerm::velocity, w.velocity * penalty_.value(b.value * b.value * inv - 1.0, &d));
+      const double slope = w.velocity * d * 2.0 * inv * b.value;
+      g->dv += slope * b.dx;
+      g->dj += slope * b.dy;
+      g->dT_margin += slope * b.dstep2 * 2.0 * piece.step2 / piece.T;
+    }
   }
-  const double a2 = x.a.squaredNorm();
-  if (on(CostTerm::acceleration) && a2 > lim.a_max * lim.a_max) {
-    const double inv = 1.0 / (lim.a_max * lim.a_max);
-    add(CostTerm::acceleration, w.acceleration * penalty_.value(a2 * inv - 1.0, &d));
-    g->da += (w.acceleration * d * 2.0 * inv) * x.a;
+  if (on(CostTerm::acceleration)) {
+    const PeakBound b = peak_bound(x.a, x.s, piece.step2);
+    if (b.value > lim.a_max) {
+      const double inv = 1.0 / (lim.a_max * lim.a_max);
+      add(CostTerm::acceleration,
+          w.acceleration * penalty_.value(b.value * b.value * inv - 1.0, &d));
+      const double slope = w.acceleration * d * 2.0 * inv * b.value;
+      g->da += slope * b.dx;
+      g->ds += slope * b.dy;
+      g->dT_margin += slope * b.dstep2 * 2.0 * piece.step2 / piece.T;
+    }
   }
   if (on(CostTerm::collision)) {
     // One penalty per capsule keeps the term smooth where two capsules are equally close. The
@@ -258,14 +294,21 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
       x.p = (basis.p * ci).transpose();
       x.v = (basis.v * ci).transpose();
       x.a = (basis.a * ci).transpose();
+      x.j = (basis.j * ci).transpose();
+      x.s = (basis.s * ci).transpose();
       if (!sample_penalties(x, piece, &g) || !want_gradient) continue;
       gci.noalias() += piece.weight * (basis.p.transpose() * g.dp.transpose() +
                                        basis.v.transpose() * g.dv.transpose() +
-                                       basis.a.transpose() * g.da.transpose());
-      // The sample sits at s T: moving T moves it along the trajectory, and the step grows.
-      const Eigen::Vector3d jerk = (basis.j * ci).transpose();
+                                       basis.a.transpose() * g.da.transpose() +
+                                       basis.j.transpose() * g.dj.transpose() +
+                                       basis.s.transpose() * g.ds.transpose());
+      // The sample sits at s T: moving T moves it along the trajectory (each derivative by the
+      // next one; crackle is 120 c5), and the step grows.
+      const Eigen::Vector3d crackle = 120.0 * ci.row(5).transpose();
       gTi += omega * g.value / kappa +
-             piece.weight * (s * (g.dp.dot(x.v) + g.dv.dot(x.a) + g.da.dot(jerk)) + g.dT_margin);
+             piece.weight * (s * (g.dp.dot(x.v) + g.dv.dot(x.a) + g.da.dot(x.j) +
+                                  g.dj.dot(x.s) + g.ds.dot(crackle)) +
+                             g.dT_margin);
     }
     if (want_gradient) {
       gc_.middleRows<6>(6 * i) += gci;

@@ -1,4 +1,7 @@
-add_executable(planners_test minco_test.cpp swing_problem_test.cpp stoft_test.cpp)
+add_executable(planners_test minco_test.cpp swing_problem_test.cpp stoft_test.cpp
+  ball_test.cpp calibration_test.cpp)
 target_link_libraries(planners_test PRIVATE stoft::planners GTest::gtest_main)
+# calibration_test reads the committed datasets/kick-logs-synthetic.csv (golden check).
+target_compile_definitions(planners_test PRIVATE STOFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 stoft_target_defaults(planners_test)
 gtest_discover_tests(planners_test)

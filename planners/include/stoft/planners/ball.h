@@ -6,11 +6,14 @@
 // Frames: a ground frame with z up and the ground at z = 0 (the world frame of DESIGN.md, or
 // the robot's heading frame). SI units.
 
+#include <numbers>
 #include <optional>
 #include <string>
 #include <string_view>
 
 #include <Eigen/Core>
+
+#include "stoft/planners/stoft.h"
 
 namespace stoft::planners {
 
@@ -22,6 +25,9 @@ struct BallParams {
   double gravity = 9.81;           // m/s^2
   // Shell inertia 2/3 m r^2 (NOTES.md); used by the sim, not by the point-mass prediction.
   double inertia() const { return 2.0 / 3.0 * mass * radius * radius; }
+  // False with the field named ("restitution: must be in [0, 1] (got 1.2)"). Accepted:
+  // radius, mass, gravity > 0; restitution in [0, 1]; rolling_deceleration >= 0 (0 = rolls
+  // forever).
   bool validate(std::string* why) const;
 };
 
@@ -33,6 +39,9 @@ struct BallState {
 
 // Prediction at time t after `s`: flight while above the ground, then rolling with constant
 // deceleration until rest (bounces are not modelled: a ground shot rolls from the start).
+// Details: the ball flies while its centre is above z = radius, or at it and rising; on
+// landing the vertical velocity is dropped (no bounce) and the horizontal velocity rolls on.
+// A centre below z = radius is taken as on the ground. t <= 0 returns `s`.
 BallState predict(const BallParams& ball, const BallState& s, double t);
 
 // The goal mouth: a vertical rectangle on the goal line, centred at `centre` (ground level),
@@ -45,25 +54,51 @@ struct Goal {
   double height = 0.6;
   double depth = 0.6;
 };
-// The goal at `distance` and `angle` (rad, from the heading, positive to the left).
+// The goal at `distance` and `angle` (rad, from the heading, positive to the left): its centre
+// at distance * (cos angle, sin angle, 0) from the frame's origin, facing the origin.
 Goal goal_at(double distance, double angle);
 
 enum class ShotType { ground, lofted };
+std::string_view to_string(ShotType type);
+
+// Where to aim in `goal` (a point of the goal mouth on the goal line): ground shot, the goal
+// centre at ground level; lofted shot, the centre at half the mouth's height, kept within
+// [radius, height - radius] so that the whole ball passes under the bar.
+Eigen::Vector3d aim_point(const BallParams& ball, const Goal& goal, ShotType type);
+
+// Suggested arrival_speed for shot_velocity: enough that the ball rolls on into the net
+// (0.5 m/s rolls 0.5 m at 0.25 m/s^2) rather than stopping on the line.
+inline constexpr double kDefaultArrivalSpeed = 0.5;
 
 // Ball velocity just after impact that sends a ball at `ball` (centre) through `target` (a
 // point of the goal mouth, ground level for a ground shot) arriving with speed at least
 // `arrival_speed`. Ground shot: horizontal, rolling; lofted: the given launch elevation (rad).
 // nullopt when no such velocity exists within `max_speed`.
+//
+// Ground shot: straight at the target (horizontally), the slowest launch that still arrives
+// with arrival_speed: v0 = sqrt(arrival_speed^2 + 2 d D) over the horizontal distance D
+// (target z is ignored). Lofted: launched at `elevation` in (0, pi/2) towards the target, the
+// one ballistic speed whose flight passes through the target point (its z is the ball
+// centre's height there); the concave flight from the ground to a target at z >= radius never
+// touches the ground before it. Refused (nullopt) also when the speed the lofted ball has at
+// the target is below arrival_speed, and for invalid input.
 std::optional<Eigen::Vector3d> shot_velocity(const BallParams& ball, const Eigen::Vector3d& ball_centre,
                                              const Eigen::Vector3d& target, ShotType type,
                                              double arrival_speed, double max_speed,
                                              double elevation = 0.0);
+// The same, with the reason of a refusal in *why (field named for invalid input).
+std::optional<Eigen::Vector3d> shot_velocity(const BallParams& ball, const Eigen::Vector3d& ball_centre,
+                                             const Eigen::Vector3d& target, ShotType type,
+                                             double arrival_speed, double max_speed,
+                                             double elevation, std::string* why);
 
 // Eq. (contact_vel): the foot velocity at impact v_des = (alpha v_in + v_out) / (1 + alpha).
 Eigen::Vector3d foot_velocity_for(const BallParams& ball, const Eigen::Vector3d& v_in,
                                   const Eigen::Vector3d& v_out);
 // The forward law: ball velocity after a foot at v_foot hits a ball at v_in (normal impact of
 // a much heavier foot): v_out = (1 + alpha) v_foot - alpha v_in.
+// The velocity relative to the foot reverses, scaled by alpha:
+// v_out - v_foot = -alpha (v_in - v_foot).
 Eigen::Vector3d ball_velocity_after(const BallParams& ball, const Eigen::Vector3d& v_in,
                                     const Eigen::Vector3d& v_foot);
 
@@ -76,15 +111,68 @@ struct KickChoice {
   Foot foot = Foot::right;
   KickStyle style = KickStyle::toe;
   std::string reason;  // why this foot and style
+  // False when the angle cannot be served (not finite, behind the robot: |angle| > 90 deg) or
+  // the params are invalid; foot and style then hold the choice for the nearest served angle
+  // (or the defaults) and the reason says why.
+  bool ok = true;
 };
+
+// What to do between left_foot_below and -toe_half_angle (-60..-30 deg), a band the paper
+// leaves open (it reports the right foot's kicks to the left and the left foot below -60).
+enum class OutwardKick {
+  // The right toe turned out: the target is on the kicking leg's own side, the inside of the
+  // right foot faces the wrong way, and the follow-through moves away from the standing leg.
+  right_toe,
+  // The left foot's inside, as below -60 deg: the mirror of the right foot's side kick.
+  left_inside,
+};
+std::string_view to_string(OutwardKick kick);
 
 // Angle thresholds of the strategy (rad). The paper: toe kick near the front, inside-foot kick
 // to the side, the left foot from -90 to -60 degrees (for a right-footed robot).
+//
+// Angle convention: the shot direction measured from the robot's heading, positive to the
+// left (counter-clockwise seen from above), in [-pi/2, pi/2]. For the right-footed robot:
+//   |angle| <= toe_half_angle                 right toe kick
+//   angle >  toe_half_angle                   right inside kick (its inside faces left)
+//   left_foot_below <= angle < -toe_half_angle  outward_kick (default: right toe turned out)
+//   angle <  left_foot_below                  left inside kick (its inside faces right)
 struct StrategyParams {
-  double toe_half_angle = 0.5236;         // |angle| <= 30 deg: toe kick
-  double left_foot_below = -1.0472;       // angle < -60 deg: left foot
+  double toe_half_angle = std::numbers::pi / 6.0;    // |angle| <= 30 deg: toe kick
+  double left_foot_below = -std::numbers::pi / 3.0;  // angle < -60 deg: left foot
+  OutwardKick outward_kick = OutwardKick::right_toe;
+  // False naming the field: toe_half_angle in (0, pi/2]; left_foot_below in
+  // [-pi/2, -toe_half_angle].
   bool validate(std::string* why) const;
 };
 KickChoice choose_kick(const StrategyParams& params, double shot_angle);
+
+// The STOFT kick spec for a shot: `base` with its kick point B and kick velocity replaced. B
+// (the planned point, the centre of the foot sphere of base.foot_radius) sits behind the ball
+// along the impact normal at ball.radius + foot_radius from the ball centre, so the foot
+// touches the ball when it passes B with velocity v_foot. The normal is the direction of
+// v_foot, which is the shot direction for a ball at rest (eq. contact_vel with v_in = 0); the
+// overload with v_in uses v_foot - v_in, the direction of the impulse the law implies.
+// Toe and inside kicks share this sphere model: for an inside kick the planned point is the
+// centre of the sphere fitted to the foot's medial side; the styles differ in the foot's yaw,
+// which this position planner does not plan.
+// Frame: the kicking leg's hip frame, for the ball and `base` alike (for a left-foot kick, the
+// left hip's frame and a spec for the left leg).
+//
+// Nothing is clamped: moving B or scaling v_foot would send the ball elsewhere without saying
+// so. Check the result with SwingSpec::validate, which names the failing field ("kick_pos:
+// ... is below the floor" for a lofted shot too steep for the foot sphere, "kick_vel: speed
+// ... exceeds limits.v_max"), or use the checked overload. A zero v_foot has no normal: B is
+// left at the ball centre and validate refuses the zero kick_vel.
+SwingSpec kick_spec_for_shot(const BallParams& ball, const Eigen::Vector3d& ball_in_hip_frame,
+                             const Eigen::Vector3d& v_foot, const SwingSpec& base);
+SwingSpec kick_spec_for_shot(const BallParams& ball, const Eigen::Vector3d& ball_in_hip_frame,
+                             const Eigen::Vector3d& v_foot, const Eigen::Vector3d& v_in,
+                             const SwingSpec& base);
+// Checked: false (and *spec untouched) when the ball params, the vectors or the resulting
+// spec are refused; *why names the field.
+bool kick_spec_for_shot(const BallParams& ball, const Eigen::Vector3d& ball_in_hip_frame,
+                        const Eigen::Vector3d& v_foot, const Eigen::Vector3d& v_in,
+                        const SwingSpec& base, SwingSpec* spec, std::string* why);
 
 }  // namespace stoft::planners

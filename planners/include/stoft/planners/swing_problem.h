@@ -91,7 +91,7 @@ class SwingProblem final : public solvers::SmoothProblem {
   void add_sampled_penalties(bool want_gradient);
   // One quadrature sample and the piece it belongs to.
   struct Sample {
-    Eigen::Vector3d p, v, a;
+    Eigen::Vector3d p, v, a, j, s;  // position to snap
   };
   struct PieceSampling {
     double T = 0.0;           // piece duration
@@ -100,10 +100,10 @@ class SwingProblem final : public solvers::SmoothProblem {
     double dmargin_dT = 0.0;
     double weight = 0.0;      // trapezoid weight times the step
   };
-  // The sample's penalty value and its partials (p, v, a; T through the margins).
+  // The sample's penalty value and its partials (p to snap; T through the margins).
   struct SampleGradient {
     double value = 0.0;
-    Eigen::Vector3d dp, dv, da;
+    Eigen::Vector3d dp, dv, da, dj, ds;
     double dT_margin = 0.0;
   };
   // Adds the sample's weighted penalties to term_values_; false when no penalty is active.

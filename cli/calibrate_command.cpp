@@ -1,0 +1,172 @@
+#include "calibrate_command.h"
+
+#include <CLI/CLI.hpp>
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "problem_io.h"
+#include "stoft/planners/calibration.h"
+#include "stoft/planners/kick_log.h"
+
+namespace stoft::cli {
+namespace {
+
+constexpr int kExitUnfitted = 1;
+constexpr int kExitBadInput = 2;
+
+// A refusal: one line for stderr, exit 2. Thrown inside run() only, caught there.
+struct Refusal {
+  std::string message;
+};
+
+bool given(CLI::Option* option) { return option != nullptr && option->count() > 0; }
+
+double number(CLI::Option* option, const std::string& text, double lo, double hi) {
+  double x = 0.0;
+  if (!parse_finite(text, &x)) {
+    throw Refusal{option->get_name() + ": expected a finite number, got '" + text + "'"};
+  }
+  if (x < lo || x > hi) {
+    std::ostringstream m;
+    m << option->get_name() << ": must be in [" << lo << ", " << hi << "], got " << text;
+    throw Refusal{m.str()};
+  }
+  return x;
+}
+
+template <typename Integer>
+Integer integer(CLI::Option* option, const std::string& text) {
+  Integer x{};
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, x);
+  if (ec != std::errc() || ptr != end || text.empty()) {
+    throw Refusal{option->get_name() + ": expected a non-negative integer, got '" + text + "'"};
+  }
+  return x;
+}
+
+void write_text(CLI::Option* option, const std::string& path, const std::string& text) {
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  if (!file) {
+    throw Refusal{option->get_name() + ": cannot write '" + path + "': " + std::strerror(errno)};
+  }
+  file << text;
+  file.close();
+  if (!file) throw Refusal{option->get_name() + ": cannot write '" + path + "'"};
+}
+
+std::string read_text(CLI::Option* option, const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) {
+    throw Refusal{option->get_name() + ": cannot read '" + path + "': " + std::strerror(errno)};
+  }
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+CalibrateCommand::CalibrateCommand(CLI::App& app) {
+  command_ = app.add_subcommand(
+      "calibrate",
+      "Fit the ball's restitution alpha and rolling deceleration to kick logs with Ceres and "
+      "print one JSON object (estimates, standard deviations, residuals); or, with --generate, "
+      "write synthetic kick logs from known parameters. Log format: datasets/README.md.");
+  auto add = [this](Flag& flag, const char* name, const char* type, const char* help) {
+    flag.option = command_->add_option(name, flag.value, help)->type_name(type);
+  };
+  add(data_, "--data", "FILE", "Kick-log CSV to fit");
+  add(out_, "--out", "FILE", "Also write the fit's JSON to this file (with --data)");
+  add(generate_, "--generate", "FILE",
+      "Write synthetic kick logs (CSV) to this file instead of fitting");
+  add(seed_, "--seed", "SEED", "With --generate: seed of std::mt19937_64 (default 1)");
+  add(alpha_, "--alpha", "A", "With --generate: true restitution, in [0, 1] (default 0.65)");
+  add(rolling_, "--rolling", "M/S^2", "With --generate: true rolling deceleration (default 0.25)");
+  add(noise_, "--noise", "N",
+      "With --generate: measurement noise, standard deviation in m/s and m (default 0.02)");
+  add(kicks_, "--kicks", "K", "With --generate: number of kicks (default 40)");
+  data_.option->excludes(generate_.option);
+}
+
+bool CalibrateCommand::parsed() const { return command_->parsed(); }
+
+int CalibrateCommand::run(std::ostream& out, std::ostream& err) const {
+  try {
+    if (!given(data_.option) && !given(generate_.option)) {
+      throw Refusal{"calibrate: give --data FILE (fit) or --generate FILE (synthetic logs)"};
+    }
+    if (given(generate_.option)) {
+      if (given(out_.option)) throw Refusal{"--out: only with --data"};
+      planners::SyntheticKickOptions o;
+      if (given(seed_.option)) o.seed = integer<std::uint64_t>(seed_.option, seed_.value);
+      if (given(alpha_.option)) o.restitution = number(alpha_.option, alpha_.value, 0.0, 1.0);
+      if (given(rolling_.option)) {
+        o.rolling_deceleration = number(rolling_.option, rolling_.value, 0.0, 100.0);
+      }
+      if (given(noise_.option)) o.noise = number(noise_.option, noise_.value, 0.0, 10.0);
+      if (given(kicks_.option)) {
+        o.kicks = integer<int>(kicks_.option, kicks_.value);
+        if (o.kicks < 1 || o.kicks > 1'000'000) {
+          throw Refusal{"--kicks: must be in [1, 1000000], got " + kicks_.value};
+        }
+      }
+      std::vector<planners::KickLog> logs;
+      std::string why;
+      if (!planners::synthetic_kick_logs(o, &logs, &why)) throw Refusal{"--generate: " + why};
+      write_text(generate_.option, generate_.value, planners::kick_logs_csv(logs));
+      return 0;
+    }
+
+    for (const Flag* f : {&seed_, &alpha_, &rolling_, &noise_, &kicks_}) {
+      if (given(f->option)) throw Refusal{f->option->get_name() + ": only with --generate"};
+    }
+    const std::string text = read_text(data_.option, data_.value);
+    std::vector<planners::KickLog> logs;
+    std::string why;
+    if (!planners::parse_kick_logs(text, &logs, &why)) {
+      throw Refusal{"--data '" + data_.value + "': " + why};
+    }
+    if (logs.empty()) throw Refusal{"--data '" + data_.value + "': holds no kicks"};
+
+    const planners::Calibration fit = planners::calibrate_ball(logs);
+    if (!fit.ok) {
+      err << "stoft: calibrate: " << fit.message << '\n';
+      return kExitUnfitted;
+    }
+    // In the order a reader looks for them, so not the sorted order of nlohmann::json.
+    nlohmann::ordered_json report;
+    report["alpha"] = fit.restitution;
+    report["alpha_std"] = fit.restitution_std;
+    report["rolling_deceleration"] = fit.rolling_deceleration;
+    report["rolling_std"] = fit.rolling_std;
+    report["residual_rms"] = fit.residual_rms;
+    report["kicks"] = fit.kicks;
+    report["samples"] = fit.samples;
+    report["rolling_kicks"] = fit.rolling_kicks;
+    report["impact_rms"] = fit.impact_rms;
+    report["rolling_rms"] = fit.rolling_rms;
+    report["final_cost"] = fit.final_cost;
+    report["iterations"] = fit.iterations;
+    report["data"] = data_.value;
+    report["units"] = "alpha 1; rolling m/s^2; impact_rms m/s; rolling_rms m; stds 1 sigma";
+    const std::string json = report.dump(2) + "\n";
+    if (given(out_.option)) write_text(out_.option, out_.value, json);
+    out << json;
+    return 0;
+  } catch (const Refusal& refusal) {
+    std::string line = refusal.message;
+    for (char& c : line) {
+      if (c == '\n' || c == '\r') c = ' ';
+    }
+    err << "stoft: " << line << '\n';
+    return kExitBadInput;
+  }
+}
+
+}  // namespace stoft::cli
