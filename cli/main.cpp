@@ -68,8 +68,9 @@ struct Flag {
   std::string name() const { return option->get_name(); }
 };
 
-Flag& add_flag(CLI::App* app, Flag& flag, const std::string& name, const std::string& help) {
-  flag.option = app->add_option(name, flag.value, help);
+Flag& add_flag(CLI::App* app, Flag& flag, const std::string& name, const std::string& type,
+               const std::string& help) {
+  flag.option = app->add_option(name, flag.value, help)->type_name(type);
   return flag;
 }
 
@@ -156,23 +157,25 @@ struct PlanArgs {
 };
 
 void add_plan_options(CLI::App* app, PlanArgs& a) {
-  add_flag(app, a.kick_pos, "--kick-pos",
+  add_flag(app, a.kick_pos, "--kick-pos", "X,Y,Z",
            "Kick point B (walk: the apex) X,Y,Z in the kicking leg's hip frame (m)");
-  add_flag(app, a.kick_vel, "--kick-vel", "Foot velocity at B, VX,VY,VZ (m/s; kick mode)");
-  add_flag(app, a.start_pos, "--start-pos", "Start foot position A, X,Y,Z (m)");
-  add_flag(app, a.foothold, "--foothold", "Foothold C after the swing, X,Y,Z (m)");
-  add_flag(app, a.solver, "--solver", "Solver backend (see `stoft solvers`; default lbfgs)");
-  add_flag(app, a.samples, "--samples",
+  add_flag(app, a.kick_vel, "--kick-vel", "VX,VY,VZ",
+           "Foot velocity at B, VX,VY,VZ (m/s; kick mode)");
+  add_flag(app, a.start_pos, "--start-pos", "X,Y,Z", "Start foot position A, X,Y,Z (m)");
+  add_flag(app, a.foothold, "--foothold", "X,Y,Z", "Foothold C after the swing, X,Y,Z (m)");
+  add_flag(app, a.solver, "--solver", "NAME",
+           "Solver backend (see `stoft solvers`; default lbfgs)");
+  add_flag(app, a.samples, "--samples", "N",
            "Add N trajectory states evenly spaced over the swing, both ends included (N >= 2)");
-  add_flag(app, a.problem, "--problem",
+  add_flag(app, a.problem, "--problem", "FILE",
            "Problem file (YAML or JSON; keys as in the output's \"problem\"); flags override it");
-  add_flag(app, a.v_max, "--v-max", "Foot speed limit (m/s)");
-  add_flag(app, a.a_max, "--a-max", "Foot acceleration limit (m/s^2)");
-  add_flag(app, a.t_max, "--t-max", "Bound on each segment duration (s)");
-  add_flag(app, a.rho, "--rho", "Time weight rho of the cost (per second of swing)");
-  add_flag(app, a.extra_waypoints, "--extra-waypoints",
+  add_flag(app, a.v_max, "--v-max", "M/S", "Foot speed limit (m/s)");
+  add_flag(app, a.a_max, "--a-max", "M/S^2", "Foot acceleration limit (m/s^2)");
+  add_flag(app, a.t_max, "--t-max", "S", "Bound on each segment duration (s)");
+  add_flag(app, a.rho, "--rho", "RHO", "Time weight rho of the cost (per second of swing)");
+  add_flag(app, a.extra_waypoints, "--extra-waypoints", "N",
            "Free waypoints inserted inside each of the two segments");
-  add_flag(app, a.mode, "--mode",
+  add_flag(app, a.mode, "--mode", "kick|walk",
            "kick (default: the paper's 3.5 m/s toe kick, ball 0.3 m ahead) or walk (default: a "
            "0.2 m forward step, 0.08 m apex)");
 }
@@ -362,11 +365,11 @@ int run(int argc, char** argv) {
   bench->require_subcommand(1);
   CLI::App* bench_plan = bench->add_subcommand(
       "plan", "Solve a problem set many times per solver; print timing percentiles as JSON");
-  add_flag(bench_plan, bench_args.solver, "--solver",
+  add_flag(bench_plan, bench_args.solver, "--solver", "NAME[,NAME...]",
            "Solver, or a comma list (e.g. lbfgs,nlopt) interleaved per problem; default lbfgs");
-  add_flag(bench_plan, bench_args.problems, "--problems",
+  add_flag(bench_plan, bench_args.problems, "--problems", "FILE",
            "Problem set (default: datasets/kicks-200.json of the source tree)");
-  add_flag(bench_plan, bench_args.repeats, "--repeats",
+  add_flag(bench_plan, bench_args.repeats, "--repeats", "N",
            "Solves per problem and solver (default: enough for 2000 solves per solver)");
 
   DatasetArgs dataset_args;
@@ -374,9 +377,9 @@ int run(int argc, char** argv) {
   dataset->require_subcommand(1);
   CLI::App* kicks = dataset->add_subcommand(
       "kicks", "Seeded set of varied kick problems (the generator of datasets/kicks-200.json)");
-  add_flag(kicks, dataset_args.count, "--count", "Number of problems (default 200)");
-  add_flag(kicks, dataset_args.seed, "--seed", "Seed of std::mt19937_64 (default 1)");
-  add_flag(kicks, dataset_args.out, "--out", "Output file (JSON)").option->required();
+  add_flag(kicks, dataset_args.count, "--count", "N", "Number of problems (default 200)");
+  add_flag(kicks, dataset_args.seed, "--seed", "SEED", "Seed of std::mt19937_64 (default 1)");
+  add_flag(kicks, dataset_args.out, "--out", "FILE", "Output file (JSON)").option->required();
 
   stoft::cli::CalibrateCommand calibrate(app);  // cli/calibrate_command.h
 
