@@ -1,7 +1,7 @@
 // `stoft`: the command line of the toolkit. The only place that parses command lines.
 //
-// Exit codes: 0 success; 1 the plan ran but is infeasible or failed (its JSON still printed);
-// 2 bad input (one line on stderr naming the field, nothing on stdout).
+// Exit codes: 0 success; 1 the plan ran but is infeasible or failed (its JSON still printed),
+// or an internal error; 2 bad input (one line on stderr naming the field, nothing on stdout).
 
 #include <unistd.h>
 
@@ -37,6 +37,10 @@ namespace {
 
 using stoft::planners::SwingMode;
 using stoft::planners::SwingSpec;
+
+// File names and reasons are echoed into the JSON; a byte sequence that is not UTF-8 must
+// not turn a finished run into an exception.
+constexpr auto kReplaceInvalidUtf8 = nlohmann::json::error_handler_t::replace;
 
 constexpr int kExitInfeasible = 1;
 constexpr int kExitBadInput = 2;
@@ -254,7 +258,8 @@ int run_plan(const PlanArgs& a) {
   if (plan.status == stoft::planners::PlanStatus::invalid_input) {
     throw BadInput{"invalid problem: " + in_user_terms(plan.reason)};
   }
-  std::cout << stoft::cli::plan_to_json(spec, options, plan, samples).dump(2) << '\n';
+  const auto report = stoft::cli::plan_to_json(spec, options, plan, samples);
+  std::cout << report.dump(2, ' ', false, kReplaceInvalidUtf8) << '\n';
   return plan.ok() ? 0 : kExitInfeasible;
 }
 
@@ -314,7 +319,7 @@ int run_bench_plan(const BenchArgs& a) {
   out["problems_file"] = path;
   out["repeats"] = repeats;
   out["timing"] = "wall time of one plan_swing call; percentiles nearest-rank over all solves";
-  std::cout << out.dump(2) << '\n';
+  std::cout << out.dump(2, ' ', false, kReplaceInvalidUtf8) << '\n';
   return 0;
 }
 
@@ -410,5 +415,8 @@ int main(int argc, char** argv) {
   } catch (const BadInput& e) {
     std::cerr << "stoft: " << one_line(e.message) << '\n';
     return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "stoft: internal error: " << one_line(e.what()) << '\n';
+    return kExitInfeasible;
   }
 }

@@ -507,6 +507,9 @@ json plan_to_json(const SwingSpec& spec, const solvers::Options& options,
   };
   if (samples >= 2) {
     json list = json::array();
+    // A plan that failed before producing a trajectory has no states to report; zeros from
+    // the empty trajectory would read as a real foot path.
+    if (plan.trajectory.piece_count() == 0) samples = 0;
     const double total = plan.swing_time;
     for (int k = 0; k < samples; ++k) {
       // The last sample sits exactly at swing_time rather than at a rounded k * dt.

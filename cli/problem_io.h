@@ -56,7 +56,8 @@ nlohmann::json problem_to_json(const planners::SwingSpec& spec);
 nlohmann::json solver_options_to_json(const solvers::Options& options);
 
 // The plan report of `stoft plan`. `samples` >= 2 adds that many trajectory states evenly
-// spaced over [0, swing_time], both ends included; 0 adds none.
+// spaced over [0, swing_time], both ends included (an empty list when the plan has no
+// trajectory); 0 adds none.
 nlohmann::json plan_to_json(const planners::SwingSpec& spec, const solvers::Options& options,
                             const planners::SwingPlan& plan, int samples);
 
