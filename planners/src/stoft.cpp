@@ -141,6 +141,10 @@ bool SwingSpec::validate(std::string* why) const {
     return fail(why, "penalty_rounds: must be in [1, 20] (got " + std::to_string(penalty_rounds) + ")");
   }
   if (penalty_growth < 1.0) return fail(why, "penalty_growth: must be >= 1");
+  if (max_extra_waypoints < 0 || max_extra_waypoints > 8) {
+    return fail(why, "max_extra_waypoints: must be in [0, 8] (got " +
+                         std::to_string(max_extra_waypoints) + ")");
+  }
   if (extra_waypoints < 0 || extra_waypoints > 8) {
     return fail(why, "extra_waypoints: must be in [0, 8] (got " +
                          std::to_string(extra_waypoints) + ")");
@@ -317,8 +321,6 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
     return plan;
   }
 
-  SwingSpec round_spec = spec;
-  Eigen::VectorXd x;
   int iterations = 0, evaluations = 0;
   double wall_time = 0.0;
   Violations violated;
@@ -330,37 +332,54 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
                                       : Formulation::penalty;
   plan.formulation = formulation;
   const int rounds = formulation == Formulation::constrained ? 1 : spec.penalty_rounds;
-  for (int round = 0; round < rounds; ++round) {
-    if (round > 0) grow_weights(round_spec.weights, violated, spec.penalty_growth);
-    SwingProblem problem(round_spec, formulation);
-    if (round == 0) x = problem.initial_point();
-    plan.summary = solvers::minimize(problem, options, x);
-    plan.penalty_rounds = round + 1;
-    iterations += plan.summary.iterations;
-    evaluations += plan.summary.evaluations;
-    wall_time += plan.summary.wall_time_s;
-    if (plan.summary.termination == solvers::Termination::invalid_input) {
-      plan.status = PlanStatus::invalid_input;
-      plan.reason = plan.summary.message;
-      return plan;
+  const int last_extra = std::max(spec.extra_waypoints, spec.max_extra_waypoints);
+
+  SwingSpec refined = spec;
+  Trajectory previous;
+  int previous_impact_piece = -1;
+  for (int extra = spec.extra_waypoints; extra <= last_extra; ++extra) {
+    refined.extra_waypoints = extra;
+    refined.weights = spec.weights;
+    Eigen::VectorXd x;
+    for (int round = 0; round < rounds; ++round) {
+      if (round > 0) grow_weights(refined.weights, violated, spec.penalty_growth);
+      SwingProblem problem(refined, formulation);
+      if (round == 0) {
+        x = previous_impact_piece < 0 ? problem.initial_point()
+                                      : problem.initial_point_from(previous, previous_impact_piece);
+      }
+      plan.summary = solvers::minimize(problem, options, x);
+      ++plan.penalty_rounds;
+      iterations += plan.summary.iterations;
+      evaluations += plan.summary.evaluations;
+      wall_time += plan.summary.wall_time_s;
+      if (plan.summary.termination == solvers::Termination::invalid_input) {
+        plan.status = PlanStatus::invalid_input;
+        plan.reason = plan.summary.message;
+        return plan;
+      }
+      if (!x.allFinite()) {
+        plan.status = PlanStatus::failed;
+        plan.reason = "solver returned a non-finite point: " + plan.summary.message;
+        return plan;
+      }
+      plan.trajectory = problem.trajectory(x);
+      plan.extra_waypoints = extra;
+      plan.check = check_trajectory(spec, plan.trajectory, problem.impact_piece());
+      plan.impact_time = plan.trajectory.piece_start(problem.impact_piece() + 1);
+      double cost = 0.0;
+      const bool evaluated = problem.evaluate(x.data(), &cost, nullptr);
+      plan.cost = (evaluated ? cost : plan.summary.final_cost) / problem.cost_scale();
+      const auto& terms = problem.term_values();
+      plan.objective = evaluated ? terms[static_cast<size_t>(CostTerm::energy)] +
+                                       terms[static_cast<size_t>(CostTerm::time)]
+                                 : plan.cost;
+      violated = violations(spec, plan.check, tolerance);
+      if (!violated.any()) break;
     }
-    if (!x.allFinite()) {
-      plan.status = PlanStatus::failed;
-      plan.reason = "solver returned a non-finite point: " + plan.summary.message;
-      return plan;
-    }
-    plan.trajectory = problem.trajectory(x);
-    plan.check = check_trajectory(spec, plan.trajectory, problem.impact_piece());
-    plan.impact_time = plan.trajectory.piece_start(problem.impact_piece() + 1);
-    double cost = 0.0;
-    const bool evaluated = problem.evaluate(x.data(), &cost, nullptr);
-    plan.cost = (evaluated ? cost : plan.summary.final_cost) / problem.cost_scale();
-    const auto& terms = problem.term_values();
-    plan.objective = evaluated ? terms[static_cast<size_t>(CostTerm::energy)] +
-                                     terms[static_cast<size_t>(CostTerm::time)]
-                               : plan.cost;
-    violated = violations(spec, plan.check, tolerance);
     if (!violated.any()) break;
+    previous = plan.trajectory;
+    previous_impact_piece = extra;  // B ends piece extra_waypoints (SwingProblem's layout)
   }
   plan.summary.iterations = iterations;
   plan.summary.evaluations = evaluations;
@@ -372,7 +391,9 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
   if (violated.any()) {
     plan.status = PlanStatus::infeasible;
     plan.reason = describe(spec, plan.check, violated) + " after " +
-                  std::to_string(plan.penalty_rounds) + " penalty rounds (solver: " + termination + ")";
+                  std::to_string(plan.penalty_rounds) + " solves, up to " +
+                  std::to_string(plan.extra_waypoints) + " extra waypoints (solver: " + termination +
+                  ")";
   } else if (plan.summary.termination == solvers::Termination::converged) {
     plan.status = PlanStatus::converged;
     plan.reason = "solver converged and every limit holds";

@@ -150,6 +150,23 @@ Eigen::VectorXd SwingProblem::initial_point() const {
   return x;
 }
 
+Eigen::VectorXd SwingProblem::initial_point_from(const Trajectory& previous, int impact_piece) const {
+  // Keep the previous plan's segment durations and strike; place the free waypoints on its path
+  // at evenly split times, so the finer problem starts where the coarser one ended.
+  Eigen::VectorXd x = initial_point();
+  const double t_impact = previous.piece_start(impact_piece + 1);
+  const double segment_time[2] = {t_impact, previous.total_duration() - t_impact};
+  for (int i = 0; i < pieces_; ++i) x(i) = tau_from_time(segment_time[i < per_segment_ ? 0 : 1] / per_segment_);
+  if (accel_offset_ >= 0) x.segment<3>(accel_offset_) = previous.at(t_impact).a / spec_.limits.a_max;
+  for (int k = 0; k < spec_.extra_waypoints; ++k) {
+    const double s = static_cast<double>(k + 1) / per_segment_;
+    x.segment<3>(free_offset_ + 3 * k) = previous.at(s * segment_time[0]).p;
+    x.segment<3>(free_offset_ + 3 * (spec_.extra_waypoints + k)) =
+        previous.at(t_impact + s * segment_time[1]).p;
+  }
+  return x;
+}
+
 void SwingProblem::decode(const double* x) {
   for (int i = 0; i < pieces_; ++i) {
     tau_(i) = x[i];

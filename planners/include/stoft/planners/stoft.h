@@ -93,10 +93,15 @@ struct SwingSpec {
   int extra_waypoints = 0;
   // Continuation on the penalty weights: when a solve ends with a limit violated, the weights of
   // the violated terms grow by penalty_growth and the solve resumes from where it stopped, up to
-  // penalty_rounds solves in all. An exact penalty holds a limit only once its weight exceeds the
-  // limit's multiplier, which varies with the kick; this finds it per problem.
-  int penalty_rounds = 4;
+  // penalty_rounds solves per waypoint count. An exact penalty holds a limit only once its weight
+  // exceeds the limit's multiplier, which varies with the kick; this finds it per problem. Two
+  // rounds, then a finer trajectory, was faster on kicks-200 than up to four rounds.
+  int penalty_rounds = 2;
   double penalty_growth = 10.0;
+  // When the plan still breaks a limit, add one free waypoint per segment and solve again from
+  // the coarser plan, up to this many in all. Fast lofted kicks near the edge of the workspace
+  // need the extra shape (the M = 2 family holds 89 % of kicks-200, one waypoint more 100 %).
+  int max_extra_waypoints = 1;
 
   // False with a reason naming the field (e.g. "via_velocity: speed 6 exceeds v_max 5").
   bool validate(std::string* why) const;
@@ -148,7 +153,8 @@ struct PlanCheck {
 struct SwingPlan {
   PlanStatus status = PlanStatus::failed;
   std::string reason;
-  int penalty_rounds = 0;         // solves run (continuation rounds)
+  int penalty_rounds = 0;         // solves run (continuation rounds, over all refinements)
+  int extra_waypoints = 0;        // free waypoints per segment of the returned plan
   Trajectory trajectory;
   std::vector<double> durations;  // every MINCO piece
   double impact_time = 0.0;       // time at B

@@ -50,6 +50,9 @@ class SwingProblem final : public solvers::SmoothProblem {
 
   int dimension() const override { return dimension_; }
   Eigen::VectorXd initial_point() const override;
+  // A starting point that reproduces the durations, strike and path of a plan of the same
+  // spec with fewer free waypoints (its B at the end of piece `impact_piece`).
+  Eigen::VectorXd initial_point_from(const Trajectory& previous, int impact_piece) const;
   // Value and gradient of cost_scale() * J (eq. obj_func); see the constructor for the scale.
   bool evaluate(const double* x, double* value, double* gradient) override;
   double cost_scale() const { return scale_; }
