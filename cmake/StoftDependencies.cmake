@@ -16,6 +16,15 @@ stoft_require_package(Ceres libceres-dev)
 stoft_require_package(CLI11 libcli11-dev)
 stoft_require_package(nlohmann_json nlohmann-json3-dev)
 stoft_require_package(yaml-cpp libyaml-cpp-dev)
+# MuJoCo's config names /usr/include/libqhull_r/ in its imported target: without libqhull-dev
+# find_package(mujoco) fails (NOTES.md).
+stoft_require_package(mujoco "libmujoco-dev libqhull-dev")
+# Headless rendering in sim/ (EGL with no surface, Mesa's llvmpipe on the CPU).
+find_package(OpenGL QUIET COMPONENTS EGL)
+if(NOT TARGET OpenGL::EGL)
+  message(FATAL_ERROR "stoft: EGL not found. Install the Debian packages "
+    "'libegl-dev libegl-mesa0 libgl1-mesa-dri' (or run `make deps`).")
+endif()
 
 find_package(PkgConfig QUIET)
 if(NOT PKG_CONFIG_FOUND)

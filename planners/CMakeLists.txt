@@ -5,6 +5,7 @@ stoft_layer(planners
     src/penalty.cpp
     src/swing_problem.cpp
     src/stoft.cpp
+    src/bezier.cpp
     src/ball.cpp
     src/kick_log.cpp
     src/calibration.cpp

@@ -1,0 +1,12 @@
+# sim/: the MuJoCo 2.2 floating-foot kick lab (scene, episodes, scoring, headless rendering)
+# and the sweep runner. No command-line parsing here (cli/ does it) and no printing.
+stoft_layer(sim
+  SOURCES
+    src/mujoco.cpp
+    src/random.cpp
+    src/scene.cpp
+    src/scoring.cpp
+    src/foot_kick.cpp
+    src/render.cpp
+  DEPS stoft::planners stoft::model mujoco::mujoco Eigen3::Eigen
+  PRIVATE_DEPS OpenGL::EGL)

@@ -1,0 +1,404 @@
+#include "stoft/sim/foot_kick.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "stoft/sim/random.h"
+#include "stoft/sim/scoring.h"
+
+namespace stoft::sim {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kHalfPi = 0.5 * std::numbers::pi;
+// How long after the planned swing ends the foot may still touch the ball (a ball pushed
+// away by the noise may meet the follow-through late); then the kick has missed.
+constexpr double kMissSlack = 0.5;
+
+bool fail(std::string* why, const std::string& message) {
+  if (why) *why = message;
+  return false;
+}
+
+bool positive(double x) { return std::isfinite(x) && x > 0.0; }
+
+// Mirror image y -> -y: the left foot is planned as the right foot's mirror.
+Eigen::Vector3d mirror(const Eigen::Vector3d& v, bool mirrored) {
+  return mirrored ? Eigen::Vector3d(v.x(), -v.y(), v.z()) : v;
+}
+
+// Lets the sim find its objects by name; all of them exist in foot_kick_mjcf's document.
+struct SceneIds {
+  int ball_qpos = -1, ball_dof = -1;
+  int foot_qpos[3] = {-1, -1, -1};
+  int foot_dof[3] = {-1, -1, -1};
+  int ball_geom = -1, toe_geom = -1, sole_geom = -1;
+};
+
+bool find_ids(const mjModel& m, SceneIds* ids, std::string* why) {
+  const int ball_joint = mj_name2id(&m, mjOBJ_JOINT, kBallBody);
+  if (ball_joint < 0) return fail(why, "scene: no ball joint");
+  ids->ball_qpos = m.jnt_qposadr[ball_joint];
+  ids->ball_dof = m.jnt_dofadr[ball_joint];
+  for (int i = 0; i < 3; ++i) {
+    const int j = mj_name2id(&m, mjOBJ_JOINT, kFootJoints[i]);
+    if (j < 0) return fail(why, std::string("scene: no joint ") + kFootJoints[i]);
+    ids->foot_qpos[i] = m.jnt_qposadr[j];
+    ids->foot_dof[i] = m.jnt_dofadr[j];
+  }
+  ids->ball_geom = mj_name2id(&m, mjOBJ_GEOM, kBallGeom);
+  ids->toe_geom = mj_name2id(&m, mjOBJ_GEOM, kToeGeom);
+  ids->sole_geom = mj_name2id(&m, mjOBJ_GEOM, kSoleGeom);
+  if (ids->ball_geom < 0 || ids->toe_geom < 0 || ids->sole_geom < 0) {
+    return fail(why, "scene: missing ball or foot geoms");
+  }
+  return true;
+}
+
+bool foot_touches_ball(const mjData& d, const SceneIds& ids) {
+  for (int i = 0; i < d.ncon; ++i) {
+    const mjContact& c = d.contact[i];
+    const int other = c.geom1 == ids.ball_geom ? c.geom2 : c.geom2 == ids.ball_geom ? c.geom1 : -1;
+    if ((other == ids.toe_geom || other == ids.sole_geom) && c.dist < 0.0) return true;
+  }
+  return false;
+}
+
+Eigen::Vector3d ball_position(const mjData& d, const SceneIds& ids) {
+  return Eigen::Vector3d(d.qpos[ids.ball_qpos], d.qpos[ids.ball_qpos + 1],
+                         d.qpos[ids.ball_qpos + 2]);
+}
+
+// A free joint's first three velocities are the body's linear velocity in the world frame.
+Eigen::Vector3d ball_velocity(const mjData& d, const SceneIds& ids) {
+  return Eigen::Vector3d(d.qvel[ids.ball_dof], d.qvel[ids.ball_dof + 1], d.qvel[ids.ball_dof + 2]);
+}
+
+Eigen::Vector3d foot_velocity(const mjData& d, const SceneIds& ids) {
+  return Eigen::Vector3d(d.qvel[ids.foot_dof[0]], d.qvel[ids.foot_dof[1]], d.qvel[ids.foot_dof[2]]);
+}
+
+double yaw_of(const Eigen::Vector3d& v) { return std::atan2(v.y(), v.x()); }
+
+}  // namespace
+
+std::string_view to_string(PlannerKind planner) {
+  return planner == PlannerKind::stoft ? "stoft" : "baseline";
+}
+
+std::optional<PlannerKind> planner_from_string(std::string_view name) {
+  for (const PlannerKind p : kPlanners) {
+    if (to_string(p) == name) return p;
+  }
+  return std::nullopt;
+}
+
+std::string_view to_string(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::scored: return "scored";
+    case Outcome::wide: return "wide";
+    case Outcome::over: return "over";
+    case Outcome::stopped: return "stopped";
+    case Outcome::timeout: return "timeout";
+    case Outcome::missed_ball: return "missed_ball";
+    case Outcome::not_kicked: return "not_kicked";
+    case Outcome::error: return "error";
+  }
+  return "unknown";
+}
+
+bool NoiseParams::validate(std::string* why) const {
+  if (!std::isfinite(ball_position_sigma) || ball_position_sigma < 0.0 ||
+      ball_position_sigma > 0.05) {
+    return fail(why, "noise.ball_position_sigma: must be in [0, 0.05] m");
+  }
+  if (!std::isfinite(restitution_spread) || restitution_spread < 0.0) {
+    return fail(why, "noise.restitution_spread: must be >= 0");
+  }
+  if (!std::isfinite(rolling_spread) || rolling_spread < 0.0 || rolling_spread >= 1.0) {
+    return fail(why, "noise.rolling_spread: must be in [0, 1)");
+  }
+  if (!std::isfinite(sliding_friction_lo) || !std::isfinite(sliding_friction_hi) ||
+      sliding_friction_lo < 0.0 || sliding_friction_hi < sliding_friction_lo) {
+    return fail(why, "noise.sliding_friction_lo/hi: must satisfy 0 <= lo <= hi");
+  }
+  return true;
+}
+
+bool KickPlacement::validate(std::string* why) const {
+  if (!std::isfinite(toe_kick_point_x) || !std::isfinite(inside_kick_point_x)) {
+    return fail(why, "placement: kick points must be finite");
+  }
+  return true;
+}
+
+bool FootKickConfig::validate(std::string* why) const {
+  if (!std::isfinite(angle) || std::abs(angle) > kHalfPi + 1e-12) {
+    return fail(why, "angle: must be within [-90, 90] deg");
+  }
+  if (!positive(distance) || distance > 50.0) return fail(why, "distance: must be in (0, 50] m");
+  std::string sub;
+  if (!ball.validate(&sub)) return fail(why, "ball." + sub);
+  if (!(ball.restitution > 0.0 && ball.restitution < 1.0)) {
+    return fail(why, "ball.restitution: must be in (0, 1) for the sim's contact");
+  }
+  if (!strategy.validate(&sub)) return fail(why, "strategy." + sub);
+  if (!noise.validate(why) || !placement.validate(why)) return false;
+  if (noise.enabled && (ball.restitution - noise.restitution_spread <= 0.0 ||
+                        ball.restitution + noise.restitution_spread >= 1.0)) {
+    return fail(why, "noise.restitution_spread: takes the restitution out of (0, 1)");
+  }
+  if (!solver.validate(&sub)) return fail(why, "solver." + sub);
+  if (!positive(arrival_speed)) return fail(why, "arrival_speed: must be > 0");
+  if (!positive(baseline_kick_speed)) return fail(why, "baseline_kick_speed: must be > 0");
+  if (!baseline.validate(&sub)) return fail(why, "baseline." + sub);
+  if (!positive(timestep) || timestep > 0.002) return fail(why, "timestep: must be in (0, 0.002] s");
+  if (!std::isfinite(settle_time) || settle_time < 0.0) return fail(why, "settle_time: must be >= 0");
+  if (!positive(timeout)) return fail(why, "timeout: must be > 0");
+  if (!positive(rest_speed)) return fail(why, "rest_speed: must be > 0");
+  return true;
+}
+
+bool prepare_foot_kick(const FootKickConfig& config, FootKickSetup* setup, FootKickResult* result,
+                       std::string* why) {
+  FootKickResult& r = *result;
+  r.angle = config.angle;
+  r.distance = config.distance;
+  r.planner = config.planner;
+  r.seed = config.seed;
+  if (!config.validate(why)) return false;
+
+  // The noise, drawn in a fixed order so a seed always means the same episode.
+  const planners::BallParams& nominal = config.ball;
+  r.restitution = nominal.restitution;
+  r.rolling_deceleration = nominal.rolling_deceleration;
+  r.sliding_friction = config.contact.ground_sliding_friction;
+  r.ball_offset.setZero();
+  if (config.noise.enabled) {
+    Rng rng(config.seed);
+    const NoiseParams& n = config.noise;
+    r.ball_offset.x() = truncated_normal(rng, 0.0, n.ball_position_sigma, 3.0);
+    r.ball_offset.y() = truncated_normal(rng, 0.0, n.ball_position_sigma, 3.0);
+    r.restitution = uniform(rng, nominal.restitution - n.restitution_spread,
+                            nominal.restitution + n.restitution_spread);
+    r.rolling_deceleration =
+        nominal.rolling_deceleration * uniform(rng, 1.0 - n.rolling_spread, 1.0 + n.rolling_spread);
+    r.sliding_friction = uniform(rng, n.sliding_friction_lo, n.sliding_friction_hi);
+  }
+
+  const model::LegGeometry leg;
+  const planners::Goal goal = planners::goal_at(config.distance, config.angle);
+  const Eigen::Vector3d ball_centre(0.0, 0.0, nominal.radius);
+  const planners::SwingSpec base = planners::default_kick_spec();
+  const double contact_distance = nominal.radius + base.foot_radius;
+  const double kick_height = nominal.radius - leg.nominal_hip_height;  // ball centre, hip frame
+
+  planners::SwingSpec& spec = setup->spec;
+  planners::SwingPlan& plan = setup->plan;
+  Eigen::Vector3d v_foot_world;  // planned foot velocity at impact
+  Eigen::Vector3d ball_in_hip;   // planning frame
+  StrikeSurface strike = StrikeSurface::toe;
+  setup->mirrored = false;
+
+  if (config.planner == PlannerKind::stoft) {
+    setup->choice = planners::choose_kick(config.strategy, config.angle);
+    if (!setup->choice.ok) return fail(why, "angle: " + setup->choice.reason);
+    const Eigen::Vector3d aim = planners::aim_point(nominal, goal, planners::ShotType::ground);
+    std::string shot_why;
+    const auto v_out = planners::shot_velocity(
+        nominal, ball_centre, aim, planners::ShotType::ground, config.arrival_speed,
+        (1.0 + nominal.restitution) * base.limits.v_max, 0.0, &shot_why);
+    if (!v_out) return fail(why, "shot: " + shot_why);
+    v_foot_world = planners::foot_velocity_for(nominal, Eigen::Vector3d::Zero(), *v_out);
+    setup->mirrored = setup->choice.foot == planners::Foot::left;
+    const bool toe = setup->choice.style == planners::KickStyle::toe;
+    strike = toe ? StrikeSurface::toe
+                 : (setup->mirrored ? StrikeSurface::inside_left : StrikeSurface::inside_right);
+    const Eigen::Vector3d u = mirror(v_foot_world.normalized(), setup->mirrored);
+    const double kick_x = toe ? config.placement.toe_kick_point_x : config.placement.inside_kick_point_x;
+    ball_in_hip = Eigen::Vector3d(kick_x, 0.0, kick_height) + contact_distance * u;
+  } else {
+    setup->choice = planners::KickChoice{planners::Foot::right, planners::KickStyle::toe,
+                                         "baseline: a straight forward kick with the right toe "
+                                         "(no redirection)",
+                                         true};
+    v_foot_world = Eigen::Vector3d(config.baseline_kick_speed, 0.0, 0.0);
+    ball_in_hip = Eigen::Vector3d(config.placement.toe_kick_point_x + contact_distance, 0.0, kick_height);
+  }
+  r.foot = setup->choice.foot;
+  r.style = setup->choice.style;
+  r.strategy_reason = setup->choice.reason;
+
+  std::string spec_why;
+  const bool spec_ok = planners::kick_spec_for_shot(
+      nominal, ball_in_hip, mirror(v_foot_world, setup->mirrored), Eigen::Vector3d::Zero(), base,
+      &spec, &spec_why);
+  if (!spec_ok) {
+    plan = planners::SwingPlan{};
+    plan.status = planners::PlanStatus::invalid_input;
+    plan.reason = spec_why;
+  } else if (config.planner == PlannerKind::stoft) {
+    plan = planners::plan_swing(spec, config.solver);
+  } else {
+    plan = planners::plan_bezier_kick(spec, config.baseline);
+  }
+  r.plan_status = plan.status;
+  r.plan_reason = plan.reason;
+  r.planned_impact_speed = spec_ok ? spec.via_velocity.norm() : v_foot_world.norm();
+  r.planned_impact_time = plan.impact_time;
+  r.swing_time = plan.swing_time;
+  setup->shot_direction = Eigen::Vector3d(v_foot_world.x(), v_foot_world.y(), 0.0).normalized();
+  setup->planned_ball_velocity =
+      planners::ball_velocity_after(nominal, Eigen::Vector3d::Zero(), v_foot_world);
+  r.predicted_ball_speed = setup->planned_ball_velocity.norm();
+
+  SceneSpec& scene = setup->scene;
+  scene = SceneSpec{};
+  scene.ball = nominal;
+  scene.ball.restitution = r.restitution;
+  scene.ball.rolling_deceleration = r.rolling_deceleration;
+  scene.contact = config.contact;
+  scene.contact.ground_sliding_friction = r.sliding_friction;
+  scene.ball_centre = ball_centre + r.ball_offset;
+  scene.goal = goal;
+  scene.leg = leg;
+  scene.foot_radius = base.foot_radius;
+  scene.hip = ball_centre - mirror(ball_in_hip, setup->mirrored);
+  scene.foot_start = mirror(spec_ok ? spec.start.p : base.start.p, setup->mirrored);
+  scene.strike = strike;
+  const double shot_yaw = yaw_of(setup->shot_direction);
+  scene.foot_yaw = strike == StrikeSurface::toe           ? shot_yaw
+                   : strike == StrikeSurface::inside_right ? shot_yaw - kHalfPi
+                                                           : shot_yaw + kHalfPi;
+  scene.timestep = config.timestep;
+  scene.textured = config.textured;
+  return scene.validate(why);
+}
+
+FootKickResult run_foot_kick(const FootKickConfig& config, MjcfCompiler& compiler,
+                             EpisodeObserver* observer) {
+  FootKickResult r;
+  r.measured_impact_speed = kNaN;
+  r.measured_impact_time = kNaN;
+  r.ball_speed_after = kNaN;
+  r.ball_direction_error = kNaN;
+  FootKickSetup setup;
+  std::string why;
+  if (!prepare_foot_kick(config, &setup, &r, &why)) {
+    r.outcome = Outcome::error;
+    r.error = why;
+    return r;
+  }
+  if (!setup.plan.ok()) {
+    r.outcome = Outcome::not_kicked;
+    return r;
+  }
+
+  ModelPtr model = compiler.compile(foot_kick_mjcf(setup.scene), &why);
+  if (!model) {
+    r.outcome = Outcome::error;
+    r.error = why;
+    return r;
+  }
+  DataPtr data = make_data(*model);
+  SceneIds ids;
+  if (!data || !find_ids(*model, &ids, &why)) {
+    r.outcome = Outcome::error;
+    r.error = data ? why : "cannot allocate mjData";
+    return r;
+  }
+  const mjModel& m = *model;
+  mjData& d = *data;
+  const planners::Trajectory& trajectory = setup.plan.trajectory;
+  const double swing_time = setup.plan.swing_time;
+  const planners::Goal& goal = setup.scene.goal;
+
+  // Prescribed motion: the foot's joints take the planned state before every step (the
+  // hip-frame trajectory, mirrored for the left foot), at rest once the swing is over.
+  auto drive_foot = [&](double t) {
+    const planners::TrajectoryPoint s = trajectory.at(std::clamp(t, 0.0, swing_time));
+    const Eigen::Vector3d p = mirror(s.p, setup.mirrored);
+    const Eigen::Vector3d v = t < swing_time ? mirror(s.v, setup.mirrored) : Eigen::Vector3d::Zero();
+    for (int i = 0; i < 3; ++i) {
+      d.qpos[ids.foot_qpos[i]] = p[i];
+      d.qvel[ids.foot_dof[i]] = v[i];
+    }
+  };
+  auto notify = [&](double t, bool contact) {
+    if (!observer) return;
+    EpisodeSample s;
+    s.t = t;
+    for (int i = 0; i < 3; ++i) s.foot[i] = setup.scene.hip[i] + d.qpos[ids.foot_qpos[i]];
+    s.foot_velocity = foot_velocity(d, ids);
+    s.ball = ball_position(d, ids);
+    s.ball_velocity = ball_velocity(d, ids);
+    s.foot_contact = contact;
+    observer->step(m, d, s);
+  };
+
+  const double dt = m.opt.timestep;
+  const long settle_steps = std::lround(config.settle_time / dt);
+  for (long k = 0; k < settle_steps; ++k) {
+    drive_foot(0.0);
+    mj_step(&m, &d);
+    notify(static_cast<double>(k + 1 - settle_steps) * dt, false);
+  }
+
+  bool touched = false, released = false;
+  r.outcome = Outcome::timeout;
+  const long max_steps = std::lround(config.timeout / dt);
+  long k = 0;
+  for (; k < max_steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    drive_foot(t);
+    const Eigen::Vector3d before = ball_position(d, ids);
+    mj_step(&m, &d);
+    const double t_after = t + dt;
+    const bool contact = foot_touches_ball(d, ids);
+    const Eigen::Vector3d after = ball_position(d, ids);
+    const Eigen::Vector3d v_ball = ball_velocity(d, ids);
+    notify(t_after, contact);
+
+    if (contact && !touched) {
+      touched = true;
+      r.measured_impact_speed = foot_velocity(d, ids).norm();
+      r.measured_impact_time = t_after;
+    }
+    if (touched && !contact && !released) {
+      released = true;
+      r.ball_speed_after = v_ball.norm();
+      const Eigen::Vector3d& u = setup.shot_direction;
+      r.ball_direction_error = std::atan2(u.x() * v_ball.y() - u.y() * v_ball.x(),
+                                          u.x() * v_ball.x() + u.y() * v_ball.y());
+    }
+    if (const auto crossing = goal_crossing(goal, before, after)) {
+      r.crossing_y = crossing->y;
+      r.crossing_z = crossing->z;
+      r.scored = crossing->scored;
+      r.outcome = crossing->scored ? Outcome::scored
+                  : std::abs(crossing->y) >= 0.5 * goal.width ? Outcome::wide
+                                                              : Outcome::over;
+      ++k;
+      break;
+    }
+    if (!touched && t_after > swing_time + kMissSlack) {
+      r.outcome = Outcome::missed_ball;
+      ++k;
+      break;
+    }
+    if (released && v_ball.norm() < config.rest_speed) {
+      r.outcome = Outcome::stopped;
+      ++k;
+      break;
+    }
+  }
+  r.sim_time = static_cast<double>(k) * dt;
+  if (observer) observer->finish(m, d);
+  for (int i = 0; i < mjNWARNING; ++i) r.warnings += d.warning[i].number;
+  return r;
+}
+
+}  // namespace stoft::sim

@@ -1,0 +1,227 @@
+#include "stoft/sim/scene.h"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+namespace stoft::sim {
+namespace {
+
+bool fail(std::string* why, const std::string& message) {
+  if (why) *why = message;
+  return false;
+}
+
+// Shortest round-trip text of a double, so the MJCF reproduces the spec bit for bit.
+std::string num(double x) {
+  std::ostringstream s;
+  s.precision(17);
+  s << x;
+  return s.str();
+}
+
+std::string vec(const Eigen::Vector3d& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
+
+// Sole box centre relative to the strike sphere centre, in the sole's own frame (x from heel
+// to toe, y to the foot's left).
+Eigen::Vector3d sole_offset(const SceneSpec& s) {
+  const double length = s.leg.toe_length + s.leg.heel_length;
+  switch (s.strike) {
+    case StrikeSurface::toe:
+      // The sphere caps the toe: the sole reaches back from its centre.
+      return Eigen::Vector3d(-0.5 * length, 0.0, 0.0);
+    case StrikeSurface::inside_right:
+    case StrikeSurface::inside_left: {
+      // The sphere sits on the inner edge just ahead of the ankle (the instep's arch); the
+      // sole lies on the outer side of it, its inner face through the sphere's centre.
+      const double side = s.strike == StrikeSurface::inside_right ? -1.0 : 1.0;
+      const double along = 0.5 * length - s.leg.heel_length - 0.25 * s.leg.toe_length;
+      return Eigen::Vector3d(along, side * 0.5 * s.sole_width, 0.0);
+    }
+  }
+  return Eigen::Vector3d::Zero();
+}
+
+}  // namespace
+
+double contact_damping(double stiffness, double restitution) {
+  const double l = std::log(restitution);
+  const double z = -l / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);
+  return 2.0 * z * std::sqrt(stiffness);
+}
+
+double rolling_friction(const planners::BallParams& b) {
+  const double r = b.radius;
+  return b.rolling_deceleration * r * (1.0 + b.inertia() / (b.mass * r * r)) / b.gravity;
+}
+
+bool SceneSpec::validate(std::string* why) const {
+  std::string ball_why;
+  if (!ball.validate(&ball_why)) return fail(why, "ball." + ball_why);
+  struct Field {
+    const char* name;
+    double value;
+    bool strictly_positive;
+  };
+  const Field fields[] = {
+      {"contact.stiffness", contact.stiffness, true},
+      {"contact.ground_sliding_friction", contact.ground_sliding_friction, false},
+      {"contact.ground_torsional_friction", contact.ground_torsional_friction, false},
+      {"contact.foot_friction", contact.foot_friction, false},
+      {"goal.width", goal.width, true},
+      {"goal.height", goal.height, true},
+      {"goal.depth", goal.depth, true},
+      {"post_radius", post_radius, true},
+      {"foot_radius", foot_radius, true},
+      {"sole_width", sole_width, true},
+      {"sole_thickness", sole_thickness, true},
+      {"foot_mass", foot_mass, true},
+      {"timestep", timestep, true},
+  };
+  for (const auto& f : fields) {
+    if (!std::isfinite(f.value) || (f.strictly_positive ? f.value <= 0.0 : f.value < 0.0)) {
+      return fail(why, std::string(f.name) + (f.strictly_positive ? ": must be finite and > 0"
+                                                                  : ": must be finite and >= 0"));
+    }
+  }
+  if (!(contact.post_restitution > 0.0 && contact.post_restitution < 1.0)) {
+    return fail(why, "contact.post_restitution: must be in (0, 1)");
+  }
+  if (!ball_centre.allFinite() || !hip.allFinite() || !foot_start.allFinite() ||
+      !goal.centre.allFinite() || !std::isfinite(foot_yaw)) {
+    return fail(why, "ball_centre, hip, foot_start, goal.centre, foot_yaw: must be finite");
+  }
+  if (std::abs(goal.normal.z()) > 1e-9 || std::abs(goal.normal.norm() - 1.0) > 1e-9) {
+    return fail(why, "goal.normal: must be a horizontal unit vector");
+  }
+  if (timestep > 0.002) return fail(why, "timestep: must be <= 0.002 s (the impact needs it)");
+  if (image_width < 16 || image_height < 16 || image_width > 8192 || image_height > 8192) {
+    return fail(why, "image_width, image_height: must be in [16, 8192]");
+  }
+  return true;
+}
+
+std::string foot_kick_mjcf(const SceneSpec& s) {
+  const double r = s.ball.radius;
+  const double inertia = s.ball.inertia();
+  const double k = s.contact.stiffness;
+  const std::string ball_solref =
+      num(-k) + " " + num(-contact_damping(k, s.ball.restitution));
+  const std::string post_solref =
+      num(-k) + " " + num(-contact_damping(k, s.contact.post_restitution));
+  const double mu = s.contact.ground_sliding_friction;
+  const double roll = rolling_friction(s.ball);
+
+  // The goal's own frame: x into the goal (away from the field), y along the goal line.
+  const double goal_yaw = std::atan2(-s.goal.normal.y(), -s.goal.normal.x());
+  const double hw = 0.5 * s.goal.width;
+  const double pr = s.post_radius;
+  const double h = s.goal.height;
+  const double depth = s.goal.depth;
+
+  const double c = std::cos(s.foot_yaw), sn = std::sin(s.foot_yaw);
+  const Eigen::Vector3d local = sole_offset(s);
+  const Eigen::Vector3d sole_pos(c * local.x() - sn * local.y(), sn * local.x() + c * local.y(),
+                                 local.z());
+  const Eigen::Vector3d sole_half(0.5 * (s.leg.toe_length + s.leg.heel_length),
+                                  0.5 * s.sole_width, 0.5 * s.sole_thickness);
+
+  std::ostringstream x;
+  x << "<mujoco model=\"stoft foot-kick\">\n"
+    << "  <compiler angle=\"radian\" autolimits=\"true\"/>\n"
+    << "  <option timestep=\"" << num(s.timestep) << "\" gravity=\"0 0 " << num(-s.ball.gravity)
+    << "\" cone=\"elliptic\"/>\n"
+    << "  <visual>\n"
+    << "    <global offwidth=\"" << s.image_width << "\" offheight=\"" << s.image_height
+    << "\"/>\n"
+    << "    <quality shadowsize=\"2048\"/>\n"
+    << "  </visual>\n";
+  if (s.textured) {
+    x << "  <asset>\n"
+      << "    <texture name=\"sky\" type=\"skybox\" builtin=\"gradient\" rgb1=\"0.55 0.7 0.9\" "
+         "rgb2=\"0.1 0.15 0.25\" width=\"256\" height=\"256\"/>\n"
+      << "    <texture name=\"grass\" type=\"2d\" builtin=\"checker\" rgb1=\"0.2 0.45 0.2\" "
+         "rgb2=\"0.17 0.4 0.17\" width=\"256\" height=\"256\"/>\n"
+      << "    <material name=\"grass\" texture=\"grass\" texrepeat=\"8 8\"/>\n"
+      << "    <texture name=\"ball\" type=\"cube\" builtin=\"checker\" rgb1=\"0.95 0.95 0.95\" "
+         "rgb2=\"0.1 0.1 0.1\" width=\"64\" height=\"64\"/>\n"
+      << "    <material name=\"ball\" texture=\"ball\"/>\n"
+      << "  </asset>\n";
+  } else {
+    x << "  <asset>\n"
+      << "    <material name=\"grass\" rgba=\"0.2 0.45 0.2 1\"/>\n"
+      << "    <material name=\"ball\" rgba=\"0.95 0.95 0.95 1\"/>\n"
+      << "  </asset>\n";
+  }
+  x << "  <worldbody>\n"
+    << "    <light directional=\"true\" pos=\"0 0 5\" dir=\"0.3 0.2 -1\" castshadow=\"true\"/>\n"
+    // Every geom has contype = conaffinity = 0: the contacts are exactly the <pair>s below.
+    << "    <geom name=\"" << kGroundGeom << "\" type=\"plane\" size=\"12 12 0.1\" "
+       "material=\"grass\" contype=\"0\" conaffinity=\"0\"/>\n"
+    << "    <body name=\"" << kBallBody << "\" pos=\"" << vec(s.ball_centre) << "\">\n"
+    << "      <joint name=\"ball\" type=\"free\"/>\n"
+    << "      <inertial pos=\"0 0 0\" mass=\"" << num(s.ball.mass) << "\" diaginertia=\""
+    << num(inertia) << " " << num(inertia) << " " << num(inertia) << "\"/>\n"
+    << "      <geom name=\"" << kBallGeom << "\" type=\"sphere\" size=\"" << num(r)
+    << "\" material=\"ball\" contype=\"0\" conaffinity=\"0\"/>\n"
+    << "    </body>\n"
+    << "    <body name=\"goal\" pos=\"" << vec(s.goal.centre) << "\" euler=\"0 0 "
+    << num(goal_yaw) << "\">\n"
+    << "      <geom name=\"post_left\" type=\"cylinder\" fromto=\"0 " << num(hw + pr) << " 0 0 "
+    << num(hw + pr) << " " << num(h + 2 * pr) << "\" size=\"" << num(pr)
+    << "\" rgba=\"1 1 1 1\" contype=\"0\" conaffinity=\"0\"/>\n"
+    << "      <geom name=\"post_right\" type=\"cylinder\" fromto=\"0 " << num(-hw - pr)
+    << " 0 0 " << num(-hw - pr) << " " << num(h + 2 * pr) << "\" size=\"" << num(pr)
+    << "\" rgba=\"1 1 1 1\" contype=\"0\" conaffinity=\"0\"/>\n"
+    << "      <geom name=\"bar\" type=\"cylinder\" fromto=\"0 " << num(-hw - 2 * pr) << " "
+    << num(h + pr) << " 0 " << num(hw + 2 * pr) << " " << num(h + pr) << "\" size=\""
+    << num(pr) << "\" rgba=\"1 1 1 1\" contype=\"0\" conaffinity=\"0\"/>\n";
+  // The net: drawn, not simulated (the episode ends when the ball crosses the goal line).
+  const struct {
+    Eigen::Vector3d pos, half;
+  } net[] = {
+      {{depth, 0.0, 0.5 * h}, {0.004, hw, 0.5 * h}},
+      {{0.5 * depth, hw, 0.5 * h}, {0.5 * depth, 0.004, 0.5 * h}},
+      {{0.5 * depth, -hw, 0.5 * h}, {0.5 * depth, 0.004, 0.5 * h}},
+      {{0.5 * depth, 0.0, h}, {0.5 * depth, hw, 0.004}},
+  };
+  for (const auto& n : net) {
+    x << "      <geom type=\"box\" pos=\"" << vec(n.pos) << "\" size=\"" << vec(n.half)
+      << "\" rgba=\"0.9 0.9 0.9 0.35\" contype=\"0\" conaffinity=\"0\"/>\n";
+  }
+  x << "    </body>\n"
+    << "    <body name=\"" << kFootBody << "\" pos=\"" << vec(s.hip) << "\">\n"
+    << "      <joint name=\"" << kFootJoints[0] << "\" type=\"slide\" axis=\"1 0 0\"/>\n"
+    << "      <joint name=\"" << kFootJoints[1] << "\" type=\"slide\" axis=\"0 1 0\"/>\n"
+    << "      <joint name=\"" << kFootJoints[2] << "\" type=\"slide\" axis=\"0 0 1\"/>\n"
+    << "      <inertial pos=\"0 0 0\" mass=\"" << num(s.foot_mass) << "\" diaginertia=\"1 1 1\"/>\n"
+    << "      <geom name=\"" << kToeGeom << "\" type=\"sphere\" size=\"" << num(s.foot_radius)
+    << "\" rgba=\"0.85 0.3 0.2 1\" contype=\"0\" conaffinity=\"0\"/>\n"
+    << "      <geom name=\"" << kSoleGeom << "\" type=\"box\" pos=\"" << vec(sole_pos)
+    << "\" euler=\"0 0 " << num(s.foot_yaw) << "\" size=\"" << vec(sole_half)
+    << "\" rgba=\"0.2 0.2 0.25 1\" contype=\"0\" conaffinity=\"0\"/>\n"
+    << "    </body>\n"
+    << "  </worldbody>\n"
+    << "  <contact>\n"
+    // Ball on grass: sliding, torsional and rolling friction (condim 6; NOTES.md: condim 3
+    // never slows a rolling ball) and the ball's restitution.
+    << "    <pair geom1=\"" << kBallGeom << "\" geom2=\"" << kGroundGeom
+    << "\" condim=\"6\" friction=\"" << num(mu) << " " << num(mu) << " "
+    << num(s.contact.ground_torsional_friction) << " " << num(roll) << " " << num(roll)
+    << "\" solref=\"" << ball_solref << "\"/>\n";
+  for (const char* foot : {kToeGeom, kSoleGeom}) {
+    x << "    <pair geom1=\"" << kBallGeom << "\" geom2=\"" << foot << "\" condim=\"3\" friction=\""
+      << num(s.contact.foot_friction) << " " << num(s.contact.foot_friction)
+      << " 0.005 0.0001 0.0001\" solref=\"" << ball_solref << "\"/>\n";
+  }
+  for (const char* post : {"post_left", "post_right", "bar"}) {
+    x << "    <pair geom1=\"" << kBallGeom << "\" geom2=\"" << post
+      << "\" condim=\"3\" friction=\"0.3 0.3 0.005 0.0001 0.0001\" solref=\"" << post_solref
+      << "\"/>\n";
+  }
+  x << "  </contact>\n"
+    << "</mujoco>\n";
+  return x.str();
+}
+
+}  // namespace stoft::sim
