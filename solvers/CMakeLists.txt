@@ -3,7 +3,11 @@ stoft_layer(solvers
     src/options.cpp
     src/problem.cpp
     src/registry.cpp
+    src/backends.cpp
     src/lbfgs.cpp
+    src/nlopt_driver.cpp
     src/nlopt_backend.cpp
+    src/ipopt_backend.cpp
+    src/ceres_backend.cpp
   DEPS Eigen3::Eigen
-  PRIVATE_DEPS NLopt::nlopt)
+  PRIVATE_DEPS NLopt::nlopt PkgConfig::IPOPT Ceres::ceres)

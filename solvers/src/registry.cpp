@@ -11,7 +11,9 @@ namespace stoft::solvers {
 const std::vector<const Backend*>& backends() {
   // The in-tree L-BFGS comes first: it is the default and the reference the others are
   // compared against.
-  static const std::vector<const Backend*> all{&detail::lbfgs_backend(), &detail::nlopt_backend()};
+  static const std::vector<const Backend*> all{
+      &detail::lbfgs_backend(), &detail::nlopt_backend(),      &detail::nlopt_slsqp_backend(),
+      &detail::ipopt_backend(), &detail::ipopt_hard_backend(), &detail::ceres_backend()};
   return all;
 }
 
@@ -86,6 +88,18 @@ Summary minimize(SmoothProblem& problem, const Options& options, Eigen::VectorXd
                     "; %d constraint%s ignored by this unconstrained backend", m,
                     m == 1 ? "" : "s");
       summary.message += buffer;
+    }
+    if (!backend->honours_bounds()) {
+      Eigen::VectorXd lower;
+      Eigen::VectorXd upper;
+      problem.bounds(&lower, &upper);
+      const auto finite =
+          static_cast<long>(lower.array().isFinite().count() + upper.array().isFinite().count());
+      if (finite > 0) {
+        std::snprintf(buffer, sizeof(buffer), "; %ld finite bound%s ignored by this backend",
+                      finite, finite == 1 ? "" : "s");
+        summary.message += buffer;
+      }
     }
     return summary;
   } catch (const std::exception& error) {

@@ -1,4 +1,4 @@
-add_executable(solvers_test solvers_test.cpp)
+add_executable(solvers_test solvers_test.cpp constrained_backends_test.cpp)
 target_link_libraries(solvers_test PRIVATE stoft::solvers GTest::gtest_main)
 stoft_target_defaults(solvers_test)
 include(GoogleTest)

@@ -20,6 +20,8 @@ class Backend {
   virtual std::string_view description() const = 0;
   // True when the backend enforces SmoothProblem constraints and bounds itself.
   virtual bool handles_constraints() const { return false; }
+  // True when the backend keeps x within SmoothProblem::bounds (constraint handlers always do).
+  virtual bool honours_bounds() const { return handles_constraints(); }
   // Minimizes from x (size problem.dimension()); x holds the returned point afterwards.
   // Options are already validated by `minimize`; a backend never overrides them.
   virtual Summary solve(SmoothProblem& problem, const Options& options,
@@ -33,7 +35,8 @@ std::vector<std::string> backend_names();
 const Backend* find_backend(std::string_view name);
 
 // Validates options and x, looks up options.backend, solves. Bad options or an unknown backend
-// return Termination::invalid_input with the field named in Summary::message.
+// return Termination::invalid_input with the field named in Summary::message. What the backend
+// ignored (constraints, finite bounds) is appended to Summary::message.
 Summary minimize(SmoothProblem& problem, const Options& options, Eigen::VectorXd& x);
 
 }  // namespace stoft::solvers
