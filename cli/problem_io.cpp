@@ -313,7 +313,9 @@ bool problem_from_json(const json& problem, SwingSpec* spec, std::string* why) {
   if (!r.object(problem, "",
                 {"mode", "start", "kick_pos", "kick_vel", "foothold", "limits", "rho", "weights",
                  "samples_per_piece", "foot_radius", "hip_center", "workspace_radius",
-                 "floor_height", "extra_waypoints", "other_leg", "name", "id"})) {
+                 "floor_height", "extra_waypoints", "max_extra_waypoints", "penalty_shape",
+                 "penalty_smoothing", "penalty_rounds", "penalty_growth", "other_leg", "name",
+                 "id"})) {
     return false;
   }
   // Fill a copy so that a refused document leaves *spec untouched.
@@ -371,6 +373,23 @@ bool problem_from_json(const json& problem, SwingSpec* spec, std::string* why) {
       }
     } else if (key == "extra_waypoints") {
       ok = r.integer(value, key, &s.extra_waypoints);
+    } else if (key == "max_extra_waypoints") {
+      ok = r.integer(value, key, &s.max_extra_waypoints);
+    } else if (key == "penalty_shape") {
+      const std::string shape = value.is_string() ? value.get<std::string>() : std::string();
+      if (shape == "smoothed_l1") {
+        s.penalty_shape = planners::PenaltyShape::smoothed_l1;
+      } else if (shape == "cubic") {
+        s.penalty_shape = planners::PenaltyShape::cubic;
+      } else {
+        ok = r.fail(key, "expected \"smoothed_l1\" or \"cubic\", got " + describe(value));
+      }
+    } else if (key == "penalty_smoothing") {
+      ok = r.number(value, key, &s.penalty_smoothing);
+    } else if (key == "penalty_rounds") {
+      ok = r.integer(value, key, &s.penalty_rounds);
+    } else if (key == "penalty_growth") {
+      ok = r.number(value, key, &s.penalty_growth);
     } else if (key == "other_leg") {
       if (!value.is_array()) {
         ok = r.fail(key, "expected a list of capsules, got " + describe(value));
@@ -459,6 +478,11 @@ json problem_to_json(const SwingSpec& spec) {
       {"workspace_radius", spec.workspace_radius},
       {"floor_height", std::isinf(spec.floor_height) ? json(nullptr) : json(spec.floor_height)},
       {"extra_waypoints", spec.extra_waypoints},
+      {"max_extra_waypoints", spec.max_extra_waypoints},
+      {"penalty_shape", std::string(planners::to_string(spec.penalty_shape))},
+      {"penalty_smoothing", spec.penalty_smoothing},
+      {"penalty_rounds", spec.penalty_rounds},
+      {"penalty_growth", spec.penalty_growth},
       {"other_leg", std::move(other_leg)},
   };
 }

@@ -67,6 +67,10 @@ std::string_view to_string(SwingMode mode) {
   return mode == SwingMode::kick ? "kick" : "walk";
 }
 
+std::string_view to_string(PenaltyShape shape) {
+  return shape == PenaltyShape::smoothed_l1 ? "smoothed_l1" : "cubic";
+}
+
 std::string_view to_string(Formulation formulation) {
   return formulation == Formulation::penalty ? "penalty" : "constrained";
 }

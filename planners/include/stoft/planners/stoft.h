@@ -66,6 +66,7 @@ enum class SwingMode { kick, walk };
 // the C2 "smoothed L1" of GCOPTER: cubic-quartic on (0, mu), linear beyond, an exact penalty
 // (a finite weight holds the limit to within mu) with bounded curvature.
 enum class PenaltyShape { smoothed_l1, cubic };
+std::string_view to_string(PenaltyShape shape);
 std::string_view to_string(SwingMode mode);
 
 struct SwingSpec {
