@@ -1,6 +1,4 @@
 include(GoogleTest)
 add_subdirectory(unit/solvers)
 add_subdirectory(unit/planners)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
-  add_subdirectory(cli)
-endif()
+add_subdirectory(cli)
