@@ -11,11 +11,17 @@ target_link_libraries(stoft_cli_lib
   PUBLIC stoft::planners stoft::solvers nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp)
 stoft_target_defaults(stoft_cli_lib)
+# `stoft compare` and `stoft dataset reference`: the comparison, its report and the SVG writer.
+target_sources(stoft_cli_lib PRIVATE solver_comparison.cpp comparison_report.cpp svg_plot.cpp)
 
 add_executable(stoft main.cpp)
 # `stoft calibrate` (the ball model's Ceres fit), kept in its own file.
-target_sources(stoft PRIVATE calibrate_command.cpp)
-target_link_libraries(stoft PRIVATE stoft::cli CLI11::CLI11)
+target_sources(stoft PRIVATE calibrate_command.cpp command_support.cpp)
+# `stoft compare` and `stoft dataset reference`: flags and dispatch.
+target_sources(stoft PRIVATE compare_command.cpp)
+# `stoft sim`, `stoft sweep`, `stoft merge`: the MuJoCo kick lab and the accuracy study.
+target_sources(stoft PRIVATE sim_command.cpp sweep_command.cpp sweep_report.cpp cli_number.cpp)
+target_link_libraries(stoft PRIVATE stoft::cli stoft::sim CLI11::CLI11)
 # Lets `stoft bench plan` find datasets/ of the source tree from any working directory.
 target_compile_definitions(stoft PRIVATE STOFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 stoft_target_defaults(stoft)

@@ -15,6 +15,36 @@ double percentile(std::vector<double> samples, double p) {
   return samples[rank - 1];
 }
 
+void run_interleaved_plans(const std::vector<NamedProblem>& problems,
+                           const std::vector<std::string>& solvers, int repeats,
+                           const std::function<void(const TimedPlan&)>& on_plan,
+                           const std::function<void(int, int)>& progress) {
+  const std::size_t backend_count = solvers.size();
+  std::vector<solvers::Options> options(backend_count);
+  for (std::size_t s = 0; s < backend_count; ++s) options[s].backend = solvers[s];
+
+  // One untimed pass on the first problem takes first-touch page faults and lazy
+  // initialization out of the figures.
+  if (!problems.empty()) {
+    for (const auto& o : options) (void)planners::plan_swing(problems.front().spec, o);
+  }
+
+  using Clock = std::chrono::steady_clock;
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    for (int r = 0; r < repeats; ++r) {
+      for (std::size_t k = 0; k < backend_count; ++k) {
+        const std::size_t s = (k + static_cast<std::size_t>(r)) % backend_count;
+        const auto begin = Clock::now();
+        const planners::SwingPlan plan = planners::plan_swing(problems[i].spec, options[s]);
+        const auto end = Clock::now();
+        const double wall_us = std::chrono::duration<double, std::micro>(end - begin).count();
+        on_plan(TimedPlan{i, s, r, wall_us, &plan});
+      }
+    }
+    if (progress) progress(static_cast<int>(i + 1), static_cast<int>(problems.size()));
+  }
+}
+
 std::vector<BenchResult> run_plan_bench(const std::vector<NamedProblem>& problems,
                                         const std::vector<std::string>& solvers, int repeats,
                                         const std::function<void(int, int)>& progress) {
@@ -25,47 +55,31 @@ std::vector<BenchResult> run_plan_bench(const std::vector<NamedProblem>& problem
     double evaluations = 0.0;
     int successes = 0;
     std::vector<BenchFailure> failures;
+    bool ok = true;  // every repeat of the current problem so far gave plan.ok()
   };
   const std::size_t backend_count = solvers.size();
   std::vector<Accumulator> acc(backend_count);
-  std::vector<solvers::Options> options(backend_count);
-  for (std::size_t s = 0; s < backend_count; ++s) {
-    options[s].backend = solvers[s];
-    acc[s].wall_us.reserve(problems.size() * static_cast<std::size_t>(repeats));
-    acc[s].solver_us.reserve(acc[s].wall_us.capacity());
+  for (auto& a : acc) {
+    a.wall_us.reserve(problems.size() * static_cast<std::size_t>(repeats));
+    a.solver_us.reserve(a.wall_us.capacity());
   }
 
-  // One untimed pass on the first problem takes first-touch page faults and lazy
-  // initialization out of the figures.
-  if (!problems.empty()) {
-    for (const auto& o : options) (void)planners::plan_swing(problems.front().spec, o);
-  }
-
-  using Clock = std::chrono::steady_clock;
-  std::vector<bool> ok(backend_count);
-  for (std::size_t i = 0; i < problems.size(); ++i) {
-    std::fill(ok.begin(), ok.end(), true);
-    for (int r = 0; r < repeats; ++r) {
-      for (std::size_t k = 0; k < backend_count; ++k) {
-        const std::size_t s = (k + static_cast<std::size_t>(r)) % backend_count;
-        const auto begin = Clock::now();
-        const planners::SwingPlan plan = planners::plan_swing(problems[i].spec, options[s]);
-        const auto end = Clock::now();
-        Accumulator& a = acc[s];
-        a.wall_us.push_back(std::chrono::duration<double, std::micro>(end - begin).count());
-        a.solver_us.push_back(plan.summary.wall_time_s * 1e6);
-        a.iterations += plan.summary.iterations;
-        a.evaluations += plan.summary.evaluations;
-        if (!plan.ok() && ok[s]) {
-          ok[s] = false;
-          a.failures.push_back(
-              {problems[i].id, std::string(planners::to_string(plan.status)), plan.reason});
-        }
-      }
+  auto on_plan = [&](const TimedPlan& t) {
+    Accumulator& a = acc[t.solver];
+    if (t.repeat == 0) a.ok = true;
+    const planners::SwingPlan& plan = *t.plan;
+    a.wall_us.push_back(t.wall_us);
+    a.solver_us.push_back(plan.summary.wall_time_s * 1e6);
+    a.iterations += plan.summary.iterations;
+    a.evaluations += plan.summary.evaluations;
+    if (!plan.ok() && a.ok) {
+      a.ok = false;
+      a.failures.push_back(
+          {problems[t.problem].id, std::string(planners::to_string(plan.status)), plan.reason});
     }
-    for (std::size_t s = 0; s < backend_count; ++s) acc[s].successes += ok[s] ? 1 : 0;
-    if (progress) progress(static_cast<int>(i + 1), static_cast<int>(problems.size()));
-  }
+    if (t.repeat + 1 == repeats && a.ok) ++a.successes;
+  };
+  run_interleaved_plans(problems, solvers, repeats, on_plan, progress);
 
   std::vector<BenchResult> results;
   for (std::size_t s = 0; s < backend_count; ++s) {

@@ -6,6 +6,7 @@
 // repeat, so machine noise and cache state hit every backend alike and the ratio between
 // their medians, measured in the same run, means something on a shared machine.
 
+#include <cstddef>
 #include <functional>
 #include <string>
 #include <vector>
@@ -39,6 +40,26 @@ struct BenchResult {
 
 // Nearest-rank percentile (p in (0, 100]) of unsorted samples; 0 for an empty set.
 double percentile(std::vector<double> samples, double p);
+
+// One timed plan_swing call: indices into the problem and solver lists, the repeat, the wall
+// time of the whole call and the plan it returned (valid during the callback only).
+struct TimedPlan {
+  std::size_t problem = 0;
+  std::size_t solver = 0;
+  int repeat = 0;
+  double wall_us = 0.0;
+  const planners::SwingPlan* plan = nullptr;
+};
+
+// The measuring loop of run_plan_bench, for every report that times plans: after one untimed
+// pass on the first problem, every problem is planned `repeats` times by every solver, the
+// solvers interleaved per problem and their order rotated per repeat. Each solver plans with
+// default solvers::Options but for the backend name. `on_plan` sees every timed call;
+// `progress(done, total)` is called after every problem, for a terminal display.
+void run_interleaved_plans(const std::vector<NamedProblem>& problems,
+                           const std::vector<std::string>& solvers, int repeats,
+                           const std::function<void(const TimedPlan&)>& on_plan,
+                           const std::function<void(int, int)>& progress);
 
 // `progress(done, total)` is called after every problem, for a terminal display.
 std::vector<BenchResult> run_plan_bench(const std::vector<NamedProblem>& problems,

@@ -1,14 +1,12 @@
 #include "calibrate_command.h"
 
 #include <CLI/CLI.hpp>
-#include <cerrno>
 #include <charconv>
-#include <cstring>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "command_support.h"
 #include "problem_io.h"
 #include "stoft/planners/calibration.h"
 #include "stoft/planners/kick_log.h"
@@ -18,13 +16,6 @@ namespace {
 
 constexpr int kExitUnfitted = 1;
 constexpr int kExitBadInput = 2;
-
-// A refusal: one line for stderr, exit 2. Thrown inside run() only, caught there.
-struct Refusal {
-  std::string message;
-};
-
-bool given(CLI::Option* option) { return option != nullptr && option->count() > 0; }
 
 double number(CLI::Option* option, const std::string& text, double lo, double hi) {
   double x = 0.0;
@@ -48,26 +39,6 @@ Integer integer(CLI::Option* option, const std::string& text) {
     throw Refusal{option->get_name() + ": expected a non-negative integer, got '" + text + "'"};
   }
   return x;
-}
-
-void write_text(CLI::Option* option, const std::string& path, const std::string& text) {
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  if (!file) {
-    throw Refusal{option->get_name() + ": cannot write '" + path + "': " + std::strerror(errno)};
-  }
-  file << text;
-  file.close();
-  if (!file) throw Refusal{option->get_name() + ": cannot write '" + path + "'"};
-}
-
-std::string read_text(CLI::Option* option, const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) {
-    throw Refusal{option->get_name() + ": cannot read '" + path + "': " + std::strerror(errno)};
-  }
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
 }
 
 }  // namespace

@@ -24,8 +24,11 @@
 
 #include "bench.h"
 #include "calibrate_command.h"
+#include "compare_command.h"
 #include "kick_dataset.h"
 #include "problem_io.h"
+#include "sim_command.h"
+#include "sweep_command.h"
 #include "stoft/planners/stoft.h"
 #include "stoft/solvers/registry.h"
 
@@ -387,6 +390,10 @@ int run(int argc, char** argv) {
   add_flag(kicks, dataset_args.out, "--out", "FILE", "Output file (JSON)").option->required();
 
   stoft::cli::CalibrateCommand calibrate(app);  // cli/calibrate_command.h
+  stoft::cli::CompareCommand compare(app, *dataset);  // cli/compare_command.h
+  stoft::cli::SimCommand sim(app);              // cli/sim_command.h
+  stoft::cli::SweepCommand sweep(app);          // cli/sweep_command.h
+  stoft::cli::MergeCommand merge(app);          // cli/sweep_command.h
 
   try {
     app.parse(argc, argv);
@@ -404,6 +411,10 @@ int run(int argc, char** argv) {
   if (bench_plan->parsed()) return run_bench_plan(bench_args);
   if (kicks->parsed()) return run_dataset_kicks(dataset_args);
   if (calibrate.parsed()) return calibrate.run(std::cout, std::cerr);
+  if (compare.parsed()) return compare.run();
+  if (sim.parsed()) return sim.run();
+  if (sweep.parsed()) return sweep.run();
+  if (merge.parsed()) return merge.run();
   return kExitBadInput;
 }
 

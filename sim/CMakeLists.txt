@@ -1,5 +1,6 @@
 # sim/: the MuJoCo 2.2 floating-foot kick lab (scene, episodes, scoring, headless rendering)
 # and the sweep runner. No command-line parsing here (cli/ does it) and no printing.
+find_package(Threads REQUIRED)
 stoft_layer(sim
   SOURCES
     src/mujoco.cpp
@@ -8,5 +9,6 @@ stoft_layer(sim
     src/scoring.cpp
     src/foot_kick.cpp
     src/render.cpp
+    src/sweep.cpp
   DEPS stoft::planners stoft::model mujoco::mujoco Eigen3::Eigen
-  PRIVATE_DEPS OpenGL::EGL)
+  PRIVATE_DEPS OpenGL::EGL Threads::Threads)

@@ -158,12 +158,12 @@ CameraView overview_camera(const mjModel& model, const mjData& data) {
   shot.z() = 0.0;
   const double length = std::max(shot.norm(), 1.0);
   CameraView view;
-  view.lookat = 0.5 * (hip + goal);
-  view.lookat.z() = 0.25;
-  // From the right of the shot line, a little behind the robot, looking across it.
-  view.azimuth = std::atan2(shot.y(), shot.x()) * kDegree + 60.0;
-  view.elevation = -28.0;
-  view.distance = 0.75 * (length + (goal - hip).norm()) + 0.8;
+  view.lookat = ball + 0.4 * (goal - ball);
+  view.lookat.z() = 0.2;
+  // From the right of the shot line and behind the robot, looking along the shot.
+  view.azimuth = std::atan2(shot.y(), shot.x()) * kDegree + 35.0;
+  view.elevation = -22.0;
+  view.distance = 0.7 * length + 0.4 * (ball - hip).norm() + 0.6;
   return view;
 }
 
@@ -208,14 +208,16 @@ std::unique_ptr<OffscreenRenderer> OffscreenRenderer::create(const mjModel& mode
     state->display = EGL_NO_DISPLAY;
     return fail(egl_error("eglInitialize"));
   }
-  const EGLint attributes[] = {EGL_RED_SIZE,        8, EGL_GREEN_SIZE, 8,
-                               EGL_BLUE_SIZE,       8, EGL_ALPHA_SIZE, 8,
-                               EGL_DEPTH_SIZE,      24, EGL_STENCIL_SIZE, 8,
-                               EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+  // MuJoCo draws into its own framebuffer object, so the config needs no surface at all; the
+  // surfaceless platform offers pbuffer configs (eglChooseConfig's default asks for windows).
+  const EGLint attributes[] = {EGL_RED_SIZE,        8, EGL_GREEN_SIZE,   8, EGL_BLUE_SIZE, 8,
+                               EGL_ALPHA_SIZE,      8, EGL_DEPTH_SIZE,   24,
+                               EGL_SURFACE_TYPE,    EGL_PBUFFER_BIT,
+                               EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,   EGL_NONE};
   EGLConfig config = nullptr;
   EGLint count = 0;
   if (eglChooseConfig(state->display, attributes, &config, 1, &count) != EGL_TRUE || count < 1) {
-    return fail(egl_error("eglChooseConfig (8-bit RGBA, 24-bit depth, desktop OpenGL)"));
+    return fail(egl_error("eglChooseConfig (8-bit RGBA, 24-bit depth, pbuffer, desktop OpenGL)"));
   }
   if (eglBindAPI(EGL_OPENGL_API) != EGL_TRUE) return fail(egl_error("eglBindAPI(OpenGL)"));
   state->context = eglCreateContext(state->display, config, EGL_NO_CONTEXT, nullptr);

@@ -85,14 +85,16 @@ struct FootKickConfig {
   // first skids and rolls on at 3/5 of it (a shell: v m r^2 / (m r^2 + I)); 2.5 m/s leaves
   // ~1 m/s at 3 m after the skid with the rolling resistance 20 % high.
   double arrival_speed = 2.5;
-  // The baseline's fixed kick: the paper's toe kick speed, straight ahead.
-  double baseline_kick_speed = 3.5;
+  // The baseline's fixed kick, straight ahead: the paper's hardware kick speed. (Its 3.5 m/s
+  // simulated toe kick cannot stop within the leg's reach at a_max on a straight line: the
+  // follow-through needs v^2 / (2 a_max) = 0.41 m beyond the kick point.)
+  double baseline_kick_speed = 3.0;
   planners::BezierKickOptions baseline;
 
   bool textured = false;     // SceneSpec::textured: for rendering
   double timestep = 0.0005;  // s: 2 kHz keeps the drop-test restitution within 0.02
   double settle_time = 0.2;  // s the ball rests on the grass before the swing starts
-  double timeout = 12.0;     // s after the swing starts
+  double timeout = 30.0;     // s after the swing starts (a ball that rolls on is still out)
   // Ball at rest: below this speed (m/s) after the kick the episode ends.
   double rest_speed = 0.01;
   bool validate(std::string* why) const;

@@ -25,10 +25,11 @@ enum class StrikeSurface {
 
 // MuJoCo contact model of the ball, from the physical parameters.
 struct ContactParams {
-  // Contact stiffness (1/s^2, MuJoCo's direct "negative solref" form). 1e5 gives a ~10 ms
-  // impact, resolved by 10 steps at 1 kHz (NOTES.md: 1e6 at 1 ms loses energy, 1e4 lasts
-  // ~30 ms). The damping follows from the restitution.
-  double stiffness = 1e5;
+  // Contact stiffness (1/s^2, MuJoCo's direct "negative solref" form): an impact lasts
+  // pi / sqrt(k), 18 ms here. The damping follows from the restitution. Measured (drop tests,
+  // 0.1-1 m, target 0.65): at 2 kHz, 3e4 bounces within [0.659, 0.672]; 1e5 within
+  // [0.655, 0.680]; at 1 kHz 1e5 reaches 0.697 (a stiffer contact enters deeper per step).
+  double stiffness = 3e4;
   double ground_sliding_friction = 0.8;  // ball on grass
   double ground_torsional_friction = 0.005;
   double foot_friction = 0.5;            // shoe on ball
@@ -55,7 +56,7 @@ struct SceneSpec {
   double foot_mass = 1000.0;  // prescribed motion: large, so a step's contact impulse cannot
                               // slow it between two resets (the impact law's heavy foot)
 
-  double timestep = 0.001;  // s (1 kHz)
+  double timestep = 0.0005;  // s (2 kHz; see ContactParams::stiffness)
   // Textures (sky, grass, the ball's panels) for rendering. Compiling them takes most of the
   // model's ~70 ms compile time, so sweeps leave them out.
   bool textured = false;

@@ -1,0 +1,33 @@
+#include "command_support.h"
+
+#include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace stoft::cli {
+
+bool given(const CLI::Option* option) { return option != nullptr && option->count() > 0; }
+
+void write_text(const CLI::Option* option, const std::string& path, const std::string& text) {
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  if (!file) {
+    throw Refusal{option->get_name() + ": cannot write '" + path + "': " + std::strerror(errno)};
+  }
+  file << text;
+  file.close();
+  if (!file) throw Refusal{option->get_name() + ": cannot write '" + path + "'"};
+}
+
+std::string read_text(const CLI::Option* option, const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) {
+    throw Refusal{option->get_name() + ": cannot read '" + path + "': " + std::strerror(errno)};
+  }
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+}  // namespace stoft::cli

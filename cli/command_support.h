@@ -1,0 +1,26 @@
+#pragma once
+// What the subcommands kept in their own files (calibrate, compare, ...) share: a refusal that
+// carries a one-line message to the command's run(), where it becomes exit code 2, and text
+// files read and written with the refusal naming the flag that gave the path.
+
+#include <string>
+
+namespace CLI {
+class Option;
+}  // namespace CLI
+
+namespace stoft::cli {
+
+// Thrown inside a command's run() only, and caught there.
+struct Refusal {
+  std::string message;
+};
+
+// The flag was given on the command line.
+bool given(const CLI::Option* option);
+
+// Whole-file text I/O; a failure throws Refusal{"<flag>: cannot write '<path>': <reason>"}.
+void write_text(const CLI::Option* option, const std::string& path, const std::string& text);
+std::string read_text(const CLI::Option* option, const std::string& path);
+
+}  // namespace stoft::cli

@@ -1,0 +1,236 @@
+#include "compare_command.h"
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <charconv>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <vector>
+
+#include "command_support.h"
+#include "comparison_report.h"
+#include "problem_io.h"
+#include "solver_comparison.h"
+#include "stoft/solvers/registry.h"
+
+#ifndef STOFT_SOURCE_DIR
+#define STOFT_SOURCE_DIR "."
+#endif
+
+namespace stoft::cli {
+namespace {
+
+constexpr int kExitBadInput = 2;
+
+// Timed repeats per problem and solver. Medians of 3 are stable to a few percent on this
+// machine's kicks-200 run, and the percentiles pool 3 x 200 solves per solver; the whole run
+// with every backend stays within a few minutes, most of it Ipopt's.
+constexpr int kDefaultRepeats = 3;
+
+// A file of the source tree's datasets/, or the same relative path when the tree is elsewhere.
+std::string dataset_file(const std::string& name) {
+  const std::filesystem::path source = std::filesystem::path(STOFT_SOURCE_DIR) / "datasets" / name;
+  std::error_code ec;
+  if (std::filesystem::exists(source, ec)) return source.string();
+  return (std::filesystem::path("datasets") / name).string();
+}
+
+// A path as a reader of the report wants it: relative to the working directory when inside it.
+std::string shown_path(const std::string& path) {
+  std::error_code ec;
+  const auto absolute = std::filesystem::absolute(path, ec);
+  if (ec) return path;
+  const auto relative = absolute.lexically_relative(std::filesystem::current_path(ec));
+  if (ec || relative.empty() || *relative.begin() == "..") return path;
+  return relative.string();
+}
+
+std::vector<std::string> solver_names(CLI::Option* option, const std::string& text) {
+  std::vector<std::string> names;
+  std::string known;
+  for (const auto& n : solvers::backend_names()) known += (known.empty() ? "" : ", ") + n;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    const std::size_t end = std::min(text.find(',', begin), text.size());
+    const std::string name = text.substr(begin, end - begin);
+    if (solvers::find_backend(name) == nullptr) {
+      throw Refusal{option->get_name() + ": unknown solver '" + name + "' (known: " + known + ")"};
+    }
+    if (std::find(names.begin(), names.end(), name) != names.end()) {
+      throw Refusal{option->get_name() + ": solver '" + name + "' listed twice"};
+    }
+    names.push_back(name);
+    begin = end + 1;
+  }
+  return names;
+}
+
+int count(CLI::Option* option, const std::string& text, int lo, int hi) {
+  int x = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, x);
+  if (ec != std::errc() || ptr != end || text.empty() || x < lo || x > hi) {
+    throw Refusal{option->get_name() + ": expected an integer in [" + std::to_string(lo) + ", " +
+                  std::to_string(hi) + "], got '" + text + "'"};
+  }
+  return x;
+}
+
+std::vector<NamedProblem> problem_set(CLI::Option* option, const std::string& path) {
+  std::vector<NamedProblem> problems;
+  std::string why;
+  if (!load_problem_set(path, &problems, &why)) throw Refusal{option->get_name() + ": " + why};
+  if (problems.empty()) throw Refusal{option->get_name() + ": '" + path + "' holds no problems"};
+  return problems;
+}
+
+// "\r<what>: done/total" on a terminal, nothing otherwise.
+std::function<void(int, int)> progress_display(const char* what) {
+  if (::isatty(STDERR_FILENO) == 0) return {};
+  return [what](int done, int total) {
+    std::fprintf(stderr, "\r%s: %d/%d problems", what, done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+  };
+}
+
+}  // namespace
+
+CompareCommand::CompareCommand(CLI::App& app, CLI::App& dataset) {
+  auto add = [](CLI::App* command, Flag& flag, const char* name, const char* type,
+                const std::string& help) {
+    flag.option = command->add_option(name, flag.value, help)->type_name(type);
+  };
+  compare_ = app.add_subcommand(
+      "compare",
+      "Plan every problem of a set with every solver backend (interleaved, repeated for timing) "
+      "and write a report: solver-comparison.md (tables per solver, findings), "
+      "solver-comparison.csv (one row per problem and solver) and the figures solve-time.svg and "
+      "cost-gap.svg. Cost gaps are against the hard-constrained reference optimum.");
+  const std::string problems_help = "Problem set (default: datasets/kicks-200.json of the source tree)";
+  add(compare_, problems_, "--problems", "FILE", problems_help);
+  add(compare_, solvers_, "--solvers", "NAME[,NAME...]",
+      "Solvers to compare (default: every registered backend, see `stoft solvers`)");
+  add(compare_, reference_file_, "--reference", "FILE",
+      "Reference optima from `stoft dataset reference` (default: "
+      "datasets/kicks-200-reference.json of the source tree, when present)");
+  add(compare_, repeats_, "--repeats", "N",
+      "Timed solves per problem and solver; the report uses their median (default " +
+          std::to_string(kDefaultRepeats) + ")");
+  add(compare_, out_dir_, "--out", "DIR",
+      "Directory for the report, created if needed (default: reports/solver-comparison)");
+
+  reference_ = dataset.add_subcommand(
+      "reference",
+      "Solve every problem of a set to its hard-constrained optimum (tight tolerances, the "
+      "tightest that converges per problem) and write the per-problem objective, durations and "
+      "status as JSON: the reference `stoft compare` measures cost gaps against");
+  add(reference_, reference_problems_, "--problems", "FILE", problems_help);
+  add(reference_, reference_solver_, "--solver", "NAME",
+      "A backend that handles constraints (default ipopt-hard)");
+  add(reference_, reference_out_, "--out", "FILE", "Output file (JSON)");
+  reference_out_.option->required();
+}
+
+bool CompareCommand::parsed() const { return compare_->parsed() || reference_->parsed(); }
+
+int CompareCommand::run() const {
+  try {
+    return reference_->parsed() ? run_reference() : run_compare();
+  } catch (const Refusal& refusal) {
+    std::cerr << "stoft: " << refusal.message << '\n';
+    return kExitBadInput;
+  }
+}
+
+int CompareCommand::run_compare() const {
+  std::vector<std::string> names = solvers::backend_names();
+  if (given(solvers_.option)) names = solver_names(solvers_.option, solvers_.value);
+  const int repeats =
+      given(repeats_.option) ? count(repeats_.option, repeats_.value, 1, 100'000) : kDefaultRepeats;
+  const std::string problems_path =
+      given(problems_.option) ? problems_.value : dataset_file("kicks-200.json");
+  const std::vector<NamedProblem> problems = problem_set(problems_.option, problems_path);
+
+  ReferenceSet references;
+  std::string reference_path;
+  if (given(reference_file_.option)) {
+    reference_path = reference_file_.value;
+  } else {
+    std::error_code ec;
+    const std::string fallback = dataset_file("kicks-200-reference.json");
+    if (std::filesystem::exists(fallback, ec)) reference_path = fallback;
+  }
+  if (!reference_path.empty()) {
+    std::string why;
+    if (!load_reference_set(reference_path, &references, &why)) {
+      throw Refusal{reference_file_.option->get_name() + ": " + why};
+    }
+  }
+
+  const std::filesystem::path out_dir =
+      given(out_dir_.option) ? out_dir_.value : "reports/solver-comparison";
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) {
+    throw Refusal{out_dir_.option->get_name() + ": cannot create '" + out_dir.string() +
+                  "': " + ec.message()};
+  }
+
+  RunContext context;
+  context.problems_file = shown_path(problems_path);
+  context.reference_file = reference_path.empty() ? "" : shown_path(reference_path);
+  context.reference_settings = references.settings;
+  std::string solver_list;
+  for (const auto& n : names) solver_list += (solver_list.empty() ? "" : ",") + n;
+  context.command_line = "stoft compare --problems " + context.problems_file + " --solvers " +
+                         solver_list +
+                         (reference_path.empty() ? "" : " --reference " + context.reference_file) +
+                         " --repeats " + std::to_string(repeats) + " --out " +
+                         shown_path(out_dir.string());
+  context.machine = machine_info();
+  context.load_start = load_average();
+  context.date_utc = utc_now();
+
+  const auto begin = std::chrono::steady_clock::now();
+  const Comparison comparison = run_comparison(problems, names, references.entries, repeats,
+                                               progress_display("compare"));
+  context.elapsed_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  context.load_end = load_average();
+
+  const std::vector<SolverSummary> summaries = summarize(comparison);
+  write_text(out_dir_.option, (out_dir / "solver-comparison.csv").string(), comparison_csv(comparison));
+  write_text(out_dir_.option, (out_dir / kSolveTimeFigure).string(), solve_time_svg(comparison));
+  write_text(out_dir_.option, (out_dir / kCostGapFigure).string(), cost_gap_svg(comparison));
+  write_text(out_dir_.option, (out_dir / "solver-comparison.md").string(),
+             comparison_markdown(comparison, summaries, context));
+  return 0;
+}
+
+int CompareCommand::run_reference() const {
+  ReferenceSettings settings;
+  if (given(reference_solver_.option)) settings.solver = reference_solver_.value;
+  std::string why;
+  if (!settings.validate(&why)) {
+    throw Refusal{reference_solver_.option->get_name() + ": " + why.substr(why.find(':') + 2)};
+  }
+  const std::string problems_path = given(reference_problems_.option)
+                                        ? reference_problems_.value
+                                        : dataset_file("kicks-200.json");
+  const std::vector<NamedProblem> problems = problem_set(reference_problems_.option, problems_path);
+
+  const auto progress = progress_display("dataset reference");
+  std::vector<ReferenceEntry> entries;
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    entries.push_back(solve_reference(problems[i], settings));
+    if (progress) progress(static_cast<int>(i + 1), static_cast<int>(problems.size()));
+  }
+  write_text(reference_out_.option, reference_out_.value,
+             reference_set_text(shown_path(problems_path), settings, entries));
+  return 0;
+}
+
+}  // namespace stoft::cli

@@ -1,0 +1,276 @@
+#include "sim_command.h"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <numbers>
+#include <optional>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_number.h"
+#include "problem_io.h"
+#include "stoft/sim/render.h"
+
+namespace stoft::cli {
+namespace {
+
+constexpr int kExitRefused = 1;
+constexpr int kExitBadInput = 2;
+constexpr double kDegree = std::numbers::pi / 180.0;
+
+std::string one_line(std::string text) {
+  for (char& c : text) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  return text;
+}
+
+int refuse(const std::string& field, const std::string& reason) {
+  std::cerr << "stoft: " << one_line(field + ": " + reason) << '\n';
+  return kExitBadInput;
+}
+
+nlohmann::ordered_json number_or_null(double x) {
+  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
+}
+
+nlohmann::ordered_json optional_number(const std::optional<double>& x) {
+  return x ? number_or_null(*x) : nlohmann::ordered_json(nullptr);
+}
+
+// A per-step log of the episode (world frame, SI units).
+struct StepLog {
+  std::ostringstream text;
+  StepLog() {
+    text << "t,foot_x,foot_y,foot_z,foot_vx,foot_vy,foot_vz,ball_x,ball_y,ball_z,ball_vx,"
+            "ball_vy,ball_vz,foot_contact\n";
+  }
+  void add(const sim::EpisodeSample& s) {
+    text << format_number(s.t);
+    for (const Eigen::Vector3d* v : {&s.foot, &s.foot_velocity, &s.ball, &s.ball_velocity}) {
+      for (int i = 0; i < 3; ++i) text << ',' << format_number((*v)[i]);
+    }
+    text << ',' << (s.foot_contact ? 1 : 0) << '\n';
+  }
+};
+
+bool can_write(const std::string& path, std::string* why) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) {
+    *why = "cannot write '" + path + "': " + std::strerror(errno);
+    return false;
+  }
+  return true;
+}
+
+bool write_text(const std::string& path, const std::string& text, std::string* why) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.close();
+  if (!out) {
+    *why = "cannot write '" + path + "'";
+    return false;
+  }
+  return true;
+}
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+const std::vector<std::string>& scenario_names() {
+  static const std::vector<std::string> names = {"foot-kick"};
+  return names;
+}
+
+nlohmann::ordered_json episode_json(double angle_deg, const sim::FootKickResult& r) {
+  nlohmann::ordered_json j;
+  j["angle"] = angle_deg;
+  j["distance"] = r.distance;
+  j["planner"] = std::string(sim::to_string(r.planner));
+  j["foot"] = std::string(planners::to_string(r.foot));
+  j["strategy"] = std::string(planners::to_string(r.style));
+  j["plan_status"] = std::string(planners::to_string(r.plan_status));
+  j["planned_impact_speed"] = number_or_null(r.planned_impact_speed);
+  j["measured_impact_speed"] = number_or_null(r.measured_impact_speed);
+  j["ball_speed_after"] = number_or_null(r.ball_speed_after);
+  j["predicted_ball_speed"] = number_or_null(r.predicted_ball_speed);
+  j["crossing_y"] = optional_number(r.crossing_y);
+  j["crossing_z"] = optional_number(r.crossing_z);
+  j["scored"] = r.scored;
+  j["seed"] = r.seed;
+  j["outcome"] = std::string(sim::to_string(r.outcome));
+  j["planned_impact_time"] = number_or_null(r.planned_impact_time);
+  j["measured_impact_time"] = number_or_null(r.measured_impact_time);
+  j["ball_direction_error_deg"] = number_or_null(r.ball_direction_error / kDegree);
+  j["noise"] = {
+      {"ball_offset_x", r.ball_offset.x()},
+      {"ball_offset_y", r.ball_offset.y()},
+      {"restitution", r.restitution},
+      {"rolling_deceleration", r.rolling_deceleration},
+      {"sliding_friction", r.sliding_friction},
+  };
+  j["strategy_reason"] = r.strategy_reason;
+  j["plan_reason"] = r.plan_reason;
+  j["sim_time"] = r.sim_time;
+  j["mujoco_warnings"] = r.warnings;
+  return j;
+}
+
+const std::vector<std::string>& episode_csv_columns() {
+  static const std::vector<std::string> columns = {
+      "angle", "distance", "planner", "foot", "strategy", "plan_status",
+      "planned_impact_speed", "measured_impact_speed", "ball_speed_after",
+      "predicted_ball_speed", "crossing_y", "crossing_z", "scored", "seed", "outcome",
+      "planned_impact_time", "measured_impact_time", "ball_direction_error_deg",
+      "ball_offset_x", "ball_offset_y", "restitution", "rolling_deceleration",
+      "sliding_friction"};
+  return columns;
+}
+
+std::string episode_csv_row(double angle_deg, const sim::FootKickResult& r) {
+  auto num = [](double x) { return std::isfinite(x) ? format_number(x) : std::string(); };
+  auto opt = [&num](const std::optional<double>& x) { return x ? num(*x) : std::string(); };
+  const std::string fields[] = {
+      num(angle_deg),
+      num(r.distance),
+      std::string(sim::to_string(r.planner)),
+      std::string(planners::to_string(r.foot)),
+      std::string(planners::to_string(r.style)),
+      std::string(planners::to_string(r.plan_status)),
+      num(r.planned_impact_speed),
+      num(r.measured_impact_speed),
+      num(r.ball_speed_after),
+      num(r.predicted_ball_speed),
+      opt(r.crossing_y),
+      opt(r.crossing_z),
+      r.scored ? "1" : "0",
+      std::to_string(r.seed),
+      std::string(sim::to_string(r.outcome)),
+      num(r.planned_impact_time),
+      num(r.measured_impact_time),
+      num(r.ball_direction_error / kDegree),
+      num(r.ball_offset.x()),
+      num(r.ball_offset.y()),
+      num(r.restitution),
+      num(r.rolling_deceleration),
+      num(r.sliding_friction),
+  };
+  std::string row;
+  for (const auto& f : fields) row += (row.empty() ? "" : ",") + f;
+  return row;
+}
+
+SimCommand::SimCommand(CLI::App& app) {
+  command_ = app.add_subcommand(
+      "sim",
+      "Simulate one episode in MuJoCo and print it as one JSON object. foot-kick: the "
+      "floating-foot kick lab (a ball, a 0.9 x 0.6 x 0.6 m goal at --distance from the ball "
+      "and --angle from the robot's heading, the kicking foot driven along the plan in a "
+      "fixed hip frame). Exit code 0 the episode ran, 1 the plan was refused (JSON still "
+      "printed), 2 bad input.");
+  command_->add_option("--scenario", scenario_, "Scenario: foot-kick")->required();
+  command_->add_option("--angle", angle_,
+                       "Goal direction from the robot's heading in DEGREES, positive to the "
+                       "left, in [-90, 90]")
+      ->required();
+  command_->add_option("--distance", distance_, "Ball to goal centre (m; default 3)");
+  command_->add_option("--planner", planner_, "stoft (default) or baseline");
+  command_->add_option("--seed", seed_, "Noise seed (default 1)");
+  command_->add_option("--log", log_, "Write every simulation step to this CSV file");
+  command_->add_option("--render", render_,
+                       "Render headless (EGL): FILE.png (the frame of the first foot-ball "
+                       "contact) or FILE.mp4 (the episode at 30 fps; needs ffmpeg)");
+}
+
+bool SimCommand::parsed() const { return command_->parsed(); }
+
+int SimCommand::run() const {
+  const auto& scenarios = scenario_names();
+  if (std::find(scenarios.begin(), scenarios.end(), scenario_) == scenarios.end()) {
+    std::string list;
+    for (const auto& s : scenarios) list += (list.empty() ? "" : ", ") + s;
+    return refuse("--scenario", "unknown scenario '" + scenario_ + "' (valid: " + list + ")");
+  }
+  sim::FootKickConfig config;
+  double angle_deg = 0.0;
+  if (!parse_finite(angle_, &angle_deg)) {
+    return refuse("--angle", "expected a finite number of degrees, got '" + angle_ + "'");
+  }
+  if (std::abs(angle_deg) > 90.0) {
+    return refuse("--angle", "must be within [-90, 90] degrees, got " + angle_);
+  }
+  config.angle = angle_deg * kDegree;
+  if (!distance_.empty() || command_->count("--distance") > 0) {
+    if (!parse_finite(distance_, &config.distance) || config.distance <= 0.0 ||
+        config.distance > 50.0) {
+      return refuse("--distance", "expected a number of metres in (0, 50], got '" + distance_ + "'");
+    }
+  }
+  if (command_->count("--planner") > 0) {
+    const auto planner = sim::planner_from_string(planner_);
+    if (!planner) return refuse("--planner", "expected stoft or baseline, got '" + planner_ + "'");
+    config.planner = *planner;
+  }
+  if (command_->count("--seed") > 0 && !parse_seed(seed_, &config.seed)) {
+    return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
+  }
+  std::string why;
+  const bool want_log = command_->count("--log") > 0;
+  if (want_log && !can_write(log_, &why)) return refuse("--log", why);
+  const bool want_render = command_->count("--render") > 0;
+  const bool video = want_render && ends_with(render_, ".mp4");
+  if (want_render) {
+    if (!video && !ends_with(render_, ".png")) {
+      return refuse("--render", "expected a FILE.png or FILE.mp4, got '" + render_ + "'");
+    }
+    if (video && !sim::ffmpeg_available()) {
+      return refuse("--render", "writing .mp4 needs ffmpeg on PATH (Debian: apt-get install "
+                                "ffmpeg); a .png snapshot works without it");
+    }
+    if (!can_write(render_, &why)) return refuse("--render", why);
+  }
+
+  // Logging and rendering ride along the episode as one observer.
+  struct Watchers : sim::EpisodeObserver {
+    StepLog* log = nullptr;
+    sim::EpisodeRecorder* recorder = nullptr;
+    void step(const mjModel& m, const mjData& d, const sim::EpisodeSample& s) override {
+      if (log) log->add(s);
+      if (recorder) recorder->step(m, d, s);
+    }
+    void finish(const mjModel& m, const mjData& d) override {
+      if (recorder) recorder->finish(m, d);
+    }
+  };
+  config.textured = want_render;
+  StepLog log;
+  sim::EpisodeRecorder recorder(
+      video ? sim::EpisodeRecorder::Mode::video : sim::EpisodeRecorder::Mode::first_contact,
+      render_);
+  Watchers watchers;
+  if (want_log) watchers.log = &log;
+  if (want_render) watchers.recorder = &recorder;
+
+  sim::MjcfCompiler compiler;
+  const sim::FootKickResult result =
+      sim::run_foot_kick(config, compiler, want_log || want_render ? &watchers : nullptr);
+  if (result.outcome == sim::Outcome::error) return refuse("sim", result.error);
+  if (want_log && !write_text(log_, log.text.str(), &why)) return refuse("--log", why);
+  if (want_render && result.outcome != sim::Outcome::not_kicked && !recorder.ok(&why)) {
+    return refuse("--render", why);
+  }
+  std::cout << episode_json(angle_deg, result).dump(2) << '\n';
+  return result.outcome == sim::Outcome::not_kicked ? kExitRefused : 0;
+}
+
+}  // namespace stoft::cli

@@ -1,0 +1,46 @@
+#pragma once
+// `stoft sim`: one episode of a simulated scenario, printed as one JSON object. Also the
+// episode's fields shared with `stoft sweep` (its trials.csv rows).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "stoft/sim/foot_kick.h"
+
+namespace CLI {
+class App;
+class Option;
+}  // namespace CLI
+
+namespace stoft::cli {
+
+// The scenarios `stoft sim` and `stoft sweep` know.
+const std::vector<std::string>& scenario_names();
+
+// One episode as the JSON object `stoft sim` prints; `angle_deg` is the angle as the user
+// gave it (the result holds radians).
+nlohmann::ordered_json episode_json(double angle_deg, const sim::FootKickResult& r);
+
+// The columns of a trials.csv row and the row itself (the JSON fields of episode_json without
+// the free-text reasons, numbers in shortest round-trip form, empty for none).
+const std::vector<std::string>& episode_csv_columns();
+std::string episode_csv_row(double angle_deg, const sim::FootKickResult& r);
+
+class SimCommand {
+ public:
+  // Registers `sim` and its flags on `app`.
+  explicit SimCommand(CLI::App& app);
+  bool parsed() const;
+  // Runs the parsed command: 0 the episode ran, 1 the plan was refused (JSON still printed),
+  // 2 bad input (one line on stderr naming the flag, nothing on stdout).
+  int run() const;
+
+ private:
+  CLI::App* command_ = nullptr;
+  std::string scenario_, angle_, distance_, planner_, seed_, log_, render_;
+};
+
+}  // namespace stoft::cli

@@ -1,0 +1,39 @@
+#pragma once
+// `stoft sweep` (the accuracy study: every angle x trial x planner episode of a scenario) and
+// `stoft merge` (shards of one sweep into the whole). Files: see sweep_report.h.
+
+#include <string>
+#include <vector>
+
+namespace CLI {
+class App;
+}  // namespace CLI
+
+namespace stoft::cli {
+
+class SweepCommand {
+ public:
+  explicit SweepCommand(CLI::App& app);
+  bool parsed() const;
+  // 0 written, 2 bad input (one line on stderr naming the flag).
+  int run() const;
+
+ private:
+  CLI::App* command_ = nullptr;
+  std::string angles_ = "-90:90:10", trials_ = "10", distance_ = "3", planners_ = "stoft,baseline",
+              scenario_ = "foot-kick", jobs_, seed_ = "1", shard_, out_;
+};
+
+class MergeCommand {
+ public:
+  explicit MergeCommand(CLI::App& app);
+  bool parsed() const;
+  int run() const;
+
+ private:
+  CLI::App* command_ = nullptr;
+  std::vector<std::string> dirs_;
+  std::string out_;
+};
+
+}  // namespace stoft::cli

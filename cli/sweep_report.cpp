@@ -1,0 +1,611 @@
+#include "sweep_report.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "cli_number.h"
+#include "sim_command.h"
+
+namespace stoft::cli {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+bool fail(std::string* why, const std::string& message) {
+  if (why) *why = message;
+  return false;
+}
+
+std::string fixed(double x, int decimals) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, x);
+  return buffer;
+}
+
+bool parse_number(const std::string& text, double* x) {
+  if (text.empty()) return false;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, *x);
+  return ec == std::errc() && ptr == end;
+}
+
+// Column access by name on trials.csv rows.
+class Rows {
+ public:
+  explicit Rows(const SweepTable& table) : table_(table) {
+    const auto& columns = trial_columns();
+    for (std::size_t i = 0; i < columns.size(); ++i) index_[columns[i]] = i;
+  }
+  const std::string& text(const std::vector<std::string>& row, const std::string& column) const {
+    return row[index_.at(column)];
+  }
+  // NaN when the field is empty.
+  double number(const std::vector<std::string>& row, const std::string& column) const {
+    double x = std::nan("");
+    if (!parse_number(text(row, column), &x)) return std::nan("");
+    return x;
+  }
+  const std::vector<std::vector<std::string>>& all() const { return table_.rows; }
+
+ private:
+  const SweepTable& table_;
+  std::map<std::string, std::size_t> index_;
+};
+
+struct Spread {
+  int n = 0;
+  double median = std::nan("");
+  double max = std::nan("");
+};
+
+Spread spread(std::vector<double> values) {
+  Spread s;
+  s.n = static_cast<int>(values.size());
+  if (values.empty()) return s;
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  s.median = n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+  s.max = values.back();
+  return s;
+}
+
+Json spread_json(const Spread& s) {
+  Json j;
+  j["n"] = s.n;
+  j["median"] = std::isfinite(s.median) ? Json(s.median) : Json(nullptr);
+  j["max"] = std::isfinite(s.max) ? Json(s.max) : Json(nullptr);
+  return j;
+}
+
+std::vector<std::string> config_planners(const SweepTable& t) {
+  return t.config.at("planners").get<std::vector<std::string>>();
+}
+std::vector<double> config_angles(const SweepTable& t) {
+  return t.config.at("angles").get<std::vector<double>>();
+}
+
+// Per planner and angle: episodes and goals, in config order.
+struct Tally {
+  std::map<std::string, std::map<std::string, std::pair<int, int>>> by_planner;  // scored, total
+};
+
+Tally tally(const SweepTable& table) {
+  const Rows rows(table);
+  Tally t;
+  for (const auto& row : rows.all()) {
+    auto& cell = t.by_planner[rows.text(row, "planner")][rows.text(row, "angle")];
+    cell.second += 1;
+    if (rows.text(row, "scored") == "1") cell.first += 1;
+  }
+  return t;
+}
+
+// The figures the issue's acceptance asks for, per planner, over the kicked episodes.
+struct ImpactFigures {
+  Spread impact_speed_error;  // |measured foot speed at first contact / planned - 1|
+  Spread ball_speed_error;    // |ball speed after / model prediction - 1|
+  Spread direction_error;     // |launch direction - shot direction| (deg)
+  std::map<std::string, int> outcomes;
+  std::map<std::string, int> plan_status;
+};
+
+ImpactFigures impact_figures(const SweepTable& table, const std::string& planner) {
+  const Rows rows(table);
+  ImpactFigures f;
+  std::vector<double> impact, ball, direction;
+  for (const auto& row : rows.all()) {
+    if (rows.text(row, "planner") != planner) continue;
+    f.outcomes[rows.text(row, "outcome")] += 1;
+    f.plan_status[rows.text(row, "plan_status")] += 1;
+    const double planned = rows.number(row, "planned_impact_speed");
+    const double measured = rows.number(row, "measured_impact_speed");
+    if (std::isfinite(measured) && planned > 0.0) impact.push_back(std::abs(measured / planned - 1.0));
+    const double predicted = rows.number(row, "predicted_ball_speed");
+    const double after = rows.number(row, "ball_speed_after");
+    if (std::isfinite(after) && predicted > 0.0) ball.push_back(std::abs(after / predicted - 1.0));
+    const double dir = rows.number(row, "ball_direction_error_deg");
+    if (std::isfinite(dir)) direction.push_back(std::abs(dir));
+  }
+  f.impact_speed_error = spread(impact);
+  f.ball_speed_error = spread(ball);
+  f.direction_error = spread(direction);
+  return f;
+}
+
+Json summary_json(const SweepTable& table, const std::optional<sim::Shard>& shard) {
+  const Tally t = tally(table);
+  Json success = Json::object();
+  Json minimum = Json::object();
+  for (const auto& planner : config_planners(table)) {
+    Json per_angle = Json::object();
+    double lowest = std::nan("");
+    for (const double angle : config_angles(table)) {
+      const std::string key = format_number(angle);
+      const auto p = t.by_planner.find(planner);
+      if (p == t.by_planner.end() || p->second.count(key) == 0) continue;
+      const auto [scored, total] = p->second.at(key);
+      const double rate = static_cast<double>(scored) / total;
+      per_angle[key] = rate;
+      lowest = std::isnan(lowest) ? rate : std::min(lowest, rate);
+    }
+    success[planner] = per_angle;
+    minimum[planner] = std::isfinite(lowest) ? Json(lowest) : Json(nullptr);
+  }
+  Json j;
+  j["success_rate"] = success;
+  j["min_success_rate"] = minimum;
+  Json impact = Json::object();
+  for (const auto& planner : config_planners(table)) {
+    const ImpactFigures f = impact_figures(table, planner);
+    Json p;
+    p["foot_speed_at_impact_vs_plan"] = spread_json(f.impact_speed_error);
+    p["ball_speed_after_vs_model"] = spread_json(f.ball_speed_error);
+    p["launch_direction_error_deg"] = spread_json(f.direction_error);
+    Json outcomes = Json::object();
+    for (const auto& [name, count] : f.outcomes) outcomes[name] = count;
+    p["outcomes"] = outcomes;
+    Json status = Json::object();
+    for (const auto& [name, count] : f.plan_status) status[name] = count;
+    p["plan_status"] = status;
+    impact[planner] = p;
+  }
+  j["relative_errors"] = impact;
+  j["episodes"] = table.rows.size();
+  if (shard) j["shard"] = {{"index", shard->index}, {"count", shard->count}};
+  j["config"] = table.config;
+  return j;
+}
+
+std::string trials_csv(const SweepTable& table) {
+  std::string out;
+  for (const auto& c : trial_columns()) out += (out.empty() ? "" : ",") + c;
+  out += '\n';
+  for (const auto& row : table.rows) {
+    std::string line;
+    for (std::size_t i = 0; i < row.size(); ++i) line += (i ? "," : "") + row[i];
+    out += line + '\n';
+  }
+  return out;
+}
+
+// --- the figure --------------------------------------------------------------------------
+
+const char* planner_colour(std::size_t i) {
+  static const char* colours[] = {"#1f5fa8", "#e8892b", "#3a9b4a", "#9b3a8c"};
+  return colours[i % 4];
+}
+
+std::string planner_label(const std::string& planner) {
+  return planner == "stoft" ? "STOFT" : planner == "baseline" ? "baseline (straight kick)" : planner;
+}
+
+std::string success_svg(const SweepTable& table) {
+  const Tally t = tally(table);
+  const auto angles = config_angles(table);
+  const auto planners = config_planners(table);
+  const double width = 960, height = 440;
+  const double left = 70, right = 20, top = 50, bottom = 70;
+  const double plot_w = width - left - right, plot_h = height - top - bottom;
+  const double group = plot_w / static_cast<double>(angles.size());
+  const double bar = 0.8 * group / static_cast<double>(planners.size());
+  std::ostringstream s;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
+    << "\" viewBox=\"0 0 " << width << ' ' << height << "\" font-family=\"sans-serif\" "
+       "font-size=\"12\">\n"
+    << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+    << "<text x=\"" << width / 2 << "\" y=\"24\" text-anchor=\"middle\" font-size=\"15\">"
+       "Scoring success rate per kick angle (goal "
+    << fixed(table.config.at("distance").get<double>(), 1) << " m away, "
+    << table.config.at("trials").get<int>() << " trials per bar)</text>\n";
+  for (int k = 0; k <= 5; ++k) {
+    const double y = top + plot_h * (1.0 - k / 5.0);
+    s << "<line x1=\"" << left << "\" y1=\"" << fixed(y, 1) << "\" x2=\"" << width - right
+      << "\" y2=\"" << fixed(y, 1) << "\" stroke=\"#dddddd\"/>\n"
+      << "<text x=\"" << left - 8 << "\" y=\"" << fixed(y + 4, 1) << "\" text-anchor=\"end\">"
+      << k * 20 << "</text>\n";
+  }
+  for (std::size_t a = 0; a < angles.size(); ++a) {
+    const std::string key = format_number(angles[a]);
+    const double x0 = left + group * static_cast<double>(a) + 0.1 * group;
+    for (std::size_t p = 0; p < planners.size(); ++p) {
+      const auto planner = t.by_planner.find(planners[p]);
+      if (planner == t.by_planner.end() || planner->second.count(key) == 0) continue;
+      const auto [scored, total] = planner->second.at(key);
+      const double rate = static_cast<double>(scored) / total;
+      const double h = plot_h * rate;
+      s << "<rect x=\"" << fixed(x0 + bar * static_cast<double>(p), 2) << "\" y=\""
+        << fixed(top + plot_h - h, 2) << "\" width=\"" << fixed(bar, 2) << "\" height=\""
+        << fixed(h, 2) << "\" fill=\"" << planner_colour(p) << "\"><title>" << planners[p] << ' '
+        << key << " deg: " << scored << '/' << total << "</title></rect>\n";
+    }
+    s << "<text x=\"" << fixed(x0 + 0.4 * group, 2) << "\" y=\"" << fixed(top + plot_h + 18, 1)
+      << "\" text-anchor=\"middle\">" << key << "</text>\n";
+  }
+  s << "<line x1=\"" << left << "\" y1=\"" << top + plot_h << "\" x2=\"" << width - right
+    << "\" y2=\"" << top + plot_h << "\" stroke=\"black\"/>\n"
+    << "<line x1=\"" << left << "\" y1=\"" << top << "\" x2=\"" << left << "\" y2=\""
+    << top + plot_h << "\" stroke=\"black\"/>\n"
+    << "<text x=\"" << left + plot_w / 2 << "\" y=\"" << height - 30
+    << "\" text-anchor=\"middle\">goal angle from the robot's heading (deg, positive left)</text>\n"
+    << "<text transform=\"translate(18 " << top + plot_h / 2
+    << ") rotate(-90)\" text-anchor=\"middle\">success rate (%)</text>\n";
+  for (std::size_t p = 0; p < planners.size(); ++p) {
+    const double x = left + 10 + 230.0 * static_cast<double>(p);
+    s << "<rect x=\"" << x << "\" y=\"" << height - 18 << "\" width=\"12\" height=\"12\" fill=\""
+      << planner_colour(p) << "\"/>\n"
+      << "<text x=\"" << x + 18 << "\" y=\"" << height - 8 << "\">" << planner_label(planners[p])
+      << "</text>\n";
+  }
+  s << "</svg>\n";
+  return s.str();
+}
+
+// --- the report --------------------------------------------------------------------------
+
+std::string percent(double fraction) { return fixed(100.0 * fraction, 1) + " %"; }
+
+std::string spread_text(const Spread& s) {
+  if (s.n == 0) return "-";
+  return percent(s.median) + " / " + percent(s.max);
+}
+
+std::string report_md(const SweepTable& table, const std::optional<sim::Shard>& shard,
+                      const SweepRun& run) {
+  const Json& c = table.config;
+  const Tally t = tally(table);
+  const auto angles = config_angles(table);
+  const auto planners = config_planners(table);
+  std::ostringstream m;
+  m << "# Accuracy sweep: " << c.at("scenario").get<std::string>() << "\n\n";
+  if (shard) {
+    m << "**Shard " << shard->index << " of " << shard->count
+      << "**: these rows are every " << shard->count << "th episode; `stoft merge` joins the "
+      << "shards into the whole sweep.\n\n";
+  }
+  m << "The floating-foot kick lab (MuJoCo " << c.at("mujoco").get<std::string>()
+    << "): a size-5 ball on grass, a 0.9 m x 0.6 m x 0.6 m goal "
+    << format_number(c.at("distance").get<double>())
+    << " m from the ball at each angle from the robot's heading, and the kicking foot driven "
+       "along the planned swing in a fixed hip frame. A goal: the ball's centre crosses the goal "
+       "line between the posts and under the bar. "
+    << c.at("trials").get<int>() << " trials per angle and planner, seed "
+    << c.at("seed").get<std::uint64_t>() << ", " << table.rows.size() << " episodes.\n\n";
+
+  m << "## Success rate\n\n| angle (deg) |";
+  for (const auto& p : planners) m << ' ' << planner_label(p) << " |";
+  m << "\n|---:|";
+  for (std::size_t i = 0; i < planners.size(); ++i) m << "---:|";
+  m << '\n';
+  std::map<std::string, double> lowest;
+  for (const double angle : angles) {
+    const std::string key = format_number(angle);
+    m << "| " << key << " |";
+    for (const auto& p : planners) {
+      const auto planner = t.by_planner.find(p);
+      if (planner == t.by_planner.end() || planner->second.count(key) == 0) {
+        m << " - |";
+        continue;
+      }
+      const auto [scored, total] = planner->second.at(key);
+      const double rate = static_cast<double>(scored) / total;
+      lowest[p] = lowest.count(p) ? std::min(lowest[p], rate) : rate;
+      m << ' ' << percent(rate) << " (" << scored << '/' << total << ") |";
+    }
+    m << '\n';
+  }
+  m << "| **lowest** |";
+  for (const auto& p : planners) m << ' ' << (lowest.count(p) ? percent(lowest[p]) : "-") << " |";
+  m << "\n\n![success rate per angle](success-rate.svg)\n\n";
+
+  m << "## The planned impact in the lab\n\n"
+       "Relative errors over the episodes whose foot touched the ball, median / max: the foot's "
+       "speed at the first foot-ball contact against the plan's |v_B|; the ball's speed when "
+       "the contact ends against the impact law (1 + alpha) |v_foot| with the planner's nominal "
+       "alpha; the launch direction against the shot direction.\n\n"
+       "| planner | kicked | foot speed vs plan | ball speed vs model | launch direction (deg) |\n"
+       "|---|---:|---:|---:|---:|\n";
+  for (const auto& p : planners) {
+    const ImpactFigures f = impact_figures(table, p);
+    m << "| " << planner_label(p) << " | " << f.impact_speed_error.n << " | "
+      << spread_text(f.impact_speed_error) << " | " << spread_text(f.ball_speed_error) << " | "
+      << (f.direction_error.n ? fixed(f.direction_error.median, 2) + " / " +
+                                    fixed(f.direction_error.max, 2)
+                              : "-")
+      << " |\n";
+  }
+  m << "\n## Outcomes\n\n| planner | outcomes | plan status |\n|---|---|---|\n";
+  for (const auto& p : planners) {
+    const ImpactFigures f = impact_figures(table, p);
+    std::string outcomes, status;
+    for (const auto& [name, count] : f.outcomes) {
+      outcomes += (outcomes.empty() ? "" : ", ") + name + " " + std::to_string(count);
+    }
+    for (const auto& [name, count] : f.plan_status) {
+      status += (status.empty() ? "" : ", ") + name + " " + std::to_string(count);
+    }
+    m << "| " << planner_label(p) << " | " << outcomes << " | " << status << " |\n";
+  }
+
+  const Json& n = c.at("noise");
+  const Json& b = c.at("ball");
+  m << "\n## Noise (each episode draws its own from its seed)\n\n";
+  if (!n.at("enabled").get<bool>()) {
+    m << "Off: every trial of an angle is the same episode.\n";
+  } else {
+    m << "- Ball position: the planner is given the nominal position; the real ball is off by "
+         "a normal error of sigma "
+      << format_number(1000.0 * n.at("ball_position_sigma").get<double>())
+      << " mm per horizontal axis (truncated at 3 sigma).\n"
+      << "- Restitution (foot-ball and ground): uniform in " << format_number(b.at("restitution").get<double>())
+      << " +- " << format_number(n.at("restitution_spread").get<double>())
+      << "; the planner's impact law assumes " << format_number(b.at("restitution").get<double>())
+      << ".\n"
+      << "- Rolling deceleration: uniform in " << format_number(b.at("rolling_deceleration").get<double>())
+      << " m/s^2 x (1 +- " << format_number(n.at("rolling_spread").get<double>()) << ").\n"
+      << "- Ball-grass sliding friction: uniform in ["
+      << format_number(n.at("sliding_friction_lo").get<double>()) << ", "
+      << format_number(n.at("sliding_friction_hi").get<double>()) << "].\n";
+  }
+  m << "\nPlanners: STOFT chooses the foot and the kick style from the angle (toe kick within "
+       "+-30 deg, the right foot's inside kick to the left, the left foot's inside kick below "
+       "-60 deg, the right toe turned out in between), asks for a ground shot at the goal "
+       "centre arriving at "
+    << format_number(c.at("arrival_speed").get<double>())
+    << " m/s, and plans the swing with plan_swing; the baseline kicks straight ahead at "
+    << format_number(c.at("baseline_kick_speed").get<double>())
+    << " m/s with a fixed Bezier swing. Plans that break a limit are not executed.\n";
+
+  m << "\n## Run\n\n";
+  for (const auto& command : run.commands) m << "    " << command << '\n';
+  m << "\nWall time " << fixed(run.wall_time_s, 1) << " s";
+  if (run.commands.size() > 1) m << " (summed over " << run.commands.size() << " processes)";
+  m << ", " << run.jobs << " thread(s) per process; physics timestep "
+    << format_number(1000.0 * c.at("timestep").get<double>()) << " ms.\n";
+  return m.str();
+}
+
+bool write_text(const std::filesystem::path& path, const std::string& text, std::string* why) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.close();
+  if (!out) return fail(why, "cannot write '" + path.string() + "'");
+  return true;
+}
+
+bool read_text(const std::filesystem::path& path, std::string* text, std::string* why) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail(why, "cannot read '" + path.string() + "'");
+  std::ostringstream s;
+  s << in.rdbuf();
+  *text = s.str();
+  return true;
+}
+
+std::vector<std::string> split(const std::string& line, char sep) {
+  std::vector<std::string> out;
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t end = line.find(sep, begin);
+    out.push_back(line.substr(begin, end == std::string::npos ? std::string::npos : end - begin));
+    if (end == std::string::npos) return out;
+    begin = end + 1;
+  }
+}
+
+// A SweepSpec with what sweep_episodes needs, from a config record.
+bool spec_from_config(const Json& c, sim::SweepSpec* spec, std::string* why) {
+  try {
+    spec->angles_deg = c.at("angles").get<std::vector<double>>();
+    spec->trials = c.at("trials").get<int>();
+    spec->seed = c.at("seed").get<std::uint64_t>();
+    spec->planners.clear();
+    for (const auto& name : c.at("planners").get<std::vector<std::string>>()) {
+      const auto p = sim::planner_from_string(name);
+      if (!p) return fail(why, "unknown planner '" + name + "'");
+      spec->planners.push_back(*p);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    return fail(why, std::string("config: ") + e.what());
+  }
+  return true;
+}
+
+}  // namespace
+
+nlohmann::ordered_json sweep_config_json(const sim::SweepSpec& spec, const std::string& scenario) {
+  const sim::FootKickConfig& b = spec.base;
+  Json c;
+  c["scenario"] = scenario;
+  c["angles"] = spec.angles_deg;
+  c["trials"] = spec.trials;
+  c["distance"] = b.distance;
+  std::vector<std::string> planners;
+  for (const auto p : spec.planners) planners.emplace_back(sim::to_string(p));
+  c["planners"] = planners;
+  c["seed"] = spec.seed;
+  c["noise"] = {{"enabled", b.noise.enabled},
+                {"ball_position_sigma", b.noise.ball_position_sigma},
+                {"restitution_spread", b.noise.restitution_spread},
+                {"rolling_spread", b.noise.rolling_spread},
+                {"sliding_friction_lo", b.noise.sliding_friction_lo},
+                {"sliding_friction_hi", b.noise.sliding_friction_hi}};
+  c["ball"] = {{"radius", b.ball.radius},
+               {"mass", b.ball.mass},
+               {"restitution", b.ball.restitution},
+               {"rolling_deceleration", b.ball.rolling_deceleration}};
+  c["arrival_speed"] = b.arrival_speed;
+  c["baseline_kick_speed"] = b.baseline_kick_speed;
+  c["timestep"] = b.timestep;
+  c["contact_stiffness"] = b.contact.stiffness;
+  c["solver"] = b.solver.backend;
+  c["mujoco"] = mj_versionString();
+  return c;
+}
+
+const std::vector<std::string>& trial_columns() {
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> c = {"index", "angle_index", "trial"};
+    const auto& episode = episode_csv_columns();
+    c.insert(c.end(), episode.begin(), episode.end());
+    return c;
+  }();
+  return columns;
+}
+
+std::vector<std::string> trial_row(const sim::SweepEpisode& e, const sim::FootKickResult& r) {
+  std::vector<std::string> row = {std::to_string(e.index), std::to_string(e.angle_index),
+                                  std::to_string(e.trial)};
+  const auto fields = split(episode_csv_row(e.angle_deg, r), ',');
+  row.insert(row.end(), fields.begin(), fields.end());
+  return row;
+}
+
+bool write_sweep(const std::string& dir, const SweepTable& table, const std::optional<sim::Shard>& shard,
+                 const SweepRun& run, std::string* why) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return fail(why, "cannot create '" + dir + "': " + ec.message());
+  const std::filesystem::path d(dir);
+  Json run_json;
+  run_json["commands"] = run.commands;
+  run_json["wall_time_s"] = run.wall_time_s;
+  run_json["jobs"] = run.jobs;
+  return write_text(d / "trials.csv", trials_csv(table), why) &&
+         write_text(d / "summary.json", summary_json(table, shard).dump(2) + "\n", why) &&
+         write_text(d / "success-rate.svg", success_svg(table), why) &&
+         write_text(d / "report.md", report_md(table, shard, run), why) &&
+         write_text(d / "run.json", run_json.dump(2) + "\n", why);
+}
+
+bool merge_sweeps(const std::vector<std::string>& dirs, SweepTable* table, SweepRun* run,
+                  std::string* why) {
+  if (dirs.empty()) return fail(why, "no sweep directories to merge");
+  std::optional<Json> config;
+  std::optional<int> shard_count;
+  std::set<int> shards_seen;
+  std::map<int, std::vector<std::string>> rows;
+  run->commands.clear();
+  run->wall_time_s = 0.0;
+  run->jobs = 1;
+  for (const auto& dir : dirs) {
+    const std::filesystem::path d(dir);
+    std::string text;
+    if (!read_text(d / "summary.json", &text, why)) return false;
+    Json summary;
+    try {
+      summary = Json::parse(text);
+    } catch (const nlohmann::json::exception& e) {
+      return fail(why, (d / "summary.json").string() + ": " + e.what());
+    }
+    if (!summary.contains("config")) return fail(why, (d / "summary.json").string() + ": no config");
+    if (!config) {
+      config = summary.at("config");
+    } else if (*config != summary.at("config")) {
+      return fail(why, dir + ": its sweep configuration differs from " + dirs.front() + "'s");
+    }
+    const int count = summary.contains("shard") ? summary["shard"].value("count", 1) : 1;
+    const int index = summary.contains("shard") ? summary["shard"].value("index", 1) : 1;
+    if (shard_count && *shard_count != count) {
+      return fail(why, dir + ": shard of " + std::to_string(count) + ", the others of " +
+                           std::to_string(*shard_count));
+    }
+    shard_count = count;
+    if (!shards_seen.insert(index).second) {
+      return fail(why, dir + ": shard " + std::to_string(index) + " given twice");
+    }
+    if (read_text(d / "run.json", &text, nullptr)) {
+      try {
+        const Json r = Json::parse(text);
+        for (const auto& command : r.at("commands")) run->commands.push_back(command.get<std::string>());
+        run->wall_time_s += r.at("wall_time_s").get<double>();
+        run->jobs = std::max(run->jobs, r.at("jobs").get<int>());
+      } catch (const nlohmann::json::exception&) {
+        // run.json only feeds the report's "Run" section.
+      }
+    }
+    if (!read_text(d / "trials.csv", &text, why)) return false;
+    std::istringstream lines(text);
+    std::string line;
+    int line_number = 0;
+    while (std::getline(lines, line)) {
+      ++line_number;
+      const auto fields = split(line, ',');
+      if (line_number == 1) {
+        if (fields != trial_columns()) {
+          return fail(why, (d / "trials.csv").string() + ": unexpected header");
+        }
+        continue;
+      }
+      if (line.empty()) continue;
+      double index_value = 0;
+      if (fields.size() != trial_columns().size() || !parse_number(fields[0], &index_value)) {
+        return fail(why, (d / "trials.csv").string() + ":" + std::to_string(line_number) +
+                             ": malformed row");
+      }
+      if (!rows.emplace(static_cast<int>(index_value), fields).second) {
+        return fail(why, (d / "trials.csv").string() + ":" + std::to_string(line_number) +
+                             ": episode " + fields[0] + " appears twice");
+      }
+    }
+  }
+  if (static_cast<int>(shards_seen.size()) != *shard_count) {
+    std::string missing;
+    for (int i = 1; i <= *shard_count; ++i) {
+      if (!shards_seen.count(i)) missing += (missing.empty() ? "" : ", ") + std::to_string(i);
+    }
+    return fail(why, "shards missing: " + missing + " of " + std::to_string(*shard_count));
+  }
+  sim::SweepSpec spec;
+  if (!spec_from_config(*config, &spec, why)) return false;
+  const auto episodes = sim::sweep_episodes(spec);
+  if (rows.size() != episodes.size()) {
+    return fail(why, std::to_string(rows.size()) + " episodes in the shards, the sweep has " +
+                         std::to_string(episodes.size()));
+  }
+  const Rows columns(*table);
+  table->config = *config;
+  table->rows.clear();
+  for (const auto& e : episodes) {
+    const auto found = rows.find(e.index);
+    if (found == rows.end()) return fail(why, "episode " + std::to_string(e.index) + " is missing");
+    const auto& row = found->second;
+    if (columns.text(row, "angle_index") != std::to_string(e.angle_index) ||
+        columns.text(row, "trial") != std::to_string(e.trial) ||
+        columns.text(row, "planner") != sim::to_string(e.planner) ||
+        columns.text(row, "seed") != std::to_string(e.seed)) {
+      return fail(why, "episode " + std::to_string(e.index) +
+                           ": angle, trial, planner or seed differ from the sweep's");
+    }
+    table->rows.push_back(row);
+  }
+  return true;
+}
+
+}  // namespace stoft::cli

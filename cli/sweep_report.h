@@ -1,0 +1,53 @@
+#pragma once
+// The files of an accuracy sweep (`stoft sweep --out DIR`, `stoft merge`):
+//   trials.csv       one row per episode, in episode order (index, angle_index, trial, then the
+//                    fields of `stoft sim`'s JSON without the free-text reasons)
+//   summary.json     {"success_rate": {"<planner>": {"<angle>": rate}}, ..., "config": {...}}
+//   success-rate.svg success rate per angle, one bar per planner (the paper's accuracy figure)
+//   report.md        the table, the impact figures, the noise, the run (command, time)
+//   run.json         how the files were made (command lines, wall time): the only file that
+//                    differs between a sharded-and-merged sweep and the same sweep run whole;
+//                    report.md quotes it in its "Run" section.
+// Every file but run.json and report.md's "Run" section is a function of the configuration
+// and the rows alone, so merging shards reproduces the unsharded files byte for byte.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "stoft/sim/sweep.h"
+
+namespace stoft::cli {
+
+struct SweepTable {
+  nlohmann::ordered_json config;             // summary.json's "config"
+  std::vector<std::vector<std::string>> rows;  // trials.csv rows (without the header), by index
+};
+
+struct SweepRun {
+  std::vector<std::string> commands;  // one per process that ran episodes
+  double wall_time_s = 0.0;           // summed over those processes
+  int jobs = 1;                       // threads per process
+};
+
+// The configuration record of a sweep (what merge checks the shards agree on).
+nlohmann::ordered_json sweep_config_json(const sim::SweepSpec& spec, const std::string& scenario);
+// The trials.csv columns.
+const std::vector<std::string>& trial_columns();
+// One trials.csv row.
+std::vector<std::string> trial_row(const sim::SweepEpisode& episode, const sim::FootKickResult& result);
+
+// Writes the five files into `dir` (created if missing). `shard`: the shard these rows are
+// (recorded in summary.json); none for a whole or merged sweep.
+bool write_sweep(const std::string& dir, const SweepTable& table, const std::optional<sim::Shard>& shard,
+                 const SweepRun& run, std::string* why);
+
+// Merges sweep directories (shards of one sweep, each written by write_sweep) into one table:
+// the configurations must agree, and the rows must cover every episode exactly once and match
+// the sweep's own episode list (index, angle, trial, planner, seed).
+bool merge_sweeps(const std::vector<std::string>& dirs, SweepTable* table, SweepRun* run,
+                  std::string* why);
+
+}  // namespace stoft::cli

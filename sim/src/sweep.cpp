@@ -1,0 +1,114 @@
+#include "stoft/sim/sweep.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <numbers>
+#include <thread>
+
+#include "stoft/sim/random.h"
+
+namespace stoft::sim {
+namespace {
+
+bool fail(std::string* why, const std::string& message) {
+  if (why) *why = message;
+  return false;
+}
+
+std::uint64_t planner_index(PlannerKind planner) {
+  std::uint64_t i = 0;
+  for (const PlannerKind p : kPlanners) {
+    if (p == planner) return i;
+    ++i;
+  }
+  return i;
+}
+
+}  // namespace
+
+bool Shard::validate(std::string* why) const {
+  if (count < 1) return fail(why, "shard: the count N of I/N must be >= 1");
+  if (index < 1 || index > count) return fail(why, "shard: the index I of I/N must be in 1..N");
+  return true;
+}
+
+bool SweepSpec::validate(std::string* why) const {
+  if (angles_deg.empty()) return fail(why, "angles: at least one angle");
+  for (const double a : angles_deg) {
+    if (!std::isfinite(a) || std::abs(a) > 90.0) return fail(why, "angles: each within [-90, 90] deg");
+  }
+  if (trials < 1) return fail(why, "trials: must be >= 1");
+  if (planners.empty()) return fail(why, "planners: at least one planner");
+  for (std::size_t i = 0; i < planners.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (planners[i] == planners[j]) {
+        return fail(why, "planners: '" + std::string(to_string(planners[i])) + "' listed twice");
+      }
+    }
+  }
+  FootKickConfig probe = base;
+  probe.angle = 0.0;
+  return probe.validate(why);
+}
+
+std::vector<SweepEpisode> sweep_episodes(const SweepSpec& spec) {
+  std::vector<SweepEpisode> episodes;
+  episodes.reserve(spec.angles_deg.size() * static_cast<std::size_t>(spec.trials) *
+                   spec.planners.size());
+  for (std::size_t a = 0; a < spec.angles_deg.size(); ++a) {
+    for (int t = 0; t < spec.trials; ++t) {
+      for (const PlannerKind p : spec.planners) {
+        SweepEpisode e;
+        e.index = static_cast<int>(episodes.size());
+        e.angle_index = static_cast<int>(a);
+        e.angle_deg = spec.angles_deg[a];
+        e.trial = t;
+        e.planner = p;
+        e.seed = derive_seed(spec.seed, {static_cast<std::uint64_t>(a), static_cast<std::uint64_t>(t),
+                                         planner_index(p)});
+        episodes.push_back(e);
+      }
+    }
+  }
+  return episodes;
+}
+
+FootKickConfig episode_config(const SweepSpec& spec, const SweepEpisode& episode) {
+  FootKickConfig c = spec.base;
+  c.angle = episode.angle_deg * std::numbers::pi / 180.0;
+  c.planner = episode.planner;
+  c.seed = episode.seed;
+  return c;
+}
+
+std::vector<FootKickResult> run_sweep(const SweepSpec& spec, const std::vector<SweepEpisode>& episodes,
+                                      int jobs, const std::function<void(int, int)>& progress) {
+  std::vector<FootKickResult> results(episodes.size());
+  const int total = static_cast<int>(episodes.size());
+  MjcfCompiler compiler;
+  std::atomic<int> next{0};
+  std::mutex progress_mutex;
+  int done = 0;
+  auto worker = [&]() {
+    for (;;) {
+      const int i = next.fetch_add(1);
+      if (i >= total) return;
+      results[static_cast<std::size_t>(i)] =
+          run_foot_kick(episode_config(spec, episodes[static_cast<std::size_t>(i)]), compiler);
+      if (progress) {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        progress(++done, total);
+      }
+    }
+  };
+  const int threads = std::clamp(jobs, 1, std::max(total, 1));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& thread : pool) thread.join();
+  return results;
+}
+
+}  // namespace stoft::sim

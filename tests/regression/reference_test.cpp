@@ -1,0 +1,107 @@
+// The committed reference optimum (datasets/kicks-200-reference.json) and the in-tree L-BFGS
+// plans judged against it (issue 3, "Regression").
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "problem_io.h"
+#include "solver_comparison.h"
+
+namespace stoft::cli {
+namespace {
+
+const std::string kSource = STOFT_SOURCE_DIR;
+const std::string kDataset = kSource + "/datasets/kicks-200.json";
+const std::string kReference = kSource + "/datasets/kicks-200-reference.json";
+
+// Every tenth kick of the 200: slow and fast, straight and sideways, flat and lofted.
+constexpr int kSubsetStride = 10;
+
+// How far above the reference objective an lbfgs plan of the subset may be. See
+// LbfgsPlans.StayCloseToTheReferenceOnTheSubset for what was measured.
+constexpr double kObjectiveTolerance = TOLERANCE_TBD;
+
+struct Fixture {
+  std::vector<NamedProblem> problems;
+  ReferenceSet reference;
+  std::map<std::string, const ReferenceEntry*> by_id;
+};
+
+const Fixture& fixture() {
+  static const Fixture f = [] {
+    Fixture out;
+    std::string why;
+    EXPECT_TRUE(load_problem_set(kDataset, &out.problems, &why)) << why;
+    EXPECT_TRUE(load_reference_set(kReference, &out.reference, &why)) << why;
+    for (const ReferenceEntry& e : out.reference.entries) out.by_id[e.id] = &e;
+    return out;
+  }();
+  return f;
+}
+
+TEST(ReferenceOptimum, CoversEveryProblemOfTheDataset) {
+  const Fixture& f = fixture();
+  ASSERT_EQ(f.reference.entries.size(), f.problems.size());
+  int converged = 0;
+  for (std::size_t i = 0; i < f.problems.size(); ++i) {
+    const ReferenceEntry& e = f.reference.entries[i];
+    EXPECT_EQ(e.id, f.problems[i].id);
+    // A dataset regenerated without its reference fails here: regenerate both
+    // (datasets/README.md).
+    EXPECT_EQ(e.fingerprint, problem_fingerprint(f.problems[i].spec)) << "problem " << e.id;
+    converged += e.converged ? 1 : 0;
+  }
+  EXPECT_EQ(converged, CONVERGED_TBD);
+}
+
+TEST(ReferenceOptimum, TheCommittedCommandReproducesIt) {
+  const Fixture& f = fixture();
+  ASSERT_FALSE(f.problems.empty());
+  ReferenceSettings settings;  // the defaults `stoft dataset reference` uses
+  std::string why;
+  ASSERT_TRUE(settings.validate(&why)) << why;
+  for (std::size_t i : {std::size_t{0}, std::size_t{1}}) {
+    const ReferenceEntry fresh = solve_reference(f.problems[i], settings);
+    const ReferenceEntry& committed = f.reference.entries[i];
+    EXPECT_EQ(fresh.status, committed.status);
+    EXPECT_EQ(fresh.extra_waypoints, committed.extra_waypoints);
+    EXPECT_NEAR(fresh.objective, committed.objective, 1e-6 * committed.objective)
+        << "problem " << committed.id;
+  }
+}
+
+TEST(LbfgsPlans, StayCloseToTheReferenceOnTheSubset) {
+  const Fixture& f = fixture();
+  solvers::Options options;  // the in-tree L-BFGS with its defaults, as `stoft plan` runs it
+  int checked = 0;
+  for (std::size_t i = 0; i < f.problems.size(); i += kSubsetStride) {
+    const NamedProblem& problem = f.problems[i];
+    const auto found = f.by_id.find(problem.id);
+    ASSERT_NE(found, f.by_id.end()) << problem.id;
+    const ReferenceEntry& reference = *found->second;
+    if (!reference.converged) continue;
+    ++checked;
+
+    const planners::SwingPlan plan = planners::plan_swing(problem.spec, options);
+    // The limits of the planner issue: plan_swing's FeasibilityTolerance.
+    EXPECT_TRUE(plan.ok()) << "problem " << problem.id << ": " << plan.reason;
+    const planners::Limits& limits = problem.spec.limits;
+    const planners::FeasibilityTolerance tolerance;
+    EXPECT_LE(plan.check.max_speed, limits.v_max * (1.0 + tolerance.speed)) << problem.id;
+    EXPECT_LE(plan.check.max_accel, limits.a_max * (1.0 + tolerance.accel)) << problem.id;
+    EXPECT_LE(plan.check.max_duration, limits.t_max * (1.0 + tolerance.duration)) << problem.id;
+    EXPECT_GE(plan.check.min_clearance, -tolerance.clearance) << problem.id;
+    EXPECT_LE(plan.check.max_hip_distance, problem.spec.workspace_radius + tolerance.workspace)
+        << problem.id;
+    EXPECT_GE(plan.check.min_floor_margin, -tolerance.floor) << problem.id;
+
+    EXPECT_LE(plan.objective, reference.objective * (1.0 + kObjectiveTolerance))
+        << "problem " << problem.id << ": gap " << plan.objective / reference.objective - 1.0;
+  }
+  EXPECT_EQ(checked, 200 / kSubsetStride) << "every subset problem has a converged reference";
+}
+
+}  // namespace
+}  // namespace stoft::cli

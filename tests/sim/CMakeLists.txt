@@ -1,0 +1,16 @@
+# sim/: the ball in MuJoCo against planners' ball model, the scoring geometry, one episode,
+# headless rendering, and the sweep (determinism across --jobs, shard merging) through the
+# built `stoft` binary. Every test runs in seconds.
+add_executable(sim_tests
+  ball_physics_test.cpp
+  scoring_test.cpp
+  episode_test.cpp
+  render_test.cpp
+  sweep_test.cpp
+  ${PROJECT_SOURCE_DIR}/tests/cli/run_stoft.cpp)
+target_include_directories(sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
+target_link_libraries(sim_tests PRIVATE stoft::sim GTest::gtest_main)
+target_compile_definitions(sim_tests PRIVATE STOFT_EXE="$<TARGET_FILE:stoft>")
+add_dependencies(sim_tests stoft)
+stoft_target_defaults(sim_tests)
+gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60)
