@@ -44,10 +44,24 @@ Eigen::Vector3d sole_offset(const SceneSpec& s) {
 
 }  // namespace
 
+double unilateral_restitution(double z) {
+  // Unit natural frequency: x'' = -x - 2 z x', x(0) = 0, x'(0) = 1. The contact lets go when
+  // its force x + 2 z x' reaches zero (it cannot pull), at phase theta = omega_d t* in (0, pi];
+  // the ball leaves with the velocity it has then.
+  const double wd = std::sqrt(1.0 - z * z);
+  const double theta = std::numbers::pi - std::atan2(2.0 * z * wd, 1.0 - 2.0 * z * z);
+  const double t = theta / wd;
+  return std::exp(-z * t) * std::abs(std::cos(theta) - z / wd * std::sin(theta));
+}
+
 double contact_damping(double stiffness, double restitution) {
-  const double l = std::log(restitution);
-  const double z = -l / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);
-  return 2.0 * z * std::sqrt(stiffness);
+  // unilateral_restitution falls monotonically from 1 (z = 0) towards 0 (z -> 1): bisect.
+  double lo = 0.0, hi = 1.0 - 1e-12;
+  for (int i = 0; i < 200 && hi - lo > 1e-15; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (unilateral_restitution(mid) > restitution ? lo : hi) = mid;
+  }
+  return 2.0 * 0.5 * (lo + hi) * std::sqrt(stiffness);
 }
 
 double rolling_friction(const planners::BallParams& b) {

@@ -90,7 +90,7 @@ double drop_restitution(double restitution, double height) {
 TEST(BallPhysics, DropRestitutionMatchesConfigured) {
   for (const double e : {0.55, 0.65, 0.75}) {
     for (const double height : {0.3, 1.0}) {
-      EXPECT_NEAR(drop_restitution(e, height), e, 0.03) << "e " << e << " drop " << height << " m";
+      EXPECT_NEAR(drop_restitution(e, height), e, 0.015) << "e " << e << " drop " << height << " m";
     }
   }
 }
@@ -119,7 +119,7 @@ TEST(BallPhysics, RollingDecelerationMatchesBallModel) {
   const double rolled = lab.ball_p().x() - p0.x();
   EXPECT_NEAR(rolled, predicted.p.x() - p0.x(), 0.15 * (predicted.p.x() - p0.x()));
   EXPECT_NEAR(lab.ball_v().x(), predicted.v.x(), 0.15 * v0);
-  EXPECT_LT(std::abs(lab.ball_p().y()), 1e-6) << "a straight roll stays straight";
+  EXPECT_LT(std::abs(lab.ball_p().y() - p0.y()), 1e-6) << "a straight roll stays straight";
   EXPECT_EQ(lab.warnings(), 0);
 }
 
@@ -159,12 +159,28 @@ TEST(BallPhysics, KickFollowsTheImpactLaw) {
   }
 }
 
-TEST(BallPhysics, ContactDampingGivesTheDampedOscillatorsRestitution) {
+// Against an RK4 integration of the contact that cannot pull: x'' = -(k x + b x') while that
+// force pushes, free flight once it would pull.
+TEST(BallPhysics, ContactDampingGivesTheUnilateralContactsRestitution) {
   const double k = 3e4;
-  for (const double e : {0.3, 0.65, 0.9}) {
+  for (const double e : {0.3, 0.55, 0.65, 0.9}) {
     const double b = contact_damping(k, e);
-    const double z = b / (2.0 * std::sqrt(k));
-    EXPECT_NEAR(std::exp(-M_PI * z / std::sqrt(1.0 - z * z)), e, 1e-12);
+    auto accel = [&](double x, double v) { return -std::max(0.0, k * x + b * v); };
+    double x = 0.0, v = 1.0;
+    const double h = 1e-7;
+    while (k * x + b * v > 0.0) {
+      const double k1x = v, k1v = accel(x, v);
+      const double k2x = v + 0.5 * h * k1v, k2v = accel(x + 0.5 * h * k1x, v + 0.5 * h * k1v);
+      const double k3x = v + 0.5 * h * k2v, k3v = accel(x + 0.5 * h * k2x, v + 0.5 * h * k2v);
+      const double k4x = v + h * k3v, k4v = accel(x + h * k3x, v + h * k3v);
+      x += h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+      v += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+    }
+    EXPECT_NEAR(-v, e, 1e-4) << "configured e " << e;
+    // The linear oscillator's law, which ignores that the contact lets go early, would give
+    // less damping than needed.
+    const double z_linear = -std::log(e) / std::sqrt(M_PI * M_PI + std::log(e) * std::log(e));
+    EXPECT_GT(b, 2.0 * z_linear * std::sqrt(k));
   }
 }
 

@@ -57,8 +57,11 @@ TEST(Episode, BaselineKicksStraightWhateverTheGoal) {
   expect_planned_impact(centre);
   const FootKickResult side = run(PlannerKind::baseline, 45.0, 1);
   EXPECT_FALSE(side.scored);
-  EXPECT_NEAR(side.ball_direction_error, -45.0 * kDegree, 6.0 * kDegree)
-      << "the ball leaves straight ahead, 45 deg right of the shot to the goal";
+  // The baseline's shot direction is its own, straight ahead: the ball leaves along it, which
+  // is 45 deg right of the goal.
+  EXPECT_NEAR(side.ball_direction_error, 0.0, 6.0 * kDegree)
+      << "the ball leaves straight ahead, 45 deg right of the goal";
+  EXPECT_FALSE(side.crossing_y.has_value() && std::abs(*side.crossing_y) < 0.45);
 }
 
 TEST(Episode, SameSeedSameEpisodeOtherSeedOtherNoise) {

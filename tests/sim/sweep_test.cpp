@@ -85,7 +85,8 @@ TEST(Sweep, MergeRefusesShardsOfDifferentSweeps) {
   auto a = small_sweep(dir + "/a");
   a.insert(a.end(), {"--shard", "1/2", "--planners", "stoft"});
   auto b = small_sweep(dir + "/b");
-  b.insert(b.end(), {"--shard", "2/2", "--planners", "stoft", "--seed", "6"});
+  b[std::find(b.begin(), b.end(), "--seed") - b.begin() + 1] = "6";  // another sweep
+  b.insert(b.end(), {"--shard", "2/2", "--planners", "stoft"});
   expect_sweep(a);
   expect_sweep(b);
   const auto r = run_stoft({"merge", dir + "/a", dir + "/b", "--out", dir + "/m"});

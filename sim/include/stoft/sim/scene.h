@@ -26,9 +26,10 @@ enum class StrikeSurface {
 // MuJoCo contact model of the ball, from the physical parameters.
 struct ContactParams {
   // Contact stiffness (1/s^2, MuJoCo's direct "negative solref" form): an impact lasts
-  // pi / sqrt(k), 18 ms here. The damping follows from the restitution. Measured (drop tests,
-  // 0.1-1 m, target 0.65): at 2 kHz, 3e4 bounces within [0.659, 0.672]; 1e5 within
-  // [0.655, 0.680]; at 1 kHz 1e5 reaches 0.697 (a stiffer contact enters deeper per step).
+  // about pi / sqrt(k), 18 ms here. The damping follows from the restitution
+  // (contact_damping). Measured with drop tests from 0.3 and 1 m at 2 kHz: configured 0.55,
+  // 0.65, 0.75 bounce at 0.541-0.547, 0.645-0.650, 0.747-0.751. At 1 kHz a stiffer 1e5
+  // contact enters deeper per step and bounces higher.
   double stiffness = 3e4;
   double ground_sliding_friction = 0.8;  // ball on grass
   double ground_torsional_friction = 0.005;
@@ -76,8 +77,13 @@ inline constexpr const char* kSoleGeom = "foot_sole";
 inline constexpr const char* kFootJoints[3] = {"foot_x", "foot_y", "foot_z"};
 
 // Damping (1/s) of the direct-form contact that bounces with coefficient `restitution` at
-// stiffness k: a damped oscillator's e = exp(-pi z / sqrt(1 - z^2)), z = b / (2 sqrt(k)).
+// stiffness k. A contact cannot pull, so it lets go when k x + b x' reaches zero, before the
+// penetration x returns to zero; the linear oscillator's e = exp(-pi z / sqrt(1 - z^2)) would
+// then overestimate the bounce (measured: 0.59 for a configured 0.55). This inverts the
+// unilateral spring-damper's restitution instead, z = b / (2 sqrt(k)).
 double contact_damping(double stiffness, double restitution);
+// Restitution of the unilateral spring-damper of damping ratio z in [0, 1).
+double unilateral_restitution(double z);
 // MuJoCo rolling friction (m) that decelerates a rolling shell of `ball` by
 // ball.rolling_deceleration: torque mu_r m g resists, inertia m + I / r^2 in rolling.
 double rolling_friction(const planners::BallParams& ball);
