@@ -462,6 +462,15 @@ bool SwingProblem::evaluate_constraints(const double* x, double* c, double* jaco
   const double inv_a2 = 1.0 / (spec_.limits.a_max * spec_.limits.a_max);
   for (int i = 0; i < pieces_; ++i) {
     const Eigen::Matrix<double, 6, 3> ci = coefficients.middleRows<6>(6 * i);
+    // The clearance and workspace limits carry the penalty form's between-sample margins (see
+    // add_sampled_penalties), so that a constrained optimum holds them everywhere, not only
+    // at the samples: a_max h^2 / 8 for the path's sag, plus the chord's dip into a capsule.
+    // Without them, 13 of the 200 dataset references cut the standing leg or the workspace
+    // sphere between samples by up to 16 mm.
+    const double step = T_(i) / kappa;
+    const double step2 = step * step;
+    const double margin = spec_.limits.a_max * step2 / 8.0;
+    const double dmargin_dT = spec_.limits.a_max * step / (4.0 * kappa);
     for (int j = 0; j <= kappa; ++j) {
       const SampleFreedom freedom = sample_freedom(i, j);
       if (!freedom.any()) continue;
@@ -471,14 +480,15 @@ bool SwingProblem::evaluate_constraints(const double* x, double* c, double* jaco
       const Eigen::Vector3d v = (basis.v * ci).transpose();
       const Eigen::Vector3d a = (basis.a * ci).transpose();
       const Eigen::Vector3d jerk = (basis.j * ci).transpose();
-      // A constraint g(p, v, a) at t = s T_i: dg/dC through the basis, dg/dT_i along the path.
+      // A constraint g(p, v, a; T_i) at t = s T_i: dg/dC through the basis, dg/dT_i along the
+      // path plus `explicit_dT` (the margins' own dependence on T_i).
       auto sample = [&](double value, const Eigen::Vector3d& gp, const Eigen::Vector3d& gv,
-                        const Eigen::Vector3d& ga) {
+                        const Eigen::Vector3d& ga, double explicit_dT = 0.0) {
         Eigen::Matrix<double, 6, 3> dC = basis.p.transpose() * gp.transpose() +
                                          basis.v.transpose() * gv.transpose() +
                                          basis.a.transpose() * ga.transpose();
         dT.setZero();
-        dT(i) = s * (gp.dot(v) + gv.dot(a) + ga.dot(jerk));
+        dT(i) = s * (gp.dot(v) + gv.dot(a) + ga.dot(jerk)) + explicit_dT;
         return emit(value, i, &dC, &dT);
       };
       const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
@@ -490,18 +500,25 @@ bool SwingProblem::evaluate_constraints(const double* x, double* c, double* jaco
         return false;
       }
       if (!freedom.position) continue;
+      const double v2 = v.squaredNorm();
       for (const BoundedCapsule& bc : capsules_) {
         Eigen::Vector3d grad;
         const double dist = capsule_distance(bc.capsule, p, &grad);
-        if (!sample((spec_.foot_radius - dist) / kLengthScale, -grad / kLengthScale, zero, zero)) {
+        const double chord = v2 * step2 * bc.inv_8_reach;
+        if (!sample((spec_.foot_radius + margin + chord - dist) / kLengthScale, -grad / kLengthScale,
+                    (2.0 * step2 * bc.inv_8_reach / kLengthScale) * v, zero,
+                    (dmargin_dT + 2.0 * chord / T_(i)) / kLengthScale)) {
           return false;
         }
       }
       const Eigen::Vector3d r = p - spec_.hip_center;
       const double rn = std::max(r.norm(), 1e-12);
-      if (!sample((rn - spec_.workspace_radius) / kLengthScale, r / (rn * kLengthScale), zero, zero)) {
+      if (!sample((rn + margin - spec_.workspace_radius) / kLengthScale, r / (rn * kLengthScale),
+                  zero, zero, dmargin_dT / kLengthScale)) {
         return false;
       }
+      // No margin on the floor: the start and the foothold sit on it, pinned, so the samples
+      // next to them could never clear a margin (the penalty form only pays a little there).
       const double floor_value = (spec_.floor_height - p.z()) / kLengthScale;
       if (!sample(std::isfinite(floor_value) ? floor_value : -1.0,
                   Eigen::Vector3d(0.0, 0.0, -1.0 / kLengthScale), zero, zero)) {
