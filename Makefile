@@ -2,10 +2,15 @@
 # deps  : install every Debian package the project needs (idempotent, root or sudo).
 # build : configure + build Release into build/, binaries in build/bin/.
 # test  : deps + build + the whole ctest suite.
-# run   : deps + build + the main job on the built-in defaults.
+# run   : deps + build + the accuracy sweep on its defaults into $(SWEEP_DIR), then prints
+#         where the report is.
 
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+# Inside the build tree: generated, ignored by git, removed by `make clean`, and never mixed
+# up with the committed copy in reports/accuracy-sweep/ (regenerated on purpose, with its
+# command).
+SWEEP_DIR ?= $(BUILD_DIR)/sweep
 
 APT_PACKAGES := build-essential cmake pkg-config \
   libeigen3-dev libnlopt-cxx-dev libceres-dev coinor-libipopt-dev \
@@ -36,7 +41,8 @@ test: deps build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
 run: deps build
-	$(BUILD_DIR)/bin/stoft plan
+	$(BUILD_DIR)/bin/stoft sweep --out $(SWEEP_DIR)
+	@echo "make run: report in $(SWEEP_DIR)/report.md (beside it: summary.json, success-rate.svg, trials.csv)"
 
 bench: build
 	$(BUILD_DIR)/bin/stoft bench plan

@@ -26,6 +26,7 @@
 #include "calibrate_command.h"
 #include "compare_command.h"
 #include "kick_dataset.h"
+#include "lab_kick_logs_command.h"
 #include "problem_io.h"
 #include "sim_command.h"
 #include "sweep_command.h"
@@ -391,6 +392,7 @@ int run(int argc, char** argv) {
 
   stoft::cli::CalibrateCommand calibrate(app);  // cli/calibrate_command.h
   stoft::cli::CompareCommand compare(app, *dataset);  // cli/compare_command.h
+  stoft::cli::LabKickLogsCommand lab_kick_logs(*dataset);  // cli/lab_kick_logs_command.h
   stoft::cli::SimCommand sim(app);              // cli/sim_command.h
   stoft::cli::SweepCommand sweep(app);          // cli/sweep_command.h
   stoft::cli::MergeCommand merge(app);          // cli/sweep_command.h
@@ -412,6 +414,7 @@ int run(int argc, char** argv) {
   if (kicks->parsed()) return run_dataset_kicks(dataset_args);
   if (calibrate.parsed()) return calibrate.run(std::cout, std::cerr);
   if (compare.parsed()) return compare.run();
+  if (lab_kick_logs.parsed()) return lab_kick_logs.run();
   if (sim.parsed()) return sim.run();
   if (sweep.parsed()) return sweep.run();
   if (merge.parsed()) return merge.run();

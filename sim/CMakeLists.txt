@@ -10,5 +10,6 @@ stoft_layer(sim
     src/foot_kick.cpp
     src/render.cpp
     src/sweep.cpp
+    src/kick_log_recorder.cpp
   DEPS stoft::planners stoft::model mujoco::mujoco Eigen3::Eigen
   PRIVATE_DEPS OpenGL::EGL Threads::Threads)
