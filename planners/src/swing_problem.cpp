@@ -275,11 +275,14 @@ bool SwingProblem::sample_penalties(const Sample& x, const PieceSampling& piece,
       g->dT_margin += w.workspace * d / kLengthScale * piece.dmargin_dT;
     }
   }
-  if (on(CostTerm::floor) && x.p.z() < spec_.floor_height + piece.margin) {
-    const double g_f = (spec_.floor_height + piece.margin - x.p.z()) / kLengthScale;
+  // The floor gets no margin: the start and the foothold sit on it, so the samples next to
+  // them could never clear one, and paying for it biased every plan towards short durations
+  // (measured: 31 % above the constrained optimum on a slow kick). The dense check of the
+  // returned plan still holds the floor to FeasibilityTolerance::floor.
+  if (on(CostTerm::floor) && x.p.z() < spec_.floor_height) {
+    const double g_f = (spec_.floor_height - x.p.z()) / kLengthScale;
     add(CostTerm::floor, w.floor * penalty_.value(g_f, &d));
     g->dp.z() -= w.floor * d / kLengthScale;
-    g->dT_margin += w.floor * d / kLengthScale * piece.dmargin_dT;
   }
   return active;
 }
@@ -294,8 +297,8 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
     const double step = piece.T / kappa;
     piece.step2 = step * step;
     // Between two samples h apart a path with |a| <= a_max strays at most a_max h^2 / 8 from
-    // their chord. The convex limits (workspace ball, floor) therefore hold everywhere when they
-    // hold at the samples with that margin.
+    // their chord. The workspace ball therefore holds everywhere when it holds at the samples
+    // with that margin (the floor does without: see sample_penalties).
     piece.margin = spec_.limits.a_max * piece.step2 / 8.0;
     piece.dmargin_dT = spec_.limits.a_max * step / (4.0 * kappa);
     const Eigen::Matrix<double, 6, 3> ci = c.middleRows<6>(6 * i);
