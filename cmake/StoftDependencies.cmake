@@ -16,6 +16,8 @@ stoft_require_package(Ceres libceres-dev)
 stoft_require_package(CLI11 libcli11-dev)
 stoft_require_package(nlohmann_json nlohmann-json3-dev)
 stoft_require_package(yaml-cpp libyaml-cpp-dev)
+# The robot description (model/assets/*.urdf) is read with urdfdom.
+stoft_require_package(urdfdom liburdfdom-dev)
 # MuJoCo's config names /usr/include/libqhull_r/ in its imported target: without libqhull-dev
 # find_package(mujoco) fails (NOTES.md).
 stoft_require_package(mujoco "libmujoco-dev libqhull-dev")

@@ -4,6 +4,7 @@ find_package(Threads REQUIRED)
 stoft_layer(sim
   SOURCES
     src/mujoco.cpp
+    src/biped.cpp
     src/random.cpp
     src/scene.cpp
     src/scoring.cpp

@@ -1,4 +1,5 @@
 include(GoogleTest)
+add_subdirectory(unit/model)
 add_subdirectory(unit/solvers)
 add_subdirectory(unit/planners)
 add_subdirectory(sim)

@@ -16,3 +16,9 @@ target_compile_definitions(sim_tests PRIVATE STOFT_EXE="$<TARGET_FILE:stoft>"
 add_dependencies(sim_tests stoft)
 stoft_target_defaults(sim_tests)
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60)
+
+# The biped scene against model/'s description (FK, inertias, Jacobians) and a standing check.
+add_executable(biped_sim_tests biped_test.cpp)
+target_link_libraries(biped_sim_tests PRIVATE stoft::sim GTest::gtest_main)
+stoft_target_defaults(biped_sim_tests)
+gtest_discover_tests(biped_sim_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,282 @@
+// The biped scene against its URDF: MuJoCo (an independent implementation of the kinematics
+// and of the inertia bookkeeping) must agree with model/'s urdfdom-based description, FK and
+// Jacobians; and the compiled robot must stand under gravity with a joint PD hold.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "stoft/model/biped.h"
+#include "stoft/model/description.h"
+#include "stoft/sim/biped.h"
+
+namespace stoft::sim {
+namespace {
+
+using model::BipedKinematics;
+using model::JointVector;
+using model::LegVector;
+using model::RobotDescription;
+using model::Side;
+
+struct Fixture : ::testing::Test {
+  void SetUp() override {
+    std::string why;
+    auto d = RobotDescription::load_file(model::default_urdf_path(), &why);
+    ASSERT_TRUE(d) << why;
+    robot = std::move(*d);
+    auto s = BipedSim::create(robot, BipedSceneSpec{}, &why);
+    ASSERT_TRUE(s) << why;
+    sim.emplace(std::move(*s));
+  }
+
+  // Random joint angles inside each joint's range and a random base pose, seeded.
+  void random_state(std::mt19937& rng, BaseState* base, JointVector* q) const {
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (const Side side : {Side::left, Side::right}) {
+      const model::JointRanges& r = sim->kinematics().ranges(side);
+      LegVector leg;
+      for (int i = 0; i < model::kLegDofs; ++i) leg(i) = r.lower(i) + u(rng) * (r.upper(i) - r.lower(i));
+      model::set_leg(side, leg, q);
+    }
+    base->position = Eigen::Vector3d(u(rng) - 0.5, u(rng) - 0.5, 0.5 + u(rng));
+    base->orientation = Eigen::Quaterniond(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5)
+                            .normalized();
+  }
+
+  Eigen::Isometry3d body_pose(int body) const {
+    const mjData& d = sim->data();
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.translation() = Eigen::Vector3d(d.xpos[3 * body], d.xpos[3 * body + 1], d.xpos[3 * body + 2]);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) t.linear()(r, c) = d.xmat[9 * body + 3 * r + c];
+    return t;
+  }
+  Eigen::Isometry3d site_pose(int site) const {
+    const mjData& d = sim->data();
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.translation() =
+        Eigen::Vector3d(d.site_xpos[3 * site], d.site_xpos[3 * site + 1], d.site_xpos[3 * site + 2]);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) t.linear()(r, c) = d.site_xmat[9 * site + 3 * r + c];
+    return t;
+  }
+  Eigen::Isometry3d base_pose() const {
+    const BaseState b = sim->base_state();
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = b.orientation.normalized().toRotationMatrix();
+    t.translation() = b.position;
+    return t;
+  }
+
+  RobotDescription robot;
+  std::optional<BipedSim> sim;
+};
+
+TEST_F(Fixture, UrdfForwardKinematicsAgreesWithMujoco) {
+  std::mt19937 rng(7);
+  std::string why;
+  double worst_body = 0.0, worst_sole = 0.0;
+  for (int trial = 0; trial < 50; ++trial) {
+    BaseState base;
+    JointVector q;
+    random_state(rng, &base, &q);
+    sim->set_state(base, q, JointVector::Zero());
+    const Eigen::Isometry3d world_base = base_pose();
+    // Every link through the generic description FK.
+    const auto positions = model::description_positions(robot, q, &why);
+    ASSERT_TRUE(positions) << why;
+    const std::vector<Eigen::Isometry3d> poses = robot.link_poses(*positions);
+    for (std::size_t l = 0; l < robot.links().size(); ++l) {
+      const std::string& name = robot.links()[l].name;
+      const int body = mj_name2id(&sim->model(), mjOBJ_BODY, name.c_str());
+      const Eigen::Isometry3d mj =
+          body >= 0 ? body_pose(body)
+                    : site_pose(mj_name2id(&sim->model(), mjOBJ_SITE, name.c_str()));
+      ASSERT_TRUE(body >= 0 || mj_name2id(&sim->model(), mjOBJ_SITE, name.c_str()) >= 0) << name;
+      worst_body = std::max(worst_body, ((world_base * poses[l]).matrix() - mj.matrix())
+                                            .cwiseAbs()
+                                            .maxCoeff());
+    }
+    // The fixed-size leg kinematics against the sole sites.
+    for (const Side side : {Side::left, Side::right}) {
+      const model::FootPose foot = sim->kinematics().foot_pose(side, model::leg_of(q, side));
+      const Eigen::Isometry3d mj = world_base.inverse() * site_pose(sim->sole_site(side));
+      worst_sole = std::max(worst_sole, (foot.position - mj.translation()).cwiseAbs().maxCoeff());
+      worst_sole = std::max(worst_sole, (foot.rotation - mj.linear()).cwiseAbs().maxCoeff());
+    }
+  }
+  EXPECT_LT(worst_body, 1e-9);
+  EXPECT_LT(worst_sole, 1e-9);
+}
+
+TEST_F(Fixture, MassesAndInertiasMatchTheCompiledModel) {
+  const mjModel& m = sim->model();
+  double total = 0.0;
+  for (int b = 1; b < m.nbody; ++b) total += m.body_mass[b];
+  EXPECT_NEAR(total, robot.total_mass(), 1e-12);
+  EXPECT_NEAR(total, 40.0, 1e-12);  // the paper's robot
+  for (const model::Link& link : robot.links()) {
+    const int b = mj_name2id(&m, mjOBJ_BODY, link.name.c_str());
+    if (b < 0) {
+      EXPECT_EQ(link.inertial.mass, 0.0) << link.name << " became a site but has mass";
+      continue;
+    }
+    EXPECT_NEAR(m.body_mass[b], link.inertial.mass, 1e-12) << link.name;
+    const Eigen::Vector3d ipos(m.body_ipos[3 * b], m.body_ipos[3 * b + 1], m.body_ipos[3 * b + 2]);
+    EXPECT_LT((ipos - link.inertial.com).norm(), 1e-12) << link.name;
+    const Eigen::Quaterniond iq(m.body_iquat[4 * b], m.body_iquat[4 * b + 1],
+                                m.body_iquat[4 * b + 2], m.body_iquat[4 * b + 3]);
+    const Eigen::Vector3d principal(m.body_inertia[3 * b], m.body_inertia[3 * b + 1],
+                                    m.body_inertia[3 * b + 2]);
+    const Eigen::Matrix3d r = iq.normalized().toRotationMatrix();
+    const Eigen::Matrix3d mj = r * principal.asDiagonal() * r.transpose();
+    EXPECT_LT((mj - link.inertial.inertia).cwiseAbs().maxCoeff(),
+              1e-9 * link.inertial.inertia.norm())
+        << link.name;
+  }
+}
+
+TEST_F(Fixture, FootJacobianMatchesMujocoSiteJacobian) {
+  std::mt19937 rng(11);
+  const mjModel& m = sim->model();
+  std::vector<mjtNum> jacp(3 * m.nv), jacr(3 * m.nv);
+  double worst = 0.0;
+  for (int trial = 0; trial < 30; ++trial) {
+    BaseState base;
+    JointVector q;
+    random_state(rng, &base, &q);
+    sim->set_state(base, q, JointVector::Zero());
+    const Eigen::Matrix3d r_world_base = base.orientation.toRotationMatrix();
+    for (const Side side : {Side::left, Side::right}) {
+      mj_jacSite(&m, &sim->data(), jacp.data(), jacr.data(), sim->sole_site(side));
+      const model::FootJacobian j = sim->kinematics().foot_jacobian(side, model::leg_of(q, side));
+      for (int i = 0; i < model::kLegDofs; ++i) {
+        const int dof = 6 + model::joint_slot(side, static_cast<model::LegJointId>(i));
+        Eigen::Vector3d lin(jacp[dof], jacp[m.nv + dof], jacp[2 * m.nv + dof]);
+        Eigen::Vector3d ang(jacr[dof], jacr[m.nv + dof], jacr[2 * m.nv + dof]);
+        // MuJoCo's Jacobians are in the world frame; ours in the base frame.
+        lin = r_world_base.transpose() * lin;
+        ang = r_world_base.transpose() * ang;
+        worst = std::max(worst, (lin - j.block<3, 1>(0, i)).cwiseAbs().maxCoeff());
+        worst = std::max(worst, (ang - j.block<3, 1>(3, i)).cwiseAbs().maxCoeff());
+      }
+    }
+  }
+  EXPECT_LT(worst, 1e-9);
+}
+
+// model::srb_parameters against MuJoCo's composite-body quantities at the nominal stance:
+// subtree_com of the trunk and the sum of every body's cinert (each body's inertia about the
+// robot's CoM, world axes).
+TEST_F(Fixture, SrbParametersMatchMujocoCompositeInertia) {
+  const double hip_height = model::LegGeometry{}.nominal_hip_height;
+  sim->set_standing_pose(hip_height);
+  std::string why;
+  const auto srb = model::srb_parameters(
+      robot, model::standing_pose(sim->kinematics().geometry(), hip_height), &why);
+  ASSERT_TRUE(srb) << why;
+  const mjModel& m = sim->model();
+  const mjData& d = sim->data();
+  const int trunk = sim->trunk_body();
+  const Eigen::Vector3d com(d.subtree_com[3 * trunk], d.subtree_com[3 * trunk + 1],
+                            d.subtree_com[3 * trunk + 2]);
+  const Eigen::Isometry3d base = base_pose();
+  EXPECT_LT((base * srb->com - com).norm(), 1e-12);
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+  double mass = 0.0;
+  for (int b = 1; b < m.nbody; ++b) {
+    const mjtNum* c = d.cinert + 10 * b;  // (xx yy zz xy xz yz, m c, m)
+    inertia += (Eigen::Matrix3d() << c[0], c[3], c[4], c[3], c[1], c[5], c[4], c[5], c[2]).finished();
+    mass += c[9];
+  }
+  EXPECT_NEAR(mass, srb->mass, 1e-12);
+  // Upright at yaw 0: base and world axes coincide.
+  EXPECT_LT((inertia - srb->inertia).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST_F(Fixture, StepsAreDeterministic) {
+  auto run = [this]() {
+    std::string why;
+    auto s = BipedSim::create(robot, BipedSceneSpec{}, &why);
+    EXPECT_TRUE(s) << why;
+    s->set_standing_pose(0.72);
+    std::mt19937 rng(21);
+    std::uniform_real_distribution<double> u(-20.0, 20.0);
+    for (int k = 0; k < 300; ++k) {
+      JointVector tau;
+      for (int i = 0; i < model::kBipedDofs; ++i) tau(i) = u(rng);
+      s->set_joint_torques(tau);
+      s->step();
+    }
+    return std::vector<double>(s->data().qpos, s->data().qpos + s->model().nq);
+  };
+  EXPECT_EQ(run(), run());
+}
+
+// Physics sanity: the standing pose held by a stiff joint PD (test-only) stays up for one
+// simulated second, and the ground carries the robot's weight.
+TEST_F(Fixture, StandsUnderGravityWithJointPdHold) {
+  const double hip_height = model::LegGeometry{}.nominal_hip_height;
+  sim->set_standing_pose(hip_height);
+  const JointVector q_ref = sim->joint_positions();
+  // Stiff enough that the legs' series stiffness beats gravity's toppling torque (m g h is
+  // about 370 N m/rad); the damping stays below the explicit-PD bound 2 I / dt of the lightest
+  // joint (hip yaw: leg inertia about z plus armature, ~0.02 kg m^2), so the slow trunk-pitch
+  // mode of the hold rings lightly rather than being damped out.
+  const double kp = 2000.0, kd = 30.0;
+  const double weight = robot.total_mass() * 9.81;
+  double force_sum = 0.0;
+  int force_samples = 0;
+  const int steps = static_cast<int>(std::lround(1.0 / sim->model().opt.timestep));
+  for (int k = 0; k < steps; ++k) {
+    const JointVector tau = kp * (q_ref - sim->joint_positions()) - kd * sim->joint_velocities();
+    sim->set_joint_torques(tau);
+    sim->step();
+    if (sim->time() > 0.5) {
+      force_sum += sim->total_normal_force();
+      ++force_samples;
+    }
+  }
+  const BaseState b = sim->base_state();
+  const Eigen::Vector3d up = b.orientation.toRotationMatrix().col(2);
+  EXPECT_GT(b.position.z(), hip_height - 0.03);
+  EXPECT_GT(up.z(), std::cos(5.0 * M_PI / 180.0));  // trunk within 5 degrees of upright
+  EXPECT_LT(b.linear_velocity.norm(), 0.1);
+  EXPECT_LT(std::hypot(b.position.x(), b.position.y()), 0.05);
+  EXPECT_NEAR(force_sum / force_samples, weight, 0.01 * weight);
+  const std::array<double, 2> feet = sim->foot_normal_forces();
+  EXPECT_NEAR(feet[0] + feet[1], sim->total_normal_force(), 1e-9);  // only the feet touch
+  EXPECT_NEAR(feet[0], feet[1], 0.1 * weight);                      // symmetric stance
+  const std::array<double, 2> touch = sim->foot_touch();
+  EXPECT_NEAR(touch[0] + touch[1], weight, 0.05 * weight);
+  // The IMU at rest reads +g along the trunk's z.
+  EXPECT_NEAR(sim->imu().acceleration.z(), 9.81, 0.1);
+}
+
+}  // namespace
+}  // namespace stoft::sim
+
+namespace stoft::sim {
+namespace {
+
+TEST(BipedScene, MissingOrBadDescriptionIsAnErrorNamingIt) {
+  std::string why;
+  BipedSceneSpec spec;
+  spec.urdf_path = "/nonexistent/pearl.urdf";
+  EXPECT_FALSE(BipedSim::create(spec, &why));
+  EXPECT_NE(why.find("/nonexistent/pearl.urdf"), std::string::npos) << why;
+  spec = BipedSceneSpec{};
+  spec.timestep = 0.0;
+  EXPECT_FALSE(BipedSim::create(spec, &why));
+  EXPECT_NE(why.find("timestep"), std::string::npos) << why;
+  spec = BipedSceneSpec{};
+  spec.world_extras = "<geom type=\"sphere\"/>";  // MuJoCo refuses a sphere without a size
+  EXPECT_FALSE(BipedSim::create(spec, &why));
+  EXPECT_NE(why.find("pearl.urdf"), std::string::npos) << why;
+}
+
+}  // namespace
+}  // namespace stoft::sim
