@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "mjcf_text.h"
+
 namespace stoft::sim {
 namespace {
 
@@ -13,22 +15,9 @@ using model::Link;
 using model::RobotDescription;
 using model::ShapeType;
 
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
-
-// Shortest round-trip text of a double, so the MJCF carries the URDF's numbers bit for bit.
-std::string num(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
-
-std::string vec(const Eigen::Vector3d& v) {
-  return num(v.x()) + " " + num(v.y()) + " " + num(v.z());
-}
+using mjcf::fail;
+using mjcf::num;
+using mjcf::vec;
 
 std::string quat(const Eigen::Matrix3d& r) {
   const Eigen::Quaterniond q(r);

@@ -4,23 +4,14 @@
 #include <numbers>
 #include <sstream>
 
+#include "mjcf_text.h"
+
 namespace stoft::sim {
 namespace {
 
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
-
-// Shortest round-trip text of a double, so the MJCF reproduces the spec bit for bit.
-std::string num(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
-
-std::string vec(const Eigen::Vector3d& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
+using mjcf::fail;
+using mjcf::num;
+using mjcf::vec;
 
 // Sole box centre relative to the strike sphere centre, in the sole's own frame (x from heel
 // to toe, y to the foot's left).
