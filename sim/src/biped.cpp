@@ -266,6 +266,7 @@ void BipedSim::set_standing_pose(double hip_height, double x, double y, double y
 void BipedSim::set_state(const BaseState& base, const model::JointVector& q,
                          const model::JointVector& qd) {
   mjData* d = data_.get();
+  mju_zero(d->xfrc_applied, 6 * model_->nbody);
   const Eigen::Quaterniond o = base.orientation.normalized();
   for (int i = 0; i < 3; ++i) {
     d->qpos[free_qpos_ + i] = base.position(i);
@@ -326,6 +327,14 @@ model::JointVector BipedSim::effort_limits() const {
   model::JointVector e;
   for (int s = 0; s < model::kBipedDofs; ++s) e(s) = model_->actuator_ctrlrange[2 * actuator_[s] + 1];
   return e;
+}
+
+void BipedSim::set_base_wrench(const Eigen::Vector3d& force, const Eigen::Vector3d& torque) {
+  mjtNum* w = data_->xfrc_applied + 6 * trunk_body_;
+  for (int i = 0; i < 3; ++i) {
+    w[i] = force(i);
+    w[3 + i] = torque(i);
+  }
 }
 
 void BipedSim::step() {

@@ -197,6 +197,37 @@ TEST_F(Fixture, SrbParametersMatchMujocoCompositeInertia) {
   EXPECT_LT((inertia - srb->inertia).cwiseAbs().maxCoeff(), 1e-9);
 }
 
+// A push on the trunk in flight (no contacts, joints free): the robot's linear momentum
+// changes by exactly the impulse (plus gravity's), the physics an estimator's push test needs.
+TEST_F(Fixture, BaseWrenchChangesMomentumByTheImpulse) {
+  BaseState base;
+  base.position = Eigen::Vector3d(0.0, 0.0, 3.0);  // far above the ground
+  sim->set_state(base, model::standing_pose(sim->kinematics().geometry(), 0.74),
+                 JointVector::Zero());
+  const mjModel& m = sim->model();
+  auto momentum = [&]() -> Eigen::Vector3d {
+    mj_forward(&m, &sim->data());
+    mj_subtreeVel(&m, &sim->data());
+    const int t = sim->trunk_body();
+    return robot.total_mass() * Eigen::Vector3d(sim->data().subtree_linvel[3 * t],
+                                                sim->data().subtree_linvel[3 * t + 1],
+                                                sim->data().subtree_linvel[3 * t + 2]);
+  };
+  const Eigen::Vector3d before = momentum();
+  const Eigen::Vector3d force(60.0, -30.0, 0.0);
+  sim->set_base_wrench(force);
+  const int steps = 100;
+  for (int k = 0; k < steps; ++k) sim->step();
+  sim->set_base_wrench(Eigen::Vector3d::Zero());
+  const double t = steps * m.opt.timestep;
+  const Eigen::Vector3d expected =
+      before + (force + Eigen::Vector3d(0, 0, -9.81 * robot.total_mass())) * t;
+  // Not to round-off: MuJoCo's Euler step treats joint damping implicitly ((M + h D) in place
+  // of M), which leaks a little of the internal damping into the base (measured 1.3e-6).
+  EXPECT_LT((momentum() - expected).norm(), 1e-5 * expected.norm());
+  EXPECT_EQ(sim->total_normal_force(), 0.0);
+}
+
 TEST_F(Fixture, StepsAreDeterministic) {
   auto run = [this]() {
     std::string why;

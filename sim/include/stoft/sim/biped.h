@@ -121,6 +121,11 @@ class BipedSim {
   void set_joint_torques(const model::JointVector& tau);
   model::JointVector effort_limits() const;  // the ctrlrange bound per joint (N m)
 
+  // An external wrench on the trunk (world frame, acting at the trunk's centre of mass), held
+  // until changed or until set_standing_pose/set_state: a push. MuJoCo's xfrc_applied.
+  void set_base_wrench(const Eigen::Vector3d& force,
+                       const Eigen::Vector3d& torque = Eigen::Vector3d::Zero());
+
   void step();
   double time() const { return data_->time; }
 
