@@ -21,6 +21,7 @@ include(StoftTarget)
 add_subdirectory(model)
 add_subdirectory(solvers)
 add_subdirectory(planners)
+add_subdirectory(control)
 add_subdirectory(sim)
 add_subdirectory(cli)
 

@@ -1,0 +1,134 @@
+#pragma once
+// The paper's control framework (Fig. 2) as one controller, fed by the simulator or by the
+// hardware runtime alike: state estimator -> adaptive gait schedule (Algorithm 1) -> stance
+// wrenches from the SRB MPC at its own rate, swing references from the foot planner -> joint
+// torques: stance tau = -J^T u (section II-F; u is the wrench the ground applies to the robot,
+// so the leg applies -u to the ground), swing tau = J^T u_swing of the Cartesian PD, all clipped
+// to the actuators' limits.
+//
+// update() runs at 1 kHz; it allocates nothing and never throws. Set-up (the constructor and
+// reset()) may allocate.
+
+#include <array>
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "stoft/control/estimator.h"
+#include "stoft/control/gait.h"
+#include "stoft/control/swing.h"
+#include "stoft/control/types.h"
+#include "stoft/control/wrench_planner.h"
+
+namespace stoft::control {
+
+// Gains of the swing Cartesian PD of section II-F (per axis, world frame).
+struct SwingGains {
+  Eigen::Vector3d kp = Eigen::Vector3d(700.0, 700.0, 700.0);  // N/m
+  Eigen::Vector3d kd = Eigen::Vector3d(30.0, 30.0, 30.0);     // N s/m
+  Eigen::Vector3d kr = Eigen::Vector3d(30.0, 30.0, 30.0);     // N m/rad
+  Eigen::Vector3d kw = Eigen::Vector3d(1.0, 1.0, 1.0);        // N m s/rad
+};
+
+struct ControllerOptions {
+  double control_dt = 0.001;  // s, the update() period
+  // The MPC is solved every mpc_every ticks (10: 100 Hz at 1 kHz), and at once whenever a leg
+  // changes contact, so a foot that lands gets its force without waiting up to 10 ms.
+  int mpc_every = 10;
+  int mpc_horizon = 10;      // knots of the contact schedule handed to the MPC
+  double mpc_knot_dt = 0.04; // s between knots
+  GaitOptions gait;
+  SwingPlanner swing_planner = SwingPlanner::stoft;
+  double swing_height = 0.08;  // apex above the higher end (m)
+  FootholdOptions foothold;
+  SwingGains swing_gains;
+  EstimatorOptions estimator;
+  // Hip (Raibert neutral point) of each leg in the base frame (m); the model provides them.
+  std::array<Eigen::Vector3d, kLegCount> hip_offset{Eigen::Vector3d(0.0, 0.1, 0.0),
+                                                    Eigen::Vector3d(0.0, -0.1, 0.0)};
+  // Actuator torque limit of each leg joint (N m; the same for both legs).
+  LegVector torque_limit = (LegVector() << 60.0, 60.0, 120.0, 120.0, 60.0).finished();
+  // Joint damping added to every joint of a swinging leg (N m s/rad): a task-space PD leaves
+  // the leg's null space (here none for 5 joints and 5 controllable directions, but near
+  // singular poses the mapping is weak) undamped.
+  double swing_joint_damping = 0.5;
+  // Base height to hold (m above the ground); <= 0 takes the height at reset().
+  double base_height = 0.0;
+  // Largest position error the reference may run ahead of the estimate (m): the reference is
+  // integrated from the commanded velocity and must not wind up when the robot lags.
+  double max_position_error = 0.08;
+  // Command limits; a larger command is clipped and reported.
+  double max_vx = 1.2, max_vy = 0.4, max_yaw_rate = 1.0;
+  bool validate(std::string* why) const;
+};
+
+// What the controller did in its last update, for logs and the sim's report.
+struct ControllerReport {
+  std::array<LegPhase, kLegCount> phase{};
+  std::array<Eigen::Vector3d, kLegCount> foot_position{};   // world, measured
+  std::array<Eigen::Vector3d, kLegCount> foot_reference{};  // world (swing: reference; stance: itself)
+  std::array<Wrench, kLegCount> wrench{};                   // world, ground on robot (stance)
+  JointVector torque = JointVector::Zero();                 // after clipping
+  JointVector torque_unclipped = JointVector::Zero();
+  bool clipped = false;        // any joint at its limit this tick
+  bool mpc_solved = false;     // the MPC ran this tick
+  bool mpc_ok = true;          // the last MPC solve returned a wrench
+  double mpc_solve_us = 0.0;   // of the last solve
+  BaseState estimate;
+  Eigen::Vector3d position_reference = Eigen::Vector3d::Zero();
+  double yaw_reference = 0.0;
+  Command command;             // after clipping to the limits
+  bool command_clipped = false;
+};
+
+class Controller {
+ public:
+  // `kinematics` and `planner` must outlive the controller.
+  Controller(const ControllerOptions& options, const LegKinematics& kinematics,
+             WrenchPlanner& planner);
+
+  const ControllerOptions& options() const { return options_; }
+  // Starts in double support from the robot's present state (the estimator is initialised from
+  // `initial`, e.g. the known starting pose, and the measured joint angles).
+  void reset(const Measurements& m, const BaseState& initial);
+
+  // One 1 kHz tick. `truth` is used by the `truth` estimator (null otherwise). Writes the joint
+  // torques (leg 0 joints, then leg 1) into *torque.
+  void update(const Measurements& m, const BaseState* truth, const Command& command,
+              JointVector* torque);
+
+  const ControllerReport& report() const { return report_; }
+  const Gait& gait() const { return gait_; }
+  const StateEstimator& estimator() const { return estimator_; }
+
+ private:
+  void plan_wrenches();
+  void start_swing(int leg);
+  Eigen::Vector3d foothold(int leg, double time_to_touchdown) const;
+  Eigen::Matrix3d foot_target_rotation(int leg, double time_ahead) const;
+
+  ControllerOptions options_;
+  const LegKinematics& kinematics_;
+  WrenchPlanner& planner_;
+  Gait gait_;
+  StateEstimator estimator_;
+  std::array<SwingTrajectory, kLegCount> swing_;
+  std::array<FootKinematics, kLegCount> feet_{};
+  std::array<Eigen::Vector3d, kLegCount> foot_world_{};
+  std::array<Eigen::Matrix3d, kLegCount> foot_rotation_world_{};
+  std::array<Eigen::Vector3d, kLegCount> foot_velocity_world_{};
+  std::array<Eigen::Vector3d, kLegCount> foot_omega_world_{};
+  std::array<double, kLegCount> ground_z_{};  // the foot contact point's height when standing
+  std::array<Eigen::Matrix3d, kLegCount> nominal_foot_rotation_{};  // in the heading frame
+  WrenchRequest request_;
+  WrenchResult result_;
+  ControllerReport report_;
+  Command command_;
+  Eigen::Vector3d p_ref_ = Eigen::Vector3d::Zero();
+  double yaw_ref_ = 0.0;
+  double height_ = 0.0;
+  long tick_ = 0;
+};
+
+}  // namespace stoft::control

@@ -1,0 +1,70 @@
+#pragma once
+// What flows through the controller: sensor measurements, the estimated base state, the leg
+// kinematics it needs from the model, the user's command and the joint torques it returns.
+//
+// Frames (DESIGN.md): world x forward, y left, z up. The base frame is the trunk's (pelvis)
+// frame; the IMU is assumed mounted at the base origin with the base's axes.
+
+#include <array>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "stoft/control/gait.h"
+
+namespace stoft::control {
+
+inline constexpr int kLegJoints = 5;  // hip yaw, hip roll, hip pitch, knee, ankle pitch
+inline constexpr int kJoints = kLegCount * kLegJoints;
+using LegVector = Eigen::Matrix<double, kLegJoints, 1>;
+using JointVector = Eigen::Matrix<double, kJoints, 1>;
+// Rows: linear velocity (3) then angular velocity (3) of the foot; columns: the leg's joints.
+using FootJacobian = Eigen::Matrix<double, 6, kLegJoints>;
+
+// What a robot senses, one sample per control tick.
+struct Measurements {
+  double time = 0.0;                                        // s
+  Eigen::Quaterniond imu_orientation = Eigen::Quaterniond::Identity();  // base to world
+  Eigen::Vector3d imu_angular_rate = Eigen::Vector3d::Zero();  // gyro, base frame (rad/s)
+  // Accelerometer, base frame: specific force a - g (reads +9.81 up at rest).
+  Eigen::Vector3d imu_acceleration = Eigen::Vector3d(0.0, 0.0, 9.81);
+  JointVector q = JointVector::Zero();   // encoders, leg 0 joints then leg 1 (rad)
+  JointVector qd = JointVector::Zero();  // rad/s
+};
+
+// The floating base's state in the world frame.
+struct BaseState {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // base to world
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();      // world
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  // world
+};
+
+// One foot's pose and Jacobian in the base frame, for given leg joint angles.
+struct FootKinematics {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();   // contact point (sole centre), base frame
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // foot to base
+  FootJacobian jacobian = FootJacobian::Zero();          // base frame
+};
+
+// The model side the controller needs (model/ implements it; tests may fake it).
+class LegKinematics {
+ public:
+  virtual ~LegKinematics() = default;
+  // Must not allocate: it runs in the 1 kHz loop.
+  virtual void foot(int leg, const LegVector& q, FootKinematics* out) const = 0;
+};
+
+// The user's walking command, in the heading (yaw-only) frame.
+struct Command {
+  bool walk = false;       // false: stand still in double support
+  double vx = 0.0;         // forward (m/s)
+  double vy = 0.0;         // left (m/s)
+  double yaw_rate = 0.0;   // rad/s
+};
+
+inline LegVector leg_joints(const JointVector& q, int leg) {
+  return q.segment<kLegJoints>(kLegJoints * leg);
+}
+
+}  // namespace stoft::control
