@@ -53,7 +53,8 @@ void write_geoms(const Link& link, const BipedSceneSpec& spec, std::ostringstrea
     }
     // Collision geoms carry no mass: the URDF's <inertial> is the body's inertia.
     x << pose_attributes(s.origin) << " mass=\"0\" " << kRobotContact << " friction=\""
-      << num(spec.ground_friction) << " 0.005 0.0001\" rgba=\"0.6 0.6 0.65 1\"/>\n";
+      << num(spec.ground_friction) << " 0.005 0.0001\" solref=\"" << num(spec.contact_timeconst)
+      << " 1\" rgba=\"0.6 0.6 0.65 1\"/>\n";
   }
 }
 
@@ -117,6 +118,9 @@ bool BipedSceneSpec::validate(std::string* why) const {
   if (!(ground_friction > 0.0) || !std::isfinite(ground_friction)) {
     return fail(why, "ground_friction must be > 0");
   }
+  if (!(contact_timeconst >= 2.0 * timestep) || !std::isfinite(contact_timeconst)) {
+    return fail(why, "contact_timeconst must be >= 2 timesteps (MuJoCo's stability bound)");
+  }
   if (!(joint_armature >= 0.0) || !std::isfinite(joint_armature)) {
     return fail(why, "joint_armature must be >= 0");
   }
@@ -143,7 +147,8 @@ std::optional<std::string> biped_mjcf(const RobotDescription& robot, const Biped
     << "  <worldbody>\n"
     << "    <light name=\"sun\" directional=\"true\" pos=\"0 0 5\" dir=\"0 0 -1\"/>\n"
     << "    <geom name=\"" << kBipedGround << "\" type=\"plane\" size=\"0 0 1\" " << kWorldContact
-    << " friction=\"" << num(spec.ground_friction) << " 0.005 0.0001\" rgba=\"0.3 0.5 0.3 1\"/>\n";
+    << " friction=\"" << num(spec.ground_friction) << " 0.005 0.0001\" solref=\""
+    << num(spec.contact_timeconst) << " 1\" rgba=\"0.3 0.5 0.3 1\"/>\n";
   // The trunk starts with straight legs just touching the ground (mj_resetData's state).
   const double straight = g.thigh_length + g.shank_length + g.ankle_height;
   x << "    <body name=\"" << robot.links()[0].name << "\" pos=\"0 0 " << num(straight) << "\">\n"
@@ -341,6 +346,17 @@ void BipedSim::step() {
   mj_step2(model_.get(), data_.get());
   record_contact_forces();
   mj_step1(model_.get(), data_.get());
+}
+
+model::FootPose BipedSim::foot_pose_world(model::Side side) const {
+  const int site = sole_site_[static_cast<int>(side)];
+  model::FootPose p;
+  p.position = Eigen::Vector3d(data_->site_xpos[3 * site], data_->site_xpos[3 * site + 1],
+                               data_->site_xpos[3 * site + 2]);
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) p.rotation(r, c) = data_->site_xmat[9 * site + 3 * r + c];
+  }
+  return p;
 }
 
 std::array<double, 2> BipedSim::foot_touch() const {

@@ -283,6 +283,12 @@ TEST_F(Fixture, StandsUnderGravityWithJointPdHold) {
   EXPECT_NEAR(feet[0], feet[1], 0.1 * weight);                      // symmetric stance
   const std::array<double, 2> touch = sim->foot_touch();
   EXPECT_NEAR(touch[0] + touch[1], weight, 0.05 * weight);
+  // The soles rest on the ground, flat, sunk no more than the contact's softness allows.
+  for (const Side side : {Side::left, Side::right}) {
+    const model::FootPose foot = sim->foot_pose_world(side);
+    EXPECT_NEAR(foot.position.z(), 0.0, 0.002);
+    EXPECT_GT(foot.rotation(2, 2), std::cos(2.0 * M_PI / 180.0));
+  }
   // The IMU at rest reads +g along the trunk's z.
   EXPECT_NEAR(sim->imu().acceleration.z(), 9.81, 0.1);
 }

@@ -38,6 +38,13 @@ struct BipedSceneSpec {
   // Sliding friction of the ground (MuJoCo takes the larger of two geoms' coefficients; the
   // robot's geoms use the same). Rubber soles on a hard floor or artificial turf: about 1.
   double ground_friction = 1.0;
+  // Time constant of the robot-ground contact (MuJoCo solref, s; damping ratio 1), on the
+  // robot's geoms and the ground. MuJoCo's 0.02 lets the standing robot's soles sink 3 mm;
+  // 0.01 keeps it near 1 mm, so leg odometry sees the foot where the kinematics put it. Must
+  // stay >= 2 timesteps. A ball added through world_extras should pair with the ground and the
+  // feet through explicit <pair> elements (its restitution uses MuJoCo's negative solref form,
+  // which must not be averaged with this one).
+  double contact_timeconst = 0.01;
   // Reflected rotor inertia added to every leg joint (kg m^2). A geared actuator's rotor
   // (~5e-5 kg m^2 at ratios 6-10) weighs in at 0.002-0.005 after the gear; it also keeps the
   // light feet's joint-space inertia well conditioned at 1 ms steps.
@@ -135,6 +142,8 @@ class BipedSim {
   double total_normal_force() const { return total_force_; }
   // Touch sensor readings (the same forces as MuJoCo's sensor computes them).
   std::array<double, 2> foot_touch() const;
+  // Ground truth of a foot frame (the sole site) in the world.
+  model::FootPose foot_pose_world(model::Side side) const;
 
   // MuJoCo ids (for callers that read more of the model).
   int foot_body(model::Side side) const { return foot_body_[static_cast<int>(side)]; }
