@@ -79,6 +79,19 @@ bool KickLogRecorder::ball_touches_other(const mjData& d) const {
   return false;
 }
 
+double KickLogRecorder::foot_normal_force(const mjModel& m, const mjData& d) const {
+  double total = 0.0;
+  for (int i = 0; i < d.ncon; ++i) {
+    const mjContact& c = d.contact[i];
+    const int other = c.geom1 == ball_geom_ ? c.geom2 : c.geom2 == ball_geom_ ? c.geom1 : -1;
+    if (other < 0 || other == ground_geom_) continue;
+    mjtNum force[6];
+    mj_contactForce(&m, &d, i, force);
+    total += std::max(0.0, static_cast<double>(force[0]));
+  }
+  return total;
+}
+
 double KickLogRecorder::slip_speed(const mjData& d) const {
   // A free joint's angular velocity is in the body's frame: rotate it into the world's.
   const mjtNum* q = d.qpos + ball_qpos_ + 3;
@@ -106,7 +119,18 @@ void KickLogRecorder::step(const mjModel& m, const mjData& d, const EpisodeSampl
   const double dt = m.opt.timestep;
   const double since = sample.t - impact_time_;
   if (!released_) {
-    if (sample.foot_contact) return;
+    if (sample.foot_contact) {
+      // The impact law's v_foot is the velocity the foot pushes with. The lab's contact lasts
+      // ~18 ms, over which a swing still accelerating or already braking at a_max changes the
+      // foot's speed by up to 0.27 m/s: the velocity at the first touch alone biased the
+      // fitted alpha by +0.024 on these kicks. The push's own average, weighted by the
+      // contact's normal force (the impulse), is what the ball receives.
+      const double push = foot_normal_force(m, d);
+      pushed_velocity_ += push * sample.foot_velocity;
+      push_weight_ += push;
+      return;
+    }
+    if (push_weight_ > 0.0) log_.foot_velocity = pushed_velocity_ / push_weight_;
     released_ = true;
     release_time_ = sample.t;
     tracking_ = true;

@@ -84,6 +84,9 @@ class KickLogRecorder final : public EpisodeObserver {
   bool find_ids(const mjModel& model);
   bool ball_touches_other(const mjData& data) const;
   double slip_speed(const mjData& data) const;
+  // Normal force of the ball's contacts with anything but the grass (the foot, while it
+  // pushes).
+  double foot_normal_force(const mjModel& model, const mjData& data) const;
 
   planners::BallParams ball_;
   planners::Goal goal_;
@@ -95,6 +98,8 @@ class KickLogRecorder final : public EpisodeObserver {
   double impact_time_ = 0.0, release_time_ = 0.0;
   long long next_sample_ = 1;  // index k of the next sample instant k * sample_period
   Eigen::Vector3d last_ball_velocity_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d pushed_velocity_ = Eigen::Vector3d::Zero();  // sum of force * foot velocity
+  double push_weight_ = 0.0;                                   // sum of force
   int skidded_ = 0;
   TrackEnd end_ = TrackEnd::none;
 };
