@@ -46,12 +46,14 @@
     </collision>
   </link>
 
-  <!-- IMU on the trunk (frame of the orientation, rate and acceleration sensors). -->
+  <!-- IMU on the pelvis at the base frame's origin, with its axes: its accelerometer then
+       reads the base origin's acceleration with no lever-arm terms, which is what the
+       controller's estimator assumes. -->
   <link name="imu"/>
   <joint name="imu_joint" type="fixed">
     <parent link="trunk"/>
     <child link="imu"/>
-    <origin xyz="0 0 0.15" rpy="0 0 0"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/>
   </joint>
 
   <!-- ================= left leg ================= -->

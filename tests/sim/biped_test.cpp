@@ -168,6 +168,29 @@ TEST_F(Fixture, FootJacobianMatchesMujocoSiteJacobian) {
   EXPECT_LT(worst, 1e-9);
 }
 
+// The IMU site sits at the base origin with the trunk's axes: its orientation and rate are
+// the free joint's (the rate in the trunk frame, as MuJoCo's free-joint qvel holds it).
+TEST_F(Fixture, ImuReadsTheBaseState) {
+  std::mt19937 rng(17);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int trial = 0; trial < 10; ++trial) {
+    BaseState base;
+    JointVector q, qd;
+    random_state(rng, &base, &q);
+    base.angular_velocity = Eigen::Vector3d(n(rng), n(rng), n(rng));
+    base.linear_velocity = Eigen::Vector3d(n(rng), n(rng), n(rng));
+    for (int i = 0; i < model::kBipedDofs; ++i) qd(i) = n(rng);
+    sim->set_state(base, q, qd);
+    const ImuReading imu = sim->imu();
+    EXPECT_LT(imu.orientation.angularDistance(base.orientation), 1e-12);
+    EXPECT_LT((imu.angular_velocity - base.angular_velocity).norm(), 1e-12);
+    const BaseState read = sim->base_state();
+    EXPECT_LT((read.linear_velocity - base.linear_velocity).norm(), 1e-15);
+    EXPECT_EQ(sim->joint_velocities(), qd);
+    EXPECT_EQ(sim->joint_positions(), q);
+  }
+}
+
 // model::srb_parameters against MuJoCo's composite-body quantities at the nominal stance:
 // subtree_com of the trunk and the sum of every body's cinert (each body's inertia about the
 // robot's CoM, world axes).
