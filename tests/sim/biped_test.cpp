@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <random>
 #include <vector>
 
@@ -189,6 +191,47 @@ TEST_F(Fixture, ImuReadsTheBaseState) {
     EXPECT_EQ(sim->joint_velocities(), qd);
     EXPECT_EQ(sim->joint_positions(), q);
   }
+}
+
+// The accelerometer after step() reads the step just taken: the base origin's acceleration
+// (from its velocity change over the step) minus gravity, in the trunk frame. Checked in
+// flight, legs driven by torques so that the trunk turns and is shaken. Joint damping is set
+// to zero here: MuJoCo's Euler step integrates it implicitly, so the velocity change would
+// then differ from the accelerometer's qacc by that correction (measured 1.4e-3 relative).
+TEST_F(Fixture, AccelerometerReadsTheStepJustTaken) {
+  std::ifstream in(model::default_urdf_path());
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::string xml = text.str();
+  for (std::size_t at; (at = xml.find("damping=\"0.05\"")) != std::string::npos;) {
+    xml.replace(at, 15, "damping=\"0\"");
+  }
+  std::string why;
+  const auto undamped = RobotDescription::load_string(xml, "undamped.urdf", &why);
+  ASSERT_TRUE(undamped) << why;
+  sim = BipedSim::create(*undamped, BipedSceneSpec{}, &why);
+  ASSERT_TRUE(sim) << why;
+  BaseState base;
+  base.position = Eigen::Vector3d(0.0, 0.0, 5.0);
+  base.angular_velocity = Eigen::Vector3d(0.5, -1.0, 2.0);
+  sim->set_state(base, model::standing_pose(sim->kinematics().geometry(), 0.74),
+                 JointVector::Zero());
+  const double h = sim->model().opt.timestep;
+  const Eigen::Vector3d g(0.0, 0.0, -9.81);
+  double worst = 0.0, largest = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    JointVector tau;
+    for (int i = 0; i < model::kBipedDofs; ++i) tau(i) = 10.0 * std::sin(0.05 * k + i);
+    sim->set_joint_torques(tau);
+    const BaseState before = sim->base_state();
+    sim->step();
+    const Eigen::Vector3d a = (sim->base_state().linear_velocity - before.linear_velocity) / h;
+    const Eigen::Vector3d expected = before.orientation.toRotationMatrix().transpose() * (a - g);
+    worst = std::max(worst, (sim->imu().acceleration - expected).norm());
+    largest = std::max(largest, expected.norm());
+  }
+  EXPECT_GT(largest, 1.0);  // the legs really shake the trunk
+  EXPECT_LT(worst, 1e-9 * largest);
 }
 
 // model::srb_parameters against MuJoCo's composite-body quantities at the nominal stance:

@@ -100,7 +100,9 @@ struct ImuReading {
 // Euler step, identical to mj_step.
 class BipedSim {
  public:
-  // Loads spec.urdf_path, generates the scene and compiles it.
+  // Loads spec.urdf_path, generates the scene and compiles it. Compiles through compile_mjcf:
+  // do not create two at once from different threads (MuJoCo 2.2's loader keeps global
+  // state); stepping separate instances in parallel is fine.
   static std::optional<BipedSim> create(const BipedSceneSpec& spec, std::string* why);
   // The same for a description already loaded (spec.urdf_path is not read).
   static std::optional<BipedSim> create(const model::RobotDescription& robot,
