@@ -23,7 +23,7 @@ using model::LegVector;
 using model::RobotDescription;
 using model::Side;
 
-struct Fixture : ::testing::Test {
+struct BipedSimulation : ::testing::Test {
   void SetUp() override {
     std::string why;
     auto d = RobotDescription::load_file(model::default_urdf_path(), &why);
@@ -77,7 +77,7 @@ struct Fixture : ::testing::Test {
   std::optional<BipedSim> sim;
 };
 
-TEST_F(Fixture, UrdfForwardKinematicsAgreesWithMujoco) {
+TEST_F(BipedSimulation, UrdfForwardKinematicsAgreesWithMujoco) {
   std::mt19937 rng(7);
   std::string why;
   double worst_body = 0.0, worst_sole = 0.0;
@@ -114,7 +114,7 @@ TEST_F(Fixture, UrdfForwardKinematicsAgreesWithMujoco) {
   EXPECT_LT(worst_sole, 1e-9);
 }
 
-TEST_F(Fixture, MassesAndInertiasMatchTheCompiledModel) {
+TEST_F(BipedSimulation, MassesAndInertiasMatchTheCompiledModel) {
   const mjModel& m = sim->model();
   double total = 0.0;
   for (int b = 1; b < m.nbody; ++b) total += m.body_mass[b];
@@ -141,7 +141,7 @@ TEST_F(Fixture, MassesAndInertiasMatchTheCompiledModel) {
   }
 }
 
-TEST_F(Fixture, FootJacobianMatchesMujocoSiteJacobian) {
+TEST_F(BipedSimulation, FootJacobianMatchesMujocoSiteJacobian) {
   std::mt19937 rng(11);
   const mjModel& m = sim->model();
   std::vector<mjtNum> jacp(3 * m.nv), jacr(3 * m.nv);
@@ -172,7 +172,7 @@ TEST_F(Fixture, FootJacobianMatchesMujocoSiteJacobian) {
 
 // The IMU site sits at the base origin with the trunk's axes: its orientation and rate are
 // the free joint's (the rate in the trunk frame, as MuJoCo's free-joint qvel holds it).
-TEST_F(Fixture, ImuReadsTheBaseState) {
+TEST_F(BipedSimulation, ImuReadsTheBaseState) {
   std::mt19937 rng(17);
   std::normal_distribution<double> n(0.0, 1.0);
   for (int trial = 0; trial < 10; ++trial) {
@@ -198,7 +198,7 @@ TEST_F(Fixture, ImuReadsTheBaseState) {
 // flight, legs driven by torques so that the trunk turns and is shaken. Joint damping is set
 // to zero here: MuJoCo's Euler step integrates it implicitly, so the velocity change would
 // then differ from the accelerometer's qacc by that correction (measured 1.4e-3 relative).
-TEST_F(Fixture, AccelerometerReadsTheStepJustTaken) {
+TEST_F(BipedSimulation, AccelerometerReadsTheStepJustTaken) {
   std::ifstream in(model::default_urdf_path());
   std::ostringstream text;
   text << in.rdbuf();
@@ -237,7 +237,7 @@ TEST_F(Fixture, AccelerometerReadsTheStepJustTaken) {
 // model::srb_parameters against MuJoCo's composite-body quantities at the nominal stance:
 // subtree_com of the trunk and the sum of every body's cinert (each body's inertia about the
 // robot's CoM, world axes).
-TEST_F(Fixture, SrbParametersMatchMujocoCompositeInertia) {
+TEST_F(BipedSimulation, SrbParametersMatchMujocoCompositeInertia) {
   const double hip_height = model::LegGeometry{}.nominal_hip_height;
   sim->set_standing_pose(hip_height);
   std::string why;
@@ -265,7 +265,7 @@ TEST_F(Fixture, SrbParametersMatchMujocoCompositeInertia) {
 
 // A push on the trunk in flight (no contacts, joints free): the robot's linear momentum
 // changes by exactly the impulse (plus gravity's), the physics an estimator's push test needs.
-TEST_F(Fixture, BaseWrenchChangesMomentumByTheImpulse) {
+TEST_F(BipedSimulation, BaseWrenchChangesMomentumByTheImpulse) {
   BaseState base;
   base.position = Eigen::Vector3d(0.0, 0.0, 3.0);  // far above the ground
   sim->set_state(base, model::standing_pose(sim->kinematics().geometry(), 0.74),
@@ -294,7 +294,7 @@ TEST_F(Fixture, BaseWrenchChangesMomentumByTheImpulse) {
   EXPECT_EQ(sim->total_normal_force(), 0.0);
 }
 
-TEST_F(Fixture, StepsAreDeterministic) {
+TEST_F(BipedSimulation, StepsAreDeterministic) {
   auto run = [this]() {
     std::string why;
     auto s = BipedSim::create(robot, BipedSceneSpec{}, &why);
@@ -315,7 +315,7 @@ TEST_F(Fixture, StepsAreDeterministic) {
 
 // Physics sanity: the standing pose held by a stiff joint PD (test-only) stays up for one
 // simulated second, and the ground carries the robot's weight.
-TEST_F(Fixture, StandsUnderGravityWithJointPdHold) {
+TEST_F(BipedSimulation, StandsUnderGravityWithJointPdHold) {
   const double hip_height = model::LegGeometry{}.nominal_hip_height;
   sim->set_standing_pose(hip_height);
   const JointVector q_ref = sim->joint_positions();
