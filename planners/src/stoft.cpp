@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "stoft/planners/penalty.h"
@@ -341,6 +342,11 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
   SwingSpec refined = spec;
   Trajectory previous;
   int previous_impact_piece = -1;
+  // A plan that held the limits only once the continuation had raised a weight leans hard on
+  // a limit; one more free waypoint per segment can then lower its cost a lot (measured on
+  // datasets/kicks-200: 64 % on problem 128). Such a plan is kept as `fallback` while the
+  // next level is tried, and the cheaper ok plan of the two is returned.
+  std::optional<SwingPlan> fallback;
   for (int extra = spec.extra_waypoints; extra <= last_extra; ++extra) {
     refined.extra_waypoints = extra;
     refined.weights = spec.weights;
@@ -381,9 +387,22 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
       violated = violations(spec, plan.check, tolerance);
       if (!violated.any()) break;
     }
-    if (!violated.any()) break;
+    const bool leaned_on_a_limit = !violated.any() && plan.penalty_rounds > 1 &&
+                                   formulation == Formulation::penalty && !fallback &&
+                                   extra < last_extra && extra == spec.extra_waypoints;
+    if (leaned_on_a_limit) {
+      fallback = plan;
+    } else if (!violated.any()) {
+      break;
+    }
     previous = plan.trajectory;
     previous_impact_piece = extra;  // B ends piece extra_waypoints (SwingProblem's layout)
+  }
+  if (fallback && (violated.any() || fallback->objective <= plan.objective)) {
+    const int rounds_total = plan.penalty_rounds;
+    plan = std::move(*fallback);
+    plan.penalty_rounds = rounds_total;
+    violated = Violations{};
   }
   plan.summary.iterations = iterations;
   plan.summary.evaluations = evaluations;

@@ -6,8 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -120,6 +122,7 @@ class Witness final : public EpisodeObserver {
     double t = 0.0;
     bool foot_contact = false;
     Eigen::Vector3d p, v, omega;  // world
+    Eigen::Vector3d foot_v;       // world
   };
   explicit Witness(EpisodeObserver& inner) : inner_(inner) {}
   void step(const mjModel& m, const mjData& d, const EpisodeSample& s) override {
@@ -129,7 +132,7 @@ class Witness final : public EpisodeObserver {
     const mjtNum* w = d.qvel + m.jnt_dofadr[joint] + 3;
     const Eigen::Quaterniond orientation(q[0], q[1], q[2], q[3]);
     steps.push_back({s.t, s.foot_contact, s.ball, s.ball_velocity,
-                     orientation * Eigen::Vector3d(w[0], w[1], w[2])});
+                     orientation * Eigen::Vector3d(w[0], w[1], w[2]), s.foot_velocity});
   }
   void finish(const mjModel& m, const mjData& d) override { inner_.finish(m, d); }
   std::vector<Step> steps;
@@ -161,7 +164,6 @@ TEST(LabKickLogs, RecorderKeepsOnlyRollingSamples) {
     ASSERT_TRUE(recorder.complete());
     const planners::KickLog& log = recorder.log();
     EXPECT_EQ(log.kick_id, 7);
-    EXPECT_NEAR(log.foot_velocity.norm(), result.measured_impact_speed, 1e-12);
     EXPECT_NEAR(log.ball_velocity_out.norm(), result.ball_speed_after, 1e-12);
     EXPECT_LT(log.ball_velocity_in.norm(), 0.01) << "the ball rested before the kick";
 
@@ -172,6 +174,21 @@ TEST(LabKickLogs, RecorderKeepsOnlyRollingSamples) {
     ASSERT_LT(release, witness.steps.size());
     const Witness::Step& r = witness.steps[release];
     EXPECT_EQ(r.v, log.ball_velocity_out);
+    // The logged foot velocity is a (force-weighted) mean of the foot's over the push: inside
+    // the range each component took while the foot touched the ball, and near the speed the
+    // episode measured at the first touch.
+    for (int axis = 0; axis < 3; ++axis) {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const Witness::Step& s : witness.steps) {
+        if (s.t < t_impact || s.t >= r.t || !s.foot_contact) continue;
+        lo = std::min(lo, s.foot_v[axis]);
+        hi = std::max(hi, s.foot_v[axis]);
+      }
+      EXPECT_GE(log.foot_velocity[axis], lo - 1e-12) << "axis " << axis;
+      EXPECT_LE(log.foot_velocity[axis], hi + 1e-12) << "axis " << axis;
+    }
+    EXPECT_NEAR(log.foot_velocity.norm(), result.measured_impact_speed,
+                0.05 * result.measured_impact_speed);
 
     // Every sample instant from the release to the track's end, nearest step.
     const double dt = c.timestep;
