@@ -9,5 +9,8 @@ stoft_layer(solvers
     src/nlopt_backend.cpp
     src/ipopt_backend.cpp
     src/ceres_backend.cpp
+    src/qp.cpp
+    src/qp_inhouse.cpp
+    src/qp_ipopt.cpp
   DEPS Eigen3::Eigen
   PRIVATE_DEPS NLopt::nlopt PkgConfig::IPOPT Ceres::ceres)

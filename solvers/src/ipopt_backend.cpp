@@ -59,6 +59,7 @@
 #include <vector>
 
 #include "backends.h"
+#include "qp_backends.h"
 
 namespace stoft::solvers {
 namespace {
@@ -655,12 +656,6 @@ void solve_with_ipopt(SmoothProblem& problem, const Options& options, Eigen::Vec
   tnlp->finish(status, x, summary);
 }
 
-// The one lock around every Ipopt solve (see the top of the file).
-std::mutex& mumps_mutex() {
-  static std::mutex mutex;
-  return mutex;
-}
-
 // "ipopt" and "ipopt-hard": the same solve, with or without the constraints.
 class IpoptBackend final : public Backend {
  public:
@@ -673,7 +668,7 @@ class IpoptBackend final : public Backend {
   bool honours_bounds() const override { return true; }
   Summary solve(SmoothProblem& problem, const Options& options, Eigen::VectorXd& x) const override {
     try {
-      const std::scoped_lock lock(mumps_mutex());
+      const std::scoped_lock lock(detail::mumps_mutex());
       return detail::guarded_solve(name_, "Ipopt", [&](Summary& summary, Clock::time_point start) {
         solve_with_ipopt(problem, options, x, enforce_constraints_, start, summary);
       });
@@ -695,6 +690,12 @@ class IpoptBackend final : public Backend {
 }  // namespace
 
 namespace detail {
+// The one lock around every Ipopt solve (see the top of the file), shared with the QP backend.
+std::mutex& mumps_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
 const Backend& ipopt_backend() {
   static const IpoptBackend backend(
       "ipopt",

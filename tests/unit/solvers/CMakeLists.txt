@@ -3,3 +3,8 @@ target_link_libraries(solvers_test PRIVATE stoft::solvers GTest::gtest_main)
 stoft_target_defaults(solvers_test)
 include(GoogleTest)
 gtest_discover_tests(solvers_test)
+
+add_executable(qp_test qp_test.cpp)
+target_link_libraries(qp_test PRIVATE stoft::solvers GTest::gtest_main)
+stoft_target_defaults(qp_test)
+gtest_discover_tests(qp_test)
