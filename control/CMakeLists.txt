@@ -1,5 +1,5 @@
 # control/: the one controller fed by the sim or the hardware (estimator, gait FSM, swing
-# references and PD, stance J^T u). No MuJoCo, no printing, no allocation per tick.
+# references and PD, stance J^T u, the SRB MPC). No MuJoCo, no printing, no allocation per tick.
 stoft_layer(control
   SOURCES
     src/gait.cpp
@@ -7,4 +7,6 @@ stoft_layer(control
     src/swing.cpp
     src/estimator.cpp
     src/controller.cpp
-  DEPS stoft::model stoft::planners Eigen3::Eigen)
+    src/srb_mpc.cpp
+    src/mpc_scenarios.cpp
+  DEPS stoft::model stoft::planners stoft::solvers Eigen3::Eigen)

@@ -150,8 +150,13 @@ std::unique_ptr<QpSolver> make_qp_solver(const QpOptions& options, int n_max, in
 
 namespace detail {
 
-bool check_sizes(const QpProblem& problem, int n_max, int m_max, std::string* why) {
+bool check_sizes(const QpProblem& problem, const Eigen::Ref<Eigen::VectorXd>& x, int n_max,
+                 int m_max, std::string* why) {
   if (!problem.validate(why)) return false;
+  if (x.size() != problem.variables()) {
+    return refuse(why, "%s: must have n = %ld entries (got %ld)", "x", problem.variables(),
+                  x.size());
+  }
   if (problem.variables() > n_max) {
     return refuse(why, "%s: %ld variables exceed the solver's n_max %ld", "gradient",
                   problem.variables(), n_max);

@@ -12,8 +12,9 @@ namespace stoft::solvers::detail {
 std::unique_ptr<QpSolver> make_inhouse_qp(const QpOptions& options, int n_max, int m_max);
 std::unique_ptr<QpSolver> make_ipopt_qp(const QpOptions& options, int n_max, int m_max);
 
-// QpProblem::validate plus the solver's capacity: false with *why naming the field.
-bool check_sizes(const QpProblem& problem, int n_max, int m_max, std::string* why);
+// QpProblem::validate, the size of x, and the solver's capacity: false with *why naming the field.
+bool check_sizes(const QpProblem& problem, const Eigen::Ref<Eigen::VectorXd>& x, int n_max,
+                 int m_max, std::string* why);
 
 // The one lock around every Ipopt solve in the process (MUMPS keeps process-wide state; see
 // ipopt_backend.cpp).

@@ -69,12 +69,12 @@ class InhouseQp final : public QpSolver {
   Eigen::Ref<const Eigen::VectorXd> bound_multipliers() const override { return zb_.head(n_); }
   void reset() override { previous_count_ = 0; }
 
-  Summary solve(const QpProblem& problem, Eigen::VectorXd& x) override {
+  Summary solve(const QpProblem& problem, Eigen::Ref<Eigen::VectorXd> x) override {
     const Clock::time_point start = Clock::now();
     Summary summary;
     summary.backend = "inhouse";
     std::string why;
-    if (!check_sizes(problem, n_max_, m_max_, &why)) {
+    if (!check_sizes(problem, x, n_max_, m_max_, &why)) {
       summary.termination = Termination::invalid_input;
       summary.message = std::move(why);
       return summary;
@@ -85,7 +85,6 @@ class InhouseQp final : public QpSolver {
     const bool sizes_changed = problem.variables() != n_ || problem.rows() != m_;
     n_ = problem.variables();
     m_ = problem.rows();
-    if (x.size() != n_) x.resize(n_);
     summary.termination = run(problem, x, options_.warm_start && !sizes_changed, summary);
     summary.final_cost = 0.5 * x.dot(problem.hessian.selfadjointView<Eigen::Upper>() * x) +
                          problem.gradient.dot(x);
@@ -108,7 +107,7 @@ class InhouseQp final : public QpSolver {
     return id % 2 == 0 ? p.x_lower[c - m_] : -p.x_upper[c - m_];
   }
   // n_id' x
-  double normal_dot(const QpProblem& p, int id, const Eigen::VectorXd& v) const {
+  double normal_dot(const QpProblem& p, int id, const Eigen::Ref<const Eigen::VectorXd>& v) const {
     const int c = id / 2;
     const double value = c < m_ ? p.constraints.row(c).dot(v.head(n_)) : v[c - m_];
     return id % 2 == 0 ? value : -value;
@@ -230,7 +229,7 @@ class InhouseQp final : public QpSolver {
   }
 
   // x = -J J' g (the unconstrained minimum) into x.
-  void unconstrained_minimum(const QpProblem& p, Eigen::VectorXd& x) {
+  void unconstrained_minimum(const QpProblem& p, Eigen::Ref<Eigen::VectorXd> x) {
     const auto J = J_.topLeftCorner(n_, n_);
     d_.head(n_).noalias() = J.transpose() * p.gradient;
     x.noalias() = -(J * d_.head(n_));
@@ -239,7 +238,7 @@ class InhouseQp final : public QpSolver {
   // Re-adds the previous solve's active set, then sets x and u to the minimum on that set
   // (x = J1 R^-T b - J2 J2' g, u = R^-1 (R^-T b + J1' g)) and drops wrong-signed inequality
   // multipliers until none is left.
-  void warm_start(const QpProblem& p, Eigen::VectorXd& x) {
+  void warm_start(const QpProblem& p, Eigen::Ref<Eigen::VectorXd> x) {
     for (int k = 0; k < previous_count_; ++k) {
       const int id = previous_[static_cast<std::size_t>(k)];
       const int c = id / 2;
@@ -287,7 +286,7 @@ class InhouseQp final : public QpSolver {
   // --- the iteration ----------------------------------------------------------------------
   // The most violated inactive constraint (equalities first), with its slack n'x - b < 0 in
   // *slack; -1 when every constraint holds within tolerance.
-  int most_violated(const QpProblem& p, const Eigen::VectorXd& x, double* slack) {
+  int most_violated(const QpProblem& p, const Eigen::Ref<Eigen::VectorXd> x, double* slack) {
     if (m_ > 0) ax_.head(m_).noalias() = p.constraints * x;
     int best = -1;
     double best_score = 0.0;
@@ -315,7 +314,7 @@ class InhouseQp final : public QpSolver {
     return best;
   }
 
-  Termination run(const QpProblem& p, Eigen::VectorXd& x, bool warm, Summary& summary) {
+  Termination run(const QpProblem& p, Eigen::Ref<Eigen::VectorXd> x, bool warm, Summary& summary) {
     q_ = 0;
     std::fill(is_active_.begin(), is_active_.begin() + (m_ + n_), 0);
     R_.topLeftCorner(n_, n_).setZero();
@@ -408,7 +407,7 @@ class InhouseQp final : public QpSolver {
     return outcome;
   }
 
-  static double violation(const QpProblem& p, const Eigen::VectorXd& x) {
+  static double violation(const QpProblem& p, const Eigen::Ref<Eigen::VectorXd> x) {
     double worst = 0.0;
     for (Eigen::Index i = 0; i < p.lower.size(); ++i) {
       const double v = p.constraints.row(i).dot(x);

@@ -30,7 +30,7 @@ using Ipopt::Number;
 
 class QpTnlp final : public Ipopt::TNLP {
  public:
-  QpTnlp(const QpProblem& problem, Eigen::VectorXd& x, Eigen::VectorXd& y, Eigen::VectorXd& z)
+  QpTnlp(const QpProblem& problem, Eigen::Ref<Eigen::VectorXd> x, Eigen::VectorXd& y, Eigen::VectorXd& z)
       : p_(problem), x_(x), y_(y), z_(z), n_(problem.variables()), m_(problem.rows()) {
     for (int j = 0; j < n_; ++j) {
       for (int i = 0; i < m_; ++i) {
@@ -138,7 +138,7 @@ class QpTnlp final : public Ipopt::TNLP {
     int col;
   };
   const QpProblem& p_;
-  Eigen::VectorXd& x_;
+  Eigen::Ref<Eigen::VectorXd> x_;
   Eigen::VectorXd& y_;
   Eigen::VectorXd& z_;
   int n_;
@@ -160,9 +160,9 @@ class IpoptQp final : public QpSolver {
   Eigen::Ref<const Eigen::VectorXd> bound_multipliers() const override { return z_.head(n_); }
   void reset() override {}
 
-  Summary solve(const QpProblem& problem, Eigen::VectorXd& x) override {
+  Summary solve(const QpProblem& problem, Eigen::Ref<Eigen::VectorXd> x) override {
     std::string why;
-    if (!check_sizes(problem, n_max_, m_max_, &why)) {
+    if (!check_sizes(problem, x, n_max_, m_max_, &why)) {
       Summary summary;
       summary.backend = "ipopt";
       summary.termination = Termination::invalid_input;
@@ -206,10 +206,9 @@ class IpoptQp final : public QpSolver {
     return ok;
   }
 
-  void run(const QpProblem& problem, Eigen::VectorXd& x, Summary& summary) {
+  void run(const QpProblem& problem, Eigen::Ref<Eigen::VectorXd> x, Summary& summary) {
     n_ = problem.variables();
     m_ = problem.rows();
-    if (x.size() != n_) x.resize(n_);
     y_.setZero();
     z_.setZero();
     const Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(false);

@@ -2,3 +2,8 @@ add_executable(control_test gait_test.cpp so3_test.cpp swing_test.cpp estimator_
 target_link_libraries(control_test PRIVATE stoft::control GTest::gtest_main)
 stoft_target_defaults(control_test)
 gtest_discover_tests(control_test)
+
+add_executable(srb_mpc_test srb_mpc_test.cpp)
+target_link_libraries(srb_mpc_test PRIVATE stoft::control GTest::gtest_main)
+stoft_target_defaults(srb_mpc_test)
+gtest_discover_tests(srb_mpc_test)

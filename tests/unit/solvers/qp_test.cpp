@@ -82,7 +82,7 @@ class QpBackends : public ::testing::TestWithParam<std::string> {};
 TEST_P(QpBackends, UnconstrainedMatchesClosedForm) {
   const QpData qp = random_qp(12, 0, 3);
   auto solver = solver_for(GetParam(), 12, 0);
-  Eigen::VectorXd x;
+  Eigen::VectorXd x(12);
   const Summary summary = solver->solve(qp.view(), x);
   ASSERT_EQ(summary.termination, Termination::converged) << summary.message;
   const Eigen::VectorXd expected = -qp.hessian.ldlt().solve(qp.gradient);
@@ -106,7 +106,7 @@ TEST_P(QpBackends, EqualityConstrainedMatchesKktSolve) {
   rhs << -qp.gradient, b;
   const Eigen::VectorXd solution = kkt.fullPivLu().solve(rhs);
   auto solver = solver_for(GetParam(), n, m);
-  Eigen::VectorXd x;
+  Eigen::VectorXd x(n);
   const Summary summary = solver->solve(qp.view(), x);
   ASSERT_EQ(summary.termination, Termination::converged) << summary.message;
   EXPECT_LT((x - solution.head(n)).lpNorm<Eigen::Infinity>(), 1e-7 * (1.0 + x.norm()));
@@ -121,7 +121,7 @@ TEST_P(QpBackends, BoxConstrainedSatisfiesKkt) {
   qp.x_upper = Eigen::VectorXd::Constant(n, 0.2);
   qp.x_lower[0] = qp.x_upper[0] = 0.1;  // a fixed variable
   auto solver = solver_for(GetParam(), n, 0);
-  Eigen::VectorXd x;
+  Eigen::VectorXd x(n);
   const Summary summary = solver->solve(qp.view(), x);
   ASSERT_EQ(summary.termination, Termination::converged) << summary.message;
   // The unconstrained minimum leaves the box, so some bounds must be active.
@@ -143,7 +143,7 @@ TEST_P(QpBackends, GeneralInequalitiesSatisfyKkt) {
     qp.x_lower = Eigen::VectorXd::Constant(n, -1.0);
     qp.x_upper = Eigen::VectorXd::Constant(n, 1.0);
     auto solver = solver_for(GetParam(), n, m);
-    Eigen::VectorXd x;
+    Eigen::VectorXd x(n);
     const Summary summary = solver->solve(qp.view(), x);
     ASSERT_EQ(summary.termination, Termination::converged) << summary.message << " seed " << seed;
     expect_kkt(qp, *solver, x, 1e-7);
@@ -156,7 +156,7 @@ TEST_P(QpBackends, InfeasibleRowsAreDetected) {
   qp.lower << 2.0, -kInf;  // x0 + x1 >= 2
   qp.upper << kInf, 1.0;   // x0 + x1 <= 1
   auto solver = solver_for(GetParam(), 3, 2);
-  Eigen::VectorXd x;
+  Eigen::VectorXd x(3);
   const Summary summary = solver->solve(qp.view(), x);
   EXPECT_EQ(summary.termination, Termination::infeasible) << summary.message;
 }
@@ -167,14 +167,14 @@ TEST_P(QpBackends, RowsAgainstBoundsInfeasible) {
   qp.lower << 5.0;  // sum >= 5 with every x_j <= 1
   qp.x_upper = Eigen::VectorXd::Constant(4, 1.0);
   auto solver = solver_for(GetParam(), 4, 1);
-  Eigen::VectorXd x;
+  Eigen::VectorXd x(4);
   EXPECT_EQ(solver->solve(qp.view(), x).termination, Termination::infeasible);
 }
 
 TEST_P(QpBackends, RefusesBadSizesNamingTheField) {
   QpData qp = random_qp(4, 2, 1);
   auto solver = solver_for(GetParam(), 4, 2);
-  Eigen::VectorXd x;
+  Eigen::VectorXd x(4);
   QpData bad = qp;
   bad.upper.resize(3);
   bad.upper.setZero();
@@ -200,8 +200,14 @@ TEST_P(QpBackends, RefusesBadSizesNamingTheField) {
   summary = solver->solve(bad.view(), x);
   EXPECT_EQ(summary.message.rfind("gradient:", 0), 0u) << summary.message;
 
+  Eigen::VectorXd wrong_size(3);
+  summary = solver->solve(qp.view(), wrong_size);
+  EXPECT_EQ(summary.termination, Termination::invalid_input);
+  EXPECT_EQ(summary.message.rfind("x:", 0), 0u) << summary.message;
+
   const QpData big = random_qp(5, 2, 1);
-  summary = solver->solve(big.view(), x);
+  Eigen::VectorXd x5(5);
+  summary = solver->solve(big.view(), x5);
   EXPECT_EQ(summary.termination, Termination::invalid_input);
   EXPECT_NE(summary.message.find("n_max"), std::string::npos) << summary.message;
 }
@@ -232,7 +238,7 @@ TEST(InhouseQp, NotPositiveDefiniteFails) {
   QpData qp = random_qp(3, 0, 4);
   qp.hessian = Eigen::Vector3d(1.0, -1.0, 2.0).asDiagonal();
   auto solver = solver_for("inhouse", 3, 0);
-  Eigen::VectorXd x;
+  Eigen::VectorXd x(3);
   const Summary summary = solver->solve(qp.view(), x);
   EXPECT_EQ(summary.termination, Termination::failed);
   EXPECT_EQ(summary.message.rfind("hessian:", 0), 0u) << summary.message;
@@ -284,7 +290,7 @@ TEST(QpBackendsAgree, RandomInequalityQps) {
     }
     auto inhouse = solver_for("inhouse", n, m);
     auto ipopt = solver_for("ipopt", n, m);
-    Eigen::VectorXd a, b;
+    Eigen::VectorXd a(n), b(n);
     ASSERT_EQ(inhouse->solve(qp.view(), a).termination, Termination::converged);
     ASSERT_EQ(ipopt->solve(qp.view(), b).termination, Termination::converged);
     EXPECT_LT((a - b).lpNorm<Eigen::Infinity>(), 1e-5 * std::max(1.0, a.lpNorm<Eigen::Infinity>()))

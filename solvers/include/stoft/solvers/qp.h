@@ -88,9 +88,9 @@ class QpSolver {
   virtual ~QpSolver() = default;
   virtual std::string_view name() const = 0;
 
-  // Solves `problem` (at most the n_max x m_max given at creation) into x (resized to n only when
-  // its size differs; pass a vector of size n to avoid allocation). Never throws.
-  virtual Summary solve(const QpProblem& problem, Eigen::VectorXd& x) = 0;
+  // Solves `problem` (at most the n_max x m_max given at creation) into x, which must have n
+  // entries (a segment of a longer vector is fine). Never throws.
+  virtual Summary solve(const QpProblem& problem, Eigen::Ref<Eigen::VectorXd> x) = 0;
 
   // Multipliers of the last converged solve, for KKT checks: H x + g + A' y + z = 0 with
   // y (size m) > 0 on rows at their upper bound and < 0 at their lower bound, and z (size n) the
