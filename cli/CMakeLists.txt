@@ -8,7 +8,7 @@ add_library(stoft_cli_lib STATIC
 add_library(stoft::cli ALIAS stoft_cli_lib)
 target_include_directories(stoft_cli_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(stoft_cli_lib
-  PUBLIC stoft::planners stoft::solvers nlohmann_json::nlohmann_json
+  PUBLIC stoft::planners stoft::solvers stoft::control nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp)
 stoft_target_defaults(stoft_cli_lib)
 # `stoft compare` and `stoft dataset reference`: the comparison, its report and the SVG writer.

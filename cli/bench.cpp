@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 
 namespace stoft::cli {
 
@@ -126,6 +127,152 @@ nlohmann::json bench_result_to_json(const BenchResult& r, const BenchResult* ref
     out["ratio_to_lbfgs"] = r.median_us / reference->median_us;
   }
   return out;
+}
+
+}  // namespace stoft::cli
+
+namespace stoft::cli {
+
+namespace {
+double thread_cpu_us() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e6 * static_cast<double>(t.tv_sec) + 1e-3 * static_cast<double>(t.tv_nsec);
+}
+}  // namespace
+
+MpcBenchResult run_mpc_bench(int per_scenario, std::uint64_t seed, int repeats,
+                             int ipopt_repeats) {
+  using Clock = std::chrono::steady_clock;
+  const control::SrbMpcOptions options;
+  const auto cases = control::make_mpc_cases(options, per_scenario, seed);
+  const auto recorded = control::record_mpc_qps(options, cases);
+  const int n_max = options.horizon * control::kMpcFeet * control::kFootInputs;
+  const int m_max = options.horizon * control::kMpcFeet * control::kFootRows;
+
+  const std::vector<std::string> names = solvers::qp_backend_names();
+  std::vector<std::unique_ptr<solvers::QpSolver>> qp(names.size());
+  for (std::size_t s = 0; s < names.size(); ++s) {
+    solvers::QpOptions o;
+    o.backend = names[s];
+    std::string why;
+    qp[s] = solvers::make_qp_solver(o, n_max, m_max, &why);
+  }
+  std::vector<std::vector<double>> times(names.size());
+  std::vector<std::vector<double>> cpu_times(names.size());
+  std::vector<double> iterations(names.size(), 0.0);
+  std::vector<int> failures(names.size(), 0);
+  std::vector<Eigen::VectorXd> solution(names.size(), Eigen::VectorXd(n_max));
+
+  MpcBenchResult result;
+  result.problems = static_cast<int>(recorded.size());
+  for (std::size_t p = 0; p < recorded.size(); ++p) {
+    const solvers::QpProblem problem = recorded[p].qp.view();
+    const int n = problem.variables();
+    result.mean_variables += n;
+    result.mean_rows += problem.rows();
+    const int rounds = std::max(repeats, ipopt_repeats);
+    for (int r = 0; r < rounds; ++r) {
+      for (std::size_t k = 0; k < names.size(); ++k) {
+        const std::size_t s = (k + static_cast<std::size_t>(r)) % names.size();
+        const bool is_ipopt = names[s] == "ipopt";
+        if (r >= (is_ipopt ? ipopt_repeats : repeats)) continue;
+        qp[s]->reset();
+        auto x = solution[s].head(n);
+        const double cpu_begin = thread_cpu_us();
+        const auto begin = Clock::now();
+        const solvers::Summary summary = qp[s]->solve(problem, x);
+        const auto end = Clock::now();
+        cpu_times[s].push_back(thread_cpu_us() - cpu_begin);
+        times[s].push_back(std::chrono::duration<double, std::micro>(end - begin).count());
+        iterations[s] += summary.iterations;
+        if (summary.termination != solvers::Termination::converged) ++failures[s];
+      }
+    }
+    const auto a = solution[0].head(n);
+    const auto b = solution[1].head(n);
+    const double difference =
+        (a - b).lpNorm<Eigen::Infinity>() / std::max(1.0, a.lpNorm<Eigen::Infinity>());
+    if (difference >= result.max_solution_difference) {
+      result.max_solution_difference = difference;
+      result.worst_problem = recorded[p].name;
+    }
+  }
+  if (result.problems > 0) {
+    result.mean_variables /= result.problems;
+    result.mean_rows /= result.problems;
+  }
+  for (std::size_t s = 0; s < names.size(); ++s) {
+    QpBackendTiming t;
+    t.backend = names[s];
+    t.solves = static_cast<int>(times[s].size());
+    t.failures = failures[s];
+    t.median_us = percentile(times[s], 50);
+    t.p90_us = percentile(times[s], 90);
+    t.p99_us = percentile(times[s], 99);
+    t.max_us = percentile(times[s], 100);
+    t.cpu_median_us = percentile(cpu_times[s], 50);
+    t.cpu_p99_us = percentile(cpu_times[s], 99);
+    t.mean_iterations = iterations[s] / std::max(1, t.solves);
+    result.backends.push_back(std::move(t));
+  }
+  if (result.backends.size() == 2 && result.backends[0].median_us > 0.0) {
+    result.speed_ratio = result.backends[1].median_us / result.backends[0].median_us;
+  }
+
+  // The controller's view: each walking case advanced tick by tick (10 ms, the state following
+  // its own prediction), warm-started from the previous tick.
+  control::SrbMpc mpc(options);
+  std::vector<double> update_us;
+  std::vector<double> solve_us;
+  for (const control::MpcCase& c : cases) {
+    control::SrbState state = c.state;
+    for (int tick = 0; tick < 20; ++tick) {
+      if (!mpc.update(state, c.reference, c.knots)) break;
+      update_us.push_back(mpc.result().update_us);
+      solve_us.push_back(mpc.result().qp_solve_us);
+      // A quarter knot along the prediction: the next tick's measured state.
+      const control::SrbState next = mpc.result().predicted_state(1);
+      state.position += 0.25 * (next.position - state.position);
+      state.velocity += 0.25 * (next.velocity - state.velocity);
+      state.orientation += 0.25 * (next.orientation - state.orientation);
+      state.angular_velocity += 0.25 * (next.angular_velocity - state.angular_velocity);
+    }
+  }
+  result.update_median_us = percentile(update_us, 50);
+  result.update_p99_us = percentile(update_us, 99);
+  result.warm_solve_median_us = percentile(solve_us, 50);
+  result.warm_solve_p99_us = percentile(solve_us, 99);
+  return result;
+}
+
+nlohmann::json mpc_bench_to_json(const MpcBenchResult& r) {
+  nlohmann::json backends = nlohmann::json::array();
+  for (const auto& t : r.backends) {
+    backends.push_back({{"backend", t.backend},
+                        {"solves", t.solves},
+                        {"failures", t.failures},
+                        {"median_us", t.median_us},
+                        {"p90_us", t.p90_us},
+                        {"p99_us", t.p99_us},
+                        {"max_us", t.max_us},
+                        {"cpu_median_us", t.cpu_median_us},
+                        {"cpu_p99_us", t.cpu_p99_us},
+                        {"mean_iterations", t.mean_iterations}});
+  }
+  return nlohmann::json{
+      {"problems", r.problems},
+      {"mean_variables", r.mean_variables},
+      {"mean_rows", r.mean_rows},
+      {"backends", std::move(backends)},
+      {"speed_ratio_ipopt_over_inhouse", r.speed_ratio},
+      {"max_solution_difference", r.max_solution_difference},
+      {"worst_problem", r.worst_problem},
+      {"mpc_update", {{"median_us", r.update_median_us},
+                      {"p99_us", r.update_p99_us},
+                      {"qp_median_us", r.warm_solve_median_us},
+                      {"qp_p99_us", r.warm_solve_p99_us}}},
+  };
 }
 
 }  // namespace stoft::cli

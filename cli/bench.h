@@ -7,6 +7,7 @@
 // their medians, measured in the same run, means something on a shared machine.
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -14,6 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include "problem_io.h"
+#include "stoft/control/mpc_scenarios.h"
+#include "stoft/solvers/qp.h"
 
 namespace stoft::cli {
 
@@ -69,5 +72,51 @@ std::vector<BenchResult> run_plan_bench(const std::vector<NamedProblem>& problem
 // One result as JSON; `reference` (the lbfgs result of the same run, or nullptr) adds
 // ratio_to_lbfgs = median_us / reference->median_us.
 nlohmann::json bench_result_to_json(const BenchResult& result, const BenchResult* reference);
+
+}  // namespace stoft::cli
+
+namespace stoft::cli {
+
+// `stoft bench mpc`: the recorded MPC QPs (control/mpc_scenarios.h, seeded) solved by every QP
+// backend in one run. Per QP and repeat the backends alternate, their order rotating, so load
+// on the shared machine hits both alike. The in-tree solver is reset before every timed solve
+// (a cold start: the recorded QPs are independent states, so a warm start from the previous
+// one would flatter it); the warm-started figure is the MPC update timing, which runs update()
+// for 20 ticks of 10 ms from every case, each tick's state moved a quarter knot along the last
+// prediction, as the controller would see it.
+struct QpBackendTiming {
+  std::string backend;
+  int solves = 0;
+  int failures = 0;  // solves that did not converge
+  double median_us = 0.0;
+  double p90_us = 0.0;
+  double p99_us = 0.0;
+  double max_us = 0.0;
+  // The same solves in thread CPU time: what the solve costs when the scheduler does not take
+  // the core away (the wall-time tail on a loaded machine is mostly preemption).
+  double cpu_median_us = 0.0;
+  double cpu_p99_us = 0.0;
+  double mean_iterations = 0.0;
+};
+
+struct MpcBenchResult {
+  int problems = 0;
+  double mean_variables = 0.0;
+  double mean_rows = 0.0;
+  std::vector<QpBackendTiming> backends;  // "inhouse" first, then "ipopt"
+  double speed_ratio = 0.0;               // ipopt median / inhouse median
+  // max over problems of ||x_inhouse - x_ipopt||_inf / max(1, ||x_inhouse||_inf)
+  double max_solution_difference = 0.0;
+  std::string worst_problem;
+  // SrbMpc::update (build + warm-started inhouse solve + prediction), 100 Hz ticks
+  double update_median_us = 0.0;
+  double update_p99_us = 0.0;
+  double warm_solve_median_us = 0.0;  // the QP part of those updates
+  double warm_solve_p99_us = 0.0;
+};
+
+MpcBenchResult run_mpc_bench(int per_scenario, std::uint64_t seed, int repeats,
+                             int ipopt_repeats);
+nlohmann::json mpc_bench_to_json(const MpcBenchResult& result);
 
 }  // namespace stoft::cli

@@ -327,6 +327,42 @@ int run_bench_plan(const BenchArgs& a) {
   return 0;
 }
 
+// --- stoft bench mpc -------------------------------------------------------------------------
+
+struct BenchMpcArgs {
+  Flag count, seed, repeats, ipopt_repeats;
+};
+
+// The 1, 5 and 15 minute load averages: the machine is shared, so timings travel with them.
+nlohmann::json load_average() {
+  std::ifstream in("/proc/loadavg");
+  double one = 0.0, five = 0.0, fifteen = 0.0;
+  if (!(in >> one >> five >> fifteen)) return nullptr;
+  return nlohmann::json::array({one, five, fifteen});
+}
+
+int run_bench_mpc(const BenchMpcArgs& a) {
+  const long long count = a.count.given() ? integer_flag(a.count, 1, 10'000) : 20;
+  const long long seed = a.seed.given() ? integer_flag(a.seed, 0, 1LL << 62) : 1;
+  const long long repeats = a.repeats.given() ? integer_flag(a.repeats, 1, 100'000) : 20;
+  const long long ipopt_repeats =
+      a.ipopt_repeats.given() ? integer_flag(a.ipopt_repeats, 1, 100'000) : 2;
+  nlohmann::json out{{"load_average_before", load_average()}};
+  const auto result = stoft::cli::run_mpc_bench(int(count), std::uint64_t(seed), int(repeats),
+                                                int(ipopt_repeats));
+  out.update(stoft::cli::mpc_bench_to_json(result));
+  out["load_average_after"] = load_average();
+  out["per_scenario"] = count;
+  out["seed"] = seed;
+  out["repeats"] = repeats;
+  out["ipopt_repeats"] = ipopt_repeats;
+  out["timing"] =
+      "wall time of one QpSolver::solve on the recorded MPC QPs (inhouse reset first: cold); "
+      "backends interleaved per problem; percentiles nearest-rank";
+  std::cout << out.dump(2, ' ', false, kReplaceInvalidUtf8) << '\n';
+  return result.backends.empty() || result.backends.front().failures > 0 ? kExitInfeasible : 0;
+}
+
 // --- stoft dataset kicks ---------------------------------------------------------------------
 
 struct DatasetArgs {
@@ -381,6 +417,20 @@ int run(int argc, char** argv) {
   add_flag(bench_plan, bench_args.repeats, "--repeats", "N",
            "Solves per problem and solver (default: enough for 2000 solves per solver)");
 
+  BenchMpcArgs bench_mpc_args;
+  CLI::App* bench_mpc = bench->add_subcommand(
+      "mpc",
+      "Solve the recorded SRB MPC QPs (seeded generator, control/mpc_scenarios.h) with the "
+      "in-tree QP and Ipopt in one run; print timing percentiles, their ratio and the largest "
+      "solution difference as JSON");
+  add_flag(bench_mpc, bench_mpc_args.count, "--count", "N",
+           "MPC states per scenario (stand, single-left/right, walk, walk-turn, push); default 20");
+  add_flag(bench_mpc, bench_mpc_args.seed, "--seed", "SEED", "Generator seed (default 1)");
+  add_flag(bench_mpc, bench_mpc_args.repeats, "--repeats", "N",
+           "Timed in-tree solves per QP (default 20)");
+  add_flag(bench_mpc, bench_mpc_args.ipopt_repeats, "--ipopt-repeats", "N",
+           "Timed Ipopt solves per QP (default 2)");
+
   DatasetArgs dataset_args;
   CLI::App* dataset = app.add_subcommand("dataset", "Generate problem sets");
   dataset->require_subcommand(1);
@@ -411,6 +461,7 @@ int run(int argc, char** argv) {
     return 0;
   }
   if (bench_plan->parsed()) return run_bench_plan(bench_args);
+  if (bench_mpc->parsed()) return run_bench_mpc(bench_mpc_args);
   if (kicks->parsed()) return run_dataset_kicks(dataset_args);
   if (calibrate.parsed()) return calibrate.run(std::cout, std::cerr);
   if (compare.parsed()) return compare.run();

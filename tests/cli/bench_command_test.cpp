@@ -1,4 +1,4 @@
-// `stoft bench plan` on a small problem set.
+// `stoft bench plan` on a small problem set; `stoft bench mpc` on a small recorded QP set.
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -65,6 +65,29 @@ TEST(BenchPercentile, NearestRank) {
   EXPECT_EQ(cli::percentile(v, 100), 100.0);
   EXPECT_EQ(cli::percentile({7.0}, 99), 7.0);
   EXPECT_EQ(cli::percentile({}, 50), 0.0);
+}
+
+TEST(BenchCommand, MpcTimesBothQpBackendsOnTheSameQps) {
+  const RunResult r = run_stoft(
+      {"bench", "mpc", "--count", "1", "--repeats", "2", "--ipopt-repeats", "1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["problems"], 6);  // one per scenario
+  ASSERT_EQ(j["backends"].size(), 2u);
+  EXPECT_EQ(j["backends"][0]["backend"], "inhouse");
+  EXPECT_EQ(j["backends"][0]["solves"], 12);
+  EXPECT_EQ(j["backends"][1]["backend"], "ipopt");
+  EXPECT_EQ(j["backends"][1]["solves"], 6);
+  EXPECT_EQ(j["backends"][0]["failures"], 0);
+  EXPECT_LT(j["max_solution_difference"].get<double>(), 1e-5);
+  EXPECT_GT(j["speed_ratio_ipopt_over_inhouse"].get<double>(), 0.0);
+  EXPECT_TRUE(j["load_average_before"].is_array());
+}
+
+TEST(BenchCommand, MpcRefusesBadCounts) {
+  const RunResult r = run_stoft({"bench", "mpc", "--count", "0"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--count"), std::string::npos) << r.err;
 }
 
 }  // namespace
