@@ -86,8 +86,8 @@ class InhouseQp final : public QpSolver {
     n_ = problem.variables();
     m_ = problem.rows();
     summary.termination = run(problem, x, options_.warm_start && !sizes_changed, summary);
-    summary.final_cost = 0.5 * x.dot(problem.hessian.selfadjointView<Eigen::Upper>() * x) +
-                         problem.gradient.dot(x);
+    z_.head(n_).noalias() = problem.hessian.selfadjointView<Eigen::Upper>() * x;
+    summary.final_cost = 0.5 * x.dot(z_.head(n_)) + problem.gradient.dot(x);
     summary.initial_cost = summary.final_cost;
     summary.max_constraint_violation = violation(problem, x);
     summary.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
@@ -232,7 +232,8 @@ class InhouseQp final : public QpSolver {
   void unconstrained_minimum(const QpProblem& p, Eigen::Ref<Eigen::VectorXd> x) {
     const auto J = J_.topLeftCorner(n_, n_);
     d_.head(n_).noalias() = J.transpose() * p.gradient;
-    x.noalias() = -(J * d_.head(n_));
+    x.setZero();
+    x.noalias() -= J * d_.head(n_);  // a negated product would evaluate into a heap temporary
   }
 
   // Re-adds the previous solve's active set, then sets x and u to the minimum on that set
