@@ -9,4 +9,5 @@ stoft_layer(control
     src/controller.cpp
     src/srb_mpc.cpp
     src/mpc_scenarios.cpp
+    src/srb_mpc_planner.cpp
   DEPS stoft::model stoft::planners stoft::solvers Eigen3::Eigen)

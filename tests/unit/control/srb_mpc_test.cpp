@@ -357,3 +357,41 @@ TEST(RecordedMpcQps, InhouseAgreesWithIpopt) {
 
 }  // namespace
 }  // namespace stoft::control
+
+#include "stoft/control/srb_mpc_planner.h"
+
+namespace stoft::control {
+namespace {
+
+TEST(SrbMpcPlanner, StandingRequestCarriesTheWeight) {
+  SrbMpcPlannerOptions options;
+  std::string why;
+  ASSERT_TRUE(options.validate(&why)) << why;
+  SrbMpcPlanner planner(options);
+  WrenchRequest request;
+  request.state.position = Eigen::Vector3d(0.0, 0.0, 0.9);
+  request.position = request.state.position;
+  request.foot_position = {Eigen::Vector3d(0.0, 0.1, 0.0), Eigen::Vector3d(0.0, -0.1, 0.0)};
+  request.schedule.knots = options.mpc.horizon;
+  for (int k = 0; k < options.mpc.horizon; ++k) request.schedule.contact[k] = {true, true};
+  request.knot_dt = options.mpc.dt;
+  WrenchResult result;
+  ASSERT_TRUE(planner.plan(request, &result)) << planner.mpc().result().summary.message;
+  EXPECT_TRUE(result.ok);
+  EXPECT_NEAR(result.wrench[0](2) + result.wrench[1](2), options.mpc.mass * kG, 1e-6 * options.mpc.mass * kG);
+
+  // A swing foot landing at knot 5 gets inputs from then on, and none now.
+  for (int k = 0; k < 5; ++k) request.schedule.contact[k][1] = false;
+  request.foot_position[1].z() = 0.05;
+  request.state.position.y() = request.position.y() = 0.1;
+  ASSERT_TRUE(planner.plan(request, &result));
+  EXPECT_EQ(result.wrench[1].norm(), 0.0);
+  EXPECT_EQ(planner.mpc().result().variables, (options.mpc.horizon + 5) * kFootInputs);
+
+  request.knot_dt = 0.03;  // not the MPC's dt
+  EXPECT_FALSE(planner.plan(request, &result));
+  EXPECT_FALSE(result.ok);
+}
+
+}  // namespace
+}  // namespace stoft::control
