@@ -378,7 +378,9 @@ std::string report_md(const SweepTable& table, const std::optional<sim::Shard>& 
        "-60 deg, the right toe turned out in between), asks for a ground shot at the goal "
        "centre arriving at "
     << format_number(c.at("arrival_speed").get<double>())
-    << " m/s, and plans the swing with plan_swing; the baseline kicks straight ahead at "
+    << " m/s (its ball model: a skid with grass friction "
+    << format_number(c.at("ball").value("skid_friction", 0.0))
+    << ", then rolling at the nominal deceleration), and plans the swing with plan_swing; the baseline kicks straight ahead at "
     << format_number(c.at("baseline_kick_speed").get<double>())
     << " m/s with a fixed Bezier swing. Plans that break a limit are not executed.\n";
 
@@ -459,7 +461,8 @@ nlohmann::ordered_json sweep_config_json(const sim::SweepSpec& spec, const std::
   c["ball"] = {{"radius", b.ball.radius},
                {"mass", b.ball.mass},
                {"restitution", b.ball.restitution},
-               {"rolling_deceleration", b.ball.rolling_deceleration}};
+               {"rolling_deceleration", b.ball.rolling_deceleration},
+               {"skid_friction", b.ball.skid_friction}};
   c["arrival_speed"] = b.arrival_speed;
   c["baseline_kick_speed"] = b.baseline_kick_speed;
   c["timestep"] = b.timestep;

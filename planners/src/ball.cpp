@@ -45,13 +45,38 @@ double horizontal_direction(const Eigen::Vector3d& from, const Eigen::Vector3d& 
   return length;
 }
 
+// The skid of a ball launched along the ground without spin at `speed` (BallParams::
+// skid_friction): how long, how far, and the speed it rolls on at.
+struct Skid {
+  double duration = 0.0;
+  double distance = 0.0;
+  double rolling_speed = 0.0;
+};
+
+// The rolling speed's share of the launch speed: v0 / (1 + I / (m r^2)).
+double rolling_share(const BallParams& ball) {
+  return 1.0 / (1.0 + ball.inertia() / (ball.mass * ball.radius * ball.radius));
+}
+
+Skid skid(const BallParams& ball, double speed) {
+  Skid s;
+  s.rolling_speed = speed;
+  if (!(ball.skid_friction > 0.0)) return s;
+  const double sliding = ball.skid_friction * ball.gravity;
+  s.rolling_speed = rolling_share(ball) * speed;
+  s.duration = (speed - s.rolling_speed) / sliding;
+  s.distance = 0.5 * (speed + s.rolling_speed) * s.duration;
+  return s;
+}
+
 }  // namespace
 
 bool BallParams::validate(std::string* why) const {
   return detail::check_signs({{"radius", radius, false},
                               {"mass", mass, false},
                               {"rolling_deceleration", rolling_deceleration, true},
-                              {"gravity", gravity, false}},
+                              {"gravity", gravity, false},
+                              {"skid_friction", skid_friction, true}},
                              why) &&
          detail::check_range("restitution", restitution, 0.0, 1.0, why);
 }
@@ -85,6 +110,19 @@ BallState predict(const BallParams& ball, const BallState& s, double t) {
   if (speed == 0.0) return out;
   const Eigen::Vector3d direction = horizontal / speed;
   const double d = ball.rolling_deceleration;
+  if (rolling_time == t && ball.skid_friction > 0.0) {  // launched on the ground: skids first
+    const Skid k = skid(ball, speed);
+    if (rolling_time < k.duration) {
+      const double sliding = ball.skid_friction * ball.gravity;
+      out.p = start + direction * (speed * rolling_time - 0.5 * sliding * rolling_time * rolling_time);
+      out.v = direction * (speed - sliding * rolling_time);
+      return out;
+    }
+    const double rolled = rolling_time - k.duration;
+    out.p = start + direction * (k.distance + detail::rolled_distance(k.rolling_speed, d, rolled));
+    out.v = direction * detail::rolling_speed(k.rolling_speed, d, rolled);
+    return out;
+  }
   out.p = start + direction * detail::rolled_distance(speed, d, rolling_time);
   out.v = direction * detail::rolling_speed(speed, d, rolling_time);
   return out;
@@ -146,8 +184,18 @@ std::optional<Eigen::Vector3d> shot_velocity(const BallParams& ball,
 
   if (type == ShotType::ground) {
     // Rolling kinematics v_arrival^2 = v0^2 - 2 d D solved for v0.
-    const double launch =
-        std::sqrt(arrival_speed * arrival_speed + 2.0 * ball.rolling_deceleration * distance);
+    const double a = ball.rolling_deceleration;
+    const double va2 = arrival_speed * arrival_speed;
+    double launch = std::sqrt(va2 + 2.0 * a * distance);
+    if (ball.skid_friction > 0.0) {
+      // Skid, then roll: va^2 = k^2 v0^2 - 2 a (D - s), s = (1 - k^2) v0^2 / (2 mu g), so
+      // v0^2 (k^2 + a (1 - k^2) / (mu g)) = va^2 + 2 a D; still skidding at the target when
+      // that skid is longer than D: va^2 = v0^2 - 2 mu g D.
+      const double k = rolling_share(ball);
+      const double sliding = ball.skid_friction * ball.gravity;
+      launch = std::sqrt((va2 + 2.0 * a * distance) / (k * k + a * (1.0 - k * k) / sliding));
+      if (skid(ball, launch).distance > distance) launch = std::sqrt(va2 + 2.0 * sliding * distance);
+    }
     if (launch > max_speed) return too_fast(launch);
     return Eigen::Vector3d(launch * u);
   }

@@ -110,6 +110,12 @@ std::string_view to_string(Outcome outcome) {
   return "unknown";
 }
 
+planners::BallParams nominal_ball() {
+  planners::BallParams ball;
+  ball.skid_friction = ContactParams{}.ground_sliding_friction;
+  return ball;
+}
+
 bool NoiseParams::validate(std::string* why) const {
   if (!std::isfinite(ball_position_sigma) || ball_position_sigma < 0.0 ||
       ball_position_sigma > 0.05) {

@@ -183,6 +183,65 @@ TEST(BallShot, GroundShotCrossesTheMouthWithArrivalSpeed) {
   }
 }
 
+// The skid after a ground launch without spin, against a step-by-step integration of the
+// sliding ball (v' = -mu g, w' = mu g m r / I while v > w r) and then the rolling model.
+TEST(BallPredict, SkidThenRollMatchesIntegratedSlidingBall) {
+  BallParams ball;
+  ball.skid_friction = 0.8;
+  BallState s;
+  s.p = Eigen::Vector3d(0.3, -0.2, ball.radius);
+  const Eigen::Vector3d u = Eigen::Vector3d(3.0, 4.0, 0.0).normalized();
+  const double v0 = 3.0;
+  s.v = v0 * u;
+  const double h = 1e-6;
+  double x = 0.0, v = v0, w = 0.0, t = 0.0;
+  const double mu_g = ball.skid_friction * ball.gravity;
+  while (v > w * ball.radius) {
+    x += v * h - 0.5 * mu_g * h * h;
+    v -= mu_g * h;
+    w += mu_g * ball.mass * ball.radius / ball.inertia() * h;
+    t += h;
+  }
+  EXPECT_NEAR(v, 0.6 * v0, 1e-4) << "a shell rolls on at 3/5 of the launch speed";
+  for (const double after : {0.05, 0.5, 3.0, 20.0}) {
+    const double tau = t + after;
+    const double rolled = v * v / (2.0 * ball.rolling_deceleration);
+    const double left = std::max(v - ball.rolling_deceleration * after, 0.0);
+    const double along = x + (left > 0.0 ? v * after - 0.5 * ball.rolling_deceleration * after * after
+                                         : rolled);
+    const BallState p = predict(ball, s, tau);
+    EXPECT_NEAR((p.p - s.p).dot(u), along, 1e-4) << after;
+    EXPECT_NEAR(p.v.norm(), left, 1e-4) << after;
+    EXPECT_NEAR(p.p.z(), ball.radius, 1e-12);
+  }
+  const BallState early = predict(ball, s, 0.5 * t);
+  EXPECT_NEAR(early.v.norm(), v0 - mu_g * 0.5 * t, 1e-9) << "still sliding";
+  // Without the skid model the same launch rolls from the start.
+  ball.skid_friction = 0.0;
+  EXPECT_NEAR(predict(ball, s, 1.0).v.norm(), v0 - ball.rolling_deceleration, 1e-12);
+}
+
+TEST(BallShot, GroundShotWithSkidArrivesAtArrivalSpeed) {
+  BallParams ball;
+  ball.skid_friction = 0.8;
+  const Eigen::Vector3d ball_centre(0.3, 0.0, ball.radius);
+  for (double distance : {0.3, 2.0, 3.0, 8.0}) {
+    for (double arrival : {0.5, 1.0, 2.5}) {
+      const Goal goal = goal_at(distance, rad(20.0));
+      std::string why;
+      const auto v = shot_velocity(ball, ball_centre, aim_point(ball, goal, ShotType::ground),
+                                   ShotType::ground, arrival, 10.0, 0.0, &why);
+      ASSERT_TRUE(v.has_value()) << distance << " m: " << why;
+      BallState s;
+      s.p = ball_centre;
+      s.v = *v;
+      const auto crossing = goal_line_crossing(ball, s, goal);
+      ASSERT_TRUE(crossing.has_value()) << distance << " m: stopped short";
+      EXPECT_NEAR(crossing->state.v.norm(), arrival, 1e-3) << distance << " m, " << arrival;
+    }
+  }
+}
+
 TEST(BallShot, LoftedShotPassesTheTargetPoint) {
   const BallParams ball;
   const Eigen::Vector3d ball_centre(0.3, 0.05, ball.radius);

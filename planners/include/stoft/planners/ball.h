@@ -23,6 +23,13 @@ struct BallParams {
   double restitution = 0.65;       // alpha of eq. contact_vel (foot-ball, normal direction)
   double rolling_deceleration = 0.25;  // m/s^2 while rolling on grass (NOTES.md: 0.22-0.28)
   double gravity = 9.81;           // m/s^2
+  // Sliding friction of the skid after a ground launch (0 = not modelled). A ball struck
+  // through its centre leaves without spin and slides, slowing at mu g, until friction has
+  // spun it up; ground friction has no moment about the contact point, so it then rolls on at
+  // v0 / (1 + I / (m r^2)) (3/5 of v0 for a shell) after a skid of (v0^2 - v_roll^2) /
+  // (2 mu g). 0: the ball rolls from the launch (launched with rolling spin), the model's
+  // original form, which makes a kicked ball arrive at 3/5 of the speed asked for.
+  double skid_friction = 0.0;
   // Shell inertia 2/3 m r^2 (NOTES.md); used by the sim, not by the point-mass prediction.
   double inertia() const { return 2.0 / 3.0 * mass * radius * radius; }
   // False with the field named ("restitution: must be in [0, 1] (got 1.2)"). Accepted:
@@ -42,6 +49,9 @@ struct BallState {
 // Details: the ball flies while its centre is above z = radius, or at it and rising; on
 // landing the vertical velocity is dropped (no bounce) and the horizontal velocity rolls on.
 // A centre below z = radius is taken as on the ground. t <= 0 returns `s`.
+// With ball.skid_friction > 0 a ball starting on the ground is one just launched without
+// spin: it skids first (see BallParams::skid_friction), so predictions from a later state do
+// not compose (the state carries no spin). A landing ball rolls on as before.
 BallState predict(const BallParams& ball, const BallState& s, double t);
 
 // The goal mouth: a vertical rectangle on the goal line, centred at `centre` (ground level),
@@ -77,7 +87,8 @@ inline constexpr double kDefaultArrivalSpeed = 0.5;
 //
 // Ground shot: straight at the target (horizontally), the slowest launch that still arrives
 // with arrival_speed: v0 = sqrt(arrival_speed^2 + 2 d D) over the horizontal distance D
-// (target z is ignored). Lofted: launched at `elevation` in (0, pi/2) towards the target, the
+// (target z is ignored); with ball.skid_friction > 0, the launch whose skid and roll (as
+// predict) arrive with arrival_speed. Lofted: launched at `elevation` in (0, pi/2) towards the target, the
 // one ballistic speed whose flight passes through the target point (its z is the ball
 // centre's height there); the concave flight from the ground to a target at z >= radius never
 // touches the ground before it. Refused (nullopt) also when the speed the lofted ball has at

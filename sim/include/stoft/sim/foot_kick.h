@@ -68,6 +68,9 @@ struct KickPlacement {
   bool validate(std::string* why) const;
 };
 
+// planners::BallParams' defaults with skid_friction = ContactParams' nominal grass friction.
+planners::BallParams nominal_ball();
+
 struct FootKickConfig {
   double angle = 0.0;     // goal direction from the heading (rad, positive left), |angle| <= pi/2
   double distance = 3.0;  // ball to goal centre (m)
@@ -75,16 +78,17 @@ struct FootKickConfig {
   std::uint64_t seed = 1;
   NoiseParams noise;
 
-  planners::BallParams ball;  // nominal: what the planner knows, and the sim without noise
+  // Nominal: what the planner knows, and the sim without noise. The planner's model includes
+  // the skid of a ball struck through its centre, with the grass's nominal friction.
+  planners::BallParams ball = nominal_ball();
   planners::StrategyParams strategy;
   KickPlacement placement;
   ContactParams contact;
   solvers::Options solver;  // for plan_swing
-  // Ball speed the shot asks for at the goal line (shot_velocity's arrival_speed). planners'
-  // rolling model starts rolling at the launch speed, while a ball struck through its centre
-  // first skids and rolls on at 3/5 of it (a shell: v m r^2 / (m r^2 + I)); 2.5 m/s leaves
-  // ~1 m/s at 3 m after the skid with the rolling resistance 20 % high.
-  double arrival_speed = 2.5;
+  // Ball speed the shot asks for at the goal line (shot_velocity's arrival_speed): enough to
+  // roll into the net with the rolling resistance 20 % high (the noise) at 8 m (0.5 m/s
+  // left there), slow enough that a 3 m kick needs only ~2.6 m/s of launch.
+  double arrival_speed = 1.0;
   // The baseline's fixed kick, straight ahead: the paper's hardware kick speed. (Its 3.5 m/s
   // simulated toe kick cannot stop within the leg's reach at a_max on a straight line: the
   // follow-through needs v^2 / (2 a_max) = 0.41 m beyond the kick point.)

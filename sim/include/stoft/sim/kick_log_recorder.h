@@ -119,8 +119,8 @@ struct LabKickLogOptions {
   double angle_max = 1.5707963267948966;  // rad: angles uniform in [-angle_max, angle_max]
   double distance_min = 2.0;              // m, uniform
   double distance_max = 4.0;
-  double arrival_speed_min = 1.0;  // m/s at the goal line (FootKickConfig::arrival_speed)
-  double arrival_speed_max = 3.0;
+  double arrival_speed_min = 0.3;  // m/s at the goal line (FootKickConfig::arrival_speed)
+  double arrival_speed_max = 2.0;
   // A drawn kick that the planner refuses, that misses the ball or whose track is shorter than
   // min_track_samples is drawn again, up to this many times (then the set fails).
   int max_attempts = 10;
