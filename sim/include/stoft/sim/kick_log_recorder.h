@@ -1,7 +1,7 @@
 #pragma once
 // Kick logs (planners/kick_log.h) recorded in the floating-foot kick lab, the way a real lab's
-// instruments would: the foot velocity at the first foot-ball contact, the ball velocity just
-// before it and when that contact ends, and the ball's ground position every sample_period
+// instruments would: the foot velocity over the foot-ball contact (weighted by the contact
+// force, see the recorder's step), the ball velocity just before it and when that contact ends, and the ball's ground position every sample_period
 // (t since the impact) while the ball rolls without skidding, until it slows below
 // min_track_speed (MuJoCo's rolling contact turns viscous near rest, see there) or rests,
 // crosses the goal line, leaves the field, or touches anything but the grass (a post, the foot
