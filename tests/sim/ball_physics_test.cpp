@@ -123,6 +123,41 @@ TEST(BallPhysics, RollingDecelerationMatchesBallModel) {
   EXPECT_EQ(lab.warnings(), 0);
 }
 
+// A ball launched along the grass without spin (as a kick through its centre leaves it) skids,
+// then rolls: planners' prediction with the skid (BallParams::skid_friction) against MuJoCo.
+TEST(BallPhysics, SkidThenRollMatchesBallModel) {
+  SceneSpec s = lab_spec(0.65);
+  Lab lab(s);
+  const double r = s.ball.radius;
+  lab.data->qpos[lab.ball_qpos + 2] = r;
+  for (int k = 0; k < 400; ++k) lab.step();  // settle on the grass
+  const double v0 = 3.0;
+  lab.data->qvel[lab.ball_dof] = v0;  // no spin
+  const Eigen::Vector3d p0 = lab.ball_p();
+  planners::BallParams model = s.ball;
+  model.skid_friction = s.contact.ground_sliding_friction;
+  planners::BallState start;
+  start.p = p0;
+  start.v = Eigen::Vector3d(v0, 0.0, 0.0);
+  double t = 0.0;
+  for (const double until : {0.1, 0.5, 2.0, 4.0}) {
+    while (t < until - 1e-9) {
+      lab.step();
+      t += s.timestep;
+    }
+    const planners::BallState predicted = planners::predict(model, start, t);
+    EXPECT_NEAR(lab.ball_v().x(), predicted.v.x(), 0.02 * v0) << "t " << t;
+    // 1 % of the way: MuJoCo's rolling is 0.2 % slower than configured and the soft contact
+    // finishes the spin-up with a few ms of creep.
+    EXPECT_NEAR(lab.ball_p().x(), predicted.p.x(), 0.005 + 0.01 * (predicted.p.x() - p0.x()))
+        << "t " << t;
+  }
+  // The rolling model alone (no skid) would be off by the skid's speed loss.
+  const planners::BallState no_skid = planners::predict(s.ball, start, t);
+  EXPECT_GT(no_skid.v.x() - lab.ball_v().x(), 0.3 * v0);
+  EXPECT_EQ(lab.warnings(), 0);
+}
+
 // The foot moving at constant velocity into a ball at rest: the ball leaves at the impact
 // law's (1 + alpha) v_foot (a heavy foot, eq. contact_vel's forward form).
 TEST(BallPhysics, KickFollowsTheImpactLaw) {
