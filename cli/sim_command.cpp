@@ -16,6 +16,7 @@
 
 #include "cli_number.h"
 #include "problem_io.h"
+#include "stoft/sim/locomotion.h"
 #include "stoft/sim/render.h"
 
 namespace stoft::cli {
@@ -176,13 +177,25 @@ SimCommand::SimCommand(CLI::App& app) {
       "Simulate one episode in MuJoCo and print it as one JSON object. foot-kick: the "
       "floating-foot kick lab (a ball, a 0.9 x 0.6 x 0.6 m goal at --distance from the ball "
       "and --angle from the robot's heading, the kicking foot driven along the plan in a "
-      "fixed hip frame). Exit code 0 the episode ran, 1 the plan was refused (JSON still "
-      "printed), 2 bad input.");
-  command_->add_option("--scenario", scenario_, "Scenario: foot-kick")->required();
+      "fixed hip frame). stand, walk: the PEARL-like biped under the controller (SRB MPC, "
+      "gait state machine, swing planner), standing or walking at the commanded velocity. "
+      "Exit code 0 the episode ran, 1 the plan was refused (JSON still printed), 2 bad input.");
+  command_->add_option("--scenario", scenario_, "Scenario: foot-kick, stand or walk")->required();
   command_->add_option("--angle", angle_,
-                       "Goal direction from the robot's heading in DEGREES, positive to the "
-                       "left, in [-90, 90]")
-      ->required();
+                       "foot-kick (required): goal direction from the robot's heading in "
+                       "DEGREES, positive to the left, in [-90, 90]");
+  command_->add_option("--vx", vx_, "walk: forward velocity command, heading frame (m/s)");
+  command_->add_option("--vy", vy_, "walk: leftward velocity command (m/s)");
+  command_->add_option("--yaw-rate", yaw_rate_, "walk: turning rate command (rad/s)");
+  command_->add_option("--duration", duration_, "stand, walk: simulated seconds (default 10)");
+  command_->add_option("--push", push_,
+                       "stand, walk: FORCE,DURATION,PERIOD torso pushes (N, s, s), the "
+                       "direction turning by 45 degrees each push");
+  command_->add_option("--estimator", estimator_,
+                       "stand, walk: truth (default: the simulator's state) or kf (IMU + "
+                       "encoders through the Kalman filter)");
+  command_->add_option("--qp", qp_, "stand, walk: MPC QP backend, inhouse (default) or ipopt");
+  command_->add_option("--swing", swing_, "walk: swing planner, stoft (default) or bezier");
   command_->add_option("--distance", distance_, "Ball to goal centre (m; default 3)");
   command_->add_option("--planner", planner_, "stoft (default) or baseline");
   command_->add_option("--seed", seed_, "Noise seed (default 1)");
@@ -195,12 +208,19 @@ SimCommand::SimCommand(CLI::App& app) {
 bool SimCommand::parsed() const { return command_->parsed(); }
 
 int SimCommand::run() const {
+  if (sim::locomotion_scenario_from_string(scenario_)) return run_locomotion();
   const auto& scenarios = scenario_names();
   if (std::find(scenarios.begin(), scenarios.end(), scenario_) == scenarios.end()) {
     std::string list;
     for (const auto& s : scenarios) list += (list.empty() ? "" : ", ") + s;
-    return refuse("--scenario", "unknown scenario '" + scenario_ + "' (valid: " + list + ")");
+    return refuse("--scenario",
+                  "unknown scenario '" + scenario_ + "' (valid: " + list + ", stand, walk)");
   }
+  for (const char* flag : {"--vx", "--vy", "--yaw-rate", "--duration", "--push", "--estimator",
+                           "--qp", "--swing"}) {
+    if (command_->count(flag) > 0) return refuse(flag, "only for --scenario stand or walk");
+  }
+  if (command_->count("--angle") == 0) return refuse("--angle", "required for foot-kick");
   sim::FootKickConfig config;
   double angle_deg = 0.0;
   if (!parse_finite(angle_, &angle_deg)) {
@@ -271,6 +291,110 @@ int SimCommand::run() const {
   }
   std::cout << episode_json(angle_deg, result).dump(2) << '\n';
   return result.outcome == sim::Outcome::not_kicked ? kExitRefused : 0;
+}
+
+int SimCommand::run_locomotion() const {
+  sim::LocomotionConfig config;
+  config.scenario = *sim::locomotion_scenario_from_string(scenario_);
+  const bool walk = config.scenario == sim::LocomotionScenario::walk;
+  for (const char* flag : {"--angle", "--distance", "--planner", "--render"}) {
+    if (command_->count(flag) > 0) return refuse(flag, "only for --scenario foot-kick");
+  }
+  struct NumberFlag {
+    const char* name;
+    const std::string* text;
+    double* value;
+  };
+  for (const NumberFlag& f : {NumberFlag{"--vx", &vx_, &config.vx},
+                              NumberFlag{"--vy", &vy_, &config.vy},
+                              NumberFlag{"--yaw-rate", &yaw_rate_, &config.yaw_rate}}) {
+    if (command_->count(f.name) == 0) continue;
+    if (!walk) return refuse(f.name, "only for --scenario walk");
+    if (!parse_finite(*f.text, f.value)) {
+      return refuse(f.name, "expected a finite number, got '" + *f.text + "'");
+    }
+  }
+  if (command_->count("--duration") > 0 &&
+      (!parse_finite(duration_, &config.duration) || config.duration <= 0.0 ||
+       config.duration > 3600.0)) {
+    return refuse("--duration", "expected seconds in (0, 3600], got '" + duration_ + "'");
+  }
+  if (command_->count("--seed") > 0 && !parse_seed(seed_, &config.seed)) {
+    return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
+  }
+  if (command_->count("--push") > 0) {
+    Eigen::Vector3d p;
+    if (!parse_vector3(push_, &p)) {
+      return refuse("--push", "expected FORCE,DURATION,PERIOD (three numbers), got '" + push_ + "'");
+    }
+    config.push.force = p.x();
+    config.push.duration = p.y();
+    config.push.period = p.z();
+    std::string why;
+    if (!config.push.validate(&why)) return refuse("--push", why);
+  }
+  control::ControllerOptions& c = config.options.controller;
+  if (command_->count("--estimator") > 0) {
+    const auto kind = control::estimator_from_string(estimator_);
+    if (!kind) return refuse("--estimator", "expected truth or kf, got '" + estimator_ + "'");
+    c.estimator.kind = *kind;
+  }
+  if (command_->count("--qp") > 0) {
+    const auto names = solvers::qp_backend_names();
+    if (std::find(names.begin(), names.end(), qp_) == names.end()) {
+      return refuse("--qp", "expected inhouse or ipopt, got '" + qp_ + "'");
+    }
+    config.options.mpc.qp.backend = qp_;
+  }
+  if (command_->count("--swing") > 0) {
+    const auto planner = control::swing_planner_from_string(swing_);
+    if (!planner) return refuse("--swing", "expected stoft or bezier, got '" + swing_ + "'");
+    c.swing_planner = *planner;
+  }
+  std::string why;
+  const bool want_log = command_->count("--log") > 0;
+  if (want_log && !can_write(log_, &why)) return refuse("--log", why);
+  std::ofstream log;
+  if (want_log) {
+    log.open(log_, std::ios::binary | std::ios::trunc);
+    log.precision(9);
+  }
+  const auto result = sim::run_locomotion(config, want_log ? &log : nullptr, &why);
+  if (!result) return refuse("sim", why);
+  if (want_log) {
+    log.close();
+    if (!log) return refuse("--log", "cannot write '" + log_ + "'");
+  }
+  const sim::LocomotionResult& r = *result;
+  nlohmann::ordered_json j;
+  j["scenario"] = std::string(sim::to_string(r.scenario));
+  j["duration"] = r.duration;
+  j["fell"] = r.fell;
+  j["fall_time"] = r.fell ? nlohmann::ordered_json(r.fall_time) : nlohmann::ordered_json(nullptr);
+  j["command"] = {{"vx", r.commanded_vx}, {"vy", r.commanded_vy}, {"yaw_rate", r.commanded_yaw_rate}};
+  j["mean_vx"] = number_or_null(r.mean_vx);
+  j["mean_vy"] = number_or_null(r.mean_vy);
+  j["mean_yaw_rate"] = number_or_null(r.mean_yaw_rate);
+  j["mpc_solve_us"] = {{"median", r.mpc_solve_us.median},
+                       {"p99", r.mpc_solve_us.p99},
+                       {"max", r.mpc_solve_us.max},
+                       {"solves", r.mpc_solve_us.count}};
+  j["realtime_factor"] = r.realtime_factor;
+  j["gait"] = {{"swing_time", r.swing_time},
+               {"stance_time", r.stance_time},
+               {"double_support_time", r.double_support_time},
+               {"steps", r.steps}};
+  j["pushes"] = r.pushes;
+  j["estimator"] = std::string(control::to_string(c.estimator.kind));
+  if (c.estimator.kind == control::EstimatorKind::kf) j["max_position_estimate_error"] = r.max_estimate_error;
+  j["qp"] = config.options.mpc.qp.backend;
+  j["swing"] = std::string(control::to_string(c.swing_planner));
+  j["seed"] = config.seed;
+  j["torque_clipped_ticks"] = r.torque_clipped_ticks;
+  j["mpc_failures"] = r.mpc_failures;
+  j["warnings"] = r.warnings;
+  std::cout << j.dump(2) << '\n';
+  return 0;
 }
 
 }  // namespace stoft::cli

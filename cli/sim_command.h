@@ -35,12 +35,16 @@ class SimCommand {
   explicit SimCommand(CLI::App& app);
   bool parsed() const;
   // Runs the parsed command: 0 the episode ran, 1 the plan was refused (JSON still printed),
-  // 2 bad input (one line on stderr naming the flag, nothing on stdout).
+  // 2 bad input (one line on stderr naming the flag, nothing on stdout). stand and walk: 0
+  // whether or not the robot fell (the JSON says), 2 bad input.
   int run() const;
 
  private:
   CLI::App* command_ = nullptr;
+  int run_locomotion() const;
   std::string scenario_, angle_, distance_, planner_, seed_, log_, render_;
+  // stand | walk
+  std::string vx_, vy_, yaw_rate_, duration_, push_, estimator_, qp_, swing_;
 };
 
 }  // namespace stoft::cli

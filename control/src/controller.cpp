@@ -129,9 +129,18 @@ void Controller::plan_wrenches() {
   const double yaw = rpy_from_rotation(request_.state.rotation).z();
   request_.velocity = rot_z(yaw) * Eigen::Vector3d(command_.vx, command_.vy, 0.0);
   request_.yaw_rate = command_.yaw_rate;
+  const double cycle = options_.gait.swing_duration + options_.gait.stance_duration +
+                       options_.gait.stance_hold_duration;
   for (int i = 0; i < kLegCount; ++i) {
     request_.foot_position[i] = foot_world_[i];
     request_.foot_rotation[i] = foot_rotation_world_[i];
+    if (gait_.contact(i)) {
+      // A standing leg that lifts within the horizon lands about one leg cycle of the commanded
+      // motion further on.
+      request_.next_foothold[i] = foot_world_[i] + request_.velocity * cycle;
+    } else {
+      request_.next_foothold[i] = swing_[i].foothold();
+    }
   }
   request_.knot_dt = options_.mpc_knot_dt;
   gait_.predict(options_.mpc_horizon, options_.mpc_knot_dt, options_.control_dt,

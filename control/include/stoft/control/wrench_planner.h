@@ -26,6 +26,10 @@ struct WrenchRequest {
                                                        Eigen::Vector3d::Zero()};  // world
   std::array<Eigen::Matrix3d, kLegCount> foot_rotation{Eigen::Matrix3d::Identity(),
                                                        Eigen::Matrix3d::Identity()};  // foot to world
+  // Where each leg will stand after its next swing (world): the planned foothold of a swinging
+  // leg, a Raibert-style guess for a leg that will lift within the horizon.
+  std::array<Eigen::Vector3d, kLegCount> next_foothold{Eigen::Vector3d::Zero(),
+                                                       Eigen::Vector3d::Zero()};
   HorizonSchedule schedule;  // contact flags at the knots, knot 0 = now
   double knot_dt = 0.04;     // s
 };

@@ -1,0 +1,73 @@
+#pragma once
+// The controller wired to the PEARL-like biped: its kinematics (model::BipedKinematics) behind
+// LegKinematics, the SRB MPC (srb_mpc.h) behind WrenchPlanner, and the options derived from the
+// robot description (hips, torque limits, mass and inertia, foot length). Set-up allocates; the
+// objects it builds do not, per tick.
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "stoft/control/controller.h"
+#include "stoft/control/srb_mpc.h"
+#include "stoft/model/biped.h"
+
+namespace stoft::control {
+
+class BipedLegKinematics final : public LegKinematics {
+ public:
+  explicit BipedLegKinematics(const model::BipedKinematics& kinematics) : k_(kinematics) {}
+  void foot(int leg, const LegVector& q, FootKinematics* out) const override;
+
+ private:
+  const model::BipedKinematics& k_;
+};
+
+// The SRB MPC as the controller's stance-wrench planner. The MPC's position is the CoM's, the
+// controller's the base's: the CoM sits at `com_offset` in the base frame.
+class SrbMpcPlanner final : public WrenchPlanner {
+ public:
+  SrbMpcPlanner(const SrbMpcOptions& options, const Eigen::Vector3d& com_offset);
+  bool plan(const WrenchRequest& request, WrenchResult* result) override;
+  const SrbMpc& mpc() const { return mpc_; }
+
+ private:
+  SrbMpc mpc_;
+  Eigen::Vector3d com_offset_;
+  std::array<MpcKnot, kMaxHorizon> knots_{};
+};
+
+struct BipedControllerOptions {
+  ControllerOptions controller;
+  SrbMpcOptions mpc;
+  bool validate(std::string* why) const;
+};
+
+// Fills what the robot description decides (hips, torque limits, MPC mass/inertia/foot
+// length/horizon) into `options`, keeping every tuning choice. Nothing when the description
+// lacks the biped (why names it).
+bool configure_for_biped(const model::RobotDescription& description,
+                         const model::BipedKinematics& kinematics, const model::JointVector& stance,
+                         BipedControllerOptions* options, Eigen::Vector3d* com_offset,
+                         std::string* why);
+
+// Owns the adapters and the controller.
+class BipedController {
+ public:
+  // Validates the options (nullptr and why naming the field otherwise).
+  static std::unique_ptr<BipedController> create(const model::BipedKinematics& kinematics,
+                                                 const BipedControllerOptions& options,
+                                                 const Eigen::Vector3d& com_offset,
+                                                 std::string* why);
+  Controller& controller() { return *controller_; }
+  const SrbMpcPlanner& planner() const { return *planner_; }
+
+ private:
+  BipedController() = default;
+  std::unique_ptr<BipedLegKinematics> kinematics_;
+  std::unique_ptr<SrbMpcPlanner> planner_;
+  std::unique_ptr<Controller> controller_;
+};
+
+}  // namespace stoft::control

@@ -1,0 +1,93 @@
+#pragma once
+// The biped's locomotion scenarios in MuJoCo (`stoft sim --scenario stand|walk`): the
+// controller of control/ runs at 1 kHz on the biped scene of sim/biped.h, fed either the
+// simulator's ground truth or what the robot's sensors read (IMU, encoders), optionally pushed
+// on the torso from rotating directions, and the run is summed up for the report.
+//
+// Determinism: one thread, MuJoCo's Euler step, and every random draw (sensor noise, the
+// pushes' starting direction) from the run's seed.
+
+#include <cstdint>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "stoft/control/biped_controller.h"
+#include "stoft/sim/biped.h"
+
+namespace stoft::sim {
+
+enum class LocomotionScenario { stand, walk };
+std::string_view to_string(LocomotionScenario scenario);
+std::optional<LocomotionScenario> locomotion_scenario_from_string(std::string_view name);
+
+// Torso pushes: `force` newtons for `duration` seconds every `period` seconds (the first one
+// after one period), horizontal, the direction turning by 45 degrees from one push to the next
+// so that a run meets every horizontal direction (from a start angle drawn from the seed).
+struct PushSpec {
+  double force = 0.0;     // N (0: no pushes)
+  double duration = 0.0;  // s
+  double period = 0.0;    // s
+  bool validate(std::string* why) const;
+};
+
+// Sensor noise of the `kf` estimator's inputs (standard deviations per sample, drawn from the
+// seed); the `truth` estimator sees none.
+struct SensorNoise {
+  double gyro = 0.002;          // rad/s
+  double accelerometer = 0.02;  // m/s^2
+  double encoder = 1e-4;        // rad
+  double encoder_rate = 0.01;   // rad/s
+  bool validate(std::string* why) const;
+};
+
+struct LocomotionConfig {
+  LocomotionScenario scenario = LocomotionScenario::stand;
+  double vx = 0.0, vy = 0.0, yaw_rate = 0.0;  // command, heading frame
+  double duration = 10.0;                     // simulated seconds
+  std::uint64_t seed = 1;
+  PushSpec push;
+  SensorNoise noise;
+  BipedSceneSpec scene;
+  control::BipedControllerOptions options;  // robot-derived fields are filled from the scene
+  // Seconds at the start the mean velocities leave out (the robot accelerates to the command).
+  double settle_time = 2.0;
+  // Fell: base lower than this fraction of its starting height, or tilted past max_tilt.
+  double fall_height_fraction = 0.6;
+  double max_tilt = 0.7853981633974483;  // 45 degrees
+  bool validate(std::string* why) const;
+};
+
+struct Percentiles {
+  double median = 0.0, p99 = 0.0, max = 0.0;
+  int count = 0;
+};
+
+struct LocomotionResult {
+  LocomotionScenario scenario = LocomotionScenario::stand;
+  double duration = 0.0;    // simulated (to the fall if it fell)
+  bool fell = false;
+  double fall_time = 0.0;   // s, when fell
+  double mean_vx = 0.0, mean_vy = 0.0, mean_yaw_rate = 0.0;  // heading frame, after settle_time
+  double commanded_vx = 0.0, commanded_vy = 0.0, commanded_yaw_rate = 0.0;  // after clipping
+  Percentiles mpc_solve_us;
+  double realtime_factor = 0.0;
+  // Gait, measured from the contact flags: mean swing and stance (contact) time per step, mean
+  // double-support time per double-support phase.
+  double swing_time = 0.0, stance_time = 0.0, double_support_time = 0.0;
+  int steps = 0;
+  int pushes = 0;
+  long torque_clipped_ticks = 0;  // ticks with a joint torque at its limit
+  long mpc_failures = 0;
+  double max_estimate_error = 0.0;  // kf: largest |p_est - p| (m)
+  std::vector<std::string> warnings;
+};
+
+// Writes one CSV row per control tick when `log` is given. Nothing (and why) for a bad config
+// or scene.
+std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& config, std::ostream* log,
+                                               std::string* why);
+
+}  // namespace stoft::sim

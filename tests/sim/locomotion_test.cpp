@@ -1,0 +1,149 @@
+// The biped under the controller in MuJoCo, a few simulated seconds each: standing, walking in
+// place and forward, with the simulator's state and with the Kalman filter; the same seed gives
+// the same run; and `stoft sim --scenario stand|walk` refuses bad flags.
+#include "stoft/sim/locomotion.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "run_stoft.h"
+
+namespace stoft::sim {
+namespace {
+
+LocomotionResult run(const LocomotionConfig& config) {
+  std::string why;
+  const auto r = run_locomotion(config, nullptr, &why);
+  EXPECT_TRUE(r.has_value()) << why;
+  return r.value_or(LocomotionResult{});
+}
+
+TEST(Locomotion, StandsWithTheMpc) {
+  LocomotionConfig c;
+  c.scenario = LocomotionScenario::stand;
+  c.duration = 2.5;
+  c.settle_time = 0.5;
+  const LocomotionResult r = run(c);
+  EXPECT_FALSE(r.fell);
+  EXPECT_NEAR(r.duration, 2.5, 1e-9);
+  EXPECT_EQ(r.steps, 0);
+  EXPECT_LT(std::abs(r.mean_vx), 0.02);
+  EXPECT_LT(std::abs(r.mean_vy), 0.02);
+  EXPECT_GT(r.mpc_solve_us.count, 200);  // 100 Hz
+}
+
+TEST(Locomotion, StandsOnTheKalmanFilter) {
+  LocomotionConfig c;
+  c.duration = 2.0;
+  c.settle_time = 0.5;
+  c.options.controller.estimator.kind = control::EstimatorKind::kf;
+  const LocomotionResult r = run(c);
+  EXPECT_FALSE(r.fell);
+  EXPECT_LT(r.max_estimate_error, 0.02);
+}
+
+TEST(Locomotion, WalksInPlaceWithTheScheduledGait) {
+  LocomotionConfig c;
+  c.scenario = LocomotionScenario::walk;
+  c.duration = 3.0;
+  c.settle_time = 1.0;
+  const LocomotionResult r = run(c);
+  EXPECT_FALSE(r.fell);
+  const control::GaitOptions& g = c.options.controller.gait;
+  EXPECT_GT(r.steps, 6);
+  EXPECT_NEAR(r.swing_time, g.swing_duration, 0.002);
+  EXPECT_NEAR(r.stance_time, g.stance_duration + g.stance_hold_duration, 0.005);
+  EXPECT_NEAR(r.double_support_time,
+              0.5 * (g.stance_duration + g.stance_hold_duration - g.swing_duration), 0.003);
+  EXPECT_LT(std::abs(r.mean_vx), 0.1);
+  EXPECT_LT(std::abs(r.mean_vy), 0.1);
+}
+
+TEST(Locomotion, WalksForwardRoughlyAtTheCommand) {
+  LocomotionConfig c;
+  c.scenario = LocomotionScenario::walk;
+  c.vx = 0.3;
+  c.duration = 4.0;
+  c.settle_time = 2.0;
+  const LocomotionResult r = run(c);
+  EXPECT_FALSE(r.fell);
+  EXPECT_NEAR(r.mean_vx, 0.3, 0.1);
+  EXPECT_LT(std::abs(r.mean_vy), 0.1);
+}
+
+TEST(Locomotion, SameSeedSameRun) {
+  LocomotionConfig c;
+  c.scenario = LocomotionScenario::walk;
+  c.duration = 1.0;
+  c.settle_time = 0.5;
+  c.seed = 5;
+  c.options.controller.estimator.kind = control::EstimatorKind::kf;
+  const LocomotionResult a = run(c), b = run(c);
+  EXPECT_EQ(a.mean_vx, b.mean_vx);
+  EXPECT_EQ(a.mean_vy, b.mean_vy);
+  EXPECT_EQ(a.max_estimate_error, b.max_estimate_error);
+}
+
+TEST(LocomotionConfig, ValidateNamesTheField) {
+  LocomotionConfig c;
+  std::string why;
+  EXPECT_TRUE(c.validate(&why)) << why;
+  c.duration = -1.0;
+  EXPECT_FALSE(c.validate(&why));
+  EXPECT_NE(why.find("duration"), std::string::npos);
+  c = LocomotionConfig{};
+  c.push = PushSpec{60.0, 0.5, 0.2};
+  EXPECT_FALSE(c.validate(&why));
+  EXPECT_NE(why.find("push.period"), std::string::npos);
+}
+
+struct BadFlag {
+  std::vector<std::string> args;
+  std::string field;
+};
+
+class LocomotionBadFlag : public ::testing::TestWithParam<BadFlag> {};
+
+TEST_P(LocomotionBadFlag, ExitsTwoWithOneLineNamingTheFlag) {
+  std::vector<std::string> args = {"sim"};
+  args.insert(args.end(), GetParam().args.begin(), GetParam().args.end());
+  const testing::RunResult r = testing::run_stoft(args);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
+  EXPECT_NE(r.err.find(GetParam().field), std::string::npos) << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Flags, LocomotionBadFlag,
+    ::testing::Values(BadFlag{{"--scenario", "run"}, "--scenario"},
+                      BadFlag{{"--scenario", "walk", "--vx", "fast"}, "--vx"},
+                      BadFlag{{"--scenario", "walk", "--vy", "nan"}, "--vy"},
+                      BadFlag{{"--scenario", "stand", "--vx", "0.2"}, "--vx"},
+                      BadFlag{{"--scenario", "walk", "--yaw-rate", "1,2"}, "--yaw-rate"},
+                      BadFlag{{"--scenario", "walk", "--duration", "0"}, "--duration"},
+                      BadFlag{{"--scenario", "walk", "--seed", "-3"}, "--seed"},
+                      BadFlag{{"--scenario", "walk", "--push", "60,0.1"}, "--push"},
+                      BadFlag{{"--scenario", "walk", "--push", "60,0.5,0.2"}, "--push"},
+                      BadFlag{{"--scenario", "walk", "--estimator", "magic"}, "--estimator"},
+                      BadFlag{{"--scenario", "walk", "--qp", "osqp"}, "--qp"},
+                      BadFlag{{"--scenario", "walk", "--swing", "spline"}, "--swing"},
+                      BadFlag{{"--scenario", "walk", "--angle", "10"}, "--angle"},
+                      BadFlag{{"--scenario", "foot-kick", "--angle", "0", "--vx", "1"}, "--vx"},
+                      BadFlag{{"--scenario", "walk", "--log", "/nonexistent/dir/x.csv"}, "--log"}));
+
+TEST(LocomotionCommand, PrintsTheReportAndClipsAnExcessiveCommand) {
+  const testing::RunResult r = testing::run_stoft(
+      {"sim", "--scenario", "walk", "--vx", "5", "--duration", "0.5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* field : {"\"scenario\"", "\"fell\"", "\"mean_vx\"", "\"mean_vy\"",
+                            "\"mean_yaw_rate\"", "\"mpc_solve_us\"", "\"median\"", "\"p99\"",
+                            "\"realtime_factor\"", "\"swing_time\"", "\"stance_time\"",
+                            "\"double_support_time\"", "command clipped"}) {
+    EXPECT_NE(r.out.find(field), std::string::npos) << field << "\n" << r.out;
+  }
+}
+
+}  // namespace
+}  // namespace stoft::sim
