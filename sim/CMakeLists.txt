@@ -12,5 +12,6 @@ stoft_layer(sim
     src/render.cpp
     src/sweep.cpp
     src/kick_log_recorder.cpp
-  DEPS stoft::planners stoft::model mujoco::mujoco Eigen3::Eigen
+    src/locomotion.cpp
+  DEPS stoft::control stoft::planners stoft::model mujoco::mujoco Eigen3::Eigen
   PRIVATE_DEPS OpenGL::EGL Threads::Threads)

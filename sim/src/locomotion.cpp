@@ -219,9 +219,11 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
       std::ostream& out = *log;
       const Eigen::Vector3d rpy = control::rpy_from_rotation(truth.rotation);
       out << t;
-      for (const Eigen::Vector3d* v : {&truth.position, &rpy, &truth.velocity, &truth.angular_velocity,
-                                       &rep.estimate.position, &rep.estimate.velocity,
-                                       &rep.position_reference}) {
+      const Eigen::Vector3d* columns[] = {&truth.position,         &rpy,
+                                          &truth.velocity,         &truth.angular_velocity,
+                                          &rep.estimate.position,  &rep.estimate.velocity,
+                                          &rep.position_reference};
+      for (const Eigen::Vector3d* v : columns) {
         for (int i = 0; i < 3; ++i) out << ',' << (*v)(i);
       }
       out << ',' << rep.yaw_reference;

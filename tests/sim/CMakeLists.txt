@@ -8,6 +8,7 @@ add_executable(sim_tests
   render_test.cpp
   sweep_test.cpp
   lab_kick_logs_test.cpp
+  locomotion_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/cli/run_stoft.cpp)
 target_include_directories(sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
 target_link_libraries(sim_tests PRIVATE stoft::sim GTest::gtest_main)

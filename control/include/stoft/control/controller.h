@@ -25,8 +25,8 @@ namespace stoft::control {
 
 // Gains of the swing Cartesian PD of section II-F (per axis, world frame).
 struct SwingGains {
-  Eigen::Vector3d kp = Eigen::Vector3d(700.0, 700.0, 700.0);  // N/m
-  Eigen::Vector3d kd = Eigen::Vector3d(30.0, 30.0, 30.0);     // N s/m
+  Eigen::Vector3d kp = Eigen::Vector3d(2000.0, 2000.0, 2000.0);  // N/m
+  Eigen::Vector3d kd = Eigen::Vector3d(60.0, 60.0, 60.0);     // N s/m
   Eigen::Vector3d kr = Eigen::Vector3d(30.0, 30.0, 30.0);     // N m/rad
   Eigen::Vector3d kw = Eigen::Vector3d(1.0, 1.0, 1.0);        // N m s/rad
 };
