@@ -196,6 +196,10 @@ SimCommand::SimCommand(CLI::App& app) {
                        "encoders through the Kalman filter)");
   command_->add_option("--qp", qp_, "stand, walk: MPC QP backend, inhouse (default) or ipopt");
   command_->add_option("--swing", swing_, "walk: swing planner, stoft (default) or bezier");
+  command_->add_option("--gait", gait_,
+                       "walk: SWING,STANCE,HOLD thresholds of the gait state machine (s; "
+                       "default 0.3,0.3,0.05)");
+  command_->add_option("--swing-height", swing_height_, "walk: swing apex height (m; default 0.08)");
   command_->add_option("--distance", distance_, "Ball to goal centre (m; default 3)");
   command_->add_option("--planner", planner_, "stoft (default) or baseline");
   command_->add_option("--seed", seed_, "Noise seed (default 1)");
@@ -217,7 +221,7 @@ int SimCommand::run() const {
                   "unknown scenario '" + scenario_ + "' (valid: " + list + ", stand, walk)");
   }
   for (const char* flag : {"--vx", "--vy", "--yaw-rate", "--duration", "--push", "--estimator",
-                           "--qp", "--swing"}) {
+                           "--qp", "--swing", "--gait", "--swing-height"}) {
     if (command_->count(flag) > 0) return refuse(flag, "only for --scenario stand or walk");
   }
   if (command_->count("--angle") == 0) return refuse("--angle", "required for foot-kick");
@@ -350,6 +354,23 @@ int SimCommand::run_locomotion() const {
     const auto planner = control::swing_planner_from_string(swing_);
     if (!planner) return refuse("--swing", "expected stoft or bezier, got '" + swing_ + "'");
     c.swing_planner = *planner;
+  }
+  if (command_->count("--gait") > 0) {
+    Eigen::Vector3d g;
+    if (!parse_vector3(gait_, &g)) {
+      return refuse("--gait", "expected SWING,STANCE,HOLD (three numbers), got '" + gait_ + "'");
+    }
+    c.gait.swing_duration = g.x();
+    c.gait.stance_duration = g.y();
+    c.gait.stance_hold_duration = g.z();
+    std::string why;
+    if (!c.gait.validate(&why)) return refuse("--gait", why);
+  }
+  if (command_->count("--swing-height") > 0) {
+    if (!parse_finite(swing_height_, &c.swing_height) || c.swing_height < 0.0 ||
+        c.swing_height > 0.4) {
+      return refuse("--swing-height", "expected metres in [0, 0.4], got '" + swing_height_ + "'");
+    }
   }
   std::string why;
   const bool want_log = command_->count("--log") > 0;

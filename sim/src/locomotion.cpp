@@ -174,8 +174,6 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
   bool command_clipped = false;
   control::Command command;
   command.walk = config.scenario == LocomotionScenario::walk;
-  mjData& d = sim.data();
-  const int trunk = sim.trunk_body();
 
   const auto wall_start = std::chrono::steady_clock::now();
   long tick = 0;
@@ -212,8 +210,7 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
         if (phase < dt) ++r.pushes;
       }
     }
-    d.xfrc_applied[6 * trunk + 0] = push.x();
-    d.xfrc_applied[6 * trunk + 1] = push.y();
+    sim.set_base_wrench(Eigen::Vector3d(push.x(), push.y(), 0.0));
 
     if (log) {
       std::ostream& out = *log;
