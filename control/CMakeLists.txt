@@ -10,4 +10,5 @@ stoft_layer(control
     src/srb_mpc.cpp
     src/mpc_scenarios.cpp
     src/srb_mpc_planner.cpp
+    src/biped_controller.cpp
   DEPS stoft::model stoft::planners stoft::solvers Eigen3::Eigen)
