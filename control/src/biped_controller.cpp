@@ -11,50 +11,6 @@ void BipedLegKinematics::foot(int leg, const LegVector& q, FootKinematics* out) 
   out->rotation = pose.rotation;
 }
 
-SrbMpcPlanner::SrbMpcPlanner(const SrbMpcOptions& options, const Eigen::Vector3d& com_offset)
-    : mpc_(options), com_offset_(com_offset) {}
-
-bool SrbMpcPlanner::plan(const WrenchRequest& request, WrenchResult* result) {
-  const BaseState& s = request.state;
-  const Eigen::Vector3d c = s.rotation * com_offset_;
-  const SrbState state = make_srb_state(s.rotation, s.position + c, s.angular_velocity,
-                                        s.velocity + s.angular_velocity.cross(c));
-  SrbReference reference;
-  // The CoM offset at the reference attitude (upright, reference yaw).
-  const Eigen::Matrix3d Rz = Eigen::AngleAxisd(request.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  reference.position = request.position + Rz * com_offset_;
-  reference.position.z() = request.position.z() + com_offset_.z();
-  reference.yaw = request.yaw;
-  reference.velocity = request.velocity;
-  reference.yaw_rate = request.yaw_rate;
-
-  const int n = mpc_.options().horizon;
-  std::array<bool, kLegCount> lifted{false, false};
-  for (int k = 0; k < n; ++k) {
-    const int kk = std::min(k, request.schedule.knots - 1);
-    for (int i = 0; i < kLegCount; ++i) {
-      const bool stance = kk >= 0 && request.schedule.contact[kk][i];
-      if (!stance) lifted[i] = true;
-      MpcFoot& foot = knots_[k].foot[i];
-      foot.stance = stance;
-      // A foot standing since knot 0 stays where it is; one that lands later stands at its
-      // next foothold.
-      const bool here = stance && !lifted[i];
-      foot.position = here ? request.foot_position[i] : request.next_foothold[i];
-      foot.rotation = request.foot_rotation[i];
-    }
-  }
-  const bool ok = mpc_.update(state, reference, std::span<const MpcKnot>(knots_.data(), n));
-  const SrbMpcResult& r = mpc_.result();
-  for (int i = 0; i < kLegCount; ++i) {
-    result->wrench[i].head<3>() = r.force[i];
-    result->wrench[i].tail<3>() = r.moment[i];
-  }
-  result->ok = ok;
-  result->solve_us = r.qp_solve_us;
-  return ok;
-}
-
 bool BipedControllerOptions::validate(std::string* why) const {
   if (!controller.validate(why)) return false;
   if (!mpc.validate(why)) {
@@ -96,7 +52,10 @@ std::unique_ptr<BipedController> BipedController::create(const model::BipedKinem
   if (!options.validate(why)) return nullptr;
   std::unique_ptr<BipedController> out(new BipedController());
   out->kinematics_ = std::make_unique<BipedLegKinematics>(kinematics);
-  out->planner_ = std::make_unique<SrbMpcPlanner>(options.mpc, com_offset);
+  SrbMpcPlannerOptions planner;
+  planner.mpc = options.mpc;
+  planner.com_offset = com_offset;
+  out->planner_ = std::make_unique<SrbMpcPlanner>(planner);
   out->controller_ = std::make_unique<Controller>(options.controller, *out->kinematics_,
                                                   *out->planner_);
   return out;

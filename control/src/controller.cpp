@@ -141,6 +141,7 @@ void Controller::plan_wrenches() {
     } else {
       request_.next_foothold[i] = swing_[i].foothold();
     }
+    request_.next_foothold_known[i] = true;
   }
   request_.knot_dt = options_.mpc_knot_dt;
   gait_.predict(options_.mpc_horizon, options_.mpc_knot_dt, options_.control_dt,

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 namespace stoft::control {
 
 bool SrbMpcPlannerOptions::validate(std::string* why) const {
@@ -32,10 +34,14 @@ bool SrbMpcPlanner::plan(const WrenchRequest& request, WrenchResult* result) {
     return false;
   }
   const BaseState& base = request.state;
-  const Eigen::Vector3d com = base.position + base.rotation * options_.com_offset;
-  const SrbState state = make_srb_state(base.rotation, com, base.angular_velocity, base.velocity);
+  const Eigen::Vector3d lever = base.rotation * options_.com_offset;
+  const SrbState state = make_srb_state(base.rotation, base.position + lever, base.angular_velocity,
+                                        base.velocity + base.angular_velocity.cross(lever));
   SrbReference reference;
-  reference.position = request.position + base.rotation * options_.com_offset;
+  // The reference attitude is upright at the reference yaw: the CoM offset is rotated by that,
+  // not by the measured attitude (which would feed pitch back into the position reference).
+  reference.position = request.position + Eigen::AngleAxisd(request.yaw, Eigen::Vector3d::UnitZ()) *
+                                              options_.com_offset;
   reference.yaw = request.yaw;
   reference.velocity = request.velocity;
   reference.yaw_rate = request.yaw_rate;
@@ -68,7 +74,9 @@ bool SrbMpcPlanner::plan(const WrenchRequest& request, WrenchResult* result) {
         displacement.y() += dt * (s * request.velocity.x() + c * request.velocity.y());
       }
       if (stance && !was_stance) {
-        position = request.foot_position[ii] + displacement;
+        // The controller's planned foothold when it gives one, else the displaced estimate.
+        position = request.next_foothold_known[ii] ? request.next_foothold[ii]
+                                                   : Eigen::Vector3d(request.foot_position[ii] + displacement);
         position.z() = ground;
       }
       knots_[kk].foot[ii] = MpcFoot{stance, position, rotation};

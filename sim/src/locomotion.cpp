@@ -171,7 +171,11 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
 
   Eigen::Vector3d velocity_sum = Eigen::Vector3d::Zero();
   long velocity_n = 0;
-  bool command_clipped = false;
+  // The requested command beyond the limits (the ramp reaches it later, or never in a short run).
+  const control::ControllerOptions& limits = config.options.controller;
+  bool command_clipped = config.scenario == LocomotionScenario::walk &&
+                         (std::abs(config.vx) > limits.max_vx || std::abs(config.vy) > limits.max_vy ||
+                          std::abs(config.yaw_rate) > limits.max_yaw_rate);
   control::Command command;
   command.walk = config.scenario == LocomotionScenario::walk;
 

@@ -111,7 +111,8 @@ TEST(SimCommand, BadFlagsExitTwoNamingTheFlag) {
     std::string flag;
   };
   const Case cases[] = {
-      {{"sim", "--scenario", "walk", "--angle", "0"}, "--scenario"},
+      {{"sim", "--scenario", "run", "--angle", "0"}, "--scenario"},
+      {{"sim", "--scenario", "walk", "--angle", "0"}, "--angle"},
       {{"sim", "--scenario", "foot-kick", "--angle", "nan"}, "--angle"},
       {{"sim", "--scenario", "foot-kick", "--angle", "91"}, "--angle"},
       {{"sim", "--scenario", "foot-kick", "--angle", "0", "--distance", "0"}, "--distance"},
@@ -133,8 +134,8 @@ TEST(SimCommand, BadFlagsExitTwoNamingTheFlag) {
     EXPECT_NE(r.err.find(c.flag), std::string::npos) << r.err;
     EXPECT_TRUE(r.out.empty()) << r.out;
   }
-  const auto scenario = run_stoft({"sim", "--scenario", "stand", "--angle", "0"});
-  EXPECT_NE(scenario.err.find("valid: foot-kick"), std::string::npos) << scenario.err;
+  const auto scenario = run_stoft({"sim", "--scenario", "run", "--angle", "0"});
+  EXPECT_NE(scenario.err.find("valid: foot-kick, stand, walk"), std::string::npos) << scenario.err;
 }
 
 }  // namespace

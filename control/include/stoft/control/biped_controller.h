@@ -1,7 +1,8 @@
 #pragma once
 // The controller wired to the PEARL-like biped: its kinematics (model::BipedKinematics) behind
 // LegKinematics, the SRB MPC (srb_mpc.h) behind WrenchPlanner, and the options derived from the
-// robot description (hips, torque limits, mass and inertia, foot length). Set-up allocates; the
+// robot description (hips, torque limits, mass and inertia, foot length). The planner is
+// srb_mpc_planner.h's. Set-up allocates; the
 // objects it builds do not, per tick.
 
 #include <array>
@@ -11,6 +12,7 @@
 
 #include "stoft/control/controller.h"
 #include "stoft/control/srb_mpc.h"
+#include "stoft/control/srb_mpc_planner.h"
 #include "stoft/model/biped.h"
 
 namespace stoft::control {
@@ -22,20 +24,6 @@ class BipedLegKinematics final : public LegKinematics {
 
  private:
   const model::BipedKinematics& k_;
-};
-
-// The SRB MPC as the controller's stance-wrench planner. The MPC's position is the CoM's, the
-// controller's the base's: the CoM sits at `com_offset` in the base frame.
-class SrbMpcPlanner final : public WrenchPlanner {
- public:
-  SrbMpcPlanner(const SrbMpcOptions& options, const Eigen::Vector3d& com_offset);
-  bool plan(const WrenchRequest& request, WrenchResult* result) override;
-  const SrbMpc& mpc() const { return mpc_; }
-
- private:
-  SrbMpc mpc_;
-  Eigen::Vector3d com_offset_;
-  std::array<MpcKnot, kMaxHorizon> knots_{};
 };
 
 struct BipedControllerOptions {

@@ -30,6 +30,8 @@ struct WrenchRequest {
   // leg, a Raibert-style guess for a leg that will lift within the horizon.
   std::array<Eigen::Vector3d, kLegCount> next_foothold{Eigen::Vector3d::Zero(),
                                                        Eigen::Vector3d::Zero()};
+  // Whether next_foothold holds a planned value (a planner may estimate it otherwise).
+  std::array<bool, kLegCount> next_foothold_known{false, false};
   HorizonSchedule schedule;  // contact flags at the knots, knot 0 = now
   double knot_dt = 0.04;     // s
 };
