@@ -156,6 +156,7 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
   const long ticks = std::lround(config.duration / dt);
   const double start_height = truth.position.z();
   const double push_angle0 = uniform(rng, 0.0, 2.0 * std::numbers::pi);
+  long last_push = -1;
   std::vector<double> solve_us;
   solve_us.reserve(static_cast<size_t>(ticks / config.options.controller.mpc_every + 16));
   if (log) write_header(*log);
@@ -211,7 +212,10 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
         const long k = std::lround(std::floor(t / config.push.period)) - 1;
         const double angle = push_angle0 + 0.25 * std::numbers::pi * static_cast<double>(k);
         push = config.push.force * Eigen::Vector2d(std::cos(angle), std::sin(angle));
-        if (phase < dt) ++r.pushes;
+        if (k != last_push) {
+          ++r.pushes;
+          last_push = k;
+        }
       }
     }
     sim.set_base_wrench(Eigen::Vector3d(push.x(), push.y(), 0.0));

@@ -85,6 +85,17 @@ TEST(Locomotion, SameSeedSameRun) {
   EXPECT_EQ(a.max_estimate_error, b.max_estimate_error);
 }
 
+TEST(Locomotion, TakesPushesWhileWalkingInPlace) {
+  LocomotionConfig c;
+  c.scenario = LocomotionScenario::walk;
+  c.duration = 4.0;
+  c.settle_time = 1.0;
+  c.push = PushSpec{60.0, 0.1, 1.0};
+  const LocomotionResult r = run(c);
+  EXPECT_FALSE(r.fell);
+  EXPECT_EQ(r.pushes, 3);  // at 1, 2 and 3 s
+}
+
 TEST(LocomotionConfig, ValidateNamesTheField) {
   LocomotionConfig c;
   std::string why;
