@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "stoft/control/biped_controller.h"
 #include "stoft/control/mpc_scenarios.h"
 #include "stoft/control/srb_mpc.h"
 
@@ -79,6 +80,41 @@ TEST(NoAllocation, MpcUpdatesAndInhouseSolves) {
   armed = false;
   EXPECT_EQ(solved, static_cast<int>(cases.size()));
   EXPECT_EQ(allocations.load(), 0);
+}
+
+// The whole 1 kHz tick: estimator (Kalman filter), gait, swing re-planning, MPC, torques, on
+// the biped's real kinematics, walking (the robot does not move: the loop's code paths are what
+// is counted). Armed after one full gait cycle, when every buffer has had its first use.
+TEST(NoAllocation, ControllerUpdateWhileWalking) {
+  std::string why;
+  const auto robot = model::RobotDescription::load_file(model::default_urdf_path(), &why);
+  ASSERT_TRUE(robot) << why;
+  const auto kinematics = model::BipedKinematics::create(*robot, &why);
+  ASSERT_TRUE(kinematics) << why;
+  const model::JointVector q = model::standing_pose(kinematics->geometry(), 0.74);
+  BipedControllerOptions options;
+  options.controller.estimator.kind = EstimatorKind::kf;
+  Eigen::Vector3d com;
+  ASSERT_TRUE(configure_for_biped(*robot, *kinematics, q, &options, &com, &why)) << why;
+  auto biped = BipedController::create(*kinematics, options, com, &why);
+  ASSERT_TRUE(biped) << why;
+  Measurements m;
+  m.q = q;
+  BaseState base;
+  base.position = Eigen::Vector3d(0.0, 0.0, 0.74);
+  Controller& controller = biped->controller();
+  controller.reset(m, base);
+  Command command;
+  command.walk = true;
+  command.vx = 0.3;
+  JointVector tau;
+  for (int k = 0; k < 1500; ++k) controller.update(m, &base, command, &tau);
+  allocations = 0;
+  armed = true;
+  for (int k = 0; k < 2000; ++k) controller.update(m, &base, command, &tau);
+  armed = false;
+  EXPECT_EQ(allocations.load(), 0);
+  EXPECT_TRUE(tau.allFinite());
 }
 
 }  // namespace
