@@ -7,6 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
+#include <ostream>
+
 #include "run_stoft.h"
 
 namespace stoft::sim {
@@ -113,6 +116,11 @@ struct BadFlag {
   std::vector<std::string> args;
   std::string field;
 };
+// For gtest's listing: the command line of the case.
+void PrintTo(const BadFlag& flag, std::ostream* os) {
+  *os << "stoft sim";
+  for (const std::string& a : flag.args) *os << ' ' << a;
+}
 
 class LocomotionBadFlag : public ::testing::TestWithParam<BadFlag> {};
 
@@ -142,7 +150,15 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFlag{{"--scenario", "walk", "--swing", "spline"}, "--swing"},
                       BadFlag{{"--scenario", "walk", "--angle", "10"}, "--angle"},
                       BadFlag{{"--scenario", "foot-kick", "--angle", "0", "--vx", "1"}, "--vx"},
-                      BadFlag{{"--scenario", "walk", "--log", "/nonexistent/dir/x.csv"}, "--log"}));
+                      BadFlag{{"--scenario", "walk", "--log", "/nonexistent/dir/x.csv"}, "--log"}),
+    [](const ::testing::TestParamInfo<BadFlag>& info) {
+      // The case's index and the flag it is about: "3_vx".
+      std::string name = std::to_string(info.index) + "_";
+      for (const char c : info.param.field) {
+        if (std::isalnum(static_cast<unsigned char>(c)) != 0) name += c;
+      }
+      return name;
+    });
 
 TEST(LocomotionCommand, PrintsTheReportAndClipsAnExcessiveCommand) {
   const testing::RunResult r = testing::run_stoft(
