@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -9,6 +10,17 @@
 namespace stoft::cli {
 
 bool given(const CLI::Option* option) { return option != nullptr && option->count() > 0; }
+
+int bounded_integer(const CLI::Option* option, const std::string& text, int lo, int hi) {
+  int x = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, x);
+  if (ec != std::errc() || ptr != end || text.empty() || x < lo || x > hi) {
+    throw Refusal{option->get_name() + ": expected an integer in [" + std::to_string(lo) + ", " +
+                  std::to_string(hi) + "], got '" + text + "'"};
+  }
+  return x;
+}
 
 void write_text(const CLI::Option* option, const std::string& path, const std::string& text) {
   std::ofstream file(path, std::ios::binary | std::ios::trunc);

@@ -19,6 +19,10 @@ struct Refusal {
 // The flag was given on the command line.
 bool given(const CLI::Option* option);
 
+// The whole text as an integer in [lo, hi]; otherwise throws
+// Refusal{"<flag>: expected an integer in [lo, hi], got '<text>'"}.
+int bounded_integer(const CLI::Option* option, const std::string& text, int lo, int hi);
+
 // Whole-file text I/O; a failure throws Refusal{"<flag>: cannot write '<path>': <reason>"}.
 void write_text(const CLI::Option* option, const std::string& path, const std::string& text);
 std::string read_text(const CLI::Option* option, const std::string& path);

@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
-#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -66,17 +65,6 @@ std::vector<std::string> solver_names(CLI::Option* option, const std::string& te
     begin = end + 1;
   }
   return names;
-}
-
-int count(CLI::Option* option, const std::string& text, int lo, int hi) {
-  int x = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, x);
-  if (ec != std::errc() || ptr != end || text.empty() || x < lo || x > hi) {
-    throw Refusal{option->get_name() + ": expected an integer in [" + std::to_string(lo) + ", " +
-                  std::to_string(hi) + "], got '" + text + "'"};
-  }
-  return x;
 }
 
 std::vector<NamedProblem> problem_set(CLI::Option* option, const std::string& path) {
@@ -149,7 +137,7 @@ int CompareCommand::run_compare() const {
   std::vector<std::string> names = solvers::backend_names();
   if (given(solvers_.option)) names = solver_names(solvers_.option, solvers_.value);
   const int repeats =
-      given(repeats_.option) ? count(repeats_.option, repeats_.value, 1, 100'000) : kDefaultRepeats;
+      given(repeats_.option) ? bounded_integer(repeats_.option, repeats_.value, 1, 100'000) : kDefaultRepeats;
   const std::string problems_path =
       given(problems_.option) ? problems_.value : dataset_file("kicks-200.json");
   const std::vector<NamedProblem> problems = problem_set(problems_.option, problems_path);

@@ -1,7 +1,6 @@
 #include "lab_kick_logs_command.h"
 
 #include <CLI/CLI.hpp>
-#include <charconv>
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -19,17 +18,6 @@ namespace {
 
 constexpr int kExitNoSet = 1;
 constexpr int kExitBadInput = 2;
-
-int bounded_integer(const CLI::Option* option, const std::string& text, int lo, int hi) {
-  int x = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, x);
-  if (ec != std::errc() || ptr != end || text.empty() || x < lo || x > hi) {
-    throw Refusal{option->get_name() + ": expected an integer in [" + std::to_string(lo) + ", " +
-                  std::to_string(hi) + "], got '" + text + "'"};
-  }
-  return x;
-}
 
 double degrees(double rad) { return rad * 180.0 / std::numbers::pi; }
 
