@@ -5,3 +5,7 @@ stoft_target_defaults(stoft_micro_bench)
 add_executable(stoft_model_bench model_bench.cpp)
 target_link_libraries(stoft_model_bench PRIVATE stoft::sim benchmark::benchmark)
 stoft_target_defaults(stoft_model_bench)
+
+add_executable(stoft_plan_tuning plan_tuning.cpp)
+target_link_libraries(stoft_plan_tuning PRIVATE stoft::cli)
+stoft_target_defaults(stoft_plan_tuning)

@@ -75,20 +75,104 @@ void Minco::setup(const BoundaryState& head, const BoundaryState& tail, const st
   pins_ = pins;
   pieces_ = static_cast<int>(pins.size()) + 1;
   n_ = 6 * pieces_;
-  band_.setZero(n_, 2 * kBand + 1);
-  b_.setZero(n_, 3);
+  band_.assign(static_cast<size_t>(n_) * kWidth, 0.0);
+  rhs_.assign(static_cast<size_t>(n_) * 3, 0.0);
   c_.setZero(n_, 3);
   adj_.setZero(n_, 3);
   T_.setOnes(pieces_);
+  decoupled_ = !force_band_ && std::all_of(pins_.begin(), pins_.end(),
+                                           [](Pin pin) { return pin == Pin::acceleration; });
+  ends_.assign(static_cast<size_t>(2 * pieces_), BoundaryState::Zero());
+}
+
+void Minco::piece_ends(int i, const Eigen::Matrix3Xd& q, const Eigen::Matrix3Xd& w,
+                       const Eigen::Matrix3Xd& alpha, BoundaryState& from, BoundaryState& to) const {
+  if (i == 0) {
+    from = head_;
+  } else {
+    from << q.col(i - 1), w.col(i - 1), alpha.col(i - 1);
+  }
+  if (i == pieces_ - 1) {
+    to = tail_;
+  } else {
+    to << q.col(i), w.col(i), alpha.col(i);
+  }
+}
+
+// The quintic with p, v, a = (p0, v0, a0) at 0 and (p1, v1, a1) at T, h = p1 - p0:
+//   c0 = p0, c1 = v0, c2 = a0 / 2,
+//   c3 =  10 h / T^3 - (6 v0 + 4 v1) / T^2 - (3 a0 - a1) / (2 T),
+//   c4 = -15 h / T^4 + (8 v0 + 7 v1) / T^3 + (3 a0 - 2 a1) / (2 T^2),
+//   c5 =   6 h / T^5 - 3 (v0 + v1) / T^4 + (a1 - a0) / (2 T^3).
+void Minco::generate_decoupled(const Eigen::Matrix3Xd& q, const Eigen::Matrix3Xd& w,
+                               const Eigen::Matrix3Xd& alpha) {
+  for (int i = 0; i < pieces_; ++i) {
+    BoundaryState& from = ends_[static_cast<size_t>(2 * i)];
+    BoundaryState& to = ends_[static_cast<size_t>(2 * i + 1)];
+    piece_ends(i, q, w, alpha, from, to);
+    const double t1 = 1.0 / T_(i), t2 = t1 * t1, t3 = t2 * t1, t4 = t3 * t1, t5 = t4 * t1;
+    const Eigen::Vector3d h = to.col(0) - from.col(0);
+    const Eigen::Vector3d &v0 = from.col(1), &v1 = to.col(1), &a0 = from.col(2), &a1 = to.col(2);
+    c_.row(6 * i) = from.col(0).transpose();
+    c_.row(6 * i + 1) = v0.transpose();
+    c_.row(6 * i + 2) = (0.5 * a0).transpose();
+    c_.row(6 * i + 3) = (10.0 * t3 * h - t2 * (6.0 * v0 + 4.0 * v1) - 0.5 * t1 * (3.0 * a0 - a1)).transpose();
+    c_.row(6 * i + 4) =
+        (-15.0 * t4 * h + t3 * (8.0 * v0 + 7.0 * v1) + 0.5 * t2 * (3.0 * a0 - 2.0 * a1)).transpose();
+    c_.row(6 * i + 5) = (6.0 * t5 * h - 3.0 * t4 * (v0 + v1) + 0.5 * t3 * (a1 - a0)).transpose();
+  }
+}
+
+void Minco::propagate_decoupled(const Eigen::MatrixX3d& dJ_dc, Gradient& g) const {
+  for (int i = 0; i < pieces_; ++i) {
+    const BoundaryState& from = ends_[static_cast<size_t>(2 * i)];
+    const BoundaryState& to = ends_[static_cast<size_t>(2 * i + 1)];
+    const double t1 = 1.0 / T_(i), t2 = t1 * t1, t3 = t2 * t1, t4 = t3 * t1, t5 = t4 * t1,
+                 t6 = t5 * t1;
+    const Eigen::Vector3d G0 = dJ_dc.row(6 * i).transpose(), G1 = dJ_dc.row(6 * i + 1).transpose(),
+                          G2 = dJ_dc.row(6 * i + 2).transpose(), G3 = dJ_dc.row(6 * i + 3).transpose(),
+                          G4 = dJ_dc.row(6 * i + 4).transpose(), G5 = dJ_dc.row(6 * i + 5).transpose();
+    // Partials of the coefficients (above) with respect to the end states, transposed onto G.
+    const Eigen::Vector3d dp1 = 10.0 * t3 * G3 - 15.0 * t4 * G4 + 6.0 * t5 * G5;
+    BoundaryState d_from, d_to;
+    d_from.col(0) = G0 - dp1;
+    d_to.col(0) = dp1;
+    d_from.col(1) = G1 - 6.0 * t2 * G3 + 8.0 * t3 * G4 - 3.0 * t4 * G5;
+    d_to.col(1) = -4.0 * t2 * G3 + 7.0 * t3 * G4 - 3.0 * t4 * G5;
+    d_from.col(2) = 0.5 * G2 - 1.5 * t1 * G3 + 1.5 * t2 * G4 - 0.5 * t3 * G5;
+    d_to.col(2) = 0.5 * t1 * G3 - t2 * G4 + 0.5 * t3 * G5;
+    // And with respect to T.
+    const Eigen::Vector3d h = to.col(0) - from.col(0);
+    const Eigen::Vector3d &v0 = from.col(1), &v1 = to.col(1), &a0 = from.col(2), &a1 = to.col(2);
+    const Eigen::Vector3d dc3 = -30.0 * t4 * h + 2.0 * t3 * (6.0 * v0 + 4.0 * v1) + 0.5 * t2 * (3.0 * a0 - a1);
+    const Eigen::Vector3d dc4 =
+        60.0 * t5 * h - 3.0 * t4 * (8.0 * v0 + 7.0 * v1) - t3 * (3.0 * a0 - 2.0 * a1);
+    const Eigen::Vector3d dc5 = -30.0 * t6 * h + 12.0 * t5 * (v0 + v1) - 1.5 * t4 * (a1 - a0);
+    g.T(i) += G3.dot(dc3) + G4.dot(dc4) + G5.dot(dc5);
+    if (i == 0) {
+      g.head = d_from;
+    } else {
+      g.q.col(i - 1) += d_from.col(0);
+      g.w.col(i - 1) += d_from.col(1);
+      g.alpha.col(i - 1) += d_from.col(2);
+    }
+    if (i == pieces_ - 1) {
+      g.tail = d_to;
+    } else {
+      g.q.col(i) += d_to.col(0);
+      g.w.col(i) += d_to.col(1);
+      g.alpha.col(i) += d_to.col(2);
+    }
+  }
 }
 
 void Minco::fill_matrix() {
-  band_.setZero();
-  auto set = [&](int row, int col, double value) { band_(row, col - row + kBand) = value; };
+  std::fill(band_.begin(), band_.end(), 0.0);
+  double* band = band_.data();
+  auto set = [&](int row, int col, double value) { band[row * kWidth + (col - row + kBand)] = value; };
   auto set_row = [&](int row, int col0, const Eigen::Matrix<double, 1, 6>& values) {
-    for (int j = 0; j < 6; ++j) {
-      if (values(j) != 0.0) set(row, col0 + j, values(j));
-    }
+    double* out = band + row * kWidth + (col0 - row + kBand);
+    for (int j = 0; j < 6; ++j) out[j] = values(j);
   };
 
   // Head: p, v, a of piece 0 at t = 0.
@@ -112,41 +196,79 @@ void Minco::fill_matrix() {
 }
 
 // LU without pivoting inside the band (as GCOPTER does): the junction rows are ordered so that
-// every pivot is a nonzero structural entry, and the fill-in stays within the band.
+// every pivot is a nonzero structural entry, and the fill-in stays within the band. Rows are
+// stored contiguously (row r, column c at r * kWidth + c - r + kBand), so the elimination's
+// inner loop runs over consecutive doubles.
 void Minco::factorize() {
+  double* band = band_.data();
   for (int k = 0; k < n_; ++k) {
-    const double pivot = band_(k, kBand);
+    const double* pivot_row = band + k * kWidth + kBand;  // A(k, k), A(k, k + 1), ...
+    const double inv_pivot = 1.0 / pivot_row[0];
     const int last_row = std::min(n_ - 1, k + kBand);
-    const int last_col = std::min(n_ - 1, k + kBand);
+    const int width = std::min(n_ - 1, k + kBand) - k;  // columns right of the pivot
     for (int i = k + 1; i <= last_row; ++i) {
-      double& l = band_(i, k - i + kBand);
-      if (l == 0.0) continue;
-      l /= pivot;
-      for (int j = k + 1; j <= last_col; ++j) band_(i, j - i + kBand) -= l * band_(k, j - k + kBand);
+      double* row = band + i * kWidth + (k - i + kBand);  // A(i, k), A(i, k + 1), ...
+      if (row[0] == 0.0) continue;
+      const double l = row[0] * inv_pivot;
+      row[0] = l;
+      for (int j = 1; j <= width; ++j) row[j] -= l * pivot_row[j];
     }
   }
 }
 
-void Minco::solve_in_place(Eigen::MatrixX3d& b) const {
+void Minco::solve_in_place(double* b) const {
+  const double* band = band_.data();
   for (int i = 0; i < n_; ++i) {
-    for (int j = std::max(0, i - kBand); j < i; ++j) b.row(i) -= band_(i, j - i + kBand) * b.row(j);
+    const double* row = band + i * kWidth + kBand;  // row[j - i] = A(i, j)
+    double* bi = b + 3 * i;
+    for (int j = std::max(0, i - kBand); j < i; ++j) {
+      const double l = row[j - i];
+      bi[0] -= l * b[3 * j];
+      bi[1] -= l * b[3 * j + 1];
+      bi[2] -= l * b[3 * j + 2];
+    }
   }
   for (int i = n_ - 1; i >= 0; --i) {
+    const double* row = band + i * kWidth + kBand;
+    double* bi = b + 3 * i;
     for (int j = i + 1; j <= std::min(n_ - 1, i + kBand); ++j) {
-      b.row(i) -= band_(i, j - i + kBand) * b.row(j);
+      const double u = row[j - i];
+      bi[0] -= u * b[3 * j];
+      bi[1] -= u * b[3 * j + 1];
+      bi[2] -= u * b[3 * j + 2];
     }
-    b.row(i) /= band_(i, kBand);
+    const double inv = 1.0 / row[0];
+    bi[0] *= inv;
+    bi[1] *= inv;
+    bi[2] *= inv;
   }
 }
 
-void Minco::solve_transposed_in_place(Eigen::MatrixX3d& b) const {
+void Minco::solve_transposed_in_place(double* b) const {
+  // A = L U, A^T = U^T L^T: forward with U^T (column i of U is read down the band), then
+  // backward with L^T (unit diagonal).
+  const double* band = band_.data();
+  auto at = [band](int r, int c) { return band[r * kWidth + (c - r + kBand)]; };
   for (int i = 0; i < n_; ++i) {
-    for (int j = std::max(0, i - kBand); j < i; ++j) b.row(i) -= band_(j, i - j + kBand) * b.row(j);
-    b.row(i) /= band_(i, kBand);
+    double* bi = b + 3 * i;
+    for (int j = std::max(0, i - kBand); j < i; ++j) {
+      const double u = at(j, i);
+      bi[0] -= u * b[3 * j];
+      bi[1] -= u * b[3 * j + 1];
+      bi[2] -= u * b[3 * j + 2];
+    }
+    const double inv = 1.0 / at(i, i);
+    bi[0] *= inv;
+    bi[1] *= inv;
+    bi[2] *= inv;
   }
   for (int i = n_ - 1; i >= 0; --i) {
+    double* bi = b + 3 * i;
     for (int j = i + 1; j <= std::min(n_ - 1, i + kBand); ++j) {
-      b.row(i) -= band_(j, i - j + kBand) * b.row(j);
+      const double l = at(j, i);
+      bi[0] -= l * b[3 * j];
+      bi[1] -= l * b[3 * j + 1];
+      bi[2] -= l * b[3 * j + 2];
     }
   }
 }
@@ -156,30 +278,36 @@ void Minco::generate(const Eigen::Matrix3Xd& q, const Eigen::Matrix3Xd& w,
   assert(q.cols() == pieces_ - 1 && w.cols() == pieces_ - 1 && alpha.cols() == pieces_ - 1);
   assert(T.size() == pieces_);
   T_ = T;
+  if (decoupled_) {
+    generate_decoupled(q, w, alpha);
+    return;
+  }
   fill_matrix();
   factorize();
 
-  b_.setZero();
-  b_.row(0) = head_.col(0).transpose();
-  b_.row(1) = head_.col(1).transpose();
-  b_.row(2) = head_.col(2).transpose();
+  double* b = rhs_.data();
+  std::fill(rhs_.begin(), rhs_.end(), 0.0);
+  auto put = [b](int row, const auto& value) {
+    b[3 * row] = value(0);
+    b[3 * row + 1] = value(1);
+    b[3 * row + 2] = value(2);
+  };
+  for (int k = 0; k < 3; ++k) put(k, head_.col(k));
   for (int i = 0; i + 1 < pieces_; ++i) {
     const JunctionRows& rows = junction_rows(pins_[static_cast<size_t>(i)]);
     for (int j = 0; j < 6; ++j) {
       switch (rows[static_cast<size_t>(j)].rhs) {
         case Rhs::zero: break;
-        case Rhs::q: b_.row(6 * i + 3 + j) = q.col(i).transpose(); break;
-        case Rhs::w: b_.row(6 * i + 3 + j) = w.col(i).transpose(); break;
-        case Rhs::alpha: b_.row(6 * i + 3 + j) = alpha.col(i).transpose(); break;
+        case Rhs::q: put(6 * i + 3 + j, q.col(i)); break;
+        case Rhs::w: put(6 * i + 3 + j, w.col(i)); break;
+        case Rhs::alpha: put(6 * i + 3 + j, alpha.col(i)); break;
       }
     }
   }
-  b_.row(n_ - 3) = tail_.col(0).transpose();
-  b_.row(n_ - 2) = tail_.col(1).transpose();
-  b_.row(n_ - 1) = tail_.col(2).transpose();
+  for (int k = 0; k < 3; ++k) put(n_ - 3 + k, tail_.col(k));
 
-  c_ = b_;
-  solve_in_place(c_);
+  solve_in_place(b);
+  for (int r = 0; r < n_; ++r) c_.row(r) = Eigen::Map<const Eigen::RowVector3d>(b + 3 * r);
 }
 
 double Minco::energy() const {
@@ -208,10 +336,20 @@ void Minco::add_energy_gradient(Eigen::MatrixX3d& dE_dc, Eigen::VectorXd& dE_dT)
 
 void Minco::propagate_gradient(const Eigen::MatrixX3d& dJ_dc, const Eigen::VectorXd& dJ_dT_explicit,
                                Gradient& g) {
+  if (decoupled_) {
+    g.q.setZero(3, pieces_ - 1);
+    g.w.setZero(3, pieces_ - 1);
+    g.alpha.setZero(3, pieces_ - 1);
+    g.T = dJ_dT_explicit;
+    propagate_decoupled(dJ_dc, g);
+    return;
+  }
   // c = A(T)^-1 b(q, w, alpha): with G = A^-T dJ/dc, dJ/db = G and
   // dJ/dT = explicit - G^T (dA/dT) c.
-  adj_ = dJ_dc;
-  solve_transposed_in_place(adj_);
+  double* b = rhs_.data();
+  for (int r = 0; r < n_; ++r) Eigen::Map<Eigen::RowVector3d>(b + 3 * r) = dJ_dc.row(r);
+  solve_transposed_in_place(b);
+  for (int r = 0; r < n_; ++r) adj_.row(r) = Eigen::Map<const Eigen::RowVector3d>(b + 3 * r);
 
   g.q.setZero(3, pieces_ - 1);
   g.w.setZero(3, pieces_ - 1);

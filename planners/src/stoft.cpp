@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <optional>
 #include <sstream>
 
 #include "stoft/planners/penalty.h"
@@ -154,6 +153,10 @@ bool SwingSpec::validate(std::string* why) const {
     return fail(why, "extra_waypoints: must be in [0, 8] (got " +
                          std::to_string(extra_waypoints) + ")");
   }
+  if (other_leg.size() > static_cast<size_t>(kMaxOtherLegCapsules)) {
+    return fail(why, "other_leg: at most " + std::to_string(kMaxOtherLegCapsules) +
+                         " capsules (got " + std::to_string(other_leg.size()) + ")");
+  }
   for (size_t k = 0; k < other_leg.size(); ++k) {
     const Capsule& c = other_leg[k];
     const std::string name = "other_leg[" + std::to_string(k) + "]";
@@ -230,28 +233,49 @@ SwingSpec default_walk_spec(const Eigen::Vector3d& step, double apex) {
 
 PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, int impact_piece) {
   PlanCheck check;
-  check.min_clearance = std::numeric_limits<double>::infinity();
-  check.min_floor_margin = std::numeric_limits<double>::infinity();
   Eigen::Vector3d direction = spec.mode == SwingMode::kick ? spec.via_velocity
                                                            : Eigen::Vector3d(spec.end.p - spec.start.p);
   if (spec.mode == SwingMode::walk) direction.z() = 0.0;
   if (direction.norm() > 0.0) direction.normalize();
 
+  // Running extremes are kept squared where that saves a square root per sample; a capsule is
+  // measured exactly only when it could lower the running minimum clearance.
+  double speed2 = 0.0, accel2 = 0.0, hip2 = 0.0;
+  double clearance = std::numeric_limits<double>::infinity();
+  double floor_margin = std::numeric_limits<double>::infinity();
   for (int i = 0; i < trajectory.piece_count(); ++i) {
     const double T = trajectory.durations()[static_cast<size_t>(i)];
+    const Trajectory::Coefficients& c = trajectory.pieces()[static_cast<size_t>(i)];
+    const Eigen::Vector3d c0 = c.col(0), c1 = c.col(1), c2 = c.col(2), c3 = c.col(3), c4 = c.col(4),
+                          c5 = c.col(5);
     for (int j = 0; j <= kCheckSamplesPerPiece; ++j) {
-      const TrajectoryPoint s = trajectory.at_piece(i, T * j / kCheckSamplesPerPiece);
-      check.max_speed = std::max(check.max_speed, s.v.norm());
-      check.max_accel = std::max(check.max_accel, s.a.norm());
-      check.min_clearance =
-          std::min(check.min_clearance, min_capsule_distance(spec.other_leg, s.p) - spec.foot_radius);
-      check.max_hip_distance = std::max(check.max_hip_distance, (s.p - spec.hip_center).norm());
-      check.min_floor_margin = std::min(check.min_floor_margin, s.p.z() - spec.floor_height);
+      const double t = T * j / kCheckSamplesPerPiece;
+      const Eigen::Vector3d p = c0 + t * (c1 + t * (c2 + t * (c3 + t * (c4 + t * c5))));
+      const Eigen::Vector3d v = c1 + t * (2.0 * c2 + t * (3.0 * c3 + t * (4.0 * c4 + t * (5.0 * c5))));
+      const Eigen::Vector3d a = 2.0 * c2 + t * (6.0 * c3 + t * (12.0 * c4 + t * (20.0 * c5)));
+      speed2 = std::max(speed2, v.squaredNorm());
+      accel2 = std::max(accel2, a.squaredNorm());
+      hip2 = std::max(hip2, (p - spec.hip_center).squaredNorm());
+      floor_margin = std::min(floor_margin, p.z() - spec.floor_height);
+      for (const Capsule& capsule : spec.other_leg) {
+        const Eigen::Vector3d ab = capsule.b - capsule.a;
+        const double len2 = ab.squaredNorm();
+        const double s = len2 > 0.0 ? std::clamp((p - capsule.a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+        const double d2 = (p - (capsule.a + s * ab)).squaredNorm();
+        const double reach = clearance + capsule.radius + spec.foot_radius;
+        if (reach > 0.0 && d2 >= reach * reach) continue;
+        clearance = std::min(clearance, std::sqrt(d2) - capsule.radius - spec.foot_radius);
+      }
       if (i <= impact_piece) {
-        check.backswing = std::max(check.backswing, -(s.p - spec.start.p).dot(direction));
+        check.backswing = std::max(check.backswing, -(p - spec.start.p).dot(direction));
       }
     }
   }
+  check.max_speed = std::sqrt(speed2);
+  check.max_accel = std::sqrt(accel2);
+  check.max_hip_distance = std::sqrt(hip2);
+  check.min_clearance = clearance;
+  check.min_floor_margin = floor_margin;
   // Segment durations (the time bound is per segment, not per MINCO piece).
   const int per_segment = trajectory.piece_count() / 2;
   double seg0 = 0.0, seg1 = 0.0;
@@ -311,6 +335,19 @@ void grow_weights(PenaltyWeights& w, const Violations& v, double growth) {
   if (v.floor) w.floor *= growth;
 }
 
+// The worst relative excess over the rate and duration limits (<= 0 when they all hold).
+double rate_excess(const SwingSpec& s, const PlanCheck& c) {
+  return std::max({c.max_speed / s.limits.v_max - 1.0, c.max_accel / s.limits.a_max - 1.0,
+                   c.max_duration / s.limits.t_max - 1.0});
+}
+
+// A round that raised the violated weights by penalty_growth but cut the worst rate excess by
+// less than this share has shown the waypoint count to be too coarse for the kick: an exact
+// penalty whose weight passed the limit's multiplier would have met the limit. (Measured on
+// datasets/kicks-200: the kicks that two pieces cannot plan keep 17.5 % excess over a_max
+// round after round, while the others drop by far more than 10 % per round.)
+constexpr double kStalledExcessRatio = 0.9;
+
 }  // namespace
 
 SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
@@ -342,21 +379,23 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
   SwingSpec refined = spec;
   Trajectory previous;
   int previous_impact_piece = -1;
-  // A plan that held the limits only once the continuation had raised a weight leans hard on
-  // a limit; one more free waypoint per segment can then lower its cost a lot (measured on
-  // datasets/kicks-200: 64 % on problem 128). Such a plan is kept as `fallback` while the
-  // next level is tried, and the cheaper ok plan of the two is returned.
-  std::optional<SwingPlan> fallback;
   for (int extra = spec.extra_waypoints; extra <= last_extra; ++extra) {
     refined.extra_waypoints = extra;
     refined.weights = spec.weights;
-    Eigen::VectorXd x;
+    // One problem per waypoint count: a round only changes the weights, which leave the cost
+    // scale (set by the smooth part) alone.
+    SwingProblem problem(refined, formulation);
+    Eigen::VectorXd x = previous_impact_piece < 0
+                            ? problem.initial_point()
+                            : problem.initial_point_from(previous, previous_impact_piece);
+    double last_excess = std::numeric_limits<double>::infinity();
     for (int round = 0; round < rounds; ++round) {
-      if (round > 0) grow_weights(refined.weights, violated, spec.penalty_growth);
-      SwingProblem problem(refined, formulation);
-      if (round == 0) {
-        x = previous_impact_piece < 0 ? problem.initial_point()
-                                      : problem.initial_point_from(previous, previous_impact_piece);
+      if (round > 0) {
+        const double excess = rate_excess(spec, plan.check);
+        if (extra < last_extra && excess > 0.0 && excess > kStalledExcessRatio * last_excess) break;
+        last_excess = excess;
+        grow_weights(refined.weights, violated, spec.penalty_growth);
+        problem.set_weights(refined.weights);
       }
       plan.summary = solvers::minimize(problem, options, x);
       ++plan.penalty_rounds;
@@ -387,22 +426,9 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
       violated = violations(spec, plan.check, tolerance);
       if (!violated.any()) break;
     }
-    const bool leaned_on_a_limit = !violated.any() && plan.penalty_rounds > 1 &&
-                                   formulation == Formulation::penalty && !fallback &&
-                                   extra < last_extra && extra == spec.extra_waypoints;
-    if (leaned_on_a_limit) {
-      fallback = plan;
-    } else if (!violated.any()) {
-      break;
-    }
+    if (!violated.any()) break;
     previous = plan.trajectory;
     previous_impact_piece = extra;  // B ends piece extra_waypoints (SwingProblem's layout)
-  }
-  if (fallback && (violated.any() || fallback->objective <= plan.objective)) {
-    const int rounds_total = plan.penalty_rounds;
-    plan = std::move(*fallback);
-    plan.penalty_rounds = rounds_total;
-    violated = Violations{};
   }
   plan.summary.iterations = iterations;
   plan.summary.evaluations = evaluations;

@@ -12,6 +12,12 @@ constexpr double kLengthScale = 0.01;
 
 size_t idx(CostTerm t) { return static_cast<size_t>(t); }
 
+// The time bound's violation is measured in tenths of t_max, so that the smoothing width
+// mu = 0.03 is 0.3 % of t_max: with it in whole t_max the plans that end on the bound sat up
+// to 1 % past it, and the continuation spent rounds (of up to 200 iterations) pushing them
+// back under FeasibilityTolerance::duration (0.1 %).
+constexpr double kTimeScale = 0.1;
+
 // Rows of the natural basis and its derivatives at local time t.
 struct Basis {
   Eigen::Matrix<double, 1, 6> p, v, a, j, s;
@@ -94,10 +100,11 @@ SwingProblem::SwingProblem(const SwingSpec& spec, Formulation formulation)
   minco_.setup(head, tail, pins);
 
   for (const Capsule& capsule : spec_.other_leg) {
-    const Eigen::Vector3d centre = 0.5 * (capsule.a + capsule.b);
     const double reach = capsule.radius + spec_.foot_radius;
-    const double skip = 0.5 * (capsule.b - capsule.a).norm() + reach;
-    capsules_.push_back({capsule, centre, skip, reach > 0.0 ? 1.0 / (8.0 * reach) : 0.0});
+    const Eigen::Vector3d axis = capsule.b - capsule.a;
+    const double length2 = axis.squaredNorm();
+    capsules_.push_back({capsule, reach > 0.0 ? 1.0 / (8.0 * reach) : 0.0, axis,
+                         length2 > 0.0 ? 1.0 / length2 : 0.0});
   }
 
   q_.setZero(3, pieces_ - 1);
@@ -114,6 +121,7 @@ SwingProblem::SwingProblem(const SwingSpec& spec, Formulation formulation)
   dT_dtau_.setZero(pieces_);
   gT_explicit_.setZero(pieces_);
   gc_.setZero(6 * pieces_, 3);
+  samples_.assign(static_cast<size_t>(9 * (spec_.samples_per_piece + 1)), 0.0);
 
   // Scale the cost so that its smooth part (jerk energy and time) is O(1) at the initial point:
   // the minimizer is unchanged, and solvers whose first step is the raw gradient (NLopt) start
@@ -196,7 +204,7 @@ Trajectory SwingProblem::trajectory(const Eigen::VectorXd& x) {
 }
 
 bool SwingProblem::sample_penalties(const Sample& x, const PieceSampling& piece,
-                                    SampleGradient* g) {
+                                    const Screen& screen, SampleGradient* g) {
   const PenaltyWeights& w = spec_.weights;
   const Limits& lim = spec_.limits;
   double d = 0.0;
@@ -208,8 +216,6 @@ bool SwingProblem::sample_penalties(const Sample& x, const PieceSampling& piece,
   g->ds.setZero();
   g->value = 0.0;
   g->dT_margin = 0.0;
-  // Every test below starts with the cheap check that the limit holds, which it does at most
-  // samples of a good plan.
   auto add = [&](CostTerm term, double f) {
     term_values_[idx(term)] += piece.weight * f;
     g->value += f;
@@ -218,8 +224,7 @@ bool SwingProblem::sample_penalties(const Sample& x, const PieceSampling& piece,
 
   // Speed and acceleration peaks can fall between samples: the limits apply to the peak bound
   // |v| + |jerk| h^2/8 and |a| + |snap| h^2/8 (see peak_bound), so they hold between samples.
-  const double v2 = x.v.squaredNorm();
-  if (on(CostTerm::velocity)) {
+  if (screen.velocity) {
     const PeakBound b = peak_bound(x.v, x.j, piece.step2);
     if (b.value > lim.v_max) {
       const double inv = 1.0 / (lim.v_max * lim.v_max);
@@ -230,7 +235,7 @@ bool SwingProblem::sample_penalties(const Sample& x, const PieceSampling& piece,
       g->dT_margin += slope * b.dstep2 * 2.0 * piece.step2 / piece.T;
     }
   }
-  if (on(CostTerm::acceleration)) {
+  if (screen.acceleration) {
     const PeakBound b = peak_bound(x.a, x.s, piece.step2);
     if (b.value > lim.a_max) {
       const double inv = 1.0 / (lim.a_max * lim.a_max);
@@ -242,34 +247,23 @@ bool SwingProblem::sample_penalties(const Sample& x, const PieceSampling& piece,
       g->dT_margin += slope * b.dstep2 * 2.0 * piece.step2 / piece.T;
     }
   }
-  if (on(CostTerm::collision)) {
-    // One penalty per capsule keeps the term smooth where two capsules are equally close. The
-    // capsule is not convex from outside: a chord of length |v| h between two clear samples can
-    // still dip (|v| h)^2 / (8 R) into a cylinder of radius R, on top of the path's own
-    // a_max h^2 / 8 (see add_sampled_penalties). A capsule whose bounding sphere is further
-    // than that is skipped.
-    for (const BoundedCapsule& bc : capsules_) {
-      const double chord = v2 * piece.step2 * bc.inv_8_reach;
-      const double margin = piece.margin + chord;
-      const double skip = bc.skip_distance + margin;
-      if ((x.p - bc.centre).squaredNorm() > skip * skip) continue;
-      Eigen::Vector3d grad;
-      const double dist = capsule_distance(bc.capsule, x.p, &grad);
-      const double g_c = (spec_.foot_radius + margin - dist) / kLengthScale;
-      if (g_c <= 0.0) continue;
-      add(CostTerm::collision, w.collision * penalty_.value(g_c, &d));
-      const double slope = w.collision * d / kLengthScale;
-      g->dp -= slope * grad;
-      g->dv += (slope * 2.0 * piece.step2 * bc.inv_8_reach) * x.v;
-      g->dT_margin += slope * (piece.dmargin_dT + 2.0 * chord / piece.T);
-    }
+  // One penalty per capsule keeps the term smooth where two capsules are equally close. The
+  // screen has measured the distance to every capsule the foot sphere may touch (see
+  // add_sampled_penalties for the margins).
+  for (int k = 0; k < screen.capsule_count; ++k) {
+    const Screen::CapsuleHit& hit = screen.capsules[k];
+    const double g_c = (spec_.foot_radius + hit.margin - hit.distance) / kLengthScale;
+    add(CostTerm::collision, w.collision * penalty_.value(g_c, &d));
+    const double slope = w.collision * d / kLengthScale;
+    g->dp -= slope * hit.gradient;
+    g->dv += (slope * 2.0 * piece.step2 * hit.inv_8_reach) * x.v;
+    g->dT_margin += slope * (piece.dmargin_dT + 2.0 * hit.chord / piece.T);
   }
-  if (on(CostTerm::workspace)) {
+  if (screen.workspace) {
     const Eigen::Vector3d r = x.p - spec_.hip_center;
-    const double n2 = r.squaredNorm();
+    const double n = r.norm();
     const double bound = spec_.workspace_radius - piece.margin;
-    if (n2 > bound * bound) {
-      const double n = std::sqrt(n2);
+    if (n > bound) {
       add(CostTerm::workspace, w.workspace * penalty_.value((n - bound) / kLengthScale, &d));
       g->dp += (w.workspace * d / (kLengthScale * n)) * r;
       g->dT_margin += w.workspace * d / kLengthScale * piece.dmargin_dT;
@@ -279,7 +273,7 @@ bool SwingProblem::sample_penalties(const Sample& x, const PieceSampling& piece,
   // them could never clear one, and paying for it biased every plan towards short durations
   // (measured: 31 % above the constrained optimum on a slow kick). The dense check of the
   // returned plan still holds the floor to FeasibilityTolerance::floor.
-  if (on(CostTerm::floor) && x.p.z() < spec_.floor_height) {
+  if (screen.floor) {
     const double g_f = (spec_.floor_height - x.p.z()) / kLengthScale;
     add(CostTerm::floor, w.floor * penalty_.value(g_f, &d));
     g->dp.z() -= w.floor * d / kLengthScale;
@@ -290,7 +284,15 @@ bool SwingProblem::sample_penalties(const Sample& x, const PieceSampling& piece,
 void SwingProblem::add_sampled_penalties(bool want_gradient) {
   const int kappa = spec_.samples_per_piece;
   const Eigen::MatrixX3d& c = minco_.coefficients();
+  const Limits& lim = spec_.limits;
+  const PenaltyWeights& w = spec_.weights;
+  const bool velocity = on(CostTerm::velocity) && w.velocity > 0.0;
+  const bool acceleration = on(CostTerm::acceleration) && w.acceleration > 0.0;
+  const bool collision = on(CostTerm::collision) && w.collision > 0.0;
+  const bool workspace = on(CostTerm::workspace) && w.workspace > 0.0;
+  const bool floor = on(CostTerm::floor) && w.floor > 0.0;
   SampleGradient g;
+  Screen screen;
   for (int i = 0; i < pieces_; ++i) {
     PieceSampling piece;
     piece.T = T_(i);
@@ -299,32 +301,105 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
     // Between two samples h apart a path with |a| <= a_max strays at most a_max h^2 / 8 from
     // their chord. The workspace ball therefore holds everywhere when it holds at the samples
     // with that margin (the floor does without: see sample_penalties).
-    piece.margin = spec_.limits.a_max * piece.step2 / 8.0;
-    piece.dmargin_dT = spec_.limits.a_max * step / (4.0 * kappa);
+    piece.margin = lim.a_max * piece.step2 / 8.0;
+    piece.dmargin_dT = lim.a_max * step / (4.0 * kappa);
+    // Coefficients of p and of its derivatives up to snap, for Horner evaluation.
     const Eigen::Matrix<double, 6, 3> ci = c.middleRows<6>(6 * i);
+    const Eigen::RowVector3d c0 = ci.row(0), c1 = ci.row(1), c2 = ci.row(2), c3 = ci.row(3),
+                             c4 = ci.row(4), c5 = ci.row(5);
+    // Most samples of a good plan hold every limit, and a screen that is never wrong about a
+    // limit holding skips its penalty. Over the piece |jerk| <= 6|c3| + 24|c4| T + 60|c5| T^2
+    // and |snap| <= 24|c4| + 120|c5| T, so |v| <= v_max - jerk_bound h^2/8 implies that the
+    // speed's peak bound holds (likewise for the acceleration); a capsule is measured only
+    // inside its bounding sphere.
+    const double n3 = c3.norm(), n4 = c4.norm(), n5 = c5.norm(), T = piece.T;
+    const double sag = piece.step2 / 8.0;
+    const double v_free = lim.v_max - sag * (6.0 * n3 + 24.0 * n4 * T + 60.0 * n5 * T * T);
+    const double a_free = lim.a_max - sag * (24.0 * n4 + 120.0 * n5 * T);
+    const double v_free2 = v_free > 0.0 ? v_free * v_free : -1.0;
+    const double a_free2 = a_free > 0.0 ? a_free * a_free : -1.0;
+    const double work_bound = spec_.workspace_radius - piece.margin;
+    const double work_bound2 = work_bound > 0.0 ? work_bound * work_bound : -1.0;
+
     Eigen::Matrix<double, 6, 3> gci = Eigen::Matrix<double, 6, 3>::Zero();
     double gTi = 0.0;
+    // p, v and a at every sample of the piece first, one coordinate at a time: loops over the
+    // samples that the compiler vectorizes.
+    const int count = kappa + 1;
+    double* P = samples_.data();
+    double* V = P + 3 * count;
+    double* A = V + 3 * count;
+    for (int d = 0; d < 3; ++d) {
+      const double k0 = c0(d), k1 = c1(d), k2 = c2(d), k3 = c3(d), k4 = c4(d), k5 = c5(d);
+      double* pd = P + d * count;
+      double* vd = V + d * count;
+      double* ad = A + d * count;
+      for (int j = 0; j < count; ++j) {
+        const double t = j * step;
+        pd[j] = k0 + t * (k1 + t * (k2 + t * (k3 + t * (k4 + t * k5))));
+        vd[j] = k1 + t * (2.0 * k2 + t * (3.0 * k3 + t * (4.0 * k4 + t * (5.0 * k5))));
+        ad[j] = 2.0 * k2 + t * (6.0 * k3 + t * (12.0 * k4 + t * (20.0 * k5)));
+      }
+    }
     for (int j = 0; j <= kappa; ++j) {
+      const double t = j * step;
+      Sample x;
+      x.p = Eigen::Vector3d(P[j], P[count + j], P[2 * count + j]);
+      x.v = Eigen::Vector3d(V[j], V[count + j], V[2 * count + j]);
+      x.a = Eigen::Vector3d(A[j], A[count + j], A[2 * count + j]);
+      const double v2 = x.v.squaredNorm();
+      screen.velocity = velocity && v2 > v_free2;
+      screen.acceleration = acceleration && x.a.squaredNorm() > a_free2;
+      screen.floor = floor && x.p.z() < spec_.floor_height;
+      screen.workspace = workspace && (x.p - spec_.hip_center).squaredNorm() > work_bound2;
+      screen.capsule_count = 0;
+      if (collision) {
+        for (const BoundedCapsule& bc : capsules_) {
+          // The capsule is not convex from outside: a chord of length |v| h between two clear
+          // samples can still dip (|v| h)^2 / (8 R) into a cylinder of radius R, on top of the
+          // path's own a_max h^2 / 8.
+          const double chord = v2 * piece.step2 * bc.inv_8_reach;
+          const double margin = piece.margin + chord;
+          // capsule_distance, with the square root only for a point the margin reaches.
+          const Eigen::Vector3d ap = x.p - bc.capsule.a;
+          const double along = std::clamp(ap.dot(bc.axis) * bc.inv_length2, 0.0, 1.0);
+          const Eigen::Vector3d off = ap - along * bc.axis;
+          const double reach = bc.capsule.radius + spec_.foot_radius + margin;
+          const double off2 = off.squaredNorm();
+          if (off2 >= reach * reach) continue;
+          Screen::CapsuleHit& hit = screen.capsules[screen.capsule_count];
+          const double off_norm = std::sqrt(off2);
+          hit.distance = off_norm - bc.capsule.radius;
+          hit.gradient = off_norm > 1e-12 ? Eigen::Vector3d(off / off_norm) : Eigen::Vector3d::UnitX();
+          hit.margin = margin;
+          hit.chord = chord;
+          hit.inv_8_reach = bc.inv_8_reach;
+          ++screen.capsule_count;
+        }
+      }
+      if (!screen.any()) continue;
+      x.j = (6.0 * c3 + t * (24.0 * c4 + t * (60.0 * c5))).transpose();
+      x.s = (24.0 * c4 + t * (120.0 * c5)).transpose();
       // Trapezoid weights (1/2, 1, ..., 1, 1/2).
       const double omega = (j == 0 || j == kappa) ? 0.5 : 1.0;
       piece.weight = step * omega;
-      const double s = static_cast<double>(j) / kappa;
-      const Basis basis(s * piece.T);
-      Sample x;
-      x.p = (basis.p * ci).transpose();
-      x.v = (basis.v * ci).transpose();
-      x.a = (basis.a * ci).transpose();
-      x.j = (basis.j * ci).transpose();
-      x.s = (basis.s * ci).transpose();
-      if (!sample_penalties(x, piece, &g) || !want_gradient) continue;
-      gci.noalias() += piece.weight * (basis.p.transpose() * g.dp.transpose() +
-                                       basis.v.transpose() * g.dv.transpose() +
-                                       basis.a.transpose() * g.da.transpose() +
-                                       basis.j.transpose() * g.dj.transpose() +
-                                       basis.s.transpose() * g.ds.transpose());
+      if (!sample_penalties(x, piece, screen, &g) || !want_gradient) continue;
+      // d(sample)/d(coefficient m) for p, v, a, jerk, snap: t^m and its derivatives.
+      double tp[6];
+      tp[0] = 1.0;
+      for (int m = 1; m < 6; ++m) tp[m] = tp[m - 1] * t;
+      for (int m = 0; m < 6; ++m) {
+        Eigen::Vector3d row = tp[m] * g.dp;
+        if (m >= 1) row += (m * tp[m - 1]) * g.dv;
+        if (m >= 2) row += (m * (m - 1) * tp[m - 2]) * g.da;
+        if (m >= 3) row += (m * (m - 1) * (m - 2) * tp[m - 3]) * g.dj;
+        if (m >= 4) row += (m * (m - 1) * (m - 2) * (m - 3) * tp[m - 4]) * g.ds;
+        gci.row(m) += piece.weight * row.transpose();
+      }
       // The sample sits at s T: moving T moves it along the trajectory (each derivative by the
       // next one; crackle is 120 c5), and the step grows.
-      const Eigen::Vector3d crackle = 120.0 * ci.row(5).transpose();
+      const double s = static_cast<double>(j) / kappa;
+      const Eigen::Vector3d crackle = 120.0 * c5.transpose();
       gTi += omega * g.value / kappa +
              piece.weight * (s * (g.dp.dot(x.v) + g.dv.dot(x.a) + g.da.dot(x.j) +
                                   g.dj.dot(x.s) + g.ds.dot(crackle)) +
@@ -362,10 +437,11 @@ bool SwingProblem::evaluate(const double* x, double* value, double* gradient) {
       const double duration = T_.segment(segment * per_segment_, per_segment_).sum();
       double d = 0.0;
       term_values_[idx(CostTerm::time_bound)] +=
-          spec_.weights.time_bound * penalty_.value(duration / spec_.limits.t_max - 1.0, &d);
+          spec_.weights.time_bound *
+          penalty_.value((duration / spec_.limits.t_max - 1.0) / kTimeScale, &d);
       if (want_gradient) {
         gT_explicit_.segment(segment * per_segment_, per_segment_).array() +=
-            spec_.weights.time_bound * d / spec_.limits.t_max;
+            spec_.weights.time_bound * d / (spec_.limits.t_max * kTimeScale);
       }
     }
   }

@@ -266,5 +266,43 @@ TEST(Minco, AdjointGradientMatchesFiniteDifferences) {
   }
 }
 
+TEST(Minco, ClosedFormOfDecoupledPiecesEqualsTheBandSolve) {
+  std::mt19937_64 rng(29);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int pieces = 1 + static_cast<int>(rng() % 4);
+    Case c = random_case(rng, pieces, 0.25);
+    std::fill(c.pins.begin(), c.pins.end(), Pin::acceleration);
+    Minco fast, band;
+    band.force_band_solve(true);
+    fast.setup(c.head, c.tail, c.pins);
+    band.setup(c.head, c.tail, c.pins);
+    ASSERT_TRUE(fast.decoupled());
+    ASSERT_FALSE(band.decoupled());
+    fast.generate(c.q, c.w, c.alpha, c.T);
+    band.generate(c.q, c.w, c.alpha, c.T);
+    const double scale = band.coefficients().cwiseAbs().maxCoeff();
+    EXPECT_LT((fast.coefficients() - band.coefficients()).cwiseAbs().maxCoeff(), 1e-12 * scale);
+
+    Eigen::MatrixX3d gc(6 * pieces, 3);
+    for (int i = 0; i < gc.size(); ++i) gc.data()[i] = uniform(rng, -1.0, 1.0);
+    Eigen::VectorXd gT(pieces);
+    for (int i = 0; i < pieces; ++i) gT(i) = uniform(rng, -1.0, 1.0);
+    Minco::Gradient gf, gb;
+    fast.propagate_gradient(gc, gT, gf);
+    band.propagate_gradient(gc, gT, gb);
+    auto near = [](const auto& a, const auto& b) {
+      if (b.size() == 0) return a.size() == 0;  // no interior waypoints (M = 1)
+      const double s = std::max(1.0, b.cwiseAbs().maxCoeff());
+      return (a - b).cwiseAbs().maxCoeff() <= 1e-10 * s;
+    };
+    EXPECT_TRUE(near(gf.T, gb.T)) << gf.T.transpose() << " vs " << gb.T.transpose();
+    EXPECT_TRUE(near(gf.q, gb.q));
+    EXPECT_TRUE(near(gf.w, gb.w));
+    EXPECT_TRUE(near(gf.alpha, gb.alpha));
+    EXPECT_TRUE(near(gf.head, gb.head));
+    EXPECT_TRUE(near(gf.tail, gb.tail));
+  }
+}
+
 }  // namespace
 }  // namespace stoft::planners

@@ -187,6 +187,9 @@ TEST(Stoft, RefusesBadInputNamingTheField) {
       {"weights.velocity", [=](SwingSpec& s) { s.weights.velocity = nan; }},
       {"workspace_radius", [=](SwingSpec& s) { s.workspace_radius = 0.0; }},
       {"other_leg[1].radius", [=](SwingSpec& s) { s.other_leg[1].radius = -0.1; }},
+      {"other_leg", [=](SwingSpec& s) {  // more capsules than the planner screens
+         s.other_leg.resize(kMaxOtherLegCapsules + 1, s.other_leg.front());
+       }},
   };
   for (const BadCase& c : cases) {
     SwingSpec spec = default_kick_spec();

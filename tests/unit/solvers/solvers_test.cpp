@@ -75,14 +75,17 @@ class EveryBackend : public NamedBackendTest {};
 TEST_P(EveryBackend, ConvexQuadraticReachesClosedFormMinimizer) {
   Quadratic problem(5);
   Eigen::VectorXd x = problem.initial_point();
-  const Summary summary = minimize(problem, options(), x);
+  // The gradient test, not the relative decrease, is to end this solve (asserted below).
+  Options o = options();
+  o.relative_cost_tolerance = 1e-15;
+  const Summary summary = minimize(problem, o, x);
   EXPECT_EQ(summary.termination, Termination::converged) << summary.brief();
   EXPECT_TRUE(summary.usable());
   EXPECT_EQ(summary.backend, GetParam());
   EXPECT_LE((x - problem.minimizer()).lpNorm<Eigen::Infinity>(), 1e-6) << summary.brief();
   EXPECT_NEAR(summary.final_cost, problem.minimum(), 1e-12 * std::abs(problem.minimum()));
   EXPECT_LE(summary.gradient_norm,
-            options().gradient_tolerance * std::max(1.0, x.lpNorm<Eigen::Infinity>()));
+            o.gradient_tolerance * std::max(1.0, x.lpNorm<Eigen::Infinity>()));
   EXPECT_EQ(summary.evaluations, problem.calls);
   EXPECT_GT(summary.iterations, 0);
   EXPECT_GE(summary.initial_cost, summary.final_cost);
@@ -324,6 +327,7 @@ TEST(Lbfgs, ConvergesOnCubicKink) {
   Eigen::VectorXd x = problem.initial_point();
   Options o;
   o.gradient_tolerance = 1e-9;
+  o.relative_cost_tolerance = 1e-15;  // the gradient test ends the solve
   const Summary summary = minimize(problem, o, x);
   EXPECT_EQ(summary.termination, Termination::converged) << summary.brief();
   Eigen::VectorXd g(3);

@@ -14,6 +14,11 @@
 // system (lower and upper bandwidth 6) by LU in O(M); gradients of any cost J(c, T) flow back
 // to the waypoints and durations through one adjoint (transposed) banded solve.
 //
+// When every interior waypoint pins its acceleration (the kick's A -> B -> C, and M = 1) the
+// pieces decouple: each is the quintic Hermite interpolant of its two end states, and
+// `generate` and `propagate_gradient` use that closed form instead of the band solve (the
+// same numbers, a fraction of the work; the tests hold the two to each other).
+//
 // Setup once, then `generate` many times: nothing allocates after `setup`.
 
 #include <vector>
@@ -36,6 +41,11 @@ class Minco {
   void setup(const BoundaryState& head, const BoundaryState& tail, const std::vector<Pin>& pins);
 
   int piece_count() const { return pieces_; }
+  // True when the closed form applies (see above) and was not switched off.
+  bool decoupled() const { return decoupled_; }
+  // Forces the band solve even for decoupled pieces (for tests that compare the two). Call
+  // before setup.
+  void force_band_solve(bool force) { force_band_ = force; }
   const std::vector<Pin>& pins() const { return pins_; }
 
   // Solves for the coefficients. q, w, alpha: 3 x (M-1) positions, velocities, accelerations of
@@ -70,20 +80,33 @@ class Minco {
   Trajectory trajectory() const;
 
  private:
+  // Closed form of decoupled pieces: the end states of piece i, and the Hermite solve.
+  void piece_ends(int i, const Eigen::Matrix3Xd& q, const Eigen::Matrix3Xd& w,
+                  const Eigen::Matrix3Xd& alpha, BoundaryState& from, BoundaryState& to) const;
+  void generate_decoupled(const Eigen::Matrix3Xd& q, const Eigen::Matrix3Xd& w,
+                          const Eigen::Matrix3Xd& alpha);
+  void propagate_decoupled(const Eigen::MatrixX3d& dJ_dc, Gradient& gradient) const;
   void fill_matrix();
   void factorize();
-  void solve_in_place(Eigen::MatrixX3d& b) const;            // A x = b
-  void solve_transposed_in_place(Eigen::MatrixX3d& b) const; // A^T x = b
+  // On n x 3 right-hand sides stored row after row (b[3 r + d]).
+  void solve_in_place(double* b) const;            // A x = b
+  void solve_transposed_in_place(double* b) const; // A^T x = b
 
-  // Band storage: band_(r, c - r + kBand) holds A(r, c) for |c - r| <= kBand.
+  // Band storage, row after row: band_[r * kWidth + c - r + kBand] holds A(r, c) for
+  // |c - r| <= kBand (after factorize, L below the diagonal and U on and above it).
   static constexpr int kBand = 6;
+  static constexpr int kWidth = 2 * kBand + 1;
   int pieces_ = 0;
   int n_ = 0;
   std::vector<Pin> pins_;
+  bool decoupled_ = false;
+  bool force_band_ = false;
+  // The end states of every piece at the last generate (decoupled form), 2 per piece.
+  std::vector<BoundaryState> ends_;
   BoundaryState head_ = BoundaryState::Zero();
   BoundaryState tail_ = BoundaryState::Zero();
-  Eigen::Matrix<double, Eigen::Dynamic, 2 * kBand + 1> band_;
-  Eigen::MatrixX3d b_;
+  std::vector<double> band_;
+  std::vector<double> rhs_;  // n x 3, row after row: the right-hand side, then the solution
   Eigen::MatrixX3d c_;
   Eigen::MatrixX3d adj_;
   Eigen::VectorXd T_;

@@ -33,17 +33,24 @@ struct Limits {
 };
 
 // Penalty weights lambda_* of eq. (obj_func). The penalties act on normalized violations (see
-// planners/penalty.h) so one set of weights serves slow and fast kicks; where a weight proves
-// too small for a kick, SwingSpec::penalty_rounds raises it. 1e5 was the fastest setting that
-// holds the limits on varied kicks (1e3-1e7 tried; larger weights cost more iterations).
+// planners/penalty.h) so one set of weights serves slow and fast kicks. These are the weights
+// a plan starts from; where one proves too small for a kick, SwingSpec::penalty_rounds raises
+// it. Weak starting weights keep the cost well conditioned, so most kicks converge in a few
+// dozen iterations and only the ones that need it pay for stiffer weights: on
+// datasets/kicks-200, starting at 3e3 halved the median plan time against starting at 1e5 and
+// planned more kicks within 1 % of the constrained optimum (195 against 189 of 197), because a
+// weight grows only on the limit that is actually violated (1e3-1e5 tried).
 struct PenaltyWeights {
-  double time_bound = 1e5;
-  double velocity = 1e5;
-  double acceleration = 1e5;
-  double collision = 1e5;
-  double workspace = 1e5;
-  double floor = 1e5;
+  double time_bound = 3e3;
+  double velocity = 3e3;
+  double acceleration = 3e3;
+  double collision = 3e3;
+  double workspace = 3e3;
+  double floor = 3e3;
 };
+
+// The most capsules SwingSpec::other_leg may hold (the planner screens them in fixed storage).
+inline constexpr int kMaxOtherLegCapsules = 8;
 
 // A capsule: the segment a-b swept by a sphere of `radius`.
 struct Capsule {
@@ -85,7 +92,7 @@ struct SwingSpec {
   double penalty_smoothing = 3e-2;
   int samples_per_piece = 16;  // kappa: quadrature intervals per piece
   double foot_radius = 0.05;   // eps_r: the foot as a sphere about the planned point (m)
-  std::vector<Capsule> other_leg;  // obstacles for self-collision
+  std::vector<Capsule> other_leg;  // obstacles for self-collision, at most kMaxOtherLegCapsules
   Eigen::Vector3d hip_center = Eigen::Vector3d::Zero();
   double workspace_radius = 0.85;  // eps_h (m); default_kick_spec() derives it from the leg
   // Lowest allowed z of the planned point (the foot sphere resting on the ground).
@@ -95,9 +102,10 @@ struct SwingSpec {
   // Continuation on the penalty weights: when a solve ends with a limit violated, the weights of
   // the violated terms grow by penalty_growth and the solve resumes from where it stopped, up to
   // penalty_rounds solves per waypoint count. An exact penalty holds a limit only once its weight
-  // exceeds the limit's multiplier, which varies with the kick; this finds it per problem. Two
-  // rounds, then a finer trajectory, was faster on kicks-200 than up to four rounds.
-  int penalty_rounds = 2;
+  // exceeds the limit's multiplier, which varies with the kick; this finds it per problem. A
+  // round that cuts the worst speed, acceleration or duration excess by less than 10 % ends the
+  // waypoint count early (the family is too coarse for the kick, see max_extra_waypoints).
+  int penalty_rounds = 5;
   double penalty_growth = 10.0;
   // When the plan still breaks a limit, add one free waypoint per segment and solve again from
   // the coarser plan, up to this many in all. Fast lofted kicks near the edge of the workspace

@@ -56,6 +56,9 @@ class SwingProblem final : public solvers::SmoothProblem {
   // Value and gradient of cost_scale() * J (eq. obj_func); see the constructor for the scale.
   bool evaluate(const double* x, double* value, double* gradient) override;
   double cost_scale() const { return scale_; }
+  // Replaces the penalty weights (the continuation rounds of plan_swing); the cost scale,
+  // which only the smooth part sets, stays.
+  void set_weights(const PenaltyWeights& weights) { spec_.weights = weights; }
 
   // Constrained formulation: per segment T/t_max - 1; per quadrature sample |v|^2/v_max^2 - 1,
   // |a|^2/a_max^2 - 1, (eps_r - distance)/1 cm per capsule, (|p - hip| - eps_h)/1 cm,
@@ -109,16 +112,33 @@ class SwingProblem final : public solvers::SmoothProblem {
     Eigen::Vector3d dp, dv, da, dj, ds;
     double dT_margin = 0.0;
   };
-  // Adds the sample's weighted penalties to term_values_; false when no penalty is active.
-  bool sample_penalties(const Sample& x, const PieceSampling& piece, SampleGradient* g);
+  // What the cheap screen of a sample found may be violated: the terms to evaluate, and the
+  // capsules the foot sphere (with the sampling margins) reaches, already measured.
+  static constexpr int kMaxCapsules = kMaxOtherLegCapsules;
+  struct Screen {
+    bool velocity = false, acceleration = false, workspace = false, floor = false;
+    struct CapsuleHit {
+      double distance = 0.0;  // foot point to capsule surface
+      Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
+      double margin = 0.0;    // sag plus chord margin
+      double chord = 0.0;
+      double inv_8_reach = 0.0;
+    };
+    std::array<CapsuleHit, kMaxCapsules> capsules;
+    int capsule_count = 0;
+    bool any() const { return velocity || acceleration || workspace || floor || capsule_count > 0; }
+  };
+  // Adds the screened terms' weighted penalties to term_values_; false when none is active.
+  bool sample_penalties(const Sample& x, const PieceSampling& piece, const Screen& screen,
+                        SampleGradient* g);
   bool on(CostTerm t) const { return enabled_[static_cast<size_t>(t)]; }
 
-  // A capsule with a bounding sphere: no penalty while |p - centre| > skip_distance + margin.
+  // A capsule of the other leg with what the screen needs precomputed.
   struct BoundedCapsule {
     Capsule capsule;
-    Eigen::Vector3d centre;
-    double skip_distance;
     double inv_8_reach;  // 1 / (8 (capsule radius + eps_r))
+    Eigen::Vector3d axis;  // b - a
+    double inv_length2;    // 1 / |b - a|^2, 0 for a sphere
   };
 
   SwingSpec spec_;
@@ -141,6 +161,7 @@ class SwingProblem final : public solvers::SmoothProblem {
   Minco::Gradient grad_;
   Eigen::VectorXd tau_, T_, dT_dtau_, gT_explicit_;
   Eigen::MatrixX3d gc_;
+  std::vector<double> samples_;  // p, v, a of one piece's samples, coordinate after coordinate
 };
 
 }  // namespace stoft::planners

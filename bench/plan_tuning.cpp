@@ -1,0 +1,106 @@
+// Planner tuning harness (a developer's tool, not part of CI): plans every problem of
+// datasets/kicks-200.json with the given overrides and prints, on one line, the success rate,
+// wall-time percentiles (all solves, one-round two-piece plans, and the rest), iterations and
+// evaluations, and the objective's gap to datasets/kicks-200-reference.json.
+//   build/bin/stoft_plan_tuning [repeats] [key=value ...]     (run from the repository root)
+// keys: grad, rel, past, iters, mem (solver options); mu, rounds, growth, kappa (spec fields);
+// wscale (multiplies every penalty weight). BACKEND=name picks the solver, VERBOSE=1 prints
+// one line per problem. `stoft bench plan` is the benchmark of record; this is for exploring.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "bench.h"
+#include "problem_io.h"
+#include "solver_comparison.h"
+
+using namespace stoft;
+
+int main(int argc, char** argv) {
+  std::vector<cli::NamedProblem> problems;
+  std::string why;
+  if (!cli::load_problem_set("datasets/kicks-200.json", &problems, &why)) {
+    std::fprintf(stderr, "%s\n", why.c_str());
+    return 2;
+  }
+  cli::ReferenceSet ref;
+  if (!cli::load_reference_set("datasets/kicks-200-reference.json", &ref, &why)) {
+    std::fprintf(stderr, "%s\n", why.c_str());
+    return 2;
+  }
+  int repeats = argc > 1 ? std::atoi(argv[1]) : 3;
+  solvers::Options o;
+  std::map<std::string, double> kv;
+  for (int i = 2; i < argc; ++i) {
+    std::string a = argv[i];
+    auto eq = a.find('=');
+    kv[a.substr(0, eq)] = std::atof(a.substr(eq + 1).c_str());
+  }
+  if (kv.count("grad")) o.gradient_tolerance = kv["grad"];
+  if (kv.count("rel")) o.relative_cost_tolerance = kv["rel"];
+  if (kv.count("past")) o.past = int(kv["past"]);
+  if (kv.count("iters")) o.max_iterations = int(kv["iters"]);
+  if (kv.count("mem")) o.memory = int(kv["mem"]);
+  if (const char* b = std::getenv("BACKEND")) o.backend = b;
+  for (auto& p : problems) {
+    if (kv.count("mu")) p.spec.penalty_smoothing = kv["mu"];
+    if (kv.count("rounds")) p.spec.penalty_rounds = int(kv["rounds"]);
+    if (kv.count("growth")) p.spec.penalty_growth = kv["growth"];
+    if (kv.count("kappa")) p.spec.samples_per_piece = int(kv["kappa"]);
+    if (kv.count("wscale")) {
+      auto& w = p.spec.weights;
+      const double s = kv["wscale"];
+      w.velocity *= s; w.acceleration *= s; w.collision *= s; w.workspace *= s; w.floor *= s;
+      w.time_bound *= s;
+    }
+  }
+  std::vector<double> times, times_plain, times_refined, gaps, solver_times;
+  double iters = 0, evals = 0;
+  int ok = 0, refined = 0, within = 0, compared = 0;
+  std::vector<std::pair<double, std::string>> worst;
+  for (size_t i = 0; i < problems.size(); ++i) {
+    planners::SwingPlan plan;
+    for (int r = 0; r < repeats; ++r) {
+      auto t0 = std::chrono::steady_clock::now();
+      plan = planners::plan_swing(problems[i].spec, o);
+      auto t1 = std::chrono::steady_clock::now();
+      double us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+      times.push_back(us);
+      solver_times.push_back(plan.summary.wall_time_s * 1e6);
+      (plan.extra_waypoints > 0 || plan.penalty_rounds > 1 ? times_refined : times_plain).push_back(us);
+    }
+    iters += plan.summary.iterations;
+    evals += plan.summary.evaluations;
+    ok += plan.ok();
+    refined += plan.extra_waypoints > 0;
+    const auto& e = ref.entries[i];
+    if (e.converged && plan.ok()) {
+      const double gap = plan.objective / e.objective - 1.0;
+      gaps.push_back(gap);
+      ++compared;
+      within += gap <= 0.01;
+      worst.push_back({gap, problems[i].id});
+    }
+    if (std::getenv("VERBOSE")) {
+      std::printf("%s ok=%d ex=%d rounds=%d it=%d ev=%d us=%.0f gap=%.4f %s\n", problems[i].id.c_str(),
+                  plan.ok(), plan.extra_waypoints, plan.penalty_rounds, plan.summary.iterations,
+                  plan.summary.evaluations, times.back(),
+                  e.converged ? plan.objective / e.objective - 1.0 : 0.0, plan.reason.c_str());
+    }
+  }
+  std::sort(worst.rbegin(), worst.rend());
+  const double n = double(problems.size());
+  std::printf("ok %.3f refined %d | median %.0f p90 %.0f p99 %.0f max %.0f | plain n=%zu med %.0f p99 %.0f | "
+              "refined n=%zu med %.0f | solver med %.0f | it %.1f ev %.1f | within1%% %d/%d gap med %.4f p95 %.4f max %.4f (%s)\n",
+              ok / n, refined, cli::percentile(times, 50), cli::percentile(times, 90),
+              cli::percentile(times, 99), cli::percentile(times, 100), times_plain.size(),
+              cli::percentile(times_plain, 50), cli::percentile(times_plain, 99), times_refined.size(),
+              cli::percentile(times_refined, 50), cli::percentile(solver_times, 50), iters / n, evals / n, within, compared,
+              cli::percentile(gaps, 50), cli::percentile(gaps, 95), cli::percentile(gaps, 100),
+              worst.empty() ? "" : worst.front().second.c_str());
+  return 0;
+}
