@@ -238,36 +238,54 @@ PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, 
   if (spec.mode == SwingMode::walk) direction.z() = 0.0;
   if (direction.norm() > 0.0) direction.normalize();
 
-  // Running extremes are kept squared where that saves a square root per sample; a capsule is
-  // measured exactly only when it could lower the running minimum clearance.
+  // Per piece: p, v and a at every check sample in loops over the samples (vectorized), then
+  // running extremes, kept squared where that saves a square root per sample. A capsule is
+  // measured only at samples inside the box it could lower the running minimum clearance from.
+  constexpr int kCount = kCheckSamplesPerPiece + 1;
+  double P[3][kCount], V[3][kCount], A[3][kCount];
   double speed2 = 0.0, accel2 = 0.0, hip2 = 0.0;
   double clearance = std::numeric_limits<double>::infinity();
   double floor_margin = std::numeric_limits<double>::infinity();
   for (int i = 0; i < trajectory.piece_count(); ++i) {
     const double T = trajectory.durations()[static_cast<size_t>(i)];
     const Trajectory::Coefficients& c = trajectory.pieces()[static_cast<size_t>(i)];
-    const Eigen::Vector3d c0 = c.col(0), c1 = c.col(1), c2 = c.col(2), c3 = c.col(3), c4 = c.col(4),
-                          c5 = c.col(5);
-    for (int j = 0; j <= kCheckSamplesPerPiece; ++j) {
-      const double t = T * j / kCheckSamplesPerPiece;
-      const Eigen::Vector3d p = c0 + t * (c1 + t * (c2 + t * (c3 + t * (c4 + t * c5))));
-      const Eigen::Vector3d v = c1 + t * (2.0 * c2 + t * (3.0 * c3 + t * (4.0 * c4 + t * (5.0 * c5))));
-      const Eigen::Vector3d a = 2.0 * c2 + t * (6.0 * c3 + t * (12.0 * c4 + t * (20.0 * c5)));
-      speed2 = std::max(speed2, v.squaredNorm());
-      accel2 = std::max(accel2, a.squaredNorm());
-      hip2 = std::max(hip2, (p - spec.hip_center).squaredNorm());
-      floor_margin = std::min(floor_margin, p.z() - spec.floor_height);
-      for (const Capsule& capsule : spec.other_leg) {
-        const Eigen::Vector3d ab = capsule.b - capsule.a;
-        const double len2 = ab.squaredNorm();
+    const double step = T / kCheckSamplesPerPiece;
+    for (int d = 0; d < 3; ++d) {
+      const double k0 = c(d, 0), k1 = c(d, 1), k2 = c(d, 2), k3 = c(d, 3), k4 = c(d, 4), k5 = c(d, 5);
+      for (int j = 0; j < kCount; ++j) {
+        const double t = j * step;
+        P[d][j] = k0 + t * (k1 + t * (k2 + t * (k3 + t * (k4 + t * k5))));
+        V[d][j] = k1 + t * (2.0 * k2 + t * (3.0 * k3 + t * (4.0 * k4 + t * (5.0 * k5))));
+        A[d][j] = 2.0 * k2 + t * (6.0 * k3 + t * (12.0 * k4 + t * (20.0 * k5)));
+      }
+    }
+    const Eigen::Vector3d& hip = spec.hip_center;
+    for (int j = 0; j < kCount; ++j) {
+      speed2 = std::max(speed2, V[0][j] * V[0][j] + V[1][j] * V[1][j] + V[2][j] * V[2][j]);
+      accel2 = std::max(accel2, A[0][j] * A[0][j] + A[1][j] * A[1][j] + A[2][j] * A[2][j]);
+      const double dx = P[0][j] - hip.x(), dy = P[1][j] - hip.y(), dz = P[2][j] - hip.z();
+      hip2 = std::max(hip2, dx * dx + dy * dy + dz * dz);
+      floor_margin = std::min(floor_margin, P[2][j] - spec.floor_height);
+    }
+    if (i <= impact_piece) {
+      for (int j = 0; j < kCount; ++j) {
+        const double along = (P[0][j] - spec.start.p.x()) * direction.x() +
+                             (P[1][j] - spec.start.p.y()) * direction.y() +
+                             (P[2][j] - spec.start.p.z()) * direction.z();
+        check.backswing = std::max(check.backswing, -along);
+      }
+    }
+    for (const Capsule& capsule : spec.other_leg) {
+      const Eigen::Vector3d ab = capsule.b - capsule.a;
+      const double len2 = ab.squaredNorm();
+      for (int j = 0; j < kCount; ++j) {
+        const double reach = clearance + capsule.radius + spec.foot_radius;
+        if (reach <= 0.0) break;  // the clearance is already below this capsule's reach
+        const Eigen::Vector3d p(P[0][j], P[1][j], P[2][j]);
         const double s = len2 > 0.0 ? std::clamp((p - capsule.a).dot(ab) / len2, 0.0, 1.0) : 0.0;
         const double d2 = (p - (capsule.a + s * ab)).squaredNorm();
-        const double reach = clearance + capsule.radius + spec.foot_radius;
-        if (reach > 0.0 && d2 >= reach * reach) continue;
+        if (std::isfinite(reach) && d2 >= reach * reach) continue;
         clearance = std::min(clearance, std::sqrt(d2) - capsule.radius - spec.foot_radius);
-      }
-      if (i <= impact_piece) {
-        check.backswing = std::max(check.backswing, -(p - spec.start.p).dot(direction));
       }
     }
   }

@@ -341,6 +341,37 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
         ad[j] = 2.0 * k2 + t * (6.0 * k3 + t * (12.0 * k4 + t * (20.0 * k5)));
       }
     }
+    // Capsules the piece's samples cannot reach (their bounding box, grown by the largest
+    // margin, misses the capsule's) are left out of the per-sample screen.
+    unsigned near_capsules = 0;
+    if (collision) {
+      Eigen::Vector3d lo, hi;
+      double v2_max = 0.0;
+      for (int d = 0; d < 3; ++d) {
+        const double* pd = P + d * count;
+        const double* vd = V + d * count;
+        double l = pd[0], h = pd[0];
+        for (int j = 1; j < count; ++j) {
+          l = std::min(l, pd[j]);
+          h = std::max(h, pd[j]);
+        }
+        lo(d) = l;
+        hi(d) = h;
+        double m = 0.0;
+        for (int j = 0; j < count; ++j) m = std::max(m, vd[j] * vd[j]);
+        v2_max += m;  // >= the largest |v|^2 of a sample
+      }
+      for (size_t k = 0; k < capsules_.size(); ++k) {
+        const BoundedCapsule& bc = capsules_[k];
+        const double reach = bc.capsule.radius + spec_.foot_radius + piece.margin +
+                             v2_max * piece.step2 * bc.inv_8_reach;
+        const Eigen::Vector3d box_lo = bc.capsule.a.cwiseMin(bc.capsule.b).array() - reach;
+        const Eigen::Vector3d box_hi = bc.capsule.a.cwiseMax(bc.capsule.b).array() + reach;
+        if ((lo.array() <= box_hi.array()).all() && (hi.array() >= box_lo.array()).all()) {
+          near_capsules |= 1u << k;
+        }
+      }
+    }
     for (int j = 0; j <= kappa; ++j) {
       const double t = j * step;
       Sample x;
@@ -353,8 +384,10 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
       screen.floor = floor && x.p.z() < spec_.floor_height;
       screen.workspace = workspace && (x.p - spec_.hip_center).squaredNorm() > work_bound2;
       screen.capsule_count = 0;
-      if (collision) {
-        for (const BoundedCapsule& bc : capsules_) {
+      if (near_capsules != 0) {
+        for (size_t k = 0; k < capsules_.size(); ++k) {
+          if ((near_capsules & (1u << k)) == 0) continue;
+          const BoundedCapsule& bc = capsules_[k];
           // The capsule is not convex from outside: a chord of length |v| h between two clear
           // samples can still dip (|v| h)^2 / (8 R) into a cylinder of radius R, on top of the
           // path's own a_max h^2 / 8.
