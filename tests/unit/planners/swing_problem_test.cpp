@@ -200,6 +200,84 @@ TEST(SwingProblem, FullCostGradientAndTermsSum) {
   expect_gradient_matches(problem, x0, "full cost at the initial point");
 }
 
+// The sampled penalty integrals, summed over every quadrature sample without the cost's cheap
+// screen (the trajectory evaluated through Trajectory, distances through capsule_distance):
+// the screen may only skip samples whose terms are zero.
+std::array<double, kCostTermCount> brute_force_sampled_terms(SwingProblem& problem,
+                                                            const Eigen::VectorXd& x) {
+  const SwingSpec& spec = problem.spec();
+  const Trajectory traj = problem.trajectory(x);
+  const Penalty penalty{spec.penalty_shape, spec.penalty_smoothing};
+  const PenaltyWeights& w = spec.weights;
+  const double length = 0.01;  // the cost's 1 cm length unit
+  const int kappa = spec.samples_per_piece;
+  std::array<double, kCostTermCount> terms{};
+  auto add = [&](CostTerm term, double weight, double g, double dt) {
+    double d = 0.0;
+    terms[static_cast<size_t>(term)] += dt * weight * penalty.value(g, &d);
+  };
+  for (int i = 0; i < traj.piece_count(); ++i) {
+    const double T = traj.durations()[static_cast<size_t>(i)];
+    const double h = T / kappa, h2 = h * h;
+    const double margin = spec.limits.a_max * h2 / 8.0;
+    for (int j = 0; j <= kappa; ++j) {
+      const double dt = h * ((j == 0 || j == kappa) ? 0.5 : 1.0);
+      const double t = j * h;
+      const TrajectoryPoint s = traj.at_piece(i, t);
+      const Trajectory::Coefficients& c = traj.pieces()[static_cast<size_t>(i)];
+      const Eigen::Vector3d snap = 24.0 * c.col(4) + 120.0 * t * c.col(5);
+      const double vb = s.v.norm() + s.j.norm() * h2 / 8.0;
+      const double ab = s.a.norm() + snap.norm() * h2 / 8.0;
+      if (vb > spec.limits.v_max) {
+        add(CostTerm::velocity, w.velocity, vb * vb / (spec.limits.v_max * spec.limits.v_max) - 1.0, dt);
+      }
+      if (ab > spec.limits.a_max) {
+        add(CostTerm::acceleration, w.acceleration,
+            ab * ab / (spec.limits.a_max * spec.limits.a_max) - 1.0, dt);
+      }
+      for (const Capsule& cap : spec.other_leg) {
+        const double chord = s.v.squaredNorm() * h2 / (8.0 * (cap.radius + spec.foot_radius));
+        add(CostTerm::collision, w.collision,
+            (spec.foot_radius + margin + chord - capsule_distance(cap, s.p, nullptr)) / length, dt);
+      }
+      const double bound = spec.workspace_radius - margin;
+      add(CostTerm::workspace, w.workspace, ((s.p - spec.hip_center).norm() - bound) / length, dt);
+      add(CostTerm::floor, w.floor, (spec.floor_height - s.p.z()) / length, dt);
+    }
+  }
+  return terms;
+}
+
+TEST(SwingProblem, ScreenedSampledPenaltiesEqualTheUnscreenedSum) {
+  std::mt19937_64 rng(31);
+  int compared = 0;
+  for (int extra : {0, 1}) {
+    for (SwingMode mode : {SwingMode::kick, SwingMode::walk}) {
+      for (int trial = 0; trial < 40; ++trial) {
+        SwingSpec spec = random_spec(rng, mode);
+        spec.extra_waypoints = extra;
+        SwingProblem problem(spec);
+        // Half the draws at random (many samples violate), half near the start point (most
+        // samples clear, so the screen skips them).
+        Eigen::VectorXd x = random_point(rng, problem);
+        if (trial % 2 == 1) x = problem.initial_point();
+        double f = 0.0;
+        ASSERT_TRUE(problem.evaluate(x.data(), &f, nullptr));
+        const auto expected = brute_force_sampled_terms(problem, x);
+        for (CostTerm term : {CostTerm::velocity, CostTerm::acceleration, CostTerm::collision,
+                              CostTerm::workspace, CostTerm::floor}) {
+          const double want = expected[static_cast<size_t>(term)];
+          const double got = problem.term_values()[static_cast<size_t>(term)];
+          EXPECT_NEAR(got, want, 1e-9 * std::max(1.0, std::abs(want)))
+              << to_string(term) << " extra " << extra << " trial " << trial;
+          if (want > 0.0) ++compared;
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 100);  // the draws do exercise the penalties
+}
+
 TEST(SwingProblem, RefusesNonFinitePoints) {
   SwingProblem problem(default_kick_spec());
   Eigen::VectorXd x = problem.initial_point();
