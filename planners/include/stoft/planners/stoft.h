@@ -36,10 +36,11 @@ struct Limits {
 // planners/penalty.h) so one set of weights serves slow and fast kicks. These are the weights
 // a plan starts from; where one proves too small for a kick, SwingSpec::penalty_rounds raises
 // it. Weak starting weights keep the cost well conditioned, so most kicks converge in a few
-// dozen iterations and only the ones that need it pay for stiffer weights: on
-// datasets/kicks-200, starting at 3e3 halved the median plan time against starting at 1e5 and
-// planned more kicks within 1 % of the constrained optimum (195 against 189 of 197), because a
-// weight grows only on the limit that is actually violated (1e3-1e5 tried).
+// dozen iterations and only the ones that need it pay for stiffer weights, on the limit that is
+// actually violated. Measured on datasets/kicks-200 (bench/plan_tuning.cpp): starting at 3e3
+// rather than 1e5 takes 56 instead of 71 evaluations for the median plan and plans 194 instead
+// of 175 of the 197 kicks within 1 % of the constrained optimum (stiff weights end solves early
+// in narrow valleys). 1e3-1e5 were tried.
 struct PenaltyWeights {
   double time_bound = 3e3;
   double velocity = 3e3;
