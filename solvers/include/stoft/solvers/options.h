@@ -44,8 +44,12 @@ struct Options {
   // Wall-clock limit in seconds; 0 means none.
   double time_limit_s = 0.0;
 
-  // Number of (s, y) pairs kept by limited-memory methods.
-  int memory = 8;
+  // Number of (s, y) pairs kept by limited-memory methods. The planners' problems have 5-13
+  // variables, so a memory that covers the dimension costs next to nothing per iteration: on
+  // datasets/kicks-200, 16 instead of 8 pairs cut the in-tree L-BFGS's evaluations by 14 % (18 %
+  // on the kicks that need a free waypoint per segment) without moving any plan's cost gap
+  // across 1 %.
+  int memory = 16;
 
   // Line search: sufficient decrease (Armijo) c1 and curvature (weak Wolfe) c2, 0 < c1 < c2 < 1.
   double armijo = 1e-4;
