@@ -52,6 +52,9 @@ std::vector<BenchResult> run_plan_bench(const std::vector<NamedProblem>& problem
   struct Accumulator {
     std::vector<double> wall_us;
     std::vector<double> solver_us;
+    std::vector<double> two_piece_us;
+    std::vector<double> refined_us;
+    int refined = 0;
     double iterations = 0.0;
     double evaluations = 0.0;
     int successes = 0;
@@ -71,6 +74,8 @@ std::vector<BenchResult> run_plan_bench(const std::vector<NamedProblem>& problem
     const planners::SwingPlan& plan = *t.plan;
     a.wall_us.push_back(t.wall_us);
     a.solver_us.push_back(plan.summary.wall_time_s * 1e6);
+    (plan.extra_waypoints > 0 ? a.refined_us : a.two_piece_us).push_back(t.wall_us);
+    if (t.repeat + 1 == repeats && plan.extra_waypoints > 0) ++a.refined;
     a.iterations += plan.summary.iterations;
     a.evaluations += plan.summary.evaluations;
     if (!plan.ok() && a.ok) {
@@ -98,6 +103,10 @@ std::vector<BenchResult> run_plan_bench(const std::vector<NamedProblem>& problem
     r.solver_median_us = percentile(a.solver_us, 50);
     r.mean_iterations = a.iterations / solves;
     r.mean_evaluations = a.evaluations / solves;
+    r.refined_problems = a.refined;
+    r.two_piece_median_us = percentile(a.two_piece_us, 50);
+    r.two_piece_p99_us = percentile(a.two_piece_us, 99);
+    r.refined_median_us = percentile(a.refined_us, 50);
     r.failures = std::move(a.failures);
     results.push_back(std::move(r));
   }
@@ -121,6 +130,10 @@ nlohmann::json bench_result_to_json(const BenchResult& r, const BenchResult* ref
       {"solver_median_us", r.solver_median_us},
       {"mean_iterations", r.mean_iterations},
       {"mean_evaluations", r.mean_evaluations},
+      {"refined_problems", r.refined_problems},
+      {"two_piece_median_us", r.two_piece_median_us},
+      {"two_piece_p99_us", r.two_piece_p99_us},
+      {"refined_median_us", r.refined_median_us},
       {"failures", std::move(failures)},
   };
   if (reference != nullptr && reference->median_us > 0.0) {

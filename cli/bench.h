@@ -38,6 +38,13 @@ struct BenchResult {
   double solver_median_us = 0.0;  // Summary::wall_time_s only (the backend's own loop)
   double mean_iterations = 0.0;
   double mean_evaluations = 0.0;
+  // The split behind the tail: problems whose plan needed free waypoints (refinement, see
+  // SwingSpec::max_extra_waypoints), and the wall-time percentiles of the two-piece plans and
+  // of the refined ones (0 when a class is empty).
+  int refined_problems = 0;
+  double two_piece_median_us = 0.0;
+  double two_piece_p99_us = 0.0;
+  double refined_median_us = 0.0;
   std::vector<BenchFailure> failures;  // one entry per failing problem (first failing repeat)
 };
 

@@ -18,6 +18,15 @@ std::string small_set() {
     {"id": "lofted", "kick_pos": [0.3, -0.05, -0.62], "kick_vel": [2.5, 0.5, 0.5]}]})");
 }
 
+// Problem 13 of datasets/kicks-200.json: a 4 m/s lofted kick 0.15 m ahead of the hip, which two
+// pieces cannot plan within a_max (the constrained reference agrees), next to the default toe
+// kick, which they can.
+std::string refined_set() {
+  return write_file("refined.json", R"({"problems": [
+    {"id": "toe"},
+    {"id": "13", "kick_pos": [0.1505, 0.0252, -0.5907], "kick_vel": [3.8397, 0.4647, 1.0003]}]})");
+}
+
 void expect_bench_keys(const json& j, int problems, int solves) {
   for (const char* key : {"solver", "problems", "solves", "success_rate", "median_us", "p90_us",
                           "p99_us", "mean_iterations", "mean_evaluations"}) {
@@ -54,6 +63,18 @@ TEST(BenchCommand, ComparesSolversInOneRun) {
     EXPECT_TRUE(s.contains("ratio_to_lbfgs"));
   }
   EXPECT_EQ(j["solvers"][0]["ratio_to_lbfgs"], 1.0);
+}
+
+TEST(BenchCommand, SplitsTheTwoPiecePlansFromTheRefinedOnes) {
+  const RunResult r = run_stoft({"bench", "plan", "--repeats", "2", "--problems", refined_set()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["refined_problems"], 1);
+  EXPECT_GT(j["two_piece_median_us"].get<double>(), 0.0);
+  EXPECT_GT(j["refined_median_us"].get<double>(), 0.0);
+  EXPECT_LE(j["two_piece_median_us"].get<double>(), j["two_piece_p99_us"].get<double>());
+  // The whole set's extremes bound each class's.
+  EXPECT_LE(j["refined_median_us"].get<double>(), j["max_us"].get<double>());
 }
 
 TEST(BenchPercentile, NearestRank) {
