@@ -239,8 +239,9 @@ PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, 
   if (direction.norm() > 0.0) direction.normalize();
 
   // Per piece: p, v and a at every check sample in loops over the samples (vectorized), then
-  // running extremes, kept squared where that saves a square root per sample. A capsule is
-  // measured only at samples inside the box it could lower the running minimum clearance from.
+  // running extremes, kept squared where that saves a square root per sample. A capsule's
+  // distance gets its square root only at samples close enough to lower the running minimum
+  // clearance.
   constexpr int kCount = kCheckSamplesPerPiece + 1;
   double P[3][kCount], V[3][kCount], A[3][kCount];
   double speed2 = 0.0, accel2 = 0.0, hip2 = 0.0;
