@@ -1,6 +1,7 @@
 #include "stoft/planners/stoft.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -312,6 +313,8 @@ struct Violations {
   bool speed = false, accel = false, duration = false, clearance = false, workspace = false,
        floor = false;
   bool any() const { return speed || accel || duration || clearance || workspace || floor; }
+  // In the order of limit_excess.
+  std::array<bool, 6> flags() const { return {speed, accel, duration, clearance, workspace, floor}; }
 };
 
 Violations violations(const SwingSpec& s, const PlanCheck& c, const FeasibilityTolerance& tol) {
@@ -354,17 +357,21 @@ void grow_weights(PenaltyWeights& w, const Violations& v, double growth) {
   if (v.floor) w.floor *= growth;
 }
 
-// The worst relative excess over the rate and duration limits (<= 0 when they all hold).
-double rate_excess(const SwingSpec& s, const PlanCheck& c) {
-  return std::max({c.max_speed / s.limits.v_max - 1.0, c.max_accel / s.limits.a_max - 1.0,
-                   c.max_duration / s.limits.t_max - 1.0});
+// How far a plan is past each limit (<= 0 where it holds): relative for the rates and the
+// duration, metres for the lengths.
+std::array<double, 6> limit_excess(const SwingSpec& s, const PlanCheck& c) {
+  return {c.max_speed / s.limits.v_max - 1.0,          c.max_accel / s.limits.a_max - 1.0,
+          c.max_duration / s.limits.t_max - 1.0,       -c.min_clearance,
+          c.max_hip_distance - s.workspace_radius,     -c.min_floor_margin};
 }
 
-// A round that raised the violated weights by penalty_growth but cut the worst rate excess by
-// less than this share has shown the waypoint count to be too coarse for the kick: an exact
-// penalty whose weight passed the limit's multiplier would have met the limit. (Measured on
-// datasets/kicks-200: the kicks that two pieces cannot plan keep 17.5 % excess over a_max
-// round after round, while the others drop by far more than 10 % per round.)
+// A round that raised the violated weights by penalty_growth but cut no violated limit's
+// excess below this share of the round before has shown the waypoint count to be too coarse
+// for the kick: an exact penalty whose weight passed the limit's multiplier would have met the
+// limit, and a violation the weights cannot reach (the floor dipping between samples, where
+// its penalty does not look) stays as it is. (Measured on datasets/kicks-200: the kicks that
+// two pieces cannot plan keep 17.5 % excess over a_max, or the same floor dip, round after
+// round, while the others drop by far more than 10 % per round.)
 constexpr double kStalledExcessRatio = 0.9;
 
 }  // namespace
@@ -407,12 +414,30 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
     Eigen::VectorXd x = previous_impact_piece < 0
                             ? problem.initial_point()
                             : problem.initial_point_from(previous, previous_impact_piece);
-    double last_excess = std::numeric_limits<double>::infinity();
+    std::array<double, 6> last_excess{};
+    std::array<bool, 6> last_broken{};
     for (int round = 0; round < rounds; ++round) {
       if (round > 0) {
-        const double excess = rate_excess(spec, plan.check);
-        if (extra < last_extra && excess > 0.0 && excess > kStalledExcessRatio * last_excess) break;
+        // Progress while a rate or duration limit is broken: the worst of their excesses
+        // shrank enough. Otherwise: a broken length limit is now met, or its excess shrank.
+        const std::array<double, 6> excess = limit_excess(spec, plan.check);
+        const std::array<bool, 6> broken = violated.flags();
+        const bool rates_broken = broken[0] || broken[1] || broken[2];
+        bool progress = false;
+        if (rates_broken) {
+          const double worst = std::max({excess[0], excess[1], excess[2]});
+          const double last_worst = std::max({last_excess[0], last_excess[1], last_excess[2]});
+          progress = worst <= kStalledExcessRatio * last_worst;
+        } else {
+          for (size_t k = 3; k < excess.size(); ++k) {
+            if (last_broken[k] && (!broken[k] || excess[k] <= kStalledExcessRatio * last_excess[k])) {
+              progress = true;
+            }
+          }
+        }
+        if (round > 1 && extra < last_extra && !progress) break;
         last_excess = excess;
+        last_broken = broken;
         grow_weights(refined.weights, violated, spec.penalty_growth);
         problem.set_weights(refined.weights);
       }
