@@ -104,8 +104,9 @@ struct SwingSpec {
   // the violated terms grow by penalty_growth and the solve resumes from where it stopped, up to
   // penalty_rounds solves per waypoint count. An exact penalty holds a limit only once its weight
   // exceeds the limit's multiplier, which varies with the kick; this finds it per problem. A
-  // round that cuts the worst speed, acceleration or duration excess by less than 10 % ends the
-  // waypoint count early (the family is too coarse for the kick, see max_extra_waypoints).
+  // round that cuts the worst speed, acceleration or duration excess by less than 10 % (or, with
+  // those met, leaves a broken length limit as it was) ends the waypoint count early: the
+  // family is too coarse for the kick, see max_extra_waypoints.
   int penalty_rounds = 5;
   double penalty_growth = 10.0;
   // When the plan still breaks a limit, add one free waypoint per segment and solve again from
