@@ -374,6 +374,14 @@ std::array<double, 6> limit_excess(const SwingSpec& s, const PlanCheck& c) {
 // round, while the others drop by far more than 10 % per round.)
 constexpr double kStalledExcessRatio = 0.9;
 
+// A level with free waypoints solves to this multiple of Options::relative_cost_tolerance. Its
+// cost is nearly flat along a valley (sliding a split time while the waypoint slides along the
+// path: two near-zero eigenvalues of the Hessian at such an optimum), where L-BFGS's last
+// iterations crawl for decreases that do not change the plan. Measured on datasets/kicks-200
+// (bench/plan_tuning.cpp): 100x (1e-5 at the default) cut the refined kicks' evaluations from
+// 408 to 296 on average, and 194 of 197 plans stay within 1 % of the reference as before.
+constexpr double kRefinedToleranceFactor = 100.0;
+
 }  // namespace
 
 SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
@@ -414,6 +422,13 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
     Eigen::VectorXd x = previous_impact_piece < 0
                             ? problem.initial_point()
                             : problem.initial_point_from(previous, previous_impact_piece);
+    solvers::Options level_options = options;
+    if (extra > 0) {
+      // Never looser than 1e-5 unless the caller's own tolerance is.
+      const double tol = options.relative_cost_tolerance;
+      level_options.relative_cost_tolerance =
+          std::min(tol * kRefinedToleranceFactor, std::max(tol, 1e-5));
+    }
     std::array<double, 6> last_excess{};
     std::array<bool, 6> last_broken{};
     for (int round = 0; round < rounds; ++round) {
@@ -441,7 +456,7 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
         grow_weights(refined.weights, violated, spec.penalty_growth);
         problem.set_weights(refined.weights);
       }
-      plan.summary = solvers::minimize(problem, options, x);
+      plan.summary = solvers::minimize(problem, level_options, x);
       ++plan.penalty_rounds;
       iterations += plan.summary.iterations;
       evaluations += plan.summary.evaluations;
