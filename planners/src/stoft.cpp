@@ -277,7 +277,18 @@ PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, 
         check.backswing = std::max(check.backswing, -along);
       }
     }
+    // The piece's samples lie in this box; a capsule whose box is further from it than the
+    // running minimum clearance cannot lower it.
+    Eigen::Vector3d lo, hi;
+    for (int d = 0; d < 3; ++d) {
+      lo(d) = *std::min_element(P[d], P[d] + kCount);
+      hi(d) = *std::max_element(P[d], P[d] + kCount);
+    }
     for (const Capsule& capsule : spec.other_leg) {
+      const Eigen::Vector3d gap = (capsule.a.cwiseMin(capsule.b) - hi)
+                                      .cwiseMax(lo - capsule.a.cwiseMax(capsule.b))
+                                      .cwiseMax(0.0);
+      if (gap.norm() - capsule.radius - spec.foot_radius >= clearance) continue;
       const Eigen::Vector3d ab = capsule.b - capsule.a;
       const double len2 = ab.squaredNorm();
       for (int j = 0; j < kCount; ++j) {

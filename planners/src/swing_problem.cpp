@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace stoft::planners {
 namespace {
@@ -121,7 +122,7 @@ SwingProblem::SwingProblem(const SwingSpec& spec, Formulation formulation)
   dT_dtau_.setZero(pieces_);
   gT_explicit_.setZero(pieces_);
   gc_.setZero(6 * pieces_, 3);
-  samples_.assign(static_cast<size_t>(9 * (spec_.samples_per_piece + 1)), 0.0);
+  samples_.assign(static_cast<size_t>(11 * (spec_.samples_per_piece + 1)), 0.0);
 
   // Scale the cost so that its smooth part (jerk energy and time) is O(1) at the initial point:
   // the minimizer is unchanged, and solvers whose first step is the raw gradient (NLopt) start
@@ -372,13 +373,33 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
         }
       }
     }
+    // The rate and position screens for every sample at once, without branches; only the
+    // samples they flag (or every sample, when a capsule is near) are looked at one by one.
+    double* V2 = A + 3 * count;
+    double* flagged = V2 + count;
+    {
+      const double hx = spec_.hip_center.x(), hy = spec_.hip_center.y(), hz = spec_.hip_center.z();
+      const double v_limit = velocity ? v_free2 : std::numeric_limits<double>::infinity();
+      const double a_limit = acceleration ? a_free2 : std::numeric_limits<double>::infinity();
+      const double w_limit = workspace ? work_bound2 : std::numeric_limits<double>::infinity();
+      const double z_limit = floor ? spec_.floor_height : -std::numeric_limits<double>::infinity();
+      for (int j = 0; j < count; ++j) {
+        const double v2 = V[j] * V[j] + V[count + j] * V[count + j] + V[2 * count + j] * V[2 * count + j];
+        const double a2 = A[j] * A[j] + A[count + j] * A[count + j] + A[2 * count + j] * A[2 * count + j];
+        const double dx = P[j] - hx, dy = P[count + j] - hy, dz = P[2 * count + j] - hz;
+        const double w2 = dx * dx + dy * dy + dz * dz;
+        V2[j] = v2;
+        flagged[j] = (v2 > v_limit) | (a2 > a_limit) | (w2 > w_limit) | (P[2 * count + j] < z_limit);
+      }
+    }
     for (int j = 0; j <= kappa; ++j) {
+      if (flagged[j] == 0.0 && near_capsules == 0) continue;
       const double t = j * step;
       Sample x;
       x.p = Eigen::Vector3d(P[j], P[count + j], P[2 * count + j]);
       x.v = Eigen::Vector3d(V[j], V[count + j], V[2 * count + j]);
       x.a = Eigen::Vector3d(A[j], A[count + j], A[2 * count + j]);
-      const double v2 = x.v.squaredNorm();
+      const double v2 = V2[j];
       screen.velocity = velocity && v2 > v_free2;
       screen.acceleration = acceleration && x.a.squaredNorm() > a_free2;
       screen.floor = floor && x.p.z() < spec_.floor_height;

@@ -161,7 +161,8 @@ class SwingProblem final : public solvers::SmoothProblem {
   Minco::Gradient grad_;
   Eigen::VectorXd tau_, T_, dT_dtau_, gT_explicit_;
   Eigen::MatrixX3d gc_;
-  std::vector<double> samples_;  // p, v, a of one piece's samples, coordinate after coordinate
+  // p, v, a of one piece's samples (coordinate after coordinate), |v|^2, and the screen's flags.
+  std::vector<double> samples_;
 };
 
 }  // namespace stoft::planners
