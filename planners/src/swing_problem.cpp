@@ -311,8 +311,9 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
     // Most samples of a good plan hold every limit, and a screen that is never wrong about a
     // limit holding skips its penalty. Over the piece |jerk| <= 6|c3| + 24|c4| T + 60|c5| T^2
     // and |snap| <= 24|c4| + 120|c5| T, so |v| <= v_max - jerk_bound h^2/8 implies that the
-    // speed's peak bound holds (likewise for the acceleration); a capsule is measured only
-    // inside its bounding sphere.
+    // speed's peak bound holds (likewise for the acceleration); a capsule is measured only for
+    // pieces whose samples' box it can reach, and gets its square root only at samples within
+    // the margin.
     const double n3 = c3.norm(), n4 = c4.norm(), n5 = c5.norm(), T = piece.T;
     const double sag = piece.step2 / 8.0;
     const double v_free = lim.v_max - sag * (6.0 * n3 + 24.0 * n4 * T + 60.0 * n5 * T * T);
