@@ -289,17 +289,21 @@ PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, 
                                       .cwiseMax(lo - capsule.a.cwiseMax(capsule.b))
                                       .cwiseMax(0.0);
       if (gap.norm() - capsule.radius - spec.foot_radius >= clearance) continue;
+      // The nearest sample by squared distance to the core segment (a loop without branches),
+      // then one square root: the same minimum as measuring every sample.
       const Eigen::Vector3d ab = capsule.b - capsule.a;
       const double len2 = ab.squaredNorm();
+      const double inv_len2 = len2 > 0.0 ? 1.0 / len2 : 0.0;
+      double nearest2 = std::numeric_limits<double>::infinity();
       for (int j = 0; j < kCount; ++j) {
-        const double reach = clearance + capsule.radius + spec.foot_radius;
-        if (reach <= 0.0) break;  // the clearance is already below this capsule's reach
-        const Eigen::Vector3d p(P[0][j], P[1][j], P[2][j]);
-        const double s = len2 > 0.0 ? std::clamp((p - capsule.a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-        const double d2 = (p - (capsule.a + s * ab)).squaredNorm();
-        if (std::isfinite(reach) && d2 >= reach * reach) continue;
-        clearance = std::min(clearance, std::sqrt(d2) - capsule.radius - spec.foot_radius);
+        const double px = P[0][j] - capsule.a.x(), py = P[1][j] - capsule.a.y(),
+                     pz = P[2][j] - capsule.a.z();
+        const double along =
+            std::clamp((px * ab.x() + py * ab.y() + pz * ab.z()) * inv_len2, 0.0, 1.0);
+        const double dx = px - along * ab.x(), dy = py - along * ab.y(), dz = pz - along * ab.z();
+        nearest2 = std::min(nearest2, dx * dx + dy * dy + dz * dz);
       }
+      clearance = std::min(clearance, std::sqrt(nearest2) - capsule.radius - spec.foot_radius);
     }
   }
   check.max_speed = std::sqrt(speed2);
