@@ -3,7 +3,8 @@
 // wall-time percentiles (all solves, one-round two-piece plans, and the rest), iterations and
 // evaluations, and the objective's gap to datasets/kicks-200-reference.json.
 //   build/bin/stoft_plan_tuning [repeats] [key=value ...]     (run from the repository root)
-// keys: grad, rel, past, iters, mem (solver options); mu, rounds, growth, kappa (spec fields);
+// keys: grad, rel, past, iters, mem (solver options); mu, rounds, growth, kappa, maxextra (spec
+// fields);
 // wscale (multiplies every penalty weight). BACKEND=name picks the solver, VERBOSE=1 prints
 // one line per problem. `stoft bench plan` is the benchmark of record; this is for exploring.
 #include <algorithm>
@@ -51,6 +52,7 @@ int main(int argc, char** argv) {
     if (kv.count("rounds")) p.spec.penalty_rounds = int(kv["rounds"]);
     if (kv.count("growth")) p.spec.penalty_growth = kv["growth"];
     if (kv.count("kappa")) p.spec.samples_per_piece = int(kv["kappa"]);
+    if (kv.count("maxextra")) p.spec.max_extra_waypoints = int(kv["maxextra"]);
     if (kv.count("wscale")) {
       auto& w = p.spec.weights;
       const double s = kv["wscale"];
