@@ -122,7 +122,7 @@ SwingProblem::SwingProblem(const SwingSpec& spec, Formulation formulation)
   dT_dtau_.setZero(pieces_);
   gT_explicit_.setZero(pieces_);
   gc_.setZero(6 * pieces_, 3);
-  samples_.assign(static_cast<size_t>(11 * (spec_.samples_per_piece + 1)), 0.0);
+  samples_.assign(static_cast<size_t>(13 * (spec_.samples_per_piece + 1)), 0.0);
 
   // Scale the cost so that its smooth part (jerk energy and time) is O(1) at the initial point:
   // the minimizer is unchanged, and solvers whose first step is the raw gradient (NLopt) start
@@ -257,7 +257,8 @@ bool SwingProblem::sample_penalties(const Sample& x, const PieceSampling& piece,
     add(CostTerm::collision, w.collision * penalty_.value(g_c, &d));
     const double slope = w.collision * d / kLengthScale;
     g->dp -= slope * hit.gradient;
-    g->dv += (slope * 2.0 * piece.step2 * hit.inv_8_reach) * x.v;
+    const double inv_8_reach = capsules_[static_cast<size_t>(hit.capsule)].inv_8_reach;
+    g->dv += (slope * 2.0 * piece.step2 * inv_8_reach) * x.v;
     g->dT_margin += slope * (piece.dmargin_dT + 2.0 * hit.chord / piece.T);
   }
   if (screen.workspace) {
@@ -377,7 +378,9 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
     // The rate and position screens for every sample at once, without branches; only the
     // samples they flag (or every sample, when a capsule is near) are looked at one by one.
     double* V2 = A + 3 * count;
-    double* flagged = V2 + count;
+    double* A2 = V2 + count;
+    double* W2 = A2 + count;
+    double* flagged = W2 + count;
     {
       const double hx = spec_.hip_center.x(), hy = spec_.hip_center.y(), hz = spec_.hip_center.z();
       const double v_limit = velocity ? v_free2 : std::numeric_limits<double>::infinity();
@@ -390,6 +393,8 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
         const double dx = P[j] - hx, dy = P[count + j] - hy, dz = P[2 * count + j] - hz;
         const double w2 = dx * dx + dy * dy + dz * dz;
         V2[j] = v2;
+        A2[j] = a2;
+        W2[j] = w2;
         flagged[j] = (v2 > v_limit) | (a2 > a_limit) | (w2 > w_limit) | (P[2 * count + j] < z_limit);
       }
     }
@@ -402,9 +407,9 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
       x.a = Eigen::Vector3d(A[j], A[count + j], A[2 * count + j]);
       const double v2 = V2[j];
       screen.velocity = velocity && v2 > v_free2;
-      screen.acceleration = acceleration && x.a.squaredNorm() > a_free2;
+      screen.acceleration = acceleration && A2[j] > a_free2;
       screen.floor = floor && x.p.z() < spec_.floor_height;
-      screen.workspace = workspace && (x.p - spec_.hip_center).squaredNorm() > work_bound2;
+      screen.workspace = workspace && W2[j] > work_bound2;
       screen.capsule_count = 0;
       if (near_capsules != 0) {
         for (size_t k = 0; k < capsules_.size(); ++k) {
@@ -428,7 +433,7 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
           hit.gradient = off_norm > 1e-12 ? Eigen::Vector3d(off / off_norm) : Eigen::Vector3d::UnitX();
           hit.margin = margin;
           hit.chord = chord;
-          hit.inv_8_reach = bc.inv_8_reach;
+          hit.capsule = static_cast<int>(k);
           ++screen.capsule_count;
         }
       }

@@ -114,7 +114,6 @@ class SwingProblem final : public solvers::SmoothProblem {
   };
   // What the cheap screen of a sample found may be violated: the terms to evaluate, and the
   // capsules the foot sphere (with the sampling margins) reaches, already measured.
-  static constexpr int kMaxCapsules = kMaxOtherLegCapsules;
   struct Screen {
     bool velocity = false, acceleration = false, workspace = false, floor = false;
     struct CapsuleHit {
@@ -122,9 +121,9 @@ class SwingProblem final : public solvers::SmoothProblem {
       Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
       double margin = 0.0;    // sag plus chord margin
       double chord = 0.0;
-      double inv_8_reach = 0.0;
+      int capsule = 0;  // index into capsules_
     };
-    std::array<CapsuleHit, kMaxCapsules> capsules;
+    std::array<CapsuleHit, kMaxOtherLegCapsules> capsules;
     int capsule_count = 0;
     bool any() const { return velocity || acceleration || workspace || floor || capsule_count > 0; }
   };
@@ -161,7 +160,8 @@ class SwingProblem final : public solvers::SmoothProblem {
   Minco::Gradient grad_;
   Eigen::VectorXd tau_, T_, dT_dtau_, gT_explicit_;
   Eigen::MatrixX3d gc_;
-  // p, v, a of one piece's samples (coordinate after coordinate), |v|^2, and the screen's flags.
+  // p, v, a of one piece's samples (coordinate after coordinate), |v|^2, |a|^2, |p - hip|^2,
+  // and the screen's flags.
   std::vector<double> samples_;
 };
 
