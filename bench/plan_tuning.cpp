@@ -4,9 +4,10 @@
 // evaluations, and the objective's gap to datasets/kicks-200-reference.json.
 //   build/bin/stoft_plan_tuning [repeats] [key=value ...]     (run from the repository root)
 // keys: grad, rel, past, iters, mem (solver options); mu, rounds, growth, kappa, maxextra (spec
-// fields);
-// wscale (multiplies every penalty weight). BACKEND=name picks the solver, VERBOSE=1 prints
-// one line per problem. `stoft bench plan` is the benchmark of record; this is for exploring.
+// fields); wscale (multiplies every penalty weight). BACKEND=name picks the solver, VERBOSE=1
+// prints one line per problem, ONLY="id id ..." plans only those problems (the success rate
+// still counts all of them). `stoft bench plan` is the benchmark of record; this is for
+// exploring.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -64,7 +65,9 @@ int main(int argc, char** argv) {
   double iters = 0, evals = 0;
   int ok = 0, refined = 0, within = 0, compared = 0;
   std::vector<std::pair<double, std::string>> worst;
+  const char* only = std::getenv("ONLY");
   for (size_t i = 0; i < problems.size(); ++i) {
+    if (only != nullptr && (" " + std::string(only) + " ").find(" " + problems[i].id + " ") == std::string::npos) continue;
     planners::SwingPlan plan;
     for (int r = 0; r < repeats; ++r) {
       auto t0 = std::chrono::steady_clock::now();

@@ -380,13 +380,18 @@ std::array<double, 6> limit_excess(const SwingSpec& s, const PlanCheck& c) {
           c.max_hip_distance - s.workspace_radius,     -c.min_floor_margin};
 }
 
-// A round that raised the violated weights by penalty_growth but cut no violated limit's
-// excess below this share of the round before has shown the waypoint count to be too coarse
-// for the kick: an exact penalty whose weight passed the limit's multiplier would have met the
-// limit, and a violation the weights cannot reach (the floor dipping between samples, where
-// its penalty does not look) stays as it is. (Measured on datasets/kicks-200: the kicks that
-// two pieces cannot plan keep 17.5 % excess over a_max, or the same floor dip, round after
-// round, while the others drop by far more than 10 % per round.)
+// When a level that can still be refined ends a round with a broken limit, which does the next
+// solve: the same waypoint count with grown weights, or one more free waypoint per segment?
+//  - A speed, acceleration or duration limit broken: refine. The finer family contains every
+//    plan of the coarser one (see swing_problem.h), so this loses nothing, and the kicks that
+//    break a rate limit at the start weights are fast strikes in little room: of the 32 on
+//    datasets/kicks-200, 25 stay over the limit at two pieces (17 % over a_max, round after
+//    round), and the other 7 plan a quarter cheaper refined. Growing weights at two pieces first
+//    spent two to four rounds there (a third of those kicks' time) to find that out.
+//  - Only a length limit broken (clearance, workspace, floor): grow the weights while a round
+//    meets the limit or cuts its excess below this share of the round before. A violation the
+//    weights cannot reach (the floor dipping between samples, where its penalty does not look)
+//    stays as it is, round after round.
 constexpr double kStalledExcessRatio = 0.9;
 
 // A level with free waypoints solves to this multiple of Options::relative_cost_tolerance. Its
@@ -448,24 +453,18 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
     std::array<bool, 6> last_broken{};
     for (int round = 0; round < rounds; ++round) {
       if (round > 0) {
-        // Progress while a rate or duration limit is broken: the worst of their excesses
-        // shrank enough. Otherwise: a broken length limit is now met, or its excess shrank.
         const std::array<double, 6> excess = limit_excess(spec, plan.check);
         const std::array<bool, 6> broken = violated.flags();
-        const bool rates_broken = broken[0] || broken[1] || broken[2];
-        bool progress = false;
-        if (rates_broken) {
-          const double worst = std::max({excess[0], excess[1], excess[2]});
-          const double last_worst = std::max({last_excess[0], last_excess[1], last_excess[2]});
-          progress = worst <= kStalledExcessRatio * last_worst;
-        } else {
+        if (extra < last_extra) {
+          const bool rates_broken = broken[0] || broken[1] || broken[2];
+          bool progress = false;  // on the length limits, from the round before
           for (size_t k = 3; k < excess.size(); ++k) {
             if (last_broken[k] && (!broken[k] || excess[k] <= kStalledExcessRatio * last_excess[k])) {
               progress = true;
             }
           }
+          if (rates_broken || (round > 1 && !progress)) break;
         }
-        if (round > 1 && extra < last_extra && !progress) break;
         last_excess = excess;
         last_broken = broken;
         grow_weights(refined.weights, violated, spec.penalty_growth);

@@ -91,12 +91,14 @@ SwingProblem::SwingProblem(const SwingSpec& spec, Formulation formulation)
   const bool kick = spec_.mode == SwingMode::kick;
   accel_offset_ = kick ? pieces_ : -1;
   free_offset_ = pieces_ + (kick ? 3 : 0);
-  dimension_ = free_offset_ + 3 * free_count_;
+  dimension_ = free_offset_ + kFreeWaypointSize * free_count_;
 
   BoundaryState head, tail;
   head << spec_.start.p, spec_.start.v, spec_.start.a;
   tail << spec_.end.p, spec_.end.v, spec_.end.a;
-  std::vector<Pin> pins(static_cast<size_t>(pieces_ - 1), Pin::position);
+  // A free waypoint pins its whole state (p, v, a are decision variables); B pins its position,
+  // and in kick mode its velocity and (the decision variable a_B) its acceleration.
+  std::vector<Pin> pins(static_cast<size_t>(pieces_ - 1), Pin::acceleration);
   pins[static_cast<size_t>(impact_piece_)] = kick ? Pin::acceleration : Pin::position;
   minco_.setup(head, tail, pins);
 
@@ -148,30 +150,80 @@ Eigen::VectorXd SwingProblem::initial_point() const {
     x(i) = tau_from_time((i < per_segment_ ? t0 : t1) / per_segment_);
   }
   // The strike starts straight (a_B = 0); free waypoints start evenly spaced on the straight
-  // lines A-B and B-C.
+  // lines A-B and B-C, passed at the chord's mean speed.
   if (accel_offset_ >= 0) x.segment<3>(accel_offset_).setZero();
-  for (int k = 0; k < spec_.extra_waypoints; ++k) {
+  for (int f = 0; f < free_count_; ++f) {
+    const int segment = f < spec_.extra_waypoints ? 0 : 1;
+    const int k = segment == 0 ? f : f - spec_.extra_waypoints;
     const double s = static_cast<double>(k + 1) / per_segment_;
-    x.segment<3>(free_offset_ + 3 * k) = spec_.start.p + s * (spec_.via - spec_.start.p);
-    x.segment<3>(free_offset_ + 3 * (spec_.extra_waypoints + k)) =
-        spec_.via + s * (spec_.end.p - spec_.via);
+    const Eigen::Vector3d& from = segment == 0 ? spec_.start.p : spec_.via;
+    const Eigen::Vector3d& to = segment == 0 ? spec_.via : spec_.end.p;
+    TrajectoryPoint state;
+    state.p = from + s * (to - from);
+    state.v = (to - from) / (segment == 0 ? t0 : t1);
+    set_free_waypoint(f, state, &x);
   }
   return x;
 }
 
+void SwingProblem::set_free_waypoint(int f, const TrajectoryPoint& state, Eigen::VectorXd* x) const {
+  const int at = free_offset_ + kFreeWaypointSize * f;
+  x->segment<3>(at) = state.p;
+  x->segment<3>(at + 3) = state.v;
+  x->segment<3>(at + 6) = state.a / spec_.limits.a_max;
+}
+
 Eigen::VectorXd SwingProblem::initial_point_from(const Trajectory& previous, int impact_piece) const {
-  // Keep the previous plan's segment durations and strike; place the free waypoints on its path
-  // at evenly split times, so the finer problem starts where the coarser one ended.
+  // The free waypoints take the previous plan's states at their times, so the finer problem
+  // starts where the coarser one ended (exactly, from a plan with one piece per segment: each
+  // new piece is then a stretch of one old quintic).
   Eigen::VectorXd x = initial_point();
   const double t_impact = previous.piece_start(impact_piece + 1);
-  const double segment_time[2] = {t_impact, previous.total_duration() - t_impact};
-  for (int i = 0; i < pieces_; ++i) x(i) = tau_from_time(segment_time[i < per_segment_ ? 0 : 1] / per_segment_);
+  const double t_end = previous.total_duration();
   if (accel_offset_ >= 0) x.segment<3>(accel_offset_) = previous.at(t_impact).a / spec_.limits.a_max;
-  for (int k = 0; k < spec_.extra_waypoints; ++k) {
-    const double s = static_cast<double>(k + 1) / per_segment_;
-    x.segment<3>(free_offset_ + 3 * k) = previous.at(s * segment_time[0]).p;
-    x.segment<3>(free_offset_ + 3 * (spec_.extra_waypoints + k)) =
-        previous.at(t_impact + s * segment_time[1]).p;
+  // In kick mode a segment's first new waypoint goes where the previous path turns: the end of
+  // the backswing (the point farthest behind B along the kick direction) before impact, the end
+  // of the follow-through (farthest ahead) after it. The plans the coarse family cannot make are
+  // fast strikes, whose optimum spends most of each segment's time reaching those points slowly
+  // and the rest on a short, hard strike or stop between them and B (measured on
+  // datasets/kicks-200: splits near 0.85 s / 0.35 s). Evenly split times start the solver far
+  // along that valley (three times the evaluations). The other waypoints split the rest evenly.
+  const int E = spec_.extra_waypoints;
+  // Times of segment 0's last free waypoint and of segment 1's first (evenly split by default).
+  double first = t_impact * E / per_segment_;
+  double second = t_impact + (t_end - t_impact) / per_segment_;
+  if (spec_.mode == SwingMode::kick) {
+    const Eigen::Vector3d u = spec_.via_velocity.normalized();
+    constexpr int kScan = 64;
+    double behind = std::numeric_limits<double>::infinity();
+    double ahead = -std::numeric_limits<double>::infinity();
+    for (int i = 1; i < kScan; ++i) {
+      const double s = static_cast<double>(i) / kScan;
+      const double ta = s * t_impact, tb = t_impact + s * (t_end - t_impact);
+      const double a = (previous.at(ta).p - spec_.via).dot(u);
+      const double b = (previous.at(tb).p - spec_.via).dot(u);
+      if (a < behind) behind = a, first = ta;
+      if (b > ahead) ahead = b, second = tb;
+    }
+    // Never a sliver of a piece.
+    constexpr double kMinShare = 0.1;
+    first = std::clamp(first, kMinShare * t_impact, (1.0 - kMinShare) * t_impact);
+    second = std::clamp(second, t_impact + kMinShare * (t_end - t_impact),
+                        t_end - kMinShare * (t_end - t_impact));
+  }
+  std::vector<double> times(static_cast<size_t>(pieces_ + 1));
+  times[0] = 0.0;
+  for (int k = 1; k <= E; ++k) times[static_cast<size_t>(k)] = first * k / E;
+  times[static_cast<size_t>(E + 1)] = t_impact;
+  for (int k = 1; k <= E; ++k) {
+    times[static_cast<size_t>(E + 1 + k)] = second + (t_end - second) * (k - 1) / E;
+  }
+  times[static_cast<size_t>(pieces_)] = t_end;
+  for (int i = 0; i < pieces_; ++i) {
+    x(i) = tau_from_time(times[static_cast<size_t>(i + 1)] - times[static_cast<size_t>(i)]);
+  }
+  for (int f = 0; f < free_count_; ++f) {
+    set_free_waypoint(f, previous.at(times[static_cast<size_t>(free_column(f) + 1)]), &x);
   }
   return x;
 }
@@ -184,11 +236,12 @@ void SwingProblem::decode(const double* x) {
   if (accel_offset_ >= 0) {
     alpha_.col(impact_piece_) = spec_.limits.a_max * Eigen::Map<const Eigen::Vector3d>(x + accel_offset_);
   }
-  // Interior waypoints: the segment-0 free ones, then B, then the segment-1 free ones.
-  for (int k = 0; k < spec_.extra_waypoints; ++k) {
-    q_.col(k) = Eigen::Map<const Eigen::Vector3d>(x + free_offset_ + 3 * k);
-    q_.col(impact_piece_ + 1 + k) =
-        Eigen::Map<const Eigen::Vector3d>(x + free_offset_ + 3 * (spec_.extra_waypoints + k));
+  for (int f = 0; f < free_count_; ++f) {
+    const int col = free_column(f);
+    const double* state = x + free_offset_ + kFreeWaypointSize * f;
+    q_.col(col) = Eigen::Map<const Eigen::Vector3d>(state);
+    w_.col(col) = Eigen::Map<const Eigen::Vector3d>(state + 3);
+    alpha_.col(col) = spec_.limits.a_max * Eigen::Map<const Eigen::Vector3d>(state + 6);
   }
   minco_.generate(q_, w_, alpha_, T_);
 }
@@ -525,10 +578,12 @@ bool SwingProblem::chain_to_x(double* gradient) {
     Eigen::Map<Eigen::Vector3d>(gradient + accel_offset_) =
         spec_.limits.a_max * grad_.alpha.col(impact_piece_);
   }
-  for (int k = 0; k < spec_.extra_waypoints; ++k) {
-    Eigen::Map<Eigen::Vector3d>(gradient + free_offset_ + 3 * k) = grad_.q.col(k);
-    Eigen::Map<Eigen::Vector3d>(gradient + free_offset_ + 3 * (spec_.extra_waypoints + k)) =
-        grad_.q.col(impact_piece_ + 1 + k);
+  for (int f = 0; f < free_count_; ++f) {
+    const int col = free_column(f);
+    double* g = gradient + free_offset_ + kFreeWaypointSize * f;
+    Eigen::Map<Eigen::Vector3d>(g + 0) = grad_.q.col(col);
+    Eigen::Map<Eigen::Vector3d>(g + 3) = grad_.w.col(col);
+    Eigen::Map<Eigen::Vector3d>(g + 6) = spec_.limits.a_max * grad_.alpha.col(col);
   }
   for (int i = 0; i < dimension_; ++i) {
     if (!std::isfinite(gradient[i])) return false;

@@ -91,18 +91,22 @@ TEST(CapsuleDistance, MatchesBruteForceAndGradient) {
 }
 
 // Random points where the penalties are active: durations from 0.12 s to 5 s, the strike's
-// acceleration up to 2 a_max, waypoints scattered around the hip so that the workspace, floor
-// and collision terms all see violations.
+// acceleration up to 2 a_max, free waypoints scattered around the hip (so that the workspace,
+// floor and collision terms all see violations) with speeds up to 3 m/s and accelerations up to
+// 1.5 a_max.
 Eigen::VectorXd random_point(std::mt19937_64& rng, const SwingProblem& problem) {
   Eigen::VectorXd x(problem.dimension());
   const int pieces = problem.piece_count();
   for (int i = 0; i < pieces; ++i) x(i) = uniform(rng, -3.0, 2.0);
   const int accel = problem.spec().mode == SwingMode::kick ? 3 : 0;
   for (int i = pieces; i < pieces + accel; ++i) x(i) = uniform(rng, -2.0, 2.0);
-  for (int i = pieces + accel; i < x.size(); i += 3) {
+  // Per free waypoint: p (3), v (3), a / a_max (3).
+  for (int i = pieces + accel; i < x.size(); i += 9) {
     x(i) = uniform(rng, -0.6, 0.6);
     x(i + 1) = uniform(rng, -0.3, 0.4);
     x(i + 2) = uniform(rng, -0.9, -0.2);
+    for (int k = 3; k < 6; ++k) x(i + k) = uniform(rng, -1.7, 1.7);
+    for (int k = 6; k < 9; ++k) x(i + k) = uniform(rng, -0.9, 0.9);
   }
   return x;
 }
@@ -276,6 +280,39 @@ TEST(SwingProblem, ScreenedSampledPenaltiesEqualTheUnscreenedSum) {
     }
   }
   EXPECT_GT(compared, 100);  // the draws do exercise the penalties
+}
+
+// A finer problem started from a two-piece plan starts on that plan: its free waypoints carry
+// the plan's whole state, so each of its pieces is a stretch of one old quintic. Checked
+// against the old plan sampled densely, for the default kick (which backswings, so the
+// waypoints go to its turning points) and a walking swing (evenly split times).
+TEST(SwingProblem, RefinedStartReproducesTheCoarserPlan) {
+  for (SwingMode mode : {SwingMode::kick, SwingMode::walk}) {
+    SwingSpec coarse_spec = mode == SwingMode::kick
+                                ? default_kick_spec()
+                                : default_walk_spec(Eigen::Vector3d(0.25, 0.05, 0.0), 0.12);
+    SwingProblem coarse(coarse_spec);
+    Eigen::VectorXd xc = coarse.initial_point();
+    xc(0) += 0.3;  // an uneven split, away from the start's symmetry
+    if (mode == SwingMode::kick) xc.segment<3>(2) = Eigen::Vector3d(-0.2, 0.1, 0.4);
+    const Trajectory previous = coarse.trajectory(xc);
+    for (int extra : {1, 2}) {
+      SwingSpec spec = coarse_spec;
+      spec.extra_waypoints = extra;
+      SwingProblem fine(spec);
+      const Trajectory start = fine.trajectory(fine.initial_point_from(previous, coarse.impact_piece()));
+      ASSERT_EQ(start.piece_count(), 2 * (extra + 1));
+      EXPECT_NEAR(start.total_duration(), previous.total_duration(), 1e-12);
+      EXPECT_NEAR(start.piece_start(fine.impact_piece() + 1), previous.piece_start(1), 1e-12);
+      double worst = 0.0;
+      for (int i = 0; i <= 400; ++i) {
+        const double t = previous.total_duration() * i / 400.0;
+        const TrajectoryPoint a = previous.at(t), b = start.at(t);
+        worst = std::max({worst, (a.p - b.p).norm(), (a.v - b.v).norm() / 10.0, (a.a - b.a).norm() / 100.0});
+      }
+      EXPECT_LT(worst, 1e-9) << "mode " << static_cast<int>(mode) << ", extra " << extra;
+    }
+  }
 }
 
 TEST(SwingProblem, RefusesNonFinitePoints) {

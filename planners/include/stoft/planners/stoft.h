@@ -103,15 +103,15 @@ struct SwingSpec {
   // Continuation on the penalty weights: when a solve ends with a limit violated, the weights of
   // the violated terms grow by penalty_growth and the solve resumes from where it stopped, up to
   // penalty_rounds solves per waypoint count. An exact penalty holds a limit only once its weight
-  // exceeds the limit's multiplier, which varies with the kick; this finds it per problem. A
-  // round that cuts the worst speed, acceleration or duration excess by less than 10 % (or, with
-  // those met, leaves a broken length limit as it was) ends the waypoint count early: the
-  // family is too coarse for the kick, see max_extra_waypoints.
+  // exceeds the limit's multiplier, which varies with the kick; this finds it per problem. While
+  // max_extra_waypoints allows a finer family, a broken speed, acceleration or duration limit
+  // moves on to it at once, and so does a broken length limit that a round leaves as it was
+  // (less than 10 % smaller): see plan_swing.
   int penalty_rounds = 5;
   double penalty_growth = 10.0;
   // When the plan still breaks a limit, add one free waypoint per segment and solve again from
   // the coarser plan, up to this many in all. Fast lofted kicks near the edge of the workspace
-  // need the extra shape (the M = 2 family holds 89 % of kicks-200, one waypoint more 100 %).
+  // need the extra shape (the M = 2 family holds 87.5 % of kicks-200, one waypoint more 100 %).
   int max_extra_waypoints = 1;
 
   // False with a reason naming the field (e.g. "via_velocity: speed 6 exceeds v_max 5").

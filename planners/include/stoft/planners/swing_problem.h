@@ -2,10 +2,19 @@
 // The STOFT formulation as a solvers::SmoothProblem: eq. (obj_func) over the unconstrained time
 // variables tau (T = time_from_tau(tau)) and the free waypoints.
 //
-// Decision vector x = [tau_0 .. tau_{M-1}, a_B / a_max (3, kick only), q_free_0 (3), ...].
-// The swing has two segments A -> B -> C; each is split into extra_waypoints + 1 MINCO pieces
-// by free waypoints, so M = 2 (extra_waypoints + 1) and B is the interior waypoint after the
-// first segment.
+// Decision vector x = [tau_0 .. tau_{M-1}, a_B / a_max (3, kick only), then per free waypoint
+// its position (3), velocity (3) and acceleration / a_max (3)]. The swing has two segments
+// A -> B -> C; each is split into extra_waypoints + 1 MINCO pieces by free waypoints, so
+// M = 2 (extra_waypoints + 1) and B is the interior waypoint after the first segment.
+//
+// A free waypoint pins its whole state, which the solver chooses, rather than only its position
+// with the velocity and acceleration left to jerk optimality. Two reasons (measured on
+// datasets/kicks-200, bench/plan_tuning.cpp): every plan with fewer pieces is a point of the
+// finer family (split a quintic anywhere and its halves are quintics meeting in p, v, a), so
+// refining never loses a plan, and its optima are 0.2-0.6 % cheaper than the position-only
+// family's, a quarter cheaper where it replaces a two-piece plan; and in kick mode all the pins
+// then decouple the pieces, so each evaluation takes MINCO's closed form instead of the band
+// solve (2.5 instead of 3.5 us for four pieces).
 //
 // In kick mode B pins p_B and v_B (eqs. phi_con, phi_con_v). The spatial freedom those pins
 // leave at B is its acceleration: minimum-jerk optimality alone would fix it (jerk continuity),
@@ -50,8 +59,8 @@ class SwingProblem final : public solvers::SmoothProblem {
 
   int dimension() const override { return dimension_; }
   Eigen::VectorXd initial_point() const override;
-  // A starting point that reproduces the durations, strike and path of a plan of the same
-  // spec with fewer free waypoints (its B at the end of piece `impact_piece`).
+  // A starting point on the path of a plan of the same spec with fewer free waypoints (its B
+  // at the end of piece `impact_piece`); see the definition for where the waypoints go.
   Eigen::VectorXd initial_point_from(const Trajectory& previous, int impact_piece) const;
   // Value and gradient of cost_scale() * J (eq. obj_func); see the constructor for the scale.
   bool evaluate(const double* x, double* value, double* gradient) override;
@@ -84,6 +93,13 @@ class SwingProblem final : public solvers::SmoothProblem {
 
  private:
   void decode(const double* x);
+  // Free waypoint f (segment 0's, then segment 1's) is interior waypoint free_column(f) of
+  // MINCO; B is column impact_piece_.
+  int free_column(int f) const {
+    return f < spec_.extra_waypoints ? f : impact_piece_ + 1 + (f - spec_.extra_waypoints);
+  }
+  static constexpr int kFreeWaypointSize = 9;  // p, v, a / a_max
+  void set_free_waypoint(int f, const TrajectoryPoint& state, Eigen::VectorXd* x) const;
   // Which of a quadrature sample's position, velocity and acceleration the decision variables
   // move (constrained formulation).
   struct SampleFreedom {
