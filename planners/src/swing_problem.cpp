@@ -168,7 +168,7 @@ Eigen::VectorXd SwingProblem::initial_point() const {
 
 void SwingProblem::set_free_waypoint(int f, const TrajectoryPoint& state, Eigen::VectorXd* x) const {
   const int at = free_offset_ + kFreeWaypointSize * f;
-  x->segment<3>(at) = state.p;
+  x->segment<3>(at) = state.p / kWaypointLength;
   x->segment<3>(at + 3) = state.v;
   x->segment<3>(at + 6) = state.a / spec_.limits.a_max;
 }
@@ -239,7 +239,7 @@ void SwingProblem::decode(const double* x) {
   for (int f = 0; f < free_count_; ++f) {
     const int col = free_column(f);
     const double* state = x + free_offset_ + kFreeWaypointSize * f;
-    q_.col(col) = Eigen::Map<const Eigen::Vector3d>(state);
+    q_.col(col) = kWaypointLength * Eigen::Map<const Eigen::Vector3d>(state);
     w_.col(col) = Eigen::Map<const Eigen::Vector3d>(state + 3);
     alpha_.col(col) = spec_.limits.a_max * Eigen::Map<const Eigen::Vector3d>(state + 6);
   }
@@ -581,7 +581,7 @@ bool SwingProblem::chain_to_x(double* gradient) {
   for (int f = 0; f < free_count_; ++f) {
     const int col = free_column(f);
     double* g = gradient + free_offset_ + kFreeWaypointSize * f;
-    Eigen::Map<Eigen::Vector3d>(g + 0) = grad_.q.col(col);
+    Eigen::Map<Eigen::Vector3d>(g + 0) = kWaypointLength * grad_.q.col(col);
     Eigen::Map<Eigen::Vector3d>(g + 3) = grad_.w.col(col);
     Eigen::Map<Eigen::Vector3d>(g + 6) = spec_.limits.a_max * grad_.alpha.col(col);
   }

@@ -100,11 +100,12 @@ Eigen::VectorXd random_point(std::mt19937_64& rng, const SwingProblem& problem) 
   for (int i = 0; i < pieces; ++i) x(i) = uniform(rng, -3.0, 2.0);
   const int accel = problem.spec().mode == SwingMode::kick ? 3 : 0;
   for (int i = pieces; i < pieces + accel; ++i) x(i) = uniform(rng, -2.0, 2.0);
-  // Per free waypoint: p (3), v (3), a / a_max (3).
+  // Per free waypoint: p / 0.15 m (SwingProblem's length unit) (3), v (3), a / a_max (3).
+  const double unit = 0.15;
   for (int i = pieces + accel; i < x.size(); i += 9) {
-    x(i) = uniform(rng, -0.6, 0.6);
-    x(i + 1) = uniform(rng, -0.3, 0.4);
-    x(i + 2) = uniform(rng, -0.9, -0.2);
+    x(i) = uniform(rng, -0.6, 0.6) / unit;
+    x(i + 1) = uniform(rng, -0.3, 0.4) / unit;
+    x(i + 2) = uniform(rng, -0.9, -0.2) / unit;
     for (int k = 3; k < 6; ++k) x(i + k) = uniform(rng, -1.7, 1.7);
     for (int k = 6; k < 9; ++k) x(i + k) = uniform(rng, -0.9, 0.9);
   }

@@ -3,7 +3,7 @@
 // variables tau (T = time_from_tau(tau)) and the free waypoints.
 //
 // Decision vector x = [tau_0 .. tau_{M-1}, a_B / a_max (3, kick only), then per free waypoint
-// its position (3), velocity (3) and acceleration / a_max (3)]. The swing has two segments
+// its position / kWaypointLength (3), velocity (3) and acceleration / a_max (3)]. The swing has two segments
 // A -> B -> C; each is split into extra_waypoints + 1 MINCO pieces by free waypoints, so
 // M = 2 (extra_waypoints + 1) and B is the interior waypoint after the first segment.
 //
@@ -98,7 +98,14 @@ class SwingProblem final : public solvers::SmoothProblem {
   int free_column(int f) const {
     return f < spec_.extra_waypoints ? f : impact_piece_ + 1 + (f - spec_.extra_waypoints);
   }
-  static constexpr int kFreeWaypointSize = 9;  // p, v, a / a_max
+  static constexpr int kFreeWaypointSize = 9;  // p / kWaypointLength, v, a / a_max
+  // A free waypoint's position is measured in this unit (m), so that its position, velocity
+  // (m/s) and acceleration (a_max) variables bend the jerk energy alike on the short strike
+  // pieces: a quintic's energy has curvature 720/T^5 in an end position and 192/T^3 in an end
+  // velocity, equal for a length unit of 0.52 T, 0.1-0.2 m for the 0.2-0.35 s strikes.
+  // Measured (bench/plan_tuning.cpp, datasets/kicks-200): 59.4 instead of 65.6 evaluations per
+  // plan, the same within a few tenths from 0.12 to 0.25 m.
+  static constexpr double kWaypointLength = 0.15;
   void set_free_waypoint(int f, const TrajectoryPoint& state, Eigen::VectorXd* x) const;
   // Which of a quadrature sample's position, velocity and acceleration the decision variables
   // move (constrained formulation).
