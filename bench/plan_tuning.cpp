@@ -4,7 +4,7 @@
 // evaluations, and the objective's gap to datasets/kicks-200-reference.json.
 //   build/bin/stoft_plan_tuning [repeats] [key=value ...]     (run from the repository root)
 // keys: grad, rel, past, iters, mem (solver options); mu, rounds, growth, kappa, maxextra (spec
-// fields); wscale (multiplies every penalty weight). BACKEND=name picks the solver, VERBOSE=1
+// fields); wscale (multiplies every penalty weight), wlen (the length terms' weights). BACKEND=name picks the solver, VERBOSE=1
 // prints one line per problem, ONLY="id id ..." plans only those problems (the success rate
 // still counts all of them). `stoft bench plan` is the benchmark of record; this is for
 // exploring.
@@ -54,6 +54,11 @@ int main(int argc, char** argv) {
     if (kv.count("growth")) p.spec.penalty_growth = kv["growth"];
     if (kv.count("kappa")) p.spec.samples_per_piece = int(kv["kappa"]);
     if (kv.count("maxextra")) p.spec.max_extra_waypoints = int(kv["maxextra"]);
+    if (kv.count("wlen")) {  // multiplies the length terms' weights (clearance, workspace, floor)
+      auto& w = p.spec.weights;
+      const double s = kv["wlen"];
+      w.collision *= s; w.workspace *= s; w.floor *= s;
+    }
     if (kv.count("wscale")) {
       auto& w = p.spec.weights;
       const double s = kv["wscale"];

@@ -181,18 +181,19 @@ Eigen::VectorXd SwingProblem::initial_point_from(const Trajectory& previous, int
   const double t_impact = previous.piece_start(impact_piece + 1);
   const double t_end = previous.total_duration();
   if (accel_offset_ >= 0) x.segment<3>(accel_offset_) = previous.at(t_impact).a / spec_.limits.a_max;
-  // In kick mode a segment's first new waypoint goes where the previous path turns: the end of
-  // the backswing (the point farthest behind B along the kick direction) before impact, the end
-  // of the follow-through (farthest ahead) after it. The plans the coarse family cannot make are
-  // fast strikes, whose optimum spends most of each segment's time reaching those points slowly
-  // and the rest on a short, hard strike or stop between them and B (measured on
-  // datasets/kicks-200: splits near 0.85 s / 0.35 s). Evenly split times start the solver far
-  // along that valley (three times the evaluations). The other waypoints split the rest evenly.
+  // In kick mode the free waypoint next to B on either side goes where the previous path turns:
+  // the end of the backswing (the point farthest behind B along the kick direction) before
+  // impact, the end of the follow-through (farthest ahead) after it. The plans the coarse family
+  // cannot make are fast strikes, whose optimum spends most of each segment's time reaching
+  // those points slowly and the rest on a short, hard strike or stop between them and B
+  // (measured on datasets/kicks-200: splits near 0.85 s / 0.35 s). Evenly split times start
+  // the solver far along that valley (two to three times the evaluations). The other free
+  // waypoints split the rest of their segment evenly.
   const int E = spec_.extra_waypoints;
   // Times of segment 0's last free waypoint and of segment 1's first (evenly split by default).
   double first = t_impact * E / per_segment_;
   double second = t_impact + (t_end - t_impact) / per_segment_;
-  if (spec_.mode == SwingMode::kick) {
+  if (spec_.mode == SwingMode::kick && spec_.via_velocity.norm() > 0.0) {
     const Eigen::Vector3d u = spec_.via_velocity.normalized();
     constexpr int kScan = 64;
     double behind = std::numeric_limits<double>::infinity();
@@ -202,8 +203,14 @@ Eigen::VectorXd SwingProblem::initial_point_from(const Trajectory& previous, int
       const double ta = s * t_impact, tb = t_impact + s * (t_end - t_impact);
       const double a = (previous.at(ta).p - spec_.via).dot(u);
       const double b = (previous.at(tb).p - spec_.via).dot(u);
-      if (a < behind) behind = a, first = ta;
-      if (b > ahead) ahead = b, second = tb;
+      if (a < behind) {
+        behind = a;
+        first = ta;
+      }
+      if (b > ahead) {
+        ahead = b;
+        second = tb;
+      }
     }
     // Never a sliver of a piece.
     constexpr double kMinShare = 0.1;
