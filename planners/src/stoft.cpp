@@ -14,8 +14,11 @@ namespace stoft::planners {
 namespace {
 
 // Dense check resolution: the penalties see kappa samples per piece; the check looks between
-// them, so a limit that only holds at the samples is caught.
-constexpr int kCheckSamplesPerPiece = 200;
+// them, so a limit that only holds at the samples is caught. Between two check samples h apart
+// a quantity can pass the larger of them by at most its second derivative times h^2 / 8: for a
+// position at a_max on a piece of t_max that is 0.27 mm, well inside the 1 mm tolerances (the
+// rates' margins are smaller still). 200 samples cost a tenth of the median plan's time.
+constexpr int kCheckSamplesPerPiece = 100;
 
 std::string vec_str(const Eigen::Vector3d& v) {
   std::ostringstream s;
