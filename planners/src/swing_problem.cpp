@@ -435,8 +435,10 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
         }
       }
     }
-    // The rate and position screens for every sample at once, without branches; only the
-    // samples they flag (or every sample, when a capsule is near) are looked at one by one.
+    // The rate, position and capsule screens for every sample at once, without branches; only
+    // the samples they flag are looked at one by one. (The capsule screen used to run there, on
+    // every sample of a piece near the other leg: three quarters of the samples looked at then
+    // had nothing to add.)
     double* V2 = A + 3 * count;
     double* A2 = V2 + count;
     double* W2 = A2 + count;
@@ -457,9 +459,26 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
         W2[j] = w2;
         flagged[j] = (v2 > v_limit) | (a2 > a_limit) | (w2 > w_limit) | (P[2 * count + j] < z_limit);
       }
+      // The capsules the piece can reach: the per-sample test below (squared distance to the
+      // core segment against the reach with the margins), for every sample at once.
+      for (size_t k = 0; k < capsules_.size(); ++k) {
+        if ((near_capsules & (1u << k)) == 0) continue;
+        const BoundedCapsule& bc = capsules_[k];
+        const double ax = bc.capsule.a.x(), ay = bc.capsule.a.y(), az = bc.capsule.a.z();
+        const double ux = bc.axis.x(), uy = bc.axis.y(), uz = bc.axis.z();
+        const double base = bc.capsule.radius + spec_.foot_radius + piece.margin;
+        const double chord_per_v2 = piece.step2 * bc.inv_8_reach;
+        for (int j = 0; j < count; ++j) {
+          const double px = P[j] - ax, py = P[count + j] - ay, pz = P[2 * count + j] - az;
+          const double along = std::clamp((px * ux + py * uy + pz * uz) * bc.inv_length2, 0.0, 1.0);
+          const double ox = px - along * ux, oy = py - along * uy, oz = pz - along * uz;
+          const double reach = base + V2[j] * chord_per_v2;
+          flagged[j] = flagged[j] + static_cast<double>(ox * ox + oy * oy + oz * oz < reach * reach);
+        }
+      }
     }
     for (int j = 0; j <= kappa; ++j) {
-      if (flagged[j] == 0.0 && near_capsules == 0) continue;
+      if (flagged[j] == 0.0) continue;
       const double t = j * step;
       Sample x;
       x.p = Eigen::Vector3d(P[j], P[count + j], P[2 * count + j]);
