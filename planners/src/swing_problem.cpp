@@ -51,6 +51,25 @@ PeakBound peak_bound(const Eigen::Vector3d& x, const Eigen::Vector3d& y, double 
   return b;
 }
 
+// The smallest and largest of x[0..n), n >= 1, with four running extremes so that the loop is
+// not one long chain of dependent comparisons.
+void min_max(const double* x, int n, double* lo, double* hi) {
+  double l[4] = {x[0], x[0], x[0], x[0]}, h[4] = {x[0], x[0], x[0], x[0]};
+  int j = 0;
+  for (; j + 4 <= n; j += 4) {
+    for (int k = 0; k < 4; ++k) {
+      l[k] = std::min(l[k], x[j + k]);
+      h[k] = std::max(h[k], x[j + k]);
+    }
+  }
+  for (; j < n; ++j) {
+    l[0] = std::min(l[0], x[j]);
+    h[0] = std::max(h[0], x[j]);
+  }
+  *lo = std::min(std::min(l[0], l[1]), std::min(l[2], l[3]));
+  *hi = std::max(std::max(h[0], h[1]), std::max(h[2], h[3]));
+}
+
 // A duration guess for one segment: part of a rest-to-rest minimum-jerk move over the distance
 // (peak acceleration 5.77 d / T^2 at a_max) plus the speed change at a third of a_max. Fitted by
 // eye to the optimal durations of varied kicks at the default weights; it only has to start the
@@ -404,37 +423,6 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
         ad[j] = 2.0 * k2 + t * (6.0 * k3 + t * (12.0 * k4 + t * (20.0 * k5)));
       }
     }
-    // Capsules the piece's samples cannot reach (their bounding box, grown by the largest
-    // margin, misses the capsule's) are left out of the per-sample screen.
-    unsigned near_capsules = 0;
-    if (collision) {
-      Eigen::Vector3d lo, hi;
-      double v2_max = 0.0;
-      for (int d = 0; d < 3; ++d) {
-        const double* pd = P + d * count;
-        const double* vd = V + d * count;
-        double l = pd[0], h = pd[0];
-        for (int j = 1; j < count; ++j) {
-          l = std::min(l, pd[j]);
-          h = std::max(h, pd[j]);
-        }
-        lo(d) = l;
-        hi(d) = h;
-        double m = 0.0;
-        for (int j = 0; j < count; ++j) m = std::max(m, vd[j] * vd[j]);
-        v2_max += m;  // >= the largest |v|^2 of a sample
-      }
-      for (size_t k = 0; k < capsules_.size(); ++k) {
-        const BoundedCapsule& bc = capsules_[k];
-        const double reach = bc.capsule.radius + spec_.foot_radius + piece.margin +
-                             v2_max * piece.step2 * bc.inv_8_reach;
-        const Eigen::Vector3d box_lo = bc.capsule.a.cwiseMin(bc.capsule.b).array() - reach;
-        const Eigen::Vector3d box_hi = bc.capsule.a.cwiseMax(bc.capsule.b).array() + reach;
-        if ((lo.array() <= box_hi.array()).all() && (hi.array() >= box_lo.array()).all()) {
-          near_capsules |= 1u << k;
-        }
-      }
-    }
     // The rate, position and capsule screens for every sample at once, without branches; only
     // the samples they flag are looked at one by one. (The capsule screen used to run there, on
     // every sample of a piece near the other leg: three quarters of the samples looked at then
@@ -443,6 +431,7 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
     double* A2 = V2 + count;
     double* W2 = A2 + count;
     double* flagged = W2 + count;
+    unsigned near_capsules = 0;  // bit k: capsule k may be within reach of a sample
     {
       const double hx = spec_.hip_center.x(), hy = spec_.hip_center.y(), hz = spec_.hip_center.z();
       const double v_limit = velocity ? v_free2 : std::numeric_limits<double>::infinity();
@@ -458,6 +447,24 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
         A2[j] = a2;
         W2[j] = w2;
         flagged[j] = (v2 > v_limit) | (a2 > a_limit) | (w2 > w_limit) | (P[2 * count + j] < z_limit);
+      }
+      // Capsules the piece's samples cannot reach (their bounding box, grown by the largest
+      // margin, misses the capsule's) are left out of the capsule screen.
+      if (collision) {
+        Eigen::Vector3d lo, hi;
+        for (int d = 0; d < 3; ++d) min_max(P + d * count, count, &lo(d), &hi(d));
+        double v2_min = 0.0, v2_max = 0.0;  // the largest sample |v|^2 sets the largest chord
+        min_max(V2, count, &v2_min, &v2_max);
+        for (size_t k = 0; k < capsules_.size(); ++k) {
+          const BoundedCapsule& bc = capsules_[k];
+          const double reach = bc.capsule.radius + spec_.foot_radius + piece.margin +
+                               v2_max * piece.step2 * bc.inv_8_reach;
+          const Eigen::Vector3d box_lo = bc.capsule.a.cwiseMin(bc.capsule.b).array() - reach;
+          const Eigen::Vector3d box_hi = bc.capsule.a.cwiseMax(bc.capsule.b).array() + reach;
+          if ((lo.array() <= box_hi.array()).all() && (hi.array() >= box_lo.array()).all()) {
+            near_capsules |= 1u << k;
+          }
+        }
       }
       // The capsules the piece can reach: the per-sample test below (squared distance to the
       // core segment against the reach with the margins), for every sample at once.
