@@ -389,8 +389,9 @@ std::array<double, 6> limit_excess(const SwingSpec& s, const PlanCheck& c) {
 //    plan of the coarser one (see swing_problem.h), so this loses nothing, and the kicks that
 //    break a rate limit at the start weights are fast strikes in little room: of the 32 on
 //    datasets/kicks-200, 25 stay over the limit at two pieces (17 % over a_max, round after
-//    round), and the other 7 plan a quarter cheaper refined. Growing weights at two pieces first
-//    spent two to four rounds there (a third of those kicks' time) to find that out.
+//    round), and 5 of the other 7 plan a quarter cheaper refined than the best two-piece plan
+//    (their reference). Growing weights at two pieces first spent two to four rounds there, a
+//    third to a half of those kicks' time, to find that out.
 //  - Only a length limit broken (clearance, workspace, floor): grow the weights while a round
 //    meets the limit or cuts its excess below this share of the round before. A violation the
 //    weights cannot reach (the floor dipping between samples, where its penalty does not look)
