@@ -438,8 +438,12 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
   Trajectory previous;
   int previous_impact_piece = -1;
   for (int extra = spec.extra_waypoints; extra <= last_extra; ++extra) {
+    // The weights carry over from the coarser level: a limit whose weight had to grow there has
+    // a multiplier that large in the finer family too (same limit, nearby plan). Measured on
+    // datasets/kicks-200: the two slowest plans, whose clearance or floor weights grew at two
+    // pieces, took 274 and 267 instead of 326 and 309 evaluations; the rest are unchanged
+    // (they refine with the start weights).
     refined.extra_waypoints = extra;
-    refined.weights = spec.weights;
     // One problem per waypoint count: a round only changes the weights, which leave the cost
     // scale (set by the smooth part) alone.
     SwingProblem problem(refined, formulation);

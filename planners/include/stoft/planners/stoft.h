@@ -106,7 +106,7 @@ struct SwingSpec {
   // exceeds the limit's multiplier, which varies with the kick; this finds it per problem. While
   // max_extra_waypoints allows a finer family, a broken speed, acceleration or duration limit
   // moves on to it at once, and so does a broken length limit that a round leaves as it was
-  // (less than 10 % smaller): see plan_swing.
+  // (less than 10 % smaller), keeping the weights grown so far: see plan_swing.
   int penalty_rounds = 5;
   double penalty_growth = 10.0;
   // When the plan still breaks a limit, add one free waypoint per segment and solve again from
