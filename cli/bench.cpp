@@ -60,6 +60,8 @@ std::vector<BenchResult> run_plan_bench(const std::vector<NamedProblem>& problem
     int successes = 0;
     std::vector<BenchFailure> failures;
     bool ok = true;  // every repeat of the current problem so far gave plan.ok()
+    std::vector<double> problem_us;  // the current problem's repeats
+    std::vector<BenchResult::SlowProblem> per_problem;
   };
   const std::size_t backend_count = solvers.size();
   std::vector<Accumulator> acc(backend_count);
@@ -84,6 +86,12 @@ std::vector<BenchResult> run_plan_bench(const std::vector<NamedProblem>& problem
           {problems[t.problem].id, std::string(planners::to_string(plan.status)), plan.reason});
     }
     if (t.repeat + 1 == repeats && a.ok) ++a.successes;
+    if (t.repeat == 0) a.problem_us.clear();
+    a.problem_us.push_back(t.wall_us);
+    if (t.repeat + 1 == repeats) {
+      a.per_problem.push_back({problems[t.problem].id, percentile(a.problem_us, 50),
+                               plan.extra_waypoints, plan.summary.evaluations});
+    }
   };
   run_interleaved_plans(problems, solvers, repeats, on_plan, progress);
 
@@ -107,6 +115,10 @@ std::vector<BenchResult> run_plan_bench(const std::vector<NamedProblem>& problem
     r.two_piece_median_us = percentile(a.two_piece_us, 50);
     r.two_piece_p99_us = percentile(a.two_piece_us, 99);
     r.refined_median_us = percentile(a.refined_us, 50);
+    std::stable_sort(a.per_problem.begin(), a.per_problem.end(),
+                     [](const auto& x, const auto& y) { return x.median_us > y.median_us; });
+    a.per_problem.resize(std::min(a.per_problem.size(), BenchResult::kSlowestProblems));
+    r.slowest = std::move(a.per_problem);
     r.failures = std::move(a.failures);
     results.push_back(std::move(r));
   }
@@ -117,6 +129,13 @@ nlohmann::json bench_result_to_json(const BenchResult& r, const BenchResult* ref
   nlohmann::json failures = nlohmann::json::array();
   for (const auto& f : r.failures) {
     failures.push_back({{"id", f.id}, {"status", f.status}, {"reason", f.reason}});
+  }
+  nlohmann::json slowest = nlohmann::json::array();
+  for (const auto& p : r.slowest) {
+    slowest.push_back({{"id", p.id},
+                       {"median_us", p.median_us},
+                       {"extra_waypoints", p.extra_waypoints},
+                       {"evaluations", p.evaluations}});
   }
   nlohmann::json out{
       {"solver", r.solver},
@@ -134,6 +153,7 @@ nlohmann::json bench_result_to_json(const BenchResult& r, const BenchResult* ref
       {"two_piece_median_us", r.two_piece_median_us},
       {"two_piece_p99_us", r.two_piece_p99_us},
       {"refined_median_us", r.refined_median_us},
+      {"slowest", std::move(slowest)},
       {"failures", std::move(failures)},
   };
   if (reference != nullptr && reference->median_us > 0.0) {

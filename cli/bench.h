@@ -45,6 +45,16 @@ struct BenchResult {
   double two_piece_median_us = 0.0;
   double two_piece_p99_us = 0.0;
   double refined_median_us = 0.0;
+  // The problems with the longest median wall time over their repeats, slowest first (at most
+  // kSlowestProblems): where the tail percentiles come from.
+  struct SlowProblem {
+    std::string id;
+    double median_us = 0.0;
+    int extra_waypoints = 0;  // of the last repeat's plan
+    int evaluations = 0;      // of the last repeat's plan
+  };
+  static constexpr std::size_t kSlowestProblems = 5;
+  std::vector<SlowProblem> slowest;
   std::vector<BenchFailure> failures;  // one entry per failing problem (first failing repeat)
 };
 

@@ -1,6 +1,8 @@
 // `stoft bench plan` on a small problem set; `stoft bench mpc` on a small recorded QP set.
 
 #include <gtest/gtest.h>
+
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "bench.h"
@@ -75,6 +77,28 @@ TEST(BenchCommand, SplitsTheTwoPiecePlansFromTheRefinedOnes) {
   EXPECT_LE(j["two_piece_median_us"].get<double>(), j["two_piece_p99_us"].get<double>());
   // The whole set's extremes bound each class's.
   EXPECT_LE(j["refined_median_us"].get<double>(), j["max_us"].get<double>());
+}
+
+// The slowest list holds every problem of a small set, slowest first by its median over the
+// repeats, with the plan it made: the refined kick with its free waypoint, the toe kick with
+// none. (Which one is slower is a measurement, so the test checks the order, not the winner.)
+TEST(BenchCommand, NamesTheSlowestProblems) {
+  const RunResult r = run_stoft({"bench", "plan", "--repeats", "3", "--problems", refined_set()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  ASSERT_EQ(j["slowest"].size(), 2u);
+  EXPECT_GE(j["slowest"][0]["median_us"].get<double>(), j["slowest"][1]["median_us"].get<double>());
+  std::map<std::string, json> by_id;
+  for (const json& p : j["slowest"]) by_id[p["id"].get<std::string>()] = p;
+  ASSERT_EQ(by_id.count("13"), 1u);
+  ASSERT_EQ(by_id.count("toe"), 1u);
+  EXPECT_EQ(by_id["13"]["extra_waypoints"], 1);
+  EXPECT_EQ(by_id["toe"]["extra_waypoints"], 0);
+  for (const auto& [id, p] : by_id) {
+    EXPECT_GT(p["evaluations"].get<int>(), 0) << id;
+    EXPECT_GT(p["median_us"].get<double>(), 0.0) << id;
+    EXPECT_LE(p["median_us"].get<double>(), j["max_us"].get<double>()) << id;
+  }
 }
 
 TEST(BenchPercentile, NearestRank) {
