@@ -385,18 +385,26 @@ std::array<double, 6> limit_excess(const SwingSpec& s, const PlanCheck& c) {
 
 // When a level that can still be refined ends a round with a broken limit, which does the next
 // solve: the same waypoint count with grown weights, or one more free waypoint per segment?
-//  - A speed, acceleration or duration limit broken: refine. The finer family contains every
-//    plan of the coarser one (see swing_problem.h), so this loses nothing, and the kicks that
-//    break a rate limit at the start weights are fast strikes in little room: of the 32 on
-//    datasets/kicks-200, 25 stay over the limit at two pieces (17 % over a_max, round after
-//    round), and 5 of the other 7 plan a quarter cheaper refined than the best two-piece plan
-//    (their reference). Growing weights at two pieces first spent two to four rounds there, a
-//    third to a half of those kicks' time, to find that out.
+//  - A speed, acceleration or duration limit broken: refine, unless the first round left it
+//    within kOneRoundRateExcess tolerances, which one more round usually clears. The finer
+//    family contains every plan of the coarser one (see swing_problem.h), so refining loses
+//    nothing, and the kicks that break a rate limit by more are fast strikes in little room.
+//    On datasets/kicks-200 28 plans refine, 25 of them kicks that two pieces cannot plan within
+//    the limits (17 % over a_max round after round, or a floor dip). Growing weights at two
+//    pieces first spent two to four rounds on those, a third to a half of their time, to find
+//    that out.
 //  - Only a length limit broken (clearance, workspace, floor): grow the weights while a round
 //    meets the limit or cuts its excess below this share of the round before. A violation the
 //    weights cannot reach (the floor dipping between samples, where its penalty does not look)
 //    stays as it is, round after round.
 constexpr double kStalledExcessRatio = 0.9;
+
+// A weight round cut the rate excesses of the two-piece kicks of datasets/kicks-200 that it
+// could fix to 0.3-0.75 of the round before (most to under a half), so an excess of up to twice
+// the tolerance gets that one round before the finer family is tried: the 4 such kicks then
+// plan with two pieces in one round more, instead of a refined solve that costs twice the
+// evaluations (of which 3 would have planned a quarter cheaper).
+constexpr double kOneRoundRateExcess = 2.0;
 
 // A level with free waypoints solves to this multiple of Options::relative_cost_tolerance. Its
 // cost is nearly flat along a valley (sliding a split time while the waypoint slides along the
@@ -471,7 +479,12 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
               progress = true;
             }
           }
-          if (rates_broken || (round > 1 && !progress)) break;
+          // The worst rate excess in units of its tolerance (1 = just at the tolerance).
+          const double rate_excess =
+              std::max({excess[0] / tolerance.speed, excess[1] / tolerance.accel,
+                        excess[2] / tolerance.duration});
+          const bool one_more_round = round == 1 && rate_excess <= kOneRoundRateExcess;
+          if ((rates_broken && !one_more_round) || (round > 1 && !progress)) break;
         }
         last_excess = excess;
         last_broken = broken;

@@ -104,8 +104,9 @@ struct SwingSpec {
   // the violated terms grow by penalty_growth and the solve resumes from where it stopped, up to
   // penalty_rounds solves per waypoint count. An exact penalty holds a limit only once its weight
   // exceeds the limit's multiplier, which varies with the kick; this finds it per problem. While
-  // max_extra_waypoints allows a finer family, a broken speed, acceleration or duration limit
-  // moves on to it at once, and so does a broken length limit that a round leaves as it was
+  // max_extra_waypoints allows a finer family, a speed, acceleration or duration limit broken by
+  // more than twice its tolerance moves on to it at once (by less, after one more round), and
+  // so does a broken length limit that a round leaves as it was
   // (less than 10 % smaller), keeping the weights grown so far: see plan_swing.
   int penalty_rounds = 5;
   double penalty_growth = 10.0;
