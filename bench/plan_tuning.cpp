@@ -4,10 +4,10 @@
 // evaluations, and the objective's gap to datasets/kicks-200-reference.json.
 //   build/bin/stoft_plan_tuning [repeats] [key=value ...]     (run from the repository root)
 // keys: grad, rel, past, iters, mem (solver options); mu, rounds, growth, kappa, maxextra (spec
-// fields); wscale (multiplies every penalty weight), wlen (the length terms' weights). BACKEND=name picks the solver, VERBOSE=1
-// prints one line per problem, ONLY="id id ..." plans only those problems (the success rate
-// still counts all of them). `stoft bench plan` is the benchmark of record; this is for
-// exploring.
+// fields); wscale (multiplies every penalty weight), wlen (the length terms' weights).
+// BACKEND=name picks the solver, VERBOSE=1 prints one line per problem, ONLY="id id ..." plans
+// only those problems (the success rate still counts all of them). `stoft bench plan` is the
+// benchmark of record; this is for exploring.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

@@ -196,7 +196,7 @@ Eigen::VectorXd SwingProblem::initial_point_from(const Trajectory& previous, int
   // The free waypoints take the previous plan's states at their times, so the finer problem
   // starts where the coarser one ended (exactly, from a plan with one piece per segment: each
   // new piece is then a stretch of one old quintic).
-  Eigen::VectorXd x = initial_point();
+  Eigen::VectorXd x(dimension_);  // every entry is set below
   const double t_impact = previous.piece_start(impact_piece + 1);
   const double t_end = previous.total_duration();
   if (accel_offset_ >= 0) x.segment<3>(accel_offset_) = previous.at(t_impact).a / spec_.limits.a_max;

@@ -3,9 +3,10 @@
 // variables tau (T = time_from_tau(tau)) and the free waypoints.
 //
 // Decision vector x = [tau_0 .. tau_{M-1}, a_B / a_max (3, kick only), then per free waypoint
-// its position / kWaypointLength (3), velocity (3) and acceleration / a_max (3)]. The swing has two segments
-// A -> B -> C; each is split into extra_waypoints + 1 MINCO pieces by free waypoints, so
-// M = 2 (extra_waypoints + 1) and B is the interior waypoint after the first segment.
+// its position / kWaypointLength (3), velocity (3) and acceleration / a_max (3)]. The swing
+// has two segments A -> B -> C; each is split into extra_waypoints + 1 MINCO pieces by free
+// waypoints, so M = 2 (extra_waypoints + 1) and B is the interior waypoint after the first
+// segment.
 //
 // A free waypoint pins its whole state, which the solver chooses, rather than only its position
 // with the velocity and acceleration left to jerk optimality. Two reasons (measured on
