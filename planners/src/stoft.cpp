@@ -411,8 +411,12 @@ constexpr double kOneRoundRateExcess = 2.0;
 // path: two near-zero eigenvalues of the Hessian at such an optimum), where L-BFGS's last
 // iterations crawl for decreases that do not change the plan. Measured on datasets/kicks-200
 // (bench/plan_tuning.cpp): 100x (1e-5 at the default) cut the refined kicks' evaluations from
-// 408 to 296 on average, and 194 of 197 plans stay within 1 % of the reference as before.
-constexpr double kRefinedToleranceFactor = 100.0;
+// 408 to 296 on average, and 194 of 197 plans stayed within 1 % of the reference as before.
+// Re-measured with the floor window and the carried curvature: 300x (3e-5) cuts them from 111
+// to 103 with every refined plan still within 0.07 % of the reference; 1e-4 leaves one 1.5 %
+// dearer, so this stays a factor of three below that.
+constexpr double kRefinedToleranceFactor = 300.0;
+constexpr double kRefinedToleranceCap = 3e-5;
 
 }  // namespace
 
@@ -460,11 +464,14 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
                             : problem.initial_point_from(previous, previous_impact_piece);
     solvers::Options level_options = options;
     if (extra > 0) {
-      // Never looser than 1e-5 unless the caller's own tolerance is.
+      // Never looser than the cap unless the caller's own tolerance is.
       const double tol = options.relative_cost_tolerance;
       level_options.relative_cost_tolerance =
-          std::min(tol * kRefinedToleranceFactor, std::max(tol, 1e-5));
+          std::min(tol * kRefinedToleranceFactor, std::max(tol, kRefinedToleranceCap));
     }
+    // A round's solve starts from the curvature the round before learned on the same variables
+    // (see solvers/curvature_memory.h): only the weights of the broken limits changed.
+    solvers::CurvatureMemory memory;
     std::array<double, 6> last_excess{};
     std::array<bool, 6> last_broken{};
     for (int round = 0; round < rounds; ++round) {
@@ -491,7 +498,7 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
         grow_weights(refined.weights, violated, spec.penalty_growth);
         problem.set_weights(refined.weights);
       }
-      plan.summary = solvers::minimize(problem, level_options, x);
+      plan.summary = solvers::minimize(problem, level_options, x, &memory);
       ++plan.penalty_rounds;
       iterations += plan.summary.iterations;
       evaluations += plan.summary.evaluations;

@@ -13,6 +13,7 @@ constexpr double kLengthScale = 0.01;
 
 size_t idx(CostTerm t) { return static_cast<size_t>(t); }
 
+
 // The time bound's violation is measured in tenths of t_max, so that the smoothing width
 // mu = 0.03 is 0.3 % of t_max: with it in whole t_max the plans that end on the bound sat up
 // to 1 % past it, and the continuation spent rounds (of up to 200 iterations) pushing them
@@ -50,6 +51,31 @@ PeakBound peak_bound(const Eigen::Vector3d& x, const Eigen::Vector3d& y, double 
   b.dstep2 = ny / 8.0;
   return b;
 }
+
+}  // namespace
+
+FloorDip floor_dip(double z, double vz, double az, double lo, double hi, double dlo_dh,
+                   double dhi_dh) {
+  // q(t) = vz t + az t^2 / 2 is smallest at an end of [lo, hi] or, when convex, at its vertex.
+  const double q_lo = (vz + 0.5 * az * lo) * lo;
+  const double q_hi = (vz + 0.5 * az * hi) * hi;
+  FloorDip dip;
+  if (q_lo <= q_hi) {
+    dip.t = lo;
+    dip.dz_dh = (vz + az * lo) * dlo_dh;
+  } else {
+    dip.t = hi;
+    dip.dz_dh = (vz + az * hi) * dhi_dh;
+  }
+  if (az > 0.0 && -vz > az * lo && -vz < az * hi) {
+    dip.t = -vz / az;
+    dip.dz_dh = 0.0;  // the vertex does not move with the window
+  }
+  dip.z = z + (vz + 0.5 * az * dip.t) * dip.t;
+  return dip;
+}
+
+namespace {
 
 // The smallest and largest of x[0..n), n >= 1, with four running extremes so that the loop is
 // not one long chain of dependent comparisons.
@@ -343,21 +369,27 @@ bool SwingProblem::sample_penalties(const Sample& x, const PieceSampling& piece,
   if (screen.workspace) {
     const Eigen::Vector3d r = x.p - spec_.hip_center;
     const double n = r.norm();
-    const double bound = spec_.workspace_radius - piece.margin;
+    const double bound = spec_.workspace_radius - piece.margin - SwingProblem::kWorkspaceAim;
     if (n > bound) {
       add(CostTerm::workspace, w.workspace * penalty_.value((n - bound) / kLengthScale, &d));
       g->dp += (w.workspace * d / (kLengthScale * n)) * r;
       g->dT_margin += w.workspace * d / kLengthScale * piece.dmargin_dT;
     }
   }
-  // The floor gets no margin: the start and the foothold sit on it, so the samples next to
-  // them could never clear one, and paying for it biased every plan towards short durations
-  // (measured: 31 % above the constrained optimum on a slow kick). The dense check of the
-  // returned plan still holds the floor to FeasibilityTolerance::floor.
+  // The floor holds the lowest point of the sample's window (see floor_dip) above it, not a
+  // margin: the start and the foothold sit on the floor, so the samples next to them could
+  // never clear one, and paying for it biased every plan towards short durations (measured: 31 %
+  // above the constrained optimum on a slow kick). By the envelope theorem the dip's partials
+  // are those of z + vz t + az t^2 / 2 at the lowest time t, plus the window's own growth with h.
   if (screen.floor) {
-    const double g_f = (spec_.floor_height - x.p.z()) / kLengthScale;
+    const FloorDip& dip = screen.floor_dip;
+    const double g_f = (spec_.floor_height - dip.z) / kLengthScale;
     add(CostTerm::floor, w.floor * penalty_.value(g_f, &d));
-    g->dp.z() -= w.floor * d / kLengthScale;
+    const double slope = w.floor * d / kLengthScale;
+    g->dp.z() -= slope;
+    g->dv.z() -= slope * dip.t;
+    g->da.z() -= slope * 0.5 * dip.t * dip.t;
+    g->dT_margin -= slope * dip.dz_dh * piece.step / piece.T;
   }
   return active;
 }
@@ -378,10 +410,12 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
     PieceSampling piece;
     piece.T = T_(i);
     const double step = piece.T / kappa;
+    piece.step = step;
     piece.step2 = step * step;
     // Between two samples h apart a path with |a| <= a_max strays at most a_max h^2 / 8 from
     // their chord. The workspace ball therefore holds everywhere when it holds at the samples
-    // with that margin (the floor does without: see sample_penalties).
+    // with that margin (the floor sees between the samples through its windows instead: see
+    // sample_penalties).
     piece.margin = lim.a_max * piece.step2 / 8.0;
     piece.dmargin_dT = lim.a_max * step / (4.0 * kappa);
     // Coefficients of p and of its derivatives up to snap, for Horner evaluation.
@@ -400,7 +434,7 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
     const double a_free = lim.a_max - sag * (24.0 * n4 + 120.0 * n5 * T);
     const double v_free2 = v_free > 0.0 ? v_free * v_free : -1.0;
     const double a_free2 = a_free > 0.0 ? a_free * a_free : -1.0;
-    const double work_bound = spec_.workspace_radius - piece.margin;
+    const double work_bound = spec_.workspace_radius - piece.margin - SwingProblem::kWorkspaceAim;
     const double work_bound2 = work_bound > 0.0 ? work_bound * work_bound : -1.0;
 
     Eigen::Matrix<double, 6, 3> gci = Eigen::Matrix<double, 6, 3>::Zero();
@@ -438,6 +472,7 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
       const double a_limit = acceleration ? a_free2 : std::numeric_limits<double>::infinity();
       const double w_limit = workspace ? work_bound2 : std::numeric_limits<double>::infinity();
       const double z_limit = floor ? spec_.floor_height : -std::numeric_limits<double>::infinity();
+      const double half_step = 0.5 * step;
       for (int j = 0; j < count; ++j) {
         const double v2 = V[j] * V[j] + V[count + j] * V[count + j] + V[2 * count + j] * V[2 * count + j];
         const double a2 = A[j] * A[j] + A[count + j] * A[count + j] + A[2 * count + j] * A[2 * count + j];
@@ -446,7 +481,10 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
         V2[j] = v2;
         A2[j] = a2;
         W2[j] = w2;
-        flagged[j] = (v2 > v_limit) | (a2 > a_limit) | (w2 > w_limit) | (P[2 * count + j] < z_limit);
+        // A lower bound on the sample's floor dip (see floor_dip) over its whole window.
+        const double z_low = P[2 * count + j] - std::abs(V[2 * count + j]) * half_step +
+                             std::min(0.0, A[2 * count + j]) * sag;
+        flagged[j] = (v2 > v_limit) | (a2 > a_limit) | (w2 > w_limit) | (z_low < z_limit);
       }
       // Capsules the piece's samples cannot reach (their bounding box, grown by the largest
       // margin, misses the capsule's) are left out of the capsule screen.
@@ -494,7 +532,15 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
       const double v2 = V2[j];
       screen.velocity = velocity && v2 > v_free2;
       screen.acceleration = acceleration && A2[j] > a_free2;
-      screen.floor = floor && x.p.z() < spec_.floor_height;
+      screen.floor = false;
+      if (floor) {
+        // The sample's window: its share of the piece, half a step to either side inside it.
+        const double half = 0.5 * step;
+        screen.floor_dip = floor_dip(x.p.z(), x.v.z(), x.a.z(), j == 0 ? 0.0 : -half,
+                                     j == kappa ? 0.0 : half, j == 0 ? 0.0 : -0.5,
+                                     j == kappa ? 0.0 : 0.5);
+        screen.floor = screen.floor_dip.z < spec_.floor_height;
+      }
       screen.workspace = workspace && W2[j] > work_bound2;
       screen.capsule_count = 0;
       if (near_capsules != 0) {
@@ -640,12 +686,13 @@ SwingProblem::SampleFreedom SwingProblem::sample_freedom(int piece, int j) const
 
 int SwingProblem::constraint_count() const {
   if (formulation_ != Formulation::constrained) return 0;
-  const int position_rows = 2 + static_cast<int>(spec_.other_leg.size());
+  const int position_rows = 1 + static_cast<int>(spec_.other_leg.size());  // capsules, workspace
   int count = 2;
   for (int i = 0; i < pieces_; ++i) {
     for (int j = 0; j <= spec_.samples_per_piece; ++j) {
       const SampleFreedom f = sample_freedom(i, j);
-      count += (f.velocity ? 1 : 0) + (f.acceleration ? 1 : 0) + (f.position ? position_rows : 0);
+      count += (f.velocity ? 1 : 0) + (f.acceleration ? 1 : 0) + (f.position ? position_rows : 0) +
+               (f.any() ? 1 : 0);  // the floor
     }
   }
   return count;
@@ -726,6 +773,29 @@ bool SwingProblem::evaluate_constraints(const double* x, double* c, double* jaco
           !sample(a.squaredNorm() * inv_a2 - 1.0, zero, zero, 2.0 * inv_a2 * a)) {
         return false;
       }
+      {
+        // The floor under the sample's window (floor_dip): half a step either side, reaching
+        // into the next piece at a junction (p, v and a are continuous there; the duplicate
+        // sample that starts the next piece is left out). Wherever the lowest point lies at an
+        // end of the window, that end's piece's step moves it.
+        const bool junction = j == kappa && i + 1 < pieces_;
+        const double next_step = junction ? T_(i + 1) / kappa : 0.0;
+        const double lo = j == 0 ? 0.0 : -0.5 * step;
+        const double hi = j < kappa ? 0.5 * step : 0.5 * next_step;
+        const FloorDip dip = floor_dip(p.z(), v.z(), a.z(), lo, hi, j == 0 ? 0.0 : -0.5,
+                                       j < kappa || junction ? 0.5 : 0.0);
+        const double floor_value = (spec_.floor_height - dip.z) / kLengthScale;
+        const Eigen::Vector3d unit_z = Eigen::Vector3d::UnitZ() / kLengthScale;
+        const Eigen::Matrix<double, 6, 3> dC =
+            -(basis.p.transpose() + dip.t * basis.v.transpose() +
+              (0.5 * dip.t * dip.t) * basis.a.transpose()) *
+            unit_z.transpose();
+        dT.setZero();
+        dT(i) = -s * (v.z() + dip.t * a.z() + 0.5 * dip.t * dip.t * jerk.z()) / kLengthScale;
+        const int moved = junction && dip.t > 0.0 ? i + 1 : i;  // whose step moves the end
+        dT(moved) -= dip.dz_dh / (kappa * kLengthScale);
+        if (!emit(std::isfinite(floor_value) ? floor_value : -1.0, i, &dC, &dT)) return false;
+      }
       if (!freedom.position) continue;
       const double v2 = v.squaredNorm();
       for (const BoundedCapsule& bc : capsules_) {
@@ -742,13 +812,6 @@ bool SwingProblem::evaluate_constraints(const double* x, double* c, double* jaco
       const double rn = std::max(r.norm(), 1e-12);
       if (!sample((rn + margin - spec_.workspace_radius) / kLengthScale, r / (rn * kLengthScale),
                   zero, zero, dmargin_dT / kLengthScale)) {
-        return false;
-      }
-      // No margin on the floor: the start and the foothold sit on it, pinned, so the samples
-      // next to them could never clear a margin (the penalty form only pays a little there).
-      const double floor_value = (spec_.floor_height - p.z()) / kLengthScale;
-      if (!sample(std::isfinite(floor_value) ? floor_value : -1.0,
-                  Eigen::Vector3d(0.0, 0.0, -1.0 / kLengthScale), zero, zero)) {
         return false;
       }
     }

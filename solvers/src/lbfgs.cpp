@@ -59,9 +59,10 @@ struct SearchResult {
 
 class LbfgsSolve {
  public:
-  LbfgsSolve(SmoothProblem& problem, const Options& options)
+  LbfgsSolve(SmoothProblem& problem, const Options& options, CurvatureMemory* memory)
       : problem_(problem),
         options_(options),
+        carried_(memory),
         n_(problem.dimension()),
         memory_(options.memory),
         storage_(std::make_unique_for_overwrite<double[]>(
@@ -101,6 +102,7 @@ class LbfgsSolve {
     }
     // x_ holds the last accepted point whatever happened: line-search trials never touch it.
     if (started_) x = vec(x_);
+    if (started_ && carried_ != nullptr) save_memory();
     summary.evaluations = evaluations_;
     summary.wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
   }
@@ -137,8 +139,15 @@ class LbfgsSolve {
       return;
     }
 
+    // Steepest descent with a step of at most 1 / ||g||_inf, unless carried curvature gives a
+    // quasi-Newton direction, whose natural step is 1.
     vec(d_).noalias() = -vec(g_);
     double step = std::min(1.0, 1.0 / g_norm);
+    if (carried_ != nullptr) load_memory(g_norm);
+    if (pairs_ > 0) {
+      two_loop_direction();
+      step = 1.0;
+    }
     int iteration = 0;
 
     for (;;) {
@@ -280,6 +289,40 @@ class LbfgsSolve {
     pairs_ = std::min(pairs_ + 1, memory_);
   }
 
+  // The newest pairs of the carried memory that fit, oldest first, each through the cautious
+  // test at the starting gradient: a pair the new cost no longer curves along is dropped.
+  void load_memory(double g_norm) {
+    const CurvatureMemory& m = *carried_;
+    if (m.dimension() != n_ || m.pairs() == 0 || m.y.rows() != n_ || m.y.cols() != m.pairs()) return;
+    Matrix s = ring(s_);
+    Matrix y = ring(y_);
+    for (int k = std::max(0, m.pairs() - memory_); k < m.pairs(); ++k) {
+      const double sy = m.s.col(k).dot(m.y.col(k));
+      const double ss = m.s.col(k).squaredNorm();
+      if (!(sy > kCautiousFactor * g_norm * ss)) continue;
+      head_ = (head_ + 1) % memory_;
+      s.col(head_) = m.s.col(k);
+      y.col(head_) = m.y.col(k);
+      rho_[head_] = 1.0 / sy;
+      gamma_ = sy / m.y.col(k).squaredNorm();
+      pairs_ = std::min(pairs_ + 1, memory_);
+    }
+  }
+
+  // The solve's pairs, oldest first (allocates: once per solve, outside the iterations).
+  void save_memory() {
+    CurvatureMemory& m = *carried_;
+    m.s.resize(n_, pairs_);
+    m.y.resize(n_, pairs_);
+    const Matrix s = ring(s_);
+    const Matrix y = ring(y_);
+    for (int k = 0; k < pairs_; ++k) {
+      const int slot = ((head_ - pairs_ + 1 + k) % memory_ + memory_) % memory_;
+      m.s.col(k) = s.col(slot);
+      m.y.col(k) = y.col(slot);
+    }
+  }
+
   void two_loop_direction() {
     const Matrix s = ring(s_);
     const Matrix y = ring(y_);
@@ -362,6 +405,7 @@ class LbfgsSolve {
 
   SmoothProblem& problem_;
   const Options& options_;
+  CurvatureMemory* carried_ = nullptr;  // read at the start, written at the end; may be null
   const int n_;
   const int memory_;
   std::unique_ptr<double[]> storage_;
@@ -401,8 +445,13 @@ class LbfgsBackend final : public Backend {
            "memory update; unconstrained (ignores bounds and constraints)";
   }
   Summary solve(SmoothProblem& problem, const Options& options, Eigen::VectorXd& x) const override {
+    return solve_with_memory(problem, options, x, nullptr);
+  }
+  bool uses_curvature_memory() const override { return true; }
+  Summary solve_with_memory(SmoothProblem& problem, const Options& options, Eigen::VectorXd& x,
+                            CurvatureMemory* memory) const override {
     Summary summary;
-    LbfgsSolve(problem, options).run(x, summary);
+    LbfgsSolve(problem, options, memory).run(x, summary);
     return summary;
   }
 };

@@ -44,6 +44,11 @@ Summary refused(std::string backend, std::string message) {
 }  // namespace
 
 Summary minimize(SmoothProblem& problem, const Options& options, Eigen::VectorXd& x) {
+  return minimize(problem, options, x, nullptr);
+}
+
+Summary minimize(SmoothProblem& problem, const Options& options, Eigen::VectorXd& x,
+                 CurvatureMemory* memory) {
   // Everything below may allocate only for the error message: the happy path goes straight to
   // the backend, which owns its own preallocation.
   try {
@@ -81,7 +86,8 @@ Summary minimize(SmoothProblem& problem, const Options& options, Eigen::VectorXd
       }
     }
 
-    Summary summary = backend->solve(problem, options, x);
+    Summary summary = memory != nullptr ? backend->solve_with_memory(problem, options, x, memory)
+                                        : backend->solve(problem, options, x);
     const int m = problem.constraint_count();
     if (m > 0 && !backend->handles_constraints()) {
       std::snprintf(buffer, sizeof(buffer),

@@ -245,12 +245,57 @@ std::array<double, kCostTermCount> brute_force_sampled_terms(SwingProblem& probl
         add(CostTerm::collision, w.collision,
             (spec.foot_radius + margin + chord - capsule_distance(cap, s.p, nullptr)) / length, dt);
       }
-      const double bound = spec.workspace_radius - margin;
+      const double bound = spec.workspace_radius - margin - SwingProblem::kWorkspaceAim;
       add(CostTerm::workspace, w.workspace, ((s.p - spec.hip_center).norm() - bound) / length, dt);
-      add(CostTerm::floor, w.floor, (spec.floor_height - s.p.z()) / length, dt);
+      // The floor sees the lowest point of z + vz t + az t^2/2 over the sample's window (half
+      // a step either side, within the piece): the lower end, the upper end, or the vertex.
+      const double lo = j == 0 ? 0.0 : -0.5 * h, hi = j == kappa ? 0.0 : 0.5 * h;
+      auto z_at = [&](double u) { return s.p.z() + s.v.z() * u + 0.5 * s.a.z() * u * u; };
+      double z_low = std::min(z_at(lo), z_at(hi));
+      if (s.a.z() > 0.0) {
+        const double vertex = -s.v.z() / s.a.z();
+        if (vertex > lo && vertex < hi) z_low = std::min(z_low, z_at(vertex));
+      }
+      add(CostTerm::floor, w.floor, (spec.floor_height - z_low) / length, dt);
     }
   }
   return terms;
+}
+
+// floor_dip against the quadratic sampled densely over its window, and its partials against
+// central differences (away from the ends' tie, where the lowest point jumps).
+TEST(SwingProblem, FloorDipIsTheWindowMinimum) {
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int vertices = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const double z = 0.1 * u(rng), vz = 0.5 * u(rng), az = 20.0 * u(rng), h = 0.02 + 0.03 * (u(rng) + 1.0);
+    const int side = trial % 3;  // both sides, lower end pinned at 0, upper end pinned at 0
+    const double dlo = side == 1 ? 0.0 : -0.5, dhi = side == 2 ? 0.0 : 0.5;
+    auto dip_at = [&](double zz, double v, double a, double step) {
+      return floor_dip(zz, v, a, dlo * step, dhi * step, dlo, dhi);
+    };
+    const FloorDip dip = dip_at(z, vz, az, h);
+    double lowest = std::numeric_limits<double>::infinity();
+    constexpr int kDense = 20000;
+    for (int k = 0; k <= kDense; ++k) {
+      const double t = dlo * h + (dhi - dlo) * h * k / kDense;
+      lowest = std::min(lowest, z + vz * t + 0.5 * az * t * t);
+    }
+    EXPECT_NEAR(dip.z, lowest, 1e-9) << "trial " << trial;
+    EXPECT_GE(dip.t, dlo * h - 1e-15);
+    EXPECT_LE(dip.t, dhi * h + 1e-15);
+    EXPECT_NEAR(dip.z, z + vz * dip.t + 0.5 * az * dip.t * dip.t, 1e-15);
+    const double e = 1e-7;
+    const double lo_end = (vz + 0.5 * az * dlo * h) * dlo * h, hi_end = (vz + 0.5 * az * dhi * h) * dhi * h;
+    if (std::abs(lo_end - hi_end) < 1e-4) continue;  // the lowest point may jump between the ends
+    if (dip.t > dlo * h && dip.t < dhi * h) ++vertices;
+    EXPECT_NEAR((dip_at(z, vz + e, az, h).z - dip_at(z, vz - e, az, h).z) / (2 * e), dip.t, 1e-6);
+    EXPECT_NEAR((dip_at(z, vz, az + e, h).z - dip_at(z, vz, az - e, h).z) / (2 * e),
+                0.5 * dip.t * dip.t, 1e-6);
+    EXPECT_NEAR((dip_at(z, vz, az, h + e).z - dip_at(z, vz, az, h - e).z) / (2 * e), dip.dz_dh, 1e-6);
+  }
+  EXPECT_GT(vertices, 20);  // the draws reach the vertex case, not only the ends
 }
 
 TEST(SwingProblem, ScreenedSampledPenaltiesEqualTheUnscreenedSum) {
@@ -342,11 +387,13 @@ TEST(ConstrainedFormulation, JacobianMatchesFiniteDifferences) {
         SwingProblem problem(spec, Formulation::constrained);
         const int n = problem.dimension();
         const int m = problem.constraint_count();
-        // Unique samples: kappa per piece plus the start, less A and C; B drops its position rows
-        // (and its speed row in kick mode).
+        // Unique samples: kappa per piece plus the start, less A and C; B drops its capsule and
+        // workspace rows (its floor row stays: the window's lowest point moves with a_B), and its
+        // speed row in kick mode.
         const int unique = problem.piece_count() * spec.samples_per_piece - 1;
-        const int position_rows = 2 + static_cast<int>(spec.other_leg.size());
-        ASSERT_EQ(m, 2 + unique * (2 + position_rows) - position_rows - (mode == SwingMode::kick ? 1 : 0));
+        const int position_rows = 2 + static_cast<int>(spec.other_leg.size());  // with the floor
+        ASSERT_EQ(m, 2 + unique * (2 + position_rows) - (position_rows - 1) -
+                         (mode == SwingMode::kick ? 1 : 0));
         const Eigen::VectorXd x = random_point(rng, problem);
         Eigen::VectorXd c(m);
         Eigen::MatrixXd jac(n, m);  // column-major n x m holds the row-major m x n Jacobian

@@ -390,6 +390,101 @@ TEST(Lbfgs, FirstIterationStepIsAtMostUnitInInfinityNorm) {
   EXPECT_LE((x - problem.initial_point()).lpNorm<Eigen::Infinity>(), 1.0 + 1e-12);
 }
 
+// 0.5 sum_i lambda_i (x_i - 1)^2 with lambda_i spread over three decades: L-BFGS needs many
+// iterations, so carried curvature has something to save. The Hessian is diag(lambda).
+class SpreadQuadratic final : public SmoothProblem {
+ public:
+  explicit SpreadQuadratic(int n) : lambda_(n) {
+    for (int i = 0; i < n; ++i) lambda_(i) = std::pow(1e3, static_cast<double>(i) / (n - 1));
+  }
+  int dimension() const override { return static_cast<int>(lambda_.size()); }
+  Eigen::VectorXd initial_point() const override { return Eigen::VectorXd::Zero(lambda_.size()); }
+  bool evaluate(const double* x, double* value, double* gradient) override {
+    const Eigen::Map<const Eigen::VectorXd> v(x, lambda_.size());
+    const Eigen::VectorXd r = v.array() - 1.0;
+    *value = 0.5 * r.dot(lambda_.cwiseProduct(r));
+    if (gradient != nullptr) Eigen::Map<Eigen::VectorXd>(gradient, lambda_.size()) = lambda_.cwiseProduct(r);
+    return true;
+  }
+  const Eigen::VectorXd& lambda() const { return lambda_; }
+
+ private:
+  Eigen::VectorXd lambda_;
+};
+
+TEST(Lbfgs, CurvatureMemoryHoldsTheSolvesSecantPairs) {
+  // On a quadratic every secant pair satisfies y = H s exactly (up to rounding).
+  SpreadQuadratic problem(12);
+  Eigen::VectorXd x = problem.initial_point();
+  Options o;
+  o.max_iterations = 6;
+  CurvatureMemory memory;
+  const Summary summary = minimize(problem, o, x, &memory);
+  ASSERT_EQ(summary.iterations, 6);
+  EXPECT_EQ(memory.dimension(), 12);
+  EXPECT_EQ(memory.pairs(), 6);  // every pair of a convex quadratic passes the cautious test
+  for (int k = 0; k < memory.pairs(); ++k) {
+    const Eigen::VectorXd hs = problem.lambda().cwiseProduct(memory.s.col(k));
+    EXPECT_LE((memory.y.col(k) - hs).norm(), 1e-9 * hs.norm()) << "pair " << k;
+  }
+  // Oldest first: the first step, from the origin, is the largest move.
+  EXPECT_GT(memory.s.col(0).norm(), memory.s.col(memory.pairs() - 1).norm());
+}
+
+TEST(Lbfgs, ASolveResumedWithItsMemoryRetracesTheUninterruptedSolve) {
+  // Stopped after k iterations and resumed from there with the carried pairs, L-BFGS takes the
+  // steps it would have taken without the stop: the same total iterations to the same point.
+  // (Whether that beats a restart without memory depends on the problem; on this one a
+  // restart is faster. plan_swing measures its own case: see stoft.cpp.)
+  SpreadQuadratic problem(12);
+  Options o;
+  o.gradient_tolerance = 1e-10;
+  o.relative_cost_tolerance = 0.0;  // the gradient test ends every solve here
+  Eigen::VectorXd straight = problem.initial_point();
+  const Summary uninterrupted = minimize(problem, o, straight);
+  ASSERT_EQ(uninterrupted.termination, Termination::converged);
+  for (int k : {1, 5, 16, 40}) {
+    Options first = o;
+    first.max_iterations = k;
+    Eigen::VectorXd x = problem.initial_point();
+    CurvatureMemory memory;
+    minimize(problem, first, x, &memory);
+    const Summary resumed = minimize(problem, o, x, &memory);
+    ASSERT_EQ(resumed.termination, Termination::converged);
+    EXPECT_EQ(k + resumed.iterations, uninterrupted.iterations) << "stopped after " << k;
+    EXPECT_LE((x - straight).lpNorm<Eigen::Infinity>(), 1e-12) << "stopped after " << k;
+  }
+}
+
+TEST(Lbfgs, CurvatureMemoryOfAnotherDimensionIsIgnoredAndReplaced) {
+  SpreadQuadratic big(12), small(5);
+  Eigen::VectorXd x = big.initial_point();
+  CurvatureMemory memory;
+  minimize(big, Options{}, x, &memory);
+  ASSERT_EQ(memory.dimension(), 12);
+  Eigen::VectorXd with = small.initial_point(), without = small.initial_point();
+  const Summary a = minimize(small, Options{}, with, &memory);
+  const Summary b = minimize(small, Options{}, without);
+  EXPECT_EQ(a.iterations, b.iterations);  // the 12-dimensional pairs did not enter
+  EXPECT_EQ((with - without).lpNorm<Eigen::Infinity>(), 0.0);
+  EXPECT_EQ(memory.dimension(), 5);
+}
+
+TEST(Backends, OnlyTheInTreeLbfgsUsesCurvatureMemory) {
+  for (const Backend* backend : backends()) {
+    EXPECT_EQ(backend->uses_curvature_memory(), backend->name() == "lbfgs") << backend->name();
+  }
+  // The others leave it as it was.
+  SpreadQuadratic problem(4);
+  Eigen::VectorXd x = problem.initial_point();
+  Options o;
+  o.backend = "nlopt";
+  CurvatureMemory memory;
+  const Summary summary = minimize(problem, o, x, &memory);
+  EXPECT_EQ(summary.termination, Termination::converged);
+  EXPECT_EQ(memory.pairs(), 0);
+}
+
 TEST(Nlopt, RespectsFiniteBounds) {
   // x1 <= 0.5 binds.
   BoxedSquares problem(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(-kInf, -kInf),

@@ -53,10 +53,34 @@ enum class CostTerm : std::uint8_t {
 inline constexpr int kCostTermCount = 8;
 std::string_view to_string(CostTerm term);
 
+// The lowest point between quadrature samples, as the floor penalty and constraint see it: the
+// minimum over the sample's window [lo, hi] (local times, lo <= 0 <= hi) of the local quadratic
+// z + vz t + az t^2 / 2. The samples' windows tile each piece (half a step to either side, one
+// side at a piece's ends), so a dip that falls between samples is seen by the sample nearest to
+// it, to within the jerk's share |j| (h/2)^3 / 6. dlo_dh and dhi_dh are the window ends'
+// derivatives with respect to the step h; dz_dh is z's.
+struct FloorDip {
+  double z = 0.0;      // lowest height
+  double t = 0.0;      // its local time: dz/dz = 1, dz/dvz = t, dz/daz = t^2 / 2
+  double dz_dh = 0.0;  // through the window's ends
+};
+FloorDip floor_dip(double z, double vz, double az, double lo, double hi, double dlo_dh,
+                   double dhi_dh);
+
 class SwingProblem final : public solvers::SmoothProblem {
  public:
   // `spec` must be valid (SwingSpec::validate). The spec is copied.
   explicit SwingProblem(const SwingSpec& spec, Formulation formulation = Formulation::penalty);
+
+  // The workspace penalty aims this far inside the sphere (m). An exact penalty holds a limit
+  // only to within its residual (smoothing, and a weight just above the multiplier), and the
+  // refined kicks of datasets/kicks-200, which all press against the sphere, ended their first
+  // refined round 0.2-1.6 mm beyond it, and four of them then paid a second round to get under
+  // FeasibilityTolerance::workspace (1 mm). Aiming half a millimetre inside (bench/plan_tuning.cpp):
+  // refined plans 103 -> 99 evaluations, the costliest plans after the two slowest 12 % fewer
+  // instructions, objectives 0.04 % dearer at the median. The hard-constrained formulation holds
+  // the sphere itself.
+  static constexpr double kWorkspaceAim = 0.5e-3;
 
   int dimension() const override { return dimension_; }
   Eigen::VectorXd initial_point() const override;
@@ -72,9 +96,11 @@ class SwingProblem final : public solvers::SmoothProblem {
 
   // Constrained formulation: per segment T/t_max - 1; per quadrature sample |v|^2/v_max^2 - 1,
   // |a|^2/a_max^2 - 1, (eps_r - distance)/1 cm per capsule, (|p - hip| - eps_h)/1 cm,
-  // (floor - z)/1 cm, leaving out what the pins hold fixed (A and C entirely, B's position and,
-  // in kick mode, its velocity) and the duplicate sample where two pieces meet. Zero
-  // constraints in the penalty formulation.
+  // (floor - lowest z of the sample's window, see FloorDip)/1 cm, leaving out what the pins
+  // hold fixed (A and C entirely, B's position and, in kick mode, its velocity; B keeps its
+  // floor row, whose window moves with a_B) and the duplicate sample where two pieces meet
+  // (the junction sample's window reaches into the next piece instead). Zero constraints in the
+  // penalty formulation.
   int constraint_count() const override;
   bool evaluate_constraints(const double* x, double* c, double* jacobian) override;
   Formulation formulation() const { return formulation_; }
@@ -125,7 +151,8 @@ class SwingProblem final : public solvers::SmoothProblem {
   };
   struct PieceSampling {
     double T = 0.0;           // piece duration
-    double step2 = 0.0;       // (T / kappa)^2
+    double step = 0.0;        // T / kappa
+    double step2 = 0.0;       // step^2
     double margin = 0.0;      // a_max h^2 / 8 (see add_sampled_penalties)
     double dmargin_dT = 0.0;
     double weight = 0.0;      // trapezoid weight times the step
@@ -149,6 +176,7 @@ class SwingProblem final : public solvers::SmoothProblem {
     };
     std::array<CapsuleHit, kMaxOtherLegCapsules> capsules;
     int capsule_count = 0;
+    FloorDip floor_dip;  // when `floor`
     bool any() const { return velocity || acceleration || workspace || floor || capsule_count > 0; }
   };
   // Adds the screened terms' weighted penalties to term_values_; false when none is active.

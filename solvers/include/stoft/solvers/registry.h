@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "stoft/solvers/curvature_memory.h"
 #include "stoft/solvers/options.h"
 #include "stoft/solvers/problem.h"
 
@@ -26,6 +27,14 @@ class Backend {
   // Options are already validated by `minimize`; a backend never overrides them.
   virtual Summary solve(SmoothProblem& problem, const Options& options,
                         Eigen::VectorXd& x) const = 0;
+  // True when solve_with_memory reads and updates a CurvatureMemory.
+  virtual bool uses_curvature_memory() const { return false; }
+  // solve, starting from the curvature in *memory and leaving the solve's own in it (see
+  // curvature_memory.h). By default the memory is ignored.
+  virtual Summary solve_with_memory(SmoothProblem& problem, const Options& options,
+                                    Eigen::VectorXd& x, CurvatureMemory* /*memory*/) const {
+    return solve(problem, options, x);
+  }
 };
 
 // Every registered backend, in a stable order (the in-tree L-BFGS first).
@@ -38,5 +47,9 @@ const Backend* find_backend(std::string_view name);
 // return Termination::invalid_input with the field named in Summary::message. What the backend
 // ignored (constraints, finite bounds) is appended to Summary::message.
 Summary minimize(SmoothProblem& problem, const Options& options, Eigen::VectorXd& x);
+// The same, carrying curvature between solves through *memory (may be null) for the backends
+// that use it (Backend::uses_curvature_memory).
+Summary minimize(SmoothProblem& problem, const Options& options, Eigen::VectorXd& x,
+                 CurvatureMemory* memory);
 
 }  // namespace stoft::solvers
