@@ -12,3 +12,5 @@ stoft_layer(planners
   DEPS stoft::model stoft::solvers Eigen3::Eigen
   # Ceres fits the ball model offline (calibration.h); no public header includes it.
   PRIVATE_DEPS Ceres::ceres)
+# The sample screens' min/max reductions are `omp simd` loops (no OpenMP runtime is linked).
+set_source_files_properties(src/swing_problem.cpp PROPERTIES COMPILE_OPTIONS -fopenmp-simd)

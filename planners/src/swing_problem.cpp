@@ -77,25 +77,6 @@ FloorDip floor_dip(double z, double vz, double az, double lo, double hi, double 
 
 namespace {
 
-// The smallest and largest of x[0..n), n >= 1, with four running extremes so that the loop is
-// not one long chain of dependent comparisons.
-void min_max(const double* x, int n, double* lo, double* hi) {
-  double l[4] = {x[0], x[0], x[0], x[0]}, h[4] = {x[0], x[0], x[0], x[0]};
-  int j = 0;
-  for (; j + 4 <= n; j += 4) {
-    for (int k = 0; k < 4; ++k) {
-      l[k] = std::min(l[k], x[j + k]);
-      h[k] = std::max(h[k], x[j + k]);
-    }
-  }
-  for (; j < n; ++j) {
-    l[0] = std::min(l[0], x[j]);
-    h[0] = std::max(h[0], x[j]);
-  }
-  *lo = std::min(std::min(l[0], l[1]), std::min(l[2], l[3]));
-  *hi = std::max(std::max(h[0], h[1]), std::max(h[2], h[3]));
-}
-
 // A duration guess for one segment: part of a rest-to-rest minimum-jerk move over the distance
 // (peak acceleration 5.77 d / T^2 at a_max) plus the speed change at a third of a_max. Fitted by
 // eye to the optimal durations of varied kicks at the default weights; it only has to start the
@@ -473,6 +454,10 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
       const double w_limit = workspace ? work_bound2 : std::numeric_limits<double>::infinity();
       const double z_limit = floor ? spec_.floor_height : -std::numeric_limits<double>::infinity();
       const double half_step = 0.5 * step;
+      // The samples' bounding box and largest |v|^2 for the capsule screen below, reduced in
+      // the same pass (std::min and std::max spelled out: GCC 12 vectorizes only that form).
+      double lx = P[0], ly = P[count], lz = P[2 * count], ux = lx, uy = ly, uz = lz, v2_max = 0.0;
+#pragma omp simd reduction(min : lx, ly, lz) reduction(max : ux, uy, uz, v2_max)
       for (int j = 0; j < count; ++j) {
         const double v2 = V[j] * V[j] + V[count + j] * V[count + j] + V[2 * count + j] * V[2 * count + j];
         const double a2 = A[j] * A[j] + A[count + j] * A[count + j] + A[2 * count + j] * A[2 * count + j];
@@ -485,14 +470,20 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
         const double z_low = P[2 * count + j] - std::abs(V[2 * count + j]) * half_step +
                              std::min(0.0, A[2 * count + j]) * sag;
         flagged[j] = (v2 > v_limit) | (a2 > a_limit) | (w2 > w_limit) | (z_low < z_limit);
+        const double px = P[j], py = P[count + j], pz = P[2 * count + j];
+        lx = px < lx ? px : lx;
+        ly = py < ly ? py : ly;
+        lz = pz < lz ? pz : lz;
+        ux = px > ux ? px : ux;
+        uy = py > uy ? py : uy;
+        uz = pz > uz ? pz : uz;
+        v2_max = v2 > v2_max ? v2 : v2_max;
       }
       // Capsules the piece's samples cannot reach (their bounding box, grown by the largest
       // margin, misses the capsule's) are left out of the capsule screen.
       if (collision) {
-        Eigen::Vector3d lo, hi;
-        for (int d = 0; d < 3; ++d) min_max(P + d * count, count, &lo(d), &hi(d));
-        double v2_min = 0.0, v2_max = 0.0;  // the largest sample |v|^2 sets the largest chord
-        min_max(V2, count, &v2_min, &v2_max);
+        const Eigen::Vector3d lo(lx, ly, lz), hi(ux, uy, uz);
+        // (The largest sample |v|^2 sets the largest chord.)
         for (size_t k = 0; k < capsules_.size(); ++k) {
           const BoundedCapsule& bc = capsules_[k];
           const double reach = bc.capsule.radius + spec_.foot_radius + piece.margin +
