@@ -150,7 +150,7 @@ SwingProblem::SwingProblem(const SwingSpec& spec, Formulation formulation)
   dT_dtau_.setZero(pieces_);
   gT_explicit_.setZero(pieces_);
   gc_.setZero(6 * pieces_, 3);
-  samples_.assign(static_cast<size_t>(13 * (spec_.samples_per_piece + 1)), 0.0);
+  samples_.assign(static_cast<size_t>(14 * (spec_.samples_per_piece + 1)), 0.0);
 
   // Scale the cost so that its smooth part (jerk energy and time) is O(1) at the initial point:
   // the minimizer is unchanged, and solvers whose first step is the raw gradient (NLopt) start
@@ -426,16 +426,23 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
     double* P = samples_.data();
     double* V = P + 3 * count;
     double* A = V + 3 * count;
-    for (int d = 0; d < 3; ++d) {
-      const double k0 = c0(d), k1 = c1(d), k2 = c2(d), k3 = c3(d), k4 = c4(d), k5 = c5(d);
-      double* pd = P + d * count;
-      double* vd = V + d * count;
-      double* ad = A + d * count;
+    {
+      // One pass for the three coordinates (their coefficients stay in registers).
+      const double x0 = c0(0), x1 = c1(0), x2 = c2(0), x3 = c3(0), x4 = c4(0), x5 = c5(0);
+      const double y0 = c0(1), y1 = c1(1), y2 = c2(1), y3 = c3(1), y4 = c4(1), y5 = c5(1);
+      const double z0 = c0(2), z1 = c1(2), z2 = c2(2), z3 = c3(2), z4 = c4(2), z5 = c5(2);
+#pragma omp simd
       for (int j = 0; j < count; ++j) {
         const double t = j * step;
-        pd[j] = k0 + t * (k1 + t * (k2 + t * (k3 + t * (k4 + t * k5))));
-        vd[j] = k1 + t * (2.0 * k2 + t * (3.0 * k3 + t * (4.0 * k4 + t * (5.0 * k5))));
-        ad[j] = 2.0 * k2 + t * (6.0 * k3 + t * (12.0 * k4 + t * (20.0 * k5)));
+        P[j] = x0 + t * (x1 + t * (x2 + t * (x3 + t * (x4 + t * x5))));
+        V[j] = x1 + t * (2.0 * x2 + t * (3.0 * x3 + t * (4.0 * x4 + t * (5.0 * x5))));
+        A[j] = 2.0 * x2 + t * (6.0 * x3 + t * (12.0 * x4 + t * (20.0 * x5)));
+        P[count + j] = y0 + t * (y1 + t * (y2 + t * (y3 + t * (y4 + t * y5))));
+        V[count + j] = y1 + t * (2.0 * y2 + t * (3.0 * y3 + t * (4.0 * y4 + t * (5.0 * y5))));
+        A[count + j] = 2.0 * y2 + t * (6.0 * y3 + t * (12.0 * y4 + t * (20.0 * y5)));
+        P[2 * count + j] = z0 + t * (z1 + t * (z2 + t * (z3 + t * (z4 + t * z5))));
+        V[2 * count + j] = z1 + t * (2.0 * z2 + t * (3.0 * z3 + t * (4.0 * z4 + t * (5.0 * z5))));
+        A[2 * count + j] = 2.0 * z2 + t * (6.0 * z3 + t * (12.0 * z4 + t * (20.0 * z5)));
       }
     }
     // The rate, position and capsule screens for every sample at once, without branches; only
@@ -446,6 +453,7 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
     double* A2 = V2 + count;
     double* W2 = A2 + count;
     double* flagged = W2 + count;
+    double* along = flagged + count;  // the capsule screen's clamped segment parameter
     unsigned near_capsules = 0;  // bit k: capsule k may be within reach of a sample
     {
       const double hx = spec_.hip_center.x(), hy = spec_.hip_center.y(), hz = spec_.hip_center.z();
@@ -504,10 +512,20 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
         const double ux = bc.axis.x(), uy = bc.axis.y(), uz = bc.axis.z();
         const double base = bc.capsule.radius + spec_.foot_radius + piece.margin;
         const double chord_per_v2 = piece.step2 * bc.inv_8_reach;
+        // Two passes, because GCC 12 vectorizes a clamp (std::clamp spelled out) only when
+        // its result goes straight to memory.
+#pragma omp simd
         for (int j = 0; j < count; ++j) {
           const double px = P[j] - ax, py = P[count + j] - ay, pz = P[2 * count + j] - az;
-          const double along = std::clamp((px * ux + py * uy + pz * uz) * bc.inv_length2, 0.0, 1.0);
-          const double ox = px - along * ux, oy = py - along * uy, oz = pz - along * uz;
+          double u = (px * ux + py * uy + pz * uz) * bc.inv_length2;
+          u = u < 0.0 ? 0.0 : u;
+          u = u > 1.0 ? 1.0 : u;
+          along[j] = u;
+        }
+#pragma omp simd
+        for (int j = 0; j < count; ++j) {
+          const double px = P[j] - ax, py = P[count + j] - ay, pz = P[2 * count + j] - az;
+          const double ox = px - along[j] * ux, oy = py - along[j] * uy, oz = pz - along[j] * uz;
           const double reach = base + V2[j] * chord_per_v2;
           flagged[j] = flagged[j] + static_cast<double>(ox * ox + oy * oy + oz * oz < reach * reach);
         }

@@ -213,7 +213,7 @@ class SwingProblem final : public solvers::SmoothProblem {
   Eigen::VectorXd tau_, T_, dT_dtau_, gT_explicit_;
   Eigen::MatrixX3d gc_;
   // p, v, a of one piece's samples (coordinate after coordinate), |v|^2, |a|^2, |p - hip|^2,
-  // and the screen's flags.
+  // the screen's flags and its clamped capsule parameters.
   std::vector<double> samples_;
 };
 
