@@ -389,14 +389,14 @@ std::array<double, 6> limit_excess(const SwingSpec& s, const PlanCheck& c) {
 //    within kOneRoundRateExcess tolerances, which one more round usually clears. The finer
 //    family contains every plan of the coarser one (see swing_problem.h), so refining loses
 //    nothing, and the kicks that break a rate limit by more are fast strikes in little room.
-//    On datasets/kicks-200 28 plans refine, 25 of them kicks that two pieces cannot plan within
-//    the limits (17 % over a_max round after round, or a floor dip). Growing weights at two
-//    pieces first spent two to four rounds on those, a third to a half of their time, to find
-//    that out.
+//    On datasets/kicks-200 25 plans refine, 21 of them kicks that the hard-constrained
+//    reference refines too (two pieces break a_max by 3-20 % round after round). Growing weights
+//    at two pieces first spent two to four rounds on those, a third to a half of their time, to
+//    find that out.
 //  - Only a length limit broken (clearance, workspace, floor): grow the weights while a round
 //    meets the limit or cuts its excess below this share of the round before. A violation the
-//    weights cannot reach (the floor dipping between samples, where its penalty does not look)
-//    stays as it is, round after round.
+//    weights cannot reach stays as it is, round after round.
+//  - A first round deep inside the other leg: refine (kRefineClearanceDepth).
 constexpr double kStalledExcessRatio = 0.9;
 
 // A weight round cut the rate excesses of the two-piece kicks of datasets/kicks-200 that it
@@ -405,6 +405,15 @@ constexpr double kStalledExcessRatio = 0.9;
 // plan with two pieces in one round more, instead of a refined solve that costs twice the
 // evaluations (of which 3 would have planned a quarter cheaper).
 constexpr double kOneRoundRateExcess = 2.0;
+
+// A first round that leaves the foot deeper than this in the other leg (m) refines at once, with
+// the collision weight grown as the next round would have it. Clearing the leg by that much
+// bends the two-piece path far around it, which the strike's acceleration pays for: on
+// datasets/kicks-200 the two kicks that deep (4.0 and 6.3 cm) cleared the leg in a second
+// two-piece round, 60-100 evaluations, only to break a_max by 20-26 % and refine anyway; the
+// next deepest (1.9 cm and less) plan with two pieces. Refining loses no plan (the finer family
+// holds the coarser one), so a kick this rule refines needlessly costs only time.
+constexpr double kRefineClearanceDepth = 0.03;
 
 // A level with free waypoints solves to this multiple of Options::relative_cost_tolerance. Its
 // cost is nearly flat along a valley (sliding a split time while the waypoint slides along the
@@ -491,6 +500,10 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
               std::max({excess[0] / tolerance.speed, excess[1] / tolerance.accel,
                         excess[2] / tolerance.duration});
           const bool one_more_round = round == 1 && rate_excess <= kOneRoundRateExcess;
+          if (round == 1 && excess[3] > kRefineClearanceDepth) {
+            grow_weights(refined.weights, violated, spec.penalty_growth);
+            break;
+          }
           if ((rates_broken && !one_more_round) || (round > 1 && !progress)) break;
         }
         last_excess = excess;

@@ -78,7 +78,11 @@ TEST(LabKickLogs, CalibrationRecoversTheLabsParameters) {
   const planners::Calibration fit = planners::calibrate_ball(logs);
   ASSERT_TRUE(fit.ok) << fit.message;
   const LabKickLogOptions lab;
-  EXPECT_NEAR(fit.restitution, lab.base.ball.restitution, 0.02);
+  // MuJoCo's soft foot-ball contact realizes the configured restitution only to about +0.03 at
+  // the lab's impact speeds (a foot at constant speed into a resting ball: v_out / v_foot 1.634,
+  // 1.676 and 1.646 at 1, 2.5 and 4 m/s; datasets/README.md), so the fit, an average over
+  // kicks whose speeds follow the planner's trajectories, may sit anywhere in that band.
+  EXPECT_NEAR(fit.restitution, lab.base.ball.restitution, 0.03);
   EXPECT_TRUE(std::isfinite(fit.restitution_std) && fit.restitution_std > 0.0);
   EXPECT_TRUE(std::isfinite(fit.rolling_std) && fit.rolling_std > 0.0);
   EXPECT_EQ(fit.rolling_kicks, 40) << "every kick rolls";

@@ -106,8 +106,9 @@ struct SwingSpec {
   // exceeds the limit's multiplier, which varies with the kick; this finds it per problem. While
   // max_extra_waypoints allows a finer family, a speed, acceleration or duration limit broken by
   // more than twice its tolerance moves on to it at once (by less, after one more round), and
-  // so does a broken length limit that a round leaves as it was (less than 10 % smaller),
-  // keeping the weights grown so far: see plan_swing.
+  // so do a broken length limit that a round leaves as it was (less than 10 % smaller) and a
+  // first round that leaves the foot over 3 cm inside the other leg, keeping the weights grown
+  // so far: see plan_swing.
   int penalty_rounds = 5;
   double penalty_growth = 10.0;
   // When the plan still breaks a limit, add one free waypoint per segment and solve again from
