@@ -488,6 +488,10 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
         const std::array<double, 6> excess = limit_excess(spec, plan.check);
         const std::array<bool, 6> broken = violated.flags();
         if (extra < last_extra) {
+          if (round == 1 && excess[3] > kRefineClearanceDepth) {
+            grow_weights(refined.weights, violated, spec.penalty_growth);
+            break;  // deep inside the other leg: refine, with the next round's weights
+          }
           const bool rates_broken = broken[0] || broken[1] || broken[2];
           bool progress = false;  // on the length limits, from the round before
           for (size_t k = 3; k < excess.size(); ++k) {
@@ -500,10 +504,6 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
               std::max({excess[0] / tolerance.speed, excess[1] / tolerance.accel,
                         excess[2] / tolerance.duration});
           const bool one_more_round = round == 1 && rate_excess <= kOneRoundRateExcess;
-          if (round == 1 && excess[3] > kRefineClearanceDepth) {
-            grow_weights(refined.weights, violated, spec.penalty_growth);
-            break;
-          }
           if ((rates_broken && !one_more_round) || (round > 1 && !progress)) break;
         }
         last_excess = excess;

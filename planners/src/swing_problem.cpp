@@ -13,7 +13,6 @@ constexpr double kLengthScale = 0.01;
 
 size_t idx(CostTerm t) { return static_cast<size_t>(t); }
 
-
 // The time bound's violation is measured in tenths of t_max, so that the smoothing width
 // mu = 0.03 is 0.3 % of t_max: with it in whole t_max the plans that end on the bound sat up
 // to 1 % past it, and the continuation spent rounds (of up to 200 iterations) pushing them
@@ -350,7 +349,7 @@ bool SwingProblem::sample_penalties(const Sample& x, const PieceSampling& piece,
   if (screen.workspace) {
     const Eigen::Vector3d r = x.p - spec_.hip_center;
     const double n = r.norm();
-    const double bound = spec_.workspace_radius - piece.margin - SwingProblem::kWorkspaceAim;
+    const double bound = piece.work_bound;
     if (n > bound) {
       add(CostTerm::workspace, w.workspace * penalty_.value((n - bound) / kLengthScale, &d));
       g->dp += (w.workspace * d / (kLengthScale * n)) * r;
@@ -393,12 +392,14 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
     const double step = piece.T / kappa;
     piece.step = step;
     piece.step2 = step * step;
+    const double half_step = 0.5 * step;  // a sample's floor window reaches this far each way
     // Between two samples h apart a path with |a| <= a_max strays at most a_max h^2 / 8 from
     // their chord. The workspace ball therefore holds everywhere when it holds at the samples
     // with that margin (the floor sees between the samples through its windows instead: see
     // sample_penalties).
     piece.margin = lim.a_max * piece.step2 / 8.0;
     piece.dmargin_dT = lim.a_max * step / (4.0 * kappa);
+    piece.work_bound = spec_.workspace_radius - piece.margin - kWorkspaceAim;
     // Coefficients of p and of its derivatives up to snap, for Horner evaluation.
     const Eigen::Matrix<double, 6, 3> ci = c.middleRows<6>(6 * i);
     const Eigen::RowVector3d c0 = ci.row(0), c1 = ci.row(1), c2 = ci.row(2), c3 = ci.row(3),
@@ -415,8 +416,7 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
     const double a_free = lim.a_max - sag * (24.0 * n4 + 120.0 * n5 * T);
     const double v_free2 = v_free > 0.0 ? v_free * v_free : -1.0;
     const double a_free2 = a_free > 0.0 ? a_free * a_free : -1.0;
-    const double work_bound = spec_.workspace_radius - piece.margin - SwingProblem::kWorkspaceAim;
-    const double work_bound2 = work_bound > 0.0 ? work_bound * work_bound : -1.0;
+    const double work_bound2 = piece.work_bound > 0.0 ? piece.work_bound * piece.work_bound : -1.0;
 
     Eigen::Matrix<double, 6, 3> gci = Eigen::Matrix<double, 6, 3>::Zero();
     double gTi = 0.0;
@@ -461,7 +461,6 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
       const double a_limit = acceleration ? a_free2 : std::numeric_limits<double>::infinity();
       const double w_limit = workspace ? work_bound2 : std::numeric_limits<double>::infinity();
       const double z_limit = floor ? spec_.floor_height : -std::numeric_limits<double>::infinity();
-      const double half_step = 0.5 * step;
       // The samples' bounding box and largest |v|^2 for the capsule screen below, reduced in
       // the same pass (std::min and std::max spelled out: GCC 12 vectorizes only that form).
       double lx = P[0], ly = P[count], lz = P[2 * count], ux = lx, uy = ly, uz = lz, v2_max = 0.0;
@@ -544,9 +543,8 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
       screen.floor = false;
       if (floor) {
         // The sample's window: its share of the piece, half a step to either side inside it.
-        const double half = 0.5 * step;
-        screen.floor_dip = floor_dip(x.p.z(), x.v.z(), x.a.z(), j == 0 ? 0.0 : -half,
-                                     j == kappa ? 0.0 : half, j == 0 ? 0.0 : -0.5,
+        screen.floor_dip = floor_dip(x.p.z(), x.v.z(), x.a.z(), j == 0 ? 0.0 : -half_step,
+                                     j == kappa ? 0.0 : half_step, j == 0 ? 0.0 : -0.5,
                                      j == kappa ? 0.0 : 0.5);
         screen.floor = screen.floor_dip.z < spec_.floor_height;
       }

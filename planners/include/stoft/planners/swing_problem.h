@@ -155,6 +155,7 @@ class SwingProblem final : public solvers::SmoothProblem {
     double step2 = 0.0;       // step^2
     double margin = 0.0;      // a_max h^2 / 8 (see add_sampled_penalties)
     double dmargin_dT = 0.0;
+    double work_bound = 0.0;  // the samples' workspace radius: eps_h - margin - kWorkspaceAim
     double weight = 0.0;      // trapezoid weight times the step
   };
   // The sample's penalty value and its partials (p to snap; T through the margins).
