@@ -30,6 +30,7 @@
 #include "problem_io.h"
 #include "sim_command.h"
 #include "sweep_command.h"
+#include "stoft/planners/sample_kernels.h"
 #include "stoft/planners/stoft.h"
 #include "stoft/solvers/registry.h"
 
@@ -322,6 +323,8 @@ int run_bench_plan(const BenchArgs& a) {
   }
   out["problems_file"] = path;
   out["repeats"] = repeats;
+  // The sampled penalties' vector kernels on this machine (the plans are the same with either).
+  out["sample_kernels"] = std::string(stoft::planners::detail::sample_kernels().isa);
   out["timing"] = "wall time of one plan_swing call; percentiles nearest-rank over all solves";
   std::cout << out.dump(2, ' ', false, kReplaceInvalidUtf8) << '\n';
   return 0;

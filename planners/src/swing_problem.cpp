@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "stoft/planners/sample_kernels.h"
+
 namespace stoft::planners {
 namespace {
 
@@ -149,7 +151,7 @@ SwingProblem::SwingProblem(const SwingSpec& spec, Formulation formulation)
   dT_dtau_.setZero(pieces_);
   gT_explicit_.setZero(pieces_);
   gc_.setZero(6 * pieces_, 3);
-  samples_.assign(static_cast<size_t>(14 * (spec_.samples_per_piece + 1)), 0.0);
+  samples_.assign(static_cast<size_t>(detail::kSampleBufferRows * (spec_.samples_per_piece + 1)), 0.0);
 
   // Scale the cost so that its smooth part (jerk energy and time) is O(1) at the initial point:
   // the minimizer is unchanged, and solvers whose first step is the raw gradient (NLopt) start
@@ -384,6 +386,7 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
   const bool collision = on(CostTerm::collision) && w.collision > 0.0;
   const bool workspace = on(CostTerm::workspace) && w.workspace > 0.0;
   const bool floor = on(CostTerm::floor) && w.floor > 0.0;
+  const detail::SampleKernels& kernels = detail::sample_kernels();
   SampleGradient g;
   Screen screen;
   for (int i = 0; i < pieces_; ++i) {
@@ -402,8 +405,7 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
     piece.work_bound = spec_.workspace_radius - piece.margin - kWorkspaceAim;
     // Coefficients of p and of its derivatives up to snap, for Horner evaluation.
     const Eigen::Matrix<double, 6, 3> ci = c.middleRows<6>(6 * i);
-    const Eigen::RowVector3d c0 = ci.row(0), c1 = ci.row(1), c2 = ci.row(2), c3 = ci.row(3),
-                             c4 = ci.row(4), c5 = ci.row(5);
+    const Eigen::RowVector3d c3 = ci.row(3), c4 = ci.row(4), c5 = ci.row(5);
     // Most samples of a good plan hold every limit, and a screen that is never wrong about a
     // limit holding skips its penalty. Over the piece |jerk| <= 6|c3| + 24|c4| T + 60|c5| T^2
     // and |snap| <= 24|c4| + 120|c5| T, so |v| <= v_max - jerk_bound h^2/8 implies that the
@@ -420,115 +422,63 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
 
     Eigen::Matrix<double, 6, 3> gci = Eigen::Matrix<double, 6, 3>::Zero();
     double gTi = 0.0;
-    // p, v and a at every sample of the piece first, one coordinate at a time: loops over the
-    // samples that the compiler vectorizes.
+    // p, v and a at every sample of the piece, and the rate, position and capsule screens for
+    // every sample at once, without branches (see sample_kernels.h); only the samples they flag
+    // are looked at one by one. (The capsule screen used to run there, on every sample of a
+    // piece near the other leg: three quarters of the samples looked at then had nothing to add.)
     const int count = kappa + 1;
-    double* P = samples_.data();
-    double* V = P + 3 * count;
-    double* A = V + 3 * count;
-    {
-      // One pass for the three coordinates (their coefficients stay in registers).
-      const double x0 = c0(0), x1 = c1(0), x2 = c2(0), x3 = c3(0), x4 = c4(0), x5 = c5(0);
-      const double y0 = c0(1), y1 = c1(1), y2 = c2(1), y3 = c3(1), y4 = c4(1), y5 = c5(1);
-      const double z0 = c0(2), z1 = c1(2), z2 = c2(2), z3 = c3(2), z4 = c4(2), z5 = c5(2);
-#pragma omp simd
-      for (int j = 0; j < count; ++j) {
-        const double t = j * step;
-        P[j] = x0 + t * (x1 + t * (x2 + t * (x3 + t * (x4 + t * x5))));
-        V[j] = x1 + t * (2.0 * x2 + t * (3.0 * x3 + t * (4.0 * x4 + t * (5.0 * x5))));
-        A[j] = 2.0 * x2 + t * (6.0 * x3 + t * (12.0 * x4 + t * (20.0 * x5)));
-        P[count + j] = y0 + t * (y1 + t * (y2 + t * (y3 + t * (y4 + t * y5))));
-        V[count + j] = y1 + t * (2.0 * y2 + t * (3.0 * y3 + t * (4.0 * y4 + t * (5.0 * y5))));
-        A[count + j] = 2.0 * y2 + t * (6.0 * y3 + t * (12.0 * y4 + t * (20.0 * y5)));
-        P[2 * count + j] = z0 + t * (z1 + t * (z2 + t * (z3 + t * (z4 + t * z5))));
-        V[2 * count + j] = z1 + t * (2.0 * z2 + t * (3.0 * z3 + t * (4.0 * z4 + t * (5.0 * z5))));
-        A[2 * count + j] = 2.0 * z2 + t * (6.0 * z3 + t * (12.0 * z4 + t * (20.0 * z5)));
+    const detail::SampleArrays arrays = detail::sample_arrays(samples_.data(), count);
+    const double* P = arrays.p;
+    const double* V = arrays.v;
+    const double* A = arrays.a;
+    const double* V2 = arrays.v2;
+    const double* A2 = arrays.a2;
+    const double* W2 = arrays.w2;
+    const double* flagged = arrays.flagged;
+    detail::PieceScreenInput in;
+    for (int d = 0; d < 3; ++d) {
+      for (int k = 0; k < 6; ++k) in.c[static_cast<size_t>(6 * d + k)] = ci(k, d);
+    }
+    in.count = count;
+    in.step = step;
+    in.half_step = half_step;
+    in.sag = sag;
+    in.hip = {spec_.hip_center.x(), spec_.hip_center.y(), spec_.hip_center.z()};
+    in.v_limit = velocity ? v_free2 : std::numeric_limits<double>::infinity();
+    in.a_limit = acceleration ? a_free2 : std::numeric_limits<double>::infinity();
+    in.w_limit = workspace ? work_bound2 : std::numeric_limits<double>::infinity();
+    in.z_limit = floor ? spec_.floor_height : -std::numeric_limits<double>::infinity();
+    const detail::SampleBox box = kernels.sample(in, arrays);
+    unsigned near_capsules = 0;  // bit k: capsule k may be within reach of a sample
+    // Capsules the piece's samples cannot reach (their bounding box, grown by the largest
+    // margin, misses the capsule's) are left out of the capsule screen.
+    if (collision) {
+      const Eigen::Vector3d lo(box.lo[0], box.lo[1], box.lo[2]), hi(box.hi[0], box.hi[1], box.hi[2]);
+      // (The largest sample |v|^2 sets the largest chord.)
+      for (size_t k = 0; k < capsules_.size(); ++k) {
+        const BoundedCapsule& bc = capsules_[k];
+        const double reach = bc.capsule.radius + spec_.foot_radius + piece.margin +
+                             box.v2_max * piece.step2 * bc.inv_8_reach;
+        const Eigen::Vector3d box_lo = bc.capsule.a.cwiseMin(bc.capsule.b).array() - reach;
+        const Eigen::Vector3d box_hi = bc.capsule.a.cwiseMax(bc.capsule.b).array() + reach;
+        if ((lo.array() <= box_hi.array()).all() && (hi.array() >= box_lo.array()).all()) {
+          near_capsules |= 1u << k;
+        }
       }
     }
-    // The rate, position and capsule screens for every sample at once, without branches; only
-    // the samples they flag are looked at one by one. (The capsule screen used to run there, on
-    // every sample of a piece near the other leg: three quarters of the samples looked at then
-    // had nothing to add.)
-    double* V2 = A + 3 * count;
-    double* A2 = V2 + count;
-    double* W2 = A2 + count;
-    double* flagged = W2 + count;
-    double* along = flagged + count;  // the capsule screen's clamped segment parameter
-    unsigned near_capsules = 0;  // bit k: capsule k may be within reach of a sample
-    {
-      const double hx = spec_.hip_center.x(), hy = spec_.hip_center.y(), hz = spec_.hip_center.z();
-      const double v_limit = velocity ? v_free2 : std::numeric_limits<double>::infinity();
-      const double a_limit = acceleration ? a_free2 : std::numeric_limits<double>::infinity();
-      const double w_limit = workspace ? work_bound2 : std::numeric_limits<double>::infinity();
-      const double z_limit = floor ? spec_.floor_height : -std::numeric_limits<double>::infinity();
-      // The samples' bounding box and largest |v|^2 for the capsule screen below, reduced in
-      // the same pass (std::min and std::max spelled out: GCC 12 vectorizes only that form).
-      double lx = P[0], ly = P[count], lz = P[2 * count], ux = lx, uy = ly, uz = lz, v2_max = 0.0;
-#pragma omp simd reduction(min : lx, ly, lz) reduction(max : ux, uy, uz, v2_max)
-      for (int j = 0; j < count; ++j) {
-        const double v2 = V[j] * V[j] + V[count + j] * V[count + j] + V[2 * count + j] * V[2 * count + j];
-        const double a2 = A[j] * A[j] + A[count + j] * A[count + j] + A[2 * count + j] * A[2 * count + j];
-        const double dx = P[j] - hx, dy = P[count + j] - hy, dz = P[2 * count + j] - hz;
-        const double w2 = dx * dx + dy * dy + dz * dz;
-        V2[j] = v2;
-        A2[j] = a2;
-        W2[j] = w2;
-        // A lower bound on the sample's floor dip (see floor_dip) over its whole window.
-        const double z_low = P[2 * count + j] - std::abs(V[2 * count + j]) * half_step +
-                             std::min(0.0, A[2 * count + j]) * sag;
-        flagged[j] = (v2 > v_limit) | (a2 > a_limit) | (w2 > w_limit) | (z_low < z_limit);
-        const double px = P[j], py = P[count + j], pz = P[2 * count + j];
-        lx = px < lx ? px : lx;
-        ly = py < ly ? py : ly;
-        lz = pz < lz ? pz : lz;
-        ux = px > ux ? px : ux;
-        uy = py > uy ? py : uy;
-        uz = pz > uz ? pz : uz;
-        v2_max = v2 > v2_max ? v2 : v2_max;
-      }
-      // Capsules the piece's samples cannot reach (their bounding box, grown by the largest
-      // margin, misses the capsule's) are left out of the capsule screen.
-      if (collision) {
-        const Eigen::Vector3d lo(lx, ly, lz), hi(ux, uy, uz);
-        // (The largest sample |v|^2 sets the largest chord.)
-        for (size_t k = 0; k < capsules_.size(); ++k) {
-          const BoundedCapsule& bc = capsules_[k];
-          const double reach = bc.capsule.radius + spec_.foot_radius + piece.margin +
-                               v2_max * piece.step2 * bc.inv_8_reach;
-          const Eigen::Vector3d box_lo = bc.capsule.a.cwiseMin(bc.capsule.b).array() - reach;
-          const Eigen::Vector3d box_hi = bc.capsule.a.cwiseMax(bc.capsule.b).array() + reach;
-          if ((lo.array() <= box_hi.array()).all() && (hi.array() >= box_lo.array()).all()) {
-            near_capsules |= 1u << k;
-          }
-        }
-      }
-      // The capsules the piece can reach: the per-sample test below (squared distance to the
-      // core segment against the reach with the margins), for every sample at once.
-      for (size_t k = 0; k < capsules_.size(); ++k) {
-        if ((near_capsules & (1u << k)) == 0) continue;
-        const BoundedCapsule& bc = capsules_[k];
-        const double ax = bc.capsule.a.x(), ay = bc.capsule.a.y(), az = bc.capsule.a.z();
-        const double ux = bc.axis.x(), uy = bc.axis.y(), uz = bc.axis.z();
-        const double base = bc.capsule.radius + spec_.foot_radius + piece.margin;
-        const double chord_per_v2 = piece.step2 * bc.inv_8_reach;
-        // Two passes, because GCC 12 vectorizes a clamp (std::clamp spelled out) only when
-        // its result goes straight to memory.
-#pragma omp simd
-        for (int j = 0; j < count; ++j) {
-          const double px = P[j] - ax, py = P[count + j] - ay, pz = P[2 * count + j] - az;
-          double u = (px * ux + py * uy + pz * uz) * bc.inv_length2;
-          u = u < 0.0 ? 0.0 : u;
-          u = u > 1.0 ? 1.0 : u;
-          along[j] = u;
-        }
-#pragma omp simd
-        for (int j = 0; j < count; ++j) {
-          const double px = P[j] - ax, py = P[count + j] - ay, pz = P[2 * count + j] - az;
-          const double ox = px - along[j] * ux, oy = py - along[j] * uy, oz = pz - along[j] * uz;
-          const double reach = base + V2[j] * chord_per_v2;
-          flagged[j] = flagged[j] + static_cast<double>(ox * ox + oy * oy + oz * oz < reach * reach);
-        }
-      }
+    // The capsules the piece can reach: the per-sample test (squared distance to the core
+    // segment against the reach with the margins), for every sample at once.
+    for (size_t k = 0; k < capsules_.size(); ++k) {
+      if ((near_capsules & (1u << k)) == 0) continue;
+      const BoundedCapsule& bc = capsules_[k];
+      detail::CapsuleScreenInput cap;
+      cap.a = {bc.capsule.a.x(), bc.capsule.a.y(), bc.capsule.a.z()};
+      cap.axis = {bc.axis.x(), bc.axis.y(), bc.axis.z()};
+      cap.inv_length2 = bc.inv_length2;
+      cap.base = bc.capsule.radius + spec_.foot_radius + piece.margin;
+      cap.chord_per_v2 = piece.step2 * bc.inv_8_reach;
+      cap.count = count;
+      kernels.flag_capsule(cap, arrays);
     }
     for (int j = 0; j <= kappa; ++j) {
       if (flagged[j] == 0.0) continue;

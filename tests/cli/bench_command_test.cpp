@@ -50,6 +50,9 @@ TEST(BenchCommand, PrintsTheSummaryKeys) {
   const json j = json::parse(r.out);
   EXPECT_EQ(j["solver"], "lbfgs");
   expect_bench_keys(j, 3, 3);
+  // Which vector kernels the sampled penalties ran on (see planners/sample_kernels.h).
+  ASSERT_TRUE(j.contains("sample_kernels"));
+  EXPECT_TRUE(j["sample_kernels"] == "avx2" || j["sample_kernels"] == "baseline") << j["sample_kernels"];
 }
 
 TEST(BenchCommand, ComparesSolversInOneRun) {

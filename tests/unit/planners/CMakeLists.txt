@@ -1,4 +1,4 @@
-add_executable(planners_test minco_test.cpp swing_problem_test.cpp stoft_test.cpp
+add_executable(planners_test minco_test.cpp swing_problem_test.cpp sample_kernels_test.cpp stoft_test.cpp
   backends_on_stoft_test.cpp
   ball_test.cpp calibration_test.cpp)
 target_link_libraries(planners_test PRIVATE stoft::planners GTest::gtest_main)

@@ -213,8 +213,7 @@ class SwingProblem final : public solvers::SmoothProblem {
   Minco::Gradient grad_;
   Eigen::VectorXd tau_, T_, dT_dtau_, gT_explicit_;
   Eigen::MatrixX3d gc_;
-  // p, v, a of one piece's samples (coordinate after coordinate), |v|^2, |a|^2, |p - hip|^2,
-  // the screen's flags and its clamped capsule parameters.
+  // One piece's samples and their screens (detail::sample_arrays lays them out).
   std::vector<double> samples_;
 };
 
