@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 
 // The loops are `omp simd` loops (this file is built with -fopenmp-simd; no OpenMP runtime is
 // linked). Each body is written once, as an always-inline function that the portable and the
@@ -80,17 +81,16 @@ namespace {
   return box;
 }
 
-[[gnu::always_inline]] inline void flag_capsule_body(const CapsuleScreenInput& in, const SampleArrays& io) {
+// along[j]: the core segment's parameter nearest to sample j, clamped to [0, 1].
+[[gnu::always_inline]] inline void clamp_along_body(const CapsuleScreenInput& in, const SampleArrays& io) {
   const int count = in.count;
   const double* P = io.p;
-  const double* V2 = io.v2;
   double* along = io.along;
-  double* flagged = io.flagged;
   const double ax = in.a[0], ay = in.a[1], az = in.a[2];
   const double ux = in.axis[0], uy = in.axis[1], uz = in.axis[2];
-  const double inv_length2 = in.inv_length2, base = in.base, chord_per_v2 = in.chord_per_v2;
-  // Two passes, because GCC 12 vectorizes a clamp (std::clamp spelled out) only when its
-  // result goes straight to memory.
+  const double inv_length2 = in.inv_length2;
+  // A pass of its own, because GCC 12 vectorizes a clamp (std::clamp spelled out) only when
+  // its result goes straight to memory.
 #pragma omp simd
   for (int j = 0; j < count; ++j) {
     const double px = P[j] - ax, py = P[count + j] - ay, pz = P[2 * count + j] - az;
@@ -99,6 +99,18 @@ namespace {
     u = u > 1.0 ? 1.0 : u;
     along[j] = u;
   }
+}
+
+[[gnu::always_inline]] inline void flag_capsule_body(const CapsuleScreenInput& in, const SampleArrays& io) {
+  clamp_along_body(in, io);
+  const int count = in.count;
+  const double* P = io.p;
+  const double* V2 = io.v2;
+  const double* along = io.along;
+  double* flagged = io.flagged;
+  const double ax = in.a[0], ay = in.a[1], az = in.a[2];
+  const double ux = in.axis[0], uy = in.axis[1], uz = in.axis[2];
+  const double base = in.base, chord_per_v2 = in.chord_per_v2;
 #pragma omp simd
   for (int j = 0; j < count; ++j) {
     const double px = P[j] - ax, py = P[count + j] - ay, pz = P[2 * count + j] - az;
@@ -108,11 +120,33 @@ namespace {
   }
 }
 
+[[gnu::always_inline]] inline double nearest_capsule2_body(const CapsuleScreenInput& in,
+                                                           const SampleArrays& io) {
+  clamp_along_body(in, io);
+  const int count = in.count;
+  const double* P = io.p;
+  const double* along = io.along;
+  const double ax = in.a[0], ay = in.a[1], az = in.a[2];
+  const double ux = in.axis[0], uy = in.axis[1], uz = in.axis[2];
+  double nearest2 = std::numeric_limits<double>::infinity();
+#pragma omp simd reduction(min : nearest2)
+  for (int j = 0; j < count; ++j) {
+    const double px = P[j] - ax, py = P[count + j] - ay, pz = P[2 * count + j] - az;
+    const double ox = px - along[j] * ux, oy = py - along[j] * uy, oz = pz - along[j] * uz;
+    const double off2 = ox * ox + oy * oy + oz * oz;
+    nearest2 = off2 < nearest2 ? off2 : nearest2;
+  }
+  return nearest2;
+}
+
 SampleBox sample_portable(const PieceScreenInput& in, const SampleArrays& out) {
   return sample_body(in, out);
 }
 void flag_capsule_portable(const CapsuleScreenInput& in, const SampleArrays& io) {
   flag_capsule_body(in, io);
+}
+double nearest_capsule2_portable(const CapsuleScreenInput& in, const SampleArrays& io) {
+  return nearest_capsule2_body(in, io);
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -126,18 +160,23 @@ void flag_capsule_portable(const CapsuleScreenInput& in, const SampleArrays& io)
                                                       const SampleArrays& io) {
   flag_capsule_body(in, io);
 }
+[[gnu::target("avx2,no-fma")]] double nearest_capsule2_avx2(const CapsuleScreenInput& in,
+                                                            const SampleArrays& io) {
+  return nearest_capsule2_body(in, io);
+}
 #endif
 
 }  // namespace
 
 const SampleKernels& portable_sample_kernels() {
-  static const SampleKernels kernels{"baseline", &sample_portable, &flag_capsule_portable};
+  static const SampleKernels kernels{"baseline", &sample_portable, &flag_capsule_portable,
+                                            &nearest_capsule2_portable};
   return kernels;
 }
 
 const SampleKernels* avx2_sample_kernels() {
 #ifdef STOFT_HAVE_AVX2_KERNELS
-  static const SampleKernels kernels{"avx2", &sample_avx2, &flag_capsule_avx2};
+  static const SampleKernels kernels{"avx2", &sample_avx2, &flag_capsule_avx2, &nearest_capsule2_avx2};
   static const bool supported = __builtin_cpu_supports("avx2");
   return supported ? &kernels : nullptr;
 #else

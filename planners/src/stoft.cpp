@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "stoft/planners/penalty.h"
+#include "stoft/planners/sample_kernels.h"
 #include "stoft/planners/swing_problem.h"
 #include "stoft/solvers/registry.h"
 
@@ -242,70 +243,64 @@ PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, 
   if (spec.mode == SwingMode::walk) direction.z() = 0.0;
   if (direction.norm() > 0.0) direction.normalize();
 
-  // Per piece: p, v and a at every check sample in loops over the samples (vectorized), then
-  // running extremes, kept squared where that saves a square root per sample. A capsule's
-  // distance gets its square root only at samples close enough to lower the running minimum
-  // clearance.
+  // Per piece: p, v, a, |v|^2, |a|^2, |p - hip|^2 and the samples' box by the sampled
+  // penalties' vector kernels (sample_kernels.h: the same arithmetic on any CPU), then running
+  // extremes, kept squared where that saves a square root per sample. A capsule's distance is
+  // measured only where its box is closer than the running minimum clearance, with one square
+  // root for the nearest sample.
   constexpr int kCount = kCheckSamplesPerPiece + 1;
-  double P[3][kCount], V[3][kCount], A[3][kCount];
+  std::array<double, detail::kSampleBufferRows * kCount> buffer;
+  const detail::SampleArrays arrays = detail::sample_arrays(buffer.data(), kCount);
+  const detail::SampleKernels& kernels = detail::sample_kernels();
+  detail::PieceScreenInput in;
+  in.count = kCount;
+  in.hip = {spec.hip_center.x(), spec.hip_center.y(), spec.hip_center.z()};
+  // No screens: only the samples and the box are wanted.
+  in.v_limit = in.a_limit = in.w_limit = std::numeric_limits<double>::infinity();
+  in.z_limit = -std::numeric_limits<double>::infinity();
   double speed2 = 0.0, accel2 = 0.0, hip2 = 0.0;
   double clearance = std::numeric_limits<double>::infinity();
   double floor_margin = std::numeric_limits<double>::infinity();
   for (int i = 0; i < trajectory.piece_count(); ++i) {
     const double T = trajectory.durations()[static_cast<size_t>(i)];
     const Trajectory::Coefficients& c = trajectory.pieces()[static_cast<size_t>(i)];
-    const double step = T / kCheckSamplesPerPiece;
+    in.step = T / kCheckSamplesPerPiece;
     for (int d = 0; d < 3; ++d) {
-      const double k0 = c(d, 0), k1 = c(d, 1), k2 = c(d, 2), k3 = c(d, 3), k4 = c(d, 4), k5 = c(d, 5);
-      for (int j = 0; j < kCount; ++j) {
-        const double t = j * step;
-        P[d][j] = k0 + t * (k1 + t * (k2 + t * (k3 + t * (k4 + t * k5))));
-        V[d][j] = k1 + t * (2.0 * k2 + t * (3.0 * k3 + t * (4.0 * k4 + t * (5.0 * k5))));
-        A[d][j] = 2.0 * k2 + t * (6.0 * k3 + t * (12.0 * k4 + t * (20.0 * k5)));
-      }
+      for (int k = 0; k < 6; ++k) in.c[static_cast<size_t>(6 * d + k)] = c(d, k);
     }
-    const Eigen::Vector3d& hip = spec.hip_center;
+    const detail::SampleBox box = kernels.sample(in, arrays);
+    const double* P = arrays.p;
     for (int j = 0; j < kCount; ++j) {
-      speed2 = std::max(speed2, V[0][j] * V[0][j] + V[1][j] * V[1][j] + V[2][j] * V[2][j]);
-      accel2 = std::max(accel2, A[0][j] * A[0][j] + A[1][j] * A[1][j] + A[2][j] * A[2][j]);
-      const double dx = P[0][j] - hip.x(), dy = P[1][j] - hip.y(), dz = P[2][j] - hip.z();
-      hip2 = std::max(hip2, dx * dx + dy * dy + dz * dz);
-      floor_margin = std::min(floor_margin, P[2][j] - spec.floor_height);
+      speed2 = arrays.v2[j] > speed2 ? arrays.v2[j] : speed2;
+      accel2 = arrays.a2[j] > accel2 ? arrays.a2[j] : accel2;
+      hip2 = arrays.w2[j] > hip2 ? arrays.w2[j] : hip2;
     }
+    // (Rounding is monotonic, so the lowest sample has the smallest margin.)
+    floor_margin = std::min(floor_margin, box.lo[2] - spec.floor_height);
     if (i <= impact_piece) {
       for (int j = 0; j < kCount; ++j) {
-        const double along = (P[0][j] - spec.start.p.x()) * direction.x() +
-                             (P[1][j] - spec.start.p.y()) * direction.y() +
-                             (P[2][j] - spec.start.p.z()) * direction.z();
+        const double along = (P[j] - spec.start.p.x()) * direction.x() +
+                             (P[kCount + j] - spec.start.p.y()) * direction.y() +
+                             (P[2 * kCount + j] - spec.start.p.z()) * direction.z();
         check.backswing = std::max(check.backswing, -along);
       }
     }
     // The piece's samples lie in this box; a capsule whose box is further from it than the
     // running minimum clearance cannot lower it.
-    Eigen::Vector3d lo, hi;
-    for (int d = 0; d < 3; ++d) {
-      lo(d) = *std::min_element(P[d], P[d] + kCount);
-      hi(d) = *std::max_element(P[d], P[d] + kCount);
-    }
+    const Eigen::Vector3d lo(box.lo[0], box.lo[1], box.lo[2]), hi(box.hi[0], box.hi[1], box.hi[2]);
     for (const Capsule& capsule : spec.other_leg) {
       const Eigen::Vector3d gap = (capsule.a.cwiseMin(capsule.b) - hi)
                                       .cwiseMax(lo - capsule.a.cwiseMax(capsule.b))
                                       .cwiseMax(0.0);
       if (gap.norm() - capsule.radius - spec.foot_radius >= clearance) continue;
-      // The nearest sample by squared distance to the core segment (a loop without branches),
-      // then one square root: the same minimum as measuring every sample.
+      detail::CapsuleScreenInput core;
       const Eigen::Vector3d ab = capsule.b - capsule.a;
       const double len2 = ab.squaredNorm();
-      const double inv_len2 = len2 > 0.0 ? 1.0 / len2 : 0.0;
-      double nearest2 = std::numeric_limits<double>::infinity();
-      for (int j = 0; j < kCount; ++j) {
-        const double px = P[0][j] - capsule.a.x(), py = P[1][j] - capsule.a.y(),
-                     pz = P[2][j] - capsule.a.z();
-        const double along =
-            std::clamp((px * ab.x() + py * ab.y() + pz * ab.z()) * inv_len2, 0.0, 1.0);
-        const double dx = px - along * ab.x(), dy = py - along * ab.y(), dz = pz - along * ab.z();
-        nearest2 = std::min(nearest2, dx * dx + dy * dy + dz * dz);
-      }
+      core.a = {capsule.a.x(), capsule.a.y(), capsule.a.z()};
+      core.axis = {ab.x(), ab.y(), ab.z()};
+      core.inv_length2 = len2 > 0.0 ? 1.0 / len2 : 0.0;
+      core.count = kCount;
+      const double nearest2 = kernels.nearest_capsule2(core, arrays);
       clearance = std::min(clearance, std::sqrt(nearest2) - capsule.radius - spec.foot_radius);
     }
   }
@@ -415,6 +410,30 @@ constexpr double kOneRoundRateExcess = 2.0;
 // holds the coarser one), so a kick this rule refines needlessly costs only time.
 constexpr double kRefineClearanceDepth = 0.03;
 
+// The first round of a level that can still be refined is checked at this iteration as well as
+// at its end: when the plan so far already calls for refining (refines_after_first_round), the
+// round stops there and the finer family starts from it. On datasets/kicks-200 the 25 kicks that
+// refine end that round after 25-39 iterations, and their plans show the call from iteration 5
+// on; of the 175 that do not refine, 17 show it (falsely) at iteration 5, 2 at 10, 1 at 15 and
+// none from 20. Stopping at 20 cut the refined kicks' evaluations from 2278 to 1975 (problem 13:
+// 102 -> 72, 197: 129 -> 90) with every plan within 1 % of the reference as before; the plans
+// that do not refine are untouched (the check only ever stops a solve). Only backends that call
+// Options::on_iteration (the in-tree L-BFGS) do this.
+constexpr int kEarlyRefineIteration = 20;
+
+// The foot deeper than kRefineClearanceDepth in the other leg, or a speed, acceleration or
+// duration limit broken by more than one weight round clears (see above): the first round's
+// plan goes to the finer family.
+bool refines_after_first_round(const SwingSpec& spec, const PlanCheck& check,
+                               const FeasibilityTolerance& tolerance) {
+  const std::array<double, 6> excess = limit_excess(spec, check);
+  if (excess[3] > kRefineClearanceDepth) return true;
+  const std::array<bool, 6> broken = violations(spec, check, tolerance).flags();
+  const double rate_excess = std::max({excess[0] / tolerance.speed, excess[1] / tolerance.accel,
+                                       excess[2] / tolerance.duration});
+  return (broken[0] || broken[1] || broken[2]) && rate_excess > kOneRoundRateExcess;
+}
+
 // A level with free waypoints solves to this multiple of Options::relative_cost_tolerance. Its
 // cost is nearly flat along a valley (sliding a split time while the waypoint slides along the
 // path: two near-zero eigenvalues of the Hessian at such an optimum), where L-BFGS's last
@@ -488,30 +507,43 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
         const std::array<double, 6> excess = limit_excess(spec, plan.check);
         const std::array<bool, 6> broken = violated.flags();
         if (extra < last_extra) {
-          if (round == 1 && excess[3] > kRefineClearanceDepth) {
-            grow_weights(refined.weights, violated, spec.penalty_growth);
-            break;  // deep inside the other leg: refine, with the next round's weights
-          }
-          const bool rates_broken = broken[0] || broken[1] || broken[2];
-          bool progress = false;  // on the length limits, from the round before
-          for (size_t k = 3; k < excess.size(); ++k) {
-            if (last_broken[k] && (!broken[k] || excess[k] <= kStalledExcessRatio * last_excess[k])) {
-              progress = true;
+          if (round == 1) {
+            if (refines_after_first_round(spec, plan.check, tolerance)) {
+              // Deep inside the other leg: with the next round's weights.
+              if (excess[3] > kRefineClearanceDepth) {
+                grow_weights(refined.weights, violated, spec.penalty_growth);
+              }
+              break;
             }
+          } else {
+            bool progress = false;  // on the length limits, from the round before
+            for (size_t k = 3; k < excess.size(); ++k) {
+              if (last_broken[k] && (!broken[k] || excess[k] <= kStalledExcessRatio * last_excess[k])) {
+                progress = true;
+              }
+            }
+            if (broken[0] || broken[1] || broken[2] || !progress) break;
           }
-          // The worst rate excess in units of its tolerance (1 = just at the tolerance).
-          const double rate_excess =
-              std::max({excess[0] / tolerance.speed, excess[1] / tolerance.accel,
-                        excess[2] / tolerance.duration});
-          const bool one_more_round = round == 1 && rate_excess <= kOneRoundRateExcess;
-          if ((rates_broken && !one_more_round) || (round > 1 && !progress)) break;
         }
         last_excess = excess;
         last_broken = broken;
         grow_weights(refined.weights, violated, spec.penalty_growth);
         problem.set_weights(refined.weights);
       }
-      plan.summary = solvers::minimize(problem, level_options, x, &memory);
+      solvers::Options round_options = level_options;
+      if (round == 0 && extra < last_extra) {
+        // The early look at the first round (kEarlyRefineIteration), after the caller's own
+        // callback, if any.
+        round_options.on_iteration = [&](int iteration, const double* at, double cost) {
+          if (options.on_iteration && !options.on_iteration(iteration, at, cost)) return false;
+          if (iteration != kEarlyRefineIteration) return true;
+          const Trajectory so_far =
+              problem.trajectory(Eigen::Map<const Eigen::VectorXd>(at, problem.dimension()));
+          return !refines_after_first_round(
+              spec, check_trajectory(spec, so_far, problem.impact_piece()), tolerance);
+        };
+      }
+      plan.summary = solvers::minimize(problem, round_options, x, &memory);
       ++plan.penalty_rounds;
       iterations += plan.summary.iterations;
       evaluations += plan.summary.evaluations;

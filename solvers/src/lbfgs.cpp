@@ -213,6 +213,11 @@ class LbfgsSolve {
         finish_line_search(summary, search, step, slope);
         return;
       }
+      if (options_.on_iteration && !options_.on_iteration(iteration, x_, f_)) {
+        summary.termination = Termination::stopped;
+        summary.message = "stopped by the iteration callback";
+        return;
+      }
 
       update_memory(x_old, g_old, g_norm);
       two_loop_direction();
@@ -447,6 +452,7 @@ class LbfgsBackend final : public Backend {
   Summary solve(SmoothProblem& problem, const Options& options, Eigen::VectorXd& x) const override {
     return solve_with_memory(problem, options, x, nullptr);
   }
+  bool calls_iteration_callback() const override { return true; }
   bool uses_curvature_memory() const override { return true; }
   Summary solve_with_memory(SmoothProblem& problem, const Options& options, Eigen::VectorXd& x,
                             CurvatureMemory* memory) const override {

@@ -95,6 +95,9 @@ Summary minimize(SmoothProblem& problem, const Options& options, Eigen::VectorXd
                     m == 1 ? "" : "s");
       summary.message += buffer;
     }
+    if (options.on_iteration && !backend->calls_iteration_callback()) {
+      summary.message += "; the iteration callback is ignored by this backend";
+    }
     if (!backend->honours_bounds()) {
       Eigen::VectorXd lower;
       Eigen::VectorXd upper;

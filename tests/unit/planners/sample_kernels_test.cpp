@@ -160,6 +160,7 @@ TEST(SampleKernels, PortableKernelsMatchTheSampleBySampleDefinitions) {
     const CapsuleScreenInput cap = random_capsule(rng, count);
     const std::vector<double> before(b.arrays.flagged, b.arrays.flagged + count);
     k.flag_capsule(cap, b.arrays);
+    double nearest2 = std::numeric_limits<double>::infinity();
     for (int j = 0; j < count; ++j) {
       double ap[3], u = 0.0;
       for (int d = 0; d < 3; ++d) {
@@ -169,11 +170,14 @@ TEST(SampleKernels, PortableKernelsMatchTheSampleBySampleDefinitions) {
       u = std::clamp(u * cap.inv_length2, 0.0, 1.0);
       double off2 = 0.0;
       for (int d = 0; d < 3; ++d) off2 += std::pow(ap[d] - u * cap.axis[static_cast<size_t>(d)], 2);
+      nearest2 = std::min(nearest2, off2);
       const double reach = cap.base + b.arrays.v2[j] * cap.chord_per_v2;
       if (std::abs(off2 - reach * reach) < 1e-9 * (1 + off2)) continue;
       EXPECT_EQ(b.arrays.flagged[j] - before[static_cast<size_t>(j)], off2 < reach * reach ? 1.0 : 0.0)
           << "trial " << trial << " sample " << j;
     }
+    // The nearest sample's squared distance to the core segment (what check_trajectory uses).
+    EXPECT_NEAR(k.nearest_capsule2(cap, b.arrays), nearest2, 1e-12 * (1.0 + nearest2));
   }
   // The random pieces exercise both outcomes of the screens.
   EXPECT_GT(flagged, 2000);
@@ -192,8 +196,8 @@ TEST(SampleKernels, Avx2KernelsAreBitIdenticalToThePortableOnes) {
   const SampleKernels& portable = portable_sample_kernels();
   std::mt19937_64 rng(17);
   for (int trial = 0; trial < 500; ++trial) {
-    // Every remainder of the vector loops (counts 1 to 40).
-    const int count = 1 + trial % 40;
+    // Every remainder of the vector loops (counts 1 to 40), and the dense check's 101.
+    const int count = trial % 50 == 49 ? 101 : 1 + trial % 40;
     const PieceScreenInput in = random_piece(rng, count);
     Buffers x(count), y(count);
     const SampleBox bx = portable.sample(in, x.arrays);
@@ -203,6 +207,9 @@ TEST(SampleKernels, Avx2KernelsAreBitIdenticalToThePortableOnes) {
       const CapsuleScreenInput cap = random_capsule(rng, count);
       portable.flag_capsule(cap, x.arrays);
       avx2->flag_capsule(cap, y.arrays);
+      const double nx = portable.nearest_capsule2(cap, x.arrays);
+      const double ny = avx2->nearest_capsule2(cap, y.arrays);
+      EXPECT_EQ(std::memcmp(&nx, &ny, sizeof(double)), 0) << "trial " << trial;
     }
     ASSERT_EQ(std::memcmp(x.data.data(), y.data.data(), x.data.size() * sizeof(double)), 0)
         << "trial " << trial << ", count " << count;

@@ -485,6 +485,74 @@ TEST(Backends, OnlyTheInTreeLbfgsUsesCurvatureMemory) {
   EXPECT_EQ(memory.pairs(), 0);
 }
 
+TEST(Lbfgs, TheIterationCallbackSeesEachIterateAndCanStopTheSolve) {
+  SpreadQuadratic problem(12);
+  Options o;
+  o.record_history = true;
+  Eigen::VectorXd plain = problem.initial_point();
+  const Summary reference = minimize(problem, o, plain);
+  ASSERT_EQ(reference.termination, Termination::converged);
+  ASSERT_GT(reference.iterations, 8);
+
+  // A callback that never says stop changes nothing, and sees iterations 1, 2, ... with the
+  // iterate's own cost (the problem's value at the point it is shown).
+  std::vector<int> seen;
+  bool costs_match = true;
+  o.on_iteration = [&](int iteration, const double* x, double cost) {
+    seen.push_back(iteration);
+    double value = 0.0;
+    problem.evaluate(x, &value, nullptr);
+    costs_match = costs_match && value == cost &&
+                  cost == reference.history[static_cast<size_t>(iteration - 1)].cost;
+    return true;
+  };
+  Eigen::VectorXd watched = problem.initial_point();
+  const Summary w = minimize(problem, o, watched);
+  EXPECT_EQ(w.iterations, reference.iterations);
+  EXPECT_EQ(w.evaluations, reference.evaluations);
+  EXPECT_EQ((watched - plain).lpNorm<Eigen::Infinity>(), 0.0);
+  EXPECT_TRUE(costs_match);
+  // Not after the iteration that converged: that one ends the solve.
+  ASSERT_EQ(static_cast<int>(seen.size()), reference.iterations - 1);
+  for (size_t k = 0; k < seen.size(); ++k) EXPECT_EQ(seen[k], static_cast<int>(k) + 1);
+
+  // Stopping at iteration 5 returns iteration 5's point.
+  std::vector<double> at_five;
+  o.on_iteration = [&](int iteration, const double* x, double) {
+    if (iteration < 5) return true;
+    at_five.assign(x, x + problem.dimension());
+    return false;
+  };
+  Eigen::VectorXd stopped = problem.initial_point();
+  const Summary st = minimize(problem, o, stopped);
+  EXPECT_EQ(st.termination, Termination::stopped);
+  EXPECT_EQ(st.iterations, 5);
+  EXPECT_NE(st.message.find("iteration callback"), std::string::npos) << st.message;
+  EXPECT_EQ(st.final_cost, reference.history[4].cost);
+  ASSERT_EQ(at_five.size(), 12u);
+  for (int i = 0; i < 12; ++i) EXPECT_EQ(stopped[i], at_five[static_cast<size_t>(i)]);
+}
+
+TEST(Backends, OnlyTheInTreeLbfgsCallsTheIterationCallbackAndTheOthersSaySo) {
+  for (const Backend* backend : backends()) {
+    EXPECT_EQ(backend->calls_iteration_callback(), backend->name() == "lbfgs") << backend->name();
+  }
+  SpreadQuadratic problem(4);
+  Eigen::VectorXd x = problem.initial_point();
+  Options o;
+  o.backend = "nlopt";
+  int calls = 0;
+  o.on_iteration = [&](int, const double*, double) {
+    ++calls;
+    return false;
+  };
+  const Summary summary = minimize(problem, o, x);
+  EXPECT_EQ(summary.termination, Termination::converged);
+  EXPECT_EQ(calls, 0);
+  EXPECT_NE(summary.message.find("iteration callback is ignored"), std::string::npos)
+      << summary.message;
+}
+
 TEST(Nlopt, RespectsFiniteBounds) {
   // x1 <= 0.5 binds.
   BoxedSquares problem(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(-kInf, -kInf),

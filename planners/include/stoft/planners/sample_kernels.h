@@ -1,7 +1,8 @@
 #pragma once
-// The sampled penalties' vectorized passes over one piece (see SwingProblem::
-// add_sampled_penalties): the samples' p, v and a, the screens that flag the samples worth a
-// closer look, and the per-capsule reach test. They work on plain arrays, so they can be built
+// The vectorized passes over one piece's samples, for the sampled penalties (SwingProblem::
+// add_sampled_penalties) and the plan's dense check (check_trajectory): the samples' p, v and
+// a, the screens that flag the samples worth a closer look, the per-capsule reach test and the
+// nearest sample to a capsule. They work on plain arrays, so they can be built
 // twice: for the baseline x86-64 vector unit (SSE2, two doubles per instruction) and for AVX2
 // (four), picked once at run time by what the CPU has.
 //
@@ -80,6 +81,9 @@ struct SampleKernels {
   SampleBox (*sample)(const PieceScreenInput& in, const SampleArrays& out) = nullptr;
   // Adds 1 to flagged[j] where sample j is within the capsule's reach.
   void (*flag_capsule)(const CapsuleScreenInput& in, const SampleArrays& io) = nullptr;
+  // The smallest squared distance of a sample to the capsule's core segment (base and
+  // chord_per_v2 unused; overwrites along).
+  double (*nearest_capsule2)(const CapsuleScreenInput& in, const SampleArrays& io) = nullptr;
 };
 
 const SampleKernels& portable_sample_kernels();

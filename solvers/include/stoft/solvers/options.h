@@ -1,6 +1,7 @@
 #pragma once
 // Options every backend honours and the Summary every backend returns.
 
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -11,7 +12,8 @@ namespace stoft::solvers {
 // is an outcome of the solve itself.
 enum class Termination {
   converged,       // a convergence test passed (gradient, relative decrease, KKT)
-  stopped,         // the time limit was reached; the point is the best so far
+  stopped,         // the time limit was reached or the iteration callback said stop; the point
+                   // is the best so far
   max_iterations,  // iteration or evaluation budget exhausted
   infeasible,      // a constrained backend proved or reported the constraints infeasible
   failed,          // numerical failure (line search, non-finite values, solver error)
@@ -62,6 +64,13 @@ struct Options {
 
   // Record one IterationRecord per iteration in Summary::history (costs a vector push).
   bool record_history = false;
+
+  // Called after each iteration that did not end the solve, with the iteration's number (1, 2,
+  // ...), its point (dimension() values, valid during the call) and cost; returning false stops
+  // the solve there (Termination::stopped, the point returned). Only backends whose
+  // Backend::calls_iteration_callback() is true call it (the in-tree L-BFGS); the others ignore
+  // it. Empty: no callback.
+  std::function<bool(int iteration, const double* x, double cost)> on_iteration;
 
   // Returns false and a reason naming the field when an option is out of range.
   bool validate(std::string* why) const;

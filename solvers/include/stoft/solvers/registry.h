@@ -27,6 +27,8 @@ class Backend {
   // Options are already validated by `minimize`; a backend never overrides them.
   virtual Summary solve(SmoothProblem& problem, const Options& options,
                         Eigen::VectorXd& x) const = 0;
+  // True when the solve calls Options::on_iteration after each iteration.
+  virtual bool calls_iteration_callback() const { return false; }
   // True when solve_with_memory reads and updates a CurvatureMemory.
   virtual bool uses_curvature_memory() const { return false; }
   // solve, starting from the curvature in *memory and leaving the solve's own in it (see
