@@ -7,6 +7,7 @@
 #include <limits>
 #include <random>
 #include <sstream>
+#include <vector>
 
 #include "stoft/planners/penalty.h"
 #include "stoft/planners/stoft.h"
@@ -147,6 +148,44 @@ TEST(Stoft, ExtraWaypointsNeverWorse) {
   expect_pins(spec, more);
   EXPECT_EQ(more.durations.size(), 4u);
   EXPECT_LE(more.cost, base.cost * (1 + 1e-3));
+}
+
+TEST(Stoft, AFirstRoundThatCallsForRefiningStopsAtTheEarlyLook) {
+  // datasets/kicks-200 problem 13: a fast strike that two pieces cannot make within a_max (its
+  // first round breaks it by 10 tolerances from the first iterations on).
+  SwingSpec spec = default_kick_spec();
+  spec.via = Eigen::Vector3d(0.1505, 0.0252, -0.5907);
+  spec.via_velocity = Eigen::Vector3d(3.8397, 0.4647, 1.0003);
+  // A caller's callback sees every solve's iterations, each solve counting from 1.
+  std::vector<std::vector<int>> solves;
+  solvers::Options watched;
+  watched.on_iteration = [&](int iteration, const double*, double) {
+    if (iteration == 1) solves.emplace_back();
+    solves.back().push_back(iteration);
+    return true;
+  };
+  const SwingPlan plan = plan_swing(spec, watched);
+  expect_within_limits(spec, plan, "problem 13");
+  EXPECT_EQ(plan.extra_waypoints, 1);
+  ASSERT_GE(solves.size(), 2u);
+  // The two-piece round ended at the early look, not at its convergence (34 iterations).
+  EXPECT_EQ(solves.front().back(), kEarlyRefineIteration);
+  int total = 0;
+  for (const auto& s : solves) total += s.back();
+  EXPECT_LE(total, plan.summary.iterations);  // a solve's converging iteration is not shown
+  // Watching changes nothing.
+  const SwingPlan plain = plan_swing(spec);
+  EXPECT_EQ(plain.summary.evaluations, plan.summary.evaluations);
+  EXPECT_EQ(plain.cost, plan.cost);
+
+  // NLopt cannot be looked at mid-solve: its first round runs to the end and the plan still
+  // refines (the same limit is broken there).
+  solvers::Options nlopt;
+  nlopt.backend = "nlopt";
+  const SwingPlan other = plan_swing(spec, nlopt);
+  expect_within_limits(spec, other, "problem 13, nlopt");
+  EXPECT_EQ(other.extra_waypoints, 1);
+  EXPECT_EQ(other.summary.message.find("callback"), std::string::npos) << other.summary.message;
 }
 
 TEST(Stoft, ReportsInfeasibleInsteadOfSilentBadTrajectory) {

@@ -193,7 +193,14 @@ struct FeasibilityTolerance {
 
 PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, int impact_piece);
 
-// Plans one swing. Never throws; a refused spec gives PlanStatus::invalid_input.
+// The iteration at which the first solve of a level that can still be refined is looked at: a
+// plan that already calls for the finer family stops there and refines (with backends that call
+// solvers::Options::on_iteration; the measurements behind 20 are in stoft.cpp).
+inline constexpr int kEarlyRefineIteration = 20;
+
+// Plans one swing. Never throws; a refused spec gives PlanStatus::invalid_input. A caller's
+// Options::on_iteration sees the iterations of every solve of the plan (each counts from 1);
+// returning false ends that solve.
 SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options = {},
                      const FeasibilityTolerance& tolerance = {});
 
