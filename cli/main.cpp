@@ -395,6 +395,10 @@ int run_dataset_kicks(const DatasetArgs& a) {
 }
 
 int run(int argc, char** argv) {
+  if (const std::string why = stoft::planners::detail::sample_kernels_request_problem();
+      !why.empty()) {
+    throw BadInput{why};
+  }
   CLI::App app{"stoft: STOFT swing-foot planning (kicks and walking swings) for a 5-DoF biped"};
   app.require_subcommand(1);
 

@@ -1,8 +1,11 @@
 #include "stoft/planners/sample_kernels.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <string>
+#include <string_view>
 
 // The loops are `omp simd` loops (this file is built with -fopenmp-simd; no OpenMP runtime is
 // linked). Each body is written once, as an always-inline function that the portable and the
@@ -12,7 +15,8 @@
 namespace stoft::planners::detail {
 namespace {
 
-[[gnu::always_inline]] inline SampleBox sample_body(const PieceScreenInput& in, const SampleArrays& out) {
+[[gnu::always_inline]] inline SampleBox sample_body(const PieceScreenInput& in,
+                                                    const SampleArrays& out) {
   const int count = in.count;
   const double step = in.step;
   double* P = out.p;
@@ -50,8 +54,10 @@ namespace {
   double lx = P[0], ly = P[count], lz = P[2 * count], ux = lx, uy = ly, uz = lz, v2_max = 0.0;
 #pragma omp simd reduction(min : lx, ly, lz) reduction(max : ux, uy, uz, v2_max)
   for (int j = 0; j < count; ++j) {
-    const double v2 = V[j] * V[j] + V[count + j] * V[count + j] + V[2 * count + j] * V[2 * count + j];
-    const double a2 = A[j] * A[j] + A[count + j] * A[count + j] + A[2 * count + j] * A[2 * count + j];
+    const double v2 =
+        V[j] * V[j] + V[count + j] * V[count + j] + V[2 * count + j] * V[2 * count + j];
+    const double a2 =
+        A[j] * A[j] + A[count + j] * A[count + j] + A[2 * count + j] * A[2 * count + j];
     const double dx = P[j] - hx, dy = P[count + j] - hy, dz = P[2 * count + j] - hz;
     const double w2 = dx * dx + dy * dy + dz * dz;
     V2[j] = v2;
@@ -82,7 +88,8 @@ namespace {
 }
 
 // along[j]: the core segment's parameter nearest to sample j, clamped to [0, 1].
-[[gnu::always_inline]] inline void clamp_along_body(const CapsuleScreenInput& in, const SampleArrays& io) {
+[[gnu::always_inline]] inline void clamp_along_body(const CapsuleScreenInput& in,
+                                                    const SampleArrays& io) {
   const int count = in.count;
   const double* P = io.p;
   double* along = io.along;
@@ -101,7 +108,8 @@ namespace {
   }
 }
 
-[[gnu::always_inline]] inline void flag_capsule_body(const CapsuleScreenInput& in, const SampleArrays& io) {
+[[gnu::always_inline]] inline void flag_capsule_body(const CapsuleScreenInput& in,
+                                                     const SampleArrays& io) {
   clamp_along_body(in, io);
   const int count = in.count;
   const double* P = io.p;
@@ -170,13 +178,14 @@ double nearest_capsule2_portable(const CapsuleScreenInput& in, const SampleArray
 
 const SampleKernels& portable_sample_kernels() {
   static const SampleKernels kernels{"baseline", &sample_portable, &flag_capsule_portable,
-                                            &nearest_capsule2_portable};
+                                     &nearest_capsule2_portable};
   return kernels;
 }
 
 const SampleKernels* avx2_sample_kernels() {
 #ifdef STOFT_HAVE_AVX2_KERNELS
-  static const SampleKernels kernels{"avx2", &sample_avx2, &flag_capsule_avx2, &nearest_capsule2_avx2};
+  static const SampleKernels kernels{"avx2", &sample_avx2, &flag_capsule_avx2,
+                                     &nearest_capsule2_avx2};
   static const bool supported = __builtin_cpu_supports("avx2");
   return supported ? &kernels : nullptr;
 #else
@@ -184,13 +193,32 @@ const SampleKernels* avx2_sample_kernels() {
 #endif
 }
 
+std::string sample_kernels_request_problem() {
+  const char* pick = std::getenv("STOFT_SAMPLE_KERNELS");
+  if (pick == nullptr || *pick == '\0') return "";
+  const std::string_view want(pick);
+  if (want == "baseline" || (want == "avx2" && avx2_sample_kernels() != nullptr)) return "";
+  return std::string("STOFT_SAMPLE_KERNELS: ") +
+         (want == "avx2" ? "this CPU has no AVX2" : "unknown value '" + std::string(want) + "'") +
+         " (valid: baseline, or avx2 where the CPU has it)";
+}
+
 const SampleKernels& sample_kernels() {
   // STOFT_SAMPLE_KERNELS=baseline keeps the portable build on an AVX2 machine (to measure one
-  // against the other: the plans are the same).
-  static const SampleKernels& chosen = [] () -> const SampleKernels& {
+  // against the other: the plans are the same). A value it cannot honour is said on stderr,
+  // once, and the automatic choice stands.
+  static const SampleKernels& chosen = []() -> const SampleKernels& {
+    const SampleKernels& automatic =
+        avx2_sample_kernels() != nullptr ? *avx2_sample_kernels() : portable_sample_kernels();
+    const std::string problem = sample_kernels_request_problem();
+    if (!problem.empty()) {
+      std::fprintf(stderr, "stoft: %s; using %s\n", problem.c_str(),
+                   std::string(automatic.isa).c_str());
+      return automatic;
+    }
     const char* pick = std::getenv("STOFT_SAMPLE_KERNELS");
     if (pick != nullptr && std::string_view(pick) == "baseline") return portable_sample_kernels();
-    return avx2_sample_kernels() != nullptr ? *avx2_sample_kernels() : portable_sample_kernels();
+    return automatic;
   }();
   return chosen;
 }

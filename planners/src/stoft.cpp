@@ -410,15 +410,16 @@ constexpr double kOneRoundRateExcess = 2.0;
 // holds the coarser one), so a kick this rule refines needlessly costs only time.
 constexpr double kRefineClearanceDepth = 0.03;
 
-// The first round of a level that can still be refined is checked at kEarlyRefineIteration as
-// well as at its end: when the plan so far already calls for refining (refines_after_first_round), the
-// round stops there and the finer family starts from it. On datasets/kicks-200 the 25 kicks that
-// refine end that round after 25-39 iterations, and their plans show the call from iteration 5
-// on; of the 175 that do not refine, 17 show it (falsely) at iteration 5, 2 at 10, 1 at 15 and
-// none from 20. Stopping at 20 cut the refined kicks' evaluations from 2278 to 1975 (problem 13:
-// 102 -> 72, 197: 129 -> 90) with every plan within 1 % of the reference as before; the plans
-// that do not refine are untouched (the check only ever stops a solve). Only backends that call
-// Options::on_iteration (the in-tree L-BFGS) do this. (kEarlyRefineIteration is in stoft.h.)
+// The first round of a level that can still be refined is checked at kEarlyRefineIteration
+// (stoft.h) as well as at its end: when the plan so far already calls for refining
+// (refines_after_first_round), the round stops there and the finer family starts from it. On
+// datasets/kicks-200 the 25 kicks that refine end that round after 25-39 iterations, and their
+// plans show the call from iteration 5 on; of the 175 that do not refine, 17 show it (falsely)
+// at iteration 5, 2 at 10, 1 at 15 and none from 20. Stopping at 20 cut the refined kicks'
+// evaluations from 2278 to 1975 (problem 13: 102 -> 72, 197: 129 -> 90) with every plan within
+// 1 % of the reference as before; the plans that do not refine are untouched (the check only
+// ever stops a solve). Only backends that call Options::on_iteration (the in-tree L-BFGS) do
+// this.
 
 // The foot deeper than kRefineClearanceDepth in the other leg, or a speed, acceleration or
 // duration limit broken by more than one weight round clears (see above): the first round's
@@ -508,7 +509,8 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
         if (extra < last_extra) {
           if (round == 1) {
             if (refines_after_first_round(spec, plan.check, tolerance)) {
-              // Deep inside the other leg: with the next round's weights.
+              // From deep inside the other leg the finer family starts with the next round's
+              // weights.
               if (excess[3] > kRefineClearanceDepth) {
                 grow_weights(refined.weights, violated, spec.penalty_growth);
               }

@@ -1,5 +1,6 @@
 // Every bad input: exit code 2, exactly one stderr line naming the field, nothing on stdout.
 
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -107,6 +108,42 @@ const BadInput kFileCases[] = {
 };
 INSTANTIATE_TEST_SUITE_P(ProblemFile, BadInputTest, ::testing::ValuesIn(kFileCases),
                          [](const auto& info) { return info.param.name; });
+
+// The environment's one setting: a vector-kernel choice the program cannot honour is refused
+// before anything runs, like a bad flag.
+TEST(BadEnvironment, AnUnknownSampleKernelChoiceExitsTwoNamingTheVariable) {
+  ASSERT_EQ(::setenv("STOFT_SAMPLE_KERNELS", "avx9000", 1), 0);
+  const RunResult r = run_stoft({"plan"});
+  ::unsetenv("STOFT_SAMPLE_KERNELS");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
+  EXPECT_NE(r.err.find("STOFT_SAMPLE_KERNELS"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("avx9000"), std::string::npos) << r.err;
+
+  // The portable choice is always honoured, with the same plan.
+  ASSERT_EQ(::setenv("STOFT_SAMPLE_KERNELS", "baseline", 1), 0);
+  const RunResult baseline = run_stoft({"plan"});
+  ::unsetenv("STOFT_SAMPLE_KERNELS");
+  const RunResult automatic = run_stoft({"plan"});
+  ASSERT_EQ(baseline.exit_code, 0) << baseline.err;
+  ASSERT_EQ(automatic.exit_code, 0) << automatic.err;
+  // Identical but for the measured solve time.
+  auto without_time = [](const std::string& out) {
+    std::string kept;
+    size_t from = 0;
+    while (from < out.size()) {
+      const size_t end = out.find('\n', from);
+      const size_t length = end == std::string::npos ? std::string::npos : end - from + 1;
+      const std::string line = out.substr(from, length);
+      if (line.find("solve_time_us") == std::string::npos) kept += line;
+      if (end == std::string::npos) break;
+      from = end + 1;
+    }
+    return kept;
+  };
+  EXPECT_EQ(without_time(baseline.out), without_time(automatic.out));
+}
 
 }  // namespace
 }  // namespace stoft::testing

@@ -55,7 +55,8 @@ CapsuleScreenInput random_capsule(std::mt19937_64& rng, int count) {
   for (double& a : cap.a) a = uniform(rng, -2.0, 2.0);
   for (double& u : cap.axis) u = uniform(rng, -1.0, 1.0);
   if (rng() % 6 == 0) cap.axis = {0.0, 0.0, 0.0};  // a sphere
-  const double length2 = cap.axis[0] * cap.axis[0] + cap.axis[1] * cap.axis[1] + cap.axis[2] * cap.axis[2];
+  const double length2 =
+      cap.axis[0] * cap.axis[0] + cap.axis[1] * cap.axis[1] + cap.axis[2] * cap.axis[2];
   cap.inv_length2 = length2 > 0.0 ? 1.0 / length2 : 0.0;
   cap.base = uniform(rng, 0.1, 2.5);
   cap.chord_per_v2 = uniform(rng, 0.0, 0.01);
@@ -111,7 +112,9 @@ TEST(SampleKernels, PortableKernelsMatchTheSampleBySampleDefinitions) {
     if (mode < 4) {
       const size_t s = rng() % static_cast<size_t>(count);
       const double side = rng() % 2 == 0 ? 1.0 : -1.0;
-      auto at = [&](const std::vector<double>& q) { return q[s] + side * 1e-7 * (1.0 + std::abs(q[s])); };
+      auto at = [&](const std::vector<double>& q) {
+        return q[s] + side * 1e-7 * (1.0 + std::abs(q[s]));
+      };
       in.v_limit = mode == 0 ? at(r.v2) : inf;
       in.a_limit = mode == 1 ? at(r.a2) : inf;
       in.w_limit = mode == 2 ? at(r.w2) : inf;
@@ -144,7 +147,8 @@ TEST(SampleKernels, PortableKernelsMatchTheSampleBySampleDefinitions) {
       const bool near_threshold = std::abs(r.v2[u] - in.v_limit) < eps * (1 + r.v2[u]) ||
                                   std::abs(r.a2[u] - in.a_limit) < eps * (1 + r.a2[u]) ||
                                   std::abs(r.w2[u] - in.w_limit) < eps * (1 + r.w2[u]) ||
-                                  std::abs(r.z_low[u] - in.z_limit) < eps * (1 + std::abs(r.z_low[u]));
+                                  std::abs(r.z_low[u] - in.z_limit) <
+                                      eps * (1 + std::abs(r.z_low[u]));
       if (!near_threshold) {
         EXPECT_EQ(b.arrays.flagged[j] != 0.0, expected) << "trial " << trial << " sample " << j;
         (expected ? flagged : clear) += 1;
@@ -173,7 +177,8 @@ TEST(SampleKernels, PortableKernelsMatchTheSampleBySampleDefinitions) {
       nearest2 = std::min(nearest2, off2);
       const double reach = cap.base + b.arrays.v2[j] * cap.chord_per_v2;
       if (std::abs(off2 - reach * reach) < 1e-9 * (1 + off2)) continue;
-      EXPECT_EQ(b.arrays.flagged[j] - before[static_cast<size_t>(j)], off2 < reach * reach ? 1.0 : 0.0)
+      EXPECT_EQ(b.arrays.flagged[j] - before[static_cast<size_t>(j)],
+                off2 < reach * reach ? 1.0 : 0.0)
           << "trial " << trial << " sample " << j;
     }
     // The nearest sample's squared distance to the core segment (what check_trajectory uses).
