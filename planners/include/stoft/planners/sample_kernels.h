@@ -2,9 +2,9 @@
 // The vectorized passes over one piece's samples, for the sampled penalties (SwingProblem::
 // add_sampled_penalties) and the plan's dense check (check_trajectory): the samples' p, v and
 // a, the screens that flag the samples worth a closer look, the per-capsule reach test and the
-// nearest sample to a capsule. They work on plain arrays, so they can be built
-// twice: for the baseline x86-64 vector unit (SSE2, two doubles per instruction) and for AVX2
-// (four), picked once at run time by what the CPU has.
+// nearest sample to a capsule. They work on plain arrays, so they can be built twice: for the
+// baseline x86-64 vector unit (SSE2, two doubles per instruction) and for AVX2 (four), picked
+// once at run time by what the CPU has.
 //
 // The two builds give bit-identical results, so a plan never depends on the machine that made
 // it: every operation is element-wise IEEE arithmetic with the same rounding in either unit,
@@ -33,7 +33,8 @@ struct PieceScreenInput {
 };
 
 // Per-sample arrays, each of `count` doubles (p, v and a hold three, coordinate after
-// coordinate). flagged[j] is non-zero when sample j needs the exact penalties.
+// coordinate). flagged[j] is non-zero when sample j needs the exact penalties (it counts the
+// screens that flagged it).
 struct SampleArrays {
   double* p = nullptr;
   double* v = nullptr;
