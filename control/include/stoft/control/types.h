@@ -6,11 +6,14 @@
 // frame; the IMU is assumed mounted at the base origin with the base's axes.
 
 #include <array>
+#include <cstdint>
+#include <optional>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
 #include "stoft/control/gait.h"
+#include "stoft/planners/ball.h"
 
 namespace stoft::control {
 
@@ -55,12 +58,28 @@ class LegKinematics {
   virtual void foot(int leg, const LegVector& q, FootKinematics* out) const = 0;
 };
 
-// The user's walking command, in the heading (yaw-only) frame.
+// A request to kick a ball at rest on the ground towards a target. The controller owns the
+// kick once asked: it steps to the stance the kick strategy needs, plans the kicking leg's swing
+// through the ball in stride, and returns to standing or walking. A request is taken once per
+// `id`: sending the same id again changes nothing, a new id asks for a new kick.
+struct KickRequest {
+  std::uint32_t id = 0;  // 0: no kick
+  Eigen::Vector3d ball = Eigen::Vector3d::Zero();    // ball centre, world (m)
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();  // point the ball should pass, world (m)
+  std::optional<planners::Foot> foot;        // overrides the strategy's choice of foot
+  std::optional<planners::KickStyle> style;  // overrides the strategy's toe / inside choice
+  // Foot speed at impact (m/s) instead of the one the shot asks for; 0: from the shot.
+  double impact_speed = 0.0;
+  bool requested() const { return id != 0; }
+};
+
+// The user's command: walking in the heading (yaw-only) frame, and an optional kick.
 struct Command {
   bool walk = false;       // false: stand still in double support
   double vx = 0.0;         // forward (m/s)
   double vy = 0.0;         // left (m/s)
   double yaw_rate = 0.0;   // rad/s
+  KickRequest kick;
 };
 
 inline LegVector leg_joints(const JointVector& q, int leg) {
