@@ -89,7 +89,7 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 }  // namespace
 
 const std::vector<std::string>& scenario_names() {
-  static const std::vector<std::string> names = {"foot-kick"};
+  static const std::vector<std::string> names = {"foot-kick", "kick"};
   return names;
 }
 
@@ -97,7 +97,7 @@ nlohmann::ordered_json episode_json(double angle_deg, const sim::FootKickResult&
   nlohmann::ordered_json j;
   j["angle"] = angle_deg;
   j["distance"] = r.distance;
-  j["planner"] = std::string(sim::to_string(r.planner));
+  j["planner"] = std::string(planners::to_string(r.planner));
   j["foot"] = std::string(planners::to_string(r.foot));
   j["strategy"] = std::string(planners::to_string(r.style));
   j["plan_status"] = std::string(planners::to_string(r.plan_status));
@@ -144,7 +144,7 @@ std::string episode_csv_row(double angle_deg, const sim::FootKickResult& r) {
   const std::string fields[] = {
       num(angle_deg),
       num(r.distance),
-      std::string(sim::to_string(r.planner)),
+      std::string(planners::to_string(r.planner)),
       std::string(planners::to_string(r.foot)),
       std::string(planners::to_string(r.style)),
       std::string(planners::to_string(r.plan_status)),
@@ -179,8 +179,10 @@ SimCommand::SimCommand(CLI::App& app) {
       "and --angle from the robot's heading, the kicking foot driven along the plan in a "
       "fixed hip frame). stand, walk: the PEARL-like biped under the controller (SRB MPC, "
       "gait state machine, swing planner), standing or walking at the commanded velocity. "
+      "kick: the whole biped kicks the ball towards the goal (stepping to its stance, weight "
+      "shift, the kicking leg's planned swing, balance by the MPC) and stands after. "
       "Exit code 0 the episode ran, 1 the plan was refused (JSON still printed), 2 bad input.");
-  command_->add_option("--scenario", scenario_, "Scenario: foot-kick, stand or walk")->required();
+  command_->add_option("--scenario", scenario_, "Scenario: foot-kick, kick, stand or walk")->required();
   command_->add_option("--angle", angle_,
                        "foot-kick (required): goal direction from the robot's heading in "
                        "DEGREES, positive to the left, in [-90, 90]");
@@ -203,6 +205,9 @@ SimCommand::SimCommand(CLI::App& app) {
   command_->add_option("--distance", distance_, "Ball to goal centre (m; default 3)");
   command_->add_option("--planner", planner_, "stoft (default) or baseline");
   command_->add_option("--seed", seed_, "Noise seed (default 1)");
+  command_->add_option("--approach", approach_,
+                       "kick: stand (default: starts standing at its stance) or walk (starts "
+                       "walking towards the ball from 0.8 m behind)");
   command_->add_option("--log", log_, "Write every simulation step to this CSV file");
   command_->add_option("--render", render_,
                        "Render headless (EGL): FILE.png (the frame of the first foot-ball "
@@ -213,6 +218,8 @@ bool SimCommand::parsed() const { return command_->parsed(); }
 
 int SimCommand::run() const {
   if (sim::locomotion_scenario_from_string(scenario_)) return run_locomotion();
+  if (scenario_ == "kick") return run_robot_kick();
+  if (command_->count("--approach") > 0) return refuse("--approach", "only for --scenario kick");
   const auto& scenarios = scenario_names();
   if (std::find(scenarios.begin(), scenarios.end(), scenario_) == scenarios.end()) {
     std::string list;
@@ -241,7 +248,7 @@ int SimCommand::run() const {
     }
   }
   if (command_->count("--planner") > 0) {
-    const auto planner = sim::planner_from_string(planner_);
+    const auto planner = planners::kick_planner_from_string(planner_);
     if (!planner) return refuse("--planner", "expected stoft or baseline, got '" + planner_ + "'");
     config.planner = *planner;
   }
@@ -301,8 +308,8 @@ int SimCommand::run_locomotion() const {
   sim::LocomotionConfig config;
   config.scenario = *sim::locomotion_scenario_from_string(scenario_);
   const bool walk = config.scenario == sim::LocomotionScenario::walk;
-  for (const char* flag : {"--angle", "--distance", "--planner", "--render"}) {
-    if (command_->count(flag) > 0) return refuse(flag, "only for --scenario foot-kick");
+  for (const char* flag : {"--angle", "--distance", "--planner", "--render", "--approach"}) {
+    if (command_->count(flag) > 0) return refuse(flag, "only for --scenario foot-kick or kick");
   }
   struct NumberFlag {
     const char* name;

@@ -138,7 +138,12 @@ SweepCommand::SweepCommand(CLI::App& app) {
   c->add_option("--trials", trials_, "Trials per angle and planner (default 10)");
   c->add_option("--distance", distance_, "Ball to goal centre (m; default 3)");
   c->add_option("--planners", planners_, "Comma list of planners: stoft, baseline (default both)");
-  c->add_option("--scenario", scenario_, "Scenario (default foot-kick; the only one so far)");
+  c->add_option("--scenario", scenario_,
+                "Scenario: foot-kick (default: the floating-foot lab) or kick (the whole robot)");
+  c->add_option("--approach", approach_,
+                "kick: stand (default: starts at its stance) or walk (walks up to the ball)");
+  c->add_option("--estimator", estimator_,
+                "kick: truth (default) or kf (IMU + encoders through the Kalman filter)");
   c->add_option("--jobs", jobs_, "Threads (default: the number of cores)");
   c->add_option("--seed", seed_, "Base seed (default 1)");
   c->add_option("--shard", shard_,
@@ -156,6 +161,20 @@ int SweepCommand::run() const {
     for (const auto& s : scenarios) list += (list.empty() ? "" : ", ") + s;
     return refuse("--scenario", "unknown scenario '" + scenario_ + "' (valid: " + list + ")");
   }
+  const bool robot = scenario_ == "kick";
+  sim::RobotKickConfig robot_config;
+  if (!robot) {
+    for (const char* flag : {"--approach", "--estimator"}) {
+      if (command_->count(flag) > 0) return refuse(flag, "only for --scenario kick");
+    }
+  } else {
+    const auto approach = sim::kick_approach_from_string(approach_);
+    if (!approach) return refuse("--approach", "expected stand or walk, got '" + approach_ + "'");
+    robot_config.approach = *approach;
+    const auto estimator = control::estimator_from_string(estimator_);
+    if (!estimator) return refuse("--estimator", "expected truth or kf, got '" + estimator_ + "'");
+    robot_config.estimator = *estimator;
+  }
   sim::SweepSpec spec;
   std::string why;
   if (!parse_angles(angles_, &spec.angles_deg, &why)) return refuse("--angles", why);
@@ -169,7 +188,7 @@ int SweepCommand::run() const {
   }
   spec.planners.clear();
   for (const auto& name : split(planners_, ',')) {
-    const auto p = sim::planner_from_string(name);
+    const auto p = planners::kick_planner_from_string(name);
     if (!p) return refuse("--planners", "unknown planner '" + name + "' (known: stoft, baseline)");
     if (std::find(spec.planners.begin(), spec.planners.end(), *p) != spec.planners.end()) {
       return refuse("--planners", "planner '" + name + "' listed twice");
@@ -206,22 +225,38 @@ int SweepCommand::run() const {
   }
   const auto start = std::chrono::steady_clock::now();
   const ProgressBar bar(::isatty(STDERR_FILENO) != 0);
-  const auto results =
-      sim::run_sweep(spec, episodes, jobs, [&bar](int done, int total) { bar.update(done, total); });
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
+  const auto progress = [&bar](int done, int total) { bar.update(done, total); };
   SweepTable table;
   table.config = sweep_config_json(spec, scenario_);
-  for (std::size_t i = 0; i < episodes.size(); ++i) {
-    if (results[i].outcome == sim::Outcome::error) {
-      return refuse("sweep", "episode " + std::to_string(episodes[i].index) + ": " + results[i].error);
+  if (robot) {
+    table.config["approach"] = approach_;
+    table.config["estimator"] = estimator_;
+    table.config["placement_spread"] = robot_config.placement_spread;
+    table.config["rho"] = robot_config.rho;
+    robot_config.kick = spec.base;
+    const auto results = sim::run_robot_sweep(spec, robot_config, episodes, jobs, progress);
+    for (std::size_t i = 0; i < episodes.size(); ++i) {
+      if (results[i].shot.outcome == sim::Outcome::error) {
+        return refuse("sweep", "episode " + std::to_string(episodes[i].index) + ": " +
+                                   results[i].shot.error);
+      }
+      table.rows.push_back(trial_row(episodes[i], results[i]));
     }
-    table.rows.push_back(trial_row(episodes[i], results[i]));
+  } else {
+    const auto results = sim::run_sweep(spec, episodes, jobs, progress);
+    for (std::size_t i = 0; i < episodes.size(); ++i) {
+      if (results[i].outcome == sim::Outcome::error) {
+        return refuse("sweep", "episode " + std::to_string(episodes[i].index) + ": " + results[i].error);
+      }
+      table.rows.push_back(trial_row(episodes[i], results[i]));
+    }
   }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   SweepRun run;
   std::string command = "stoft sweep --angles " + angles_ + " --trials " + trials_ +
                         " --distance " + distance_ + " --planners " + planners_ + " --scenario " +
                         scenario_ + " --jobs " + std::to_string(jobs) + " --seed " + seed_;
+  if (robot) command += " --approach " + approach_ + " --estimator " + estimator_;
   if (shard) command += " --shard " + shard_;
   run.commands = {command + " --out " + out_};
   run.wall_time_s = wall;

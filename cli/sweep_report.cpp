@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "cli_number.h"
+#include "robot_kick_command.h"
 #include "sim_command.h"
 
 namespace stoft::cli {
@@ -40,7 +41,7 @@ bool parse_number(const std::string& text, double* x) {
 class Rows {
  public:
   explicit Rows(const SweepTable& table) : table_(table) {
-    const auto& columns = trial_columns();
+    const auto& columns = trial_columns(table.config.value("scenario", std::string("foot-kick")));
     for (std::size_t i = 0; i < columns.size(); ++i) index_[columns[i]] = i;
   }
   const std::string& text(const std::vector<std::string>& row, const std::string& column) const {
@@ -139,6 +140,48 @@ ImpactFigures impact_figures(const SweepTable& table, const std::string& planner
   return f;
 }
 
+// The whole robot's figures per planner (scenario kick).
+struct RobotFigures {
+  int episodes = 0, fell = 0, stood_after = 0, kicked = 0;
+  Spread impact_point_error;  // m
+  Spread single_support;      // s
+  Spread peak_tilt;           // deg
+  Spread settle_time;         // s
+  Spread heading_change;      // deg
+};
+
+bool is_robot(const SweepTable& table) {
+  return table.config.value("scenario", std::string("foot-kick")) == "kick";
+}
+
+RobotFigures robot_figures(const SweepTable& table, const std::string& planner) {
+  const Rows rows(table);
+  RobotFigures f;
+  std::vector<double> point, support, tilt, settle, heading;
+  for (const auto& row : rows.all()) {
+    if (rows.text(row, "planner") != planner) continue;
+    ++f.episodes;
+    if (rows.text(row, "fell") == "1") ++f.fell;
+    if (rows.text(row, "stood_after") == "1") ++f.stood_after;
+    const double e = rows.number(row, "impact_point_error");
+    if (std::isfinite(e)) {
+      ++f.kicked;
+      point.push_back(e);
+    }
+    for (auto [column, out] : {std::pair{"single_support", &support}, std::pair{"peak_tilt_after_deg", &tilt},
+                               std::pair{"settle_time", &settle}, std::pair{"max_heading_change_deg", &heading}}) {
+      const double x = rows.number(row, column);
+      if (std::isfinite(x) && (std::string(column) != "single_support" || x > 0.0)) out->push_back(x);
+    }
+  }
+  f.impact_point_error = spread(point);
+  f.single_support = spread(support);
+  f.peak_tilt = spread(tilt);
+  f.settle_time = spread(settle);
+  f.heading_change = spread(heading);
+  return f;
+}
+
 Json summary_json(const SweepTable& table, const std::optional<sim::Shard>& shard) {
   const Tally t = tally(table);
   Json success = Json::object();
@@ -177,6 +220,21 @@ Json summary_json(const SweepTable& table, const std::optional<sim::Shard>& shar
     impact[planner] = p;
   }
   j["relative_errors"] = impact;
+  if (is_robot(table)) {
+    Json robot = Json::object();
+    for (const auto& planner : config_planners(table)) {
+      const RobotFigures f = robot_figures(table, planner);
+      robot[planner] = {{"episodes", f.episodes},
+                        {"fell", f.fell},
+                        {"stood_after", f.stood_after},
+                        {"impact_point_error_m", spread_json(f.impact_point_error)},
+                        {"single_support_s", spread_json(f.single_support)},
+                        {"peak_tilt_after_deg", spread_json(f.peak_tilt)},
+                        {"settle_time_s", spread_json(f.settle_time)},
+                        {"max_heading_change_deg", spread_json(f.heading_change)}};
+    }
+    j["robot"] = robot;
+  }
   j["episodes"] = table.rows.size();
   if (shard) j["shard"] = {{"index", shard->index}, {"count", shard->count}};
   j["config"] = table.config;
@@ -185,7 +243,9 @@ Json summary_json(const SweepTable& table, const std::optional<sim::Shard>& shar
 
 std::string trials_csv(const SweepTable& table) {
   std::string out;
-  for (const auto& c : trial_columns()) out += (out.empty() ? "" : ",") + c;
+  for (const auto& c : trial_columns(table.config.value("scenario", std::string("foot-kick")))) {
+    out += (out.empty() ? "" : ",") + c;
+  }
   out += '\n';
   for (const auto& row : table.rows) {
     std::string line;
@@ -289,12 +349,27 @@ std::string report_md(const SweepTable& table, const std::optional<sim::Shard>& 
       << "**: these rows are every " << shard->count << "th episode; `stoft merge` joins the "
       << "shards into the whole sweep.\n\n";
   }
-  m << "The floating-foot kick lab (MuJoCo " << c.at("mujoco").get<std::string>()
-    << "): a size-5 ball on grass, a 0.9 m x 0.6 m x 0.6 m goal "
-    << format_number(c.at("distance").get<double>())
-    << " m from the ball at each angle from the robot's heading, and the kicking foot driven "
-       "along the planned swing in a fixed hip frame. A goal: the ball's centre crosses the goal "
-       "line between the posts and under the bar. "
+  if (is_robot(table)) {
+    m << "The whole PEARL-like biped in MuJoCo " << c.at("mujoco").get<std::string>()
+      << " (approach " << c.value("approach", std::string("stand")) << ", estimator "
+      << c.value("estimator", std::string("truth"))
+      << "): a size-5 ball on grass placed within +-"
+      << format_number(100.0 * c.value("placement_spread", 0.0))
+      << " cm of its spot, a 0.9 m x 0.6 m x 0.6 m goal "
+      << format_number(c.at("distance").get<double>())
+      << " m from the ball at each angle from the robot's heading. The controller steps to its "
+         "stance, shifts its weight, swings the kicking leg on the planned swing through the "
+         "ball while the MPC balances it on the other leg, lands and stands. A goal: the ball's "
+         "centre crosses the goal line between the posts and under the bar. ";
+  } else {
+    m << "The floating-foot kick lab (MuJoCo " << c.at("mujoco").get<std::string>()
+      << "): a size-5 ball on grass, a 0.9 m x 0.6 m x 0.6 m goal "
+      << format_number(c.at("distance").get<double>())
+      << " m from the ball at each angle from the robot's heading, and the kicking foot driven "
+         "along the planned swing in a fixed hip frame. A goal: the ball's centre crosses the goal "
+         "line between the posts and under the bar. ";
+  }
+  m
     << c.at("trials").get<int>() << " trials per angle and planner, seed "
     << c.at("seed").get<std::uint64_t>() << ", " << table.rows.size() << " episodes.\n\n";
 
@@ -339,6 +414,28 @@ std::string report_md(const SweepTable& table, const std::optional<sim::Shard>& 
                                     fixed(f.direction_error.max, 2)
                               : "-")
       << " |\n";
+  }
+  if (is_robot(table)) {
+    m << "\n## The robot\n\nFalls, standing for the run's time after the kick, and median / max "
+         "over the episodes: the striking point's distance from the planned impact point at the "
+         "first foot-ball contact, the kick's single support, the base's tilt from the impact "
+         "on, the time from the impact until tilt < 2 deg and speed < 5 cm/s, and the largest "
+         "heading change.\n\n"
+         "| planner | fell | stood after | impact point (mm) | single support (s) | peak tilt "
+         "(deg) | settle (s) | heading (deg) |\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
+    auto mm = [](const Spread& s) {
+      return s.n ? fixed(1000.0 * s.median, 1) + " / " + fixed(1000.0 * s.max, 1) : std::string("-");
+    };
+    auto plain = [](const Spread& s) {
+      return s.n ? fixed(s.median, 2) + " / " + fixed(s.max, 2) : std::string("-");
+    };
+    for (const auto& p : planners) {
+      const RobotFigures f = robot_figures(table, p);
+      m << "| " << planner_label(p) << " | " << f.fell << "/" << f.episodes << " | "
+        << f.stood_after << "/" << f.episodes << " | " << mm(f.impact_point_error) << " | "
+        << plain(f.single_support) << " | " << plain(f.peak_tilt) << " | "
+        << plain(f.settle_time) << " | " << plain(f.heading_change) << " |\n";
+    }
   }
   m << "\n## Outcomes\n\n| planner | outcomes | plan status |\n|---|---|---|\n";
   for (const auto& p : planners) {
@@ -429,7 +526,7 @@ bool spec_from_config(const Json& c, sim::SweepSpec* spec, std::string* why) {
     spec->seed = c.at("seed").get<std::uint64_t>();
     spec->planners.clear();
     for (const auto& name : c.at("planners").get<std::vector<std::string>>()) {
-      const auto p = sim::planner_from_string(name);
+      const auto p = planners::kick_planner_from_string(name);
       if (!p) return fail(why, "unknown planner '" + name + "'");
       spec->planners.push_back(*p);
     }
@@ -449,7 +546,7 @@ nlohmann::ordered_json sweep_config_json(const sim::SweepSpec& spec, const std::
   c["trials"] = spec.trials;
   c["distance"] = b.distance;
   std::vector<std::string> planners;
-  for (const auto p : spec.planners) planners.emplace_back(sim::to_string(p));
+  for (const auto p : spec.planners) planners.emplace_back(planners::to_string(p));
   c["planners"] = planners;
   c["seed"] = spec.seed;
   c["noise"] = {{"enabled", b.noise.enabled},
@@ -472,14 +569,28 @@ nlohmann::ordered_json sweep_config_json(const sim::SweepSpec& spec, const std::
   return c;
 }
 
-const std::vector<std::string>& trial_columns() {
-  static const std::vector<std::string> columns = [] {
+const std::vector<std::string>& trial_columns(const std::string& scenario) {
+  static const std::vector<std::string> lab = [] {
     std::vector<std::string> c = {"index", "angle_index", "trial"};
     const auto& episode = episode_csv_columns();
     c.insert(c.end(), episode.begin(), episode.end());
     return c;
   }();
-  return columns;
+  static const std::vector<std::string> robot = [] {
+    std::vector<std::string> c = {"index", "angle_index", "trial"};
+    const auto& episode = robot_episode_csv_columns();
+    c.insert(c.end(), episode.begin(), episode.end());
+    return c;
+  }();
+  return scenario == "kick" ? robot : lab;
+}
+
+std::vector<std::string> trial_row(const sim::SweepEpisode& e, const sim::RobotKickResult& r) {
+  std::vector<std::string> row = {std::to_string(e.index), std::to_string(e.angle_index),
+                                  std::to_string(e.trial)};
+  const auto fields = split(robot_episode_csv_row(e.angle_deg, r), ',');
+  row.insert(row.end(), fields.begin(), fields.end());
+  return row;
 }
 
 std::vector<std::string> trial_row(const sim::SweepEpisode& e, const sim::FootKickResult& r) {
@@ -561,14 +672,15 @@ bool merge_sweeps(const std::vector<std::string>& dirs, SweepTable* table, Sweep
       ++line_number;
       const auto fields = split(line, ',');
       if (line_number == 1) {
-        if (fields != trial_columns()) {
+        if (fields != trial_columns(config->value("scenario", std::string("foot-kick")))) {
           return fail(why, (d / "trials.csv").string() + ": unexpected header");
         }
         continue;
       }
       if (line.empty()) continue;
       double index_value = 0;
-      if (fields.size() != trial_columns().size() || !parse_number(fields[0], &index_value)) {
+      if (fields.size() != trial_columns(config->value("scenario", std::string("foot-kick"))).size() ||
+          !parse_number(fields[0], &index_value)) {
         return fail(why, (d / "trials.csv").string() + ":" + std::to_string(line_number) +
                              ": malformed row");
       }
@@ -601,7 +713,7 @@ bool merge_sweeps(const std::vector<std::string>& dirs, SweepTable* table, Sweep
     const auto& row = found->second;
     if (columns.text(row, "angle_index") != std::to_string(e.angle_index) ||
         columns.text(row, "trial") != std::to_string(e.trial) ||
-        columns.text(row, "planner") != sim::to_string(e.planner) ||
+        columns.text(row, "planner") != planners::to_string(e.planner) ||
         columns.text(row, "seed") != std::to_string(e.seed)) {
       return fail(why, "episode " + std::to_string(e.index) +
                            ": angle, trial, planner or seed differ from the sweep's");

@@ -34,10 +34,11 @@ struct SweepRun {
 
 // The configuration record of a sweep (what merge checks the shards agree on).
 nlohmann::ordered_json sweep_config_json(const sim::SweepSpec& spec, const std::string& scenario);
-// The trials.csv columns.
-const std::vector<std::string>& trial_columns();
-// One trials.csv row.
+// The trials.csv columns of a scenario (`kick` adds the robot's: fell, disturbance, ...).
+const std::vector<std::string>& trial_columns(const std::string& scenario = "foot-kick");
+// One trials.csv row (foot-kick; the robot's for kick).
 std::vector<std::string> trial_row(const sim::SweepEpisode& episode, const sim::FootKickResult& result);
+std::vector<std::string> trial_row(const sim::SweepEpisode& episode, const sim::RobotKickResult& result);
 
 // Writes the five files into `dir` (created if missing). `shard`: the shard these rows are
 // (recorded in summary.json); none for a whole or merged sweep.

@@ -7,6 +7,7 @@ stoft_layer(control
     src/swing.cpp
     src/estimator.cpp
     src/controller.cpp
+    src/kick_control.cpp
     src/srb_mpc.cpp
     src/mpc_scenarios.cpp
     src/srb_mpc_planner.cpp

@@ -10,6 +10,7 @@ stoft_layer(planners
     src/ball.cpp
     src/kick_log.cpp
     src/calibration.cpp
+    src/kick.cpp
   DEPS stoft::model stoft::solvers Eigen3::Eigen
   # Ceres fits the ball model offline (calibration.h); no public header includes it.
   PRIVATE_DEPS Ceres::ceres)

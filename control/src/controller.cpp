@@ -56,6 +56,12 @@ bool ControllerOptions::validate(std::string* why) const {
       !std::isfinite(max_yaw_rate) || max_yaw_rate < 0.0) {
     return fail(why, "max_vx, max_vy, max_yaw_rate: must be finite and >= 0");
   }
+  if (!com_offset.allFinite()) return fail(why, "com_offset: must be finite");
+  std::string sub;
+  if (!kick.validate(&sub)) {
+    if (why) *why = "kick." + sub;
+    return false;
+  }
   return true;
 }
 
@@ -66,7 +72,8 @@ Controller::Controller(const ControllerOptions& options, const LegKinematics& ki
       planner_(planner),
       gait_(options.gait),
       estimator_(options.estimator),
-      swing_{SwingTrajectory(options.swing_planner), SwingTrajectory(options.swing_planner)} {}
+      swing_{SwingTrajectory(options.swing_planner), SwingTrajectory(options.swing_planner)},
+      kick_planner_(planners::make_kick_planner(options.kick.planner, options.kick.chain, nullptr)) {}
 
 void Controller::reset(const Measurements& m, const BaseState& initial) {
   for (int i = 0; i < kLegCount; ++i) kinematics_.foot(i, leg_joints(m.q, i), &feet_[i]);
@@ -89,6 +96,9 @@ void Controller::reset(const Measurements& m, const BaseState& initial) {
   yaw_ref_ = yaw;
   tick_ = 0;
   command_ = Command{};
+  kick_ = KickReport{};
+  last_kick_id_ = 0;
+  kick_refused_late_ = false;
 }
 
 Eigen::Matrix3d Controller::foot_target_rotation(int leg, double time_ahead) const {
@@ -138,6 +148,8 @@ void Controller::plan_wrenches() {
       // A standing leg that lifts within the horizon lands about one leg cycle of the commanded
       // motion further on.
       request_.next_foothold[i] = foot_world_[i] + request_.velocity * cycle;
+    } else if (kick_.phase == KickPhase::swing && i == kick_.leg) {
+      request_.next_foothold[i] = kick_landing_;
     } else {
       request_.next_foothold[i] = swing_[i].foothold();
     }
@@ -167,6 +179,12 @@ void Controller::update(const Measurements& m, const BaseState* truth, const Com
   c.yaw_rate = std::clamp(command.yaw_rate, -options_.max_yaw_rate, options_.max_yaw_rate);
   report_.command_clipped = c.vx != command.vx || c.vy != command.vy ||
                             c.yaw_rate != command.yaw_rate;
+  measurements_ = &m;
+  if (command.kick.requested() && command.kick.id != last_kick_id_) {
+    last_kick_id_ = command.kick.id;
+    begin_kick(command.kick);
+  }
+  step_kick(&c);
   if (!c.walk) c.vx = c.vy = c.yaw_rate = 0.0;
   command_ = c;
   report_.command = c;
@@ -193,7 +211,8 @@ void Controller::update(const Measurements& m, const BaseState* truth, const Com
   gait_.set_walking(c.walk);
   const unsigned changed = gait_.step(dt);
   for (int i = 0; i < kLegCount; ++i) {
-    if ((changed >> i & 1u) && gait_.phase(i) == LegPhase::swing) start_swing(i);
+    const bool kick_leg = kick_.phase == KickPhase::swing && i == kick_.leg;
+    if ((changed >> i & 1u) && gait_.phase(i) == LegPhase::swing && !kick_leg) start_swing(i);
   }
 
   // References: integrated from the command, never more than max_position_error ahead.
@@ -206,9 +225,11 @@ void Controller::update(const Measurements& m, const BaseState* truth, const Com
   p_ref_.z() = height_;
   const double yaw_error = std::remainder(yaw_ref_ - yaw, 2.0 * M_PI);
   yaw_ref_ = yaw + std::clamp(yaw_error, -0.3, 0.3);
+  kick_references();
 
   const bool mpc_tick = tick_ % options_.mpc_every == 0;
-  if (mpc_tick || changed != 0) plan_wrenches();
+  if (mpc_tick || changed != 0 || kick_lifted_) plan_wrenches();
+  kick_lifted_ = false;
 
   // Torques per leg.
   JointVector tau = JointVector::Zero();
@@ -222,6 +243,12 @@ void Controller::update(const Measurements& m, const BaseState* truth, const Com
       tau.segment<kLegJoints>(kLegJoints * i) = -feet_[i].jacobian.transpose() * u_base;
       report_.wrench[i] = u;
       report_.foot_reference[i] = foot_world_[i];
+    } else if (kick_.phase == KickPhase::swing && i == kick_.leg) {
+      LegVector leg_tau;
+      kick_swing_torque(i, m, &leg_tau);
+      tau.segment<kLegJoints>(kLegJoints * i) = leg_tau;
+      report_.wrench[i].setZero();
+      report_.foot_reference[i] = kick_.striker_reference;
     } else {
       const double t = gait_.leg(i).elapsed();
       if (mpc_tick) {
@@ -265,9 +292,17 @@ void Controller::update(const Measurements& m, const BaseState* truth, const Com
     report_.foot_position[i] = foot_world_[i];
   }
   report_.estimate = s;
+  if (kick_.leg >= 0 && kick_.phase != KickPhase::swing) {
+    const Striker st = striker(kick_.leg, m.qd.segment<kLegJoints>(kLegJoints * kick_.leg));
+    kick_.striker = kick_.striker_reference = st.p;
+    kick_.striker_velocity = st.v;
+    kick_.striker_reference_velocity.setZero();
+  }
+  report_.kick = kick_;
   report_.position_reference = p_ref_;
   report_.yaw_reference = yaw_ref_;
   ++tick_;
+  measurements_ = nullptr;
 }
 
 }  // namespace stoft::control

@@ -79,7 +79,9 @@ void Gait::reset(int first_leg) {
                                      std::min(half_support, 0.999 * options_.stance_duration));
     legs_[i].set_swing_threshold(options_.swing_duration);
     kick_finished_[i] = true;
+    kick_finish_time_[i] = 0.0;
   }
+  pending_leg_ = -1;
 }
 
 void Gait::set_walking(bool walking) {
@@ -89,8 +91,25 @@ void Gait::set_walking(bool walking) {
   walking_ = walking;
 }
 
+void Gait::schedule_lift(int leg, double delay, double swing_seconds) {
+  pending_leg_ = leg;
+  pending_delay_ = delay;
+  pending_swing_ = swing_seconds;
+}
+
 unsigned Gait::step(double dt) {
   unsigned changed = 0;
+  if (pending_leg_ >= 0) {
+    pending_delay_ -= dt;
+    if (pending_delay_ <= 1e-9) {
+      const int leg = pending_leg_;
+      pending_leg_ = -1;
+      if (lift(leg, pending_swing_)) {
+        changed |= 1u << leg;
+        return changed;
+      }
+    }
+  }
   for (int i = 0; i < kLegCount; ++i) {
     bool other_swinging = false;
     for (int j = 0; j < kLegCount; ++j) {
@@ -98,11 +117,24 @@ unsigned Gait::step(double dt) {
     }
     // Not walking: a hold never ends, so the robot settles into double support.
     const bool blocked = !walking_ && legs_[i].phase() == LegPhase::stance_hold;
-    if (legs_[i].step(dt, options_, kick_finished_[i], other_swinging || blocked)) {
+    const bool finished = kick_finished_[i] || legs_[i].elapsed() + dt >= kick_finish_time_[i] - 1e-9;
+    if (legs_[i].step(dt, options_, finished, other_swinging || blocked)) {
       changed |= 1u << i;
+      if (legs_[i].phase() == LegPhase::stance) kick_finish_time_[i] = 0.0;
     }
   }
   return changed;
+}
+
+bool Gait::lift(int leg, double swing_seconds) {
+  for (const LegStateMachine& l : legs_) {
+    if (!in_contact(l.phase())) return false;
+  }
+  LegStateMachine& l = legs_[leg];
+  l = LegStateMachine(LegPhase::swing, 0.0);
+  pending_leg_ = -1;
+  l.set_swing_threshold(swing_seconds);
+  return true;
 }
 
 double Gait::swing_progress(int i) const {

@@ -79,8 +79,25 @@ void write_body(const RobotDescription& robot, const model::LegGeometry& g, int 
     << num(i(0, 1)) << " " << num(i(0, 2)) << " " << num(i(1, 2)) << "\"/>\n";
   write_geoms(link, spec, x, indent);
   for (const model::Side side : {model::Side::left, model::Side::right}) {
-    if (link.name == model::foot_link_name(side)) {
-      write_touch_site(g, side == model::Side::left ? "left" : "right", x, indent);
+    if (link.name != model::foot_link_name(side)) continue;
+    const char* name = side == model::Side::left ? "left" : "right";
+    write_touch_site(g, name, x, indent);
+    if (spec.striker_radius <= 0.0) continue;
+    Eigen::Isometry3d sole = Eigen::Isometry3d::Identity();
+    for (const int j : link.child_joints) {
+      const Joint& joint = robot.joints()[j];
+      if (robot.links()[joint.child_link].name == model::sole_link_name(side)) sole = joint.origin;
+    }
+    const double mirror = side == model::Side::left ? -1.0 : 1.0;
+    const struct {
+      const char* kind;
+      Eigen::Vector3d centre;
+    } strikers[] = {{"toe", spec.toe_striker}, {"inside", spec.inside_striker}};
+    for (const auto& st : strikers) {
+      const Eigen::Vector3d c(st.centre.x(), mirror * st.centre.y(), st.centre.z());
+      x << indent << "<geom name=\"" << name << "_" << st.kind << "_striker\" type=\"sphere\" size=\""
+        << num(spec.striker_radius) << "\" pos=\"" << vec(sole * c)
+        << "\" mass=\"0\" contype=\"0\" conaffinity=\"0\" rgba=\"0.85 0.3 0.2 0.5\"/>\n";
     }
   }
   for (const int j : link.child_joints) {
@@ -127,6 +144,10 @@ bool BipedSceneSpec::validate(std::string* why) const {
   if (!(stand_hip_height > 0.0) || !std::isfinite(stand_hip_height)) {
     return fail(why, "stand_hip_height must be > 0");
   }
+  if (!(striker_radius >= 0.0) || !std::isfinite(striker_radius) || !toe_striker.allFinite() ||
+      !inside_striker.allFinite()) {
+    return fail(why, "striker_radius must be >= 0 and the striker centres finite");
+  }
   return true;
 }
 
@@ -155,6 +176,7 @@ std::optional<std::string> biped_mjcf(const RobotDescription& robot, const Biped
     << "      <freejoint name=\"" << kBipedFreeJoint << "\"/>\n";
   write_body(robot, g, 0, spec, x, "      ");
   x << "    </body>\n" << spec.world_extras << "\n  </worldbody>\n";
+  if (!spec.contact_extras.empty()) x << "  <contact>\n" << spec.contact_extras << "  </contact>\n";
 
   x << "  <actuator>\n";
   for (int s = 0; s < model::kBipedDofs; ++s) {
@@ -188,6 +210,7 @@ std::optional<std::string> biped_mjcf(const RobotDescription& robot, const Biped
   x << "  <keyframe>\n    <key name=\"" << kBipedStandKey << "\" qpos=\"0 0 "
     << num(spec.stand_hip_height) << " 1 0 0 0";
   for (int s = 0; s < model::kBipedDofs; ++s) x << " " << num(q(s));
+  if (!spec.keyframe_extras.empty()) x << " " << spec.keyframe_extras;
   x << "\"/>\n  </keyframe>\n</mujoco>\n";
   return x.str();
 }
@@ -205,7 +228,8 @@ std::optional<BipedSim> BipedSim::create(const BipedSceneSpec& spec, std::string
 }
 
 std::optional<BipedSim> BipedSim::create(const model::RobotDescription& robot,
-                                         const BipedSceneSpec& spec, std::string* why) {
+                                         const BipedSceneSpec& spec, std::string* why,
+                                         MjcfCompiler* compiler) {
   if (!spec.validate(why)) return std::nullopt;
   std::optional<model::BipedKinematics> kinematics = model::BipedKinematics::create(robot, why);
   if (!kinematics) return std::nullopt;
@@ -215,7 +239,7 @@ std::optional<BipedSim> BipedSim::create(const model::RobotDescription& robot,
   BipedSim sim;
   sim.kinematics_ = *kinematics;
   sim.mjcf_ = std::move(*xml);
-  sim.model_ = compile_mjcf(sim.mjcf_, why);
+  sim.model_ = compiler ? compiler->compile(sim.mjcf_, why) : compile_mjcf(sim.mjcf_, why);
   if (!sim.model_) {
     if (why) *why = robot.source() + ": " + *why;
     return std::nullopt;

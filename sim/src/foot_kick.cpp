@@ -25,11 +25,6 @@ bool fail(std::string* why, const std::string& message) {
 
 bool positive(double x) { return std::isfinite(x) && x > 0.0; }
 
-// Mirror image y -> -y: the left foot is planned as the right foot's mirror.
-Eigen::Vector3d mirror(const Eigen::Vector3d& v, bool mirrored) {
-  return mirrored ? Eigen::Vector3d(v.x(), -v.y(), v.z()) : v;
-}
-
 // Lets the sim find its objects by name; all of them exist in foot_kick_mjcf's document.
 struct SceneIds {
   int ball_qpos = -1, ball_dof = -1;
@@ -81,20 +76,7 @@ Eigen::Vector3d foot_velocity(const mjData& d, const SceneIds& ids) {
   return Eigen::Vector3d(d.qvel[ids.foot_dof[0]], d.qvel[ids.foot_dof[1]], d.qvel[ids.foot_dof[2]]);
 }
 
-double yaw_of(const Eigen::Vector3d& v) { return std::atan2(v.y(), v.x()); }
-
 }  // namespace
-
-std::string_view to_string(PlannerKind planner) {
-  return planner == PlannerKind::stoft ? "stoft" : "baseline";
-}
-
-std::optional<PlannerKind> planner_from_string(std::string_view name) {
-  for (const PlannerKind p : kPlanners) {
-    if (to_string(p) == name) return p;
-  }
-  return std::nullopt;
-}
 
 std::string_view to_string(Outcome outcome) {
   switch (outcome) {
@@ -134,11 +116,17 @@ bool NoiseParams::validate(std::string* why) const {
   return true;
 }
 
-bool KickPlacement::validate(std::string* why) const {
-  if (!std::isfinite(toe_kick_point_x) || !std::isfinite(inside_kick_point_x)) {
-    return fail(why, "placement: kick points must be finite");
-  }
-  return true;
+planners::KickChainOptions FootKickConfig::chain_options() const {
+  planners::KickChainOptions o;
+  o.ball = ball;
+  o.strategy = strategy;
+  o.placement = placement;
+  o.arrival_speed = arrival_speed;
+  o.baseline_kick_speed = baseline_kick_speed;
+  o.baseline = baseline;
+  o.swing = planners::default_kick_spec();
+  o.solver = solver;
+  return o;
 }
 
 bool FootKickConfig::validate(std::string* why) const {
@@ -198,67 +186,56 @@ bool prepare_foot_kick(const FootKickConfig& config, FootKickSetup* setup, FootK
   const model::LegGeometry leg;
   const planners::Goal goal = planners::goal_at(config.distance, config.angle);
   const Eigen::Vector3d ball_centre(0.0, 0.0, nominal.radius);
-  const planners::SwingSpec base = planners::default_kick_spec();
-  const double contact_distance = nominal.radius + base.foot_radius;
-  const double kick_height = nominal.radius - leg.nominal_hip_height;  // ball centre, hip frame
+  const planners::KickChainOptions chain = config.chain_options();
+  const planners::SwingSpec& base = chain.swing;
+  std::string chain_why;
+  const auto planner = planners::make_kick_planner(config.planner, chain, &chain_why);
+  if (!planner) return fail(why, chain_why);
 
-  planners::SwingSpec& spec = setup->spec;
-  planners::SwingPlan& plan = setup->plan;
-  Eigen::Vector3d v_foot_world;  // planned foot velocity at impact
-  Eigen::Vector3d ball_in_hip;   // planning frame
-  StrikeSurface strike = StrikeSurface::toe;
-  setup->mirrored = false;
-
-  if (config.planner == PlannerKind::stoft) {
-    setup->choice = planners::choose_kick(config.strategy, config.angle);
-    if (!setup->choice.ok) return fail(why, "angle: " + setup->choice.reason);
-    const Eigen::Vector3d aim = planners::aim_point(nominal, goal, planners::ShotType::ground);
-    std::string shot_why;
-    const auto v_out = planners::shot_velocity(
-        nominal, ball_centre, aim, planners::ShotType::ground, config.arrival_speed,
-        (1.0 + nominal.restitution) * base.limits.v_max, 0.0, &shot_why);
-    if (!v_out) return fail(why, "shot: " + shot_why);
-    v_foot_world = planners::foot_velocity_for(nominal, Eigen::Vector3d::Zero(), *v_out);
-    setup->mirrored = setup->choice.foot == planners::Foot::left;
-    const bool toe = setup->choice.style == planners::KickStyle::toe;
-    strike = toe ? StrikeSurface::toe
-                 : (setup->mirrored ? StrikeSurface::inside_left : StrikeSurface::inside_right);
-    const Eigen::Vector3d u = mirror(v_foot_world.normalized(), setup->mirrored);
-    const double kick_x = toe ? config.placement.toe_kick_point_x : config.placement.inside_kick_point_x;
-    ball_in_hip = Eigen::Vector3d(kick_x, 0.0, kick_height) + contact_distance * u;
-  } else {
-    setup->choice = planners::KickChoice{planners::Foot::right, planners::KickStyle::toe,
-                                         "baseline: a straight forward kick with the right toe "
-                                         "(no redirection)",
-                                         true};
-    v_foot_world = Eigen::Vector3d(config.baseline_kick_speed, 0.0, 0.0);
-    ball_in_hip = Eigen::Vector3d(config.placement.toe_kick_point_x + contact_distance, 0.0, kick_height);
+  planners::KickTask task;
+  task.ball = ball_centre;
+  task.target = planners::aim_point(nominal, goal, planners::ShotType::ground);
+  planners::KickDecision decision;
+  std::string decide_why;
+  if (!planner->decide(task, &decision, &decide_why)) {
+    // The lab's only inputs are the angle and the distance: name the angle for a target behind.
+    return fail(why, decide_why.rfind("target: ", 0) == 0 ? "angle: " + decide_why.substr(8)
+                                                          : decide_why);
   }
+  setup->choice = decision.choice;
+  setup->mirrored = decision.mirrored;
+  const bool toe = decision.choice.style == planners::KickStyle::toe;
+  const StrikeSurface strike =
+      toe ? StrikeSurface::toe
+          : (setup->mirrored ? StrikeSurface::inside_left : StrikeSurface::inside_right);
   r.foot = setup->choice.foot;
   r.style = setup->choice.style;
   r.strategy_reason = setup->choice.reason;
 
-  std::string spec_why;
-  const bool spec_ok = planners::kick_spec_for_shot(
-      nominal, ball_in_hip, mirror(v_foot_world, setup->mirrored), Eigen::Vector3d::Zero(), base,
-      &spec, &spec_why);
-  if (!spec_ok) {
-    plan = planners::SwingPlan{};
-    plan.status = planners::PlanStatus::invalid_input;
-    plan.reason = spec_why;
-  } else if (config.planner == PlannerKind::stoft) {
-    plan = planners::plan_swing(spec, config.solver);
-  } else {
-    plan = planners::plan_bezier_kick(spec, config.baseline);
+  // The floating foot starts where default_kick_spec() starts it, the other leg stands.
+  planners::KickSwingInput input;
+  input.start = base.start;
+  input.end = base.end;
+  input.ball = decision.ball_in_hip;
+  input.hip_height = leg.nominal_hip_height;
+  input.other_leg = base.other_leg;
+  for (planners::Capsule& c : input.other_leg) {
+    c.a = planners::mirror(c.a, setup->mirrored);
+    c.b = planners::mirror(c.b, setup->mirrored);
   }
+  planners::KickSwing swing = planner->plan(decision, input);
+  const bool spec_ok = swing.plan.status != planners::PlanStatus::invalid_input;
+  setup->spec = std::move(swing.spec);
+  setup->plan = std::move(swing.plan);
+  const planners::SwingSpec& spec = setup->spec;
+  const planners::SwingPlan& plan = setup->plan;
   r.plan_status = plan.status;
   r.plan_reason = plan.reason;
-  r.planned_impact_speed = spec_ok ? spec.via_velocity.norm() : v_foot_world.norm();
+  r.planned_impact_speed = spec_ok ? spec.via_velocity.norm() : decision.foot_velocity.norm();
   r.planned_impact_time = plan.impact_time;
   r.swing_time = plan.swing_time;
-  setup->shot_direction = Eigen::Vector3d(v_foot_world.x(), v_foot_world.y(), 0.0).normalized();
-  setup->planned_ball_velocity =
-      planners::ball_velocity_after(nominal, Eigen::Vector3d::Zero(), v_foot_world);
+  setup->shot_direction = decision.shot_direction;
+  setup->planned_ball_velocity = decision.ball_velocity;
   r.predicted_ball_speed = setup->planned_ball_velocity.norm();
 
   SceneSpec& scene = setup->scene;
@@ -272,13 +249,10 @@ bool prepare_foot_kick(const FootKickConfig& config, FootKickSetup* setup, FootK
   scene.goal = goal;
   scene.leg = leg;
   scene.foot_radius = base.foot_radius;
-  scene.hip = ball_centre - mirror(ball_in_hip, setup->mirrored);
-  scene.foot_start = mirror(spec_ok ? spec.start.p : base.start.p, setup->mirrored);
+  scene.hip = ball_centre - decision.ball_in_hip;
+  scene.foot_start = planners::mirror(spec_ok ? spec.start.p : base.start.p, setup->mirrored);
   scene.strike = strike;
-  const double shot_yaw = yaw_of(setup->shot_direction);
-  scene.foot_yaw = strike == StrikeSurface::toe           ? shot_yaw
-                   : strike == StrikeSurface::inside_right ? shot_yaw - kHalfPi
-                                                           : shot_yaw + kHalfPi;
+  scene.foot_yaw = decision.strike_yaw;
   scene.timestep = config.timestep;
   scene.textured = config.textured;
   return scene.validate(why);
@@ -326,8 +300,8 @@ FootKickResult run_foot_kick(const FootKickConfig& config, MjcfCompiler& compile
   // hip-frame trajectory, mirrored for the left foot), at rest once the swing is over.
   auto drive_foot = [&](double t) {
     const planners::TrajectoryPoint s = trajectory.at(std::clamp(t, 0.0, swing_time));
-    const Eigen::Vector3d p = mirror(s.p, setup.mirrored);
-    const Eigen::Vector3d v = t < swing_time ? mirror(s.v, setup.mirrored) : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d p = planners::mirror(s.p, setup.mirrored);
+    const Eigen::Vector3d v = t < swing_time ? planners::mirror(s.v, setup.mirrored) : Eigen::Vector3d::Zero();
     for (int i = 0; i < 3; ++i) {
       d.qpos[ids.foot_qpos[i]] = p[i];
       d.qvel[ids.foot_dof[i]] = v[i];

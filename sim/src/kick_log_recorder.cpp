@@ -177,7 +177,7 @@ void KickLogRecorder::finish(const mjModel& m, const mjData& d) {
 
 FootKickConfig lab_kick_config() {
   FootKickConfig c;
-  c.planner = PlannerKind::stoft;
+  c.planner = KickPlannerKind::stoft;
   c.noise.enabled = true;
   c.noise.restitution_spread = 0.0;
   c.noise.rolling_spread = 0.0;

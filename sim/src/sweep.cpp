@@ -17,9 +17,9 @@ bool fail(std::string* why, const std::string& message) {
   return false;
 }
 
-std::uint64_t planner_index(PlannerKind planner) {
+std::uint64_t planner_index(KickPlannerKind planner) {
   std::uint64_t i = 0;
-  for (const PlannerKind p : kPlanners) {
+  for (const KickPlannerKind p : planners::kKickPlanners) {
     if (p == planner) return i;
     ++i;
   }
@@ -59,7 +59,7 @@ std::vector<SweepEpisode> sweep_episodes(const SweepSpec& spec) {
                    spec.planners.size());
   for (std::size_t a = 0; a < spec.angles_deg.size(); ++a) {
     for (int t = 0; t < spec.trials; ++t) {
-      for (const PlannerKind p : spec.planners) {
+      for (const KickPlannerKind p : spec.planners) {
         SweepEpisode e;
         e.index = static_cast<int>(episodes.size());
         e.angle_index = static_cast<int>(a);
@@ -83,11 +83,13 @@ FootKickConfig episode_config(const SweepSpec& spec, const SweepEpisode& episode
   return c;
 }
 
-std::vector<FootKickResult> run_sweep(const SweepSpec& spec, const std::vector<SweepEpisode>& episodes,
-                                      int jobs, const std::function<void(int, int)>& progress) {
-  std::vector<FootKickResult> results(episodes.size());
-  const int total = static_cast<int>(episodes.size());
-  MjcfCompiler compiler;
+namespace {
+
+// Runs `run(i)` for i in [0, total) on `jobs` threads, results by index.
+template <class Result, class Run>
+std::vector<Result> run_pool(int total, int jobs, const Run& run,
+                             const std::function<void(int, int)>& progress) {
+  std::vector<Result> results(static_cast<std::size_t>(total));
   std::atomic<int> next{0};
   std::mutex progress_mutex;
   int done = 0;
@@ -95,8 +97,7 @@ std::vector<FootKickResult> run_sweep(const SweepSpec& spec, const std::vector<S
     for (;;) {
       const int i = next.fetch_add(1);
       if (i >= total) return;
-      results[static_cast<std::size_t>(i)] =
-          run_foot_kick(episode_config(spec, episodes[static_cast<std::size_t>(i)]), compiler);
+      results[static_cast<std::size_t>(i)] = run(i);
       if (progress) {
         const std::lock_guard<std::mutex> lock(progress_mutex);
         progress(++done, total);
@@ -109,6 +110,31 @@ std::vector<FootKickResult> run_sweep(const SweepSpec& spec, const std::vector<S
   worker();
   for (auto& thread : pool) thread.join();
   return results;
+}
+
+}  // namespace
+
+std::vector<FootKickResult> run_sweep(const SweepSpec& spec, const std::vector<SweepEpisode>& episodes,
+                                      int jobs, const std::function<void(int, int)>& progress) {
+  MjcfCompiler compiler;
+  return run_pool<FootKickResult>(
+      static_cast<int>(episodes.size()), jobs,
+      [&](int i) { return run_foot_kick(episode_config(spec, episodes[static_cast<std::size_t>(i)]), compiler); },
+      progress);
+}
+
+std::vector<RobotKickResult> run_robot_sweep(const SweepSpec& spec, const RobotKickConfig& robot,
+                                             const std::vector<SweepEpisode>& episodes, int jobs,
+                                             const std::function<void(int, int)>& progress) {
+  MjcfCompiler compiler;
+  return run_pool<RobotKickResult>(
+      static_cast<int>(episodes.size()), jobs,
+      [&](int i) {
+        RobotKickConfig c = robot;
+        c.kick = episode_config(spec, episodes[static_cast<std::size_t>(i)]);
+        return run_robot_kick(c, compiler);
+      },
+      progress);
 }
 
 }  // namespace stoft::sim

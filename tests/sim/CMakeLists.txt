@@ -9,6 +9,7 @@ add_executable(sim_tests
   sweep_test.cpp
   lab_kick_logs_test.cpp
   locomotion_test.cpp
+  robot_kick_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/cli/run_stoft.cpp)
 target_include_directories(sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
 target_link_libraries(sim_tests PRIVATE stoft::sim GTest::gtest_main)
@@ -19,7 +20,7 @@ stoft_target_defaults(sim_tests)
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60)
 
 # The biped scene against model/'s description (FK, inertias, Jacobians) and a standing check.
-add_executable(biped_sim_tests biped_test.cpp)
+add_executable(biped_sim_tests biped_test.cpp leg_dynamics_test.cpp)
 target_link_libraries(biped_sim_tests PRIVATE stoft::sim GTest::gtest_main)
 stoft_target_defaults(biped_sim_tests)
 gtest_discover_tests(biped_sim_tests DISCOVERY_TIMEOUT 60)

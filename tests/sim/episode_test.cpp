@@ -13,7 +13,7 @@ namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
 
-FootKickResult run(PlannerKind planner, double angle_deg, std::uint64_t seed) {
+FootKickResult run(KickPlannerKind planner, double angle_deg, std::uint64_t seed) {
   FootKickConfig c;
   c.planner = planner;
   c.angle = angle_deg * kDegree;
@@ -30,7 +30,7 @@ void expect_planned_impact(const FootKickResult& r) {
 }
 
 TEST(Episode, StoftToeKickStraightAheadScores) {
-  const FootKickResult r = run(PlannerKind::stoft, 0.0, 1);
+  const FootKickResult r = run(KickPlannerKind::stoft, 0.0, 1);
   ASSERT_EQ(r.outcome, Outcome::scored) << r.error << r.plan_reason;
   EXPECT_TRUE(r.scored);
   EXPECT_EQ(r.foot, planners::Foot::right);
@@ -44,7 +44,7 @@ TEST(Episode, StoftToeKickStraightAheadScores) {
 }
 
 TEST(Episode, StoftLeftInsideKickScores) {
-  const FootKickResult r = run(PlannerKind::stoft, -80.0, 3);
+  const FootKickResult r = run(KickPlannerKind::stoft, -80.0, 3);
   ASSERT_EQ(r.outcome, Outcome::scored) << r.error << r.plan_reason;
   EXPECT_EQ(r.foot, planners::Foot::left);
   EXPECT_EQ(r.style, planners::KickStyle::inside);
@@ -52,10 +52,10 @@ TEST(Episode, StoftLeftInsideKickScores) {
 }
 
 TEST(Episode, BaselineKicksStraightWhateverTheGoal) {
-  const FootKickResult centre = run(PlannerKind::baseline, 0.0, 1);
+  const FootKickResult centre = run(KickPlannerKind::baseline, 0.0, 1);
   EXPECT_EQ(centre.outcome, Outcome::scored) << centre.plan_reason;
   expect_planned_impact(centre);
-  const FootKickResult side = run(PlannerKind::baseline, 45.0, 1);
+  const FootKickResult side = run(KickPlannerKind::baseline, 45.0, 1);
   EXPECT_FALSE(side.scored);
   // The baseline's shot direction is its own, straight ahead: the ball leaves along it, which
   // is 45 deg right of the goal.
@@ -65,9 +65,9 @@ TEST(Episode, BaselineKicksStraightWhateverTheGoal) {
 }
 
 TEST(Episode, SameSeedSameEpisodeOtherSeedOtherNoise) {
-  const FootKickResult a = run(PlannerKind::stoft, 20.0, 7);
-  const FootKickResult b = run(PlannerKind::stoft, 20.0, 7);
-  const FootKickResult c = run(PlannerKind::stoft, 20.0, 8);
+  const FootKickResult a = run(KickPlannerKind::stoft, 20.0, 7);
+  const FootKickResult b = run(KickPlannerKind::stoft, 20.0, 7);
+  const FootKickResult c = run(KickPlannerKind::stoft, 20.0, 8);
   EXPECT_EQ(a.crossing_y, b.crossing_y);
   EXPECT_EQ(a.ball_speed_after, b.ball_speed_after);
   EXPECT_EQ(a.ball_offset, b.ball_offset);

@@ -189,6 +189,28 @@ TEST(Gait, PredictionMatchesWhatHappens) {
   }
 }
 
+// The kick's lift from standing: the leg swings for the kick's threshold (not the regular one)
+// while the other stands, lands once the threshold has passed and the kick is finished, and
+// the standing gait then keeps both legs down.
+TEST(Gait, LiftFromStandingSwingsForTheKicksDuration) {
+  Gait gait;
+  for (int k = 0; k < 100; ++k) gait.step(kDt);
+  ASSERT_TRUE(gait.contact(0) && gait.contact(1));
+  ASSERT_TRUE(gait.lift(1, 0.9));
+  gait.set_kick_finished(1, false);
+  EXPECT_FALSE(gait.lift(0, 0.5)) << "one leg at a time";
+  int swing_ticks = 0;
+  for (int k = 0; k < 2000; ++k) {
+    if (k == 1200) gait.set_kick_finished(1, true);
+    gait.step(kDt);
+    if (gait.phase(1) == LegPhase::swing) ++swing_ticks;
+    EXPECT_TRUE(gait.contact(0)) << "the standing leg holds through the kick, tick " << k;
+  }
+  EXPECT_EQ(swing_ticks, 1200) << "the swing waits for the kick to finish past its threshold";
+  EXPECT_TRUE(gait.contact(1));
+  EXPECT_NEAR(gait.leg(1).swing_threshold(), GaitOptions{}.swing_duration, 1e-12);
+}
+
 TEST(GaitOptions, ValidateNamesTheField) {
   GaitOptions o;
   std::string why;

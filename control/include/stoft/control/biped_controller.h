@@ -14,16 +14,23 @@
 #include "stoft/control/srb_mpc.h"
 #include "stoft/control/srb_mpc_planner.h"
 #include "stoft/model/biped.h"
+#include "stoft/model/leg_dynamics.h"
 
 namespace stoft::control {
 
 class BipedLegKinematics final : public LegKinematics {
  public:
-  explicit BipedLegKinematics(const model::BipedKinematics& kinematics) : k_(kinematics) {}
+  // `dynamics` (optional) gives the swing's inverse-dynamics feedforward; both must outlive this.
+  explicit BipedLegKinematics(const model::BipedKinematics& kinematics,
+                              const model::LegDynamics* dynamics = nullptr)
+      : k_(kinematics), dynamics_(dynamics) {}
   void foot(int leg, const LegVector& q, FootKinematics* out) const override;
+  bool inverse_dynamics(int leg, const LegVector& q, const LegVector& qd, const LegVector& qdd,
+                        const Eigen::Vector3d& gravity, LegVector* tau) const override;
 
  private:
   const model::BipedKinematics& k_;
+  const model::LegDynamics* dynamics_;
 };
 
 struct BipedControllerOptions {
@@ -44,10 +51,12 @@ bool configure_for_biped(const model::RobotDescription& description,
 class BipedController {
  public:
   // Validates the options (nullptr and why naming the field otherwise).
+  // `dynamics` (optional, must outlive the controller) feeds the kick swing's feedforward.
   static std::unique_ptr<BipedController> create(const model::BipedKinematics& kinematics,
                                                  const BipedControllerOptions& options,
                                                  const Eigen::Vector3d& com_offset,
-                                                 std::string* why);
+                                                 std::string* why,
+                                                 const model::LegDynamics* dynamics = nullptr);
   Controller& controller() { return *controller_; }
   const SrbMpcPlanner& planner() const { return *planner_; }
 

@@ -6,8 +6,9 @@
 // so the leg applies -u to the ground), swing tau = J^T u_swing of the Cartesian PD, all clipped
 // to the actuators' limits.
 //
-// update() runs at 1 kHz; it allocates nothing and never throws. Set-up (the constructor and
-// reset()) may allocate.
+// update() runs at 1 kHz and never throws. It allocates nothing, except on the ticks that take
+// a new kick request or plan a kick's swing (the planner builds its problem); set-up (the
+// constructor and reset()) may allocate.
 
 #include <array>
 #include <memory>
@@ -17,6 +18,7 @@
 
 #include "stoft/control/estimator.h"
 #include "stoft/control/gait.h"
+#include "stoft/control/kick_control.h"
 #include "stoft/control/swing.h"
 #include "stoft/control/types.h"
 #include "stoft/control/wrench_planner.h"
@@ -60,6 +62,12 @@ struct ControllerOptions {
   double max_position_error = 0.08;
   // Command limits; a larger command is clipped and reported.
   double max_vx = 1.2, max_vy = 0.4, max_yaw_rate = 1.0;
+  // The robot's centre of mass in the base frame (m); the model provides it (the kick's weight
+  // shift puts it over the standing foot).
+  Eigen::Vector3d com_offset = Eigen::Vector3d::Zero();
+  // The leg geometry the kick planner sees the other leg with; the model provides it.
+  model::LegGeometry leg_geometry;
+  KickControlOptions kick;
   bool validate(std::string* why) const;
 };
 
@@ -78,8 +86,9 @@ struct ControllerReport {
   BaseState estimate;
   Eigen::Vector3d position_reference = Eigen::Vector3d::Zero();
   double yaw_reference = 0.0;
-  Command command;             // after clipping to the limits
+  Command command;             // after clipping to the limits (and as the kick overrides it)
   bool command_clipped = false;
+  KickReport kick;
 };
 
 class Controller {
@@ -105,6 +114,22 @@ class Controller {
  private:
   void plan_wrenches();
   void start_swing(int leg);
+  // The kick (kick_control.cpp).
+  struct Striker {
+    Eigen::Vector3d p, v;                          // world
+    Eigen::Matrix<double, 3, kLegJoints> jacobian;  // base frame
+    Eigen::Vector3d offset_base;                   // sole origin to striker, base frame
+  };
+  Striker striker(int leg, const LegVector& qd) const;
+  Eigen::Vector3d striker_offset(int leg) const;  // sole frame
+  void begin_kick(const KickRequest& request);
+  void refuse_kick(const std::string& reason);
+  void step_kick(Command* c);
+  void kick_references();
+  Eigen::Vector2d support_target(double inside) const;  // base reference over the standing foot
+  bool plan_kick(double swing_time, bool replan);
+  void kick_frame_input(planners::KickSwingInput* input) const;
+  void kick_swing_torque(int leg, const Measurements& m, LegVector* tau);
   Eigen::Vector3d foothold(int leg, double time_to_touchdown) const;
   Eigen::Matrix3d foot_target_rotation(int leg, double time_ahead) const;
 
@@ -129,6 +154,27 @@ class Controller {
   double yaw_ref_ = 0.0;
   double height_ = 0.0;
   long tick_ = 0;
+  const Measurements* measurements_ = nullptr;  // this tick's, while update() runs
+
+  std::unique_ptr<planners::KickPlanner> kick_planner_;
+  planners::KickSwing kick_swing_;
+  KickReport kick_;
+  std::uint32_t last_kick_id_ = 0;
+  double kick_phase_since_ = 0.0;      // controller time the phase began
+  double kick_plan_t0_ = 0.0;          // swing time at the latest plan's t = 0
+  double kick_last_plan_ = -1.0;       // swing time of the latest plan
+  double kick_yaw_ = 0.0;              // heading of the kick (held through it)
+  Eigen::Vector3d kick_ball_ = Eigen::Vector3d::Zero();      // world
+  Eigen::Vector3d kick_landing_ = Eigen::Vector3d::Zero();   // landing sole origin, world
+  Eigen::Vector2d shift_from_ = Eigen::Vector2d::Zero();     // base reference, world xy
+  Eigen::Vector2d shift_to_ = Eigen::Vector2d::Zero();
+  double start_yaw_ = 0.0, strike_yaw_ = 0.0;  // kicking foot's yaw, world
+  int approach_attempts_ = 0;
+  int shift_stage_ = 0;  // 0 blending in, 1 settling, 2 lift scheduled (pushing off)
+  bool approach_stopping_ = false;
+  bool kick_refused_late_ = false;
+  bool kick_lifted_ = false;  // the kicking leg lifted this tick: solve the MPC at once  // refused at lift-off: recover, then report refused
+  std::string kick_late_reason_;
 };
 
 }  // namespace stoft::control

@@ -95,6 +95,18 @@ class Gait {
   void set_swing_threshold(int leg, double seconds) { legs_[leg].set_swing_threshold(seconds); }
   // Algorithm 1's "kick football is finished" condition, per leg (true while walking).
   void set_kick_finished(int leg, bool finished) { kick_finished_[leg] = finished; }
+  // The kick's lift-off: `leg` takes its STANCE_HOLD -> SWING transition now, with a swing
+  // threshold of `swing_seconds`, provided both legs are in contact (false otherwise, and
+  // nothing changes). Its hold condition (no other leg swinging) holds by that proviso; its
+  // duration is the kick's weight shift, which the caller has waited for.
+  bool lift(int leg, double swing_seconds);
+  // The same lift `delay` seconds from now (counted by step(), so predict() sees it coming:
+  // the MPC's horizon then holds the single support before it starts). Replaces any pending one.
+  void schedule_lift(int leg, double delay, double swing_seconds);
+  bool lift_pending() const { return pending_leg_ >= 0; }
+  // The kick of `leg`'s current (or next) swing finishes `swing_time` after its lift-off:
+  // Algorithm 1's "kick finished" condition, known ahead so that predict() sees the landing.
+  void set_kick_finish_time(int leg, double swing_time) { kick_finish_time_[leg] = swing_time; }
 
   // Advances both legs by dt. Returns a bit mask of the legs whose phase changed.
   unsigned step(double dt);
@@ -116,7 +128,10 @@ class Gait {
   GaitOptions options_;
   std::array<LegStateMachine, kLegCount> legs_{};
   std::array<bool, kLegCount> kick_finished_{true, true};
+  std::array<double, kLegCount> kick_finish_time_{0.0, 0.0};
   bool walking_ = false;
+  int pending_leg_ = -1;
+  double pending_delay_ = 0.0, pending_swing_ = 0.0;
 };
 
 }  // namespace stoft::control

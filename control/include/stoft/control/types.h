@@ -56,6 +56,15 @@ class LegKinematics {
   virtual ~LegKinematics() = default;
   // Must not allocate: it runs in the 1 kHz loop.
   virtual void foot(int leg, const LegVector& q, FootKinematics* out) const = 0;
+  // The leg's inverse dynamics with the trunk held still (model/leg_dynamics.h): the joint
+  // torques for accelerations qdd at (q, qd) under `gravity` (base frame). False when the model
+  // has none (the swing then runs on its PD alone). Must not allocate.
+  virtual bool inverse_dynamics(int leg, const LegVector& q, const LegVector& qd,
+                                const LegVector& qdd, const Eigen::Vector3d& gravity,
+                                LegVector* tau) const {
+    (void)leg, (void)q, (void)qd, (void)qdd, (void)gravity, (void)tau;
+    return false;
+  }
 };
 
 // A request to kick a ball at rest on the ground towards a target. The controller owns the

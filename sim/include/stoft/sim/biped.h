@@ -53,6 +53,18 @@ struct BipedSceneSpec {
   double stand_hip_height = model::LegGeometry{}.nominal_hip_height;
   // Raw MJCF appended inside <worldbody> (a ball, a goal). Empty by default.
   std::string world_extras;
+  // Raw MJCF inside a <contact> element (the ball's <pair>s). Empty by default.
+  std::string contact_extras;
+  // The "stand" keyframe's qpos of the joints world_extras adds, in their order (a free ball:
+  // "x y z 1 0 0 0"). Empty by default.
+  std::string keyframe_extras;
+  // Ball-striking spheres on each foot (kick scenes; radius 0: none), named
+  // "<side>_toe_striker" and "<side>_inside_striker", centred in the sole frame at toe_striker
+  // and inside_striker (the right foot's medial side; mirrored for the left foot). Massless, and
+  // they collide with nothing but what contact_extras pairs them with.
+  double striker_radius = 0.0;
+  Eigen::Vector3d toe_striker = Eigen::Vector3d(0.13, 0.0, 0.05);
+  Eigen::Vector3d inside_striker = Eigen::Vector3d(0.03, 0.035, 0.05);
 
   bool validate(std::string* why) const;
 };
@@ -105,8 +117,10 @@ class BipedSim {
   // state); stepping separate instances in parallel is fine.
   static std::optional<BipedSim> create(const BipedSceneSpec& spec, std::string* why);
   // The same for a description already loaded (spec.urdf_path is not read).
+  // `compiler` (optional) serializes the compilation with other threads that share it.
   static std::optional<BipedSim> create(const model::RobotDescription& robot,
-                                        const BipedSceneSpec& spec, std::string* why);
+                                        const BipedSceneSpec& spec, std::string* why,
+                                        MjcfCompiler* compiler = nullptr);
 
   const mjModel& model() const { return *model_; }
   mjModel& mutable_model() { return *model_; }

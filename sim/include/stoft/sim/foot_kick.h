@@ -24,20 +24,15 @@
 #include "stoft/model/leg.h"
 #include "stoft/planners/ball.h"
 #include "stoft/planners/bezier.h"
+#include "stoft/planners/kick.h"
 #include "stoft/planners/stoft.h"
 #include "stoft/sim/mujoco.h"
 #include "stoft/sim/scene.h"
 
 namespace stoft::sim {
 
-enum class PlannerKind {
-  stoft,     // choose_kick + shot_velocity + kick_spec_for_shot + plan_swing
-  baseline,  // the straight forward Bezier kick of planners/bezier.h
-};
-std::string_view to_string(PlannerKind planner);
-std::optional<PlannerKind> planner_from_string(std::string_view name);
-// Every planner name, in the order sweeps run them.
-inline constexpr PlannerKind kPlanners[] = {PlannerKind::stoft, PlannerKind::baseline};
+using planners::KickPlannerKind;
+using planners::KickPlacement;
 
 struct NoiseParams {
   bool enabled = true;
@@ -54,27 +49,13 @@ struct NoiseParams {
   bool validate(std::string* why) const;
 };
 
-// Where the robot puts the ball relative to its kicking hip, per kick style (the right foot's
-// frame; mirrored for the left foot): the kick point B (the foot sphere's centre at impact)
-// sits at a fixed spot ahead of the hip at the ball centre's height, and the ball is placed
-// one contact distance (ball radius + foot radius) beyond B along the shot direction.
-struct KickPlacement {
-  // Toe kick: the paper's ball 0.3 m ahead for a straight kick gives B at
-  // 0.3 - 0.1125 - 0.05 = 0.1375 m ahead.
-  double toe_kick_point_x = 0.1375;
-  // Inside kick: further ahead, so the sideways follow-through passes in front of the
-  // standing foot (its toe 0.13 m ahead of the hip).
-  double inside_kick_point_x = 0.25;
-  bool validate(std::string* why) const;
-};
-
 // planners::BallParams' defaults with skid_friction = ContactParams' nominal grass friction.
 planners::BallParams nominal_ball();
 
 struct FootKickConfig {
   double angle = 0.0;     // goal direction from the heading (rad, positive left), |angle| <= pi/2
   double distance = 3.0;  // ball to goal centre (m)
-  PlannerKind planner = PlannerKind::stoft;
+  KickPlannerKind planner = KickPlannerKind::stoft;
   std::uint64_t seed = 1;
   NoiseParams noise;
 
@@ -94,6 +75,9 @@ struct FootKickConfig {
   // follow-through needs v^2 / (2 a_max) = 0.41 m beyond the kick point.)
   double baseline_kick_speed = 3.0;
   planners::BezierKickOptions baseline;
+
+  // The kick chain's options these fields make (the lab plans with default_kick_spec()'s leg).
+  planners::KickChainOptions chain_options() const;
 
   bool textured = false;     // SceneSpec::textured: for rendering
   double timestep = 0.0005;  // s: 2 kHz keeps the drop-test restitution within 0.02
@@ -120,7 +104,7 @@ std::string_view to_string(Outcome outcome);
 struct FootKickResult {
   double angle = 0.0;  // rad
   double distance = 0.0;
-  PlannerKind planner = PlannerKind::stoft;
+  KickPlannerKind planner = KickPlannerKind::stoft;
   std::uint64_t seed = 0;
   planners::Foot foot = planners::Foot::right;
   planners::KickStyle style = planners::KickStyle::toe;

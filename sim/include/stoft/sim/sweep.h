@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "stoft/sim/foot_kick.h"
+#include "stoft/sim/robot_kick.h"
 
 namespace stoft::sim {
 
@@ -26,7 +27,7 @@ struct Shard {
 struct SweepSpec {
   std::vector<double> angles_deg;  // goal angles, degrees
   int trials = 10;                 // episodes per (angle, planner)
-  std::vector<PlannerKind> planners = {PlannerKind::stoft, PlannerKind::baseline};
+  std::vector<KickPlannerKind> planners = {KickPlannerKind::stoft, KickPlannerKind::baseline};
   std::uint64_t seed = 1;
   // Everything but the angle, planner and seed of each episode (distance, noise, physics).
   FootKickConfig base;
@@ -38,7 +39,7 @@ struct SweepEpisode {
   int angle_index = 0;
   double angle_deg = 0.0;
   int trial = 0;
-  PlannerKind planner = PlannerKind::stoft;
+  KickPlannerKind planner = KickPlannerKind::stoft;
   std::uint64_t seed = 0;  // derive_seed(spec.seed, {angle_index, trial, planner index})
 };
 
@@ -52,5 +53,10 @@ FootKickConfig episode_config(const SweepSpec& spec, const SweepEpisode& episode
 std::vector<FootKickResult> run_sweep(const SweepSpec& spec, const std::vector<SweepEpisode>& episodes,
                                       int jobs,
                                       const std::function<void(int done, int total)>& progress = {});
+// The same sweep on the whole robot (scenario `kick`): each episode is `robot` with its kick
+// fields (angle, planner, seed and spec.base's shot settings) from episode_config.
+std::vector<RobotKickResult> run_robot_sweep(const SweepSpec& spec, const RobotKickConfig& robot,
+                                             const std::vector<SweepEpisode>& episodes, int jobs,
+                                             const std::function<void(int done, int total)>& progress = {});
 
 }  // namespace stoft::sim

@@ -1,0 +1,125 @@
+#pragma once
+// The controller's kick (the paper's kicking task in the framework of Fig. 2): what the
+// controller does with a KickRequest, and what it reports.
+//
+// Phases, in order:
+//   approach  step towards the stance the strategy needs relative to the ball (small steps at
+//             a walking speed proportional to the distance, the heading held), then stop
+//   shift     double support: the centre of mass moves over the standing foot (the line foot
+//             has no roll moment, so a long single support starts with the CoM above the
+//             foot line and at rest), then waits until it has settled
+//   swing     the kicking leg lifts (Algorithm 1's STANCE_HOLD -> SWING) on a swing planned
+//             from its measured state through the kick point at the ball to the foothold; its
+//             swing threshold is the plan's duration, and "kick finished" is the impact time
+//             passed; the swing is re-planned from the measured state when the foot drifts
+//   recover   the kicking foot has landed; the CoM returns between the feet
+// then the controller stands (or walks on, when the command walks) and the kick is `done`.
+// A request the strategy or the planner refuses is `refused` before the leg lifts, with the
+// reason, and the robot keeps standing.
+//
+// The kicking leg's swing is tracked on the ball-striking point (KickControlOptions::striker)
+// with the paper's Cartesian PD plus the leg's inverse dynamics as feedforward for the planned
+// acceleration (LegKinematics::inverse_dynamics).
+
+#include <array>
+#include <string>
+#include <string_view>
+
+#include <Eigen/Core>
+
+#include "stoft/planners/kick.h"
+
+namespace stoft::control {
+
+enum class KickPhase { idle, approach, shift, swing, recover, done, refused };
+std::string_view to_string(KickPhase phase);
+
+struct KickControlOptions {
+  planners::KickPlannerKind planner = planners::KickPlannerKind::stoft;
+  planners::KickChainOptions chain;
+
+  // Ball-striking points on the foot, in the sole frame (x toe, y left, z up; m): the centre of
+  // the planner's foot sphere (chain.swing.foot_radius) for the toe kick, and for the inside
+  // kick on the foot's medial side (y towards the other leg; given for the right foot, mirrored
+  // for the left). The spheres rest on the ground when the sole does.
+  Eigen::Vector3d toe_striker = Eigen::Vector3d(0.13, 0.0, 0.05);
+  Eigen::Vector3d inside_striker = Eigen::Vector3d(0.03, 0.035, 0.05);
+  // Where the kicking foot lands, its sole frame's origin relative to the kicking hip (heading
+  // frame, x forward, m; y = 0: under the hip), foot at the heading's yaw.
+  double landing_x = 0.02;
+
+  // Approach: the base is steered to the stance while farther than approach_tolerance (m) from
+  // it, at gain approach_gain (1/s) up to approach_speed (m/s).
+  double approach_tolerance = 0.04;
+  double approach_gain = 1.5;
+  double approach_speed = 0.3;
+  int max_approach_attempts = 4;
+
+  // Weight shift, in double support: the CoM reference moves in shift_duration (s), a
+  // minimum-jerk blend, to shift_inside (m) inside the standing foot's line (towards the
+  // kicking leg: the kicking foot still carries a little weight, so both feet can still make a
+  // roll moment), and waits until the CoM is within shift_tolerance (m) of it and slower than
+  // shift_speed (m/s), or shift_timeout (s) more. Then the lift is scheduled push_time (s)
+  // ahead (the MPC sees the single support coming) while the reference moves onto the foot
+  // line: the MPC pushes off with the kicking foot so that the CoM arrives over the line.
+  double shift_duration = 0.6;
+  double shift_inside = 0.02;
+  double shift_tolerance = 0.01;
+  double shift_speed = 0.03;
+  double shift_timeout = 1.0;
+  double push_time = 0.3;
+  // The CoM target over the standing foot in single support: support_x ahead of the sole
+  // frame's origin (m, the middle of the contact line) and support_inside towards the kicking
+  // leg (m): an error then tends to tip the robot towards the landing foot, which catches it.
+  double support_x = 0.03;
+  double support_inside = 0.003;
+  // Recovery: the CoM returns between the feet in recover_duration (s).
+  double recover_duration = 0.6;
+
+  // Swing tracking: feedforward from the leg's inverse dynamics (false: the PD alone), and the
+  // reflected rotor inertia of each joint it adds (kg m^2, armature * qdd).
+  bool feedforward = true;
+  double joint_armature = 0.01;
+  // Re-plan from the measured state when the striking point is farther than replan_error (m)
+  // from the reference, at most every replan_period (s), and not within replan_cutoff (s) of
+  // the impact (a late re-plan would move the impact itself). replan_error <= 0 disables it.
+  double replan_error = 0.01;
+  double replan_period = 0.01;
+  double replan_cutoff = 0.08;
+  // Hip yaw kept this far inside the joint's range when turning the foot to the strike (rad).
+  double yaw_margin = 0.1;
+  // Each leg's hip yaw range [lower, upper] (rad; 0 left, 1 right); the model provides them.
+  std::array<Eigen::Vector2d, 2> hip_yaw_range{Eigen::Vector2d(-0.4, 0.8), Eigen::Vector2d(-0.8, 0.4)};
+
+  bool validate(std::string* why) const;
+};
+
+// What the controller reports of the kick (ControllerReport::kick).
+struct KickReport {
+  KickPhase phase = KickPhase::idle;
+  std::uint32_t id = 0;        // request being served (0: none)
+  int leg = -1;                // kicking leg (0 left, 1 right), -1 before the decision
+  std::string reason;          // refusal or strategy reason (set when the phase changes)
+  planners::KickDecision decision;
+  planners::PlanStatus plan_status = planners::PlanStatus::failed;
+  double planned_impact_time = 0.0;  // s after lift-off, of the latest plan
+  double planned_swing_time = 0.0;
+  double planned_impact_speed = 0.0;
+  Eigen::Vector3d planned_impact_point = Eigen::Vector3d::Zero();  // striker centre, world
+  double swing_elapsed = 0.0;   // s since lift-off (swing phase)
+  double lift_off_time = 0.0;   // controller time of lift-off (s)
+  double single_support_time = 0.0;  // of the kick (s)
+  int plans = 0;                // plans made for this kick (first + re-plans)
+  double last_plan_us = 0.0;    // wall time of the latest plan
+  double max_plan_us = 0.0;
+  // Striking point, world frame: measured and reference (swing phase; else the measured point).
+  Eigen::Vector3d striker = Eigen::Vector3d::Zero();
+  Eigen::Vector3d striker_velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d striker_reference = Eigen::Vector3d::Zero();
+  Eigen::Vector3d striker_reference_velocity = Eigen::Vector3d::Zero();
+  // The kick frame: origin at the kicking hip at lift-off, heading axes (yaw, rad).
+  Eigen::Vector3d frame_origin = Eigen::Vector3d::Zero();
+  double frame_yaw = 0.0;
+};
+
+}  // namespace stoft::control

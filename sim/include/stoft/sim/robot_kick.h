@@ -1,0 +1,105 @@
+#pragma once
+// The whole robot kicks (scenario `kick`): the PEARL-like biped of sim/biped.h with a size-5
+// ball in front of it and a goal `distance` beyond the ball at `angle` from the robot's heading.
+// The controller of control/ gets a kick request (ball and aim point) and does the rest: steps
+// to the stance its strategy needs, shifts its weight, swings the kicking leg on the plan of the
+// kick chain (planners/kick.h) through the ball, lands and stands. The episode scores the shot
+// as the floating-foot lab does (sim/foot_kick.h) and measures the robot: whether it fell, the
+// impact against the plan, the disturbance and the time to settle.
+//
+// World frame: x along the robot's initial heading, z up, origin on the ground under the ball's
+// nominal centre (as the lab's).
+//
+// Noise, per seed (std::mt19937_64, sim/random.h): the lab's (the ball's true position differs
+// from the one the robot is told by a perception error; restitution, rolling resistance and the
+// grass's sliding friction differ from the nominal ball), plus where the ball is placed: within
+// +-placement_spread of its nominal spot per horizontal axis, a position the robot is told.
+// With the kf estimator the IMU and encoders are noisy (SensorNoise).
+//
+// Physics at 2 kHz (the ball's impact needs it, see ContactParams), the controller at 1 kHz.
+
+#include <cstdint>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <string_view>
+
+#include "stoft/control/biped_controller.h"
+#include "stoft/sim/biped.h"
+#include "stoft/sim/foot_kick.h"
+#include "stoft/sim/locomotion.h"
+
+namespace stoft::sim {
+
+enum class KickApproach {
+  stand,  // starts standing at the stance its kick needs (the ball placement moves the ball)
+  walk,   // starts walking towards the ball from approach_distance behind that stance
+};
+std::string_view to_string(KickApproach approach);
+std::optional<KickApproach> kick_approach_from_string(std::string_view name);
+
+struct RobotKickConfig {
+  // The shot, the ball and its noise, the planner and its options: the lab's fields (the
+  // foot-only ones, timestep and settle_time, are not used).
+  FootKickConfig kick;
+  KickApproach approach = KickApproach::stand;
+  control::EstimatorKind estimator = control::EstimatorKind::truth;
+  double placement_spread = 0.02;  // m, uniform per horizontal axis
+  double approach_distance = 0.8;  // m behind the stance (walk approach)
+  double approach_speed = 0.3;     // m/s the robot walks at before the kick takes over
+  SensorNoise sensor_noise;        // kf estimator only
+  BipedSceneSpec scene;            // timestep is the physics step (2 kHz)
+  control::BipedControllerOptions options;  // robot-derived fields are filled from the scene
+  // Kick-chain settings of the robot, over the lab's: the swing's time weight (larger: a faster
+  // swing and a shorter single support) and its duration bound per segment. A line foot cannot
+  // hold a long single support (the CoM's lateral error grows as cosh(t sqrt(g / h))), so the
+  // robot's swing is made about three times faster than the lab's: a 1.6 m/s kick swings in
+  // about 0.65 s (the paper's hardware kick: 0.59 s).
+  double rho = 5e4;
+  double t_max = 1.2;
+  // The inside kick's point B ahead of the hip (m), over the lab's placement: the robot's
+  // standing foot is real, and a ball nearer than this would touch its toe.
+  double inside_kick_point_x = 0.30;
+  double settle_time = 0.5;   // s standing before the request (stand approach)
+  double stand_after = 3.0;   // s the robot must stand after the kick (the episode runs them)
+  double timeout = 20.0;      // s of simulated time in all
+  double fall_height_fraction = 0.6;
+  double max_tilt = 0.7853981633974483;
+  bool validate(std::string* why) const;
+};
+
+struct RobotKickResult {
+  FootKickResult shot;  // the lab's fields: strategy, plan, impact, ball, outcome, noise
+  KickApproach approach = KickApproach::stand;
+  control::EstimatorKind estimator = control::EstimatorKind::truth;
+  std::string kick_phase;  // the controller's last kick phase (done, refused, ...)
+  std::string refusal;     // why the controller refused the kick (empty otherwise)
+  bool fell = false;
+  double fall_time = 0.0;
+  bool stood_after = false;      // stood (or walked) stand_after seconds after the kick
+  double peak_tilt_after = 0.0;  // rad, from the impact on
+  double velocity_disturbance = 0.0;  // m/s, largest |v_base - v_base at impact| after it
+  double settle_time = 0.0;      // s from the impact until tilt and speed settle (NaN: never)
+  double max_heading_change = 0.0;  // rad, largest |yaw - yaw at the start|
+  double swing_duration = 0.0;      // s, lift-off to touchdown of the kicking leg
+  double single_support = 0.0;      // s
+  double planned_swing_time = 0.0;  // s, of the last plan
+  double impact_point_error = 0.0;  // m, measured striker centre at first contact vs the plan
+  double impact_speed_error = 0.0;  // relative, |measured - planned| / planned
+  Eigen::Vector3d planned_impact_point = Eigen::Vector3d::Zero();   // world
+  Eigen::Vector3d measured_impact_point = Eigen::Vector3d::Zero();  // world
+  int plans = 0;             // the controller's kick plans (first + re-plans)
+  double max_plan_us = 0.0;  // the slowest of them
+  double last_plan_us = 0.0;
+  Percentiles mpc_solve_us;
+  double realtime_factor = 0.0;
+  double sim_time = 0.0;
+};
+
+// Runs one episode; a refused config gives shot.outcome = error with the reason in shot.error.
+// `log` (optional) gets one CSV row per control tick (what the paper's Fig. 3 plots).
+// `compiler` serializes MJCF compilation across threads that share it.
+RobotKickResult run_robot_kick(const RobotKickConfig& config, MjcfCompiler& compiler,
+                               std::ostream* log = nullptr);
+
+}  // namespace stoft::sim
