@@ -87,6 +87,7 @@ SwingPlan plan_bezier_kick(const SwingSpec& spec, const BezierKickOptions& optio
   const Eigen::Vector3d c = b + 0.5 * strike_time * v;
   Eigen::Vector3d foothold = c;
   foothold.z() = spec.end.p.z();
+  if (options.set_down_at_foothold) foothold = spec.end.p;
   const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
 
   std::vector<double> durations = {options.windup_duration, strike_time, strike_time,

@@ -8,6 +8,7 @@ namespace stoft::planners {
 namespace {
 
 constexpr double kHalfPi = 0.5 * std::numbers::pi;
+constexpr double kSidewaysSlack = 5.0 * std::numbers::pi / 180.0;
 
 bool fail(std::string* why, const std::string& message) {
   if (why) *why = message;
@@ -21,6 +22,11 @@ FootState mirror_state(const FootState& s, bool mirrored) {
 }
 
 double yaw_of(const Eigen::Vector3d& v) { return std::atan2(v.y(), v.x()); }
+
+// m / M of the ball and the striking foot (0 for an infinitely heavy foot).
+double mass_ratio(const KickChainOptions& o) {
+  return o.foot_mass > 0.0 ? o.ball.mass / o.foot_mass : 0.0;
+}
 
 // The hip height the options' floor implies (the planned point's sphere resting on the ground).
 double nominal_hip_height(const KickChainOptions& o) {
@@ -51,8 +57,13 @@ class StoftKickPlanner final : public KickPlanner {
     Eigen::Vector3d to_target = task.target - task.ball;
     to_target.z() = 0.0;
     if (to_target.norm() < 1e-6) return fail(why, "target: coincides with the ball");
+    // A target just behind the sideways direction (a ball a few centimetres off its spot moves
+    // a goal at 90 deg past it) is kicked as a sideways one; further back is refused.
     const double angle = yaw_of(to_target);
-    d->choice = choose_kick(options_.strategy, angle);
+    const double served = std::abs(angle) <= kHalfPi + kSidewaysSlack
+                              ? std::clamp(angle, -kHalfPi, kHalfPi)
+                              : angle;
+    d->choice = choose_kick(options_.strategy, served);
     if (!d->choice.ok) return fail(why, "target: " + d->choice.reason);
     if (task.foot) d->choice.foot = *task.foot;
     if (task.style) d->choice.style = *task.style;
@@ -73,10 +84,12 @@ class StoftKickPlanner final : public KickPlanner {
                                        options_.arrival_speed,
                                        (1.0 + options_.ball.restitution) * v_max, 0.0, &shot_why);
       if (!v_out) return fail(why, "shot: " + shot_why);
-      v_foot = foot_velocity_for(options_.ball, Eigen::Vector3d::Zero(), *v_out);
+      v_foot = foot_velocity_for(options_.ball, Eigen::Vector3d::Zero(), *v_out) *
+               (1.0 + mass_ratio(options_));
     }
     d->foot_velocity = v_foot;
-    d->ball_velocity = ball_velocity_after(options_.ball, Eigen::Vector3d::Zero(), v_foot);
+    d->ball_velocity = ball_velocity_after(options_.ball, Eigen::Vector3d::Zero(), v_foot) /
+                       (1.0 + mass_ratio(options_));
     d->shot_direction = Eigen::Vector3d(v_foot.x(), v_foot.y(), 0.0).normalized();
     d->mirrored = d->choice.foot == Foot::left;
     const bool toe = d->choice.style == KickStyle::toe;
@@ -115,7 +128,8 @@ class BaselineKickPlanner final : public KickPlanner {
                            true};
     d->mirrored = false;
     d->foot_velocity = Eigen::Vector3d(options_.baseline_kick_speed, 0.0, 0.0);
-    d->ball_velocity = ball_velocity_after(options_.ball, Eigen::Vector3d::Zero(), d->foot_velocity);
+    d->ball_velocity = ball_velocity_after(options_.ball, Eigen::Vector3d::Zero(), d->foot_velocity) /
+                       (1.0 + mass_ratio(options_));
     d->shot_direction = Eigen::Vector3d::UnitX();
     d->ball_in_hip = placement_ball(options_, options_.placement.toe_kick_point_x,
                                     d->foot_velocity, false, task.ball.z());
@@ -164,6 +178,9 @@ bool KickChainOptions::validate(std::string* why) const {
   if (!placement.validate(why)) return false;
   if (!positive(arrival_speed)) return fail(why, "arrival_speed: must be > 0");
   if (!positive(baseline_kick_speed)) return fail(why, "baseline_kick_speed: must be > 0");
+  if (!std::isfinite(foot_mass) || foot_mass < 0.0) {
+    return fail(why, "foot_mass: must be finite and >= 0 (0: an infinitely heavy foot)");
+  }
   if (!baseline.validate(&sub)) return fail(why, "baseline." + sub);
   if (!solver.validate(&sub)) return fail(why, "solver." + sub);
   if (!positive(swing.foot_radius) || !std::isfinite(swing.floor_height)) {

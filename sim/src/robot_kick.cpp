@@ -143,7 +143,11 @@ bool RobotKickConfig::validate(std::string* why) const {
   }
   if (!positive(rho)) return fail(why, "rho: must be > 0");
   if (!positive(t_max)) return fail(why, "t_max: must be > 0");
-  if (!std::isfinite(inside_kick_point_x)) return fail(why, "inside_kick_point_x: must be finite");
+  if (!std::isfinite(inside_kick_point_x) || !std::isfinite(toe_kick_point_x)) {
+    return fail(why, "toe_kick_point_x, inside_kick_point_x: must be finite");
+  }
+  if (!std::isfinite(foot_mass) || foot_mass < 0.0) return fail(why, "foot_mass: must be >= 0");
+  if (!positive(baseline_kick_speed)) return fail(why, "baseline_kick_speed: must be > 0");
   if (!std::isfinite(settle_time) || settle_time < 0.0) return fail(why, "settle_time: must be >= 0");
   if (!std::isfinite(stand_after) || stand_after < 0.0) return fail(why, "stand_after: must be >= 0");
   if (!positive(timeout) || timeout > 600.0) return fail(why, "timeout: must be in (0, 600] s");
@@ -201,7 +205,16 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
   planners::KickChainOptions chain = kc.chain_options();
   chain.swing.rho = config.rho;
   chain.swing.limits.t_max = config.t_max;
+  chain.placement.toe_kick_point_x = config.toe_kick_point_x;
   chain.placement.inside_kick_point_x = config.inside_kick_point_x;
+  chain.foot_mass = config.foot_mass;
+  chain.baseline_kick_speed = config.baseline_kick_speed;
+  // The robot's baseline lands where its stance wants the foot, a set-down long enough to come
+  // back from the follow-through within a_max; its short wind-up keeps the single support near
+  // STOFT's.
+  chain.baseline.set_down_at_foothold = true;
+  chain.baseline.set_down_duration = 0.4;
+  chain.baseline.windup_duration = 0.3;
   const auto planner = planners::make_kick_planner(kc.planner, chain, &why);
   if (!planner) return error(why);
 
@@ -211,9 +224,9 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
   const Eigen::Vector3d ball_true = ball_told + r.ball_offset;
   const Eigen::Vector3d aim = planners::aim_point(nominal, goal, planners::ShotType::ground);
 
-  // Where the robot starts: the stance its strategy wants for the nominal ball.
+  // Where the robot starts: the stance its strategy wants for the ball it is told of.
   planners::KickTask task;
-  task.ball = ball_nominal;
+  task.ball = ball_told;
   task.target = aim;
   planners::KickDecision decision;
   if (!planner->decide(task, &decision, &why)) {
@@ -267,7 +280,7 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
   // The robot's start: its kicking hip where the placement puts it (walk: further back).
   const int kick_leg = decision.choice.foot == planners::Foot::left ? 0 : 1;
   const Eigen::Vector3d hip_offset = sim.kinematics().hip_position(static_cast<model::Side>(kick_leg));
-  Eigen::Vector3d base_start = ball_nominal - decision.ball_in_hip - hip_offset;
+  Eigen::Vector3d base_start = ball_told - decision.ball_in_hip - hip_offset;
   if (config.approach == KickApproach::walk) base_start.x() -= config.approach_distance;
   sim.set_standing_pose(scene.stand_hip_height, base_start.x(), base_start.y(), 0.0);
 

@@ -28,6 +28,10 @@ struct BezierKickOptions {
   double windup_duration = 0.35;
   // Duration of the set-down segment (s).
   double set_down_duration = 0.25;
+  // Where the set-down ends: false, under the follow-through's end at the foothold's height
+  // (the floating foot's lab); true, at the spec's foothold itself (a robot lands its kicking
+  // foot where its stance wants it, not a follow-through ahead).
+  bool set_down_at_foothold = false;
   bool validate(std::string* why) const;
 };
 

@@ -65,6 +65,12 @@ struct KickChainOptions {
   KickPlacement placement;
   // Ball speed the shot asks for at the target (shot_velocity's arrival_speed).
   double arrival_speed = 1.0;
+  // Effective mass of the striking foot along the impact (kg). Eq. (contact_vel) is the law of
+  // a foot much heavier than the ball (0 here); a foot of mass M launches a ball of mass m at
+  // rest at (1 + alpha) M / (M + m) times its speed, so the chain asks for (1 + m / M) times
+  // the heavy-foot speed. A leg swung by its controller strikes with about the mass its sweep
+  // measures (sim/robot_kick.h).
+  double foot_mass = 0.0;
   // The baseline's fixed kick, straight ahead with the right toe (m/s at impact).
   double baseline_kick_speed = 3.0;
   BezierKickOptions baseline;

@@ -57,9 +57,19 @@ struct RobotKickConfig {
   // about 0.65 s (the paper's hardware kick: 0.59 s).
   double rho = 5e4;
   double t_max = 1.2;
-  // The inside kick's point B ahead of the hip (m), over the lab's placement: the robot's
-  // standing foot is real, and a ball nearer than this would touch its toe.
-  double inside_kick_point_x = 0.30;
+  // The kick points B ahead of the hip (m), over the lab's placement: the robot's foot rests with
+  // its toe striker 0.13 m ahead of the hip, so the ball sits further out than the lab's, clear
+  // of both toes by more than the placement spread.
+  double toe_kick_point_x = 0.22;
+  double inside_kick_point_x = 0.32;
+  // Effective mass of the striking foot (KickChainOptions::foot_mass): the leg's 2.5 kg under its
+  // swing control strike like 1.3-1.5 kg (measured: ball speed after / ((1 + alpha) foot speed)
+  // over a sweep of the angles, 0.76 median).
+  double foot_mass = 1.4;
+  // The baseline's fixed straight kick on the robot (m/s at impact), over the lab's 3 m/s: its
+  // follow-through (v^2 / (2 a_max) past the kick point) must stay within the leg's reach from
+  // the robot's kick point; 2.5 m/s still sends the ball well past a 3 m goal.
+  double baseline_kick_speed = 2.5;
   double settle_time = 0.5;   // s standing before the request (stand approach)
   double stand_after = 3.0;   // s the robot must stand after the kick (the episode runs them)
   double timeout = 20.0;      // s of simulated time in all
