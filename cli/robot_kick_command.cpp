@@ -68,7 +68,7 @@ const std::vector<std::string>& robot_episode_csv_columns() {
     for (const char* name : {"approach", "estimator", "kick_phase", "fell", "stood_after",
                              "peak_tilt_after_deg", "velocity_disturbance", "settle_time",
                              "max_heading_change_deg", "single_support", "planned_swing_time",
-                             "impact_point_error", "impact_speed_error", "plans", "max_plan_us"}) {
+                             "impact_point_error", "impact_speed_error", "plans"}) {
       c.push_back(name);
     }
     return c;
@@ -94,7 +94,6 @@ std::string robot_episode_csv_row(double angle_deg, const sim::RobotKickResult& 
       num(r.impact_point_error),
       num(r.impact_speed_error),
       std::to_string(r.plans),
-      num(r.max_plan_us),
   };
   for (const auto& f : fields) row += "," + f;
   return row;

@@ -704,8 +704,8 @@ bool merge_sweeps(const std::vector<std::string>& dirs, SweepTable* table, Sweep
     return fail(why, std::to_string(rows.size()) + " episodes in the shards, the sweep has " +
                          std::to_string(episodes.size()));
   }
-  const Rows columns(*table);
   table->config = *config;
+  const Rows columns(*table);
   table->rows.clear();
   for (const auto& e : episodes) {
     const auto found = rows.find(e.index);

@@ -117,7 +117,7 @@ unsigned Gait::step(double dt) {
     }
     // Not walking: a hold never ends, so the robot settles into double support.
     const bool blocked = !walking_ && legs_[i].phase() == LegPhase::stance_hold;
-    const bool finished = kick_finished_[i] || legs_[i].elapsed() + dt >= kick_finish_time_[i] - 1e-9;
+    const bool finished = kick_finished_[i] && legs_[i].elapsed() + dt >= kick_finish_time_[i] - 1e-9;
     if (legs_[i].step(dt, options_, finished, other_swinging || blocked)) {
       changed |= 1u << i;
       if (legs_[i].phase() == LegPhase::stance) kick_finish_time_[i] = 0.0;

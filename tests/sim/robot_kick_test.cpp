@@ -47,15 +47,16 @@ TEST(RobotKick, SideKickWithTheInsideOfTheFootScores) {
 }
 
 TEST(RobotKick, RefusedKickLeavesTheRobotStanding) {
-  // 40 m needs a foot faster than v_max: the shot is refused before any step.
+  // 40 m needs a foot faster than v_max: the kick is refused before any step.
   const RobotKickResult r = kick(0.0, planners::KickPlannerKind::stoft, 40.0);
   ASSERT_NE(r.shot.outcome, Outcome::error) << r.shot.error;
   EXPECT_EQ(r.shot.outcome, Outcome::not_kicked);
   EXPECT_EQ(r.kick_phase, "refused");
-  EXPECT_NE(r.refusal.find("shot"), std::string::npos) << r.refusal;
+  EXPECT_NE(r.refusal.find("v_max"), std::string::npos) << r.refusal;
   EXPECT_FALSE(r.fell);
   EXPECT_TRUE(r.stood_after);
-  EXPECT_EQ(r.plans, 0) << "refused before any swing was planned";
+  EXPECT_EQ(r.plans, 0) << "refused before the swing from the robot's state was planned";
+  EXPECT_EQ(r.single_support, 0.0);
 }
 
 }  // namespace

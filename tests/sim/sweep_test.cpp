@@ -54,6 +54,34 @@ TEST(Sweep, SameResultsForAnyJobs) {
   EXPECT_NE(read_file(dir + "/jobs1/report.md").find("| 60 |"), std::string::npos);
 }
 
+// The whole robot's sweep: the same rows for any --jobs, its shards merging exactly, the
+// robot's columns and figures in the files.
+TEST(Sweep, RobotKickSameResultsForAnyJobsAndShards) {
+  const std::string dir = test_dir();
+  const std::vector<std::string> base = {"sweep", "--scenario", "kick", "--angles", "0,70",
+                                         "--trials", "1", "--planners", "stoft", "--seed", "3"};
+  auto one = base;
+  one.insert(one.end(), {"--jobs", "1", "--out", dir + "/jobs1"});
+  auto two = base;
+  two.insert(two.end(), {"--jobs", "2", "--out", dir + "/jobs2"});
+  expect_sweep(one);
+  expect_sweep(two);
+  const std::string trials = read_file(dir + "/jobs1/trials.csv");
+  EXPECT_EQ(trials, read_file(dir + "/jobs2/trials.csv"));
+  EXPECT_NE(trials.find(",fell,"), std::string::npos);
+  EXPECT_NE(read_file(dir + "/jobs1/summary.json").find("\"robot\""), std::string::npos);
+  EXPECT_NE(read_file(dir + "/jobs1/report.md").find("## The robot"), std::string::npos);
+  for (const char* shard : {"1/2", "2/2"}) {
+    auto args = base;
+    args.insert(args.end(), {"--shard", shard, "--out", dir + "/shard" + std::string(1, shard[0])});
+    expect_sweep(args);
+  }
+  const auto merged = run_stoft({"merge", dir + "/shard1", dir + "/shard2", "--out", dir + "/merged"});
+  ASSERT_EQ(merged.exit_code, 0) << merged.err;
+  EXPECT_EQ(trials, read_file(dir + "/merged/trials.csv"));
+  EXPECT_EQ(read_file(dir + "/jobs1/summary.json"), read_file(dir + "/merged/summary.json"));
+}
+
 TEST(Sweep, ShardsMergeIntoTheUnshardedFiles) {
   const std::string dir = test_dir();
   expect_sweep(small_sweep(dir + "/whole"));
@@ -135,7 +163,7 @@ TEST(SimCommand, BadFlagsExitTwoNamingTheFlag) {
     EXPECT_TRUE(r.out.empty()) << r.out;
   }
   const auto scenario = run_stoft({"sim", "--scenario", "run", "--angle", "0"});
-  EXPECT_NE(scenario.err.find("valid: foot-kick, stand, walk"), std::string::npos) << scenario.err;
+  EXPECT_NE(scenario.err.find("valid: foot-kick, kick, stand, walk"), std::string::npos) << scenario.err;
 }
 
 }  // namespace

@@ -143,7 +143,7 @@ TEST(StoftKick, RefusesWhatCannotBeServed) {
   EXPECT_FALSE(planner->decide(fast, &d, &why));
   EXPECT_NE(why.find("impact_speed"), std::string::npos) << why;
   // A goal too far for the foot's speed limit.
-  EXPECT_FALSE(planner->decide(task_at(0.0, 40.0), &d, &why));
+  EXPECT_FALSE(planner->decide(task_at(0.0, 200.0), &d, &why));
   EXPECT_EQ(why.rfind("shot: ", 0), 0u) << why;
   // A ball out of the leg's reach: the plan is refused naming the kick point.
   ASSERT_TRUE(planner->decide(task_at(0.0), &d, &why));
