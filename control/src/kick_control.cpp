@@ -291,10 +291,20 @@ void Controller::step_kick(Command* c) {
         }
         break;
       }
-      // Close enough: stop and wait for the feet to settle in double support.
+      // Close enough: step in place for square_time (the footholds of a zero velocity are
+      // under the hips, which squares the stance the last steps left), then stop and wait for
+      // the feet to settle in double support.
       if (gait_.walking()) {
-        approach_stopping_ = true;
-        kick_phase_since_ = now;
+        if (!approach_stopping_) {
+          approach_stopping_ = true;
+          kick_phase_since_ = now;
+        }
+        if (now - kick_phase_since_ < options_.kick.square_time) {
+          c->walk = true;
+          c->yaw_rate = std::clamp(2.0 * yaw_error, -0.3, 0.3);
+        } else {
+          kick_phase_since_ = now;
+        }
         break;
       }
       if (!supported || in_phase < 0.3) break;
@@ -325,8 +335,15 @@ void Controller::step_kick(Command* c) {
         // The swing from the foot at rest, in the kick frame fixed now; the lift push_time on.
         kick_.frame_origin = s.position + s.rotation * options_.hip_offset[leg];
         kick_.frame_yaw = kick_yaw_;
-        kick_landing_ = kick_.frame_origin + R * Eigen::Vector3d(k.landing_x, 0.0, 0.0);
-        kick_landing_.z() = ground_z_[leg];
+        // The foot lands the hips' width beside the standing foot (whatever the approach's last
+        // steps left), landing_x ahead of where it stands under its hip.
+        {
+          const double width = options_.hip_offset[leg].y() - options_.hip_offset[other].y();
+          const Eigen::Vector3d beside = foot_world_[other] + R * Eigen::Vector3d(0.0, width, 0.0);
+          const Eigen::Vector3d under = kick_.frame_origin + R * Eigen::Vector3d(k.landing_x, 0.0, 0.0);
+          kick_landing_ = beside + R * Eigen::Vector3d((R.transpose() * (under - beside)).x(), 0.0, 0.0);
+          kick_landing_.z() = ground_z_[leg];
+        }
         kick_plan_t0_ = 0.0;
         if (!plan_kick(0.0, false)) {
           kick_refused_late_ = true;

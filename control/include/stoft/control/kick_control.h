@@ -44,8 +44,8 @@ struct KickControlOptions {
   // for the left). The spheres rest on the ground when the sole does.
   Eigen::Vector3d toe_striker = Eigen::Vector3d(0.13, 0.0, 0.05);
   Eigen::Vector3d inside_striker = Eigen::Vector3d(0.03, 0.035, 0.05);
-  // Where the kicking foot lands, its sole frame's origin relative to the kicking hip (heading
-  // frame, x forward, m; y = 0: under the hip), foot at the heading's yaw.
+  // Where the kicking foot lands: its sole frame's origin landing_x ahead of the kicking hip
+  // (heading frame, m) and the hips' width beside the standing foot, at the heading's yaw.
   double landing_x = 0.02;
 
   // Approach: the base is steered to the stance while farther than approach_tolerance (m) from
@@ -54,6 +54,8 @@ struct KickControlOptions {
   double approach_gain = 1.5;
   double approach_speed = 0.3;
   int max_approach_attempts = 4;
+  // Steps in place after the approach, before stopping (s).
+  double square_time = 0.0;
 
   // Weight shift, in double support: the CoM reference moves in shift_duration (s), a
   // minimum-jerk blend, to shift_inside (m) inside the standing foot's line (towards the
