@@ -27,3 +27,8 @@ target_link_libraries(stoft PRIVATE stoft::cli stoft::sim CLI11::CLI11)
 # Lets `stoft bench plan` find datasets/ of the source tree from any working directory.
 target_compile_definitions(stoft PRIVATE STOFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 stoft_target_defaults(stoft)
+
+# `stoft-runtime`: the deployable runtime (runtime/), its own binary so the robot needs no sim/.
+add_executable(stoft-runtime runtime_main.cpp)
+target_link_libraries(stoft-runtime PRIVATE stoft::runtime CLI11::CLI11 nlohmann_json::nlohmann_json)
+stoft_target_defaults(stoft-runtime)
