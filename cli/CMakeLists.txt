@@ -20,7 +20,7 @@ target_sources(stoft PRIVATE calibrate_command.cpp command_support.cpp)
 # `stoft compare` and `stoft dataset reference`: flags and dispatch.
 target_sources(stoft PRIVATE compare_command.cpp)
 # `stoft sim`, `stoft sweep`, `stoft merge`: the MuJoCo kick lab and the accuracy study.
-target_sources(stoft PRIVATE sim_command.cpp sweep_command.cpp sweep_report.cpp cli_number.cpp)
+target_sources(stoft PRIVATE sim_command.cpp hil_command.cpp sweep_command.cpp sweep_report.cpp cli_number.cpp)
 # `stoft dataset lab-kick-logs`: kick logs recorded in the lab (datasets/kick-logs-lab.csv).
 target_sources(stoft PRIVATE lab_kick_logs_command.cpp)
 target_link_libraries(stoft PRIVATE stoft::cli stoft::sim CLI11::CLI11)

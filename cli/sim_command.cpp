@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_number.h"
+#include "hil_command.h"
 #include "problem_io.h"
 #include "stoft/sim/locomotion.h"
 #include "stoft/sim/render.h"
@@ -180,7 +181,7 @@ SimCommand::SimCommand(CLI::App& app) {
       "fixed hip frame). stand, walk: the PEARL-like biped under the controller (SRB MPC, "
       "gait state machine, swing planner), standing or walking at the commanded velocity. "
       "Exit code 0 the episode ran, 1 the plan was refused (JSON still printed), 2 bad input.");
-  command_->add_option("--scenario", scenario_, "Scenario: foot-kick, stand or walk")->required();
+  command_->add_option("--scenario", scenario_, "Scenario: foot-kick, stand, walk or hil (the emulated robot for stoft-runtime)")->required();
   command_->add_option("--angle", angle_,
                        "foot-kick (required): goal direction from the robot's heading in "
                        "DEGREES, positive to the left, in [-90, 90]");
@@ -207,18 +208,38 @@ SimCommand::SimCommand(CLI::App& app) {
   command_->add_option("--render", render_,
                        "Render headless (EGL): FILE.png (the frame of the first foot-ball "
                        "contact) or FILE.mp4 (the episode at 30 fps; needs ffmpeg)");
+  // hil: the emulated robot for stoft-runtime (cli/hil_command.h).
+  command_->add_option("--transport", hil_.transport, "hil: udp (the only one here)");
+  command_->add_option("--faults", hil_.faults,
+                       "hil: e.g. loss=0.05,delay_ms=2,jitter_ms=1,malformed=0.01,"
+                       "silent=right_knee@5,busoff@8 (times in s after the physics start)");
+  command_->add_option("--config", hil_.config, "hil: the robot's YAML (default runtime/config/pearl.yaml)");
+  command_->add_option("--measure", hil_.measure, "hil: FROM,TO window of the mean velocities (s)");
 }
 
 bool SimCommand::parsed() const { return command_->parsed(); }
 
 int SimCommand::run() const {
+  if (scenario_ == "hil") {
+    for (const char* flag : {"--angle", "--distance", "--planner", "--render", "--vx", "--vy", "--yaw-rate",
+                             "--push", "--estimator", "--qp", "--swing", "--gait", "--swing-height", "--log"}) {
+      if (command_->count(flag) > 0) return refuse(flag, "not for --scenario hil");
+    }
+    HilArgs args = hil_;
+    args.duration = duration_;
+    args.seed = seed_;
+    return run_hil_scenario(args);
+  }
+  for (const char* flag : {"--transport", "--faults", "--config", "--measure"}) {
+    if (command_->count(flag) > 0) return refuse(flag, "only for --scenario hil");
+  }
   if (sim::locomotion_scenario_from_string(scenario_)) return run_locomotion();
   const auto& scenarios = scenario_names();
   if (std::find(scenarios.begin(), scenarios.end(), scenario_) == scenarios.end()) {
     std::string list;
     for (const auto& s : scenarios) list += (list.empty() ? "" : ", ") + s;
     return refuse("--scenario",
-                  "unknown scenario '" + scenario_ + "' (valid: " + list + ", stand, walk)");
+                  "unknown scenario '" + scenario_ + "' (valid: " + list + ", stand, walk, hil)");
   }
   for (const char* flag : {"--vx", "--vy", "--yaw-rate", "--duration", "--push", "--estimator",
                            "--qp", "--swing", "--gait", "--swing-height"}) {

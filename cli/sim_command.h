@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hil_command.h"
 #include "stoft/sim/foot_kick.h"
 
 namespace CLI {
@@ -45,6 +46,7 @@ class SimCommand {
   std::string scenario_, angle_, distance_, planner_, seed_, log_, render_;
   // stand | walk
   std::string vx_, vy_, yaw_rate_, duration_, push_, estimator_, qp_, swing_, gait_, swing_height_;
+  HilArgs hil_;  // hil
 };
 
 }  // namespace stoft::cli

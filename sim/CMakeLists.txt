@@ -13,5 +13,6 @@ stoft_layer(sim
     src/sweep.cpp
     src/kick_log_recorder.cpp
     src/locomotion.cpp
-  DEPS stoft::control stoft::planners stoft::model mujoco::mujoco Eigen3::Eigen
+    src/hil.cpp
+  DEPS stoft::runtime stoft::control stoft::planners stoft::model mujoco::mujoco Eigen3::Eigen
   PRIVATE_DEPS OpenGL::EGL Threads::Threads)

@@ -24,7 +24,7 @@ operator:
   max_yaw_acceleration: 1.0             # rad/s^2
 startup:
   enable_timeout_s: 1.0
-  stand_time_s: 1.5
+  stand_time_s: 1.0
   blend_time_s: 0.3
 safety:
   watchdog_ms: 5
@@ -42,7 +42,7 @@ joints:
     soft_limits: [-0.38, 0.78]
     velocity_limit: 20
     kp: 100
-    kd: 3
+    kd: 4
   left_hip_roll:
     bus: can0
     motor_id: 2
@@ -54,7 +54,7 @@ joints:
     soft_limits: [-0.28, 0.58]
     velocity_limit: 20
     kp: 100
-    kd: 3
+    kd: 4
   left_hip_pitch:
     bus: can0
     motor_id: 3
@@ -65,8 +65,8 @@ joints:
     torque_limit: 80
     soft_limits: [-1.78, 0.68]
     velocity_limit: 20
-    kp: 150
-    kd: 3
+    kp: 300
+    kd: 4
   left_knee:
     bus: can0
     motor_id: 4
@@ -77,8 +77,8 @@ joints:
     torque_limit: 60
     soft_limits: [0.02, 2.38]
     velocity_limit: 20
-    kp: 150
-    kd: 3
+    kp: 300
+    kd: 4
   left_ankle_pitch:
     bus: can0
     motor_id: 5
@@ -89,8 +89,8 @@ joints:
     torque_limit: 40
     soft_limits: [-0.98, 0.78]
     velocity_limit: 25
-    kp: 150
-    kd: 3
+    kp: 300
+    kd: 4
   right_hip_yaw:
     bus: can1
     motor_id: 1
@@ -102,7 +102,7 @@ joints:
     soft_limits: [-0.78, 0.38]
     velocity_limit: 20
     kp: 100
-    kd: 3
+    kd: 4
   right_hip_roll:
     bus: can1
     motor_id: 2
@@ -114,7 +114,7 @@ joints:
     soft_limits: [-0.58, 0.28]
     velocity_limit: 20
     kp: 100
-    kd: 3
+    kd: 4
   right_hip_pitch:
     bus: can1
     motor_id: 3
@@ -125,8 +125,8 @@ joints:
     torque_limit: 80
     soft_limits: [-1.78, 0.68]
     velocity_limit: 20
-    kp: 150
-    kd: 3
+    kp: 300
+    kd: 4
   right_knee:
     bus: can1
     motor_id: 4
@@ -137,8 +137,8 @@ joints:
     torque_limit: 60
     soft_limits: [0.02, 2.38]
     velocity_limit: 20
-    kp: 150
-    kd: 3
+    kp: 300
+    kd: 4
   right_ankle_pitch:
     bus: can1
     motor_id: 5
@@ -149,5 +149,5 @@ joints:
     torque_limit: 40
     soft_limits: [-0.98, 0.78]
     velocity_limit: 25
-    kp: 150
-    kd: 3
+    kp: 300
+    kd: 4

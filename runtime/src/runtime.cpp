@@ -84,6 +84,9 @@ std::unique_ptr<Runtime> Runtime::create(const RuntimeConfig& config, const Runt
       return nullptr;
     }
   }
+  const auto srb = model::srb_parameters(*robot, r->q_stand_, why);
+  if (!srb) return nullptr;
+  r->mass_ = srb->mass;
   control::BipedControllerOptions bo;
   bo.controller.control_dt = 1.0 / config.rate_hz;
   bo.controller.estimator.kind = control::EstimatorKind::kf;
@@ -258,6 +261,22 @@ bool Runtime::start(std::string* why) {
     return fail(why, "imu: base tilted " + std::to_string(tilt * 180.0 / M_PI) + " deg, past safety.max_tilt_deg");
   }
   q_start_ = q_;
+  {
+    // Each foot carries half the weight at the stand pose, base upright: tau = -J^T u with
+    // u = (0, 0, m g / 2). Taken at the target, not the measured pose, so that a sagging leg
+    // does not tilt the torque with it.
+    control::BipedLegKinematics legs(*kinematics_);
+    const Eigen::Vector3d u(0.0, 0.0, 0.5 * mass_ * 9.81);
+    for (int leg = 0; leg < control::kLegCount; ++leg) {
+      control::FootKinematics fk;
+      legs.foot(leg, control::leg_joints(q_stand_, leg), &fk);
+      gravity_tau_.segment<control::kLegJoints>(control::kLegJoints * leg) = -fk.jacobian.topRows<3>().transpose() * u;
+    }
+  }
+  // The ramp takes stand_time for a move of kStandRampScale or more, proportionally less for a
+  // smaller one: a robot already standing hands over to the controller at once rather than
+  // carry its weight on the PD while the feed-forward ramps in.
+  stand_duration_ = config_.stand_time * std::min(1.0, (q_stand_ - q_start_).cwiseAbs().maxCoeff() / kStandRampScale);
   const double t = monotonic_seconds() - t0_wall_;
   stand_start_ = t;
   last_t_ = t;
@@ -323,8 +342,7 @@ void Runtime::tick(double t) {
   const Eigen::Matrix3d R = imu_.orientation.toRotationMatrix();
   const double tilt = std::acos(std::clamp(R(2, 2), -1.0, 1.0));
   safety_.check(t, q_, qd_, tau_measured_, tilt);
-
-  if (safety_.mode() == Mode::standing_up && t - stand_start_ >= config_.stand_time) {
+  if (safety_.mode() == Mode::standing_up && t - stand_start_ >= stand_duration_) {
     // Hand over: the estimator starts from the feet on flat ground under a level base.
     control::Measurements m;
     m.time = t;
@@ -377,10 +395,14 @@ void Runtime::tick(double t) {
     r.est_y = static_cast<float>(est.position.y());
     r.est_z = static_cast<float>(est.position.z());
     r.est_vx = static_cast<float>(est.velocity.x());
+    r.imu_ax = static_cast<float>(imu_.acceleration.x());
+    r.imu_az = static_cast<float>(imu_.acceleration.z());
+    r.imu_pitch_rate = static_cast<float>(imu_.angular_rate.y());
     r.mode = static_cast<std::uint8_t>(safety_.mode());
     for (int s = 0; s < model::kBipedDofs; ++s) {
       r.q[s] = static_cast<float>(q_(s));
       r.tau[s] = static_cast<float>(tau_(s));
+      r.tau_measured[s] = static_cast<float>(tau_measured_(s));
     }
     pending_record_ = &r;
   }
@@ -389,7 +411,7 @@ void Runtime::tick(double t) {
 void Runtime::send_commands(double t) {
   const Mode mode = safety_.mode();
   if (mode == Mode::enabling || mode == Mode::stopped) return;
-  const double stand = smoothstep((t - stand_start_) / config_.stand_time);
+  const double stand = stand_duration_ > 0.0 ? smoothstep((t - stand_start_) / stand_duration_) : 1.0;
   const double blend = run_start_ < 0.0 ? 0.0
                        : config_.blend_time <= 0.0 ? 1.0
                                                    : std::clamp((t - run_start_) / config_.blend_time, 0.0, 1.0);
@@ -400,11 +422,13 @@ void Runtime::send_commands(double t) {
       q_des = q_start_(s) + stand * (q_stand_(s) - q_start_(s));
       kp = j.kp;
       kd = j.kd;
+      tau = stand * gravity_tau_(s);
+      tau_(s) = tau;
     } else if (mode == Mode::running) {
       q_des = q_stand_(s);
       kp = (1.0 - blend) * j.kp;
       kd = (1.0 - blend) * j.kd;
-      tau = blend * tau_(s);
+      tau = (1.0 - blend) * gravity_tau_(s) + blend * tau_(s);
     }
     q_des = std::clamp(q_des, j.soft_limits.min, j.soft_limits.max);
     MotorCommand m;
@@ -497,16 +521,18 @@ RuntimeReport Runtime::report() const {
 }
 
 void Runtime::write_log(std::ostream& out) const {
-  out << "t,mode,period_us,compute_us,vx_command,est_x,est_y,est_z,est_vx";
+  out << "t,mode,period_us,compute_us,vx_command,est_x,est_y,est_z,est_vx,imu_ax,imu_az,imu_pitch_rate";
   for (int s = 0; s < model::kBipedDofs; ++s) out << ",q_" << model::joint_name(s);
   for (int s = 0; s < model::kBipedDofs; ++s) out << ",tau_" << model::joint_name(s);
+  for (int s = 0; s < model::kBipedDofs; ++s) out << ",measured_tau_" << model::joint_name(s);
   out << '\n';
   for (size_t i = 0; i < log_size_; ++i) {
     const LogRecord& r = log_[i];
     out << r.t << ',' << to_string(static_cast<Mode>(r.mode)) << ',' << r.period_us << ',' << r.compute_us << ','
-        << r.vx_command << ',' << r.est_x << ',' << r.est_y << ',' << r.est_z << ',' << r.est_vx;
+        << r.vx_command << ',' << r.est_x << ',' << r.est_y << ',' << r.est_z << ',' << r.est_vx << ',' << r.imu_ax << ',' << r.imu_az << ',' << r.imu_pitch_rate;
     for (float v : r.q) out << ',' << v;
     for (float v : r.tau) out << ',' << v;
+    for (float v : r.tau_measured) out << ',' << v;
     out << '\n';
   }
 }

@@ -8,7 +8,9 @@
 // tilted past the limit. run(): the loop on absolute deadlines (clock_nanosleep), each tick:
 // drain the replies (bad frames counted and dropped), the IMU and the operator, run the
 // safety checks (safety.h), then
-//   standing_up: joint PD from the read pose to the stand pose (smoothstep over stand_time),
+//   standing_up: joint PD from the read pose to the stand pose (smoothstep over stand_time,
+//                shorter in proportion for a move under kStandRampScale)
+//                plus the torques that carry half the weight on each foot, ramped in alike,
 //   running:     the controller's torques as feed-forward (kp = kd = 0), blended in from the PD
 //                over blend_time,
 //   damping:     kp = 0, kd = damping_kd, t_ff = 0,
@@ -34,6 +36,8 @@
 namespace stoft::runtime {
 
 inline constexpr double kEndDamping = 0.3;  // s of damping before exit motor mode
+// A stand-up move this large (rad, the largest joint's) takes the whole stand_time.
+inline constexpr double kStandRampScale = 0.3;
 
 struct RuntimeOptions {
   std::string transport = "udp";  // udp | socketcan
@@ -96,9 +100,9 @@ class Runtime {
   void send_special(SpecialFrame kind);
 
   struct LogRecord {
-    float t, period_us, compute_us, vx_command, est_x, est_y, est_z, est_vx;
+    float t, period_us, compute_us, vx_command, est_x, est_y, est_z, est_vx, imu_ax, imu_az, imu_pitch_rate;
     std::uint8_t mode;
-    std::array<float, model::kBipedDofs> q, tau;
+    std::array<float, model::kBipedDofs> q, tau, tau_measured;
   };
 
   RuntimeConfig config_;
@@ -117,11 +121,13 @@ class Runtime {
                      tau_measured_ = model::JointVector::Zero();
   model::JointVector q_start_ = model::JointVector::Zero(), q_stand_ = model::JointVector::Zero();
   model::JointVector tau_ = model::JointVector::Zero();
+  model::JointVector gravity_tau_ = model::JointVector::Zero();  // half the weight on each foot
+  double mass_ = 0.0;
   std::array<bool, model::kBipedDofs> replied_{};
   ImuSample imu_;
   bool imu_seen_ = false;
   double t0_wall_ = 0.0;  // CLOCK_MONOTONIC at start()
-  double stand_start_ = 0.0, run_start_ = -1.0;
+  double stand_start_ = 0.0, stand_duration_ = 0.0, run_start_ = -1.0;
   double end_at_ = -1.0;  // set when the run is ending
   size_t next_script_ = 0;
   control::Command target_, command_;
