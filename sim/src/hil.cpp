@@ -420,10 +420,12 @@ std::optional<HilResult> run_hil(const HilConfig& input, const std::atomic<bool>
         r.distance_x = b.position.x() - x_from;
       }
       const double tilt = std::acos(std::clamp(R(2, 2), -1.0, 1.0));
-      if (b.position.z() < 0.6 * start_height || tilt > robot.max_tilt || !b.position.allFinite()) {
+      if (!r.fell && (b.position.z() < 0.6 * start_height || tilt > robot.max_tilt || !b.position.allFinite())) {
         r.fell = true;
         r.fall_time = run_t;
-        break;
+        // A fall under control ends the run; after the runtime's damping it is its shutdown,
+        // and the motors are served until they leave motor mode.
+        if (r.all_damped_time < 0.0 || !b.position.allFinite()) break;
       }
     }
     const ImuReading reading = sim.imu();

@@ -23,3 +23,11 @@ add_executable(biped_sim_tests biped_test.cpp)
 target_link_libraries(biped_sim_tests PRIVATE stoft::sim GTest::gtest_main)
 stoft_target_defaults(biped_sim_tests)
 gtest_discover_tests(biped_sim_tests DISCOVERY_TIMEOUT 60)
+
+# stoft-runtime's loop against the emulated robot over UDP for a few seconds (its own binary:
+# it interposes the allocator to check the runtime's loop allocates nothing).
+add_executable(hil_tests hil_test.cpp)
+target_link_libraries(hil_tests PRIVATE stoft::sim stoft::runtime GTest::gtest_main)
+target_compile_definitions(hil_tests PRIVATE STOFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+stoft_target_defaults(hil_tests)
+gtest_discover_tests(hil_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)

@@ -11,7 +11,8 @@
 //     limit, and zeroes its command after firmware_timeout without frames, as firmware does;
 //   - faults are injected (HilFaults), times counted from the physics start.
 // The run ends at `duration` (wall seconds from the call), when every motor has left motor mode
-// after the physics started, when the robot falls, or when *stop is set.
+// after the physics started, when the robot falls before the runtime damped every joint, or
+// when *stop is set.
 //
 // Damping latency: for a silent motor at T (or a bus-off at T), the watchdog expires at
 // T + config.watchdog; the latency is the time from then to the moment the last joint's first

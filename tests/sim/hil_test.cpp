@@ -1,0 +1,143 @@
+// A few seconds of closed loop over the UDP transport: stoft-runtime's library loop drives the
+// emulated robot of sim/hil.h (two threads of this process, the same frames as two processes),
+// the robot stands, no command leaves the limits, and the runtime's loop allocates nothing once
+// started. This binary interposes the C allocator (as tests/unit/control/no_allocation_test.cpp)
+// and counts the calls made by the runtime's thread while armed.
+//
+// The machine running the suite is shared and loaded, so the config's watchdog is widened to
+// 50 ms here: the test is about the closed loop, safety_test about the watchdog's timing.
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstddef>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "stoft/runtime/runtime.h"
+#include "stoft/sim/hil.h"
+
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* pointer, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+}
+
+namespace {
+thread_local bool armed = false;
+std::atomic<long> allocations{0};
+void count() {
+  if (armed) allocations.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+
+extern "C" {
+void* malloc(std::size_t size) {
+  count();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  count();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* pointer, std::size_t size) {
+  count();
+  return __libc_realloc(pointer, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  count();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  count();
+  *out = __libc_memalign(alignment, size);
+  return *out == nullptr ? 12 : 0;
+}
+}
+
+namespace stoft {
+namespace {
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// The committed config on ports of this process's own (so parallel runs do not meet), with
+// the loaded machine's watchdog and start-up allowance.
+runtime::RuntimeConfig test_config() {
+  const std::string dir = std::string(STOFT_SOURCE_DIR) + "/runtime/config";
+  std::ifstream in(dir + "/pearl.yaml");
+  std::ostringstream s;
+  s << in.rdbuf();
+  const int base = 20000 + static_cast<int>(::getpid() % 4000) * 10;
+  std::string text = s.str();
+  text = replace(text, "runtime_port: 47310", "runtime_port: " + std::to_string(base));
+  text = replace(text, "robot_port: 47320", "robot_port: " + std::to_string(base + 2));
+  text = replace(text, "port: 47330", "port: " + std::to_string(base + 4));
+  text = replace(text, "port: 47340", "port: " + std::to_string(base + 5));
+  text = replace(text, "watchdog_ms: 5", "watchdog_ms: 50");
+  text = replace(text, "enable_timeout_s: 1.0", "enable_timeout_s: 10.0");
+  std::string why;
+  auto config = runtime::parse_config(text, dir, &why);
+  EXPECT_TRUE(config) << why;
+  return config.value_or(runtime::RuntimeConfig{});
+}
+
+TEST(Hil, RuntimeStandsTheEmulatedRobotOverUdp) {
+  const runtime::RuntimeConfig robot = test_config();
+  sim::HilConfig hil;
+  hil.robot = robot;
+  hil.duration = 30.0;  // ends earlier: when the runtime leaves motor mode
+  hil.realtime = false;
+  std::optional<sim::HilResult> emulated;
+  std::string hil_why;
+  std::atomic<bool> stop{false};
+  std::thread emulator([&] { emulated = sim::run_hil(hil, &stop, &hil_why); });
+
+  runtime::RuntimeOptions options;
+  options.duration = 4.0;
+  options.realtime = false;
+  options.operator_port = false;
+  std::string why;
+  auto rt = runtime::Runtime::create(robot, options, &why);
+  ASSERT_TRUE(rt) << why;
+  const bool started = rt->start(&why);
+  if (started) {
+    allocations = 0;
+    armed = true;
+    rt->run(nullptr);
+    armed = false;
+  }
+  emulator.join();
+  ASSERT_TRUE(started) << why;
+  ASSERT_TRUE(emulated) << hil_why;
+
+  const runtime::RuntimeReport r = rt->report();
+  EXPECT_EQ(allocations.load(), 0);
+  EXPECT_GE(r.stand_up_done, 0.0);
+  EXPECT_EQ(r.fault, runtime::Fault::none) << runtime::to_string(r.fault) << " " << r.fault_joint;
+  EXPECT_EQ(r.replies.rejected(), 0);
+  EXPECT_GT(r.replies.ok, 10 * 2000);  // 10 a tick; a loaded machine may drop some ticks
+
+  const sim::HilResult& e = *emulated;
+  EXPECT_TRUE(e.started);
+  EXPECT_TRUE(e.ended_by_runtime);
+  EXPECT_EQ(e.commands_out_of_range, 0);
+  EXPECT_EQ(e.rejected, 0);
+  EXPECT_GT(e.run_time, 3.0);
+  // Standing: no fall while the controller held it (the end's damping may let it sit down),
+  // and it stayed in place.
+  EXPECT_TRUE(!e.fell || (e.all_damped_time >= 0.0 && e.fall_time >= e.all_damped_time))
+      << "fell at " << e.fall_time;
+  EXPECT_LT(std::abs(e.distance_x), 0.1);
+}
+
+}  // namespace
+}  // namespace stoft
