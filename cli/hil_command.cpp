@@ -81,7 +81,8 @@ int run_hil_scenario(const HilArgs& a) {
   nlohmann::ordered_json damping = nlohmann::ordered_json::array();
   for (const sim::HilDamping& d : r.damping) {
     nlohmann::ordered_json j = {{"fault", d.fault}, {"watchdog_expiry", d.expiry},
-                                {"latency_ms", d.latency_ms}, {"joints_damped", d.joints_damped}};
+                                {"latency_ms", d.latency_ms}, {"joints_damped", d.joints_damped},
+                                {"already_damped", d.already_damped}};
     if (d.fault.rfind("busoff", 0) == 0) j["dead_bus_latency_ms"] = d.dead_bus_latency_ms;
     damping.push_back(j);
   }

@@ -469,6 +469,7 @@ std::optional<HilResult> run_hil(const HilConfig& input, const std::atomic<bool>
     ++k;
     d.fault = name.str();
     d.expiry = w.time + robot.watchdog;
+    d.already_damped = r.all_damped_time >= 0.0 && r.all_damped_time < w.time;
     double live_last = -1.0, dead_last = -1.0;
     bool live_all = true, dead_all = true;
     for (int s = 0; s < model::kBipedDofs; ++s) {
@@ -486,8 +487,10 @@ std::optional<HilResult> run_hil(const HilConfig& input, const std::atomic<bool>
         live_last = std::max(live_last, f);
       }
     }
-    if (live_all && live_last >= 0.0) d.latency_ms = 1e3 * (live_last - d.expiry);
-    if (w.bus >= 0 && dead_all && dead_last >= 0.0) d.dead_bus_latency_ms = 1e3 * (dead_last - d.expiry);
+    if (!d.already_damped && live_all && live_last >= 0.0) d.latency_ms = 1e3 * (live_last - d.expiry);
+    if (!d.already_damped && w.bus >= 0 && dead_all && dead_last >= 0.0) {
+      d.dead_bus_latency_ms = 1e3 * (dead_last - d.expiry);
+    }
     r.damping.push_back(d);
   }
   return r;

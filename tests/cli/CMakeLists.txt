@@ -15,3 +15,13 @@ target_compile_definitions(stoft_cli_tests PRIVATE
 add_dependencies(stoft_cli_tests stoft)
 stoft_target_defaults(stoft_cli_tests)
 gtest_discover_tests(stoft_cli_tests DISCOVERY_TIMEOUT 60)
+
+# `stoft-runtime`'s command line (the same spawning helper, pointed at that binary).
+add_executable(stoft_runtime_cli_tests run_stoft.cpp runtime_cli_test.cpp)
+target_link_libraries(stoft_runtime_cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(stoft_runtime_cli_tests PRIVATE
+  STOFT_EXE="$<TARGET_FILE:stoft-runtime>"
+  STOFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(stoft_runtime_cli_tests stoft-runtime)
+stoft_target_defaults(stoft_runtime_cli_tests)
+gtest_discover_tests(stoft_runtime_cli_tests DISCOVERY_TIMEOUT 60)

@@ -139,5 +139,62 @@ TEST(Hil, RuntimeStandsTheEmulatedRobotOverUdp) {
   EXPECT_LT(std::abs(e.distance_x), 0.1);
 }
 
+TEST(Hil, RuntimeRefusesToStartWithAJointOutsideItsLimits) {
+  const runtime::RuntimeConfig robot = test_config();
+  sim::HilConfig hil;
+  hil.robot = robot;
+  hil.duration = 20.0;
+  hil.realtime = false;
+  std::optional<sim::HilResult> emulated;
+  std::string hil_why;
+  std::thread emulator([&] { emulated = sim::run_hil(hil, nullptr, &hil_why); });
+  // The runtime believes the left knee's encoder zero is 2 rad off: it reads the standing knee
+  // far outside its soft limits.
+  runtime::RuntimeConfig shifted = robot;
+  runtime::JointConfig& knee = shifted.joints[model::joint_slot(model::Side::left, model::LegJointId::knee)];
+  knee.zero_offset -= 2.0 * knee.gear_ratio * knee.direction;
+  runtime::RuntimeOptions options;
+  options.realtime = false;
+  options.operator_port = false;
+  std::string why;
+  auto rt = runtime::Runtime::create(shifted, options, &why);
+  ASSERT_TRUE(rt) << why;
+  EXPECT_FALSE(rt->start(&why));
+  emulator.join();
+  EXPECT_NE(why.find("joint left_knee at "), std::string::npos) << why;
+  EXPECT_NE(why.find("outside its soft limits"), std::string::npos) << why;
+  ASSERT_TRUE(emulated) << hil_why;
+  // It enabled every motor, read them, and left motor mode without commanding anything.
+  EXPECT_TRUE(emulated->started);
+  EXPECT_TRUE(emulated->ended_by_runtime);
+  EXPECT_EQ(emulated->commands, 0);
+}
+
+TEST(Hil, FaultSpecsParseAndRefuseByItem) {
+  const runtime::RuntimeConfig robot = test_config();
+  std::string why;
+  const auto f = sim::parse_faults("loss=0.05,delay_ms=2,jitter_ms=1,malformed=0.01,silent=right_knee@5,busoff@8,"
+                                   "busoff=can1@9.5", robot, &why);
+  ASSERT_TRUE(f) << why;
+  EXPECT_DOUBLE_EQ(f->loss, 0.05);
+  EXPECT_DOUBLE_EQ(f->delay_ms, 2.0);
+  EXPECT_DOUBLE_EQ(f->jitter_ms, 1.0);
+  EXPECT_DOUBLE_EQ(f->malformed, 0.01);
+  ASSERT_EQ(f->silent.size(), 1u);
+  EXPECT_EQ(robot.joints[f->silent[0].joint].name, "right_knee");
+  EXPECT_DOUBLE_EQ(f->silent[0].time, 5.0);
+  ASSERT_EQ(f->bus_off.size(), 2u);
+  EXPECT_EQ(f->bus_off[0].bus, 0);
+  EXPECT_EQ(f->bus_off[1].bus, 1);
+  EXPECT_DOUBLE_EQ(f->bus_off[1].time, 9.5);
+  EXPECT_FALSE(sim::parse_faults("loss=2", robot, &why));
+  EXPECT_NE(why.find("loss"), std::string::npos);
+  EXPECT_FALSE(sim::parse_faults("silent=right_elbow@1", robot, &why));
+  EXPECT_EQ(why, "--faults: 'silent=right_elbow@1': unknown joint 'right_elbow'");
+  EXPECT_FALSE(sim::parse_faults("busoff=can5@1", robot, &why));
+  EXPECT_FALSE(sim::parse_faults("gremlins=1", robot, &why));
+  EXPECT_NE(why.find("gremlins"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace stoft

@@ -1,6 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 
 #include "stoft/runtime/operator.h"
@@ -61,6 +67,35 @@ TEST(Operator, ScriptLinesAndErrors) {
   EXPECT_FALSE(load_script(path, &why));
   EXPECT_EQ(why, "--script: " + path + ":2: times must not decrease");
   std::remove(path.c_str());
+}
+
+TEST(Operator, ServerHandsOverTheNewestCommandOnce) {
+  OperatorServer server;
+  const int port = 30000 + static_cast<int>(::getpid() % 20000);
+  std::string why;
+  ASSERT_TRUE(server.start(port, &why)) << why;
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  for (const char* text : {"{\"cmd\": \"fly\"}", "{\"cmd\": \"walk\", \"vx\": 0.25}"}) {
+    ::sendto(fd, text, std::strlen(text), 0, reinterpret_cast<const sockaddr*>(&a), sizeof a);
+  }
+  ::close(fd);
+  OperatorCommand c;
+  bool got = false;
+  for (int i = 0; i < 400 && !got; ++i) {
+    got = server.poll(&c);
+    if (!got) ::usleep(5000);
+  }
+  ASSERT_TRUE(got);
+  EXPECT_EQ(c.action, OperatorAction::walk);
+  EXPECT_DOUBLE_EQ(c.vx, 0.25);
+  EXPECT_FALSE(server.poll(&c));  // taken once
+  EXPECT_EQ(server.refused(), 1);
+  EXPECT_EQ(server.received(), 1);
+  server.stop();
 }
 
 }  // namespace

@@ -76,6 +76,7 @@ struct HilDamping {
   double latency_ms = -1.0;  // -1: some live joint never got a damping command
   int joints_damped = 0;     // of the joints on live buses
   double dead_bus_latency_ms = -1.0;  // bus-off: the dead bus's joints, after its recovery
+  bool already_damped = false;  // every joint was in damping before the fault: no latency
 };
 
 struct HilResult {
