@@ -135,7 +135,9 @@ int main(int argc, char** argv) {
       {"mode_at_end", to_string(r.mode)},
       {"fault", to_string(r.fault)},
       {"fault_joint", r.fault_joint},
-      {"fault_time", r.fault_time},
+      {"fault_time", r.fault == Fault::none ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(r.fault_time)},
+      {"damping_time", r.mode == Mode::damping || r.mode == Mode::stopped ? nlohmann::ordered_json(r.fault_time)
+                                                                          : nlohmann::ordered_json(nullptr)},
       {"stand_up_done", r.stand_up_done},
       {"period_us", timing(r.period_us)},
       {"compute_us", timing(r.compute_us)},

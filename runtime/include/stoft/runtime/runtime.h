@@ -60,7 +60,7 @@ struct RuntimeReport {
   Mode mode = Mode::enabling;  // at the end of the loop
   Fault fault = Fault::none;   // the first fault, if any
   std::string fault_joint;
-  double fault_time = 0.0;
+  double fault_time = 0.0;  // when damping began: at the first fault, or at the end of the run
   double stand_up_done = -1.0;  // s, when running began (-1: never)
   TimingSummary period_us, compute_us;
   long overruns = 0, missed_deadlines = 0;
