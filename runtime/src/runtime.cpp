@@ -92,7 +92,10 @@ std::unique_ptr<Runtime> Runtime::create(const RuntimeConfig& config, const Runt
   bo.controller.estimator.kind = control::EstimatorKind::kf;
   Eigen::Vector3d com_offset;
   if (!control::configure_for_biped(*robot, *r->kinematics_, r->q_stand_, &bo, &com_offset, why)) return nullptr;
-  r->biped_ = control::BipedController::create(*r->kinematics_, bo, com_offset, why);
+  // The leg dynamics give the kick swing its inverse-dynamics feed-forward.
+  r->dynamics_ = model::LegDynamics::create(*robot, why);
+  if (!r->dynamics_) return nullptr;
+  r->biped_ = control::BipedController::create(*r->kinematics_, bo, com_offset, why, &*r->dynamics_);
   if (!r->biped_) return nullptr;
   r->period_ = 1.0 / config.rate_hz;
 

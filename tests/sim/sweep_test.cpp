@@ -135,7 +135,7 @@ TEST(SimCommand, BadFlagsExitTwoNamingTheFlag) {
     EXPECT_TRUE(r.out.empty()) << r.out;
   }
   const auto scenario = run_stoft({"sim", "--scenario", "run", "--angle", "0"});
-  EXPECT_NE(scenario.err.find("valid: foot-kick, stand, walk"), std::string::npos) << scenario.err;
+  EXPECT_NE(scenario.err.find("valid: foot-kick, kick, stand, walk"), std::string::npos) << scenario.err;
 }
 
 }  // namespace

@@ -111,6 +111,7 @@ class Runtime {
   ImuSocket imu_socket_;
   OperatorServer operator_server_;
   std::optional<model::BipedKinematics> kinematics_;
+  std::optional<model::LegDynamics> dynamics_;
   std::unique_ptr<control::BipedController> biped_;
   SafetyMonitor safety_;
   LoopStats stats_;
