@@ -5,7 +5,7 @@
 // and counts the calls made by the runtime's thread while armed.
 //
 // The machine running the suite is shared and loaded, so the config's watchdog is widened to
-// 50 ms here: the test is about the closed loop, safety_test about the watchdog's timing.
+// 100 ms here: the test is about the closed loop, safety_test about the watchdog's timing.
 
 #include <gtest/gtest.h>
 
@@ -70,7 +70,7 @@ std::string replace(std::string text, const std::string& from, const std::string
 }
 
 // The committed config on ports of this process's own (so parallel runs do not meet), with
-// the loaded machine's watchdog and start-up allowance.
+// a loaded machine's watchdog and start-up allowance.
 runtime::RuntimeConfig test_config() {
   const std::string dir = std::string(STOFT_SOURCE_DIR) + "/runtime/config";
   std::ifstream in(dir + "/pearl.yaml");
@@ -82,7 +82,7 @@ runtime::RuntimeConfig test_config() {
   text = replace(text, "robot_port: 47320", "robot_port: " + std::to_string(base + 2));
   text = replace(text, "port: 47330", "port: " + std::to_string(base + 4));
   text = replace(text, "port: 47340", "port: " + std::to_string(base + 5));
-  text = replace(text, "watchdog_ms: 5", "watchdog_ms: 50");
+  text = replace(text, "watchdog_ms: 5", "watchdog_ms: 100");
   text = replace(text, "enable_timeout_s: 1.0", "enable_timeout_s: 10.0");
   std::string why;
   auto config = runtime::parse_config(text, dir, &why);
