@@ -14,5 +14,6 @@ stoft_layer(sim
     src/kick_log_recorder.cpp
     src/locomotion.cpp
     src/robot_kick.cpp
-  DEPS stoft::control stoft::planners stoft::model mujoco::mujoco Eigen3::Eigen
+    src/hil.cpp
+  DEPS stoft::runtime stoft::control stoft::planners stoft::model mujoco::mujoco Eigen3::Eigen
   PRIVATE_DEPS OpenGL::EGL Threads::Threads)
