@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
+#include <memory>
 
 namespace stoft::cli {
 
@@ -174,138 +176,180 @@ double thread_cpu_us() {
 }
 }  // namespace
 
-MpcBenchResult run_mpc_bench(int per_scenario, std::uint64_t seed, int repeats,
-                             int ipopt_repeats) {
+std::vector<MpcSetResult> run_mpc_bench(const std::vector<MpcBenchSet>& sets,
+                                        const std::vector<std::string>& names, int repeats,
+                                        int ipopt_every, std::string* why) {
   using Clock = std::chrono::steady_clock;
-  const control::SrbMpcOptions options;
-  const auto cases = control::make_mpc_cases(options, per_scenario, seed);
-  const auto recorded = control::record_mpc_qps(options, cases);
-  const int n_max = options.horizon * control::kMpcFeet * control::kFootInputs;
-  const int m_max = options.horizon * control::kMpcFeet * control::kFootRows;
-
-  const std::vector<std::string> names = solvers::qp_backend_names();
-  std::vector<std::unique_ptr<solvers::QpSolver>> qp(names.size());
-  for (std::size_t s = 0; s < names.size(); ++s) {
+  int n_max = 1, m_max = 0;
+  for (const MpcBenchSet& set : sets) {
+    for (const control::RecordedQp& r : set.qps) {
+      n_max = std::max(n_max, static_cast<int>(r.qp.gradient.size()));
+      m_max = std::max(m_max, static_cast<int>(r.qp.lower.size()));
+    }
+  }
+  const std::size_t count = names.size();
+  std::vector<std::unique_ptr<solvers::QpSolver>> qp(count);
+  std::size_t ipopt = count, previous = count;
+  for (std::size_t s = 0; s < count; ++s) {
     solvers::QpOptions o;
     o.backend = names[s];
-    std::string why;
-    qp[s] = solvers::make_qp_solver(o, n_max, m_max, &why);
+    qp[s] = solvers::make_qp_solver(o, n_max, m_max, why);
+    if (qp[s] == nullptr) return {};
+    if (names[s] == "ipopt") ipopt = s;
+    if (names[s] == "inhouse_dense") previous = s;
   }
-  std::vector<std::vector<double>> times(names.size());
-  std::vector<std::vector<double>> cpu_times(names.size());
-  std::vector<double> iterations(names.size(), 0.0);
-  std::vector<int> failures(names.size(), 0);
-  std::vector<Eigen::VectorXd> solution(names.size(), Eigen::VectorXd(n_max));
 
-  MpcBenchResult result;
-  result.problems = static_cast<int>(recorded.size());
-  for (std::size_t p = 0; p < recorded.size(); ++p) {
-    const solvers::QpProblem problem = recorded[p].qp.view();
-    const int n = problem.variables();
-    result.mean_variables += n;
-    result.mean_rows += problem.rows();
-    const int rounds = std::max(repeats, ipopt_repeats);
-    for (int r = 0; r < rounds; ++r) {
-      for (std::size_t k = 0; k < names.size(); ++k) {
-        const std::size_t s = (k + static_cast<std::size_t>(r)) % names.size();
-        const bool is_ipopt = names[s] == "ipopt";
-        if (r >= (is_ipopt ? ipopt_repeats : repeats)) continue;
-        qp[s]->reset();
-        auto x = solution[s].head(n);
-        const double cpu_begin = thread_cpu_us();
-        const auto begin = Clock::now();
-        const solvers::Summary summary = qp[s]->solve(problem, x);
-        const auto end = Clock::now();
-        cpu_times[s].push_back(thread_cpu_us() - cpu_begin);
-        times[s].push_back(std::chrono::duration<double, std::micro>(end - begin).count());
-        iterations[s] += summary.iterations;
-        if (summary.termination != solvers::Termination::converged) ++failures[s];
+  std::vector<MpcSetResult> results;
+  for (const MpcBenchSet& set : sets) {
+    MpcSetResult result;
+    result.phase = set.phase;
+    result.source = set.source;
+    result.qps = static_cast<int>(set.qps.size());
+    std::vector<std::vector<double>> wall(count), cpu(count);
+    std::vector<double> iterations(count, 0.0);
+    std::vector<int> failures(count, 0);
+    std::vector<double> difference(count, 0.0);
+    std::vector<std::string> worst(count);
+    // Every backend's first-repeat solution of every QP, for the comparison with Ipopt.
+    std::vector<std::vector<Eigen::VectorXd>> solution(count,
+                                                       std::vector<Eigen::VectorXd>(set.qps.size()));
+    const auto timed_solve = [&](std::size_t s, std::size_t p, bool keep) {
+      const solvers::QpProblem problem = set.qps[p].qp.view();
+      Eigen::VectorXd x = Eigen::VectorXd::Zero(problem.variables());
+      const double cpu_begin = thread_cpu_us();
+      const auto begin = Clock::now();
+      const solvers::Summary summary = qp[s]->solve(problem, x);
+      const auto end = Clock::now();
+      cpu[s].push_back(thread_cpu_us() - cpu_begin);
+      wall[s].push_back(std::chrono::duration<double, std::micro>(end - begin).count());
+      iterations[s] += summary.iterations;
+      if (summary.termination != solvers::Termination::converged) ++failures[s];
+      if (keep) solution[s][p] = std::move(x);
+    };
+    // One untimed pass takes first-touch page faults out of the figures.
+    for (std::size_t s = 0; s < count; ++s) {
+      if (s == ipopt || set.qps.empty()) continue;
+      Eigen::VectorXd x(set.qps[0].qp.gradient.size());
+      qp[s]->reset();
+      (void)qp[s]->solve(set.qps[0].qp.view(), x);
+    }
+    for (int r = 0; r < repeats; ++r) {
+      for (std::size_t s = 0; s < count; ++s) qp[s]->reset();
+      for (std::size_t p = 0; p < set.qps.size(); ++p) {
+        for (std::size_t k = 0; k < count; ++k) {
+          const std::size_t s = (k + p + static_cast<std::size_t>(r)) % count;
+          if (s == ipopt) continue;
+          if (!set.sequential) qp[s]->reset();
+          timed_solve(s, p, r == 0);
+        }
       }
     }
-    const auto a = solution[0].head(n);
-    const auto b = solution[1].head(n);
-    const double difference =
-        (a - b).lpNorm<Eigen::Infinity>() / std::max(1.0, a.lpNorm<Eigen::Infinity>());
-    if (difference >= result.max_solution_difference) {
-      result.max_solution_difference = difference;
-      result.worst_problem = recorded[p].name;
+    if (ipopt < count) {
+      for (std::size_t p = 0; p < set.qps.size(); p += static_cast<std::size_t>(ipopt_every)) {
+        timed_solve(ipopt, p, true);
+        const Eigen::VectorXd& reference = solution[ipopt][p];
+        const double scale = std::max(1.0, reference.lpNorm<Eigen::Infinity>());
+        for (std::size_t s = 0; s < count; ++s) {
+          if (s == ipopt || solution[s][p].size() != reference.size()) continue;
+          const double d = (solution[s][p] - reference).lpNorm<Eigen::Infinity>() / scale;
+          if (d >= difference[s]) {
+            difference[s] = d;
+            worst[s] = set.qps[p].name;
+          }
+        }
+      }
     }
-  }
-  if (result.problems > 0) {
-    result.mean_variables /= result.problems;
-    result.mean_rows /= result.problems;
-  }
-  for (std::size_t s = 0; s < names.size(); ++s) {
-    QpBackendTiming t;
-    t.backend = names[s];
-    t.solves = static_cast<int>(times[s].size());
-    t.failures = failures[s];
-    t.median_us = percentile(times[s], 50);
-    t.p90_us = percentile(times[s], 90);
-    t.p99_us = percentile(times[s], 99);
-    t.max_us = percentile(times[s], 100);
-    t.cpu_median_us = percentile(cpu_times[s], 50);
-    t.cpu_p99_us = percentile(cpu_times[s], 99);
-    t.mean_iterations = iterations[s] / std::max(1, t.solves);
-    result.backends.push_back(std::move(t));
-  }
-  if (result.backends.size() == 2 && result.backends[0].median_us > 0.0) {
-    result.speed_ratio = result.backends[1].median_us / result.backends[0].median_us;
-  }
-
-  // The controller's view: each walking case advanced tick by tick (10 ms, the state following
-  // its own prediction), warm-started from the previous tick.
-  control::SrbMpc mpc(options);
-  std::vector<double> update_us;
-  std::vector<double> solve_us;
-  for (const control::MpcCase& c : cases) {
-    control::SrbState state = c.state;
-    for (int tick = 0; tick < 20; ++tick) {
-      if (!mpc.update(state, c.reference, c.knots)) break;
-      update_us.push_back(mpc.result().update_us);
-      solve_us.push_back(mpc.result().qp_solve_us);
-      // A quarter knot along the prediction: the next tick's measured state.
-      const control::SrbState next = mpc.result().predicted_state(1);
-      state.position += 0.25 * (next.position - state.position);
-      state.velocity += 0.25 * (next.velocity - state.velocity);
-      state.orientation += 0.25 * (next.orientation - state.orientation);
-      state.angular_velocity += 0.25 * (next.angular_velocity - state.angular_velocity);
+    for (const control::RecordedQp& r : set.qps) {
+      result.mean_variables += static_cast<double>(r.qp.gradient.size());
+      result.mean_rows += static_cast<double>(r.qp.lower.size());
     }
+    if (result.qps > 0) {
+      result.mean_variables /= result.qps;
+      result.mean_rows /= result.qps;
+    }
+    for (std::size_t s = 0; s < count; ++s) {
+      QpBackendTiming t;
+      t.backend = names[s];
+      t.solves = static_cast<int>(wall[s].size());
+      t.failures = failures[s];
+      t.median_us = percentile(wall[s], 50);
+      t.p90_us = percentile(wall[s], 90);
+      t.p99_us = percentile(wall[s], 99);
+      t.max_us = percentile(wall[s], 100);
+      t.cpu_median_us = percentile(cpu[s], 50);
+      t.cpu_p99_us = percentile(cpu[s], 99);
+      t.mean_iterations = iterations[s] / std::max(1, t.solves);
+      t.max_difference_to_ipopt = difference[s];
+      t.worst_qp = worst[s];
+      result.backends.push_back(std::move(t));
+    }
+    if (previous < count && previous != 0 && result.backends[0].median_us > 0.0) {
+      const QpBackendTiming& a = result.backends[previous];
+      const QpBackendTiming& b = result.backends[0];
+      result.ratio_median = a.median_us / b.median_us;
+      result.ratio_p99 = a.p99_us / b.p99_us;
+      result.ratio_cpu_median = a.cpu_median_us / b.cpu_median_us;
+      result.ratio_cpu_p99 = a.cpu_p99_us / b.cpu_p99_us;
+    }
+    results.push_back(std::move(result));
   }
-  result.update_median_us = percentile(update_us, 50);
-  result.update_p99_us = percentile(update_us, 99);
-  result.warm_solve_median_us = percentile(solve_us, 50);
-  result.warm_solve_p99_us = percentile(solve_us, 99);
-  return result;
+  return results;
 }
 
-nlohmann::json mpc_bench_to_json(const MpcBenchResult& r) {
-  nlohmann::json backends = nlohmann::json::array();
-  for (const auto& t : r.backends) {
-    backends.push_back({{"backend", t.backend},
-                        {"solves", t.solves},
-                        {"failures", t.failures},
-                        {"median_us", t.median_us},
-                        {"p90_us", t.p90_us},
-                        {"p99_us", t.p99_us},
-                        {"max_us", t.max_us},
-                        {"cpu_median_us", t.cpu_median_us},
-                        {"cpu_p99_us", t.cpu_p99_us},
-                        {"mean_iterations", t.mean_iterations}});
+nlohmann::json mpc_bench_to_json(const std::vector<MpcSetResult>& results) {
+  nlohmann::json sets = nlohmann::json::array();
+  for (const MpcSetResult& r : results) {
+    nlohmann::json backends = nlohmann::json::array();
+    for (const auto& t : r.backends) {
+      backends.push_back({{"backend", t.backend},
+                          {"solves", t.solves},
+                          {"failures", t.failures},
+                          {"median_us", t.median_us},
+                          {"p90_us", t.p90_us},
+                          {"p99_us", t.p99_us},
+                          {"max_us", t.max_us},
+                          {"cpu_median_us", t.cpu_median_us},
+                          {"cpu_p99_us", t.cpu_p99_us},
+                          {"mean_iterations", t.mean_iterations},
+                          {"max_difference_to_ipopt", t.max_difference_to_ipopt},
+                          {"worst_qp", t.worst_qp}});
+    }
+    sets.push_back({{"phase", r.phase},
+                    {"source", r.source},
+                    {"qps", r.qps},
+                    {"mean_variables", r.mean_variables},
+                    {"mean_rows", r.mean_rows},
+                    {"backends", std::move(backends)},
+                    {"previous_over_new",
+                     {{"median", r.ratio_median},
+                      {"p99", r.ratio_p99},
+                      {"cpu_median", r.ratio_cpu_median},
+                      {"cpu_p99", r.ratio_cpu_p99}}}});
   }
-  return nlohmann::json{
-      {"problems", r.problems},
-      {"mean_variables", r.mean_variables},
-      {"mean_rows", r.mean_rows},
-      {"backends", std::move(backends)},
-      {"speed_ratio_ipopt_over_inhouse", r.speed_ratio},
-      {"max_solution_difference", r.max_solution_difference},
-      {"worst_problem", r.worst_problem},
-      {"mpc_update", {{"median_us", r.update_median_us},
-                      {"p99_us", r.update_p99_us},
-                      {"qp_median_us", r.warm_solve_median_us},
-                      {"qp_p99_us", r.warm_solve_p99_us}}},
-  };
+  return sets;
+}
+
+std::string mpc_bench_table(const std::vector<MpcSetResult>& results) {
+  std::string out;
+  char line[320];
+  std::snprintf(line, sizeof(line), "%-10s %-11s %4s %-13s %8s %8s %8s %8s %9s %9s\n", "phase",
+                "source", "qps", "backend", "med_us", "p99_us", "cpu_med", "cpu_p99",
+                "vs_ipopt", "prev/new");
+  out += line;
+  for (const MpcSetResult& r : results) {
+    for (std::size_t s = 0; s < r.backends.size(); ++s) {
+      const QpBackendTiming& t = r.backends[s];
+      char ratio[64] = "";
+      if (s == 0 && r.ratio_median > 0.0) {
+        std::snprintf(ratio, sizeof(ratio), "%.2fx", r.ratio_cpu_median);
+      }
+      std::snprintf(line, sizeof(line), "%-10s %-11s %4d %-13s %8.1f %8.1f %8.1f %8.1f %9.1e %9s\n",
+                    r.phase.c_str(), r.source.c_str(), r.qps, t.backend.c_str(), t.median_us,
+                    t.p99_us, t.cpu_median_us, t.cpu_p99_us, t.max_difference_to_ipopt, ratio);
+      out += line;
+    }
+  }
+  return out;
 }
 
 }  // namespace stoft::cli

@@ -94,13 +94,21 @@ nlohmann::json bench_result_to_json(const BenchResult& result, const BenchResult
 
 namespace stoft::cli {
 
-// `stoft bench mpc`: the recorded MPC QPs (control/mpc_scenarios.h, seeded) solved by every QP
-// backend in one run. Per QP and repeat the backends alternate, their order rotating, so load
-// on the shared machine hits both alike. The in-tree solver is reset before every timed solve
-// (a cold start: the recorded QPs are independent states, so a warm start from the previous
-// one would flatter it); the warm-started figure is the MPC update timing, which runs update()
-// for 20 ticks of 10 ms from every case, each tick's state moved a quarter knot along the last
-// prediction, as the controller would see it.
+// `stoft bench mpc`: the SRB MPC's QPs of every phase (standing, walking, turning, pushed, ...)
+// solved by every QP backend in one run. A phase's QPs come from two sources: the seeded
+// generator (control/mpc_scenarios.h: independent states, so the in-tree solvers are reset
+// before every solve, a cold start) and a closed-loop sequence recorded from the simulated
+// biped (solved in order, each in-tree solver warm-started from its own previous solve, as in
+// the controller). Per QP and repeat the in-tree backends alternate, their order rotating, so
+// load on the shared machine hits them alike; a sequence is replayed `repeats` times from a
+// reset. Ipopt solves every `ipopt_every`-th QP once: the accuracy reference.
+struct MpcBenchSet {
+  std::string phase;   // "standing", "walking", ...
+  std::string source;  // "generated" (cold) or "closed-loop" (in order, warm)
+  bool sequential = false;
+  std::vector<control::RecordedQp> qps;
+};
+
 struct QpBackendTiming {
   std::string backend;
   int solves = 0;
@@ -114,26 +122,32 @@ struct QpBackendTiming {
   double cpu_median_us = 0.0;
   double cpu_p99_us = 0.0;
   double mean_iterations = 0.0;
+  // max over the QPs Ipopt solved of ||x - x_ipopt||_inf / max(1, ||x_ipopt||_inf) (in-tree
+  // backends; 0 for Ipopt itself), and the QP where it occurred.
+  double max_difference_to_ipopt = 0.0;
+  std::string worst_qp;
 };
 
-struct MpcBenchResult {
-  int problems = 0;
+struct MpcSetResult {
+  std::string phase;
+  std::string source;
+  int qps = 0;
   double mean_variables = 0.0;
   double mean_rows = 0.0;
-  std::vector<QpBackendTiming> backends;  // "inhouse" first, then "ipopt"
-  double speed_ratio = 0.0;               // ipopt median / inhouse median
-  // max over problems of ||x_inhouse - x_ipopt||_inf / max(1, ||x_inhouse||_inf)
-  double max_solution_difference = 0.0;
-  std::string worst_problem;
-  // SrbMpc::update (build + warm-started inhouse solve + prediction), 100 Hz ticks
-  double update_median_us = 0.0;
-  double update_p99_us = 0.0;
-  double warm_solve_median_us = 0.0;  // the QP part of those updates
-  double warm_solve_p99_us = 0.0;
+  std::vector<QpBackendTiming> backends;  // in `backends` order
+  // The previous in-tree solver's figure over the new one's ("inhouse_dense" / "inhouse"):
+  // > 1 means the new one is faster.
+  double ratio_median = 0.0, ratio_p99 = 0.0, ratio_cpu_median = 0.0, ratio_cpu_p99 = 0.0;
 };
 
-MpcBenchResult run_mpc_bench(int per_scenario, std::uint64_t seed, int repeats,
-                             int ipopt_repeats);
-nlohmann::json mpc_bench_to_json(const MpcBenchResult& result);
+// `backends` lists the names to time (the first is "new", "inhouse_dense" if present the
+// previous one the ratios use, "ipopt" if present the reference). Refuses (empty, *why) an
+// unknown backend.
+std::vector<MpcSetResult> run_mpc_bench(const std::vector<MpcBenchSet>& sets,
+                                        const std::vector<std::string>& backends, int repeats,
+                                        int ipopt_every, std::string* why);
+nlohmann::json mpc_bench_to_json(const std::vector<MpcSetResult>& results);
+// One line per set and backend: phase, source, median / p99 wall and CPU, difference, ratio.
+std::string mpc_bench_table(const std::vector<MpcSetResult>& results);
 
 }  // namespace stoft::cli

@@ -27,6 +27,7 @@
 #include "compare_command.h"
 #include "kick_dataset.h"
 #include "lab_kick_logs_command.h"
+#include "mpc_phases.h"
 #include "problem_io.h"
 #include "sim_command.h"
 #include "sweep_command.h"
@@ -333,7 +334,7 @@ int run_bench_plan(const BenchArgs& a) {
 // --- stoft bench mpc -------------------------------------------------------------------------
 
 struct BenchMpcArgs {
-  Flag count, seed, repeats, ipopt_repeats;
+  Flag count, seed, repeats, ipopt_every, sim_seconds, qp;
 };
 
 // The 1, 5 and 15 minute load averages: the machine is shared, so timings travel with them.
@@ -348,22 +349,67 @@ int run_bench_mpc(const BenchMpcArgs& a) {
   const long long count = a.count.given() ? integer_flag(a.count, 1, 10'000) : 20;
   const long long seed = a.seed.given() ? integer_flag(a.seed, 0, 1LL << 62) : 1;
   const long long repeats = a.repeats.given() ? integer_flag(a.repeats, 1, 100'000) : 20;
-  const long long ipopt_repeats =
-      a.ipopt_repeats.given() ? integer_flag(a.ipopt_repeats, 1, 100'000) : 2;
+  const long long ipopt_every = a.ipopt_every.given() ? integer_flag(a.ipopt_every, 1, 100'000) : 1;
+  double sim_seconds = 3.0;
+  if (a.sim_seconds.given()) {
+    sim_seconds = number_flag(a.sim_seconds);
+    if (!(sim_seconds >= 0.0 && sim_seconds <= 60.0)) {
+      refuse(a.sim_seconds.name(), "must be in [0, 60] s, got " + a.sim_seconds.value);
+    }
+  }
+  std::vector<std::string> backends{"inhouse", "inhouse_dense", "ipopt"};
+  if (a.qp.given()) {
+    backends.clear();
+    const auto known = stoft::solvers::qp_backend_names();
+    std::size_t begin = 0;
+    for (;;) {
+      const std::size_t comma = a.qp.value.find(',', begin);
+      const std::string b = a.qp.value.substr(begin, comma == std::string::npos ? comma : comma - begin);
+      if (std::find(known.begin(), known.end(), b) == known.end()) {
+        refuse(a.qp.name(), "unknown QP backend '" + b + "' (valid: " + joined(known) + ")");
+      }
+      if (std::find(backends.begin(), backends.end(), b) != backends.end()) {
+        refuse(a.qp.name(), "QP backend '" + b + "' listed twice");
+      }
+      backends.push_back(b);
+      if (comma == std::string::npos) break;
+      begin = comma + 1;
+    }
+  }
   nlohmann::json out{{"load_average_before", load_average()}};
-  const auto result = stoft::cli::run_mpc_bench(int(count), std::uint64_t(seed), int(repeats),
-                                                int(ipopt_repeats));
-  out.update(stoft::cli::mpc_bench_to_json(result));
+  std::string why;
+  const auto sets = stoft::cli::make_mpc_bench_sets(int(count), std::uint64_t(seed), sim_seconds,
+                                                    &why);
+  if (!sets) {
+    std::cerr << "stoft: " << why << '\n';
+    return 1;
+  }
+  const auto results =
+      stoft::cli::run_mpc_bench(*sets, backends, int(repeats), int(ipopt_every), &why);
+  if (results.empty() && !sets->empty()) {
+    std::cerr << "stoft: " << why << '\n';
+    return 1;
+  }
+  out["sets"] = stoft::cli::mpc_bench_to_json(results);
   out["load_average_after"] = load_average();
+  out["backends"] = backends;
   out["per_scenario"] = count;
   out["seed"] = seed;
   out["repeats"] = repeats;
-  out["ipopt_repeats"] = ipopt_repeats;
+  out["ipopt_every"] = ipopt_every;
+  out["sim_seconds"] = sim_seconds;
   out["timing"] =
-      "wall time of one QpSolver::solve on the recorded MPC QPs (inhouse reset first: cold); "
-      "backends interleaved per problem; percentiles nearest-rank";
+      "one QpSolver::solve per sample, wall and thread CPU time; generated QPs cold (reset "
+      "first), closed-loop sequences in order warm-started and replayed `repeats` times; "
+      "in-tree backends interleaved per QP; percentiles nearest-rank; previous_over_new = "
+      "inhouse_dense / inhouse";
+  std::cerr << stoft::cli::mpc_bench_table(results);
   std::cout << out.dump(2, ' ', false, kReplaceInvalidUtf8) << '\n';
-  return result.backends.empty() || result.backends.front().failures > 0 ? kExitInfeasible : 0;
+  // 1 when the first (timed) backend failed on any QP.
+  for (const auto& r : results) {
+    if (!r.backends.empty() && r.backends.front().failures > 0) return kExitInfeasible;
+  }
+  return 0;
 }
 
 // --- stoft dataset kicks ---------------------------------------------------------------------
@@ -427,16 +473,23 @@ int run(int argc, char** argv) {
   BenchMpcArgs bench_mpc_args;
   CLI::App* bench_mpc = bench->add_subcommand(
       "mpc",
-      "Solve the recorded SRB MPC QPs (seeded generator, control/mpc_scenarios.h) with the "
-      "in-tree QP and Ipopt in one run; print timing percentiles, their ratio and the largest "
-      "solution difference as JSON");
+      "Solve the SRB MPC's QPs of every phase (standing, walking, turning, pushed: the seeded "
+      "generator of control/mpc_scenarios.h and closed-loop sequences recorded in the "
+      "simulator) with every QP backend in one run; print per phase wall and CPU-time "
+      "percentiles, the difference to Ipopt and the ratio to the previous in-tree solver as "
+      "JSON (a table on stderr)");
   add_flag(bench_mpc, bench_mpc_args.count, "--count", "N",
            "MPC states per scenario (stand, single-left/right, walk, walk-turn, push); default 20");
   add_flag(bench_mpc, bench_mpc_args.seed, "--seed", "SEED", "Generator seed (default 1)");
   add_flag(bench_mpc, bench_mpc_args.repeats, "--repeats", "N",
            "Timed in-tree solves per QP (default 20)");
-  add_flag(bench_mpc, bench_mpc_args.ipopt_repeats, "--ipopt-repeats", "N",
-           "Timed Ipopt solves per QP (default 2)");
+  add_flag(bench_mpc, bench_mpc_args.ipopt_every, "--ipopt-every", "K",
+           "Ipopt (the accuracy reference) solves every K-th QP of each set once (default 1)");
+  add_flag(bench_mpc, bench_mpc_args.sim_seconds, "--sim-seconds", "S",
+           "Simulated seconds of each closed-loop phase (default 3; 0: generated QPs only)");
+  add_flag(bench_mpc, bench_mpc_args.qp, "--qp", "NAME[,NAME...]",
+           "QP backends, the first timed against inhouse_dense (default "
+           "inhouse,inhouse_dense,ipopt)");
 
   DatasetArgs dataset_args;
   CLI::App* dataset = app.add_subcommand("dataset", "Generate problem sets");

@@ -188,8 +188,7 @@ std::vector<RecordedQp> record_mpc_qps(const SrbMpcOptions& options,
     if (qp.variables() == 0) continue;  // refused before a QP existed
     RecordedQp r;
     r.name = c.name;
-    r.qp = solvers::QpData{qp.hessian,  qp.gradient, qp.constraints, qp.lower,
-                           qp.upper,    qp.x_lower,  qp.x_upper};
+    r.qp = solvers::QpData::copy_of(qp);
     recorded.push_back(std::move(r));
   }
   return recorded;

@@ -156,6 +156,8 @@ SrbMpc::SrbMpc(const SrbMpcOptions& options) : options_(options) {
   x_lower_.setZero(n_max_);
   x_upper_.setZero(n_max_);
   u_.setZero(n_max_);
+  pattern_start_.assign(static_cast<std::size_t>(m_max_) + 1, 0);
+  pattern_columns_.assign(2 * static_cast<std::size_t>(m_max_), 0);
   result_.predicted.setZero(kSrbStates, N_ + 1);
   result_.summary.message.reserve(200);
   std::string why;
@@ -175,7 +177,10 @@ solvers::QpProblem SrbMpc::last_qp() const {
   return solvers::QpProblem{H_.topLeftCorner(n_, n_),     g_.head(n_),
                             A_qp_.topLeftCorner(m_, n_),  lower_.head(m_),
                             upper_.head(m_),              x_lower_.head(n_),
-                            x_upper_.head(n_)};
+                            x_upper_.head(n_),
+                            solvers::QpRowPattern{
+                                std::span<const int>(pattern_start_.data(), m_ + 1),
+                                std::span<const int>(pattern_columns_.data(), 2 * m_)}};
 }
 
 bool SrbMpc::update(const SrbState& state, const SrbReference& reference,
@@ -411,6 +416,9 @@ void SrbMpc::build_constraints() {
       for (const auto& r : rows) {
         A_qp_(row, r.v) = 1.0;
         A_qp_(row, fz) = r.c;
+        pattern_columns_[2 * static_cast<std::size_t>(row)] = r.v;
+        pattern_columns_[2 * static_cast<std::size_t>(row) + 1] = fz;
+        pattern_start_[static_cast<std::size_t>(row) + 1] = 2 * (row + 1);
         lower_[row] = r.lo;
         upper_[row] = r.hi;
         ++row;

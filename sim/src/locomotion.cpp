@@ -104,7 +104,8 @@ bool LocomotionConfig::validate(std::string* why) const {
 }
 
 std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, std::ostream* log,
-                                               std::string* why) {
+                                               std::string* why,
+                                               const MpcSolveObserver& on_mpc_solve) {
   LocomotionConfig config = input;
   if (!config.validate(why)) return std::nullopt;
   const auto robot = model::RobotDescription::load_file(config.scene.urdf_path, why);
@@ -200,6 +201,7 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
     if (rep.mpc_solved) {
       solve_us.push_back(rep.mpc_solve_us);
       if (!rep.mpc_ok) ++r.mpc_failures;
+      if (on_mpc_solve) on_mpc_solve(biped->planner(), t);
     }
     if (rep.clipped) ++r.torque_clipped_ticks;
     sim.set_joint_torques(tau);

@@ -1,10 +1,12 @@
 #include "stoft/solvers/qp.h"
 
-#include <cmath>
+#include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
+#include "dense_kernels.h"
 #include "qp_backends.h"
 
 namespace stoft::solvers {
@@ -55,6 +57,16 @@ bool bounds_ok(const Eigen::Ref<const Eigen::VectorXd>& lower,
   return true;
 }
 
+// Relative tolerance of QpProblem::validate's symmetry test.
+constexpr double kSymmetry = 1e-9;
+
+// 0 * v is 0 for a finite v and NaN otherwise, so the sum is 0 exactly when every entry is
+// finite: one vectorized pass (Eigen's allFinite compares v - v with itself, several passes).
+template <typename Matrix>
+bool all_finite(const Matrix& v) {
+  return (v.array() * 0.0).sum() == 0.0;
+}
+
 }  // namespace
 
 bool QpProblem::validate(std::string* why) const {
@@ -75,18 +87,34 @@ bool QpProblem::validate(std::string* why) const {
   if (x_lower.size() != n) return refuse(why, shape, "x_lower", n, x_lower.size());
   if (x_upper.size() != n) return refuse(why, shape, "x_upper", n, x_upper.size());
   // Whole-matrix tests first (cheap, vectorized); the entry is located only on failure.
-  if (!gradient.allFinite()) {
+  if (!all_finite(gradient)) {
     for (long j = 0; j < n; ++j) {
       if (!std::isfinite(gradient[j])) return refuse_entry(why, "gradient", j, "is not finite", gradient[j]);
     }
   }
-  if (!hessian.allFinite()) {
+  if (!all_finite(hessian)) {
     for (long k = 0; k < n * n; ++k) {
       const double v = hessian(k % n, k / n);
       if (!std::isfinite(v)) return refuse_entry(why, "hessian", k, "is not finite (column-major)", v);
     }
   }
-  if (m > 0 && !constraints.allFinite()) {
+  // With a row pattern A's other entries are promised zero: only the pattern's are read.
+  bool constraints_finite = true;
+  if (m > 0 && !row_pattern.empty() && static_cast<long>(row_pattern.row_start.size()) == m + 1 &&
+      static_cast<long>(row_pattern.columns.size()) == row_pattern.row_start[m]) {
+    for (long i = 0; i < m && constraints_finite; ++i) {
+      for (int k = row_pattern.row_start[i]; k < row_pattern.row_start[i + 1]; ++k) {
+        const int c = row_pattern.columns[k];
+        if (c < 0 || c >= n || !std::isfinite(constraints(i, c))) {
+          constraints_finite = c < 0 || c >= n;  // a bad index is refused below, by name
+          break;
+        }
+      }
+    }
+  } else if (m > 0) {
+    constraints_finite = all_finite(constraints);
+  }
+  if (!constraints_finite) {
     for (long k = 0; k < m * n; ++k) {
       const double v = constraints(k % m, k / m);
       if (!std::isfinite(v)) {
@@ -94,17 +122,57 @@ bool QpProblem::validate(std::string* why) const {
       }
     }
   }
-  for (long j = 0; j < n; ++j) {
-    for (long i = 0; i < j; ++i) {
-      const double a = hessian(i, j);
-      const double b = hessian(j, i);
-      if (std::abs(a - b) > 1e-9 * std::max({1.0, std::abs(a), std::abs(b)})) {
-        return refuse_entry(why, "hessian", i + n * j, "is not symmetric (H_ij - H_ji)", a - b);
+  if (!detail::dense_kernels().symmetric(hessian.data(), static_cast<int>(hessian.outerStride()),
+                                          static_cast<int>(n), kSymmetry)) {
+    for (long j = 0; j < n; ++j) {
+      for (long i = 0; i < j; ++i) {
+        const double a = hessian(i, j);
+        const double b = hessian(j, i);
+        if (std::abs(a - b) > kSymmetry * std::max({1.0, std::abs(a), std::abs(b)})) {
+          return refuse_entry(why, "hessian", i + n * j, "is not symmetric (H_ij - H_ji)", a - b);
+        }
       }
     }
   }
-  return bounds_ok(lower, upper, "lower", "upper", why) &&
-         bounds_ok(x_lower, x_upper, "x_lower", "x_upper", why);
+  if (!bounds_ok(lower, upper, "lower", "upper", why) ||
+      !bounds_ok(x_lower, x_upper, "x_lower", "x_upper", why)) {
+    return false;
+  }
+  if (row_pattern.empty()) return true;
+  const auto& start = row_pattern.row_start;
+  if (static_cast<long>(start.size()) != m + 1) {
+    return refuse(why, "%s: expected m + 1 = %ld entries (got %ld)", "row_pattern.row_start",
+                  m + 1, static_cast<long>(start.size()));
+  }
+  if (start[0] != 0) return refuse_entry(why, "row_pattern.row_start", 0, "must be 0", start[0]);
+  for (long i = 0; i < m; ++i) {
+    if (start[i + 1] < start[i]) {
+      return refuse_entry(why, "row_pattern.row_start", i + 1, "must not decrease", start[i + 1]);
+    }
+  }
+  if (static_cast<long>(row_pattern.columns.size()) != start[m]) {
+    return refuse(why, "%s: expected row_start[m] = %ld entries (got %ld)",
+                  "row_pattern.columns", start[m], static_cast<long>(row_pattern.columns.size()));
+  }
+  for (long k = 0; k < start[m]; ++k) {
+    const int c = row_pattern.columns[k];
+    if (c < 0 || c >= n) {
+      return refuse_entry(why, "row_pattern.columns", k, "must lie in [0, n)", c);
+    }
+  }
+  return true;
+}
+
+QpData QpData::copy_of(const QpProblem& p) {
+  return QpData{p.hessian,
+                p.gradient,
+                p.constraints,
+                p.lower,
+                p.upper,
+                p.x_lower,
+                p.x_upper,
+                {p.row_pattern.row_start.begin(), p.row_pattern.row_start.end()},
+                {p.row_pattern.columns.begin(), p.row_pattern.columns.end()}};
 }
 
 bool QpOptions::validate(std::string* why) const {
@@ -126,11 +194,15 @@ bool QpOptions::validate(std::string* why) const {
   for (const std::string& name : qp_backend_names()) {
     if (name == backend) return true;
   }
-  if (why != nullptr) *why = "backend: unknown QP solver '" + backend + "' (valid: inhouse, ipopt)";
+  if (why != nullptr) {
+    std::string valid;
+    for (const std::string& name : qp_backend_names()) valid += (valid.empty() ? "" : ", ") + name;
+    *why = "backend: unknown QP solver '" + backend + "' (valid: " + valid + ")";
+  }
   return false;
 }
 
-std::vector<std::string> qp_backend_names() { return {"inhouse", "ipopt"}; }
+std::vector<std::string> qp_backend_names() { return {"inhouse", "inhouse_dense", "ipopt"}; }
 
 std::unique_ptr<QpSolver> make_qp_solver(const QpOptions& options, int n_max, int m_max,
                                          std::string* why) {
@@ -144,7 +216,8 @@ std::unique_ptr<QpSolver> make_qp_solver(const QpOptions& options, int n_max, in
     }
     return nullptr;
   }
-  if (options.backend == "inhouse") return detail::make_inhouse_qp(options, n_max, m_max);
+  if (options.backend == "inhouse") return detail::make_range_space_qp(options, n_max, m_max);
+  if (options.backend == "inhouse_dense") return detail::make_inhouse_qp(options, n_max, m_max);
   return detail::make_ipopt_qp(options, n_max, m_max);
 }
 

@@ -9,6 +9,7 @@
 
 namespace stoft::solvers::detail {
 
+std::unique_ptr<QpSolver> make_range_space_qp(const QpOptions& options, int n_max, int m_max);
 std::unique_ptr<QpSolver> make_inhouse_qp(const QpOptions& options, int n_max, int m_max);
 std::unique_ptr<QpSolver> make_ipopt_qp(const QpOptions& options, int n_max, int m_max);
 

@@ -1,4 +1,6 @@
-// The in-tree dense QP backend "inhouse": Goldfarb-Idnani's dual active-set method.
+// The in-tree dense QP backend "inhouse_dense": Goldfarb-Idnani's dual active-set method on the
+// explicit factor J = L^-T. It was "inhouse" until the range-space form (qp_range_space.cpp) took
+// that name; it stays as the speed reference `stoft bench mpc` measures the new one against.
 //
 // Why a dual active set and not ADMM or a primal active set, for the problems it is built for
 // (the condensed SRB MPC: horizon 10, up to 2 stance feet x 5 inputs per step, so n <= 100
@@ -63,7 +65,7 @@ class InhouseQp final : public QpSolver {
     is_active_.assign(static_cast<std::size_t>(c), 0);
   }
 
-  std::string_view name() const override { return "inhouse"; }
+  std::string_view name() const override { return "inhouse_dense"; }
 
   Eigen::Ref<const Eigen::VectorXd> row_multipliers() const override { return y_.head(m_); }
   Eigen::Ref<const Eigen::VectorXd> bound_multipliers() const override { return zb_.head(n_); }
@@ -72,7 +74,7 @@ class InhouseQp final : public QpSolver {
   Summary solve(const QpProblem& problem, Eigen::Ref<Eigen::VectorXd> x) override {
     const Clock::time_point start = Clock::now();
     Summary summary;
-    summary.backend = "inhouse";
+    summary.backend = "inhouse_dense";
     std::string why;
     if (!check_sizes(problem, x, n_max_, m_max_, &why)) {
       summary.termination = Termination::invalid_input;

@@ -22,7 +22,8 @@
 // Constraints per stance foot and knot (eq. constrain): friction pyramid |f_x|, |f_y| <= mu f_z
 // (world axes, flat ground), 0 <= f_z <= f_max, the line-foot moment -toe f_z <= tau_y <=
 // heel f_z (the centre of pressure stays between heel and toe) and |tau_y| <= tau_max, and
-// |tau_z| <= mu_rot f_z. Eight rows plus the bounds on f_z and tau_y.
+// |tau_z| <= mu_rot f_z. Eight rows plus the bounds on f_z and tau_y (as variable bounds); each
+// row has two non-zeros, and the QP says so (QpProblem::row_pattern).
 //
 // Discretization: exact zero-order hold. The continuous A is nilpotent (A^3 = 0: orientation
 // integrates omega, position integrates velocity, velocity integrates gravity; nothing feeds
@@ -226,6 +227,7 @@ class SrbMpc {
   Eigen::VectorXd g_;
   Eigen::MatrixXd A_qp_;
   Eigen::VectorXd lower_, upper_, x_lower_, x_upper_;
+  std::vector<int> pattern_start_, pattern_columns_;  // A_qp_'s rows: two non-zeros each
   Eigen::VectorXd u_;
   std::unique_ptr<solvers::QpSolver> solver_;
   SrbMpcResult result_;

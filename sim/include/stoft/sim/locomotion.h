@@ -8,6 +8,7 @@
 // pushes' starting direction) from the run's seed.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -85,9 +86,15 @@ struct LocomotionResult {
   std::vector<std::string> warnings;
 };
 
+// Called after every control tick in which the MPC was solved, with the planner that solved it
+// (its mpc().last_qp() is that tick's QP) and the simulated time: how `stoft bench mpc` records
+// closed-loop QP sequences.
+using MpcSolveObserver = std::function<void(const control::SrbMpcPlanner& planner, double time)>;
+
 // Writes one CSV row per control tick when `log` is given. Nothing (and why) for a bad config
 // or scene.
 std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& config, std::ostream* log,
-                                               std::string* why);
+                                               std::string* why,
+                                               const MpcSolveObserver& on_mpc_solve = {});
 
 }  // namespace stoft::sim

@@ -1,0 +1,92 @@
+#include "mpc_phases.h"
+
+#include <cmath>
+
+namespace stoft::cli {
+
+namespace {
+
+sim::LocomotionConfig walking(double seconds, double vx, double yaw_rate) {
+  sim::LocomotionConfig c;
+  c.scenario = sim::LocomotionScenario::walk;
+  c.vx = vx;
+  c.yaw_rate = yaw_rate;
+  c.duration = seconds;
+  c.settle_time = 0.0;
+  return c;
+}
+
+// The pushes of the acceptance run (tests/sim/locomotion_test.cpp): 60 N for 0.1 s every 1 s.
+constexpr double kPushPeriod = 1.0;
+
+}  // namespace
+
+const std::vector<MpcPhase>& mpc_phases() {
+  using control::MpcScenario;
+  static const std::vector<MpcPhase> phases{
+      {"standing",
+       {MpcScenario::stand},
+       true,
+       [](double s) {
+         sim::LocomotionConfig c;
+         c.duration = s;
+         c.settle_time = 0.0;
+         return c;
+       },
+       nullptr},
+      {"single", {MpcScenario::single_left, MpcScenario::single_right}, false, nullptr, nullptr},
+      {"walking", {MpcScenario::walk}, true, [](double s) { return walking(s, 0.5, 0.0); },
+       nullptr},
+      {"turning", {MpcScenario::walk_turn}, true, [](double s) { return walking(s, 0.3, 0.5); },
+       nullptr},
+      {"pushed",
+       {MpcScenario::push},
+       true,
+       [](double s) {
+         sim::LocomotionConfig c = walking(std::max(s, kPushPeriod + 0.5), 0.0, 0.0);
+         c.push = sim::PushSpec{60.0, 0.1, kPushPeriod};
+         return c;
+       },
+       // The half second after each push's onset.
+       [](double t) { return t >= kPushPeriod && std::fmod(t, kPushPeriod) < 0.5; }},
+  };
+  return phases;
+}
+
+std::optional<std::vector<MpcBenchSet>> make_mpc_bench_sets(int per_scenario, std::uint64_t seed,
+                                                            double sim_seconds, std::string* why) {
+  const control::SrbMpcOptions options;
+  const auto cases = control::make_mpc_cases(options, per_scenario, seed);
+  const auto recorded = control::record_mpc_qps(options, cases);
+  std::vector<MpcBenchSet> sets;
+  for (const MpcPhase& phase : mpc_phases()) {
+    MpcBenchSet generated{phase.name, "generated", false, {}};
+    for (const control::RecordedQp& r : recorded) {
+      for (control::MpcScenario s : phase.generated) {
+        const std::string prefix = std::string(control::to_string(s)) + "-";
+        // "<scenario>-<index>": the index must follow directly (walk- is not walk-turn-).
+        if (r.name.rfind(prefix, 0) == 0 &&
+            r.name.find('-', prefix.size()) == std::string::npos) {
+          generated.qps.push_back(r);
+        }
+      }
+    }
+    if (!generated.qps.empty()) sets.push_back(std::move(generated));
+    if (!phase.closed_loop || sim_seconds <= 0.0) continue;
+    MpcBenchSet loop{phase.name, "closed-loop", true, {}};
+    const auto record = [&](const control::SrbMpcPlanner& planner, double t) {
+      if (phase.keep && !phase.keep(t)) return;
+      const solvers::QpProblem qp = planner.mpc().last_qp();
+      if (qp.variables() == 0) return;
+      char name[64];
+      std::snprintf(name, sizeof(name), "%s-t%.3f", phase.name.c_str(), t);
+      loop.qps.push_back({name, solvers::QpData::copy_of(qp)});
+    };
+    const auto run = sim::run_locomotion(phase.config(sim_seconds), nullptr, why, record);
+    if (!run) return std::nullopt;
+    if (!loop.qps.empty()) sets.push_back(std::move(loop));
+  }
+  return sets;
+}
+
+}  // namespace stoft::cli
