@@ -194,7 +194,10 @@ SimCommand::SimCommand(CLI::App& app) {
   command_->add_option("--estimator", estimator_,
                        "stand, walk: truth (default: the simulator's state) or kf (IMU + "
                        "encoders through the Kalman filter)");
-  command_->add_option("--qp", qp_, "stand, walk: MPC QP backend, inhouse (default) or ipopt");
+  command_->add_option("--qp", qp_, "stand, walk: MPC QP backend, inhouse (default), inhouse_dense or ipopt");
+  command_->add_option("--mpc-rate", mpc_rate_,
+                       "stand, walk: MPC solves per second (Hz; a divisor of the 1 kHz control "
+                       "rate, default 100; it also runs at every contact change)");
   command_->add_option("--swing", swing_, "walk: swing planner, stoft (default) or bezier");
   command_->add_option("--gait", gait_,
                        "walk: SWING,STANCE,HOLD thresholds of the gait state machine (s; "
@@ -221,7 +224,7 @@ int SimCommand::run() const {
                   "unknown scenario '" + scenario_ + "' (valid: " + list + ", stand, walk)");
   }
   for (const char* flag : {"--vx", "--vy", "--yaw-rate", "--duration", "--push", "--estimator",
-                           "--qp", "--swing", "--gait", "--swing-height"}) {
+                           "--qp", "--mpc-rate", "--swing", "--gait", "--swing-height"}) {
     if (command_->count(flag) > 0) return refuse(flag, "only for --scenario stand or walk");
   }
   if (command_->count("--angle") == 0) return refuse("--angle", "required for foot-kick");
@@ -346,9 +349,22 @@ int SimCommand::run_locomotion() const {
   if (command_->count("--qp") > 0) {
     const auto names = solvers::qp_backend_names();
     if (std::find(names.begin(), names.end(), qp_) == names.end()) {
-      return refuse("--qp", "expected inhouse or ipopt, got '" + qp_ + "'");
+      return refuse("--qp", "expected inhouse, inhouse_dense or ipopt, got '" + qp_ + "'");
     }
     config.options.mpc.qp.backend = qp_;
+  }
+  if (command_->count("--mpc-rate") > 0) {
+    const int ticks_per_second = static_cast<int>(std::lround(1.0 / c.control_dt));
+    double hz = 0.0;
+    const bool number = parse_finite(mpc_rate_, &hz);
+    const long every = number && hz > 0.0 ? std::lround(ticks_per_second / hz) : 0;
+    if (!number || every < 1 || every > 100 || std::abs(every * hz - ticks_per_second) > 1e-6 * hz) {
+      return refuse("--mpc-rate", "expected a divisor of " + std::to_string(ticks_per_second) +
+                                      " Hz between " + std::to_string(ticks_per_second / 100) +
+                                      " and " + std::to_string(ticks_per_second) + ", got '" +
+                                      mpc_rate_ + "'");
+    }
+    c.mpc_every = static_cast<int>(every);
   }
   if (command_->count("--swing") > 0) {
     const auto planner = control::swing_planner_from_string(swing_);
@@ -406,6 +422,14 @@ int SimCommand::run_locomotion() const {
                {"double_support_time", r.double_support_time},
                {"steps", r.steps}};
   j["pushes"] = r.pushes;
+  if (r.pushes > 0) {
+    j["push_response"] = {{"peak_tilt_deg", r.push_peak_tilt / kDegree},
+                          {"mean_recovery_time", number_or_null(r.push_recovery_mean)},
+                          {"max_recovery_time", number_or_null(r.push_recovery_max)},
+                          {"peak_velocity_error", r.push_peak_velocity_error}};
+  }
+  j["max_tilt_deg"] = r.max_tilt / kDegree;
+  j["mpc_rate_hz"] = 1.0 / (c.control_dt * c.mpc_every);
   j["estimator"] = std::string(control::to_string(c.estimator.kind));
   if (c.estimator.kind == control::EstimatorKind::kf) j["max_position_estimate_error"] = r.max_estimate_error;
   j["qp"] = config.options.mpc.qp.backend;

@@ -45,6 +45,7 @@ class SimCommand {
   std::string scenario_, angle_, distance_, planner_, seed_, log_, render_;
   // stand | walk
   std::string vx_, vy_, yaw_rate_, duration_, push_, estimator_, qp_, swing_, gait_, swing_height_;
+  std::string mpc_rate_;
 };
 
 }  // namespace stoft::cli

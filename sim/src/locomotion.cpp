@@ -100,6 +100,9 @@ bool LocomotionConfig::validate(std::string* why) const {
     return fail(why, "scene.timestep: must equal the controller's control_dt");
   }
   if (!std::isfinite(settle_time) || settle_time < 0.0) return fail(why, "settle_time: must be >= 0");
+  if (!std::isfinite(recovery_tilt) || recovery_tilt <= 0.0) {
+    return fail(why, "recovery_tilt: must be > 0");
+  }
   return true;
 }
 
@@ -181,6 +184,21 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
   control::Command command;
   command.walk = config.scenario == LocomotionScenario::walk;
 
+  // The response to the push whose window is open (from its onset to the next one's).
+  double window_start = -1.0, last_exceeded = -1.0;
+  double recovery_sum = 0.0;
+  int unrecovered = 0;
+  const auto close_window = [&](double end) {
+    if (window_start < 0.0) return;
+    const bool recovered = last_exceeded < end - 0.5 * dt;
+    const double recovery = recovered ? std::max(0.0, last_exceeded - window_start + dt)
+                                      : end - window_start;
+    if (!recovered) ++unrecovered;
+    recovery_sum += recovery;
+    r.push_recovery_max = std::max(r.push_recovery_max, recovery);
+    window_start = -1.0;
+  };
+
   const auto wall_start = std::chrono::steady_clock::now();
   long tick = 0;
   for (; tick < ticks; ++tick) {
@@ -215,8 +233,11 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
         const double angle = push_angle0 + 0.25 * std::numbers::pi * static_cast<double>(k);
         push = config.push.force * Eigen::Vector2d(std::cos(angle), std::sin(angle));
         if (k != last_push) {
+          close_window(t);
           ++r.pushes;
           last_push = k;
+          window_start = t;
+          last_exceeded = t;
         }
       }
     }
@@ -285,6 +306,14 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
     }
     // Fall: too low or tilted past the limit (angle between trunk z and world z).
     const double tilt = std::acos(std::clamp(now.rotation(2, 2), -1.0, 1.0));
+    r.max_tilt = std::max(r.max_tilt, tilt);
+    if (window_start >= 0.0) {
+      const Eigen::Vector3d wanted = control::rot_z(yaw) * Eigen::Vector3d(command.vx, command.vy, 0.0);
+      const double error = (now.velocity - wanted).head<2>().norm();
+      r.push_peak_tilt = std::max(r.push_peak_tilt, tilt);
+      r.push_peak_velocity_error = std::max(r.push_peak_velocity_error, error);
+      if (tilt >= config.recovery_tilt) last_exceeded = t + dt;
+    }
     if (now.position.z() < config.fall_height_fraction * start_height || tilt > config.max_tilt ||
         !now.position.allFinite()) {
       r.fell = true;
@@ -295,6 +324,14 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   r.duration = tick * dt;
+  close_window(r.duration);
+  if (r.pushes > 0) r.push_recovery_mean = recovery_sum / r.pushes;
+  if (unrecovered > 0) {
+    std::ostringstream w;
+    w << unrecovered << " of " << r.pushes << " pushes not recovered (tilt below "
+      << config.recovery_tilt << " rad) before the next push or the run's end";
+    r.warnings.push_back(w.str());
+  }
   r.realtime_factor = wall > 0.0 ? r.duration / wall : 0.0;
   if (velocity_n > 0) {
     const Eigen::Vector3d mean = velocity_sum / static_cast<double>(velocity_n);

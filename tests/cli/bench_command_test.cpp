@@ -115,27 +115,55 @@ TEST(BenchPercentile, NearestRank) {
   EXPECT_EQ(cli::percentile({}, 50), 0.0);
 }
 
-TEST(BenchCommand, MpcTimesBothQpBackendsOnTheSameQps) {
+// Every phase from the generator and (0.3 simulated seconds) from the closed loop, every
+// backend on the same QPs, the in-tree solvers equal to Ipopt within 1e-6 relative.
+TEST(BenchCommand, MpcTimesEveryQpBackendPerPhase) {
   const RunResult r = run_stoft(
-      {"bench", "mpc", "--count", "1", "--repeats", "2", "--ipopt-repeats", "1"});
+      {"bench", "mpc", "--count", "1", "--repeats", "2", "--sim-seconds", "0.3"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json j = json::parse(r.out);
-  EXPECT_EQ(j["problems"], 6);  // one per scenario
-  ASSERT_EQ(j["backends"].size(), 2u);
-  EXPECT_EQ(j["backends"][0]["backend"], "inhouse");
-  EXPECT_EQ(j["backends"][0]["solves"], 12);
-  EXPECT_EQ(j["backends"][1]["backend"], "ipopt");
-  EXPECT_EQ(j["backends"][1]["solves"], 6);
-  EXPECT_EQ(j["backends"][0]["failures"], 0);
-  EXPECT_LT(j["max_solution_difference"].get<double>(), 1e-5);
-  EXPECT_GT(j["speed_ratio_ipopt_over_inhouse"].get<double>(), 0.0);
+  std::map<std::string, int> generated, closed_loop;
+  for (const json& set : j["sets"]) {
+    const std::string phase = set["phase"];
+    const int qps = set["qps"];
+    (set["source"] == "generated" ? generated : closed_loop)[phase] = qps;
+    ASSERT_EQ(set["backends"].size(), 3u);
+    EXPECT_EQ(set["backends"][0]["backend"], "inhouse");
+    EXPECT_EQ(set["backends"][1]["backend"], "inhouse_dense");
+    EXPECT_EQ(set["backends"][2]["backend"], "ipopt");
+    EXPECT_EQ(set["backends"][0]["solves"], 2 * qps) << phase;
+    EXPECT_EQ(set["backends"][2]["solves"], qps) << phase;
+    for (int b = 0; b < 2; ++b) {
+      EXPECT_EQ(set["backends"][b]["failures"], 0) << phase;
+      EXPECT_LT(set["backends"][b]["max_difference_to_ipopt"].get<double>(), 1e-6) << phase;
+      EXPECT_LE(set["backends"][b]["median_us"].get<double>(),
+                set["backends"][b]["p99_us"].get<double>());
+    }
+    EXPECT_GT(set["previous_over_new"]["cpu_median"].get<double>(), 0.0) << phase;
+  }
+  EXPECT_EQ(generated["standing"], 1);
+  EXPECT_EQ(generated["single"], 2);  // left and right
+  EXPECT_EQ(generated["walking"], 1);
+  EXPECT_EQ(generated["pushed"], 1);
+  // 0.3 s at 100 Hz, plus the solves at contact changes.
+  EXPECT_GE(closed_loop["standing"], 30);
+  EXPECT_GE(closed_loop["walking"], 30);
+  EXPECT_GE(closed_loop["turning"], 30);
+  EXPECT_GT(closed_loop["pushed"], 0);  // the half second after the push at 1 s
   EXPECT_TRUE(j["load_average_before"].is_array());
+  EXPECT_NE(r.err.find("prev/new"), std::string::npos) << r.err;
 }
 
 TEST(BenchCommand, MpcRefusesBadCounts) {
   const RunResult r = run_stoft({"bench", "mpc", "--count", "0"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--count"), std::string::npos) << r.err;
+  const RunResult qp = run_stoft({"bench", "mpc", "--qp", "inhouse,qpoases"});
+  EXPECT_EQ(qp.exit_code, 2);
+  EXPECT_NE(qp.err.find("--qp"), std::string::npos) << qp.err;
+  const RunResult seconds = run_stoft({"bench", "mpc", "--sim-seconds", "-1"});
+  EXPECT_EQ(seconds.exit_code, 2);
+  EXPECT_NE(seconds.err.find("--sim-seconds"), std::string::npos) << seconds.err;
 }
 
 }  // namespace

@@ -99,6 +99,27 @@ TEST(Locomotion, TakesPushesWhileWalkingInPlace) {
   EXPECT_EQ(r.pushes, 3);  // at 1, 2 and 3 s
 }
 
+// The MPC every tick (`--mpc-rate 1000`): the same pushes are taken, and the response is
+// measured (a tilt that comes back below recovery_tilt between pushes).
+TEST(Locomotion, TakesPushesWithTheMpcEveryTick) {
+  LocomotionConfig c;
+  c.scenario = LocomotionScenario::walk;
+  c.duration = 3.0;
+  c.settle_time = 1.0;
+  c.push = PushSpec{60.0, 0.1, 1.0};
+  c.options.controller.mpc_every = 1;
+  const LocomotionResult r = run(c);
+  EXPECT_FALSE(r.fell);
+  EXPECT_EQ(r.pushes, 2);
+  EXPECT_GT(r.mpc_solve_us.count, 2900);  // every tick
+  EXPECT_EQ(r.mpc_failures, 0);
+  EXPECT_GT(r.push_peak_tilt, 0.0);
+  EXPECT_LE(r.push_peak_tilt, r.max_tilt);
+  EXPECT_GT(r.push_recovery_mean, 0.0);
+  EXPECT_LE(r.push_recovery_mean, r.push_recovery_max);
+  EXPECT_LE(r.push_recovery_max, 1.0 + 1e-9);
+}
+
 TEST(LocomotionConfig, ValidateNamesTheField) {
   LocomotionConfig c;
   std::string why;
@@ -145,6 +166,9 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFlag{{"--scenario", "walk", "--seed", "-3"}, "--seed"},
                       BadFlag{{"--scenario", "walk", "--push", "60,0.1"}, "--push"},
                       BadFlag{{"--scenario", "walk", "--push", "60,0.5,0.2"}, "--push"},
+                      BadFlag{{"--scenario", "stand", "--mpc-rate", "300"}, "--mpc-rate"},
+                      BadFlag{{"--scenario", "stand", "--mpc-rate", "2000"}, "--mpc-rate"},
+                      BadFlag{{"--scenario", "walk", "--mpc-rate", "fast"}, "--mpc-rate"},
                       BadFlag{{"--scenario", "walk", "--estimator", "magic"}, "--estimator"},
                       BadFlag{{"--scenario", "walk", "--qp", "osqp"}, "--qp"},
                       BadFlag{{"--scenario", "walk", "--swing", "spline"}, "--swing"},

@@ -82,10 +82,49 @@ TEST(NoAllocation, MpcUpdatesAndInhouseSolves) {
   EXPECT_EQ(allocations.load(), 0);
 }
 
+// Both in-tree QP solvers on recorded QPs of every size, warm and cold, with the MPC's row
+// pattern and without one (the solver then extracts it into its own workspace).
+TEST(NoAllocation, InTreeQpSolves) {
+  const SrbMpcOptions options;
+  const auto recorded = record_mpc_qps(options, make_mpc_cases(options, 2, 9));
+  const int n_max = options.horizon * kMpcFeet * kFootInputs;
+  const int m_max = options.horizon * kMpcFeet * kFootRows;
+  for (const char* backend : {"inhouse", "inhouse_dense"}) {
+    solvers::QpOptions o;
+    o.backend = backend;
+    std::string why;
+    auto solver = solvers::make_qp_solver(o, n_max, m_max, &why);
+    ASSERT_NE(solver, nullptr) << why;
+    Eigen::VectorXd x(n_max);
+    std::vector<solvers::QpProblem> problems;
+    for (const RecordedQp& r : recorded) {
+      problems.push_back(r.qp.view());
+      problems.push_back(r.qp.view());
+      problems.back().row_pattern = {};
+    }
+    int converged = 0;
+    allocations = 0;
+    armed = true;
+    for (int pass = 0; pass < 2; ++pass) {
+      if (pass == 1) solver->reset();
+      for (const solvers::QpProblem& p : problems) {
+        auto head = x.head(p.variables());
+        converged += solver->solve(p, head).termination == solvers::Termination::converged;
+      }
+    }
+    armed = false;
+    EXPECT_EQ(converged, 2 * static_cast<int>(problems.size())) << backend;
+    EXPECT_EQ(allocations.load(), 0) << backend;
+  }
+}
+
 // The whole 1 kHz tick: estimator (Kalman filter), gait, swing re-planning, MPC, torques, on
 // the biped's real kinematics, walking (the robot does not move: the loop's code paths are what
 // is counted). Armed after one full gait cycle, when every buffer has had its first use.
-TEST(NoAllocation, ControllerUpdateWhileWalking) {
+// mpc_every 10 (the default, 100 Hz) and 1 (the MPC every tick, `stoft sim --mpc-rate 1000`).
+class NoAllocationAtMpcRate : public ::testing::TestWithParam<int> {};
+
+TEST_P(NoAllocationAtMpcRate, ControllerUpdateWhileWalking) {
   std::string why;
   const auto robot = model::RobotDescription::load_file(model::default_urdf_path(), &why);
   ASSERT_TRUE(robot) << why;
@@ -94,6 +133,7 @@ TEST(NoAllocation, ControllerUpdateWhileWalking) {
   const model::JointVector q = model::standing_pose(kinematics->geometry(), 0.74);
   BipedControllerOptions options;
   options.controller.estimator.kind = EstimatorKind::kf;
+  options.controller.mpc_every = GetParam();
   Eigen::Vector3d com;
   ASSERT_TRUE(configure_for_biped(*robot, *kinematics, q, &options, &com, &why)) << why;
   auto biped = BipedController::create(*kinematics, options, com, &why);
@@ -116,6 +156,8 @@ TEST(NoAllocation, ControllerUpdateWhileWalking) {
   EXPECT_EQ(allocations.load(), 0);
   EXPECT_TRUE(tau.allFinite());
 }
+
+INSTANTIATE_TEST_SUITE_P(MpcEvery, NoAllocationAtMpcRate, ::testing::Values(10, 1));
 
 }  // namespace
 }  // namespace stoft::control

@@ -326,33 +326,55 @@ TEST(RecordedMpcQps, GeneratorIsDeterministic) {
   }
 }
 
-TEST(RecordedMpcQps, InhouseAgreesWithIpopt) {
+// Both in-tree solvers against Ipopt on the recorded QPs of every scenario, within the 1e-6
+// relative the MPC's acceptance asks for, with the MPC's row pattern and without it (the solver
+// then finds the non-zeros itself): the same answer either way.
+TEST(RecordedMpcQps, InTreeSolversAgreeWithIpopt) {
   const SrbMpcOptions options;
   const auto cases = make_mpc_cases(options, 5, 1);
   const auto recorded = record_mpc_qps(options, cases);
   ASSERT_EQ(recorded.size(), cases.size());
-  solvers::QpOptions inhouse_options;
-  solvers::QpOptions ipopt_options;
-  ipopt_options.backend = "ipopt";
   const int n_max = options.horizon * kMpcFeet * kFootInputs;
   const int m_max = options.horizon * kMpcFeet * kFootRows;
   std::string why;
-  auto inhouse = solvers::make_qp_solver(inhouse_options, n_max, m_max, &why);
+  solvers::QpOptions ipopt_options;
+  ipopt_options.backend = "ipopt";
   auto ipopt = solvers::make_qp_solver(ipopt_options, n_max, m_max, &why);
-  int active_rows = 0;
+  ASSERT_NE(ipopt, nullptr) << why;
+  std::vector<Eigen::VectorXd> reference;
   for (const RecordedQp& r : recorded) {
-    const int n = r.qp.view().variables();
-    Eigen::VectorXd a(n), b(n);
-    const auto sa = inhouse->solve(r.qp.view(), a);
+    ASSERT_FALSE(r.qp.row_start.empty()) << r.name << ": the MPC hands its row pattern over";
+    Eigen::VectorXd b(r.qp.gradient.size());
     const auto sb = ipopt->solve(r.qp.view(), b);
-    ASSERT_EQ(sa.termination, solvers::Termination::converged) << r.name << ": " << sa.message;
     ASSERT_EQ(sb.termination, solvers::Termination::converged) << r.name << ": " << sb.message;
-    EXPECT_LT((a - b).lpNorm<Eigen::Infinity>(), 1e-5 * std::max(1.0, a.lpNorm<Eigen::Infinity>()))
-        << r.name;
-    active_rows += static_cast<int>((Eigen::VectorXd(inhouse->row_multipliers()).array() != 0.0).count());
+    reference.push_back(b);
   }
-  // The set exercises the constraints, not only unconstrained minima.
-  EXPECT_GT(active_rows, static_cast<int>(recorded.size()));
+  for (const std::string backend : {"inhouse", "inhouse_dense"}) {
+    solvers::QpOptions o;
+    o.backend = backend;
+    auto solver = solvers::make_qp_solver(o, n_max, m_max, &why);
+    ASSERT_NE(solver, nullptr) << why;
+    int active_rows = 0;
+    for (std::size_t p = 0; p < recorded.size(); ++p) {
+      const RecordedQp& r = recorded[p];
+      const int n = r.qp.view().variables();
+      Eigen::VectorXd a(n), dense(n);
+      const auto sa = solver->solve(r.qp.view(), a);
+      ASSERT_EQ(sa.termination, solvers::Termination::converged)
+          << backend << ' ' << r.name << ": " << sa.message;
+      const double scale = std::max(1.0, reference[p].lpNorm<Eigen::Infinity>());
+      EXPECT_LT((a - reference[p]).lpNorm<Eigen::Infinity>(), 1e-6 * scale)
+          << backend << ' ' << r.name;
+      active_rows +=
+          static_cast<int>((Eigen::VectorXd(solver->row_multipliers()).array() != 0.0).count());
+      solvers::QpProblem no_pattern = r.qp.view();
+      no_pattern.row_pattern = {};
+      ASSERT_EQ(solver->solve(no_pattern, dense).termination, solvers::Termination::converged);
+      EXPECT_LT((dense - a).lpNorm<Eigen::Infinity>(), 1e-9 * scale) << backend << ' ' << r.name;
+    }
+    // The set exercises the constraints, not only unconstrained minima.
+    EXPECT_GT(active_rows, static_cast<int>(recorded.size())) << backend;
+  }
 }
 
 }  // namespace

@@ -212,7 +212,123 @@ TEST_P(QpBackends, RefusesBadSizesNamingTheField) {
   EXPECT_NE(summary.message.find("n_max"), std::string::npos) << summary.message;
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, QpBackends, ::testing::Values("inhouse", "ipopt"));
+// A vertex where more constraints are active than there are variables: the unconstrained
+// minimum (1, 1) of |x - (1, 1)|^2 is cut off by x0 <= 0, x1 <= 0, x0 + x1 <= 0 and x0 - x1 <= 0,
+// all four active at the optimum 0 (linearly dependent normals, degenerate multipliers).
+TEST_P(QpBackends, DegenerateVertexConverges) {
+  QpData qp = random_qp(2, 4, 3);
+  qp.hessian = 2.0 * Eigen::Matrix2d::Identity();
+  qp.gradient = Eigen::Vector2d(-2.0, -2.0);
+  qp.constraints << 1.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0, -1.0;
+  qp.upper = Eigen::Vector4d::Zero();
+  auto solver = solver_for(GetParam(), 2, 4);
+  Eigen::VectorXd x(2);
+  const Summary summary = solver->solve(qp.view(), x);
+  ASSERT_EQ(summary.termination, Termination::converged) << summary.message;
+  EXPECT_LT(x.lpNorm<Eigen::Infinity>(), 1e-6);
+  expect_kkt(qp, *solver, x, 1e-6);
+}
+
+// The same row three times, active at the optimum: the copies are dependent and must not
+// break the factor; the answer is the one-row problem's closed form.
+TEST_P(QpBackends, DuplicateActiveRowsConverge) {
+  const int n = 4;
+  QpData qp = random_qp(n, 3, 12);
+  const Eigen::RowVector4d a(1.0, -2.0, 0.5, 1.0);
+  for (int i = 0; i < 3; ++i) qp.constraints.row(i) = a;
+  const Eigen::VectorXd free = -qp.hessian.ldlt().solve(qp.gradient);
+  const double bound = a.dot(free) + 1.0;  // a'x >= bound cuts the free minimum off
+  qp.lower = Eigen::Vector3d::Constant(bound);
+  // Closed form: x = free + H^-1 a' (bound - a free) / (a H^-1 a').
+  const Eigen::VectorXd hinv_a = qp.hessian.ldlt().solve(a.transpose());
+  const Eigen::VectorXd expected = free + hinv_a * (bound - a.dot(free)) / a.dot(hinv_a);
+  auto solver = solver_for(GetParam(), n, 3);
+  Eigen::VectorXd x(n);
+  const Summary summary = solver->solve(qp.view(), x);
+  ASSERT_EQ(summary.termination, Termination::converged) << summary.message;
+  EXPECT_LT((x - expected).lpNorm<Eigen::Infinity>(), 1e-6 * (1.0 + expected.norm()));
+}
+
+// Equality rows that are multiples of each other: consistent ones leave one constraint (the
+// closed form of the KKT system with one row); inconsistent ones are infeasible.
+TEST_P(QpBackends, DependentEqualities) {
+  const int n = 3;
+  QpData qp = random_qp(n, 2, 14);
+  qp.constraints << 1.0, 1.0, 1.0, 2.0, 2.0, 2.0;
+  qp.lower << 1.0, 2.0;
+  qp.upper = qp.lower;
+  Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  kkt.topLeftCorner(n, n) = qp.hessian;
+  kkt.block(0, n, n, 1) = qp.constraints.row(0).transpose();
+  kkt.block(n, 0, 1, n) = qp.constraints.row(0);
+  Eigen::VectorXd rhs(n + 1);
+  rhs << -qp.gradient, 1.0;
+  const Eigen::VectorXd expected = kkt.fullPivLu().solve(rhs).head(n);
+  auto solver = solver_for(GetParam(), n, 2);
+  Eigen::VectorXd x(n);
+  const Summary consistent = solver->solve(qp.view(), x);
+  ASSERT_EQ(consistent.termination, Termination::converged) << consistent.message;
+  EXPECT_LT((x - expected).lpNorm<Eigen::Infinity>(), 1e-6 * (1.0 + expected.norm()));
+  if (GetParam() == "ipopt") return;  // Ipopt's restoration phase on a rank-deficient set varies
+  qp.lower << 1.0, 3.0;  // x0 + x1 + x2 = 1 and = 1.5
+  qp.upper = qp.lower;
+  EXPECT_EQ(solver->solve(qp.view(), x).termination, Termination::infeasible);
+}
+
+// lower == upper on a variable fixes it: the rest is the unconstrained minimum over the others.
+TEST_P(QpBackends, FixedVariableByEqualBounds) {
+  const int n = 3;
+  QpData qp = random_qp(n, 0, 15);
+  qp.x_lower[1] = qp.x_upper[1] = 0.25;
+  auto solver = solver_for(GetParam(), n, 0);
+  Eigen::VectorXd x(n);
+  ASSERT_EQ(solver->solve(qp.view(), x).termination, Termination::converged);
+  EXPECT_NEAR(x[1], 0.25, 1e-8);
+  // Stationarity in the free coordinates: (H x + g)_j = 0 for j != 1.
+  const Eigen::VectorXd gradient = qp.hessian * x + qp.gradient;
+  EXPECT_NEAR(gradient[0], 0.0, 1e-6);
+  EXPECT_NEAR(gradient[2], 0.0, 1e-6);
+}
+
+// A row pattern says where A's non-zeros are: the answer is the dense one's, and a malformed
+// pattern is refused naming the field.
+TEST_P(QpBackends, RowPatternGivesTheDenseAnswer) {
+  const int n = 6;
+  const int m = 8;
+  QpData qp = random_qp(n, m, 16);
+  qp.constraints.setZero();
+  for (int i = 0; i < m; ++i) {
+    const int a = i % n;
+    const int b = (3 * i + 1) % n;
+    qp.constraints(i, a) = 1.0;
+    qp.constraints(i, b) += -0.5 - 0.1 * i;
+    qp.row_start.push_back(static_cast<int>(qp.row_columns.size()));
+    qp.row_columns.push_back(b);  // unsorted on purpose
+    if (a != b) qp.row_columns.push_back(a);
+    qp.lower[i] = -0.2;
+    qp.upper[i] = 0.2;
+  }
+  qp.row_start.push_back(static_cast<int>(qp.row_columns.size()));
+  auto solver = solver_for(GetParam(), n, m);
+  Eigen::VectorXd x(n), dense(n);
+  ASSERT_EQ(solver->solve(qp.view(), x).termination, Termination::converged);
+  QpProblem without = qp.view();
+  without.row_pattern = {};
+  ASSERT_EQ(solver->solve(without, dense).termination, Termination::converged);
+  EXPECT_LT((x - dense).lpNorm<Eigen::Infinity>(), 1e-7);
+  expect_kkt(qp, *solver, x, 1e-6);
+  qp.row_columns[3] = n;  // out of range
+  const Summary bad = solver->solve(qp.view(), x);
+  EXPECT_EQ(bad.termination, Termination::invalid_input);
+  EXPECT_EQ(bad.message.rfind("row_pattern.columns:", 0), 0u) << bad.message;
+  qp.row_start.pop_back();
+  const Summary short_start = solver->solve(qp.view(), x);
+  EXPECT_EQ(short_start.termination, Termination::invalid_input);
+  EXPECT_EQ(short_start.message.rfind("row_pattern.row_start:", 0), 0u) << short_start.message;
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, QpBackends,
+                         ::testing::Values("inhouse", "inhouse_dense", "ipopt"));
 
 TEST(QpOptions, RefusesBadOptionsNamingTheField) {
   std::string why;
@@ -234,17 +350,20 @@ TEST(QpOptions, RefusesBadOptionsNamingTheField) {
   EXPECT_EQ(why.rfind("n_max:", 0), 0u) << why;
 }
 
-TEST(InhouseQp, NotPositiveDefiniteFails) {
+// The in-tree solvers: the one the MPC uses and the dense one it replaced.
+class InTreeQp : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(InTreeQp, NotPositiveDefiniteFails) {
   QpData qp = random_qp(3, 0, 4);
   qp.hessian = Eigen::Vector3d(1.0, -1.0, 2.0).asDiagonal();
-  auto solver = solver_for("inhouse", 3, 0);
+  auto solver = solver_for(GetParam(), 3, 0);
   Eigen::VectorXd x(3);
   const Summary summary = solver->solve(qp.view(), x);
   EXPECT_EQ(summary.termination, Termination::failed);
   EXPECT_EQ(summary.message.rfind("hessian:", 0), 0u) << summary.message;
 }
 
-TEST(InhouseQp, WarmStartGivesTheColdAnswer) {
+TEST_P(InTreeQp, WarmStartGivesTheColdAnswer) {
   const int n = 20;
   const int m = 30;
   QpData qp = random_qp(n, m, 21);
@@ -253,9 +372,12 @@ TEST(InhouseQp, WarmStartGivesTheColdAnswer) {
     qp.upper[i] = 0.3;
   }
   QpOptions cold_options;
+  cold_options.backend = GetParam();
   cold_options.warm_start = false;
+  QpOptions warm_options;
+  warm_options.backend = GetParam();
   std::string why;
-  auto warm = make_qp_solver(QpOptions{}, n, m, &why);
+  auto warm = make_qp_solver(warm_options, n, m, &why);
   auto cold = make_qp_solver(cold_options, n, m, &why);
   Eigen::VectorXd xw(n), xc(n);
   std::mt19937 rng(4);
@@ -279,7 +401,8 @@ TEST(InhouseQp, WarmStartGivesTheColdAnswer) {
   EXPECT_LT(warm_iterations, cold_iterations);
 }
 
-TEST(QpBackendsAgree, RandomInequalityQps) {
+// Larger random problems with many active rows and bounds: the in-tree solvers against Ipopt.
+TEST_P(InTreeQp, AgreesWithIpoptOnRandomQps) {
   for (unsigned seed = 30; seed < 40; ++seed) {
     const int n = 25;
     const int m = 40;
@@ -288,7 +411,8 @@ TEST(QpBackendsAgree, RandomInequalityQps) {
       qp.lower[i] = -0.4;
       qp.upper[i] = i % 2 == 0 ? 0.4 : kInf;
     }
-    auto inhouse = solver_for("inhouse", n, m);
+    qp.x_lower = Eigen::VectorXd::Constant(n, -0.3);
+    auto inhouse = solver_for(GetParam(), n, m);
     auto ipopt = solver_for("ipopt", n, m);
     Eigen::VectorXd a(n), b(n);
     ASSERT_EQ(inhouse->solve(qp.view(), a).termination, Termination::converged);
@@ -297,6 +421,8 @@ TEST(QpBackendsAgree, RandomInequalityQps) {
         << "seed " << seed;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(InTree, InTreeQp, ::testing::Values("inhouse", "inhouse_dense"));
 
 }  // namespace
 }  // namespace stoft::solvers

@@ -58,6 +58,10 @@ struct LocomotionConfig {
   // Fell: base lower than this fraction of its starting height, or tilted past max_tilt.
   double fall_height_fraction = 0.6;
   double max_tilt = 0.7853981633974483;  // 45 degrees
+  // A push is recovered once the trunk's tilt stays below this until the next push (rad; the
+  // walking gait's own sway tilts it by up to ~0.45 degrees, its horizontal velocity by up to
+  // ~0.24 m/s, so the velocity would not tell a push from a step).
+  double recovery_tilt = 0.01;
   bool validate(std::string* why) const;
 };
 
@@ -80,6 +84,15 @@ struct LocomotionResult {
   double swing_time = 0.0, stance_time = 0.0, double_support_time = 0.0;
   int steps = 0;
   int pushes = 0;
+  // The trunk's largest tilt (angle between its z axis and the world's, rad) over the run, and
+  // over the windows from each push's onset to the next one's; the largest horizontal velocity
+  // error in those windows (m/s); the time from a push's onset until the tilt stays below
+  // recovery_tilt (s; mean and max over the pushes; a push not recovered within its window
+  // counts as the whole window and adds a warning).
+  double max_tilt = 0.0;
+  double push_peak_tilt = 0.0;
+  double push_peak_velocity_error = 0.0;
+  double push_recovery_mean = 0.0, push_recovery_max = 0.0;
   long torque_clipped_ticks = 0;  // ticks with a joint torque at its limit
   long mpc_failures = 0;
   double max_estimate_error = 0.0;  // kf: largest |p_est - p| (m)
