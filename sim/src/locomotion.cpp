@@ -190,9 +190,11 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
   int unrecovered = 0;
   const auto close_window = [&](double end) {
     if (window_start < 0.0) return;
+    // last_exceeded: the end of the last tick the tilt was at or above recovery_tilt (< 0: none).
     const bool recovered = last_exceeded < end - 0.5 * dt;
-    const double recovery = recovered ? std::max(0.0, last_exceeded - window_start + dt)
-                                      : end - window_start;
+    const double recovery = !recovered            ? end - window_start
+                            : last_exceeded < 0.0 ? 0.0
+                                                  : last_exceeded - window_start;
     if (!recovered) ++unrecovered;
     recovery_sum += recovery;
     r.push_recovery_max = std::max(r.push_recovery_max, recovery);
@@ -237,7 +239,7 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
           ++r.pushes;
           last_push = k;
           window_start = t;
-          last_exceeded = t;
+          last_exceeded = -1.0;
         }
       }
     }

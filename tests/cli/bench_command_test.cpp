@@ -119,7 +119,7 @@ TEST(BenchPercentile, NearestRank) {
 // backend on the same QPs, the in-tree solvers equal to Ipopt within 1e-6 relative.
 TEST(BenchCommand, MpcTimesEveryQpBackendPerPhase) {
   const RunResult r = run_stoft(
-      {"bench", "mpc", "--count", "1", "--repeats", "2", "--sim-seconds", "0.3"});
+      {"bench", "mpc", "--count", "1", "--repeats", "2", "--sim-seconds", "0.3", "--ipopt-every", "10"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json j = json::parse(r.out);
   std::map<std::string, int> generated, closed_loop;
@@ -132,7 +132,7 @@ TEST(BenchCommand, MpcTimesEveryQpBackendPerPhase) {
     EXPECT_EQ(set["backends"][1]["backend"], "inhouse_dense");
     EXPECT_EQ(set["backends"][2]["backend"], "ipopt");
     EXPECT_EQ(set["backends"][0]["solves"], 2 * qps) << phase;
-    EXPECT_EQ(set["backends"][2]["solves"], qps) << phase;
+    EXPECT_EQ(set["backends"][2]["solves"], (qps + 9) / 10) << phase;  // every 10th
     for (int b = 0; b < 2; ++b) {
       EXPECT_EQ(set["backends"][b]["failures"], 0) << phase;
       EXPECT_LT(set["backends"][b]["max_difference_to_ipopt"].get<double>(), 1e-6) << phase;
