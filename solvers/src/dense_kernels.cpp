@@ -10,40 +10,71 @@
 namespace stoft::solvers::detail {
 namespace {
 
-// Left-looking, column by column: column j loses sum_k L(j,k) L(j:n,k), four columns k at a
-// time so that each pass over column j does four multiply-adds per load and store of it.
-inline bool cholesky_body(double* a, int ld, int n) {
-  for (int j = 0; j < n; ++j) {
-    double* __restrict cj = a + static_cast<long>(j) * ld;
-    int k = 0;
-    for (; k + 4 <= j; k += 4) {
+// The bodies are always inlined, so that each wrapper below compiles them for its own target
+// (a call would run the baseline build of the body from the AVX2 wrapper).
+
+// Column j (rows j..n) loses L(j,k) L(j:n,k) for k in [from, j), then takes its pivot.
+[[gnu::always_inline]] inline bool finish_column(double* a, int ld, int n, int j, int from) {
+  double* __restrict cj = a + static_cast<long>(j) * ld;
+  for (int k = from; k < j; ++k) {
+    const double* __restrict ck = a + static_cast<long>(k) * ld;
+    const double l = ck[j];
+#pragma omp simd
+    for (int i = j; i < n; ++i) cj[i] -= l * ck[i];
+  }
+  const double pivot = cj[j];
+  if (!(pivot > 0.0) || !std::isfinite(pivot)) return false;
+  const double d = std::sqrt(pivot);
+  cj[j] = d;
+  const double inverse = 1.0 / d;
+#pragma omp simd
+  for (int i = j + 1; i < n; ++i) cj[i] *= inverse;
+  return true;
+}
+
+// Left-looking in blocks of four columns: the block [j0, j0 + 4) first loses the contributions
+// of all columns k < j0, four at a time, so that one pass over the rows loads each of the four
+// source entries once for sixteen multiply-adds (the block's rows above its own diagonal take
+// values too; nothing reads the strict upper triangle); then the block's own columns are
+// finished one by one.
+[[gnu::always_inline]] inline bool cholesky_body(double* a, int ld, int n) {
+  int j0 = 0;
+  for (; j0 + 4 <= n; j0 += 4) {
+    double* __restrict t0 = a + static_cast<long>(j0) * ld;
+    double* __restrict t1 = t0 + ld;
+    double* __restrict t2 = t1 + ld;
+    double* __restrict t3 = t2 + ld;
+    for (int k = 0; k < j0; k += 4) {
       const double* __restrict c0 = a + static_cast<long>(k) * ld;
       const double* __restrict c1 = c0 + ld;
       const double* __restrict c2 = c1 + ld;
       const double* __restrict c3 = c2 + ld;
-      const double a0 = c0[j], a1 = c1[j], a2 = c2[j], a3 = c3[j];
+      // l<t><c> = L(j0 + t, k + c)
+      const double l00 = c0[j0], l01 = c1[j0], l02 = c2[j0], l03 = c3[j0];
+      const double l10 = c0[j0 + 1], l11 = c1[j0 + 1], l12 = c2[j0 + 1], l13 = c3[j0 + 1];
+      const double l20 = c0[j0 + 2], l21 = c1[j0 + 2], l22 = c2[j0 + 2], l23 = c3[j0 + 2];
+      const double l30 = c0[j0 + 3], l31 = c1[j0 + 3], l32 = c2[j0 + 3], l33 = c3[j0 + 3];
 #pragma omp simd
-      for (int i = j; i < n; ++i) cj[i] -= a0 * c0[i] + a1 * c1[i] + a2 * c2[i] + a3 * c3[i];
+      for (int i = j0; i < n; ++i) {
+        const double x0 = c0[i], x1 = c1[i], x2 = c2[i], x3 = c3[i];
+        t0[i] -= l00 * x0 + l01 * x1 + l02 * x2 + l03 * x3;
+        t1[i] -= l10 * x0 + l11 * x1 + l12 * x2 + l13 * x3;
+        t2[i] -= l20 * x0 + l21 * x1 + l22 * x2 + l23 * x3;
+        t3[i] -= l30 * x0 + l31 * x1 + l32 * x2 + l33 * x3;
+      }
     }
-    for (; k < j; ++k) {
-      const double* __restrict c0 = a + static_cast<long>(k) * ld;
-      const double a0 = c0[j];
-#pragma omp simd
-      for (int i = j; i < n; ++i) cj[i] -= a0 * c0[i];
+    for (int t = 0; t < 4; ++t) {
+      if (!finish_column(a, ld, n, j0 + t, j0)) return false;
     }
-    const double pivot = cj[j];
-    if (!(pivot > 0.0) || !std::isfinite(pivot)) return false;
-    const double d = std::sqrt(pivot);
-    cj[j] = d;
-    const double inverse = 1.0 / d;
-#pragma omp simd
-    for (int i = j + 1; i < n; ++i) cj[i] *= inverse;
+  }
+  for (int j = j0; j < n; ++j) {
+    if (!finish_column(a, ld, n, j, 0)) return false;
   }
   return true;
 }
 
 // Column-oriented forward substitution: v_j fixed, then subtracted from the rows below.
-inline void forward_body(const double* l, int ld, int n, int first, double* v) {
+[[gnu::always_inline]] inline void forward_body(const double* l, int ld, int n, int first, double* v) {
   for (int j = first; j < n; ++j) {
     const double* __restrict cj = l + static_cast<long>(j) * ld;
     const double vj = v[j] / cj[j];
@@ -57,7 +88,7 @@ inline void forward_body(const double* l, int ld, int n, int first, double* v) {
 
 // Back substitution with L' = U: v_j = (v_j - L(j+1:n, j) . v(j+1:n)) / L(j,j), a dot product
 // down column j.
-inline void backward_body(const double* l, int ld, int n, double* v) {
+[[gnu::always_inline]] inline void backward_body(const double* l, int ld, int n, double* v) {
   for (int j = n - 1; j >= 0; --j) {
     const double* __restrict cj = l + static_cast<long>(j) * ld;
     const double* __restrict after = v;
@@ -68,8 +99,22 @@ inline void backward_body(const double* l, int ld, int n, double* v) {
   }
 }
 
-inline bool symmetric_pair(double a, double b, double tolerance) {
+[[gnu::always_inline]] inline bool symmetric_pair(double a, double b, double tolerance) {
   return std::abs(a - b) <= tolerance * std::max({1.0, std::abs(a), std::abs(b)});
+}
+
+// 0 * v is 0 for a finite v and NaN otherwise: the sum is 0 exactly when all are finite.
+[[gnu::always_inline]] inline bool all_finite_body(const double* a, int ld, int rows, int cols) {
+  double sum = 0.0;
+  for (int j = 0; j < cols; ++j) {
+    const double* __restrict c = a + static_cast<long>(j) * ld;
+#pragma omp simd reduction(+ : sum)
+    for (int i = 0; i < rows; ++i) sum += 0.0 * c[i];
+  }
+  return sum == 0.0;
+}
+bool all_finite_portable(const double* a, int ld, int rows, int cols) {
+  return all_finite_body(a, ld, rows, cols);
 }
 
 bool symmetric_portable(const double* h, int ld, int n, double tolerance) {
@@ -145,6 +190,9 @@ void backward_portable(const double* l, int ld, int n, double* v) { backward_bod
   }
   return true;
 }
+[[gnu::target("avx2,fma")]] bool all_finite_avx2(const double* a, int ld, int rows, int cols) {
+  return all_finite_body(a, ld, rows, cols);
+}
 [[gnu::target("avx2,fma")]] void backward_avx2(const double* l, int ld, int n, double* v) {
   backward_body(l, ld, n, v);
 }
@@ -154,10 +202,11 @@ void backward_portable(const double* l, int ld, int n, double* v) { backward_bod
 
 const DenseKernels& dense_kernels() {
   static const DenseKernels portable{"baseline", &cholesky_portable, &forward_portable,
-                                     &backward_portable, &symmetric_portable};
+                                     &backward_portable, &symmetric_portable,
+                                     &all_finite_portable};
 #ifdef STOFT_HAVE_AVX2_QP_KERNELS
   static const DenseKernels avx2{"avx2-fma", &cholesky_avx2, &forward_avx2, &backward_avx2,
-                                 &symmetric_avx2};
+                                 &symmetric_avx2, &all_finite_avx2};
   static const bool supported = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
   return supported ? avx2 : portable;
 #else

@@ -21,6 +21,8 @@ struct DenseKernels {
   void (*backward)(const double* l, int ld, int n, double* v);
   // |H_ij - H_ji| <= tolerance max(1, |H_ij|, |H_ji|) for all i, j (H n x n, read whole).
   bool (*symmetric)(const double* h, int ld, int n, double tolerance);
+  // Every entry of the rows x cols matrix finite.
+  bool (*all_finite)(const double* a, int ld, int rows, int cols);
 };
 
 const DenseKernels& dense_kernels();

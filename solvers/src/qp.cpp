@@ -60,11 +60,14 @@ bool bounds_ok(const Eigen::Ref<const Eigen::VectorXd>& lower,
 // Relative tolerance of QpProblem::validate's symmetry test.
 constexpr double kSymmetry = 1e-9;
 
-// 0 * v is 0 for a finite v and NaN otherwise, so the sum is 0 exactly when every entry is
-// finite: one vectorized pass (Eigen's allFinite compares v - v with itself, several passes).
-template <typename Matrix>
-bool all_finite(const Matrix& v) {
-  return (v.array() * 0.0).sum() == 0.0;
+// One vectorized pass (dense_kernels.h), where Eigen's allFinite makes several.
+bool all_finite(const Eigen::Ref<const Eigen::MatrixXd>& v) {
+  return detail::dense_kernels().all_finite(v.data(), static_cast<int>(v.outerStride()),
+                                            static_cast<int>(v.rows()), static_cast<int>(v.cols()));
+}
+bool all_finite(const Eigen::Ref<const Eigen::VectorXd>& v) {
+  return detail::dense_kernels().all_finite(v.data(), static_cast<int>(v.size()),
+                                            static_cast<int>(v.size()), 1);
 }
 
 }  // namespace
