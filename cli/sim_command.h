@@ -48,6 +48,7 @@ class SimCommand {
   // stand | walk
   std::string vx_, vy_, yaw_rate_, duration_, push_, estimator_, qp_, swing_, gait_, swing_height_;
   HilArgs hil_;  // hil
+  std::string mpc_rate_;
 };
 
 }  // namespace stoft::cli
