@@ -6,6 +6,7 @@ project(stoft VERSION 0.1.0 LANGUAGES CXX)
 
 option(STOFT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(STOFT_BUILD_BENCHMARKS "Build the Google Benchmark micro benchmarks" ON)
+option(STOFT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (make sanitize)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

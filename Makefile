@@ -4,6 +4,9 @@
 # test  : deps + build + the whole ctest suite.
 # run   : deps + build + the accuracy sweep on its defaults into $(SWEEP_DIR), then prints
 #         where the report is.
+# sanitize: AddressSanitizer + UBSan build (RelWithDebInfo) in $(SANITIZE_DIR), then the whole
+#         ctest suite on it; any sanitizer report fails the test that caused it. Slow (a full
+#         build with instrumentation), so it is not part of CI's `make test`.
 
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
@@ -11,6 +14,7 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 # up with the committed copy in reports/accuracy-sweep/ (regenerated on purpose, with its
 # command).
 SWEEP_DIR ?= $(BUILD_DIR)/sweep
+SANITIZE_DIR ?= build-sanitize
 
 APT_PACKAGES := build-essential cmake pkg-config \
   libeigen3-dev libnlopt-cxx-dev libceres-dev coinor-libipopt-dev \
@@ -21,7 +25,7 @@ APT_PACKAGES := build-essential cmake pkg-config \
 
 SUDO := $(shell [ "$$(id -u)" = "0" ] || echo sudo)
 
-.PHONY: deps build test run bench clean
+.PHONY: deps build test run bench clean sanitize
 
 deps:
 	@missing=""; for p in $(APT_PACKAGES); do \
@@ -43,6 +47,17 @@ test: deps build
 run: deps build
 	$(BUILD_DIR)/bin/stoft sweep --out $(SWEEP_DIR)
 	@echo "make run: report in $(SWEEP_DIR)/report.md (beside it: summary.json, success-rate.svg, trials.csv)"
+
+# detect_leaks=0: MuJoCo, EGL and Ipopt keep process-lifetime allocations that LeakSanitizer
+# reports at exit; the address and undefined-behaviour checks stay on and fatal.
+sanitize: deps
+	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTOFT_SANITIZE=ON \
+	  -DSTOFT_BUILD_BENCHMARKS=OFF
+	cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	cd $(SANITIZE_DIR) && \
+	  ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:detect_stack_use_after_return=0 \
+	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	  ctest --output-on-failure -j $(JOBS) --timeout 3000
 
 bench: build
 	$(BUILD_DIR)/bin/stoft bench plan

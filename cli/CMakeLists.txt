@@ -2,6 +2,7 @@
 # bench loop live in stoft_cli_lib so that tests link them without running the binary.
 
 add_library(stoft_cli_lib STATIC
+  atomic_output.cpp
   problem_io.cpp
   kick_dataset.cpp
   bench.cpp)
@@ -23,7 +24,7 @@ target_sources(stoft PRIVATE compare_command.cpp)
 target_sources(stoft PRIVATE sim_command.cpp sweep_command.cpp sweep_report.cpp cli_number.cpp)
 # `stoft dataset lab-kick-logs`: kick logs recorded in the lab (datasets/kick-logs-lab.csv).
 target_sources(stoft PRIVATE lab_kick_logs_command.cpp)
-target_link_libraries(stoft PRIVATE stoft::cli stoft::sim CLI11::CLI11)
+target_link_libraries(stoft PRIVATE stoft::cli stoft::sim CLI11::CLI11 glog::glog)
 # Lets `stoft bench plan` find datasets/ of the source tree from any working directory.
 target_compile_definitions(stoft PRIVATE STOFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 stoft_target_defaults(stoft)

@@ -61,7 +61,7 @@ CalibrateCommand::CalibrateCommand(CLI::App& app) {
   add(rolling_, "--rolling", "M/S^2", "With --generate: true rolling deceleration (default 0.25)");
   add(noise_, "--noise", "N",
       "With --generate: measurement noise, standard deviation in m/s and m (default 0.02)");
-  add(kicks_, "--kicks", "K", "With --generate: number of kicks (default 40)");
+  add(kicks_, "--kicks", "K", "With --generate: number of kicks (default 40, at most 100000)");
   data_.option->excludes(generate_.option);
 }
 
@@ -83,8 +83,9 @@ int CalibrateCommand::run(std::ostream& out, std::ostream& err) const {
       if (given(noise_.option)) o.noise = number(noise_.option, noise_.value, 0.0, 10.0);
       if (given(kicks_.option)) {
         o.kicks = integer<int>(kicks_.option, kicks_.value);
-        if (o.kicks < 1 || o.kicks > 1'000'000) {
-          throw Refusal{"--kicks: must be in [1, 1000000], got " + kicks_.value};
+        // 100000 kicks are about 200 MB while generated (a million took 2.1 GB).
+        if (o.kicks < 1 || o.kicks > 100'000) {
+          throw Refusal{"--kicks: must be in [1, 100000], got " + kicks_.value};
         }
       }
       std::vector<planners::KickLog> logs;

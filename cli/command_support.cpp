@@ -1,5 +1,7 @@
 #include "command_support.h"
 
+#include "atomic_output.h"
+
 #include <CLI/CLI.hpp>
 #include <cerrno>
 #include <charconv>
@@ -23,13 +25,17 @@ int bounded_integer(const CLI::Option* option, const std::string& text, int lo, 
 }
 
 void write_text(const CLI::Option* option, const std::string& path, const std::string& text) {
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  if (!file) {
-    throw Refusal{option->get_name() + ": cannot write '" + path + "': " + std::strerror(errno)};
+  write_texts(option, {{path, text}});
+}
+
+void write_texts(const CLI::Option* option,
+                 const std::vector<std::pair<std::string, std::string>>& files) {
+  AtomicFiles staged;
+  std::string why;
+  for (const auto& [path, text] : files) {
+    if (!staged.stage(path, text, &why)) throw Refusal{option->get_name() + ": " + why};
   }
-  file << text;
-  file.close();
-  if (!file) throw Refusal{option->get_name() + ": cannot write '" + path + "'"};
+  if (!staged.commit(&why)) throw Refusal{option->get_name() + ": " + why};
 }
 
 std::string read_text(const CLI::Option* option, const std::string& path) {

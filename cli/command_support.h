@@ -4,6 +4,8 @@
 // files read and written with the refusal naming the flag that gave the path.
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace CLI {
 class Option;
@@ -24,7 +26,11 @@ bool given(const CLI::Option* option);
 int bounded_integer(const CLI::Option* option, const std::string& text, int lo, int hi);
 
 // Whole-file text I/O; a failure throws Refusal{"<flag>: cannot write '<path>': <reason>"}.
+// Writes go through cli/atomic_output.h: the file appears whole or not at all.
 void write_text(const CLI::Option* option, const std::string& path, const std::string& text);
+// Several files (path, text) that appear together or not at all.
+void write_texts(const CLI::Option* option,
+                 const std::vector<std::pair<std::string, std::string>>& files);
 std::string read_text(const CLI::Option* option, const std::string& path);
 
 }  // namespace stoft::cli

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <vector>
 
+#include "atomic_output.h"
 #include "command_support.h"
 #include "comparison_report.h"
 #include "problem_io.h"
@@ -128,7 +129,12 @@ int CompareCommand::run() const {
   try {
     return reference_->parsed() ? run_reference() : run_compare();
   } catch (const Refusal& refusal) {
-    std::cerr << "stoft: " << refusal.message << '\n';
+    // A value echoed in the message may hold a line break; the refusal stays one line.
+    std::string line = refusal.message;
+    for (char& c : line) {
+      if (c == '\n' || c == '\r') c = ' ';
+    }
+    std::cerr << "stoft: " << line << '\n';
     return kExitBadInput;
   }
 }
@@ -160,11 +166,10 @@ int CompareCommand::run_compare() const {
 
   const std::filesystem::path out_dir =
       given(out_dir_.option) ? out_dir_.value : "reports/solver-comparison";
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec) {
-    throw Refusal{out_dir_.option->get_name() + ": cannot create '" + out_dir.string() +
-                  "': " + ec.message()};
+  OutputFolder folder;
+  {
+    std::string why;
+    if (!folder.create(out_dir.string(), &why)) throw Refusal{out_dir_.option->get_name() + ": " + why};
   }
 
   RunContext context;
@@ -190,11 +195,14 @@ int CompareCommand::run_compare() const {
   context.load_end = load_average();
 
   const std::vector<SolverSummary> summaries = summarize(comparison);
-  write_text(out_dir_.option, (out_dir / "solver-comparison.csv").string(), comparison_csv(comparison));
-  write_text(out_dir_.option, (out_dir / kSolveTimeFigure).string(), solve_time_svg(comparison));
-  write_text(out_dir_.option, (out_dir / kCostGapFigure).string(), cost_gap_svg(comparison));
-  write_text(out_dir_.option, (out_dir / "solver-comparison.md").string(),
-             comparison_markdown(comparison, summaries, context));
+  // The four files or none (cli/atomic_output.h).
+  write_texts(out_dir_.option,
+              {{(out_dir / "solver-comparison.csv").string(), comparison_csv(comparison)},
+               {(out_dir / kSolveTimeFigure).string(), solve_time_svg(comparison)},
+               {(out_dir / kCostGapFigure).string(), cost_gap_svg(comparison)},
+               {(out_dir / "solver-comparison.md").string(),
+                comparison_markdown(comparison, summaries, context)}});
+  folder.keep();
   return 0;
 }
 

@@ -20,8 +20,10 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <glog/logging.h>
 #include <nlohmann/json.hpp>
 
+#include "atomic_output.h"
 #include "bench.h"
 #include "calibrate_command.h"
 #include "compare_command.h"
@@ -160,9 +162,17 @@ std::string in_user_terms(const std::string& why) {
 
 // --- stoft plan ------------------------------------------------------------------------------
 
+// The most trajectory states `plan --samples` prints: every 0.1 ms of a 2 s swing, about 4 MB
+// of JSON (a million took 85 s and 1.25 GB).
+constexpr long long kMaxSamples = 20'000;
+// A plan takes well under a millisecond with the penalty backends and seconds at worst with the
+// hard-constrained ones; the budget bounds what a pathological spec can cost.
+constexpr double kDefaultPlanTimeLimit = 10.0;
+constexpr double kMaxPlanTimeLimit = 3600.0;
+
 struct PlanArgs {
   Flag kick_pos, kick_vel, start_pos, foothold, solver, samples, problem;
-  Flag v_max, a_max, t_max, rho, extra_waypoints, mode;
+  Flag v_max, a_max, t_max, rho, extra_waypoints, mode, time_limit;
 };
 
 void add_plan_options(CLI::App* app, PlanArgs& a) {
@@ -184,12 +194,16 @@ void add_plan_options(CLI::App* app, PlanArgs& a) {
   add_flag(app, a.rho, "--rho", "RHO", "Time weight rho of the cost (per second of swing)");
   add_flag(app, a.extra_waypoints, "--extra-waypoints", "N",
            "Free waypoints inserted inside each of the two segments");
+  add_flag(app, a.time_limit, "--time-limit", "S",
+           "Wall-time budget of the whole plan, all solves together (s, in (0, " +
+               std::to_string(int(kMaxPlanTimeLimit)) + "]; default " +
+               std::to_string(int(kDefaultPlanTimeLimit)) +
+               "): when it runs out the plan so far is returned and checked");
   add_flag(app, a.mode, "--mode", "kick|walk",
            "kick (default: the paper's 3.5 m/s toe kick, ball 0.3 m ahead) or walk (default: a "
            "0.2 m forward step, 0.08 m apex)");
 }
 
-constexpr long long kMaxSamples = 1'000'000;
 
 int run_plan(const PlanArgs& a) {
   // Flags first: they are cheap to check and an error there should not depend on the file.
@@ -210,6 +224,14 @@ int run_plan(const PlanArgs& a) {
     options.backend = names.front();
   }
   const int samples = a.samples.given() ? int(integer_flag(a.samples, 2, kMaxSamples)) : 0;
+  options.time_limit_s = kDefaultPlanTimeLimit;
+  if (a.time_limit.given()) {
+    options.time_limit_s = positive_flag(a.time_limit);
+    if (options.time_limit_s > kMaxPlanTimeLimit) {
+      refuse(a.time_limit.name(), "must be in (0, " + std::to_string(int(kMaxPlanTimeLimit)) +
+                                      "] s, got " + a.time_limit.value);
+    }
+  }
 
   std::optional<Eigen::Vector3d> kick_pos, kick_vel, start_pos, foothold;
   if (a.kick_pos.given()) kick_pos = vector_flag(a.kick_pos);
@@ -226,7 +248,8 @@ int run_plan(const PlanArgs& a) {
   }
   std::optional<int> extra_waypoints;
   if (a.extra_waypoints.given()) {
-    extra_waypoints = int(integer_flag(a.extra_waypoints, 0, 1000));
+    extra_waypoints =
+        int(integer_flag(a.extra_waypoints, 0, stoft::planners::kMaxExtraWaypoints));
   }
 
   SwingSpec spec = stoft::cli::default_spec(mode.value_or(SwingMode::kick));
@@ -373,7 +396,8 @@ struct DatasetArgs {
 };
 
 int run_dataset_kicks(const DatasetArgs& a) {
-  const int count = a.count.given() ? int(integer_flag(a.count, 1, 1'000'000)) : 200;
+  // At most 100000 problems: about 100 MB of JSON, within what the problem readers accept.
+  const int count = a.count.given() ? int(integer_flag(a.count, 1, 100'000)) : 200;
   std::uint64_t seed = 1;
   if (a.seed.given()) {
     const char* end = a.seed.value.data() + a.seed.value.size();
@@ -386,11 +410,7 @@ int run_dataset_kicks(const DatasetArgs& a) {
   std::string why;
   if (!stoft::cli::generate_kick_dataset(count, seed, &dataset, &why)) refuse("dataset kicks", why);
   const std::string text = stoft::cli::kick_dataset_text(dataset);
-  std::ofstream out(a.out.value, std::ios::binary | std::ios::trunc);
-  if (!out) refuse(a.out.name(), "cannot write '" + a.out.value + "': " + std::strerror(errno));
-  out << text;
-  out.close();
-  if (!out) refuse(a.out.name(), "cannot write '" + a.out.value + "'");
+  if (!stoft::cli::write_file_atomically(a.out.value, text, &why)) refuse(a.out.name(), why);
   return 0;
 }
 
@@ -443,7 +463,7 @@ int run(int argc, char** argv) {
   dataset->require_subcommand(1);
   CLI::App* kicks = dataset->add_subcommand(
       "kicks", "Seeded set of varied kick problems (the generator of datasets/kicks-200.json)");
-  add_flag(kicks, dataset_args.count, "--count", "N", "Number of problems (default 200)");
+  add_flag(kicks, dataset_args.count, "--count", "N", "Number of problems (default 200, at most 100000)");
   add_flag(kicks, dataset_args.seed, "--seed", "SEED", "Seed of std::mt19937_64 (default 1)");
   add_flag(kicks, dataset_args.out, "--out", "FILE", "Output file (JSON)").option->required();
 
@@ -481,9 +501,22 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
+// A report that did not reach stdout (a full disk, a closed pipe) is a failed run.
+int finish(int code) {
+  std::cout.flush();
+  if (!std::cout || std::ferror(stdout) != 0 || std::fflush(stdout) != 0) {
+    std::cerr << "stoft: cannot write to stdout: " << std::strerror(errno) << '\n';
+    return code == 0 ? kExitInfeasible : code;
+  }
+  return code;
+}
+
 int main(int argc, char** argv) {
+  // The Ceres fit behind `calibrate` reports through glog; stoft says what went wrong in one
+  // line of its own, so glog keeps quiet short of a fatal error.
+  FLAGS_minloglevel = google::GLOG_FATAL;
   try {
-    return run(argc, argv);
+    return finish(run(argc, argv));
   } catch (const BadInput& e) {
     std::cerr << "stoft: " << one_line(e.message) << '\n';
     return kExitBadInput;

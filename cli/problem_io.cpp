@@ -2,8 +2,11 @@
 
 #include <cerrno>
 #include <charconv>
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <limits>
@@ -38,6 +41,50 @@ bool parse_double_exact(std::string_view text, double* value) {
 
 // --- YAML -> JSON ----------------------------------------------------------------------------
 
+// The shape of a decimal number (digits, optional point, optional exponent), sign first.
+bool double_syntax(std::string_view t) {
+  std::size_t i = 0;
+  if (i < t.size() && t[i] == '-') ++i;
+  std::size_t digits = 0;
+  while (i < t.size() && std::isdigit(static_cast<unsigned char>(t[i]))) ++i, ++digits;
+  if (i < t.size() && t[i] == '.') {
+    ++i;
+    while (i < t.size() && std::isdigit(static_cast<unsigned char>(t[i]))) ++i, ++digits;
+  }
+  if (digits == 0) return false;
+  if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+    ++i;
+    if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+    std::size_t exponent = 0;
+    while (i < t.size() && std::isdigit(static_cast<unsigned char>(t[i]))) ++i, ++exponent;
+    if (exponent == 0) return false;
+  }
+  return i == t.size();
+}
+
+// Budgets on a document's shape (YAML aliases can make a small file a huge or endless tree;
+// JSON nests as deep as its brackets). Far beyond any problem file or problem set.
+constexpr int kMaxDepth = 64;
+constexpr long kMaxNodes = 2'000'000;
+constexpr std::uintmax_t kMaxFileBytes = 256u << 20;
+
+std::string index_path(const std::string& path, std::size_t index) {
+  return path + "[" + std::to_string(index) + "]";
+}
+std::string key_path(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+// A path or key shown in a message: one line, so the message stays one line, and short (the
+// path into a self-referring alias is as deep as the budget allows).
+std::string shown(std::string text) {
+  for (char& c : text) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  constexpr std::size_t kLongest = 80;
+  if (text.size() > kLongest) text = text.substr(0, kLongest - 3) + "...";
+  return text;
+}
+
 // YAML 1.2 core schema resolution for plain (unquoted) scalars.
 json yaml_plain_scalar(const std::string& text) {
   if (text.empty() || text == "~" || text == "null" || text == "Null" || text == "NULL") {
@@ -70,11 +117,34 @@ json yaml_plain_scalar(const std::string& text) {
     if (ec == std::errc() && ptr == end) return integer;
     double value = 0.0;
     if (parse_double_exact(text, &value)) return value;
+    // Out of double's range: strtod gives +-inf for an overflow (which the readers refuse by
+    // name as not finite) and 0 or a subnormal for an underflow, as JSON's parser does.
+    std::string_view body = text;
+    if (!body.empty() && body.front() == '+') body.remove_prefix(1);
+    if (!body.empty() && body.front() != '+' && double_syntax(body)) {
+      return std::strtod(std::string(body).c_str(), nullptr);
+    }
   }
   return text;
 }
 
-bool yaml_to_json(const YAML::Node& node, json* out, std::string* why) {
+struct YamlBudget {
+  long nodes = 0;
+};
+
+bool yaml_to_json(const YAML::Node& node, const std::string& path, int depth, YamlBudget& budget,
+                  json* out, std::string* why) {
+  auto where = [&path] { return path.empty() ? std::string("the document") : shown(path); };
+  if (depth > kMaxDepth) {
+    *why = where() + ": nested deeper than " + std::to_string(kMaxDepth) +
+           " levels (a YAML alias that refers to itself?)";
+    return false;
+  }
+  if (++budget.nodes > kMaxNodes) {
+    *why = where() + ": the document expands to more than " + std::to_string(kMaxNodes) +
+           " values (YAML aliases repeated too often)";
+    return false;
+  }
   switch (node.Type()) {
     case YAML::NodeType::Undefined:
     case YAML::NodeType::Null:
@@ -88,7 +158,9 @@ bool yaml_to_json(const YAML::Node& node, json* out, std::string* why) {
       *out = json::array();
       for (const auto& item : node) {
         json value;
-        if (!yaml_to_json(item, &value, why)) return false;
+        if (!yaml_to_json(item, index_path(path, out->size()), depth + 1, budget, &value, why)) {
+          return false;
+        }
         out->push_back(std::move(value));
       }
       return true;
@@ -101,21 +173,118 @@ bool yaml_to_json(const YAML::Node& node, json* out, std::string* why) {
                  ": mapping keys must be plain names";
           return false;
         }
+        const std::string& key = item.first.Scalar();
+        const std::string field = key_path(path, key);
+        if (out->contains(key)) {
+          *why = shown(field) + ": given twice (line " +
+                 std::to_string(item.first.Mark().line + 1) + ")";
+          return false;
+        }
         json value;
-        if (!yaml_to_json(item.second, &value, why)) return false;
-        (*out)[item.first.Scalar()] = std::move(value);
+        if (!yaml_to_json(item.second, field, depth + 1, budget, &value, why)) return false;
+        (*out)[key] = std::move(value);
       }
       return true;
     }
   }
-  *why = "unsupported YAML node";
+  *why = where() + ": unsupported YAML node";
   return false;
 }
+
+// Builds a JSON document from nlohmann's SAX events, so that a refusal can name the field:
+// numbers out of double's range, keys given twice and nesting deeper than kMaxDepth.
+class JsonBuilder {
+ public:
+  explicit JsonBuilder(json* root) : root_(root) {}
+  const std::string& error() const { return error_; }
+
+  bool null() { return value(nullptr); }
+  bool boolean(bool b) { return value(b); }
+  bool number_integer(json::number_integer_t x) { return value(x); }
+  bool number_unsigned(json::number_unsigned_t x) { return value(x); }
+  bool number_float(json::number_float_t x, const std::string&) { return value(x); }
+  bool string(json::string_t& text) { return value(std::move(text)); }
+  bool binary(json::binary_t&) { return fail(here() + ": binary values are not accepted"); }
+  bool start_object(std::size_t) { return open(json::object()); }
+  bool start_array(std::size_t) { return open(json::array()); }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+  bool key(json::string_t& key) {
+    if (stack_.back().node->contains(key)) {
+      return fail(shown(key_path(stack_.back().path, key)) + ": given twice");
+    }
+    key_ = std::move(key);
+    return true;
+  }
+  bool parse_error(std::size_t position, const std::string& token,
+                   const nlohmann::detail::exception& e) {
+    if (e.id == 406) {  // a number beyond double's range
+      return fail(here() + ": number out of range (" + shown(token) + ")");
+    }
+    std::string message = e.what();
+    const auto tag_end = message.find("] ");
+    if (tag_end != std::string::npos) message = message.substr(tag_end + 2);
+    return fail("not valid JSON: " + shown(message) + " (byte " + std::to_string(position) + ")");
+  }
+
+ private:
+  struct Level {
+    json* node;
+    std::string path;
+  };
+
+  // The path of the value about to be added.
+  std::string here_path() const {
+    if (stack_.empty()) return "";
+    const Level& top = stack_.back();
+    return top.node->is_object() ? key_path(top.path, key_) : index_path(top.path, top.node->size());
+  }
+  std::string here() const {
+    const std::string path = here_path();
+    return path.empty() ? "the document" : shown(path);
+  }
+  bool fail(std::string message) {
+    if (error_.empty()) error_ = std::move(message);
+    return false;
+  }
+  json* place(json&& v) {
+    if (stack_.empty()) {
+      *root_ = std::move(v);
+      return root_;
+    }
+    json& top = *stack_.back().node;
+    if (top.is_object()) return &(top[key_] = std::move(v));
+    top.push_back(std::move(v));
+    return &top.back();
+  }
+  bool value(json&& v) {
+    place(std::move(v));
+    return true;
+  }
+  bool open(json&& container) {
+    if (static_cast<int>(stack_.size()) >= kMaxDepth) {
+      return fail(here() + ": nested deeper than " + std::to_string(kMaxDepth) + " levels");
+    }
+    std::string path = here_path();
+    json* node = place(std::move(container));
+    stack_.push_back({node, std::move(path)});
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    return true;
+  }
+
+  json* root_;
+  std::vector<Level> stack_;
+  std::string key_;
+  std::string error_;
+};
 
 // --- JSON -> SwingSpec -----------------------------------------------------------------------
 
 std::string describe(const json& value) {
-  if (value.is_string()) return "string \"" + value.get<std::string>() + "\"";
+  if (value.is_string()) return "string \"" + shown(value.get<std::string>()) + "\"";
   return std::string(value.type_name());
 }
 
@@ -136,7 +305,7 @@ class Reader {
     for (const auto& item : value.items()) {
       bool known = false;
       for (auto key : keys) known = known || item.key() == key;
-      if (!known) return fail("", "unknown key '" + join(field, item.key()) + "'");
+      if (!known) return fail("", "unknown key '" + shown(join(field, item.key())) + "'");
     }
     return true;
   }
@@ -144,7 +313,7 @@ class Reader {
   bool number(const json& value, const std::string& field, double* out) {
     if (!value.is_number()) return fail(field, "expected a number, got " + describe(value));
     double x = value.get<double>();
-    if (!std::isfinite(x)) return fail(field, "not a finite number");
+    if (!std::isfinite(x)) return fail(field, "not a finite number (or out of range)");
     *out = x;
     return true;
   }
@@ -157,10 +326,11 @@ class Reader {
     // Limits far beyond any sane count keep the int conversion defined; validate() judges
     // the actual range.
     constexpr std::int64_t kBound = 1'000'000'000;
-    if (value.is_number_unsigned() ? value.get<std::uint64_t>() > std::uint64_t(kBound)
-                                   : std::abs(value.get<std::int64_t>()) > kBound) {
-      return fail(field, "integer out of range");
-    }
+    const bool out_of_range =
+        value.is_number_unsigned()
+            ? value.get<std::uint64_t>() > std::uint64_t(kBound)
+            : value.get<std::int64_t>() < -kBound || value.get<std::int64_t>() > kBound;
+    if (out_of_range) return fail(field, "integer out of range (got " + value.dump() + ")");
     *out = static_cast<int>(value.get<std::int64_t>());
     return true;
   }
@@ -213,6 +383,12 @@ json foot_state_json(const FootState& s) {
 }
 
 std::string read_file_text(const std::string& path, std::string* why) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxFileBytes) {
+    *why = "'" + shown(path) + "' is larger than " + std::to_string(kMaxFileBytes >> 20) + " MiB";
+    return {};
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     *why = "cannot read '" + path + "': " + std::strerror(errno);
@@ -276,16 +452,14 @@ bool read_document(const std::string& path, json* document, std::string* why) {
   }
 
   if (as_json) {
-    try {
-      *document = json::parse(text);
-    } catch (const json::parse_error& e) {
-      // Drop nlohmann's "[json.exception.parse_error.101] " tag; keep "at line L, column C".
-      std::string message = e.what();
-      auto tag_end = message.find("] ");
-      if (tag_end != std::string::npos) message = message.substr(tag_end + 2);
-      *why = "'" + path + "' is not valid JSON: " + one_line(message);
+    json parsed;
+    JsonBuilder builder(&parsed);
+    if (!json::sax_parse(text, &builder) || !builder.error().empty()) {
+      *why = "'" + shown(path) + "': " +
+             (builder.error().empty() ? std::string("not valid JSON") : builder.error());
       return false;
     }
+    *document = std::move(parsed);
     return true;
   }
 
@@ -301,10 +475,13 @@ bool read_document(const std::string& path, json* document, std::string* why) {
     return false;
   }
   std::string detail;
-  if (!yaml_to_json(root, document, &detail)) {
-    *why = "'" + path + "': " + detail;
+  YamlBudget budget;
+  json parsed;
+  if (!yaml_to_json(root, "", 0, budget, &parsed, &detail)) {
+    *why = "'" + shown(path) + "': " + detail;
     return false;
   }
+  *document = std::move(parsed);
   return true;
 }
 

@@ -14,6 +14,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "atomic_output.h"
 #include "cli_number.h"
 #include "problem_io.h"
 #include "stoft/sim/locomotion.h"
@@ -61,26 +62,6 @@ struct StepLog {
     text << ',' << (s.foot_contact ? 1 : 0) << '\n';
   }
 };
-
-bool can_write(const std::string& path, std::string* why) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) {
-    *why = "cannot write '" + path + "': " + std::strerror(errno);
-    return false;
-  }
-  return true;
-}
-
-bool write_text(const std::string& path, const std::string& text, std::string* why) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out) {
-    *why = "cannot write '" + path + "'";
-    return false;
-  }
-  return true;
-}
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -250,7 +231,7 @@ int SimCommand::run() const {
   }
   std::string why;
   const bool want_log = command_->count("--log") > 0;
-  if (want_log && !can_write(log_, &why)) return refuse("--log", why);
+  if (want_log && !can_create(log_, &why)) return refuse("--log", why);
   const bool want_render = command_->count("--render") > 0;
   const bool video = want_render && ends_with(render_, ".mp4");
   if (want_render) {
@@ -261,7 +242,7 @@ int SimCommand::run() const {
       return refuse("--render", "writing .mp4 needs ffmpeg on PATH (Debian: apt-get install "
                                 "ffmpeg); a .png snapshot works without it");
     }
-    if (!can_write(render_, &why)) return refuse("--render", why);
+    if (!can_create(render_, &why)) return refuse("--render", why);
   }
 
   // Logging and rendering ride along the episode as one observer.
@@ -278,9 +259,10 @@ int SimCommand::run() const {
   };
   config.textured = want_render;
   StepLog log;
+  AtomicFiles outputs;  // the log and the render appear together, after the run, or not at all
   sim::EpisodeRecorder recorder(
       video ? sim::EpisodeRecorder::Mode::video : sim::EpisodeRecorder::Mode::first_contact,
-      render_);
+      want_render ? outputs.reserve(render_) : render_);
   Watchers watchers;
   if (want_log) watchers.log = &log;
   if (want_render) watchers.recorder = &recorder;
@@ -289,10 +271,11 @@ int SimCommand::run() const {
   const sim::FootKickResult result =
       sim::run_foot_kick(config, compiler, want_log || want_render ? &watchers : nullptr);
   if (result.outcome == sim::Outcome::error) return refuse("sim", result.error);
-  if (want_log && !write_text(log_, log.text.str(), &why)) return refuse("--log", why);
+  if (want_log && !outputs.stage(log_, log.text.str(), &why)) return refuse("--log", why);
   if (want_render && result.outcome != sim::Outcome::not_kicked && !recorder.ok(&why)) {
     return refuse("--render", why);
   }
+  if (!outputs.commit(&why)) return refuse(want_log ? "--log" : "--render", why);
   std::cout << episode_json(angle_deg, result).dump(2) << '\n';
   return result.outcome == sim::Outcome::not_kicked ? kExitRefused : 0;
 }
@@ -374,18 +357,14 @@ int SimCommand::run_locomotion() const {
   }
   std::string why;
   const bool want_log = command_->count("--log") > 0;
-  if (want_log && !can_write(log_, &why)) return refuse("--log", why);
-  std::ofstream log;
-  if (want_log) {
-    log.open(log_, std::ios::binary | std::ios::trunc);
-    log.precision(9);
-  }
-  const auto result = sim::run_locomotion(config, want_log ? &log : nullptr, &why);
+  if (want_log && !can_create(log_, &why)) return refuse("--log", why);
+  AtomicFiles outputs;
+  std::ostream* log = want_log ? outputs.open(log_, &why) : nullptr;
+  if (want_log && log == nullptr) return refuse("--log", why);
+  if (log != nullptr) log->precision(9);
+  const auto result = sim::run_locomotion(config, log, &why);
   if (!result) return refuse("sim", why);
-  if (want_log) {
-    log.close();
-    if (!log) return refuse("--log", "cannot write '" + log_ + "'");
-  }
+  if (!outputs.commit(&why)) return refuse("--log", why);
   const sim::LocomotionResult& r = *result;
   nlohmann::ordered_json j;
   j["scenario"] = std::string(sim::to_string(r.scenario));

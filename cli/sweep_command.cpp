@@ -24,7 +24,11 @@ constexpr int kExitBadInput = 2;
 constexpr int kMaxEpisodes = 1'000'000;
 
 int refuse(const std::string& field, const std::string& reason) {
-  std::cerr << "stoft: " << field << ": " << reason << '\n';
+  std::string line = field + ": " + reason;  // one line, whatever the echoed value holds
+  for (char& c : line) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  std::cerr << "stoft: " << line << '\n';
   return kExitBadInput;
 }
 

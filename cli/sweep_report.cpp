@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "atomic_output.h"
 #include "cli_number.h"
 #include "sim_command.h"
 
@@ -393,14 +394,6 @@ std::string report_md(const SweepTable& table, const std::optional<sim::Shard>& 
   return m.str();
 }
 
-bool write_text(const std::filesystem::path& path, const std::string& text, std::string* why) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out) return fail(why, "cannot write '" + path.string() + "'");
-  return true;
-}
-
 bool read_text(const std::filesystem::path& path, std::string* text, std::string* why) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return fail(why, "cannot read '" + path.string() + "'");
@@ -492,19 +485,23 @@ std::vector<std::string> trial_row(const sim::SweepEpisode& e, const sim::FootKi
 
 bool write_sweep(const std::string& dir, const SweepTable& table, const std::optional<sim::Shard>& shard,
                  const SweepRun& run, std::string* why) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) return fail(why, "cannot create '" + dir + "': " + ec.message());
+  OutputFolder folder;
+  if (!folder.create(dir, why)) return false;
   const std::filesystem::path d(dir);
   Json run_json;
   run_json["commands"] = run.commands;
   run_json["wall_time_s"] = run.wall_time_s;
   run_json["jobs"] = run.jobs;
-  return write_text(d / "trials.csv", trials_csv(table), why) &&
-         write_text(d / "summary.json", summary_json(table, shard).dump(2) + "\n", why) &&
-         write_text(d / "success-rate.svg", success_svg(table), why) &&
-         write_text(d / "report.md", report_md(table, shard, run), why) &&
-         write_text(d / "run.json", run_json.dump(2) + "\n", why);
+  // All five files or none (cli/atomic_output.h).
+  AtomicFiles files;
+  const bool written =
+      files.stage((d / "trials.csv").string(), trials_csv(table), why) &&
+      files.stage((d / "summary.json").string(), summary_json(table, shard).dump(2) + "\n", why) &&
+      files.stage((d / "success-rate.svg").string(), success_svg(table), why) &&
+      files.stage((d / "report.md").string(), report_md(table, shard, run), why) &&
+      files.stage((d / "run.json").string(), run_json.dump(2) + "\n", why) && files.commit(why);
+  if (written) folder.keep();
+  return written;
 }
 
 bool merge_sweeps(const std::vector<std::string>& dirs, SweepTable* table, SweepRun* run,

@@ -3,6 +3,12 @@ function(stoft_target_defaults target)
   target_compile_features(${target} PUBLIC cxx_std_20)
   set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+  if(STOFT_SANITIZE)
+    # AddressSanitizer + UndefinedBehaviorSanitizer (`make sanitize`): every report is fatal.
+    set(flags -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+    target_compile_options(${target} PRIVATE ${flags})
+    target_link_options(${target} PUBLIC ${flags})
+  endif()
 endfunction()
 
 # stoft_layer(<name> SOURCES ... DEPS ...): library stoft_<name>, alias stoft::<name>,

@@ -15,10 +15,10 @@ namespace stoft::planners {
 namespace {
 
 // Dense check resolution: the penalties see kappa samples per piece; the check looks between
-// them, so a limit that only holds at the samples is caught. Between two check samples h apart
-// a quantity can pass the larger of them by at most its second derivative times h^2 / 8: for a
-// position at a_max on a piece of t_max that is 0.27 mm, well inside the 1 mm tolerances (the
-// rates' margins are smaller still). 200 samples cost a tenth of the median plan's time.
+// them, so a limit that only holds at the samples is caught. What can happen between two check
+// samples is bounded, not guessed (check_trajectory), so the figures are upper bounds on the
+// maxima and lower bounds on the minima of the whole trajectory; the finer the samples, the
+// closer those bounds sit to the true extremes.
 constexpr int kCheckSamplesPerPiece = 100;
 
 std::string vec_str(const Eigen::Vector3d& v) {
@@ -109,26 +109,29 @@ bool SwingSpec::validate(std::string* why) const {
   if (!finite(via)) return fail(why, via_name + ": must be finite");
   if (kick && !finite(via_velocity)) return fail(why, "kick_vel: must be finite");
 
+  // The upper bounds keep every product the planner forms finite (stoft.h, SwingSpec).
   struct NamedScalar {
     const char* name;
     double value;
     bool strictly_positive;
+    double lowest;  // when positive: the smallest value accepted
+    double highest;
   };
   const NamedScalar scalars[] = {
-      {"limits.v_max", limits.v_max, true},
-      {"limits.a_max", limits.a_max, true},
-      {"limits.t_max", limits.t_max, true},
-      {"rho", rho, false},
-      {"weights.time_bound", weights.time_bound, false},
-      {"weights.velocity", weights.velocity, false},
-      {"weights.acceleration", weights.acceleration, false},
-      {"weights.collision", weights.collision, false},
-      {"weights.workspace", weights.workspace, false},
-      {"weights.floor", weights.floor, false},
-      {"foot_radius", foot_radius, false},
-      {"penalty_smoothing", penalty_smoothing, true},
-      {"penalty_growth", penalty_growth, true},
-      {"workspace_radius", workspace_radius, true},
+      {"limits.v_max", limits.v_max, true, 0.0, kMaxSpeedLimit},
+      {"limits.a_max", limits.a_max, true, 0.0, kMaxAccelerationLimit},
+      {"limits.t_max", limits.t_max, true, kMinDurationLimit, kMaxDurationLimit},
+      {"rho", rho, false, 0.0, kMaxWeight},
+      {"weights.time_bound", weights.time_bound, false, 0.0, kMaxWeight},
+      {"weights.velocity", weights.velocity, false, 0.0, kMaxWeight},
+      {"weights.acceleration", weights.acceleration, false, 0.0, kMaxWeight},
+      {"weights.collision", weights.collision, false, 0.0, kMaxWeight},
+      {"weights.workspace", weights.workspace, false, 0.0, kMaxWeight},
+      {"weights.floor", weights.floor, false, 0.0, kMaxWeight},
+      {"foot_radius", foot_radius, false, 0.0, kMaxLength},
+      {"penalty_smoothing", penalty_smoothing, true, 0.0, 1.0},
+      {"penalty_growth", penalty_growth, true, 0.0, 1e3},
+      {"workspace_radius", workspace_radius, true, 0.0, kMaxLength},
   };
   for (const auto& s : scalars) {
     if (!std::isfinite(s.value)) return fail(why, std::string(s.name) + ": must be finite");
@@ -138,9 +141,27 @@ bool SwingSpec::validate(std::string* why) const {
         << s.value << ")";
       return fail(why, m.str());
     }
+    if (s.value < s.lowest || s.value > s.highest) {
+      std::ostringstream m;
+      m << s.name << ": must be in " << (s.strictly_positive && s.lowest == 0.0 ? "(" : "[")
+        << s.lowest << ", " << s.highest << "] (got " << s.value << ")";
+      return fail(why, m.str());
+    }
+  }
+  for (const auto& v : vectors) {
+    if (v.value->lpNorm<Eigen::Infinity>() > kMaxLength * 1e3) {
+      return fail(why, std::string(v.name) + ": entries must be within +-1e5");
+    }
+  }
+  if (via.lpNorm<Eigen::Infinity>() > kMaxLength * 1e3) {
+    return fail(why, via_name + ": entries must be within +-1e5");
   }
   if (std::isnan(floor_height) || floor_height == std::numeric_limits<double>::infinity()) {
     return fail(why, "floor_height: must be finite or -inf (no floor)");
+  }
+  if (std::isfinite(floor_height) && std::abs(floor_height) > kMaxLength) {
+    return fail(why, "floor_height: must be within +-" + std::to_string(int(kMaxLength)) +
+                         " m or -inf (no floor)");
   }
   if (samples_per_piece < 2 || samples_per_piece > 1000) {
     return fail(why, "samples_per_piece: must be in [2, 1000] (got " +
@@ -150,12 +171,13 @@ bool SwingSpec::validate(std::string* why) const {
     return fail(why, "penalty_rounds: must be in [1, 20] (got " + std::to_string(penalty_rounds) + ")");
   }
   if (penalty_growth < 1.0) return fail(why, "penalty_growth: must be >= 1");
-  if (max_extra_waypoints < 0 || max_extra_waypoints > 8) {
-    return fail(why, "max_extra_waypoints: must be in [0, 8] (got " +
+  const std::string waypoint_range = "[0, " + std::to_string(kMaxExtraWaypoints) + "]";
+  if (max_extra_waypoints < 0 || max_extra_waypoints > kMaxExtraWaypoints) {
+    return fail(why, "max_extra_waypoints: must be in " + waypoint_range + " (got " +
                          std::to_string(max_extra_waypoints) + ")");
   }
-  if (extra_waypoints < 0 || extra_waypoints > 8) {
-    return fail(why, "extra_waypoints: must be in [0, 8] (got " +
+  if (extra_waypoints < 0 || extra_waypoints > kMaxExtraWaypoints) {
+    return fail(why, "extra_waypoints: must be in " + waypoint_range + " (got " +
                          std::to_string(extra_waypoints) + ")");
   }
   if (other_leg.size() > static_cast<size_t>(kMaxOtherLegCapsules)) {
@@ -169,6 +191,10 @@ bool SwingSpec::validate(std::string* why) const {
       return fail(why, name + ": must be finite");
     }
     if (c.radius < 0.0) return fail(why, name + ".radius: must be >= 0");
+    if (c.a.lpNorm<Eigen::Infinity>() > kMaxLength * 1e3 ||
+        c.b.lpNorm<Eigen::Infinity>() > kMaxLength * 1e3 || c.radius > kMaxLength) {
+      return fail(why, name + ": entries must be within +-1e5 and radius <= 100");
+    }
   }
 
   auto speed_check = [&](const char* name, const Eigen::Vector3d& v) {
@@ -236,6 +262,49 @@ SwingSpec default_walk_spec(const Eigen::Vector3d& step, double apex) {
   return s;
 }
 
+namespace {
+
+// The largest |q(t)| on [0, T] of q(t) = q0 + q1 t + q2 t^2 (exact: the ends and the vertex).
+double quadratic_sup(double q0, double q1, double q2, double T) {
+  double sup = std::max(std::abs(q0), std::abs(q0 + T * (q1 + T * q2)));
+  if (q2 != 0.0) {
+    const double vertex = -q1 / (2.0 * q2);
+    if (vertex > 0.0 && vertex < T) sup = std::max(sup, std::abs(q0 + vertex * (q1 + vertex * q2)));
+  }
+  return sup;
+}
+
+// The distance between the segments p0-p1 and a-(a + axis): exact, by minimizing over the
+// first segment's parameter with the second's clamped, then the clamped boundary cases.
+double segment_distance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                        const Eigen::Vector3d& a, const Eigen::Vector3d& axis) {
+  const Eigen::Vector3d d = p1 - p0, r = p0 - a;
+  const double dd = d.squaredNorm(), ee = axis.squaredNorm(), f = axis.dot(r);
+  double s = 0.0, u = 0.0;
+  if (dd <= 0.0) {
+    u = ee > 0.0 ? std::clamp(f / ee, 0.0, 1.0) : 0.0;
+  } else {
+    const double c = d.dot(r);
+    if (ee <= 0.0) {
+      s = std::clamp(-c / dd, 0.0, 1.0);
+    } else {
+      const double b = d.dot(axis), denom = dd * ee - b * b;
+      s = denom > 0.0 ? std::clamp((b * f - c * ee) / denom, 0.0, 1.0) : 0.0;
+      u = (b * s + f) / ee;
+      if (u < 0.0) {
+        u = 0.0;
+        s = std::clamp(-c / dd, 0.0, 1.0);
+      } else if (u > 1.0) {
+        u = 1.0;
+        s = std::clamp((b - c) / dd, 0.0, 1.0);
+      }
+    }
+  }
+  return (r + s * d - u * axis).norm();
+}
+
+}  // namespace
+
 PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, int impact_piece) {
   PlanCheck check;
   Eigen::Vector3d direction = spec.mode == SwingMode::kick ? spec.via_velocity
@@ -243,11 +312,39 @@ PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, 
   if (spec.mode == SwingMode::walk) direction.z() = 0.0;
   if (direction.norm() > 0.0) direction.normalize();
 
+  // A trajectory with a non-finite number in it has no meaningful extremes: every figure is NaN,
+  // which violations() counts as a broken limit.
+  bool finite_trajectory = trajectory.piece_count() > 0;
+  for (int i = 0; i < trajectory.piece_count(); ++i) {
+    const double T = trajectory.durations()[static_cast<size_t>(i)];
+    finite_trajectory = finite_trajectory && std::isfinite(T) && T > 0.0 &&
+                        trajectory.pieces()[static_cast<size_t>(i)].allFinite();
+  }
+  if (!finite_trajectory) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    check.max_speed = check.max_accel = check.min_clearance = check.max_hip_distance = nan;
+    check.min_floor_margin = check.max_duration = check.backswing = nan;
+    return check;
+  }
+
   // Per piece: p, v, a, |v|^2, |a|^2, |p - hip|^2 and the samples' box by the sampled
   // penalties' vector kernels (sample_kernels.h: the same arithmetic on any CPU), then running
-  // extremes, kept squared where that saves a square root per sample. A capsule's distance is
-  // measured only where its box is closer than the running minimum clearance, with one square
-  // root for the nearest sample.
+  // extremes, kept squared where that saves a square root per sample.
+  //
+  // The figures bound the whole trajectory, not only the samples h = T / kCheckSamplesPerPiece
+  // apart. A function f with f'' >= -M on an interval of length h exceeds the larger of its end
+  // values by at most M h^2 / 8 (and dips below the smaller by at most M h^2 / 8 when f'' <= M).
+  // Per coordinate the jerk (a quadratic) and the snap (linear) have exact suprema J_d, S_d on
+  // the piece; the samples' largest |a_d|, |v_d|, |p_d - hip_d| plus S_d h^2/8, J_d h^2/8 and
+  // A_d h^2/8 bound A_d, V_d, W_d. Then
+  //   (|v|^2)'' = 2 (|a|^2 + v.j) >= -2 sum V_d J_d,   (|a|^2)'' >= -2 sum A_d S_d,
+  //   (|p - hip|^2)'' >= -2 sum W_d A_d,                z'' <= A_z.
+  // The distance to a capsule also bends with |v|^2 / R (its Hessian has eigenvalues up to 1/R
+  // at distance R from the core), too much to bound that way near the leg; instead the path
+  // between two samples stays within |A| h^2 / 8 of their chord, and the chord's distance to
+  // the core segment is computed exactly for every chord that could come closer than the
+  // nearest sample (by the triangle inequality, those with an end within half the longest
+  // chord of it).
   constexpr int kCount = kCheckSamplesPerPiece + 1;
   std::array<double, detail::kSampleBufferRows * kCount> buffer;
   const detail::SampleArrays arrays = detail::sample_arrays(buffer.data(), kCount);
@@ -264,19 +361,44 @@ PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, 
   for (int i = 0; i < trajectory.piece_count(); ++i) {
     const double T = trajectory.durations()[static_cast<size_t>(i)];
     const Trajectory::Coefficients& c = trajectory.pieces()[static_cast<size_t>(i)];
-    in.step = T / kCheckSamplesPerPiece;
+    const double h = T / kCheckSamplesPerPiece;
+    const double sag = h * h / 8.0;
+    in.step = h;
     for (int d = 0; d < 3; ++d) {
       for (int k = 0; k < 6; ++k) in.c[static_cast<size_t>(6 * d + k)] = c(d, k);
     }
     const detail::SampleBox box = kernels.sample(in, arrays);
     const double* P = arrays.p;
+    double piece_v2 = 0.0, piece_a2 = 0.0, piece_w2 = 0.0;
     for (int j = 0; j < kCount; ++j) {
-      speed2 = arrays.v2[j] > speed2 ? arrays.v2[j] : speed2;
-      accel2 = arrays.a2[j] > accel2 ? arrays.a2[j] : accel2;
-      hip2 = arrays.w2[j] > hip2 ? arrays.w2[j] : hip2;
+      piece_v2 = arrays.v2[j] > piece_v2 ? arrays.v2[j] : piece_v2;
+      piece_a2 = arrays.a2[j] > piece_a2 ? arrays.a2[j] : piece_a2;
+      piece_w2 = arrays.w2[j] > piece_w2 ? arrays.w2[j] : piece_w2;
     }
+    // Per coordinate suprema over the piece (see above).
+    Eigen::Vector3d J, S, A, V, W;
+    for (int d = 0; d < 3; ++d) {
+      J[d] = quadratic_sup(6.0 * c(d, 3), 24.0 * c(d, 4), 60.0 * c(d, 5), T);
+      S[d] = std::max(std::abs(24.0 * c(d, 4)), std::abs(24.0 * c(d, 4) + 120.0 * c(d, 5) * T));
+      double a_top = 0.0, v_top = 0.0;
+      const double* ad = arrays.a + d * kCount;
+      const double* vd = arrays.v + d * kCount;
+      for (int j = 0; j < kCount; ++j) {
+        a_top = std::max(a_top, std::abs(ad[j]));
+        v_top = std::max(v_top, std::abs(vd[j]));
+      }
+      A[d] = a_top + S[d] * sag;
+      V[d] = v_top + J[d] * sag;
+      const double hip_d = in.hip[static_cast<size_t>(d)];
+      W[d] = std::max(std::abs(box.lo[static_cast<size_t>(d)] - hip_d),
+                      std::abs(box.hi[static_cast<size_t>(d)] - hip_d)) +
+             A[d] * sag;
+    }
+    speed2 = std::max(speed2, piece_v2 + 2.0 * V.dot(J) * sag);
+    accel2 = std::max(accel2, piece_a2 + 2.0 * A.dot(S) * sag);
+    hip2 = std::max(hip2, piece_w2 + 2.0 * W.dot(A) * sag);
     // (Rounding is monotonic, so the lowest sample has the smallest margin.)
-    floor_margin = std::min(floor_margin, box.lo[2] - spec.floor_height);
+    floor_margin = std::min(floor_margin, box.lo[2] - A[2] * sag - spec.floor_height);
     if (i <= impact_piece) {
       for (int j = 0; j < kCount; ++j) {
         const double along = (P[j] - spec.start.p.x()) * direction.x() +
@@ -285,14 +407,19 @@ PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, 
         check.backswing = std::max(check.backswing, -along);
       }
     }
-    // The piece's samples lie in this box; a capsule whose box is further from it than the
-    // running minimum clearance cannot lower it.
+    // The path between samples stays within `bend` of the chord; no chord is longer than
+    // `chord` (the speed bound times h).
+    const double bend = A.norm() * sag;
+    const double chord = std::sqrt(piece_v2 + 2.0 * V.dot(J) * sag) * h;
+    // The piece's samples lie in this box, and the path within chord / 2 + bend of them; a
+    // capsule whose box is further from it than the running minimum clearance cannot lower it.
     const Eigen::Vector3d lo(box.lo[0], box.lo[1], box.lo[2]), hi(box.hi[0], box.hi[1], box.hi[2]);
     for (const Capsule& capsule : spec.other_leg) {
       const Eigen::Vector3d gap = (capsule.a.cwiseMin(capsule.b) - hi)
                                       .cwiseMax(lo - capsule.a.cwiseMax(capsule.b))
                                       .cwiseMax(0.0);
-      if (gap.norm() - capsule.radius - spec.foot_radius >= clearance) continue;
+      const double reach = capsule.radius + spec.foot_radius + 0.5 * chord + bend;
+      if (gap.norm() - reach >= clearance) continue;
       detail::CapsuleScreenInput core;
       const Eigen::Vector3d ab = capsule.b - capsule.a;
       const double len2 = ab.squaredNorm();
@@ -301,7 +428,25 @@ PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, 
       core.inv_length2 = len2 > 0.0 ? 1.0 / len2 : 0.0;
       core.count = kCount;
       const double nearest2 = kernels.nearest_capsule2(core, arrays);
-      clearance = std::min(clearance, std::sqrt(nearest2) - capsule.radius - spec.foot_radius);
+      // Chords that may pass closer than the nearest sample have an end within chord / 2 of
+      // its distance; `along` holds each sample's clamped parameter on the core.
+      double nearest = std::sqrt(nearest2);
+      const double reach2 = (nearest + 0.5 * chord) * (nearest + 0.5 * chord);
+      const double* along = arrays.along;
+      int next_chord = 0;  // chord k joins samples k and k + 1
+      for (int j = 0; j < kCount; ++j) {
+        const double ox = P[j] - capsule.a.x() - along[j] * ab.x();
+        const double oy = P[kCount + j] - capsule.a.y() - along[j] * ab.y();
+        const double oz = P[2 * kCount + j] - capsule.a.z() - along[j] * ab.z();
+        if (ox * ox + oy * oy + oz * oz > reach2) continue;
+        for (int k = std::max(j - 1, next_chord); k <= j && k + 1 < kCount; ++k) {
+          const Eigen::Vector3d p0(P[k], P[kCount + k], P[2 * kCount + k]);
+          const Eigen::Vector3d p1(P[k + 1], P[kCount + k + 1], P[2 * kCount + k + 1]);
+          nearest = std::min(nearest, segment_distance(p0, p1, capsule.a, ab));
+        }
+        next_chord = j + 1;
+      }
+      clearance = std::min(clearance, nearest - bend - capsule.radius - spec.foot_radius);
     }
   }
   check.max_speed = std::sqrt(speed2);
@@ -330,14 +475,15 @@ struct Violations {
   std::array<bool, 6> flags() const { return {speed, accel, duration, clearance, workspace, floor}; }
 };
 
+// Written as "not within" so that a NaN figure counts as a broken limit.
 Violations violations(const SwingSpec& s, const PlanCheck& c, const FeasibilityTolerance& tol) {
   Violations v;
-  v.speed = c.max_speed > s.limits.v_max * (1.0 + tol.speed);
-  v.accel = c.max_accel > s.limits.a_max * (1.0 + tol.accel);
-  v.duration = c.max_duration > s.limits.t_max * (1.0 + tol.duration);
-  v.clearance = c.min_clearance < -tol.clearance;
-  v.workspace = c.max_hip_distance > s.workspace_radius + tol.workspace;
-  v.floor = c.min_floor_margin < -tol.floor;
+  v.speed = !(c.max_speed <= s.limits.v_max * (1.0 + tol.speed));
+  v.accel = !(c.max_accel <= s.limits.a_max * (1.0 + tol.accel));
+  v.duration = !(c.max_duration <= s.limits.t_max * (1.0 + tol.duration));
+  v.clearance = !(c.min_clearance >= -tol.clearance);
+  v.workspace = !(c.max_hip_distance <= s.workspace_radius + tol.workspace);
+  v.floor = !(c.min_floor_margin >= -tol.floor);
   return v;
 }
 
@@ -464,6 +610,9 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
   int iterations = 0, evaluations = 0;
   double wall_time = 0.0;
   Violations violated;
+  // Options::time_limit_s is the budget of the whole plan: each solve gets what is left of it.
+  const double budget = options.time_limit_s;
+  bool out_of_time = false;
   // A backend that enforces constraints gets the hard-constrained formulation (one solve, no
   // weights to grow); every other backend the penalty method of the paper.
   const solvers::Backend* backend = solvers::find_backend(options.backend);
@@ -490,6 +639,16 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
     Eigen::VectorXd x = previous_impact_piece < 0
                             ? problem.initial_point()
                             : problem.initial_point_from(previous, previous_impact_piece);
+    if (!x.allFinite()) {
+      // Limits so extreme that the starting durations over- or underflow: there is nothing
+      // to solve from (the spec itself was valid, so this is the planner's failure).
+      plan.status = PlanStatus::failed;
+      plan.reason = "the starting point is not finite (limits or weights too extreme to plan with)";
+      plan.summary.termination = solvers::Termination::failed;
+      plan.summary.message = plan.reason;
+      plan.summary.backend = options.backend;
+      return plan;
+    }
     solvers::Options level_options = options;
     if (extra > 0) {
       // Never looser than the cap unless the caller's own tolerance is.
@@ -532,6 +691,13 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
         problem.set_weights(refined.weights);
       }
       solvers::Options round_options = level_options;
+      if (budget > 0.0) {
+        if (wall_time >= budget) {
+          out_of_time = true;
+          break;
+        }
+        round_options.time_limit_s = budget - wall_time;
+      }
       if (round == 0 && extra < last_extra && backend != nullptr &&
           backend->calls_iteration_callback()) {
         // The early look at the first round (kEarlyRefineIteration), after the caller's own
@@ -573,8 +739,12 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
                                  : plan.cost;
       violated = violations(spec, plan.check, tolerance);
       if (!violated.any()) break;
+      if (budget > 0.0 && wall_time >= budget) {
+        out_of_time = true;
+        break;
+      }
     }
-    if (!violated.any()) break;
+    if (!violated.any() || out_of_time) break;
     previous = plan.trajectory;
     previous_impact_piece = extra;  // B ends piece extra_waypoints (SwingProblem's layout)
   }
@@ -585,18 +755,35 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
   plan.swing_time = plan.trajectory.total_duration();
 
   const std::string termination(solvers::to_string(plan.summary.termination));
-  if (violated.any()) {
+  // Every figure a user reads must be a number: a NaN or inf anywhere is a failed plan.
+  const PlanCheck& c = plan.check;
+  const bool finite_figures =
+      std::isfinite(plan.cost) && std::isfinite(plan.objective) && std::isfinite(c.max_speed) &&
+      std::isfinite(c.max_accel) && std::isfinite(c.min_clearance) &&
+      std::isfinite(c.max_hip_distance) && std::isfinite(c.max_duration) &&
+      std::isfinite(c.backswing) && !std::isnan(c.min_floor_margin) &&
+      std::isfinite(plan.impact_time) && std::isfinite(plan.swing_time);
+  if (!finite_figures) {
+    plan.status = PlanStatus::failed;
+    plan.reason = "the plan has a non-finite cost, time or limit figure (solver: " + termination +
+                  ": " + plan.summary.message + ")";
+  } else if (plan.summary.termination == solvers::Termination::failed && iterations == 0) {
+    // The solver could not take a single step: the trajectory is the unoptimized start.
+    plan.status = PlanStatus::failed;
+    plan.reason = "the solver failed at its starting point: " + plan.summary.message;
+  } else if (violated.any()) {
     plan.status = PlanStatus::infeasible;
     plan.reason = describe(spec, plan.check, violated) + " after " +
                   std::to_string(plan.penalty_rounds) + " solves, up to " +
                   std::to_string(plan.extra_waypoints) + " extra waypoints (solver: " + termination +
-                  ")";
+                  ")" + (out_of_time ? "; the time budget ran out" : "");
   } else if (plan.summary.termination == solvers::Termination::converged) {
     plan.status = PlanStatus::converged;
     plan.reason = "solver converged and every limit holds";
   } else {
     plan.status = PlanStatus::feasible;
     plan.reason = "every limit holds; solver ended with " + termination + ": " + plan.summary.message;
+    if (out_of_time) plan.reason += " (the time budget ran out)";
   }
   return plan;
 }

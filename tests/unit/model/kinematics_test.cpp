@@ -21,13 +21,16 @@
 namespace {
 std::atomic<long> g_allocations{0};
 }
-void* operator new(std::size_t n) {
+// Never inlined: GCC would otherwise see a pointer from `new` reach free() in the inlined
+// delete and call the pair mismatched (-Wmismatched-new-delete, an error in the sanitizer
+// build); as calls they are the matched replacements they are.
+[[gnu::noinline]] void* operator new(std::size_t n) {
   ++g_allocations;
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace stoft::model {
 namespace {

@@ -26,6 +26,18 @@
 
 namespace stoft::planners {
 
+// The ranges SwingSpec::validate accepts beyond sign and finiteness: wide enough for any robot
+// foot, narrow enough that every product the planner forms (durations from t_max, penalties
+// normalized by the limits, weights grown by the continuation) stays finite.
+inline constexpr double kMaxSpeedLimit = 100.0;          // limits.v_max (m/s)
+inline constexpr double kMaxAccelerationLimit = 1e4;     // limits.a_max (m/s^2)
+inline constexpr double kMinDurationLimit = 1e-3;        // limits.t_max (s)
+inline constexpr double kMaxDurationLimit = 100.0;       // limits.t_max (s)
+inline constexpr double kMaxWeight = 1e12;               // rho and every weights.* entry
+inline constexpr double kMaxLength = 100.0;              // foot_radius, workspace_radius,
+                                                         // |floor_height|, capsule radii (m);
+                                                         // points within +-1e5 m
+
 struct Limits {
   double v_max = 5.0;   // foot speed limit (m/s)
   double a_max = 15.0;  // foot acceleration limit (m/s^2)
@@ -49,6 +61,11 @@ struct PenaltyWeights {
   double workspace = 3e3;
   double floor = 3e3;
 };
+
+// The most free waypoints per segment a spec may ask for (SwingSpec::extra_waypoints and
+// max_extra_waypoints): each one adds nine variables and two pieces, and the hard-constrained
+// backends' time grows steeply with them.
+inline constexpr int kMaxExtraWaypoints = 4;
 
 // The most capsules SwingSpec::other_leg may hold (the planner screens them in fixed storage).
 inline constexpr int kMaxOtherLegCapsules = 8;
@@ -116,7 +133,10 @@ struct SwingSpec {
   // need the extra shape (the M = 2 family holds 87.5 % of kicks-200, one waypoint more 100 %).
   int max_extra_waypoints = 1;
 
-  // False with a reason naming the field (e.g. "via_velocity: speed 6 exceeds v_max 5").
+  // False with a reason naming the field (e.g. "via_velocity: speed 6 exceeds v_max 5"). Besides
+  // signs and finiteness it holds the ranges above (kMaxSpeedLimit ...), samples_per_piece to
+  // [2, 1000], penalty_rounds to [1, 20], penalty_growth to [1, 1e3], penalty_smoothing to
+  // (0, 1] and extra_waypoints, max_extra_waypoints to [0, kMaxExtraWaypoints].
   bool validate(std::string* why) const;
 };
 
