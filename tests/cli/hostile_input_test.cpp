@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -154,6 +155,34 @@ TEST(HostileOutput, ASweepThatCannotWriteOneFileWritesNone) {
     left.insert(e.path().filename().string());
   }
   EXPECT_EQ(left, std::set<std::string>{"success-rate.svg"}) << "partial outputs were left";
+}
+
+TEST(HostileOutput, AFailedCeresFitPrintsOnlyStoftsLine) {
+  const std::string dir = test_dir();
+  const RunResult generated =
+      run_stoft({"calibrate", "--generate", dir + "/logs.csv", "--kicks", "3"});
+  ASSERT_EQ(generated.exit_code, 0) << generated.err;
+  // Zero foot and incoming ball velocities: the impact fit's Jacobian is rank deficient, and
+  // Ceres' covariance says so through glog unless the program silences it.
+  std::istringstream in(read_file(dir + "/logs.csv"));
+  std::string line, text;
+  std::getline(in, line);
+  text = line + "\n";
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 13u);
+    for (int k = 2; k <= 7; ++k) cells[static_cast<size_t>(k)] = "0";
+    for (std::size_t k = 0; k < cells.size(); ++k) text += (k ? "," : "") + cells[k];
+    text += "\n";
+  }
+  const std::string data = write_file("degenerate.csv", text);
+  const RunResult r = run_stoft({"calibrate", "--data", data});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
+  EXPECT_EQ(r.err.rfind("stoft: ", 0), 0u) << r.err;
 }
 
 TEST(HostilePlan, TheTimeBudgetBoundsASlowPlan) {

@@ -4,6 +4,7 @@
 // runs are a command, `stoft_fuzz planner|parsers --count N --seed S`, that prints the counts.
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,8 @@ struct PlannerFuzzCounts {
   long over_time = 0;                   // took longer than time_limit_s + kBudgetSlack
   double worst_time_s = 0.0;
   std::vector<std::string> examples;    // the first few failures, one line each
+  // Why plans were failed or infeasible: the reason's opening words, counted.
+  std::map<std::string, long> reasons;
 };
 
 PlannerFuzzCounts fuzz_planner(const PlannerFuzzOptions& options);

@@ -88,6 +88,7 @@ int main(int argc, char** argv) {
            {"time_limit_s", time_limit},
            {"solvers", solvers},
            {"check_samples_per_piece", o.check_samples},
+           {"reasons", c.reasons},
            {"examples", c.examples}};
     clean = c.exceptions == 0 && c.non_finite_ok == 0 && c.non_finite_other == 0 &&
             c.contradicted == 0 && c.check_not_conservative == 0 && c.over_time == 0;

@@ -3,6 +3,7 @@
 // Trajectory and of the planner's check), distances to the capsules by a point-segment formula
 // of its own.
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -235,6 +236,12 @@ PlannerFuzzCounts fuzz_planner(const PlannerFuzzOptions& options) {
     }
     ++counts.by_status[static_cast<int>(plan.status)];
     if (plan.status == planners::PlanStatus::invalid_input) continue;
+    if (!plan.ok()) {
+      // The reason up to its first number or colon: the kind, not the figures.
+      const std::string& why = plan.reason;
+      const std::size_t cut = std::min(why.find_first_of("0123456789:("), std::size_t{48});
+      ++counts.reasons[std::string(planners::to_string(plan.status)) + ": " + why.substr(0, cut)];
+    }
     const bool finite = finite_plan(spec, plan);
     if (!finite) {
       if (plan.ok()) {
