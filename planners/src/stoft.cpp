@@ -334,17 +334,17 @@ PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, 
   // The figures bound the whole trajectory, not only the samples h = T / kCheckSamplesPerPiece
   // apart. A function f with f'' >= -M on an interval of length h exceeds the larger of its end
   // values by at most M h^2 / 8 (and dips below the smaller by at most M h^2 / 8 when f'' <= M).
-  // Per coordinate the jerk (a quadratic) and the snap (linear) have exact suprema J_d, S_d on
-  // the piece; the samples' largest |a_d|, |v_d|, |p_d - hip_d| plus S_d h^2/8, J_d h^2/8 and
-  // A_d h^2/8 bound A_d, V_d, W_d. Then
-  //   (|v|^2)'' = 2 (|a|^2 + v.j) >= -2 sum V_d J_d,   (|a|^2)'' >= -2 sum A_d S_d,
-  //   (|p - hip|^2)'' >= -2 sum W_d A_d,                z'' <= A_z.
+  // The jerk (a quadratic per coordinate) and the snap (linear) have exact suprema J, S on the
+  // piece; the largest sampled |a|, |v|, |p - hip| plus S h^2/8, J h^2/8 and A h^2/8 bound the
+  // suprema A, V, W (a vector strays from the chord between two samples by at most the bound
+  // on its second derivative times h^2 / 8). Then
+  //   (|v|^2)'' = 2 (|a|^2 + v.j) >= -2 V J,   (|a|^2)'' >= -2 A S,
+  //   (|p - hip|^2)'' >= -2 W A,                z'' <= A.
   // The distance to a capsule also bends with |v|^2 / R (its Hessian has eigenvalues up to 1/R
   // at distance R from the core), too much to bound that way near the leg; instead the path
-  // between two samples stays within |A| h^2 / 8 of their chord, and the chord's distance to
-  // the core segment is computed exactly for every chord that could come closer than the
-  // nearest sample (by the triangle inequality, those with an end within half the longest
-  // chord of it).
+  // between two samples stays within A h^2 / 8 of their chord, and the chord's distance to the
+  // core segment is computed exactly wherever the chord could come closer than the nearest
+  // sample.
   constexpr int kCount = kCheckSamplesPerPiece + 1;
   std::array<double, detail::kSampleBufferRows * kCount> buffer;
   const detail::SampleArrays arrays = detail::sample_arrays(buffer.data(), kCount);
@@ -375,30 +375,25 @@ PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, 
       piece_a2 = arrays.a2[j] > piece_a2 ? arrays.a2[j] : piece_a2;
       piece_w2 = arrays.w2[j] > piece_w2 ? arrays.w2[j] : piece_w2;
     }
-    // Per coordinate suprema over the piece (see above).
-    Eigen::Vector3d J, S, A, V, W;
+    // Suprema over the piece (see above): the jerk's and the snap's exactly, per coordinate;
+    // |a|, |v| and |p - hip| from the largest sample plus what the next derivative allows
+    // between samples.
+    double J2 = 0.0, S2 = 0.0;
     for (int d = 0; d < 3; ++d) {
-      J[d] = quadratic_sup(6.0 * c(d, 3), 24.0 * c(d, 4), 60.0 * c(d, 5), T);
-      S[d] = std::max(std::abs(24.0 * c(d, 4)), std::abs(24.0 * c(d, 4) + 120.0 * c(d, 5) * T));
-      double a_top = 0.0, v_top = 0.0;
-      const double* ad = arrays.a + d * kCount;
-      const double* vd = arrays.v + d * kCount;
-      for (int j = 0; j < kCount; ++j) {
-        a_top = std::max(a_top, std::abs(ad[j]));
-        v_top = std::max(v_top, std::abs(vd[j]));
-      }
-      A[d] = a_top + S[d] * sag;
-      V[d] = v_top + J[d] * sag;
-      const double hip_d = in.hip[static_cast<size_t>(d)];
-      W[d] = std::max(std::abs(box.lo[static_cast<size_t>(d)] - hip_d),
-                      std::abs(box.hi[static_cast<size_t>(d)] - hip_d)) +
-             A[d] * sag;
+      const double J = quadratic_sup(6.0 * c(d, 3), 24.0 * c(d, 4), 60.0 * c(d, 5), T);
+      const double S = std::max(std::abs(24.0 * c(d, 4)), std::abs(24.0 * c(d, 4) + 120.0 * c(d, 5) * T));
+      J2 += J * J;
+      S2 += S * S;
     }
-    speed2 = std::max(speed2, piece_v2 + 2.0 * V.dot(J) * sag);
-    accel2 = std::max(accel2, piece_a2 + 2.0 * A.dot(S) * sag);
-    hip2 = std::max(hip2, piece_w2 + 2.0 * W.dot(A) * sag);
+    const double J = std::sqrt(J2), S = std::sqrt(S2);
+    const double A = std::sqrt(piece_a2) + S * sag;
+    const double V = std::sqrt(piece_v2) + J * sag;
+    const double W = std::sqrt(piece_w2) + A * sag;
+    speed2 = std::max(speed2, piece_v2 + 2.0 * V * J * sag);
+    accel2 = std::max(accel2, piece_a2 + 2.0 * A * S * sag);
+    hip2 = std::max(hip2, piece_w2 + 2.0 * W * A * sag);
     // (Rounding is monotonic, so the lowest sample has the smallest margin.)
-    floor_margin = std::min(floor_margin, box.lo[2] - A[2] * sag - spec.floor_height);
+    floor_margin = std::min(floor_margin, box.lo[2] - A * sag - spec.floor_height);
     if (i <= impact_piece) {
       for (int j = 0; j < kCount; ++j) {
         const double along = (P[j] - spec.start.p.x()) * direction.x() +
@@ -409,8 +404,8 @@ PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, 
     }
     // The path between samples stays within `bend` of the chord; no chord is longer than
     // `chord` (the speed bound times h).
-    const double bend = A.norm() * sag;
-    const double chord = std::sqrt(piece_v2 + 2.0 * V.dot(J) * sag) * h;
+    const double bend = A * sag;
+    const double chord = V * h;
     // The piece's samples lie in this box, and the path within chord / 2 + bend of them; a
     // capsule whose box is further from it than the running minimum clearance cannot lower it.
     const Eigen::Vector3d lo(box.lo[0], box.lo[1], box.lo[2]), hi(box.hi[0], box.hi[1], box.hi[2]);
@@ -427,24 +422,45 @@ PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, 
       core.axis = {ab.x(), ab.y(), ab.z()};
       core.inv_length2 = len2 > 0.0 ? 1.0 / len2 : 0.0;
       core.count = kCount;
-      const double nearest2 = kernels.nearest_capsule2(core, arrays);
-      // Chords that may pass closer than the nearest sample have an end within chord / 2 of
-      // its distance; `along` holds each sample's clamped parameter on the core.
-      double nearest = std::sqrt(nearest2);
-      const double reach2 = (nearest + 0.5 * chord) * (nearest + 0.5 * chord);
+      double nearest = std::sqrt(kernels.nearest_capsule2(core, arrays));
+      // A chord can pass closer than the nearest sample only if an end is within chord / 2 of
+      // it. Along a chord the distance to the core is convex, so the tangents at its ends
+      // bound it from below; only a chord whose tangent bound falls under the nearest sample
+      // gets the exact chord-to-core distance. `along` holds each sample's clamped parameter
+      // on the core, so o_j = p_j - a - along_j ab is the offset from its nearest core point.
+      const double within2 = (nearest + 0.5 * chord) * (nearest + 0.5 * chord);
       const double* along = arrays.along;
-      int next_chord = 0;  // chord k joins samples k and k + 1
-      for (int j = 0; j < kCount; ++j) {
-        const double ox = P[j] - capsule.a.x() - along[j] * ab.x();
-        const double oy = P[kCount + j] - capsule.a.y() - along[j] * ab.y();
-        const double oz = P[2 * kCount + j] - capsule.a.z() - along[j] * ab.z();
-        if (ox * ox + oy * oy + oz * oz > reach2) continue;
-        for (int k = std::max(j - 1, next_chord); k <= j && k + 1 < kCount; ++k) {
-          const Eigen::Vector3d p0(P[k], P[kCount + k], P[2 * kCount + k]);
-          const Eigen::Vector3d p1(P[k + 1], P[kCount + k + 1], P[2 * kCount + k + 1]);
-          nearest = std::min(nearest, segment_distance(p0, p1, capsule.a, ab));
+      auto offset = [&](int j) {
+        return Eigen::Vector3d(P[j] - capsule.a.x() - along[j] * ab.x(),
+                               P[kCount + j] - capsule.a.y() - along[j] * ab.y(),
+                               P[2 * kCount + j] - capsule.a.z() - along[j] * ab.z());
+      };
+      Eigen::Vector3d o0 = offset(0);
+      double off0 = o0.squaredNorm();
+      for (int j = 0; j + 1 < kCount; ++j) {
+        const Eigen::Vector3d o1 = offset(j + 1);
+        const double off1 = o1.squaredNorm();
+        if (off0 <= within2 || off1 <= within2) {
+          const Eigen::Vector3d p0(P[j], P[kCount + j], P[2 * kCount + j]);
+          const Eigen::Vector3d p1(P[j + 1], P[kCount + j + 1], P[2 * kCount + j + 1]);
+          const double d0 = std::sqrt(off0), d1 = std::sqrt(off1);
+          double bound = 0.0;  // on the core: no tangent, measure
+          if (d0 > 0.0 && d1 > 0.0) {
+            const Eigen::Vector3d step = p1 - p0;
+            const double slope0 = o0.dot(step) / d0, slope1 = o1.dot(step) / d1;
+            if (slope0 >= 0.0) {
+              bound = d0;  // rising from the start: no lower than it
+            } else if (slope1 <= 0.0) {
+              bound = d1;  // falling to the end
+            } else {
+              const double s = std::clamp((d1 - slope1 - d0) / (slope0 - slope1), 0.0, 1.0);
+              bound = d0 + s * slope0;
+            }
+          }
+          if (bound < nearest) nearest = std::min(nearest, segment_distance(p0, p1, capsule.a, ab));
         }
-        next_chord = j + 1;
+        o0 = o1;
+        off0 = off1;
       }
       clearance = std::min(clearance, nearest - bend - capsule.radius - spec.foot_radius);
     }
@@ -755,11 +771,13 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
   plan.swing_time = plan.trajectory.total_duration();
 
   const std::string termination(solvers::to_string(plan.summary.termination));
-  // Every figure a user reads must be a number: a NaN or inf anywhere is a failed plan.
+  // Every figure a user reads must be a number: a NaN or inf anywhere is a failed plan (but
+  // the clearance without capsules and the floor margin without a floor, which are +inf).
   const PlanCheck& c = plan.check;
   const bool finite_figures =
       std::isfinite(plan.cost) && std::isfinite(plan.objective) && std::isfinite(c.max_speed) &&
-      std::isfinite(c.max_accel) && std::isfinite(c.min_clearance) &&
+      std::isfinite(c.max_accel) && !std::isnan(c.min_clearance) &&
+      c.min_clearance != -std::numeric_limits<double>::infinity() &&
       std::isfinite(c.max_hip_distance) && std::isfinite(c.max_duration) &&
       std::isfinite(c.backswing) && !std::isnan(c.min_floor_margin) &&
       std::isfinite(plan.impact_time) && std::isfinite(plan.swing_time);

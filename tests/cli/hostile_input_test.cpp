@@ -165,19 +165,20 @@ TEST(HostileOutput, AFailedCeresFitPrintsOnlyStoftsLine) {
   // Zero foot and incoming ball velocities: the impact fit's Jacobian is rank deficient, and
   // Ceres' covariance says so through glog unless the program silences it.
   std::istringstream in(read_file(dir + "/logs.csv"));
-  std::string line, text;
+  std::ostringstream text;
+  std::string line;
   std::getline(in, line);
-  text = line + "\n";
+  text << line << '\n';
   while (std::getline(in, line)) {
-    std::vector<std::string> cells;
     std::stringstream row(line);
-    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
-    ASSERT_EQ(cells.size(), 13u);
-    for (int k = 2; k <= 7; ++k) cells[static_cast<size_t>(k)] = "0";
-    for (std::size_t k = 0; k < cells.size(); ++k) text += (k ? "," : "") + cells[k];
-    text += "\n";
+    int k = 0;
+    for (std::string cell; std::getline(row, cell, ','); ++k) {
+      text << (k > 0 ? "," : "") << (k >= 2 && k <= 7 ? std::string("0") : cell);
+    }
+    ASSERT_EQ(k, 13);
+    text << '\n';
   }
-  const std::string data = write_file("degenerate.csv", text);
+  const std::string data = write_file("degenerate.csv", text.str());
   const RunResult r = run_stoft({"calibrate", "--data", data});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_EQ(r.out, "");
