@@ -58,6 +58,18 @@ std::string at_line(std::size_t line, std::string_view field, const std::string&
   return "line " + std::to_string(line) + ": " + std::string(field) + ": " + message;
 }
 
+// A field echoed in a message: control characters (a stray CR or NUL) shown as '?' and long
+// text cut, so the message stays one short line.
+std::string printable(std::string_view text) {
+  constexpr std::size_t kLongest = 40;
+  std::string out(text.substr(0, kLongest));
+  for (char& c : out) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  }
+  if (text.size() > kLongest) out += "...";
+  return out;
+}
+
 template <typename Number>
 bool parse_whole(std::string_view text, Number* value) {
   const char* end = text.data() + text.size();
@@ -79,14 +91,14 @@ bool parse_row(const std::vector<std::string_view>& fields,
     if (c == kKickId) {
       if (!parse_whole(text, &row->kick_id)) {
         return fail(why, at_line(line, kKickLogColumns[c],
-                                 "expected an integer, got '" + std::string(text) + "'"));
+                                 "expected an integer, got '" + printable(text) + "'"));
       }
       continue;
     }
     double x = 0.0;
     if (!parse_whole(text, &x) || !std::isfinite(x)) {
       return fail(why, at_line(line, kKickLogColumns[c],
-                               "expected a finite number, got '" + std::string(text) + "'"));
+                               "expected a finite number, got '" + printable(text) + "'"));
     }
     row->value[c] = x;
   }
@@ -154,11 +166,11 @@ bool parse_kick_logs(std::string_view csv, std::vector<KickLog>* logs, std::stri
         while (c < kColumns && kKickLogColumns[c] != fields[i]) ++c;
         if (c == kColumns) {
           return fail(why, "line " + std::to_string(line_number) + ": unknown column '" +
-                               std::string(fields[i]) + "' (expected " + joined_columns() + ")");
+                               printable(fields[i]) + "' (expected " + joined_columns() + ")");
         }
         if (found[c]) {
           return fail(why, "line " + std::to_string(line_number) + ": column '" +
-                               std::string(fields[i]) + "' appears twice");
+                               printable(fields[i]) + "' appears twice");
         }
         found[c] = true;
         where[c] = i;

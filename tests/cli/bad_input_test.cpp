@@ -55,7 +55,7 @@ const BadInput kFlagCases[] = {
     {"samples_absurd", {"plan", "--samples", "1000000000"}, "--samples"},
     {"samples_fraction", {"plan", "--samples", "2.5"}, "--samples"},
     {"extra_waypoints_negative", {"plan", "--extra-waypoints", "-1"}, "--extra-waypoints"},
-    {"extra_waypoints_too_many", {"plan", "--extra-waypoints", "50"}, "extra_waypoints"},
+    {"extra_waypoints_too_many", {"plan", "--extra-waypoints", "50"}, "--extra-waypoints"},
     {"unknown_solver", {"plan", "--solver", "snopt"}, "--solver"},
     {"unknown_mode", {"plan", "--mode", "run"}, "--mode"},
     {"kick_speed_above_v_max", {"plan", "--kick-vel", "6,0,0"}, "kick_vel"},

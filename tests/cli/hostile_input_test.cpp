@@ -128,8 +128,10 @@ const Refusal kCases[] = {
      "--count"},
     // Outputs: a refusal after the output flags were read leaves no file.
     {"sim_log_then_bad_render",
-     {"sim", "--log", "{dir}/log.csv", "--render", "{dir}/frame.gif"}, "--render"},
-    {"sim_log_into_missing_folder", {"sim", "--log", "{dir}/missing/log.csv"}, "--log"},
+     {"sim", "--scenario", "foot-kick", "--angle", "0", "--log", "{dir}/log.csv", "--render", "{dir}/frame.gif"},
+     "--render"},
+    {"sim_log_into_missing_folder",
+     {"sim", "--scenario", "foot-kick", "--angle", "0", "--log", "{dir}/missing/log.csv"}, "--log"},
 };
 INSTANTIATE_TEST_SUITE_P(Issue16, HostileInput, ::testing::ValuesIn(kCases),
                          [](const auto& info) { return info.param.name; });

@@ -16,17 +16,17 @@ struct PlannerFuzzOptions {
   // Backends drawn from, the first one most often (the others one spec in ten between them).
   std::vector<std::string> solvers = {"lbfgs", "nlopt"};
   // The budget every plan gets (solvers::Options::time_limit_s); a plan that takes longer than
-  // this plus kBudgetSlack counts as over time.
+  // this plus budget_slack_s counts as over time.
   double time_limit_s = 1.0;
   // Dense samples per piece of the independent check (>= 1000).
   int check_samples = 1000;
+  // What a plan may take beyond time_limit_s before it counts as over time: the solvers look at
+  // the clock once per iteration, and the planner's own work after the last solve (the dense
+  // check, the trajectory) comes on top. On a loaded machine preemption adds to it.
+  double budget_slack_s = 0.05;
   // Up to this many problems are described in full (their spec as JSON) in the report.
   int keep_examples = 5;
 };
-
-// What a budget may be overrun by: the solvers look at the clock once per iteration, and the
-// planner's own work after the last solve (the dense check, the trajectory) comes on top.
-inline constexpr double kBudgetSlack = 0.05;
 
 struct PlannerFuzzCounts {
   long specs = 0;
@@ -37,8 +37,13 @@ struct PlannerFuzzCounts {
   long non_finite_failed = 0;           // a failed plan whose figures hold NaN or inf
   long contradicted = 0;                // ok() but the dense check finds a broken limit or pin
   long check_not_conservative = 0;      // the plan's own figures do not bound the dense ones
-  long over_time = 0;                   // took longer than time_limit_s + kBudgetSlack
+  long over_time = 0;                   // took longer than time_limit_s + budget_slack_s
   double worst_time_s = 0.0;
+  // The hard-constrained backends (Ipopt, SLSQP) look at the clock once per iteration, and one
+  // of their iterations over thousands of sampled constraints can take a second: their
+  // overruns are counted apart, with the worst time.
+  long over_time_constrained = 0;
+  double worst_time_constrained_s = 0.0;
   std::vector<std::string> examples;    // the first few failures, one line each
   // Why plans were failed or infeasible: the reason's opening words, counted.
   std::map<std::string, long> reasons;

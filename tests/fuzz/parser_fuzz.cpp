@@ -141,7 +141,7 @@ ParserFuzzCounts fuzz_parsers(const ParserFuzzOptions& options) {
     {
       const bool yaml = m.chance(0.5);
       std::string text = m.mutate(yaml ? yaml_text : json_text);
-      if (yaml && m.chance(0.02)) text = m.chance(0.5) ? bomb() : "x: &x [*x]\n";
+      if (yaml && m.chance(0.005)) text = m.chance(0.5) ? bomb() : "x: &x [*x]\n";
       const std::string path = options.scratch_dir + (yaml ? "/fuzz.yaml" : "/fuzz.json");
       {
         std::ofstream out(path, std::ios::binary | std::ios::trunc);

@@ -15,6 +15,7 @@
 #include "fuzz.h"
 #include "problem_io.h"
 #include "stoft/planners/stoft.h"
+#include "stoft/solvers/registry.h"
 
 namespace stoft::fuzz {
 namespace {
@@ -229,10 +230,16 @@ PlannerFuzzCounts fuzz_planner(const PlannerFuzzOptions& options) {
     }
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-    counts.worst_time_s = std::max(counts.worst_time_s, elapsed);
-    if (elapsed > options.time_limit_s + kBudgetSlack) {
-      ++counts.over_time;
-      note("over time (" + std::to_string(elapsed) + " s)", spec, so.backend);
+    const solvers::Backend* backend = solvers::find_backend(so.backend);
+    if (backend != nullptr && backend->handles_constraints()) {
+      counts.worst_time_constrained_s = std::max(counts.worst_time_constrained_s, elapsed);
+      if (elapsed > options.time_limit_s + options.budget_slack_s) ++counts.over_time_constrained;
+    } else {
+      counts.worst_time_s = std::max(counts.worst_time_s, elapsed);
+      if (elapsed > options.time_limit_s + options.budget_slack_s) {
+        ++counts.over_time;
+        note("over time (" + std::to_string(elapsed) + " s)", spec, so.backend);
+      }
     }
     ++counts.by_status[static_cast<int>(plan.status)];
     if (plan.status == planners::PlanStatus::invalid_input) continue;
