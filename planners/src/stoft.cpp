@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -626,8 +627,14 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
   int iterations = 0, evaluations = 0;
   double wall_time = 0.0;
   Violations violated;
-  // Options::time_limit_s is the budget of the whole plan: each solve gets what is left of it.
+  // Options::time_limit_s is the budget of the whole plan, measured from here (the planner's
+  // own work between solves counts): each solve gets what is left of it.
   const double budget = options.time_limit_s;
+  const auto plan_start = budget > 0.0 ? std::chrono::steady_clock::now()
+                                       : std::chrono::steady_clock::time_point{};
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - plan_start).count();
+  };
   bool out_of_time = false;
   // A backend that enforces constraints gets the hard-constrained formulation (one solve, no
   // weights to grow); every other backend the penalty method of the paper.
@@ -708,11 +715,12 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
       }
       solvers::Options round_options = level_options;
       if (budget > 0.0) {
-        if (wall_time >= budget) {
+        const double left = budget - elapsed();
+        if (left <= 0.0) {
           out_of_time = true;
           break;
         }
-        round_options.time_limit_s = budget - wall_time;
+        round_options.time_limit_s = left;
       }
       if (round == 0 && extra < last_extra && backend != nullptr &&
           backend->calls_iteration_callback()) {
@@ -755,7 +763,7 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
                                  : plan.cost;
       violated = violations(spec, plan.check, tolerance);
       if (!violated.any()) break;
-      if (budget > 0.0 && wall_time >= budget) {
+      if (budget > 0.0 && elapsed() >= budget) {
         out_of_time = true;
         break;
       }
