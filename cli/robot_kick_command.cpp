@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "atomic_output.h"
 #include "cli_number.h"
 #include "problem_io.h"
 #include "sim_command.h"
@@ -160,10 +161,8 @@ int SimCommand::run_robot_kick() const {
   const sim::RobotKickResult r = sim::run_robot_kick(config, compiler, want_log ? &log : nullptr);
   if (r.shot.outcome == sim::Outcome::error) return refuse_flag("sim", r.shot.error);
   if (want_log) {
-    std::ofstream out(log_, std::ios::binary | std::ios::trunc);
-    out << log.str();
-    out.close();
-    if (!out) return refuse_flag("--log", "cannot write '" + log_ + "': " + std::strerror(errno));
+    std::string why;  // written beside its name and renamed when complete (atomic_output.h)
+    if (!write_file_atomically(log_, log.str(), &why)) return refuse_flag("--log", why);
   }
   std::cout << robot_episode_json(angle_deg, r).dump(2) << '\n';
   return r.shot.outcome == sim::Outcome::not_kicked ? 1 : 0;
