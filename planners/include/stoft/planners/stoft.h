@@ -211,6 +211,10 @@ struct FeasibilityTolerance {
   double duration = 1e-3;   // relative over t_max
 };
 
+// Upper bounds on the trajectory's maxima and lower bounds on its minima over the whole of every
+// piece (not only at samples: see stoft.cpp for the between-sample bounds), so that a plan that
+// passes them holds its limits everywhere. A trajectory with a non-finite number has NaN
+// figures.
 PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, int impact_piece);
 
 // The iteration at which the first solve of a level that can still be refined is looked at: a
@@ -220,7 +224,13 @@ inline constexpr int kEarlyRefineIteration = 20;
 
 // Plans one swing. Never throws; a refused spec gives PlanStatus::invalid_input. A caller's
 // Options::on_iteration sees the iterations of every solve of the plan (each counts from 1);
-// returning false ends that solve.
+// returning false ends that solve. Options::time_limit_s (0: none) is the budget of the whole
+// plan, all solves and the planner's work between them: each solve gets what is left, and a
+// plan that runs out returns what it has, checked like any other (its reason says so); the
+// solvers look at the clock once per iteration, so a plan can overrun by about one.
+// The status is honest: converged or feasible only when check_trajectory, whose figures bound
+// the trajectory between its samples, finds every limit within `tolerance`; failed when any
+// figure is NaN or inf, the start is not finite, or the solver could not take a step from it.
 SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options = {},
                      const FeasibilityTolerance& tolerance = {});
 
