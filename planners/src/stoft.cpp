@@ -772,6 +772,7 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
     previous = plan.trajectory;
     previous_impact_piece = extra;  // B ends piece extra_waypoints (SwingProblem's layout)
   }
+  if (budget > 0.0 && elapsed() >= budget) out_of_time = true;
   plan.summary.iterations = iterations;
   plan.summary.evaluations = evaluations;
   plan.summary.wall_time_s = wall_time;
