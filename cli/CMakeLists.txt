@@ -2,6 +2,7 @@
 # bench loop live in stoft_cli_lib so that tests link them without running the binary.
 
 add_library(stoft_cli_lib STATIC
+  atomic_output.cpp
   problem_io.cpp
   kick_dataset.cpp
   bench.cpp)
@@ -26,7 +27,7 @@ target_sources(stoft PRIVATE sim_command.cpp hil_command.cpp sweep_command.cpp s
 target_sources(stoft PRIVATE lab_kick_logs_command.cpp)
 # `stoft bench mpc`: its phases and the closed-loop QP sequences recorded in the simulator.
 target_sources(stoft PRIVATE mpc_phases.cpp)
-target_link_libraries(stoft PRIVATE stoft::cli stoft::sim CLI11::CLI11)
+target_link_libraries(stoft PRIVATE stoft::cli stoft::sim CLI11::CLI11 glog::glog)
 # Lets `stoft bench plan` find datasets/ of the source tree from any working directory.
 target_compile_definitions(stoft PRIVATE STOFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 stoft_target_defaults(stoft)
