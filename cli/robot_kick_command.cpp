@@ -150,6 +150,10 @@ int SimCommand::run_robot_kick() const {
     if (!kind) return refuse_flag("--estimator", "expected truth or kf, got '" + estimator_ + "'");
     config.estimator = *kind;
   }
+  if (command_->count("--impact-speed") > 0 &&
+      (!parse_finite(impact_speed_, &config.impact_speed) || config.impact_speed <= 0.0)) {
+    return refuse_flag("--impact-speed", "expected a speed > 0 m/s, got '" + impact_speed_ + "'");
+  }
   if (command_->count("--seed") > 0 && !parse_seed(seed_, &config.kick.seed)) {
     return refuse_flag("--seed", "expected a non-negative integer, got '" + seed_ + "'");
   }

@@ -192,6 +192,8 @@ SimCommand::SimCommand(CLI::App& app) {
   command_->add_option("--distance", distance_, "Ball to goal centre (m; default 3)");
   command_->add_option("--planner", planner_, "stoft (default) or baseline");
   command_->add_option("--seed", seed_, "Noise seed (default 1)");
+  command_->add_option("--impact-speed", impact_speed_,
+                       "kick: the foot's speed at impact (m/s) instead of the one the shot asks for");
   command_->add_option("--approach", approach_,
                        "kick: stand (default: starts standing at its stance) or walk (starts "
                        "walking towards the ball from 0.8 m behind)");
@@ -227,7 +229,9 @@ int SimCommand::run() const {
   }
   if (sim::locomotion_scenario_from_string(scenario_)) return run_locomotion();
   if (scenario_ == "kick") return run_robot_kick();
-  if (command_->count("--approach") > 0) return refuse("--approach", "only for --scenario kick");
+  for (const char* flag : {"--approach", "--impact-speed"}) {
+    if (command_->count(flag) > 0) return refuse(flag, "only for --scenario kick");
+  }
   const auto& scenarios = scenario_names();
   if (std::find(scenarios.begin(), scenarios.end(), scenario_) == scenarios.end()) {
     std::string list;
@@ -318,7 +322,8 @@ int SimCommand::run_locomotion() const {
   sim::LocomotionConfig config;
   config.scenario = *sim::locomotion_scenario_from_string(scenario_);
   const bool walk = config.scenario == sim::LocomotionScenario::walk;
-  for (const char* flag : {"--angle", "--distance", "--planner", "--render", "--approach"}) {
+  for (const char* flag : {"--angle", "--distance", "--planner", "--render", "--approach",
+                           "--impact-speed"}) {
     if (command_->count(flag) > 0) return refuse(flag, "only for --scenario foot-kick or kick");
   }
   struct NumberFlag {

@@ -44,7 +44,8 @@ class SimCommand {
   CLI::App* command_ = nullptr;
   int run_locomotion() const;
   int run_robot_kick() const;  // robot_kick_command.cpp
-  std::string scenario_, angle_, distance_, planner_, seed_, log_, render_, approach_;
+  std::string scenario_, angle_, distance_, planner_, seed_, log_, render_, approach_,
+      impact_speed_;
   // stand | walk
   std::string vx_, vy_, yaw_rate_, duration_, push_, estimator_, qp_, swing_, gait_, swing_height_;
   HilArgs hil_;  // hil

@@ -142,6 +142,9 @@ bool RobotKickConfig::validate(std::string* why) const {
     return fail(why, "scene.timestep: must divide the controller's control_dt");
   }
   if (!positive(rho)) return fail(why, "rho: must be > 0");
+  if (!std::isfinite(impact_speed) || impact_speed < 0.0) {
+    return fail(why, "impact_speed: must be finite and >= 0");
+  }
   if (!positive(t_max)) return fail(why, "t_max: must be > 0");
   if (!std::isfinite(inside_kick_point_x) || !std::isfinite(toe_kick_point_x)) {
     return fail(why, "toe_kick_point_x, inside_kick_point_x: must be finite");
@@ -365,6 +368,7 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
   request.id = 1;
   request.ball = ball_told;
   request.target = aim;
+  request.impact_speed = config.impact_speed;
   const double request_time = config.approach == KickApproach::walk ? 0.0 : config.settle_time;
   if (log) write_log_header(*log);
 

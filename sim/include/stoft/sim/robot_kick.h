@@ -70,6 +70,9 @@ struct RobotKickConfig {
   // follow-through (v^2 / (2 a_max) past the kick point) must stay within the leg's reach from
   // the robot's kick point; 2.5 m/s still sends the ball well past a 3 m goal.
   double baseline_kick_speed = 2.5;
+  // Foot speed at impact the request asks for (m/s; 0: the shot's), as KickRequest::impact_speed:
+  // the paper's experiments name their impact speeds.
+  double impact_speed = 0.0;
   double settle_time = 0.5;   // s standing before the request (stand approach)
   double stand_after = 3.0;   // s the robot must stand after the kick (the episode runs them)
   double timeout = 20.0;      // s of simulated time in all
