@@ -17,6 +17,24 @@ bool fail(std::string* why, const std::string& message) {
   return false;
 }
 
+
+
+void write_header(std::ostream& out) {
+  out << "t,x,y,z,roll,pitch,yaw,vx,vy,vz,wx,wy,wz,est_x,est_y,est_z,est_vx,est_vy,est_vz,"
+         "ref_x,ref_y,ref_z,ref_yaw";
+  for (const char* leg : {"l", "r"}) {
+    for (const char* k : {"foot_x", "foot_y", "foot_z", "foot_ref_x", "foot_ref_y", "foot_ref_z"}) {
+      out << ',' << leg << '_' << k;
+    }
+    out << ',' << leg << "_contact";
+    for (const char* k : {"fx", "fy", "fz", "mx", "my", "mz"}) out << ',' << leg << '_' << k;
+  }
+  for (int j = 0; j < model::kBipedDofs; ++j) out << ",tau_" << model::joint_name(j);
+  out << ",push_x,push_y\n";
+}
+
+}  // namespace
+
 Percentiles percentiles(std::vector<double> samples) {
   Percentiles p;
   p.count = static_cast<int>(samples.size());
@@ -41,22 +59,6 @@ control::BaseState truth_state(const BipedSim& sim) {
   s.angular_velocity = s.rotation * b.angular_velocity;
   return s;
 }
-
-void write_header(std::ostream& out) {
-  out << "t,x,y,z,roll,pitch,yaw,vx,vy,vz,wx,wy,wz,est_x,est_y,est_z,est_vx,est_vy,est_vz,"
-         "ref_x,ref_y,ref_z,ref_yaw";
-  for (const char* leg : {"l", "r"}) {
-    for (const char* k : {"foot_x", "foot_y", "foot_z", "foot_ref_x", "foot_ref_y", "foot_ref_z"}) {
-      out << ',' << leg << '_' << k;
-    }
-    out << ',' << leg << "_contact";
-    for (const char* k : {"fx", "fy", "fz", "mx", "my", "mz"}) out << ',' << leg << '_' << k;
-  }
-  for (int j = 0; j < model::kBipedDofs; ++j) out << ",tau_" << model::joint_name(j);
-  out << ",push_x,push_y\n";
-}
-
-}  // namespace
 
 std::string_view to_string(LocomotionScenario scenario) {
   return scenario == LocomotionScenario::stand ? "stand" : "walk";

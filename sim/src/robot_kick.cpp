@@ -28,29 +28,7 @@ bool fail(std::string* why, const std::string& message) {
 
 bool positive(double x) { return std::isfinite(x) && x > 0.0; }
 
-Percentiles percentiles(std::vector<double> samples) {
-  Percentiles p;
-  p.count = static_cast<int>(samples.size());
-  if (samples.empty()) return p;
-  std::sort(samples.begin(), samples.end());
-  auto at = [&samples](double q) {
-    return samples[static_cast<size_t>(std::floor(q * static_cast<double>(samples.size() - 1)))];
-  };
-  p.median = at(0.5);
-  p.p99 = at(0.99);
-  p.max = samples.back();
-  return p;
-}
 
-control::BaseState truth_state(const BipedSim& sim) {
-  const BaseState b = sim.base_state();
-  control::BaseState s;
-  s.position = b.position;
-  s.rotation = b.orientation.normalized().toRotationMatrix();
-  s.velocity = b.linear_velocity;
-  s.angular_velocity = s.rotation * b.angular_velocity;
-  return s;
-}
 
 // The ball, the goal and their contacts, as MJCF for the biped scene (BipedSceneSpec's
 // world_extras and contact_extras). `robot_geoms` are the robot's geoms the ball may touch.

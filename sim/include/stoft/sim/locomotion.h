@@ -69,6 +69,10 @@ struct Percentiles {
   double median = 0.0, p99 = 0.0, max = 0.0;
   int count = 0;
 };
+// Median, p99 and max of `samples` (nearest rank below; zeros when empty).
+Percentiles percentiles(std::vector<double> samples);
+// The simulator's base state in the controller's terms (angular velocity in the world frame).
+control::BaseState truth_state(const BipedSim& sim);
 
 struct LocomotionResult {
   LocomotionScenario scenario = LocomotionScenario::stand;
