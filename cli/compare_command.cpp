@@ -29,6 +29,9 @@ constexpr int kExitBadInput = 2;
 // machine's kicks-200 run, and the percentiles pool 3 x 200 solves per solver; the whole run
 // with every backend stays within a few minutes, most of it Ipopt's.
 constexpr int kDefaultRepeats = 3;
+// The most timed solves one comparison may run (problems x solvers x repeats): about 50 times
+// the default run on kicks-200 with every backend.
+constexpr double kMaxSolves = 200'000;
 
 // A file of the source tree's datasets/, or the same relative path when the tree is elsewhere.
 std::string dataset_file(const std::string& name) {
@@ -107,7 +110,7 @@ CompareCommand::CompareCommand(CLI::App& app, CLI::App& dataset) {
       "datasets/kicks-200-reference.json of the source tree, when present)");
   add(compare_, repeats_, "--repeats", "N",
       "Timed solves per problem and solver; the report uses their median (default " +
-          std::to_string(kDefaultRepeats) + ")");
+          std::to_string(kDefaultRepeats) + "; at most 200000 solves in all)");
   add(compare_, out_dir_, "--out", "DIR",
       "Directory for the report, created if needed (default: reports/solver-comparison)");
 
@@ -147,6 +150,13 @@ int CompareCommand::run_compare() const {
   const std::string problems_path =
       given(problems_.option) ? problems_.value : dataset_file("kicks-200.json");
   const std::vector<NamedProblem> problems = problem_set(problems_.option, problems_path);
+  const double solves = static_cast<double>(problems.size()) * static_cast<double>(names.size()) * repeats;
+  if (solves > kMaxSolves) {
+    throw Refusal{"--repeats: " + std::to_string(problems.size()) + " problems x " +
+                  std::to_string(names.size()) + " solvers x " + std::to_string(repeats) +
+                  " repeats is more than the " + std::to_string(static_cast<long>(kMaxSolves)) +
+                  " solves a comparison may run"};
+  }
 
   ReferenceSet references;
   std::string reference_path;

@@ -323,6 +323,15 @@ int run_bench_plan(const BenchArgs& a) {
     const auto n = static_cast<long long>(problems.size());
     repeats = std::max(3LL, (kMinSolves + n - 1) / n);
   }
+  // At most a million timed solves (a few minutes of L-BFGS on kicks-200).
+  constexpr double kMaxBenchSolves = 1e6;
+  if (static_cast<double>(problems.size()) * static_cast<double>(solvers.size()) *
+          static_cast<double>(repeats) > kMaxBenchSolves) {
+    refuse(a.repeats.name(), std::to_string(problems.size()) + " problems x " +
+                                 std::to_string(solvers.size()) + " solvers x " +
+                                 std::to_string(repeats) +
+                                 " repeats is more than the 1000000 solves a bench may run");
+  }
 
   const bool show_progress = ::isatty(STDERR_FILENO) != 0;
   auto progress = [show_progress](int done, int total) {
@@ -373,6 +382,11 @@ int run_bench_mpc(const BenchMpcArgs& a) {
   const long long seed = a.seed.given() ? integer_flag(a.seed, 0, 1LL << 62) : 1;
   const long long repeats = a.repeats.given() ? integer_flag(a.repeats, 1, 100'000) : 20;
   const long long ipopt_every = a.ipopt_every.given() ? integer_flag(a.ipopt_every, 1, 100'000) : 1;
+  // Every phase's QPs are solved `repeats` times: at most a million timed solves per phase.
+  if (static_cast<double>(count) * static_cast<double>(repeats) > 1e6) {
+    refuse(a.repeats.name(), "--count " + std::to_string(count) + " x --repeats " +
+                                 std::to_string(repeats) + " is more than 1000000 solves per phase");
+  }
   double sim_seconds = 3.0;
   if (a.sim_seconds.given()) {
     sim_seconds = number_flag(a.sim_seconds);
@@ -488,7 +502,8 @@ int run(int argc, char** argv) {
   add_flag(bench_plan, bench_args.problems, "--problems", "FILE",
            "Problem set (default: datasets/kicks-200.json of the source tree)");
   add_flag(bench_plan, bench_args.repeats, "--repeats", "N",
-           "Solves per problem and solver (default: enough for 2000 solves per solver)");
+           "Solves per problem and solver (default: enough for 2000 solves per solver; at most "
+           "1000000 solves in all)");
 
   BenchMpcArgs bench_mpc_args;
   CLI::App* bench_mpc = bench->add_subcommand(
@@ -502,7 +517,7 @@ int run(int argc, char** argv) {
            "MPC states per scenario (stand, single-left/right, walk, walk-turn, push); default 20");
   add_flag(bench_mpc, bench_mpc_args.seed, "--seed", "SEED", "Generator seed (default 1)");
   add_flag(bench_mpc, bench_mpc_args.repeats, "--repeats", "N",
-           "Timed in-tree solves per QP (default 20)");
+           "Timed in-tree solves per QP (default 20; --count x --repeats at most 1000000)");
   add_flag(bench_mpc, bench_mpc_args.ipopt_every, "--ipopt-every", "K",
            "Ipopt (the accuracy reference) solves every K-th QP of each set once (default 1)");
   add_flag(bench_mpc, bench_mpc_args.sim_seconds, "--sim-seconds", "S",

@@ -21,7 +21,11 @@ namespace stoft::cli {
 namespace {
 
 constexpr int kExitBadInput = 2;
-constexpr int kMaxEpisodes = 1'000'000;
+// The most episodes one sweep may run (angles x trials x planners, before sharding): 50 times
+// the paper's study, about half an hour of the foot-kick lab or several hours of the whole robot
+// on two cores. A larger study is several sweeps with their own --seed.
+constexpr int kMaxEpisodes = 20'000;
+constexpr int kMaxTrials = 1'000;
 
 int refuse(const std::string& field, const std::string& reason) {
   std::string line = field + ": " + reason;  // one line, whatever the echoed value holds
@@ -139,7 +143,9 @@ SweepCommand::SweepCommand(CLI::App& app) {
   c->add_option("--angles", angles_,
                 "Goal angles in DEGREES: START:STOP:STEP inclusive, or a comma list "
                 "(default -90:90:10)");
-  c->add_option("--trials", trials_, "Trials per angle and planner (default 10)");
+  c->add_option("--trials", trials_,
+                "Trials per angle and planner (default 10, at most 1000; at most 20000 episodes "
+                "in all)");
   c->add_option("--distance", distance_, "Ball to goal centre (m; default 3)");
   c->add_option("--planners", planners_, "Comma list of planners: stoft, baseline (default both)");
   c->add_option("--scenario", scenario_,
@@ -182,8 +188,8 @@ int SweepCommand::run() const {
   sim::SweepSpec spec;
   std::string why;
   if (!parse_angles(angles_, &spec.angles_deg, &why)) return refuse("--angles", why);
-  if (!parse_int(trials_, 1, kMaxEpisodes, &spec.trials)) {
-    return refuse("--trials", "expected an integer in [1, " + std::to_string(kMaxEpisodes) +
+  if (!parse_int(trials_, 1, kMaxTrials, &spec.trials)) {
+    return refuse("--trials", "expected an integer in [1, " + std::to_string(kMaxTrials) +
                                   "], got '" + trials_ + "'");
   }
   if (!parse_finite(distance_, &spec.base.distance) || spec.base.distance <= 0.0 ||
@@ -219,7 +225,12 @@ int SweepCommand::run() const {
   const double episodes_total =
       static_cast<double>(spec.angles_deg.size()) * spec.trials * static_cast<double>(spec.planners.size());
   if (episodes_total > kMaxEpisodes) {
-    return refuse("--trials", "the sweep would run more than " + std::to_string(kMaxEpisodes) + " episodes");
+    return refuse("--trials", std::to_string(spec.angles_deg.size()) + " angles x " +
+                                  std::to_string(spec.trials) + " trials x " +
+                                  std::to_string(spec.planners.size()) + " planners is " +
+                                  format_number(episodes_total) + " episodes, more than the " +
+                                  std::to_string(kMaxEpisodes) +
+                                  " a sweep may run (run several sweeps with their own --seed)");
   }
   if (!spec.validate(&why)) return refuse("sweep", why);
 

@@ -126,6 +126,16 @@ const Refusal kCases[] = {
      "--kicks"},
     {"dataset_million", {"dataset", "kicks", "--count", "1000000", "--out", "{dir}/k.json"},
      "--count"},
+    {"sweep_million_trials", {"sweep", "--trials", "1000000", "--out", "{dir}/out"}, "--trials"},
+    // 181 angles x 1000 trials x 2 planners: each flag within its range, the product not.
+    {"sweep_too_many_episodes",
+     {"sweep", "--angles", "-90:90:1", "--trials", "1000", "--out", "{dir}/out"}, "--trials"},
+    // 200 problems x 1 solver x 100000 repeats: within --repeats' range, over the total.
+    {"compare_too_many_solves",
+     {"compare", "--solvers", "lbfgs", "--repeats", "100000", "--out", "{dir}/out"}, "--repeats"},
+    {"bench_plan_too_many_solves", {"bench", "plan", "--repeats", "100000"}, "--repeats"},
+    {"bench_mpc_too_many_solves", {"bench", "mpc", "--count", "10000", "--repeats", "1000"},
+     "--repeats"},
     // Outputs: a refusal after the output flags were read leaves no file.
     {"sim_log_then_bad_render",
      {"sim", "--scenario", "foot-kick", "--angle", "0", "--log", "{dir}/log.csv", "--render", "{dir}/frame.gif"},

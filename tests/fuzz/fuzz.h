@@ -39,6 +39,10 @@ struct PlannerFuzzCounts {
   long check_not_conservative = 0;      // the plan's own figures do not bound the dense ones
   long over_time = 0;                   // took longer than time_limit_s + budget_slack_s
   double worst_time_s = 0.0;
+  // The same on the thread's CPU clock: what the plan cost without the time other processes
+  // took from it (on a shared machine a niced run's wall times include their preemption).
+  long over_time_cpu = 0;
+  double worst_cpu_time_s = 0.0;
   // The hard-constrained backends (Ipopt, SLSQP) look at the clock once per iteration, and one
   // of their iterations over thousands of sampled constraints can take a second: their
   // overruns are counted apart, with the worst time.

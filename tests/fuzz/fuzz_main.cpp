@@ -85,6 +85,8 @@ int main(int argc, char** argv) {
            {"check_not_conservative", c.check_not_conservative},
            {"over_time", c.over_time},
            {"worst_time_s", c.worst_time_s},
+           {"over_time_cpu", c.over_time_cpu},
+           {"worst_cpu_time_s", c.worst_cpu_time_s},
            {"over_time_constrained", c.over_time_constrained},
            {"worst_time_constrained_s", c.worst_time_constrained_s},
            {"time_limit_s", time_limit},

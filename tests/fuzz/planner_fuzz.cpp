@@ -10,6 +10,8 @@
 #include <random>
 #include <sstream>
 
+#include <time.h>
+
 #include <nlohmann/json.hpp>
 
 #include "fuzz.h"
@@ -198,6 +200,12 @@ bool within(double value, double bound) {
   return value <= bound + 1e-9 * std::max(1.0, std::abs(bound));
 }
 
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 }  // namespace
 
 PlannerFuzzCounts fuzz_planner(const PlannerFuzzOptions& options) {
@@ -221,6 +229,7 @@ PlannerFuzzCounts fuzz_planner(const PlannerFuzzOptions& options) {
     ++counts.specs;
     SwingPlan plan;
     const auto begin = std::chrono::steady_clock::now();
+    const double cpu_begin = thread_cpu_seconds();
     try {
       plan = planners::plan_swing(spec, so);
     } catch (...) {
@@ -230,12 +239,15 @@ PlannerFuzzCounts fuzz_planner(const PlannerFuzzOptions& options) {
     }
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    const double cpu = thread_cpu_seconds() - cpu_begin;
     const solvers::Backend* backend = solvers::find_backend(so.backend);
     if (backend != nullptr && backend->handles_constraints()) {
       counts.worst_time_constrained_s = std::max(counts.worst_time_constrained_s, elapsed);
       if (elapsed > options.time_limit_s + options.budget_slack_s) ++counts.over_time_constrained;
     } else {
       counts.worst_time_s = std::max(counts.worst_time_s, elapsed);
+      counts.worst_cpu_time_s = std::max(counts.worst_cpu_time_s, cpu);
+      if (cpu > options.time_limit_s + options.budget_slack_s) ++counts.over_time_cpu;
       if (elapsed > options.time_limit_s + options.budget_slack_s) {
         ++counts.over_time;
         note("over time (" + std::to_string(elapsed) + " s)", spec, so.backend);
