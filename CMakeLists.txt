@@ -16,6 +16,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(StoftDependencies)
 include(StoftTarget)
 
@@ -26,6 +27,10 @@ add_subdirectory(control)
 add_subdirectory(runtime)
 add_subdirectory(sim)
 add_subdirectory(cli)
+
+# `cmake --install`: libraries, headers, binaries, assets and the CMake package; and the build
+# tree's own asset root.
+include(StoftInstall)
 
 if(STOFT_BUILD_BENCHMARKS)
   add_subdirectory(bench)

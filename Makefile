@@ -4,9 +4,10 @@
 # test  : deps + build + the whole ctest suite.
 # run   : deps + build + the accuracy sweep on its defaults into $(SWEEP_DIR), then prints
 #         where the report is.
-# sanitize: AddressSanitizer + UBSan build (RelWithDebInfo) in $(SANITIZE_DIR), then the whole
-#         ctest suite on it; any sanitizer report fails the test that caused it. Slow (a full
-#         build with instrumentation), so it is not part of CI's `make test`.
+# sanitize: AddressSanitizer + UBSan build (RelWithDebInfo at -O1 with line tables, as the
+#         sanitizers advise, and cheaper to compile than -O2 -g) in $(SANITIZE_DIR), then the
+#         whole ctest suite on it; any sanitizer report fails the test that caused it. Slow (a
+#         full build with instrumentation), so it is not part of CI's `make test`.
 
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
@@ -52,7 +53,7 @@ run: deps build
 # reports at exit; the address and undefined-behaviour checks stay on and fatal.
 sanitize: deps
 	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTOFT_SANITIZE=ON \
-	  -DSTOFT_BUILD_BENCHMARKS=OFF
+	  -DSTOFT_BUILD_BENCHMARKS=OFF -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG"
 	cmake --build $(SANITIZE_DIR) -j $(JOBS)
 	cd $(SANITIZE_DIR) && \
 	  ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:detect_stack_use_after_return=0 \

@@ -28,8 +28,6 @@ target_sources(stoft PRIVATE lab_kick_logs_command.cpp)
 # `stoft bench mpc`: its phases and the closed-loop QP sequences recorded in the simulator.
 target_sources(stoft PRIVATE mpc_phases.cpp)
 target_link_libraries(stoft PRIVATE stoft::cli stoft::sim CLI11::CLI11 glog::glog)
-# Lets `stoft bench plan` find datasets/ of the source tree from any working directory.
-target_compile_definitions(stoft PRIVATE STOFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 stoft_target_defaults(stoft)
 
 # `stoft-runtime`: the deployable runtime (runtime/), its own binary so the robot needs no sim/.

@@ -14,11 +14,9 @@
 #include "comparison_report.h"
 #include "problem_io.h"
 #include "solver_comparison.h"
+#include "stoft/model/assets.h"
 #include "stoft/solvers/registry.h"
 
-#ifndef STOFT_SOURCE_DIR
-#define STOFT_SOURCE_DIR "."
-#endif
 
 namespace stoft::cli {
 namespace {
@@ -33,13 +31,8 @@ constexpr int kDefaultRepeats = 3;
 // the default run on kicks-200 with every backend.
 constexpr double kMaxSolves = 200'000;
 
-// A file of the source tree's datasets/, or the same relative path when the tree is elsewhere.
-std::string dataset_file(const std::string& name) {
-  const std::filesystem::path source = std::filesystem::path(STOFT_SOURCE_DIR) / "datasets" / name;
-  std::error_code ec;
-  if (std::filesystem::exists(source, ec)) return source.string();
-  return (std::filesystem::path("datasets") / name).string();
-}
+// A file of datasets/ under the asset root (stoft/model/assets.h).
+std::string dataset_file(const std::string& name) { return model::asset_path("datasets/" + name); }
 
 // A path as a reader of the report wants it: relative to the working directory when inside it.
 std::string shown_path(const std::string& path) {
@@ -101,13 +94,13 @@ CompareCommand::CompareCommand(CLI::App& app, CLI::App& dataset) {
       "and write a report: solver-comparison.md (tables per solver, findings), "
       "solver-comparison.csv (one row per problem and solver) and the figures solve-time.svg and "
       "cost-gap.svg. Cost gaps are against the hard-constrained reference optimum.");
-  const std::string problems_help = "Problem set (default: datasets/kicks-200.json of the source tree)";
+  const std::string problems_help = "Problem set (default: datasets/kicks-200.json under the asset root, see --assets)";
   add(compare_, problems_, "--problems", "FILE", problems_help);
   add(compare_, solvers_, "--solvers", "NAME[,NAME...]",
       "Solvers to compare (default: every registered backend, see `stoft solvers`)");
   add(compare_, reference_file_, "--reference", "FILE",
       "Reference optima from `stoft dataset reference` (default: "
-      "datasets/kicks-200-reference.json of the source tree, when present)");
+      "datasets/kicks-200-reference.json under the asset root, when present)");
   add(compare_, repeats_, "--repeats", "N",
       "Timed solves per problem and solver; the report uses their median (default " +
           std::to_string(kDefaultRepeats) + "; at most 200000 solves in all)");

@@ -9,12 +9,10 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_number.h"
+#include "stoft/model/assets.h"
 #include "stoft/runtime/config.h"
 #include "stoft/sim/hil.h"
 
-#ifndef STOFT_SOURCE_DIR
-#define STOFT_SOURCE_DIR "."
-#endif
 
 namespace stoft::cli {
 namespace {
@@ -41,7 +39,7 @@ int run_hil_scenario(const HilArgs& a) {
   if (!a.transport.empty() && a.transport != "udp") {
     return refuse("--transport: the emulator speaks udp only (this machine has no CAN), got '" + a.transport + "'");
   }
-  const std::string path = a.config.empty() ? std::string(STOFT_SOURCE_DIR) + "/runtime/config/pearl.yaml" : a.config;
+  const std::string path = a.config.empty() ? model::asset_path("runtime/config/pearl.yaml") : a.config;
   std::string why;
   const auto robot = runtime::load_config(path, &why);
   if (!robot) return refuse(why);

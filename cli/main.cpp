@@ -33,13 +33,11 @@
 #include "problem_io.h"
 #include "sim_command.h"
 #include "sweep_command.h"
+#include "stoft/model/assets.h"
 #include "stoft/planners/sample_kernels.h"
 #include "stoft/planners/stoft.h"
 #include "stoft/solvers/registry.h"
 
-#ifndef STOFT_SOURCE_DIR
-#define STOFT_SOURCE_DIR "."
-#endif
 
 namespace {
 
@@ -298,13 +296,7 @@ struct BenchArgs {
   Flag solver, problems, repeats;
 };
 
-std::string default_problem_set() {
-  const std::filesystem::path source = std::filesystem::path(STOFT_SOURCE_DIR) / "datasets";
-  const std::string name = "kicks-200.json";
-  std::error_code ec;
-  if (std::filesystem::exists(source / name, ec)) return (source / name).string();
-  return (std::filesystem::path("datasets") / name).string();
-}
+std::string default_problem_set() { return stoft::model::asset_path("datasets/kicks-200.json"); }
 
 int run_bench_plan(const BenchArgs& a) {
   std::vector<std::string> solvers = {"lbfgs"};
@@ -481,6 +473,12 @@ int run(int argc, char** argv) {
   }
   CLI::App app{"stoft: STOFT swing-foot planning (kicks and walking swings) for a 5-DoF biped"};
   app.require_subcommand(1);
+  std::string asset_root;
+  app.add_option("--assets", asset_root,
+                 "Folder of the run-time assets, laid out as the source tree (model/assets/, "
+                 "datasets/, runtime/config/); default: share/stoft beside the executable's bin/. "
+                 "Give it before the subcommand")
+      ->type_name("DIR");
 
   PlanArgs plan_args;
   CLI::App* plan = app.add_subcommand(
@@ -500,7 +498,7 @@ int run(int argc, char** argv) {
   add_flag(bench_plan, bench_args.solver, "--solver", "NAME[,NAME...]",
            "Solver, or a comma list (e.g. lbfgs,nlopt) interleaved per problem; default lbfgs");
   add_flag(bench_plan, bench_args.problems, "--problems", "FILE",
-           "Problem set (default: datasets/kicks-200.json of the source tree)");
+           "Problem set (default: datasets/kicks-200.json under the asset root, see --assets)");
   add_flag(bench_plan, bench_args.repeats, "--repeats", "N",
            "Solves per problem and solver (default: enough for 2000 solves per solver; at most "
            "1000000 solves in all)");
@@ -548,6 +546,13 @@ int run(int argc, char** argv) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help: usage on stdout, exit 0
     std::cerr << "stoft: " << one_line(e.what()) << " (see --help)\n";
     return kExitBadInput;
+  }
+  if (!asset_root.empty()) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(asset_root, ec)) {
+      throw BadInput{"--assets: '" + asset_root + "' is not a folder"};
+    }
+    stoft::model::set_asset_root(asset_root);
   }
 
   if (plan->parsed()) return run_plan(plan_args);

@@ -18,7 +18,10 @@ function(stoft_layer name)
   add_library(stoft_${name} STATIC ${L_SOURCES})
   add_library(stoft::${name} ALIAS stoft_${name})
   target_include_directories(stoft_${name} PUBLIC
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  # Installed and exported as stoft::<name> (cmake/StoftInstall.cmake).
+  set_target_properties(stoft_${name} PROPERTIES EXPORT_NAME ${name})
   target_link_libraries(stoft_${name} PUBLIC ${L_DEPS} PRIVATE ${L_PRIVATE_DEPS})
   stoft_target_defaults(stoft_${name})
 endfunction()

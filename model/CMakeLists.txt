@@ -6,8 +6,6 @@ stoft_layer(model
     src/description.cpp
     src/biped.cpp
     src/leg_dynamics.cpp
+    src/assets.cpp
   DEPS Eigen3::Eigen
   PRIVATE_DEPS urdfdom::urdfdom_model)
-# default_urdf_path(): the assets of the source tree, found from any working directory.
-target_compile_definitions(stoft_model PRIVATE
-  STOFT_MODEL_ASSETS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/assets")

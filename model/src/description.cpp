@@ -11,9 +11,7 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
-#ifndef STOFT_MODEL_ASSETS_DIR
-#error "STOFT_MODEL_ASSETS_DIR must be defined by the build (model/CMakeLists.txt)"
-#endif
+#include "stoft/model/assets.h"
 
 namespace stoft::model {
 namespace {
@@ -279,6 +277,6 @@ std::vector<Eigen::Isometry3d> RobotDescription::link_poses(
   return poses;
 }
 
-std::string default_urdf_path() { return std::string(STOFT_MODEL_ASSETS_DIR) + "/pearl.urdf"; }
+std::string default_urdf_path() { return asset_path("model/assets/pearl.urdf"); }
 
 }  // namespace stoft::model

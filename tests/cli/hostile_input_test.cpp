@@ -136,6 +136,7 @@ const Refusal kCases[] = {
     {"bench_plan_too_many_solves", {"bench", "plan", "--repeats", "100000"}, "--repeats"},
     {"bench_mpc_too_many_solves", {"bench", "mpc", "--count", "10000", "--repeats", "1000"},
      "--repeats"},
+    {"assets_not_a_folder", {"--assets", "{dir}/none", "plan"}, "--assets"},
     // Outputs: a refusal after the output flags were read leaves no file.
     {"sim_log_then_bad_render",
      {"sim", "--scenario", "foot-kick", "--angle", "0", "--log", "{dir}/log.csv", "--render", "{dir}/frame.gif"},

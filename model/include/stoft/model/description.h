@@ -94,8 +94,8 @@ class RobotDescription {
   std::vector<Joint> joints_;
 };
 
-// The PEARL-like biped's URDF in the source tree (model/assets/pearl.urdf), located through
-// the source directory compiled in, so any binary finds it from any working directory.
+// The PEARL-like biped's URDF, model/assets/pearl.urdf under the asset root (assets.h), so an
+// installed or built binary finds it from any working directory.
 std::string default_urdf_path();
 
 }  // namespace stoft::model
