@@ -119,8 +119,8 @@ bool SwingSpec::validate(std::string* why) const {
     double highest;
   };
   const NamedScalar scalars[] = {
-      {"limits.v_max", limits.v_max, true, 0.0, kMaxSpeedLimit},
-      {"limits.a_max", limits.a_max, true, 0.0, kMaxAccelerationLimit},
+      {"limits.v_max", limits.v_max, true, kMinSpeedLimit, kMaxSpeedLimit},
+      {"limits.a_max", limits.a_max, true, kMinAccelerationLimit, kMaxAccelerationLimit},
       {"limits.t_max", limits.t_max, true, kMinDurationLimit, kMaxDurationLimit},
       {"rho", rho, false, 0.0, kMaxWeight},
       {"weights.time_bound", weights.time_bound, false, 0.0, kMaxWeight},
@@ -771,6 +771,17 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
     if (!violated.any() || out_of_time) break;
     previous = plan.trajectory;
     previous_impact_piece = extra;  // B ends piece extra_waypoints (SwingProblem's layout)
+  }
+  if (out_of_time && plan.penalty_rounds == 0) {
+    // The budget ended before any solve (setting the problem up took it all): there is no
+    // trajectory to report, and the reason says so rather than blame the solver.
+    plan.status = PlanStatus::failed;
+    plan.reason = "the time budget ran out before the first solve";
+    plan.summary.termination = solvers::Termination::stopped;
+    plan.summary.message = plan.reason;
+    plan.summary.backend = options.backend;
+    plan.summary.wall_time_s = elapsed();
+    return plan;
   }
   if (budget > 0.0 && elapsed() >= budget) out_of_time = true;
   plan.summary.iterations = iterations;

@@ -88,6 +88,8 @@ const Refusal kCases[] = {
     {"t_max_subnormal", {"plan", "--t-max=4.9e-324"}, "limits.t_max"},
     {"a_max_huge", {"plan", "--a-max", "1.7976931348623157e308"}, "limits.a_max"},
     {"v_max_huge", {"plan", "--v-max", "1e300"}, "limits.v_max"},
+    {"a_max_tiny", {"plan", "--a-max", "1e-300"}, "limits.a_max"},
+    {"v_max_tiny", {"plan", "--v-max", "1e-300"}, "limits.v_max"},
     {"rho_huge", {"plan", "--rho", "1e300"}, "rho"},
     // Crashes and bad error format in the readers.
     {"yaml_alias_recursion", kPlanFile, "x", "p.yaml", "x: &x [*x]\n"},

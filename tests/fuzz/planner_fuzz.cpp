@@ -268,6 +268,7 @@ PlannerFuzzCounts fuzz_planner(const PlannerFuzzOptions& options) {
         note("non-finite ok plan", spec, so.backend);
       } else if (plan.status == planners::PlanStatus::failed) {
         ++counts.non_finite_failed;
+        note("non-finite failed plan (" + plan.reason + ")", spec, so.backend);
       } else {
         ++counts.non_finite_other;
         note("non-finite infeasible plan", spec, so.backend);

@@ -107,3 +107,21 @@ TEST(DenseCheck, ATimeBudgetEndsThePlanAndSaysSo) {
 
 }  // namespace
 }  // namespace stoft::planners
+
+namespace stoft::planners {
+namespace {
+
+TEST(DenseCheck, ABudgetGoneBeforeTheFirstSolveIsAFailureThatSaysSo) {
+  // Building the problem takes longer than a nanosecond: no solve runs, no trajectory exists.
+  solvers::Options options;
+  options.time_limit_s = 1e-9;
+  const SwingPlan plan = plan_swing(default_kick_spec(), options);
+  EXPECT_EQ(plan.status, PlanStatus::failed);
+  EXPECT_EQ(plan.summary.termination, solvers::Termination::stopped);
+  EXPECT_EQ(plan.reason, "the time budget ran out before the first solve");
+  EXPECT_EQ(plan.penalty_rounds, 0);
+  EXPECT_EQ(plan.trajectory.piece_count(), 0);
+}
+
+}  // namespace
+}  // namespace stoft::planners

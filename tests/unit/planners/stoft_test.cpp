@@ -214,6 +214,9 @@ TEST(Stoft, RefusesBadInputNamingTheField) {
       {"foothold.p", [=](SwingSpec& s) { s.end.p.x() = inf; }},
       {"limits.v_max", [=](SwingSpec& s) { s.limits.v_max = 0.0; }},
       {"limits.a_max", [=](SwingSpec& s) { s.limits.a_max = -1.0; }},
+      // So small that the starting point was NaN (found by the planner fuzz).
+      {"limits.a_max", [=](SwingSpec& s) { s.limits.a_max = 1e-300; }},
+      {"limits.v_max", [=](SwingSpec& s) { s.limits.v_max = 5e-324; }},
       {"limits.t_max", [=](SwingSpec& s) { s.limits.t_max = nan; }},
       {"kick_vel", [=](SwingSpec& s) { s.via_velocity = Eigen::Vector3d(5.5, 0, 0); }},
       {"kick_vel", [=](SwingSpec& s) { s.via_velocity.setZero(); }},

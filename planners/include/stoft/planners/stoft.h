@@ -29,7 +29,11 @@ namespace stoft::planners {
 // The ranges SwingSpec::validate accepts beyond sign and finiteness: wide enough for any robot
 // foot, narrow enough that every product the planner forms (durations from t_max, penalties
 // normalized by the limits, weights grown by the continuation) stays finite.
+// The lower bounds keep the starting durations (about |v| / a_max) and the normalized
+// penalties finite: a_max = 1e-300 made the starting cost NaN.
+inline constexpr double kMinSpeedLimit = 1e-3;           // limits.v_max (m/s)
 inline constexpr double kMaxSpeedLimit = 100.0;          // limits.v_max (m/s)
+inline constexpr double kMinAccelerationLimit = 1e-3;    // limits.a_max (m/s^2)
 inline constexpr double kMaxAccelerationLimit = 1e4;     // limits.a_max (m/s^2)
 inline constexpr double kMinDurationLimit = 1e-3;        // limits.t_max (s)
 inline constexpr double kMaxDurationLimit = 100.0;       // limits.t_max (s)
