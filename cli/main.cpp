@@ -28,6 +28,7 @@
 #include "calibrate_command.h"
 #include "compare_command.h"
 #include "kick_dataset.h"
+#include "kick_report_command.h"
 #include "lab_kick_logs_command.h"
 #include "mpc_phases.h"
 #include "problem_io.h"
@@ -526,6 +527,9 @@ int run(int argc, char** argv) {
   stoft::cli::SimCommand sim(app);              // cli/sim_command.h
   stoft::cli::SweepCommand sweep(app);          // cli/sweep_command.h
   stoft::cli::MergeCommand merge(app);          // cli/sweep_command.h
+  CLI::App* report = app.add_subcommand("report", "Generated reports");
+  report->require_subcommand(1);
+  stoft::cli::KickReportCommand report_kicks(*report);  // cli/kick_report_command.h
 
   try {
     app.parse(argc, argv);
@@ -549,6 +553,7 @@ int run(int argc, char** argv) {
   if (sim.parsed()) return sim.run();
   if (sweep.parsed()) return sweep.run();
   if (merge.parsed()) return merge.run();
+  if (report_kicks.parsed()) return report_kicks.run();
   return kExitBadInput;
 }
 

@@ -33,12 +33,12 @@ const std::vector<MpcPhase>& mpc_phases() {
          c.settle_time = 0.0;
          return c;
        },
-       nullptr},
-      {"single", {MpcScenario::single_left, MpcScenario::single_right}, false, nullptr, nullptr},
+       nullptr, nullptr},
+      {"single", {MpcScenario::single_left, MpcScenario::single_right}, false, nullptr, nullptr, nullptr},
       {"walking", {MpcScenario::walk}, true, [](double s) { return walking(s, 0.5, 0.0); },
-       nullptr},
+       nullptr, nullptr},
       {"turning", {MpcScenario::walk_turn}, true, [](double s) { return walking(s, 0.3, 0.5); },
-       nullptr},
+       nullptr, nullptr},
       {"pushed",
        {MpcScenario::push},
        true,
@@ -48,7 +48,17 @@ const std::vector<MpcPhase>& mpc_phases() {
          return c;
        },
        // The half second after each push's onset.
-       [](double t) { return t >= kPushPeriod && std::fmod(t, kPushPeriod) < 0.5; }},
+       [](double t) { return t >= kPushPeriod && std::fmod(t, kPushPeriod) < 0.5; }, nullptr},
+      // The kick (stoft sim --scenario kick): the weight shift in double support, the single
+      // support of the swing up to the impact, the 0.2 s from the impact, and the recovery.
+      {"kick-shift", {}, true, nullptr, nullptr,
+       [](control::KickPhase p, double) { return p == control::KickPhase::shift; }},
+      {"kick-single", {}, true, nullptr, nullptr,
+       [](control::KickPhase p, double since) { return p == control::KickPhase::swing && std::isnan(since); }},
+      {"kick-impact", {}, true, nullptr, nullptr,
+       [](control::KickPhase, double since) { return since >= 0.0 && since < 0.2; }},
+      {"kick-recover", {}, true, nullptr, nullptr,
+       [](control::KickPhase p, double since) { return p == control::KickPhase::recover && !(since < 0.2); }},
   };
   return phases;
 }
@@ -59,6 +69,40 @@ std::optional<std::vector<MpcBenchSet>> make_mpc_bench_sets(int per_scenario, st
   const auto cases = control::make_mpc_cases(options, per_scenario, seed);
   const auto recorded = control::record_mpc_qps(options, cases);
   std::vector<MpcBenchSet> sets;
+  // The kick phases share one kick, at a goal 30 degrees off the heading, 3 m away, from
+  // standing: its QPs are recorded once with their phase and time since the impact.
+  struct KickQp {
+    control::KickPhase phase;
+    double since_impact;
+    double time;
+    control::RecordedQp qp;
+  };
+  std::optional<std::vector<KickQp>> kick_qps;
+  const auto kick_run = [&](std::vector<control::RecordedQp>& out, const MpcPhase& phase) {
+    if (!kick_qps) {
+      kick_qps.emplace();
+      sim::RobotKickConfig kick;
+      kick.kick.angle = 30.0 * M_PI / 180.0;
+      sim::MjcfCompiler compiler;
+      const sim::RobotKickResult r = sim::run_robot_kick(
+          kick, compiler, nullptr,
+          [&](const control::SrbMpcPlanner& planner, double t, control::KickPhase p, double since) {
+            const solvers::QpProblem qp = planner.mpc().last_qp();
+            if (qp.variables() > 0) kick_qps->push_back({p, since, t, {"", solvers::QpData::copy_of(qp)}});
+          });
+      if (r.shot.outcome == sim::Outcome::error || r.fell) {
+        if (why) *why = "kick: " + (r.fell ? std::string("the robot fell") : r.shot.error);
+        return false;
+      }
+    }
+    for (const KickQp& k : *kick_qps) {
+      if (!phase.keep_kick(k.phase, k.since_impact)) continue;
+      char name[64];
+      std::snprintf(name, sizeof(name), "%s-t%.3f", phase.name.c_str(), k.time);
+      out.push_back({name, k.qp.qp});
+    }
+    return true;
+  };
   for (const MpcPhase& phase : mpc_phases()) {
     MpcBenchSet generated{phase.name, "generated", false, {}};
     for (const control::RecordedQp& r : recorded) {
@@ -82,8 +126,12 @@ std::optional<std::vector<MpcBenchSet>> make_mpc_bench_sets(int per_scenario, st
       std::snprintf(name, sizeof(name), "%s-t%.3f", phase.name.c_str(), t);
       loop.qps.push_back({name, solvers::QpData::copy_of(qp)});
     };
-    const auto run = sim::run_locomotion(phase.config(sim_seconds), nullptr, why, record);
-    if (!run) return std::nullopt;
+    if (phase.keep_kick) {
+      if (!kick_run(loop.qps, phase)) return std::nullopt;
+    } else {
+      const auto run = sim::run_locomotion(phase.config(sim_seconds), nullptr, why, record);
+      if (!run) return std::nullopt;
+    }
     if (!loop.qps.empty()) sets.push_back(std::move(loop));
   }
   return sets;

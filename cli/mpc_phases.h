@@ -11,6 +11,7 @@
 #include "bench.h"
 #include "stoft/control/mpc_scenarios.h"
 #include "stoft/sim/locomotion.h"
+#include "stoft/sim/robot_kick.h"
 
 namespace stoft::cli {
 
@@ -22,12 +23,15 @@ struct MpcPhase {
   // simulated time (null: all).
   std::function<sim::LocomotionConfig(double seconds)> config;
   std::function<bool(double time)> keep;
+  // A kick phase instead: the closed-loop sequence is one robot kick (sim/robot_kick.h), its QPs
+  // selected by the kick's phase and the time since the impact (NaN before it).
+  std::function<bool(control::KickPhase phase, double since_impact)> keep_kick;
 };
 
 const std::vector<MpcPhase>& mpc_phases();
 
 // The sets of every phase: `per_scenario` generated states per scenario (seed `seed`) and the
-// closed-loop sequences of `sim_seconds` each (none when 0). Nothing, with *why, when a
+// closed-loop sequences of `sim_seconds` each (none when 0; a kick phase runs one whole kick). Nothing, with *why, when a
 // simulation could not run.
 std::optional<std::vector<MpcBenchSet>> make_mpc_bench_sets(int per_scenario, std::uint64_t seed,
                                                             double sim_seconds, std::string* why);

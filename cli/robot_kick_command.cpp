@@ -54,6 +54,7 @@ nlohmann::ordered_json robot_episode_json(double angle_deg, const sim::RobotKick
   j["impact_point_error"] = number_or_null(r.impact_point_error);
   j["impact_speed_error"] = number_or_null(r.impact_speed_error);
   j["plans"] = r.plans;
+  j["rejected_replans"] = r.rejected_replans;
   j["plan_us"] = {{"max", r.max_plan_us}, {"last", r.last_plan_us}};
   j["mpc_solve_us"] = {{"median", r.mpc_solve_us.median},
                        {"p99", r.mpc_solve_us.p99},
@@ -153,6 +154,27 @@ int SimCommand::run_robot_kick() const {
   if (command_->count("--impact-speed") > 0 &&
       (!parse_finite(impact_speed_, &config.impact_speed) || config.impact_speed <= 0.0)) {
     return refuse_flag("--impact-speed", "expected a speed > 0 m/s, got '" + impact_speed_ + "'");
+  }
+  if (command_->count("--style") > 0) {
+    if (style_ == "toe") {
+      config.style = planners::KickStyle::toe;
+    } else if (style_ == "inside") {
+      config.style = planners::KickStyle::inside;
+    } else {
+      return refuse_flag("--style", "expected toe or inside, got '" + style_ + "'");
+    }
+  }
+  if (command_->count("--ball-ahead") > 0 &&
+      (!parse_finite(ball_ahead_, &config.ball_ahead) || config.ball_ahead < 0.2 || config.ball_ahead > 1.0)) {
+    return refuse_flag("--ball-ahead", "expected metres in [0.2, 1], got '" + ball_ahead_ + "'");
+  }
+  if (command_->count("--a-max") > 0 &&
+      (!parse_finite(a_max_, &config.a_max) || config.a_max <= 0.0 || config.a_max > 100.0)) {
+    return refuse_flag("--a-max", "expected m/s^2 in (0, 100], got '" + a_max_ + "'");
+  }
+  if (command_->count("--rho") > 0 &&
+      (!parse_finite(rho_, &config.rho) || config.rho <= 0.0 || config.rho > 1e8)) {
+    return refuse_flag("--rho", "expected a time weight in (0, 1e8], got '" + rho_ + "'");
   }
   if (command_->count("--seed") > 0 && !parse_seed(seed_, &config.kick.seed)) {
     return refuse_flag("--seed", "expected a non-negative integer, got '" + seed_ + "'");

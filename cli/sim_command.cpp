@@ -194,6 +194,12 @@ SimCommand::SimCommand(CLI::App& app) {
   command_->add_option("--seed", seed_, "Noise seed (default 1)");
   command_->add_option("--impact-speed", impact_speed_,
                        "kick: the foot's speed at impact (m/s) instead of the one the shot asks for");
+  command_->add_option("--style", style_, "kick: toe or inside instead of the strategy's choice");
+  command_->add_option("--ball-ahead", ball_ahead_,
+                       "kick, toe kicks: the ball's centre this far ahead of the kicking hip "
+                       "(m; default 0.38)");
+  command_->add_option("--a-max", a_max_, "kick: the swing's acceleration limit (m/s^2; default 15)");
+  command_->add_option("--rho", rho_, "kick: the swing's time weight rho (default 5e4)");
   command_->add_option("--approach", approach_,
                        "kick: stand (default: starts standing at its stance) or walk (starts "
                        "walking towards the ball from 0.8 m behind)");
@@ -216,7 +222,7 @@ int SimCommand::run() const {
   if (scenario_ == "hil") {
     for (const char* flag : {"--angle", "--distance", "--planner", "--render", "--vx", "--vy", "--yaw-rate",
                              "--push", "--estimator", "--qp", "--swing", "--gait", "--swing-height", "--log",
-                             "--approach"}) {
+                             "--approach", "--impact-speed", "--style", "--ball-ahead", "--a-max", "--rho"}) {
       if (command_->count(flag) > 0) return refuse(flag, "not for --scenario hil");
     }
     HilArgs args = hil_;
@@ -229,7 +235,7 @@ int SimCommand::run() const {
   }
   if (sim::locomotion_scenario_from_string(scenario_)) return run_locomotion();
   if (scenario_ == "kick") return run_robot_kick();
-  for (const char* flag : {"--approach", "--impact-speed"}) {
+  for (const char* flag : {"--approach", "--impact-speed", "--style", "--ball-ahead", "--a-max", "--rho"}) {
     if (command_->count(flag) > 0) return refuse(flag, "only for --scenario kick");
   }
   const auto& scenarios = scenario_names();
@@ -323,7 +329,7 @@ int SimCommand::run_locomotion() const {
   config.scenario = *sim::locomotion_scenario_from_string(scenario_);
   const bool walk = config.scenario == sim::LocomotionScenario::walk;
   for (const char* flag : {"--angle", "--distance", "--planner", "--render", "--approach",
-                           "--impact-speed"}) {
+                           "--impact-speed", "--style", "--ball-ahead", "--a-max", "--rho"}) {
     if (command_->count(flag) > 0) return refuse(flag, "only for --scenario foot-kick or kick");
   }
   struct NumberFlag {

@@ -45,7 +45,7 @@ class SimCommand {
   int run_locomotion() const;
   int run_robot_kick() const;  // robot_kick_command.cpp
   std::string scenario_, angle_, distance_, planner_, seed_, log_, render_, approach_,
-      impact_speed_;
+      impact_speed_, style_, ball_ahead_, a_max_, rho_;
   // stand | walk
   std::string vx_, vy_, yaw_rate_, duration_, push_, estimator_, qp_, swing_, gait_, swing_height_;
   HilArgs hil_;  // hil

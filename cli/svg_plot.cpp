@@ -150,6 +150,11 @@ void Chart::add_steps(int series, const std::string& label, const std::vector<Po
   steps_.push_back({series, label, points});
 }
 
+void Chart::add_line(int series, const std::string& label, const std::vector<Point>& points,
+                     bool dashed) {
+  steps_.push_back({series, label, points, true, dashed});
+}
+
 void Chart::add_vertical_line(double x, const std::string& label) { markers_.push_back({x, label}); }
 
 void Chart::add_box(int row, const Box& box) { boxes_.push_back({row, box}); }
@@ -280,8 +285,19 @@ std::string Chart::render() const {
     line(out, px, kTopMargin, px, bottom, "#444444", 1.2, " stroke-dasharray=\"5,4\"");
     text(out, px + 4.0, kTopMargin + 13.0, m.label, "start", 11);
   }
+  const char* kDash = " stroke-dasharray=\"6,3\"";
   for (const Steps& s : steps_) {
-    if (s.points.empty()) continue;
+    if (s.points.empty() || !s.polyline) continue;
+    std::string path;
+    for (const Point& p : s.points) {
+      const double y = std::clamp(p.y, std::min(y_.min, y_.max), std::max(y_.min, y_.max));
+      path.append(path.empty() ? "M" : " L").append(number(x_pixel(p.x))).append(" ").append(number(y_pixel(y)));
+    }
+    out += "<path d=\"" + path + "\" fill=\"none\" stroke=\"" + colour(s.series) +
+           "\" stroke-width=\"1.5\"" + (s.dashed ? kDash : "") + "/>\n";
+  }
+  for (const Steps& s : steps_) {
+    if (s.points.empty() || s.polyline) continue;
     // Appended piece by piece: GCC 12 reports a false -Wrestrict on "literal" + std::string.
     std::string path("M");
     path.append(number(x_pixel(x_.min))).append(" ").append(number(y_pixel(y_.min)));
@@ -301,7 +317,8 @@ std::string Chart::render() const {
            "\" width=\"160\" height=\"" + number(16.0 * rows + 8.0) +
            "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#cccccc\"/>\n";
     for (const Steps& s : steps_) {
-      line(out, right - 150.0, y - 4.0, right - 128.0, y - 4.0, colour(s.series), 2.5);
+      line(out, right - 150.0, y - 4.0, right - 128.0, y - 4.0, colour(s.series), 2.5,
+           s.dashed ? kDash : "");
       text(out, right - 122.0, y, s.label, "start", 11);
       y += 16.0;
     }

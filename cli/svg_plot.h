@@ -54,6 +54,10 @@ class Chart {
   // Numeric charts: a right-continuous step curve through sorted points (an empirical CDF),
   // drawn in the colour of `series` and named in the legend.
   void add_steps(int series, const std::string& label, const std::vector<Point>& points);
+  // Numeric charts: a polyline through points in order (a time series), solid or dashed, in the
+  // colour of `series` and named in the legend. Values outside the y range are drawn at its edge.
+  void add_line(int series, const std::string& label, const std::vector<Point>& points,
+                bool dashed = false);
   // A dashed vertical line across the plot, labelled at its top.
   void add_vertical_line(double x, const std::string& label);
 
@@ -73,6 +77,8 @@ class Chart {
     int series;
     std::string label;
     std::vector<Point> points;
+    bool polyline = false;
+    bool dashed = false;
   };
   struct RowBox {
     int row;

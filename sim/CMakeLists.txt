@@ -14,6 +14,7 @@ stoft_layer(sim
     src/kick_log_recorder.cpp
     src/locomotion.cpp
     src/robot_kick.cpp
+    src/robot_kick_experiments.cpp
     src/hil.cpp
   DEPS stoft::runtime stoft::control stoft::planners stoft::model mujoco::mujoco Eigen3::Eigen
   PRIVATE_DEPS OpenGL::EGL Threads::Threads)

@@ -70,9 +70,9 @@ bool KickControlOptions::validate(std::string* why) const {
     return fail(why, "approach_tolerance, approach_gain, approach_speed: must be > 0");
   }
   if (max_approach_attempts < 1) return fail(why, "max_approach_attempts: must be >= 1");
-  if (!positive(shift_duration) || !positive(shift_tolerance) || !positive(shift_speed) ||
+  if (!positive(shift_duration) || !positive(shift_peak_speed) || !positive(shift_tolerance) || !positive(shift_speed) ||
       !std::isfinite(shift_timeout) || shift_timeout < 0.0) {
-    return fail(why, "shift_duration, shift_tolerance, shift_speed: must be > 0, shift_timeout >= 0");
+    return fail(why, "shift_duration, shift_peak_speed, shift_tolerance, shift_speed: must be > 0, shift_timeout >= 0");
   }
   if (!std::isfinite(support_x) || !positive(recover_duration)) {
     return fail(why, "support_x: must be finite, recover_duration > 0");
@@ -81,8 +81,8 @@ bool KickControlOptions::validate(std::string* why) const {
     return fail(why, "joint_armature: must be finite and >= 0");
   }
   if (!std::isfinite(replan_error) || !positive(replan_period) || !std::isfinite(replan_cutoff) ||
-      replan_cutoff < 0.0) {
-    return fail(why, "replan_error: finite; replan_period > 0; replan_cutoff >= 0");
+      replan_cutoff < 0.0 || !positive(replan_max_shift)) {
+    return fail(why, "replan_error: finite; replan_period, replan_max_shift > 0; replan_cutoff >= 0");
   }
   if (!std::isfinite(yaw_margin) || yaw_margin < 0.0) return fail(why, "yaw_margin: must be >= 0");
   for (const Eigen::Vector2d& r : hip_yaw_range) {
@@ -173,7 +173,12 @@ bool Controller::plan_kick(double swing_time, bool replan) {
   kick_.last_plan_us = us;
   kick_.max_plan_us = std::max(kick_.max_plan_us, us);
   kick_last_plan_ = swing_time;
-  if (!swing.plan.ok()) {
+  // A re-plan that moves the impact by more than replan_max_shift found another way to the
+  // ball (another backswing, typically, when the foot lags mid-strike): keep the plan it has.
+  const bool shifted = replan && std::abs(swing_time + swing.plan.impact_time - kick_.planned_impact_time) >
+                                     options_.kick.replan_max_shift;
+  if (shifted) ++kick_.rejected_replans;
+  if (!swing.plan.ok() || shifted) {
     if (!replan) {
       kick_.plan_status = swing.plan.status;
       kick_.reason = "plan: " + std::string(planners::to_string(swing.plan.status)) +
@@ -315,6 +320,10 @@ void Controller::step_kick(Command* c) {
       }
       shift_from_ = p_ref_.head<2>();
       shift_to_ = support_target(options_.kick.shift_inside);
+      // A minimum-jerk blend over d peaks at 1.875 d / T: slow enough that the CoM arrives near
+      // the foot line at rest (a line foot cannot brake a CoM that overshoots it).
+      shift_time_ = std::max(options_.kick.shift_duration,
+                             1.875 * (shift_to_ - shift_from_).norm() / options_.kick.shift_peak_speed);
       shift_stage_ = 0;
       enter(KickPhase::shift);
       break;
@@ -322,7 +331,7 @@ void Controller::step_kick(Command* c) {
     case KickPhase::shift: {
       const KickControlOptions& k = options_.kick;
       if (shift_stage_ == 0) {
-        if (in_phase < k.shift_duration) break;
+        if (in_phase < shift_time_) break;
         shift_stage_ = 1;
       }
       if (shift_stage_ == 1) {
@@ -331,7 +340,7 @@ void Controller::step_kick(Command* c) {
         const double offset = (com.head<2>() - com_target).norm();
         const double speed = s.velocity.head<2>().norm();
         const bool settled = offset < k.shift_tolerance && speed < k.shift_speed;
-        if (!settled && in_phase < k.shift_duration + k.shift_timeout) break;
+        if (!settled && in_phase < shift_time_ + k.shift_timeout) break;
         // The swing from the foot at rest, in the kick frame fixed now; the lift push_time on.
         kick_.frame_origin = s.position + s.rotation * options_.hip_offset[leg];
         kick_.frame_yaw = kick_yaw_;
@@ -431,7 +440,7 @@ void Controller::kick_references() {
   const double now = tick_ * options_.control_dt;
   const double duration = phase == KickPhase::recover ? options_.kick.recover_duration
                           : shift_stage_ == 2        ? options_.kick.push_time
-                                                     : options_.kick.shift_duration;
+                                                     : shift_time_;
   const double u = phase == KickPhase::swing ? 1.0 : (now - kick_phase_since_) / duration;
   const Blend b = blend(u);
   p_ref_.head<2>() = shift_from_ + b.s * (shift_to_ - shift_from_);

@@ -124,6 +124,10 @@ bool RobotKickConfig::validate(std::string* why) const {
     return fail(why, "impact_speed: must be finite and >= 0");
   }
   if (!positive(t_max)) return fail(why, "t_max: must be > 0");
+  if (!std::isfinite(a_max) || a_max < 0.0) return fail(why, "a_max: must be finite and >= 0");
+  if (!std::isfinite(ball_ahead) || ball_ahead < 0.0 || ball_ahead > 1.0) {
+    return fail(why, "ball_ahead: must be in [0, 1] m");
+  }
   if (!std::isfinite(inside_kick_point_x) || !std::isfinite(toe_kick_point_x)) {
     return fail(why, "toe_kick_point_x, inside_kick_point_x: must be finite");
   }
@@ -136,7 +140,7 @@ bool RobotKickConfig::validate(std::string* why) const {
 }
 
 RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compiler,
-                               std::ostream* log) {
+                               std::ostream* log, const KickMpcObserver& on_mpc_solve) {
   RobotKickResult out;
   FootKickResult& r = out.shot;
   r.measured_impact_speed = kNaN;
@@ -186,7 +190,10 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
   planners::KickChainOptions chain = kc.chain_options();
   chain.swing.rho = config.rho;
   chain.swing.limits.t_max = config.t_max;
-  chain.placement.toe_kick_point_x = config.toe_kick_point_x;
+  if (config.a_max > 0.0) chain.swing.limits.a_max = config.a_max;
+  chain.placement.toe_kick_point_x =
+      config.ball_ahead > 0.0 ? config.ball_ahead - nominal.radius - chain.swing.foot_radius
+                              : config.toe_kick_point_x;
   chain.placement.inside_kick_point_x = config.inside_kick_point_x;
   chain.foot_mass = config.foot_mass;
   chain.baseline_kick_speed = config.baseline_kick_speed;
@@ -209,6 +216,8 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
   planners::KickTask task;
   task.ball = ball_told;
   task.target = aim;
+  task.style = config.style;
+  task.impact_speed = config.impact_speed;
   planners::KickDecision decision;
   if (!planner->decide(task, &decision, &why)) {
     // A shot the strategy refuses: the robot stands at the straight kick's stance and the
@@ -347,6 +356,7 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
   request.ball = ball_told;
   request.target = aim;
   request.impact_speed = config.impact_speed;
+  request.style = config.style;
   const double request_time = config.approach == KickApproach::walk ? 0.0 : config.settle_time;
   if (log) write_log_header(*log);
 
@@ -366,7 +376,10 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
     control::JointVector tau;
     controller.update(meas, kf ? nullptr : &truth, command, &tau);
     const control::ControllerReport& rep = controller.report();
-    if (rep.mpc_solved) solve_us.push_back(rep.mpc_solve_us);
+    if (rep.mpc_solved) {
+      solve_us.push_back(rep.mpc_solve_us);
+      if (on_mpc_solve) on_mpc_solve(biped->planner(), t, rep.kick.phase, touched ? t - impact_t : kNaN);
+    }
     sim.set_joint_torques(tau);
     const control::KickReport& kr = rep.kick;
     if (kr.phase == control::KickPhase::swing && std::isnan(lift_t)) lift_t = t;
@@ -514,6 +527,7 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
   }
   r.predicted_ball_speed = kr.decision.ball_velocity.norm();
   out.plans = kr.plans;
+  out.rejected_replans = kr.rejected_replans;
   out.max_plan_us = kr.max_plan_us;
   out.last_plan_us = kr.last_plan_us;
   if (r.outcome == Outcome::timeout && !touched && std::isnan(done_t)) r.outcome = Outcome::timeout;

@@ -150,6 +150,10 @@ TEST(BenchCommand, MpcTimesEveryQpBackendPerPhase) {
   EXPECT_GE(closed_loop["walking"], 30);
   EXPECT_GE(closed_loop["turning"], 30);
   EXPECT_GT(closed_loop["pushed"], 0);  // the half second after the push at 1 s
+  // One kick: its weight shift, single support, impact and recovery (each well over a few QPs).
+  for (const char* phase : {"kick-shift", "kick-single", "kick-impact", "kick-recover"}) {
+    EXPECT_GE(closed_loop[phase], 5) << phase;
+  }
   EXPECT_TRUE(j["load_average_before"].is_array());
   EXPECT_NE(r.err.find("prev/new"), std::string::npos) << r.err;
 }

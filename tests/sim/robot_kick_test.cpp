@@ -1,6 +1,7 @@
 // The whole robot kicks (sim/robot_kick.h): a short kick in MuJoCo that scores with the robot
-// standing after it, the impact measured against the plan, and a kick the strategy refuses
-// before the leg lifts, the robot standing on.
+// standing after it, the impact measured against the plan, a walking approach with the Kalman
+// filter, a fast short swing, and a kick the strategy refuses before the leg lifts, the robot
+// standing on.
 
 #include <gtest/gtest.h>
 
@@ -43,6 +44,46 @@ TEST(RobotKick, SideKickWithTheInsideOfTheFootScores) {
   ASSERT_NE(r.shot.outcome, Outcome::error) << r.shot.error;
   EXPECT_EQ(r.shot.style, planners::KickStyle::inside);
   EXPECT_FALSE(r.fell);
+  EXPECT_EQ(r.shot.outcome, Outcome::scored) << to_string(r.shot.outcome);
+}
+
+// Walking up to the ball leaves the feet wider than the hips: the weight shift must still bring
+// the CoM to rest inside the standing foot's line (a line foot cannot brake it past the line),
+// with the Kalman filter's estimate.
+TEST(RobotKick, WalkingApproachWithTheKalmanFilterScores) {
+  RobotKickConfig c;
+  c.approach = KickApproach::walk;
+  c.estimator = control::EstimatorKind::kf;
+  c.kick.seed = 1;
+  c.stand_after = 1.0;
+  MjcfCompiler compiler;
+  const RobotKickResult r = run_robot_kick(c, compiler);
+  ASSERT_NE(r.shot.outcome, Outcome::error) << r.shot.error;
+  EXPECT_FALSE(r.fell);
+  EXPECT_EQ(r.kick_phase, "done");
+  EXPECT_EQ(r.shot.outcome, Outcome::scored) << to_string(r.shot.outcome);
+  EXPECT_LT(r.impact_speed_error, 0.10);
+}
+
+// The paper's hardware-like kick: 3 m/s on a swing of about 0.6 s (a_max 30 m/s^2, rho 1e6),
+// the foot at the planned speed, the robot up after it.
+TEST(RobotKick, FastShortSwingMeetsThePlannedSpeed) {
+  RobotKickConfig c;
+  c.impact_speed = 3.0;
+  c.ball_ahead = 0.33;
+  c.a_max = 30.0;
+  c.rho = 1e6;
+  c.kick.seed = 1;
+  c.stand_after = 1.0;
+  MjcfCompiler compiler;
+  const RobotKickResult r = run_robot_kick(c, compiler);
+  ASSERT_NE(r.shot.outcome, Outcome::error) << r.shot.error;
+  EXPECT_FALSE(r.fell);
+  EXPECT_NEAR(r.shot.planned_impact_speed, 3.0, 1e-6);
+  EXPECT_LT(r.impact_speed_error, 0.05);
+  EXPECT_LT(r.impact_point_error, 0.02);
+  EXPECT_GT(r.single_support, 0.5);
+  EXPECT_LT(r.single_support, 0.75);
   EXPECT_EQ(r.shot.outcome, Outcome::scored) << to_string(r.shot.outcome);
 }
 

@@ -170,6 +170,7 @@ class Controller {
   Eigen::Vector2d shift_to_ = Eigen::Vector2d::Zero();
   double start_yaw_ = 0.0, strike_yaw_ = 0.0;  // kicking foot's yaw, world
   int approach_attempts_ = 0;
+  double shift_time_ = 0.0;  // of the weight shift's blend (s)
   int shift_stage_ = 0;  // 0 blending in, 1 settling, 2 lift scheduled (pushing off)
   bool approach_stopping_ = false;
   bool kick_refused_late_ = false;

@@ -57,14 +57,16 @@ struct KickControlOptions {
   // Steps in place after the approach, before stopping (s).
   double square_time = 0.0;
 
-  // Weight shift, in double support: the CoM reference moves in shift_duration (s), a
-  // minimum-jerk blend, to shift_inside (m) inside the standing foot's line (towards the
+  // Weight shift, in double support: the CoM reference moves in shift_duration (s) or longer,
+  // so that it never moves faster than shift_peak_speed (m/s), a minimum-jerk blend, to
+  // shift_inside (m) inside the standing foot's line (towards the
   // kicking leg: the kicking foot still carries a little weight, so both feet can still make a
   // roll moment), and waits until the CoM is within shift_tolerance (m) of it and slower than
   // shift_speed (m/s), or shift_timeout (s) more. Then the lift is scheduled push_time (s)
   // ahead (the MPC sees the single support coming) while the reference moves onto the foot
   // line: the MPC pushes off with the kicking foot so that the CoM arrives over the line.
   double shift_duration = 0.6;
+  double shift_peak_speed = 0.15;
   double shift_inside = 0.02;
   double shift_tolerance = 0.01;
   double shift_speed = 0.03;
@@ -88,6 +90,8 @@ struct KickControlOptions {
   double replan_error = 0.01;
   double replan_period = 0.01;
   double replan_cutoff = 0.08;
+  // A re-plan is kept only if it moves the planned impact by at most replan_max_shift (s).
+  double replan_max_shift = 0.03;
   // Hip yaw kept this far inside the joint's range when turning the foot to the strike (rad).
   double yaw_margin = 0.1;
   // Each leg's hip yaw range [lower, upper] (rad; 0 left, 1 right); the model provides them.
@@ -112,6 +116,7 @@ struct KickReport {
   double lift_off_time = 0.0;   // controller time of lift-off (s)
   double single_support_time = 0.0;  // of the kick (s)
   int plans = 0;                // plans made for this kick (first + re-plans)
+  int rejected_replans = 0;     // re-plans not kept (failed, or moved the impact too far)
   double last_plan_us = 0.0;    // wall time of the latest plan
   double max_plan_us = 0.0;
   // Striking point, world frame: measured and reference (swing phase; else the measured point).

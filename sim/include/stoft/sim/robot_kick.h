@@ -19,6 +19,7 @@
 // Physics at 2 kHz (the ball's impact needs it, see ContactParams), the controller at 1 kHz.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -57,10 +58,16 @@ struct RobotKickConfig {
   // about 0.65 s (the paper's hardware kick: 0.59 s).
   double rho = 5e4;
   double t_max = 1.2;
+  // The swing's acceleration limit (m/s^2; 0: the lab's, the paper's 15). At 15 a 3.5 m/s toe
+  // kick needs a swing of about 1.5 s, longer than a line foot's single support holds well.
+  double a_max = 0.0;
   // The kick points B ahead of the hip (m), over the lab's placement: the robot's foot rests with
   // its toe striker 0.13 m ahead of the hip, so the ball sits further out than the lab's, clear
   // of both toes by more than the placement spread.
   double toe_kick_point_x = 0.22;
+  // Toe kicks, when > 0: the ball's centre this far ahead of the kicking hip instead (m); the
+  // kick point is then one contact distance (ball radius + foot radius) behind it.
+  double ball_ahead = 0.0;
   double inside_kick_point_x = 0.32;
   // Effective mass of the striking foot (KickChainOptions::foot_mass): the leg's 2.5 kg under its
   // swing control strike like 1.3-1.5 kg (measured: ball speed after / ((1 + alpha) foot speed)
@@ -73,6 +80,8 @@ struct RobotKickConfig {
   // Foot speed at impact the request asks for (m/s; 0: the shot's), as KickRequest::impact_speed:
   // the paper's experiments name their impact speeds.
   double impact_speed = 0.0;
+  // The kick style the request asks for (KickRequest::style; none: the strategy's choice).
+  std::optional<planners::KickStyle> style;
   double settle_time = 0.5;   // s standing before the request (stand approach)
   double stand_after = 3.0;   // s the robot must stand after the kick (the episode runs them)
   double timeout = 20.0;      // s of simulated time in all
@@ -102,6 +111,7 @@ struct RobotKickResult {
   Eigen::Vector3d planned_impact_point = Eigen::Vector3d::Zero();   // world
   Eigen::Vector3d measured_impact_point = Eigen::Vector3d::Zero();  // world
   int plans = 0;             // the controller's kick plans (first + re-plans)
+  int rejected_replans = 0;  // re-plans the controller did not keep (KickReport)
   double max_plan_us = 0.0;  // the slowest of them
   double last_plan_us = 0.0;
   Percentiles mpc_solve_us;
@@ -109,10 +119,16 @@ struct RobotKickResult {
   double sim_time = 0.0;
 };
 
+// Called after every control tick in which the MPC was solved: the planner that solved it (its
+// mpc().last_qp() is that tick's QP), the simulated time, the kick's phase and the time since
+// the foot first touched the ball (NaN before): how `stoft bench mpc` records the kick's QPs.
+using KickMpcObserver = std::function<void(const control::SrbMpcPlanner& planner, double time,
+                                           control::KickPhase phase, double since_impact)>;
+
 // Runs one episode; a refused config gives shot.outcome = error with the reason in shot.error.
 // `log` (optional) gets one CSV row per control tick (what the paper's Fig. 3 plots).
 // `compiler` serializes MJCF compilation across threads that share it.
 RobotKickResult run_robot_kick(const RobotKickConfig& config, MjcfCompiler& compiler,
-                               std::ostream* log = nullptr);
+                               std::ostream* log = nullptr, const KickMpcObserver& on_mpc_solve = {});
 
 }  // namespace stoft::sim
