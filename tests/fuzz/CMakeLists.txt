@@ -1,5 +1,6 @@
 # Fuzzing the planner and the parsers: the harness (a library), a short ctest run and the long
-# runs as a command (`stoft_fuzz planner|parsers --count N`, counts printed as JSON).
+# runs as a command (`stoft_fuzz planner|parsers --count N`, counts printed as JSON;
+# planner_chunks.sh runs the long planner fuzz in seeded chunks and sums them).
 add_library(stoft_fuzz_lib STATIC planner_fuzz.cpp parser_fuzz.cpp)
 target_include_directories(stoft_fuzz_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stoft_fuzz_lib PUBLIC stoft::cli stoft::planners)
