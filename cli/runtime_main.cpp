@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
       "--scenario hil`. Prints one JSON object at exit (loop timing, frames, faults). Exit 0 the "
       "run ended, 1 it could not start, 2 bad input."};
   std::string config_path, transport = "udp", log_path, duration_text, script_path, fuzz_text, seed_text = "1";
-  bool no_realtime = false, no_operator = false;
+  bool no_realtime = false, no_operator = false, inline_mpc = false;
   app.add_option("--config", config_path, "The robot's YAML (runtime/config/pearl.yaml)")->required();
   app.add_option("--transport", transport, "socketcan (the robot) or udp (the emulator; default)");
   app.add_option("--log", log_path, "Write one CSV row per tick (and the loop statistics) to FILE");
@@ -59,6 +59,8 @@ int main(int argc, char** argv) {
   app.add_option("--script", script_path, "Operator commands at times after the stand-up, one per line");
   app.add_flag("--no-realtime", no_realtime, "Skip mlockall and SCHED_FIFO");
   app.add_flag("--no-operator", no_operator, "Do not listen for UDP JSON commands");
+  app.add_flag("--inline-mpc", inline_mpc,
+               "Solve the MPC inside the tick instead of on its own thread (for comparison)");
   app.add_option("--fuzz-frames", fuzz_text,
                  "Instead of running: decode N random and mutated frames and print the counts");
   app.add_option("--seed", seed_text, "Seed of --fuzz-frames (default 1)");
@@ -94,6 +96,7 @@ int main(int argc, char** argv) {
   options.transport = transport;
   options.realtime = !no_realtime;
   options.operator_port = !no_operator;
+  options.mpc_thread = !inline_mpc;
   options.keep_log = !log_path.empty();
   if (!duration_text.empty() && (!parse_number(duration_text, &options.duration) || options.duration <= 0.0)) {
     return bad("--duration: expected seconds > 0, got '" + duration_text + "'");
@@ -146,6 +149,7 @@ int main(int argc, char** argv) {
       {"missed_deadlines", r.missed_deadlines},
       {"commands_sent", r.commands_sent},
       {"commands_clamped", r.commands_clamped},
+      {"commands_repeated", r.commands_repeated},
       {"send_failures", r.send_failures},
       {"replies", {{"ok", r.replies.ok},
                    {"wrong_length", r.replies.wrong_length},
@@ -161,6 +165,12 @@ int main(int argc, char** argv) {
       {"operator_refused", r.operator_refused},
       {"script_commands", r.script_commands},
       {"mean_vx_estimate", r.mean_vx_estimate},
+      {"mpc", {{"thread", r.mpc_thread},
+               {"requests", r.mpc.requests},
+               {"solves", r.mpc.solves},
+               {"failed", r.mpc.failed},
+               {"solve_us", timing(r.mpc.solve_us)},
+               {"age_us", timing(r.mpc_age_us)}}},
       {"warnings", r.warnings}};
   if (log.is_open()) {
     log << "# " << j.dump() << '\n';

@@ -16,5 +16,6 @@ stoft_layer(runtime
     src/imu.cpp
     src/runtime.cpp
     src/fuzz.cpp
+    src/mpc_worker.cpp
   DEPS stoft::control stoft::model Eigen3::Eigen Threads::Threads
   PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json)

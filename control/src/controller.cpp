@@ -90,6 +90,7 @@ void Controller::reset(const Measurements& m, const BaseState& initial) {
     report_.wrench[i].setZero();
   }
   result_ = WrenchResult{};
+  mpc_requested_ = wrenches_handed_over_ = false;
   p_ref_ = initial.position;
   height_ = options_.base_height > 0.0 ? options_.base_height : initial.position.z();
   p_ref_.z() = height_;
@@ -158,6 +159,10 @@ void Controller::plan_wrenches() {
   request_.knot_dt = options_.mpc_knot_dt;
   gait_.predict(options_.mpc_horizon, options_.mpc_knot_dt, options_.control_dt,
                 &request_.schedule);
+  if (options_.external_mpc) {
+    mpc_requested_ = true;
+    return;
+  }
   WrenchResult result;
   const bool ok = planner_.plan(request_, &result);
   report_.mpc_solved = true;
@@ -167,10 +172,19 @@ void Controller::plan_wrenches() {
   if (ok) result_ = result;
 }
 
+void Controller::set_wrenches(const WrenchResult& result) {
+  wrenches_handed_over_ = true;
+  report_.mpc_ok = result.ok;
+  report_.mpc_solve_us = result.solve_us;
+  if (result.ok) result_ = result;
+}
+
 void Controller::update(const Measurements& m, const BaseState* truth, const Command& command,
                         JointVector* torque) {
   const double dt = options_.control_dt;
-  report_.mpc_solved = false;
+  report_.mpc_solved = wrenches_handed_over_;
+  wrenches_handed_over_ = false;
+  mpc_requested_ = false;
 
   // Command, clipped to what the gait can do.
   Command c = command;

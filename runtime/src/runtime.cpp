@@ -90,6 +90,7 @@ std::unique_ptr<Runtime> Runtime::create(const RuntimeConfig& config, const Runt
   control::BipedControllerOptions bo;
   bo.controller.control_dt = 1.0 / config.rate_hz;
   bo.controller.estimator.kind = control::EstimatorKind::kf;
+  bo.controller.external_mpc = options.mpc_thread;
   Eigen::Vector3d com_offset;
   if (!control::configure_for_biped(*robot, *r->kinematics_, r->q_stand_, &bo, &com_offset, why)) return nullptr;
   // The leg dynamics give the kick swing its inverse-dynamics feed-forward.
@@ -97,6 +98,7 @@ std::unique_ptr<Runtime> Runtime::create(const RuntimeConfig& config, const Runt
   if (!r->dynamics_) return nullptr;
   r->biped_ = control::BipedController::create(*r->kinematics_, bo, com_offset, why, &*r->dynamics_);
   if (!r->biped_) return nullptr;
+  if (options.mpc_thread) r->mpc_ = std::make_unique<MpcWorker>(r->biped_->planner());
   r->period_ = 1.0 / config.rate_hz;
 
   SafetyLimits limits;
@@ -171,6 +173,7 @@ void Runtime::receive(double t) {
         qd_(s) = j.joint_velocity(reply.velocity);
         tau_measured_(s) = j.joint_torque(reply.torque);
         replied_[s] = true;
+        reply_time_[s] = t;
         safety_.reply(s, t);
       }
     }
@@ -280,6 +283,15 @@ bool Runtime::start(std::string* why) {
   // smaller one: a robot already standing hands over to the controller at once rather than
   // carry its weight on the PD while the feed-forward ramps in.
   stand_duration_ = config_.stand_time * std::min(1.0, (q_stand_ - q_start_).cwiseAbs().maxCoeff() / kStandRampScale);
+  if (mpc_) {
+    // Below the tick (and below the emulated robot's motors, one below the tick).
+    std::string warning;
+    if (!mpc_->start(options_.realtime ? std::max(1, config_.realtime_priority - 2) : 0, &warning)) {
+      shutdown();
+      return fail(why, warning);
+    }
+    if (!warning.empty()) report_.warnings.push_back(warning);
+  }
   const double t = monotonic_seconds() - t0_wall_;
   stand_start_ = t;
   last_t_ = t;
@@ -379,7 +391,15 @@ void Runtime::tick(double t) {
     m.q = q_;
     m.qd = qd_;
     control::JointVector tau;
-    biped_->controller().update(m, nullptr, command_, &tau);
+    control::Controller& controller = biped_->controller();
+    if (mpc_) {
+      if (const MpcResult* solved = mpc_->take()) {
+        controller.set_wrenches(solved->result);
+        mpc_age_us_.add(1e6 * (t - solved->request_time));
+      }
+    }
+    controller.update(m, nullptr, command_, &tau);
+    if (mpc_ && controller.mpc_requested()) mpc_->submit(controller.mpc_request(), t);
     tau_ = tau;
     if (command_.walk && command_.vx == target_.vx) {
       vx_sum_ += biped_->controller().estimator().state().velocity.x();
@@ -443,11 +463,18 @@ void Runtime::send_commands(double t) {
     if (m.torque != j.motor_torque(tau)) ++report_.commands_clamped;
     CanFrame f;
     if (pack_command(m, j.ranges, j.motor_id, &f)) ++report_.commands_clamped;
-    if (transport_->send(j.bus, f)) {
-      ++report_.commands_sent;
-    } else {
-      ++report_.send_failures;
+    // A motor answers every command. When the last tick's answer is missing (a frame lost
+    // either way), the command goes out twice, so that a lossy bus needs far more losses in a
+    // row to starve the watchdog; a motor that is really silent trips it all the same.
+    const bool overdue = t - reply_time_[s] > 1.5 * period_;
+    for (int copy = 0; copy < (overdue ? 2 : 1); ++copy) {
+      if (transport_->send(j.bus, f)) {
+        ++report_.commands_sent;
+      } else {
+        ++report_.send_failures;
+      }
     }
+    if (overdue) ++report_.commands_repeated;
   }
   transport_->flush();
 }
@@ -498,6 +525,7 @@ void Runtime::shutdown() {
     const timespec pause{0, 1000000};
     nanosleep(&pause, nullptr);
   }
+  if (mpc_) mpc_->stop();
   safety_.stop();
   shut_down_ = true;
   operator_server_.stop();
@@ -519,6 +547,9 @@ RuntimeReport Runtime::report() const {
   r.imu_refused = imu_socket_.refused();
   r.operator_commands = operator_server_.received();
   r.operator_refused = operator_server_.refused();
+  r.mpc_thread = mpc_ != nullptr;
+  if (mpc_ && !mpc_->running()) r.mpc = mpc_->stats();
+  r.mpc_age_us = mpc_age_us_.summary();
   r.mean_vx_estimate = vx_n_ > 0 ? vx_sum_ / static_cast<double>(vx_n_) : 0.0;
   return r;
 }

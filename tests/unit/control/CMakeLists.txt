@@ -1,4 +1,5 @@
-add_executable(control_test gait_test.cpp so3_test.cpp swing_test.cpp estimator_test.cpp)
+add_executable(control_test gait_test.cpp so3_test.cpp swing_test.cpp estimator_test.cpp
+                            external_mpc_test.cpp)
 target_link_libraries(control_test PRIVATE stoft::control GTest::gtest_main)
 stoft_target_defaults(control_test)
 gtest_discover_tests(control_test)

@@ -6,7 +6,8 @@ add_executable(runtime_test
   transport_test.cpp
   config_test.cpp
   safety_test.cpp
-  operator_test.cpp)
+  operator_test.cpp
+  mpc_worker_test.cpp)
 target_link_libraries(runtime_test PRIVATE stoft::runtime GTest::gtest_main)
 target_compile_definitions(runtime_test PRIVATE STOFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 stoft_target_defaults(runtime_test)

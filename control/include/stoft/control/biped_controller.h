@@ -59,6 +59,8 @@ class BipedController {
                                                  const model::LegDynamics* dynamics = nullptr);
   Controller& controller() { return *controller_; }
   const SrbMpcPlanner& planner() const { return *planner_; }
+  // For a caller that solves the MPC itself (ControllerOptions::external_mpc), on one thread.
+  SrbMpcPlanner& planner() { return *planner_; }
 
  private:
   BipedController() = default;

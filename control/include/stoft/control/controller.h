@@ -38,6 +38,11 @@ struct ControllerOptions {
   // The MPC is solved every mpc_every ticks (10: 100 Hz at 1 kHz), and at once whenever a leg
   // changes contact, so a foot that lands gets its force without waiting up to 10 ms.
   int mpc_every = 10;
+  // false: update() solves the MPC itself (the simulator). true: update() only prepares the
+  // request on the ticks that need a solve (mpc_requested(), mpc_request()) and applies the
+  // wrenches handed over by set_wrenches(), so that a caller can solve on another thread and
+  // keep the tick short (the runtime).
+  bool external_mpc = false;
   int mpc_horizon = 10;      // knots of the contact schedule handed to the MPC
   double mpc_knot_dt = 0.04; // s between knots
   GaitOptions gait;
@@ -107,6 +112,15 @@ class Controller {
   void update(const Measurements& m, const BaseState* truth, const Command& command,
               JointVector* torque);
 
+  // With options().external_mpc: whether the last update() prepared a new MPC request, and
+  // that request (valid until the next update()).
+  bool mpc_requested() const { return mpc_requested_; }
+  const WrenchRequest& mpc_request() const { return request_; }
+  // Wrenches solved elsewhere from an mpc_request(), used from the next update() on; a result
+  // that is not ok keeps the last wrenches, as a failed solve inside update() does. No
+  // allocation.
+  void set_wrenches(const WrenchResult& result);
+
   const ControllerReport& report() const { return report_; }
   const Gait& gait() const { return gait_; }
   const StateEstimator& estimator() const { return estimator_; }
@@ -154,6 +168,8 @@ class Controller {
   double yaw_ref_ = 0.0;
   double height_ = 0.0;
   long tick_ = 0;
+  bool mpc_requested_ = false;
+  bool wrenches_handed_over_ = false;  // set_wrenches() since the last update()
   const Measurements* measurements_ = nullptr;  // this tick's, while update() runs
 
   std::unique_ptr<planners::KickPlanner> kick_planner_;

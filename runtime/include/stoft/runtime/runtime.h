@@ -29,6 +29,7 @@
 #include "stoft/runtime/config.h"
 #include "stoft/runtime/imu.h"
 #include "stoft/runtime/loop_stats.h"
+#include "stoft/runtime/mpc_worker.h"
 #include "stoft/runtime/operator.h"
 #include "stoft/runtime/safety.h"
 #include "stoft/runtime/transport.h"
@@ -46,6 +47,9 @@ struct RuntimeOptions {
   bool operator_port = true;      // listen for UDP JSON commands
   std::vector<OperatorCommand> script;
   bool keep_log = false;          // per-tick records for write_log()
+  // The MPC solves on its own thread (mpc_worker.h); false solves it inside the tick, as the
+  // simulator does (for comparison).
+  bool mpc_thread = true;
   bool validate(std::string* why) const;
 };
 
@@ -65,11 +69,15 @@ struct RuntimeReport {
   TimingSummary period_us, compute_us;
   long overruns = 0, missed_deadlines = 0;
   long commands_sent = 0, commands_clamped = 0, send_failures = 0;
+  long commands_repeated = 0;  // sent twice: the motor's last reply was overdue
   FrameCounts replies;
   long error_frames = 0, bus_off = 0, malformed_datagrams = 0;
   long imu_samples = 0, imu_refused = 0;
   long operator_commands = 0, operator_refused = 0, script_commands = 0;
   double mean_vx_estimate = 0.0;  // while walking, from the estimator
+  bool mpc_thread = false;
+  MpcWorkerStats mpc;             // mpc_thread only
+  TimingSummary mpc_age_us;       // request to the tick that applies its wrenches
   std::vector<std::string> warnings;
 };
 
@@ -113,6 +121,8 @@ class Runtime {
   std::optional<model::BipedKinematics> kinematics_;
   std::optional<model::LegDynamics> dynamics_;
   std::unique_ptr<control::BipedController> biped_;
+  std::unique_ptr<MpcWorker> mpc_;  // options.mpc_thread
+  Histogram mpc_age_us_;
   SafetyMonitor safety_;
   LoopStats stats_;
   std::vector<std::vector<int>> motor_slot_;  // [bus][motor id] -> joint slot or -1
@@ -125,6 +135,7 @@ class Runtime {
   model::JointVector gravity_tau_ = model::JointVector::Zero();  // half the weight on each foot
   double mass_ = 0.0;
   std::array<bool, model::kBipedDofs> replied_{};
+  std::array<double, model::kBipedDofs> reply_time_{};  // tick time of each motor's last reply
   ImuSample imu_;
   bool imu_seen_ = false;
   double t0_wall_ = 0.0;  // CLOCK_MONOTONIC at start()
