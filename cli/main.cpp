@@ -31,6 +31,7 @@
 #include "lab_kick_logs_command.h"
 #include "mpc_phases.h"
 #include "problem_io.h"
+#include "runtime_report_command.h"
 #include "sim_command.h"
 #include "sweep_command.h"
 #include "stoft/planners/sample_kernels.h"
@@ -526,6 +527,7 @@ int run(int argc, char** argv) {
   stoft::cli::SimCommand sim(app);              // cli/sim_command.h
   stoft::cli::SweepCommand sweep(app);          // cli/sweep_command.h
   stoft::cli::MergeCommand merge(app);          // cli/sweep_command.h
+  stoft::cli::RuntimeReportCommand runtime_report(app);  // cli/runtime_report_command.h
 
   try {
     app.parse(argc, argv);
@@ -549,6 +551,7 @@ int run(int argc, char** argv) {
   if (sim.parsed()) return sim.run();
   if (sweep.parsed()) return sweep.run();
   if (merge.parsed()) return merge.run();
+  if (runtime_report.parsed()) return runtime_report.run(argv[0]);
   return kExitBadInput;
 }
 

@@ -475,6 +475,7 @@ void Runtime::send_commands(double t) {
       }
     }
     if (overdue) ++report_.commands_repeated;
+    safety_.asked(s, t);
   }
   transport_->flush();
 }

@@ -33,6 +33,7 @@ const char* to_string(Fault fault) {
 
 void SafetyMonitor::begin(double t) {
   last_reply_.fill(t);
+  unanswered_.fill(0);
   last_imu_ = t;
   if (mode_ == Mode::enabling) mode_ = Mode::standing_up;
 }
@@ -53,7 +54,7 @@ Mode SafetyMonitor::check(double t, const Vector& q, const Vector& qd, const Vec
                           double tilt) {
   if (mode_ != Mode::standing_up && mode_ != Mode::running) return mode_;
   for (int j = 0; j < model::kBipedDofs; ++j) {
-    if (t - last_reply_[j] > limits_.watchdog) {
+    if (unanswered_[j] >= limits_.watchdog_asks && t - waiting_since_[j] > limits_.watchdog) {
       trip(Fault::watchdog, j, t);
       return mode_;
     }

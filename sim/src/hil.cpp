@@ -379,6 +379,10 @@ std::optional<HilResult> run_hil(const HilConfig& input, const std::atomic<bool>
       }
     }
 
+    // The replies leave now, before the physics step: a motor answers within microseconds, and
+    // a reply held back for the step may miss the runtime's next tick.
+    transport->flush();
+
     if (!physics && std::all_of(motors.begin(), motors.end(), [](const Motor& m) { return m.enabled; })) {
       physics = true;
       phys0 = t;

@@ -19,11 +19,14 @@ SafetyLimits limits() {
   return l;
 }
 
-// Replies from every motor at `t`, then a check at `t` with everything nominal.
+// Replies from every motor at `t`, a check at `t` with everything nominal, then the tick's
+// commands.
 Mode healthy_tick(SafetyMonitor& s, double t) {
   for (int j = 0; j < model::kBipedDofs; ++j) s.reply(j, t);
   s.imu_sample(t);
-  return s.check(t, Vector::Zero(), Vector::Zero(), Vector::Zero(), 0.0);
+  const Mode m = s.check(t, Vector::Zero(), Vector::Zero(), Vector::Zero(), 0.0);
+  for (int j = 0; j < model::kBipedDofs; ++j) s.asked(j, t);
+  return m;
 }
 
 TEST(Safety, StatesInOrder) {
@@ -52,7 +55,9 @@ TEST(Safety, WatchdogTripsJustPastItsTimeoutOnTheSilentMotor) {
     }
     s.imu_sample(t);
     s.check(t, Vector::Zero(), Vector::Zero(), Vector::Zero(), 0.0);
-    // Last reply at 10 ms: still running at 15 ms (5 ms old), damping at 16 ms.
+    for (int j = 0; j < model::kBipedDofs; ++j) s.asked(j, t);
+    // Last reply at 10 ms, the first unanswered command right after it: still running at
+    // 15 ms (5 ms unanswered), damping at 16 ms.
     if (t <= 0.0150001) {
       EXPECT_EQ(s.mode(), Mode::running) << t;
     } else {
@@ -62,6 +67,36 @@ TEST(Safety, WatchdogTripsJustPastItsTimeoutOnTheSilentMotor) {
   EXPECT_EQ(s.fault(), Fault::watchdog);
   EXPECT_EQ(s.fault_joint(), silent);
   EXPECT_NEAR(s.fault_time(), 0.016, 1e-9);
+}
+
+// A loop that stalls asks nothing: the motors' replies it did not ask for are not missing. The
+// command before a 4.7 ms stall was lost: the watchdog waits for three unanswered commands
+// (the lost one and two after the stall) as well as 5 ms, and a reply to the first command
+// after the stall keeps it running; a motor that stays silent trips at the third.
+TEST(Safety, WatchdogCountsOnlyCommandsTheLoopSent) {
+  for (const bool answers_after_stall : {true, false}) {
+    SafetyMonitor s(limits());
+    s.begin(0.0);
+    s.stood_up();
+    for (int k = 1; k <= 10; ++k) healthy_tick(s, 0.001 * k);  // last command at 10 ms (lost)
+    const int motor = 4;
+    auto tick = [&](double t, bool replies) {
+      for (int j = 0; j < model::kBipedDofs; ++j) {
+        if (j != motor || replies) s.reply(j, t);
+      }
+      s.imu_sample(t);
+      const Mode m = s.check(t, Vector::Zero(), Vector::Zero(), Vector::Zero(), 0.0);
+      for (int j = 0; j < model::kBipedDofs; ++j) s.asked(j, t);
+      return m;
+    };
+    EXPECT_EQ(tick(0.0147, false), Mode::running);  // woke 4.7 ms late: one command unanswered
+    EXPECT_EQ(tick(0.0157, false), Mode::running);  // 5.7 ms, but two commands only
+    EXPECT_EQ(tick(0.0167, answers_after_stall), answers_after_stall ? Mode::running : Mode::damping);
+    if (!answers_after_stall) {
+      EXPECT_EQ(s.fault(), Fault::watchdog);
+      EXPECT_EQ(s.fault_joint(), motor);
+    }
+  }
 }
 
 TEST(Safety, DampingIsLatchedAndKeepsTheFirstFault) {

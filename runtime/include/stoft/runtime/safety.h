@@ -4,8 +4,11 @@
 //   enabling --begin()--> standing_up --stood_up()--> running
 //        any of them --fault--> damping (latched)      any --stop()--> stopped
 //
-// From begin() on, check() runs every tick and trips damping on the first of: a motor whose
-// last reply is older than the watchdog, no IMU sample for as long, a joint past its soft
+// From begin() on, check() runs every tick and trips damping on the first of: a motor that has
+// left its commands unanswered for longer than the watchdog (counted from the first command
+// sent after its last reply, and only once it was asked watchdog_asks times: a loop that
+// stalled sent no commands, and its motors are not to blame for the replies it did not ask
+// for), no IMU sample for as long, a joint past its soft
 // limits, a joint velocity or torque past its limit, a base tilt past max_tilt; trip() does it
 // for events seen elsewhere (bus-off, e-stop, SIGINT/SIGTERM). Damping is left only by stop()
 // (the shutdown). The first fault is kept with its joint and time. Allocates nothing.
@@ -26,6 +29,7 @@ const char* to_string(Fault fault);
 
 struct SafetyLimits {
   double watchdog = 0.005;              // s
+  int watchdog_asks = 3;                // commands left unanswered, besides the time
   double max_tilt = 0.785398163397448;  // rad between the base's z axis and the world's
   // Joint units (rad, rad/s, N m).
   std::array<Range, model::kBipedDofs> soft_limits{};
@@ -41,7 +45,14 @@ class SafetyMonitor {
   // Every motor enabled at time t: the watchdogs start from t.
   void begin(double t);
   void stood_up();
-  void reply(int joint, double t) { last_reply_[joint] = t; }
+  void reply(int joint, double t) {
+    last_reply_[joint] = t;
+    unanswered_[joint] = 0;
+  }
+  // A command went to the joint's motor at t (call once per tick, however many copies).
+  void asked(int joint, double t) {
+    if (unanswered_[joint]++ == 0) waiting_since_[joint] = t;
+  }
   void imu_sample(double t) { last_imu_ = t; }
   Mode check(double t, const Vector& q, const Vector& qd, const Vector& tau, double tilt);
   void trip(Fault fault, int joint, double t);
@@ -61,6 +72,8 @@ class SafetyMonitor {
   int fault_joint_ = -1;
   double fault_time_ = 0.0;
   std::array<double, model::kBipedDofs> last_reply_{};
+  std::array<double, model::kBipedDofs> waiting_since_{};  // the first unanswered command
+  std::array<int, model::kBipedDofs> unanswered_{};
   double last_imu_ = 0.0;
 };
 
