@@ -1,6 +1,9 @@
 #include "runtime_report_command.h"
 
 #include <fcntl.h>
+#include <pthread.h>
+#include <sched.h>
+#include <time.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -71,6 +74,8 @@ std::vector<Scenario> scenarios() {
     s.push_back({std::string("busoff-") + bus, std::string("Bus-off on ") + bus + " at 3 s", 6.0, "", false,
                  std::string("busoff=") + bus + "@3", 0.0, -1.0, 0});
   }
+  s.push_back({"kick", "Stand 2 s, then kick the ball told at (0.25, -0.08) towards (3, 1) (no ball in the emulator)",
+               12.0, "runtime/config/kick.txt", false, "", 0.0, -1.0, 0});
   s.push_back({"fuzz", "1e6 random and mutated frames through the decoders", 0.0, "", false, "", 0.0, -1.0,
                1000000});
   return s;
@@ -111,6 +116,50 @@ bool spawn(const std::vector<std::string>& args, const std::string& out, const s
   }
   return true;
 }
+
+// The platform's own wake-up lateness during a run, the reference for the runtime's overruns:
+// a thread at the runtime's SCHED_FIFO priority that only sleeps to 1 ms absolute deadlines, and
+// counts the deadlines it woke a whole period late for (the runtime's missed deadlines).
+class WakeProbe {
+ public:
+  void start(int priority) {
+    thread_ = std::thread([this, priority] {
+      sched_param p{};
+      p.sched_priority = priority;
+      pthread_setschedparam(pthread_self(), SCHED_FIFO, &p);  // normal priority if refused
+      timespec next;
+      clock_gettime(CLOCK_MONOTONIC, &next);
+      while (!stop_.load()) {
+        next.tv_nsec += 1000000;
+        if (next.tv_nsec >= 1000000000L) {
+          next.tv_nsec -= 1000000000L;
+          ++next.tv_sec;
+        }
+        clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+        timespec now;
+        clock_gettime(CLOCK_MONOTONIC, &now);
+        const double late = 1e6 * static_cast<double>(now.tv_sec - next.tv_sec) + 1e-3 * static_cast<double>(now.tv_nsec - next.tv_nsec);
+        ++ticks_;
+        max_late_us_ = std::max(max_late_us_, late);
+        if (late > 1000.0) {
+          missed_ += static_cast<long>(late / 1000.0);
+          next = now;
+        }
+      }
+    });
+  }
+  json stop() {
+    stop_.store(true);
+    if (thread_.joinable()) thread_.join();
+    return {{"ticks", ticks_}, {"missed_deadlines", missed_}, {"max_late_us", max_late_us_}};
+  }
+
+ private:
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  long ticks_ = 0, missed_ = 0;
+  double max_late_us_ = 0.0;
+};
 
 int wait_child(const Child& child) {
   int status = 0;
@@ -194,7 +243,11 @@ std::string report_markdown(const std::vector<Scenario>& runs, const json& resul
        << " / " << fixed(num(p, "p99.9"), 0) << " / " << fixed(num(p, "max"), 0) << " us | (reported) |\n";
     const double frac = num(rt, "overrun_fraction");
     md << "| overruns under 0.1 % of ticks | " << rt["overruns"].get<long>() << " of " << rt["ticks"].get<long>()
-       << " (" << fixed(100.0 * frac, 3) << " %) | " << verdict(frac < 0.001) << " |\n";
+       << " (" << fixed(100.0 * frac, 3) << " %), " << rt["missed_deadlines"].get<long>()
+       << " of them deadlines missed by waking a whole period late; compute max "
+       << fixed(num(rt["compute_us"], "max"), 0) << " us; an idle thread at the same priority missed "
+       << (r->contains("probe") ? std::to_string((*r)["probe"]["missed_deadlines"].get<long>()) : std::string("?"))
+       << " in the same run) | " << verdict(frac < 0.001) << " |\n";
   }
   for (const char* name : {"loss-1", "loss-5"}) {
     if (const json* r = find(name); r && runtime_ok(*r) && (*r)["hil"].is_object()) {
@@ -260,14 +313,14 @@ std::string report_markdown(const std::vector<Scenario>& runs, const json& resul
 
   md << "\n## Every run\n\n"
      << "| run | runtime fault | fell before damping | period p50/p99/p99.9/max (us) | compute p50/p99/p99.9/max "
-        "(us) | overruns | repeated commands | MPC age p99 (us) | faults injected | out of range | mean vx "
-        "| emulator max lag (ms) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "(us) | overruns | idle probe's missed deadlines | repeated commands | MPC age p99 (us) | faults injected | out of range | mean vx "
+        "| emulator max lag (ms) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Scenario& s : runs) {
     const json* r = find(s.name);
     if (!r || s.fuzz_frames > 0) continue;
     md << "| " << s.name << " | ";
     if (!runtime_ok(*r) || !(*r)["hil"].is_object()) {
-      md << "run failed: " << (*r).value("error", std::string("?")) << " |||||||||||\n";
+      md << "run failed: " << (*r).value("error", std::string("?")) << " ||||||||||||\n";
       continue;
     }
     const json& rt = (*r)["runtime"];
@@ -279,6 +332,10 @@ std::string report_markdown(const std::vector<Scenario>& runs, const json& resul
     md << rt["fault"].get<std::string>() << (rt["fault_joint"].get<std::string>().empty() ? "" : " " + rt["fault_joint"].get<std::string>())
        << " | " << (h["fell_before_damping"].get<bool>() ? "yes" : "no") << " | " << t4(rt["period_us"]) << " | "
        << t4(rt["compute_us"]) << " | " << rt["overruns"].get<long>() << " / " << rt["ticks"].get<long>() << " | "
+       << (r->contains("probe") ? std::to_string((*r)["probe"]["missed_deadlines"].get<long>()) + " / " +
+                                      std::to_string((*r)["probe"]["ticks"].get<long>())
+                                : std::string("-"))
+       << " | "
        << rt.value("commands_repeated", 0L) << " | "
        << (rt["mpc"]["thread"].get<bool>() ? fixed(num(rt["mpc"]["age_us"], "p99"), 0) : std::string("inline")) << " | "
        << h["faults_injected"]["total"].get<long>() << " | " << h["commands_out_of_range"].get<long>() << " | "
@@ -418,7 +475,10 @@ int RuntimeReportCommand::run(const char* argv0) const {
     const std::string out = scratch + "/" + s.name + ".json", err = scratch + "/" + s.name + ".err";
     Child child;
     int exit_code = -1;
+    WakeProbe probe;
+    if (s.fuzz_frames == 0) probe.start(robot->realtime_priority);
     if (spawn(args, out, err, &child, &why)) exit_code = wait_child(child);
+    if (s.fuzz_frames == 0) entry["probe"] = probe.stop();
     if (emulator.joinable()) {
       // The emulator ends when the runtime leaves motor mode; a runtime that never started
       // leaves it waiting.
