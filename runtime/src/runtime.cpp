@@ -103,6 +103,7 @@ std::unique_ptr<Runtime> Runtime::create(const RuntimeConfig& config, const Runt
 
   SafetyLimits limits;
   limits.watchdog = config.watchdog;
+  limits.watchdog_asks = std::max(1, static_cast<int>(std::lround(config.watchdog * config.rate_hz)));
   limits.max_tilt = config.max_tilt;
   for (int s = 0; s < model::kBipedDofs; ++s) {
     const JointConfig& j = config.joints[s];

@@ -35,6 +35,8 @@ void SafetyMonitor::begin(double t) {
   last_reply_.fill(t);
   unanswered_.fill(0);
   last_imu_ = t;
+  imu_fresh_ = false;
+  imu_quiet_checks_ = 0;
   if (mode_ == Mode::enabling) mode_ = Mode::standing_up;
 }
 
@@ -59,7 +61,9 @@ Mode SafetyMonitor::check(double t, const Vector& q, const Vector& qd, const Vec
       return mode_;
     }
   }
-  if (t - last_imu_ > limits_.watchdog) {
+  imu_quiet_checks_ = imu_fresh_ ? 0 : imu_quiet_checks_ + 1;
+  imu_fresh_ = false;
+  if (imu_quiet_checks_ >= limits_.watchdog_asks && t - last_imu_ > limits_.watchdog) {
     trip(Fault::imu_timeout, -1, t);
     return mode_;
   }

@@ -69,10 +69,10 @@ TEST(Safety, WatchdogTripsJustPastItsTimeoutOnTheSilentMotor) {
   EXPECT_NEAR(s.fault_time(), 0.016, 1e-9);
 }
 
-// A loop that stalls asks nothing: the motors' replies it did not ask for are not missing. The
-// command before a 4.7 ms stall was lost: the watchdog waits for three unanswered commands
-// (the lost one and two after the stall) as well as 5 ms, and a reply to the first command
-// after the stall keeps it running; a motor that stays silent trips at the third.
+// A loop that stalls asks nothing: the replies it did not ask for are not missing. The command
+// before a 4.7 ms stall was lost: the watchdog waits for five unanswered commands (the lost one
+// and four after the stall) as well as 5 ms; a reply to any of them keeps it running, a motor
+// that stays silent trips at the fifth.
 TEST(Safety, WatchdogCountsOnlyCommandsTheLoopSent) {
   for (const bool answers_after_stall : {true, false}) {
     SafetyMonitor s(limits());
@@ -89,14 +89,34 @@ TEST(Safety, WatchdogCountsOnlyCommandsTheLoopSent) {
       for (int j = 0; j < model::kBipedDofs; ++j) s.asked(j, t);
       return m;
     };
-    EXPECT_EQ(tick(0.0147, false), Mode::running);  // woke 4.7 ms late: one command unanswered
-    EXPECT_EQ(tick(0.0157, false), Mode::running);  // 5.7 ms, but two commands only
-    EXPECT_EQ(tick(0.0167, answers_after_stall), answers_after_stall ? Mode::running : Mode::damping);
+    // Woke 4.7 ms late; then 5.7, 6.7, 7.7 ms since the lost command, but 2, 3, 4 commands.
+    for (const double t : {0.0147, 0.0157, 0.0167, 0.0177}) EXPECT_EQ(tick(t, false), Mode::running) << t;
+    EXPECT_EQ(tick(0.0187, answers_after_stall), answers_after_stall ? Mode::running : Mode::damping);
     if (!answers_after_stall) {
       EXPECT_EQ(s.fault(), Fault::watchdog);
       EXPECT_EQ(s.fault_joint(), motor);
     }
   }
+}
+
+// The IMU alike: a stall of the loop is not a silent IMU; five checks without a sample and 5 ms
+// are.
+TEST(Safety, ImuWatchdogCountsChecksAndTime) {
+  SafetyMonitor s(limits());
+  s.begin(0.0);
+  s.stood_up();
+  for (int k = 1; k <= 10; ++k) healthy_tick(s, 0.001 * k);  // last sample at 10 ms
+  auto tick = [&](double t) {
+    for (int j = 0; j < model::kBipedDofs; ++j) s.reply(j, t);
+    const Mode m = s.check(t, Vector::Zero(), Vector::Zero(), Vector::Zero(), 0.0);
+    for (int j = 0; j < model::kBipedDofs; ++j) s.asked(j, t);
+    return m;
+  };
+  EXPECT_EQ(tick(0.0190), Mode::running);  // 9 ms after a stall: one check without a sample
+  s.imu_sample(0.0195);                    // the IMU's stream resumes
+  for (int k = 20; k <= 24; ++k) EXPECT_EQ(tick(0.001 * k), Mode::running) << k;  // 5 ms old at 24.5
+  EXPECT_EQ(tick(0.025), Mode::damping);  // fifth check without one, 5.5 ms
+  EXPECT_EQ(s.fault(), Fault::imu_timeout);
 }
 
 TEST(Safety, DampingIsLatchedAndKeepsTheFirstFault) {
@@ -142,12 +162,7 @@ TEST(Safety, EachLimitTrips) {
     EXPECT_EQ(s.check(0.001, c.q, c.qd, c.tau, c.tilt), Mode::damping);
     EXPECT_EQ(s.fault(), c.fault) << to_string(c.fault);
   }
-  // The IMU has its own watchdog; bus-off and signals trip through trip().
-  SafetyMonitor s(limits());
-  s.begin(0.0);
-  for (int j = 0; j < model::kBipedDofs; ++j) s.reply(j, 0.006);
-  EXPECT_EQ(s.check(0.006, Vector::Zero(), Vector::Zero(), Vector::Zero(), 0.0), Mode::damping);
-  EXPECT_EQ(s.fault(), Fault::imu_timeout);
+  // Bus-off and signals trip through trip() (the IMU's watchdog has its own test).
   SafetyMonitor b(limits());
   b.begin(0.0);
   b.trip(Fault::bus_off, -1, 0.001);

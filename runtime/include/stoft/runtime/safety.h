@@ -6,9 +6,11 @@
 //
 // From begin() on, check() runs every tick and trips damping on the first of: a motor that has
 // left its commands unanswered for longer than the watchdog (counted from the first command
-// sent after its last reply, and only once it was asked watchdog_asks times: a loop that
-// stalled sent no commands, and its motors are not to blame for the replies it did not ask
-// for), no IMU sample for as long, a joint past its soft
+// sent after its last reply, and only once it left watchdog_asks of them unanswered), no IMU
+// sample for as long (and over watchdog_asks checks). The counts make the watchdog measure
+// silence while the loop listens: a loop that stalled asked nothing and read nothing, and a
+// source is not to blame for what it was not asked for; in a loop on time (watchdog_asks =
+// watchdog x rate) both conditions meet at the same tick. a joint past its soft
 // limits, a joint velocity or torque past its limit, a base tilt past max_tilt; trip() does it
 // for events seen elsewhere (bus-off, e-stop, SIGINT/SIGTERM). Damping is left only by stop()
 // (the shutdown). The first fault is kept with its joint and time. Allocates nothing.
@@ -29,7 +31,7 @@ const char* to_string(Fault fault);
 
 struct SafetyLimits {
   double watchdog = 0.005;              // s
-  int watchdog_asks = 3;                // commands left unanswered, besides the time
+  int watchdog_asks = 5;                // unanswered commands / checks without IMU, besides the time
   double max_tilt = 0.785398163397448;  // rad between the base's z axis and the world's
   // Joint units (rad, rad/s, N m).
   std::array<Range, model::kBipedDofs> soft_limits{};
@@ -53,7 +55,10 @@ class SafetyMonitor {
   void asked(int joint, double t) {
     if (unanswered_[joint]++ == 0) waiting_since_[joint] = t;
   }
-  void imu_sample(double t) { last_imu_ = t; }
+  void imu_sample(double t) {
+    last_imu_ = t;
+    imu_fresh_ = true;
+  }
   Mode check(double t, const Vector& q, const Vector& qd, const Vector& tau, double tilt);
   void trip(Fault fault, int joint, double t);
   void stop() { mode_ = Mode::stopped; }
@@ -75,6 +80,8 @@ class SafetyMonitor {
   std::array<double, model::kBipedDofs> waiting_since_{};  // the first unanswered command
   std::array<int, model::kBipedDofs> unanswered_{};
   double last_imu_ = 0.0;
+  bool imu_fresh_ = false;  // a sample since the last check
+  int imu_quiet_checks_ = 0;
 };
 
 }  // namespace stoft::runtime
