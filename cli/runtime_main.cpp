@@ -165,6 +165,7 @@ int main(int argc, char** argv) {
       {"operator_refused", r.operator_refused},
       {"script_commands", r.script_commands},
       {"mean_vx_estimate", r.mean_vx_estimate},
+      {"kick", {{"phase", r.kick_phase}, {"reason", r.kick_reason}, {"plans", r.kick_plans}}},
       {"mpc", {{"thread", r.mpc_thread},
                {"requests", r.mpc.requests},
                {"solves", r.mpc.solves},

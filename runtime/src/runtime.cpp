@@ -423,6 +423,10 @@ void Runtime::tick(double t) {
     r.imu_az = static_cast<float>(imu_.acceleration.z());
     r.imu_pitch_rate = static_cast<float>(imu_.angular_rate.y());
     r.mode = static_cast<std::uint8_t>(safety_.mode());
+    const control::ControllerReport& cr = biped_->controller().report();
+    r.kick_phase = static_cast<std::uint8_t>(cr.kick.phase);
+    r.nonfinite_torques = 0;
+    for (int s = 0; s < model::kBipedDofs; ++s) r.nonfinite_torques += !std::isfinite(cr.torque_unclipped(s));
     for (int s = 0; s < model::kBipedDofs; ++s) {
       r.q[s] = static_cast<float>(q_(s));
       r.tau[s] = static_cast<float>(tau_(s));
@@ -552,19 +556,26 @@ RuntimeReport Runtime::report() const {
   r.mpc_thread = mpc_ != nullptr;
   if (mpc_ && !mpc_->running()) r.mpc = mpc_->stats();
   r.mpc_age_us = mpc_age_us_.summary();
+  {
+    const control::KickReport& k = biped_->controller().report().kick;
+    r.kick_phase = std::string(control::to_string(k.phase));
+    r.kick_reason = k.reason;
+    r.kick_plans = k.plans;
+  }
   r.mean_vx_estimate = vx_n_ > 0 ? vx_sum_ / static_cast<double>(vx_n_) : 0.0;
   return r;
 }
 
 void Runtime::write_log(std::ostream& out) const {
-  out << "t,mode,period_us,compute_us,vx_command,est_x,est_y,est_z,est_vx,imu_ax,imu_az,imu_pitch_rate";
+  out << "t,mode,kick_phase,nonfinite_torques,period_us,compute_us,vx_command,est_x,est_y,est_z,est_vx,imu_ax,imu_az,imu_pitch_rate";
   for (int s = 0; s < model::kBipedDofs; ++s) out << ",q_" << model::joint_name(s);
   for (int s = 0; s < model::kBipedDofs; ++s) out << ",tau_" << model::joint_name(s);
   for (int s = 0; s < model::kBipedDofs; ++s) out << ",measured_tau_" << model::joint_name(s);
   out << '\n';
   for (size_t i = 0; i < log_size_; ++i) {
     const LogRecord& r = log_[i];
-    out << r.t << ',' << to_string(static_cast<Mode>(r.mode)) << ',' << r.period_us << ',' << r.compute_us << ','
+    out << r.t << ',' << to_string(static_cast<Mode>(r.mode)) << ','
+        << control::to_string(static_cast<control::KickPhase>(r.kick_phase)) << ',' << int{r.nonfinite_torques} << ',' << r.period_us << ',' << r.compute_us << ','
         << r.vx_command << ',' << r.est_x << ',' << r.est_y << ',' << r.est_z << ',' << r.est_vx << ',' << r.imu_ax << ',' << r.imu_az << ',' << r.imu_pitch_rate;
     for (float v : r.q) out << ',' << v;
     for (float v : r.tau) out << ',' << v;

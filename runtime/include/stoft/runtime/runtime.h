@@ -78,6 +78,8 @@ struct RuntimeReport {
   bool mpc_thread = false;
   MpcWorkerStats mpc;             // mpc_thread only
   TimingSummary mpc_age_us;       // request to the tick that applies its wrenches
+  std::string kick_phase, kick_reason;  // the controller's kick at the end
+  int kick_plans = 0;
   std::vector<std::string> warnings;
 };
 
@@ -109,7 +111,8 @@ class Runtime {
 
   struct LogRecord {
     float t, period_us, compute_us, vx_command, est_x, est_y, est_z, est_vx, imu_ax, imu_az, imu_pitch_rate;
-    std::uint8_t mode;
+    std::uint8_t mode, kick_phase;
+    std::uint8_t nonfinite_torques;  // joints whose controller torque was not finite (sent as 0)
     std::array<float, model::kBipedDofs> q, tau, tau_measured;
   };
 
