@@ -311,6 +311,15 @@ std::string report_markdown(const std::vector<Scenario>& runs, const json& resul
        << ").\n";
   }
 
+  if (const json* r = find("kick"); r && runtime_ok(*r) && (*r)["runtime"].contains("kick")) {
+    const json& rt = (*r)["runtime"];
+    md << "\nThe kick run: runtime fault " << rt["fault"].get<std::string>();
+    if (!rt["fault_joint"].get<std::string>().empty()) md << " on " << rt["fault_joint"].get<std::string>();
+    if (rt["fault_time"].is_number()) md << " at " << fixed(rt["fault_time"].get<double>(), 2) << " s";
+    md << ", the controller's kick in phase `" << rt["kick"]["phase"].get<std::string>() << "` then ("
+       << rt["kick"]["plans"].get<int>() << " plan(s)).\n";
+  }
+
   md << "\n## Every run\n\n"
      << "| run | runtime fault | fell before damping | period p50/p99/p99.9/max (us) | compute p50/p99/p99.9/max "
         "(us) | overruns | idle probe's missed deadlines | repeated commands | MPC age p99 (us) | faults injected | out of range | mean vx "

@@ -25,11 +25,14 @@ MpcWorker::~MpcWorker() {
   sem_destroy(&wake_);
 }
 
-bool MpcWorker::start(int priority, std::string* warning) {
+bool MpcWorker::start(int priority, std::string* warning, void (*thread_init)()) {
   if (thread_.joinable()) return true;
   stop_.store(false);
   try {
-    thread_ = std::thread([this] { loop(); });
+    thread_ = std::thread([this, thread_init] {
+      if (thread_init) thread_init();
+      loop();
+    });
   } catch (const std::exception& e) {
     if (warning) *warning = std::string("mpc thread: ") + e.what();
     return false;

@@ -287,7 +287,8 @@ bool Runtime::start(std::string* why) {
   if (mpc_) {
     // Below the tick (and below the emulated robot's motors, one below the tick).
     std::string warning;
-    if (!mpc_->start(options_.realtime ? std::max(1, config_.realtime_priority - 2) : 0, &warning)) {
+    if (!mpc_->start(options_.realtime ? std::max(1, config_.realtime_priority - 2) : 0, &warning,
+                     options_.mpc_thread_init)) {
       shutdown();
       return fail(why, warning);
     }

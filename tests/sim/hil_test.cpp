@@ -105,6 +105,8 @@ TEST(Hil, RuntimeStandsTheEmulatedRobotOverUdp) {
   options.duration = 4.0;
   options.realtime = false;
   options.operator_port = false;
+  // The MPC thread is counted from its first instruction: it allocates nothing at all.
+  options.mpc_thread_init = [] { armed = true; };
   std::string why;
   auto rt = runtime::Runtime::create(robot, options, &why);
   ASSERT_TRUE(rt) << why;
@@ -121,6 +123,8 @@ TEST(Hil, RuntimeStandsTheEmulatedRobotOverUdp) {
 
   const runtime::RuntimeReport r = rt->report();
   EXPECT_EQ(allocations.load(), 0);
+  EXPECT_TRUE(r.mpc_thread);
+  EXPECT_GT(r.mpc.solves, 100);  // the MPC thread solved (100 Hz) while it was counted
   EXPECT_GE(r.stand_up_done, 0.0);
   EXPECT_EQ(r.fault, runtime::Fault::none) << runtime::to_string(r.fault) << " " << r.fault_joint;
   EXPECT_EQ(r.replies.rejected(), 0);

@@ -44,7 +44,8 @@ class MpcWorker {
 
   // Starts the thread; with priority > 0 it asks for SCHED_FIFO at that priority (a warning in
   // *warning, and normal priority, when not permitted). False only when no thread could start.
-  bool start(int priority, std::string* warning);
+  // `thread_init` (optional) runs first on the new thread (tests count its allocations).
+  bool start(int priority, std::string* warning, void (*thread_init)() = nullptr);
   // Joins the thread (also done by the destructor).
   void stop();
   bool running() const { return thread_.joinable(); }

@@ -50,6 +50,7 @@ struct RuntimeOptions {
   // The MPC solves on its own thread (mpc_worker.h); false solves it inside the tick, as the
   // simulator does (for comparison).
   bool mpc_thread = true;
+  void (*mpc_thread_init)() = nullptr;  // runs first on the MPC thread (tests count allocations)
   bool validate(std::string* why) const;
 };
 
