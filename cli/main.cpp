@@ -32,6 +32,7 @@
 #include "lab_kick_logs_command.h"
 #include "mpc_phases.h"
 #include "problem_io.h"
+#include "runtime_report_command.h"
 #include "sim_command.h"
 #include "sweep_command.h"
 #include "stoft/model/assets.h"
@@ -542,7 +543,8 @@ int run(int argc, char** argv) {
   stoft::cli::MergeCommand merge(app);          // cli/sweep_command.h
   CLI::App* report = app.add_subcommand("report", "Generated reports");
   report->require_subcommand(1);
-  stoft::cli::KickReportCommand report_kicks(*report);  // cli/kick_report_command.h
+  stoft::cli::KickReportCommand report_kicks(*report);      // cli/kick_report_command.h
+  stoft::cli::RuntimeReportCommand runtime_report(*report);  // cli/runtime_report_command.h
 
   try {
     app.parse(argc, argv);
@@ -574,6 +576,7 @@ int run(int argc, char** argv) {
   if (sweep.parsed()) return sweep.run();
   if (merge.parsed()) return merge.run();
   if (report_kicks.parsed()) return report_kicks.run();
+  if (runtime_report.parsed()) return runtime_report.run(argv[0]);
   return kExitBadInput;
 }
 

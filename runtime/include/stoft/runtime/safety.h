@@ -4,8 +4,13 @@
 //   enabling --begin()--> standing_up --stood_up()--> running
 //        any of them --fault--> damping (latched)      any --stop()--> stopped
 //
-// From begin() on, check() runs every tick and trips damping on the first of: a motor whose
-// last reply is older than the watchdog, no IMU sample for as long, a joint past its soft
+// From begin() on, check() runs every tick and trips damping on the first of: a motor that has
+// left its commands unanswered for longer than the watchdog (counted from the first command
+// sent after its last reply, and only once it left watchdog_asks of them unanswered), no IMU
+// sample for as long (and over watchdog_asks checks). The counts make the watchdog measure
+// silence while the loop listens: a loop that stalled asked nothing and read nothing, and a
+// source is not to blame for what it was not asked for; in a loop on time (watchdog_asks =
+// watchdog x rate) both conditions meet at the same tick. a joint past its soft
 // limits, a joint velocity or torque past its limit, a base tilt past max_tilt; trip() does it
 // for events seen elsewhere (bus-off, e-stop, SIGINT/SIGTERM). Damping is left only by stop()
 // (the shutdown). The first fault is kept with its joint and time. Allocates nothing.
@@ -26,6 +31,7 @@ const char* to_string(Fault fault);
 
 struct SafetyLimits {
   double watchdog = 0.005;              // s
+  int watchdog_asks = 5;                // unanswered commands / checks without IMU, besides the time
   double max_tilt = 0.785398163397448;  // rad between the base's z axis and the world's
   // Joint units (rad, rad/s, N m).
   std::array<Range, model::kBipedDofs> soft_limits{};
@@ -41,8 +47,18 @@ class SafetyMonitor {
   // Every motor enabled at time t: the watchdogs start from t.
   void begin(double t);
   void stood_up();
-  void reply(int joint, double t) { last_reply_[joint] = t; }
-  void imu_sample(double t) { last_imu_ = t; }
+  void reply(int joint, double t) {
+    last_reply_[joint] = t;
+    unanswered_[joint] = 0;
+  }
+  // A command went to the joint's motor at t (call once per tick, however many copies).
+  void asked(int joint, double t) {
+    if (unanswered_[joint]++ == 0) waiting_since_[joint] = t;
+  }
+  void imu_sample(double t) {
+    last_imu_ = t;
+    imu_fresh_ = true;
+  }
   Mode check(double t, const Vector& q, const Vector& qd, const Vector& tau, double tilt);
   void trip(Fault fault, int joint, double t);
   void stop() { mode_ = Mode::stopped; }
@@ -61,7 +77,11 @@ class SafetyMonitor {
   int fault_joint_ = -1;
   double fault_time_ = 0.0;
   std::array<double, model::kBipedDofs> last_reply_{};
+  std::array<double, model::kBipedDofs> waiting_since_{};  // the first unanswered command
+  std::array<int, model::kBipedDofs> unanswered_{};
   double last_imu_ = 0.0;
+  bool imu_fresh_ = false;  // a sample since the last check
+  int imu_quiet_checks_ = 0;
 };
 
 }  // namespace stoft::runtime
