@@ -25,12 +25,10 @@
 #include <nlohmann/json.hpp>
 
 #include "atomic_output.h"
+#include "stoft/model/assets.h"
 #include "stoft/runtime/config.h"
 #include "stoft/sim/hil.h"
 
-#ifndef STOFT_SOURCE_DIR
-#define STOFT_SOURCE_DIR "."
-#endif
 
 extern char** environ;
 
@@ -47,7 +45,7 @@ constexpr int kExitBadInput = 2;
 struct Scenario {
   std::string name, title;
   double runtime_duration = 0.0;
-  std::string script;  // relative to the source tree
+  std::string script;  // relative to the asset root (laid out as the source tree)
   bool inline_mpc = false;
   std::string faults;
   double measure_from = 0.0, measure_to = -1.0;
@@ -397,7 +395,8 @@ bool RuntimeReportCommand::parsed() const { return command_->parsed(); }
 
 int RuntimeReportCommand::run(const char* argv0) const {
   namespace fs = std::filesystem;
-  const std::string source = STOFT_SOURCE_DIR;
+  // The assets (runtime/config/ among them) under the asset root, stoft/model/assets.h.
+  const std::string source = model::asset_root();
   const std::string config_path = config_.empty() ? source + "/runtime/config/pearl.yaml" : config_;
   std::string why;
   const auto robot = runtime::load_config(config_path, &why);

@@ -14,13 +14,6 @@
 #include "stoft/control/mpc_scenarios.h"
 #include "stoft/control/srb_mpc.h"
 
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-}
-
 namespace {
 std::atomic<bool> armed{false};
 std::atomic<long> allocations{0};
@@ -28,6 +21,26 @@ void count() {
   if (armed.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
 }
 }  // namespace
+
+#if defined(__SANITIZE_ADDRESS__)
+// Under AddressSanitizer the allocator is ASan's: count through its allocation hook instead of
+// replacing malloc (which would hand ASan's free memory it never allocated).
+// Declared here: GCC's libasan exports it, but GCC ships no sanitizer headers.
+extern "C" int __sanitizer_install_malloc_and_free_hooks(
+    void (*on_malloc)(const volatile void*, std::size_t), void (*on_free)(const volatile void*));
+namespace {
+void on_allocation(const volatile void*, std::size_t) { count(); }
+void on_free(const volatile void*) {}
+[[maybe_unused]] const int hooks_installed =
+    __sanitizer_install_malloc_and_free_hooks(on_allocation, on_free);
+}  // namespace
+#else
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* pointer, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+}
 
 extern "C" {
 void* malloc(std::size_t size) {
@@ -52,6 +65,7 @@ int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
   return *out == nullptr ? 12 : 0;
 }
 }
+#endif
 
 namespace stoft::control {
 namespace {
