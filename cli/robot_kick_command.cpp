@@ -14,6 +14,7 @@
 #include "cli_number.h"
 #include "problem_io.h"
 #include "sim_command.h"
+#include "stoft/sim/render.h"
 
 namespace stoft::cli {
 namespace {
@@ -121,7 +122,7 @@ int refuse_flag(const std::string& field, const std::string& reason) {
 
 int SimCommand::run_robot_kick() const {
   for (const char* flag : {"--vx", "--vy", "--yaw-rate", "--duration", "--push", "--qp",
-                           "--swing", "--gait", "--swing-height", "--render"}) {
+                           "--swing", "--gait", "--swing-height"}) {
     if (command_->count(flag) > 0) return refuse_flag(flag, "not for --scenario kick");
   }
   if (command_->count("--angle") == 0) return refuse_flag("--angle", "required for kick");
@@ -180,15 +181,32 @@ int SimCommand::run_robot_kick() const {
     return refuse_flag("--seed", "expected a non-negative integer, got '" + seed_ + "'");
   }
   const bool want_log = command_->count("--log") > 0;
+  const bool want_render = command_->count("--render") > 0;
+  const bool video = want_render && render_.size() > 4 && render_.compare(render_.size() - 4, 4, ".mp4") == 0;
+  std::string why;
+  if (want_render) {
+    if (!video && !(render_.size() > 4 && render_.compare(render_.size() - 4, 4, ".png") == 0)) {
+      return refuse_flag("--render", "expected a FILE.png or FILE.mp4, got '" + render_ + "'");
+    }
+    if (video && !sim::ffmpeg_available()) {
+      return refuse_flag("--render", "writing .mp4 needs ffmpeg on PATH (Debian: apt-get install ffmpeg)");
+    }
+    if (!can_create(render_, &why)) return refuse_flag("--render", why);
+  }
+  if (want_log && !can_create(log_, &why)) return refuse_flag("--log", why);
   std::ostringstream log;
   log.precision(9);
+  AtomicFiles outputs;  // the log and the render appear together, after the run, or not at all
+  sim::EpisodeRecorder recorder(
+      video ? sim::EpisodeRecorder::Mode::video : sim::EpisodeRecorder::Mode::first_contact,
+      want_render ? outputs.reserve(render_) : render_);
   sim::MjcfCompiler compiler;
-  const sim::RobotKickResult r = sim::run_robot_kick(config, compiler, want_log ? &log : nullptr);
+  const sim::RobotKickResult r = sim::run_robot_kick(config, compiler, want_log ? &log : nullptr, {},
+                                                     want_render ? &recorder : nullptr);
   if (r.shot.outcome == sim::Outcome::error) return refuse_flag("sim", r.shot.error);
-  if (want_log) {
-    std::string why;  // written beside its name and renamed when complete (atomic_output.h)
-    if (!write_file_atomically(log_, log.str(), &why)) return refuse_flag("--log", why);
-  }
+  if (want_log && !outputs.stage(log_, log.str(), &why)) return refuse_flag("--log", why);
+  if (want_render && !recorder.ok(&why)) return refuse_flag("--render", why);
+  if (!outputs.commit(&why)) return refuse_flag(want_log ? "--log" : "--render", why);
   std::cout << robot_episode_json(angle_deg, r).dump(2) << '\n';
   return r.shot.outcome == sim::Outcome::not_kicked ? 1 : 0;
 }

@@ -153,13 +153,29 @@ CameraView overview_camera(const mjModel& model, const mjData& data) {
   const Eigen::Vector3d goal = body("goal");
   Eigen::Vector3d hip = ball;
   const int foot = mj_name2id(&model, mjOBJ_BODY, kFootBody);
+  // A whole robot instead of the lab's foot: the free body that is not the ball (its base).
+  int robot = -1;
+  const int ball_id = mj_name2id(&model, mjOBJ_BODY, kBallBody);
+  for (int b = 1; foot < 0 && robot < 0 && b < model.nbody; ++b) {
+    if (b != ball_id && model.body_jntnum[b] > 0 && model.jnt_type[model.body_jntadr[b]] == mjJNT_FREE) robot = b;
+  }
   if (foot >= 0) hip = Eigen::Vector3d(model.body_pos[3 * foot], model.body_pos[3 * foot + 1], 0.0);
+  if (robot >= 0) hip = Eigen::Vector3d(data.xpos[3 * robot], data.xpos[3 * robot + 1], 0.0);
   Eigen::Vector3d shot = goal - ball;
   shot.z() = 0.0;
   const double length = std::max(shot.norm(), 1.0);
   CameraView view;
   view.lookat = ball + 0.4 * (goal - ball);
   view.lookat.z() = 0.2;
+  if (robot >= 0) {
+    // The robot, the ball and the goal: centred between the robot and the goal, higher up.
+    view.lookat = hip + 0.4 * (goal - hip);
+    view.lookat.z() = 0.4;
+    view.azimuth = std::atan2(shot.y(), shot.x()) * kDegree + 55.0;
+    view.elevation = -18.0;
+    view.distance = 0.75 * length + 1.6;
+    return view;
+  }
   // From the right of the shot line and behind the robot, looking along the shot.
   view.azimuth = std::atan2(shot.y(), shot.x()) * kDegree + 35.0;
   view.elevation = -22.0;

@@ -140,7 +140,8 @@ bool RobotKickConfig::validate(std::string* why) const {
 }
 
 RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compiler,
-                               std::ostream* log, const KickMpcObserver& on_mpc_solve) {
+                               std::ostream* log, const KickMpcObserver& on_mpc_solve,
+                               EpisodeObserver* observer) {
   RobotKickResult out;
   FootKickResult& r = out.shot;
   r.measured_impact_speed = kNaN;
@@ -392,6 +393,16 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
       const Eigen::Vector3d after = ball_p();
       const int g = toucher();
       contact_now = contact_now || g >= 0;
+      if (observer) {
+        EpisodeSample sample;
+        sample.t = sim.time();
+        sample.foot = kr.striker;
+        sample.foot_velocity = kr.striker_velocity;
+        sample.ball = after;
+        sample.ball_velocity = ball_v();
+        sample.foot_contact = g >= 0;
+        observer->step(m, d, sample);
+      }
       if (g >= 0 && !touched) {
         touched = true;
         impact_now = true;
@@ -491,6 +502,7 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
       }
     }
   }
+  if (observer) observer->finish(m, d);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   out.sim_time = tick * dt;
   out.realtime_factor = wall > 0.0 ? out.sim_time / wall : 0.0;

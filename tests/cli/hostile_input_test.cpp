@@ -130,6 +130,9 @@ const Refusal kCases[] = {
     {"sim_log_then_bad_render",
      {"sim", "--scenario", "foot-kick", "--angle", "0", "--log", "{dir}/log.csv", "--render", "{dir}/frame.gif"},
      "--render"},
+    {"robot_kick_log_then_bad_render",
+     {"sim", "--scenario", "kick", "--angle", "0", "--log", "{dir}/log.csv", "--render", "{dir}/frame.gif"},
+     "--render"},
     {"sim_log_into_missing_folder",
      {"sim", "--scenario", "foot-kick", "--angle", "0", "--log", "{dir}/missing/log.csv"}, "--log"},
 };

@@ -128,7 +128,10 @@ using KickMpcObserver = std::function<void(const control::SrbMpcPlanner& planner
 // Runs one episode; a refused config gives shot.outcome = error with the reason in shot.error.
 // `log` (optional) gets one CSV row per control tick (what the paper's Fig. 3 plots).
 // `compiler` serializes MJCF compilation across threads that share it.
+// `observer` (optional) watches every physics step, as in the lab (rendering): the sample's
+// foot is the striker's centre, its time is the time since the start.
 RobotKickResult run_robot_kick(const RobotKickConfig& config, MjcfCompiler& compiler,
-                               std::ostream* log = nullptr, const KickMpcObserver& on_mpc_solve = {});
+                               std::ostream* log = nullptr, const KickMpcObserver& on_mpc_solve = {},
+                               EpisodeObserver* observer = nullptr);
 
 }  // namespace stoft::sim
