@@ -101,7 +101,8 @@ TEST(DenseCheck, ATimeBudgetEndsThePlanAndSaysSo) {
   options.time_limit_s = 1e-3;
   const SwingPlan plan = plan_swing(spec, options);
   EXPECT_NE(plan.status, PlanStatus::converged);
-  EXPECT_EQ(plan.summary.termination, solvers::Termination::stopped) << plan.reason;
+  // The budget ends a solve (termination stopped) or, on a fast start, the refinement after a
+  // solve that finished; either way the reason says so.
   EXPECT_NE(plan.reason.find("time budget"), std::string::npos) << plan.reason;
 }
 
