@@ -128,7 +128,7 @@ std::string command_line(const sim::RobotKickExperiment& e) {
   if (c.style) s += " --style " + std::string(planners::to_string(*c.style));
   if (c.ball_ahead > 0.0) s += " --ball-ahead " + format_number(c.ball_ahead);
   if (c.a_max > 0.0) s += " --a-max " + format_number(c.a_max);
-  if (c.rho != sim::RobotKickConfig{}.rho) s += " --rho " + format_number(c.rho);
+  s += " --rho " + format_number(c.rho);
   return s + " --seed " + std::to_string(c.kick.seed) + " --log " + e.name + ".csv";
 }
 

@@ -109,6 +109,9 @@ bool RobotKickConfig::validate(std::string* why) const {
   if (!std::isfinite(placement_spread) || placement_spread < 0.0 || placement_spread > 0.1) {
     return fail(why, "placement_spread: must be in [0, 0.1] m");
   }
+  if (!start_offset.allFinite() || start_offset.norm() > 1.0) {
+    return fail(why, "start_offset: must be finite, at most 1 m");
+  }
   if (!std::isfinite(approach_distance) || approach_distance < 0.0 || approach_distance > 5.0) {
     return fail(why, "approach_distance: must be in [0, 5] m");
   }
@@ -273,6 +276,7 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
   const Eigen::Vector3d hip_offset = sim.kinematics().hip_position(static_cast<model::Side>(kick_leg));
   Eigen::Vector3d base_start = ball_told - decision.ball_in_hip - hip_offset;
   if (config.approach == KickApproach::walk) base_start.x() -= config.approach_distance;
+  base_start.head<2>() += config.start_offset;
   sim.set_standing_pose(scene.stand_hip_height, base_start.x(), base_start.y(), 0.0);
 
   Eigen::Vector3d com_offset;

@@ -65,6 +65,22 @@ TEST(RobotKick, WalkingApproachWithTheKalmanFilterScores) {
   EXPECT_LT(r.impact_speed_error, 0.10);
 }
 
+// Standing 11 cm from its stance (as the runtime's robot does), the robot steps there first;
+// sideways steps leave the feet too close for the weight shift, so it squares its stance.
+TEST(RobotKick, StartingAwayFromTheStanceStepsThereAndScores) {
+  RobotKickConfig c;
+  c.kick.angle = 21.0 * std::numbers::pi / 180.0;
+  c.kick.seed = 1;
+  c.start_offset = Eigen::Vector2d(-0.1, 0.05);
+  c.stand_after = 1.0;
+  MjcfCompiler compiler;
+  const RobotKickResult r = run_robot_kick(c, compiler);
+  ASSERT_NE(r.shot.outcome, Outcome::error) << r.shot.error;
+  EXPECT_FALSE(r.fell);
+  EXPECT_EQ(r.kick_phase, "done");
+  EXPECT_EQ(r.shot.outcome, Outcome::scored) << to_string(r.shot.outcome);
+}
+
 // The paper's hardware-like kick: 3 m/s on a swing of about 0.6 s (a_max 30 m/s^2, rho 1e6),
 // the foot at the planned speed, the robot up after it.
 TEST(RobotKick, FastShortSwingMeetsThePlannedSpeed) {

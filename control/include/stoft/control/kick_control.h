@@ -54,8 +54,10 @@ struct KickControlOptions {
   double approach_gain = 1.5;
   double approach_speed = 0.3;
   int max_approach_attempts = 4;
-  // Steps in place after the approach, before stopping (s).
-  double square_time = 0.0;
+  // Steps in place after the approach, before stopping (s): a step of zero velocity lands under
+  // its hip, so one gait cycle squares the stance the approach's last steps left (sideways steps
+  // can leave the feet half the hips' width apart, too narrow to shift the weight onto one).
+  double square_time = 0.65;
 
   // Weight shift, in double support: the CoM reference moves in shift_duration (s) or longer,
   // so that it never moves faster than shift_peak_speed (m/s), a minimum-jerk blend, to

@@ -48,6 +48,9 @@ struct RobotKickConfig {
   double placement_spread = 0.02;  // m, uniform per horizontal axis
   double approach_distance = 0.8;  // m behind the stance (walk approach)
   double approach_speed = 0.3;     // m/s the robot walks at before the kick takes over
+  // The robot starts standing this far from its stance (m, world x y; stand approach): it steps
+  // there before the kick, as on the robot, where nobody puts it at the stance.
+  Eigen::Vector2d start_offset = Eigen::Vector2d::Zero();
   SensorNoise sensor_noise;        // kf estimator only
   BipedSceneSpec scene;            // timestep is the physics step (2 kHz)
   control::BipedControllerOptions options;  // robot-derived fields are filled from the scene
