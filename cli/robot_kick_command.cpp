@@ -182,17 +182,9 @@ int SimCommand::run_robot_kick() const {
   }
   const bool want_log = command_->count("--log") > 0;
   const bool want_render = command_->count("--render") > 0;
-  const bool video = want_render && render_.size() > 4 && render_.compare(render_.size() - 4, 4, ".mp4") == 0;
+  bool video = false;
+  if (const int refused = check_render(&video)) return refused;
   std::string why;
-  if (want_render) {
-    if (!video && !(render_.size() > 4 && render_.compare(render_.size() - 4, 4, ".png") == 0)) {
-      return refuse_flag("--render", "expected a FILE.png or FILE.mp4, got '" + render_ + "'");
-    }
-    if (video && !sim::ffmpeg_available()) {
-      return refuse_flag("--render", "writing .mp4 needs ffmpeg on PATH (Debian: apt-get install ffmpeg)");
-    }
-    if (!can_create(render_, &why)) return refuse_flag("--render", why);
-  }
   if (want_log && !can_create(log_, &why)) return refuse_flag("--log", why);
   std::ostringstream log;
   log.precision(9);

@@ -277,17 +277,8 @@ int SimCommand::run() const {
   const bool want_log = command_->count("--log") > 0;
   if (want_log && !can_create(log_, &why)) return refuse("--log", why);
   const bool want_render = command_->count("--render") > 0;
-  const bool video = want_render && ends_with(render_, ".mp4");
-  if (want_render) {
-    if (!video && !ends_with(render_, ".png")) {
-      return refuse("--render", "expected a FILE.png or FILE.mp4, got '" + render_ + "'");
-    }
-    if (video && !sim::ffmpeg_available()) {
-      return refuse("--render", "writing .mp4 needs ffmpeg on PATH (Debian: apt-get install "
-                                "ffmpeg); a .png snapshot works without it");
-    }
-    if (!can_create(render_, &why)) return refuse("--render", why);
-  }
+  bool video = false;
+  if (const int refused = check_render(&video)) return refused;
 
   // Logging and rendering ride along the episode as one observer.
   struct Watchers : sim::EpisodeObserver {
@@ -322,6 +313,22 @@ int SimCommand::run() const {
   if (!outputs.commit(&why)) return refuse(want_log ? "--log" : "--render", why);
   std::cout << episode_json(angle_deg, result).dump(2) << '\n';
   return result.outcome == sim::Outcome::not_kicked ? kExitRefused : 0;
+}
+
+int SimCommand::check_render(bool* video) const {
+  *video = false;
+  if (command_->count("--render") == 0) return 0;
+  *video = ends_with(render_, ".mp4");
+  if (!*video && !ends_with(render_, ".png")) {
+    return refuse("--render", "expected a FILE.png or FILE.mp4, got '" + render_ + "'");
+  }
+  if (*video && !sim::ffmpeg_available()) {
+    return refuse("--render", "writing .mp4 needs ffmpeg on PATH (Debian: apt-get install "
+                              "ffmpeg); a .png snapshot works without it");
+  }
+  std::string why;
+  if (!can_create(render_, &why)) return refuse("--render", why);
+  return 0;
 }
 
 int SimCommand::run_locomotion() const {

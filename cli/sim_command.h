@@ -44,6 +44,9 @@ class SimCommand {
   CLI::App* command_ = nullptr;
   int run_locomotion() const;
   int run_robot_kick() const;  // robot_kick_command.cpp
+  // --render: FILE.png, or FILE.mp4 with ffmpeg on PATH, at a creatable path. 0 (and *video)
+  // when usable or not given; otherwise the exit code of the refusal it printed.
+  int check_render(bool* video) const;
   std::string scenario_, angle_, distance_, planner_, seed_, log_, render_, approach_,
       impact_speed_, style_, ball_ahead_, a_max_, rho_;
   // stand | walk
