@@ -10,6 +10,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -36,7 +37,6 @@
 #include "sim_command.h"
 #include "sweep_command.h"
 #include "stoft/model/assets.h"
-#include "stoft/planners/sample_kernels.h"
 #include "stoft/planners/stoft.h"
 #include "stoft/solvers/registry.h"
 
@@ -55,6 +55,11 @@ constexpr int kExitBadInput = 2;
 
 // Refusing input is the normal way out of every subcommand; carrying the message in an
 // exception keeps each check one line and guarantees nothing reached stdout before it.
+// The vector unit of the planner's sample passes for `plan` and `bench plan`, from the
+// environment variable STOFT_SAMPLE_KERNELS (baseline or avx2; unset: the best the CPU has).
+// The plans are the same with any; the variable exists to time one against the other.
+stoft::planners::VectorUnit g_vector_unit = stoft::planners::VectorUnit::automatic;
+
 struct BadInput {
   std::string message;
 };
@@ -279,6 +284,7 @@ int run_plan(const PlanArgs& a) {
   if (t_max) spec.limits.t_max = *t_max;
   if (rho) spec.rho = *rho;
   if (extra_waypoints) spec.extra_waypoints = *extra_waypoints;
+  spec.vector_unit = g_vector_unit;
 
   std::string why;
   if (!spec.validate(&why)) throw BadInput{"invalid problem: " + in_user_terms(why)};
@@ -333,6 +339,7 @@ int run_bench_plan(const BenchArgs& a) {
     std::fprintf(stderr, "\rbench plan: %d/%d problems", done, total);
     if (done == total) std::fprintf(stderr, "\n");
   };
+  for (auto& problem : problems) problem.spec.vector_unit = g_vector_unit;
   const auto results = stoft::cli::run_plan_bench(problems, solvers, int(repeats), progress);
 
   const stoft::cli::BenchResult* reference = nullptr;
@@ -351,7 +358,7 @@ int run_bench_plan(const BenchArgs& a) {
   out["problems_file"] = path;
   out["repeats"] = repeats;
   // The sampled penalties' vector kernels on this machine (the plans are the same with either).
-  out["sample_kernels"] = std::string(stoft::planners::detail::sample_kernels().isa);
+  out["sample_kernels"] = std::string(stoft::planners::to_string(stoft::planners::resolve(g_vector_unit)));
   out["timing"] = "wall time of one plan_swing call; percentiles nearest-rank over all solves";
   std::cout << out.dump(2, ' ', false, kReplaceInvalidUtf8) << '\n';
   return 0;
@@ -469,9 +476,17 @@ int run_dataset_kicks(const DatasetArgs& a) {
 }
 
 int run(int argc, char** argv) {
-  if (const std::string why = stoft::planners::detail::sample_kernels_request_problem();
-      !why.empty()) {
-    throw BadInput{why};
+  if (const char* pick = std::getenv("STOFT_SAMPLE_KERNELS"); pick != nullptr && *pick != '\0') {
+    using stoft::planners::VectorUnit;
+    const std::optional<VectorUnit> unit = stoft::planners::parse_vector_unit(pick);
+    if (!unit || *unit == VectorUnit::automatic) {
+      throw BadInput{std::string("STOFT_SAMPLE_KERNELS: unknown value '") + pick +
+                     "' (valid: baseline, or avx2 where the CPU has it)"};
+    }
+    if (!stoft::planners::vector_unit_available(*unit)) {
+      throw BadInput{"STOFT_SAMPLE_KERNELS: this CPU has no AVX2 (valid: baseline)"};
+    }
+    g_vector_unit = *unit;
   }
   CLI::App app{"stoft: STOFT swing-foot planning (kicks and walking swings) for a 5-DoF biped"};
   app.require_subcommand(1);

@@ -1,10 +1,8 @@
-#include "stoft/planners/sample_kernels.h"
+#include "sample_kernels.h"
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
-#include <string>
+#include <optional>
 #include <string_view>
 
 // The loops are `omp simd` loops (this file is built with -fopenmp-simd; no OpenMP runtime is
@@ -12,7 +10,8 @@
 // AVX2 entry points inline, so the compiler vectorizes it once per instruction set. The bodies
 // use plain doubles only: no Eigen type crosses into the AVX2 code, whose alignment and packet
 // types would differ from the rest of the program's.
-namespace stoft::planners::detail {
+namespace stoft::planners {
+namespace detail {
 namespace {
 
 [[gnu::always_inline]] inline SampleBox sample_body(const PieceScreenInput& in,
@@ -193,34 +192,36 @@ const SampleKernels* avx2_sample_kernels() {
 #endif
 }
 
-std::string sample_kernels_request_problem() {
-  const char* pick = std::getenv("STOFT_SAMPLE_KERNELS");
-  if (pick == nullptr || *pick == '\0') return "";
-  const std::string_view want(pick);
-  if (want == "baseline" || (want == "avx2" && avx2_sample_kernels() != nullptr)) return "";
-  return std::string("STOFT_SAMPLE_KERNELS: ") +
-         (want == "avx2" ? "this CPU has no AVX2" : "unknown value '" + std::string(want) + "'") +
-         " (valid: baseline, or avx2 where the CPU has it)";
+const SampleKernels& sample_kernels(VectorUnit unit) {
+  const SampleKernels* avx2 = avx2_sample_kernels();
+  return resolve(unit) == VectorUnit::avx2 && avx2 != nullptr ? *avx2 : portable_sample_kernels();
 }
 
-const SampleKernels& sample_kernels() {
-  // STOFT_SAMPLE_KERNELS=baseline keeps the portable build on an AVX2 machine (to measure one
-  // against the other: the plans are the same). A value it cannot honour is said on stderr,
-  // once, and the automatic choice stands.
-  static const SampleKernels& chosen = []() -> const SampleKernels& {
-    const SampleKernels& automatic =
-        avx2_sample_kernels() != nullptr ? *avx2_sample_kernels() : portable_sample_kernels();
-    const std::string problem = sample_kernels_request_problem();
-    if (!problem.empty()) {
-      std::fprintf(stderr, "stoft: %s; using %s\n", problem.c_str(),
-                   std::string(automatic.isa).c_str());
-      return automatic;
-    }
-    const char* pick = std::getenv("STOFT_SAMPLE_KERNELS");
-    if (pick != nullptr && std::string_view(pick) == "baseline") return portable_sample_kernels();
-    return automatic;
-  }();
-  return chosen;
+}  // namespace detail
+
+std::string_view to_string(VectorUnit unit) {
+  switch (unit) {
+    case VectorUnit::automatic: return "automatic";
+    case VectorUnit::baseline: return "baseline";
+    case VectorUnit::avx2: return "avx2";
+  }
+  return "unknown";
 }
 
-}  // namespace stoft::planners::detail
+std::optional<VectorUnit> parse_vector_unit(std::string_view name) {
+  for (VectorUnit u : {VectorUnit::automatic, VectorUnit::baseline, VectorUnit::avx2}) {
+    if (name == to_string(u)) return u;
+  }
+  return std::nullopt;
+}
+
+bool vector_unit_available(VectorUnit unit) {
+  return unit != VectorUnit::avx2 || detail::avx2_sample_kernels() != nullptr;
+}
+
+VectorUnit resolve(VectorUnit unit) {
+  if (unit != VectorUnit::automatic) return unit;
+  return detail::avx2_sample_kernels() != nullptr ? VectorUnit::avx2 : VectorUnit::baseline;
+}
+
+}  // namespace stoft::planners

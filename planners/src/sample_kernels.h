@@ -12,8 +12,9 @@
 // minima and maxima, whose result does not depend on their order. The tests compare the two
 // bit for bit.
 #include <array>
-#include <string>
 #include <string_view>
+
+#include "stoft/planners/vector_unit.h"
 
 namespace stoft::planners::detail {
 
@@ -91,12 +92,8 @@ struct SampleKernels {
 const SampleKernels& portable_sample_kernels();
 // nullptr where the CPU (or the compiler) has no AVX2.
 const SampleKernels* avx2_sample_kernels();
-// The AVX2 kernels where the CPU has them, else the portable ones; chosen once. The environment
-// variable STOFT_SAMPLE_KERNELS=baseline picks the portable ones everywhere (=avx2 the AVX2 ones,
-// where the CPU has them; any other value is reported on stderr and ignored).
-const SampleKernels& sample_kernels();
-// Empty when STOFT_SAMPLE_KERNELS is unset or can be honoured, else why not (naming the
-// variable): for programs that refuse bad settings up front (the stoft CLI exits with 2).
-std::string sample_kernels_request_problem();
+// The kernels of `unit` (resolve(unit)); the portable ones when the unit is not available here
+// (SwingSpec::validate refuses such a spec before any kernel runs).
+const SampleKernels& sample_kernels(VectorUnit unit);
 
 }  // namespace stoft::planners::detail

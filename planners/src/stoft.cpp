@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "stoft/planners/penalty.h"
-#include "stoft/planners/sample_kernels.h"
+#include "sample_kernels.h"
 #include "stoft/planners/swing_problem.h"
 #include "stoft/solvers/registry.h"
 
@@ -221,6 +221,11 @@ bool SwingSpec::validate(std::string* why) const {
     if (via_velocity.norm() == 0.0) return fail(why, "kick_vel: must be nonzero for a kick");
     if (!speed_check("kick_vel", via_velocity)) return false;
   }
+  if (!refinement.validate(why)) return false;
+  if (!vector_unit_available(vector_unit)) {
+    return fail(why, "vector_unit: this CPU has no " + std::string(to_string(vector_unit)) +
+                         " (valid here: automatic, baseline)");
+  }
   return check_point(*this, "start.p", start.p, why) && check_point(*this, via_name, via, why) &&
          check_point(*this, "foothold.p", end.p, why);
 }
@@ -349,7 +354,7 @@ PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, 
   constexpr int kCount = kCheckSamplesPerPiece + 1;
   std::array<double, detail::kSampleBufferRows * kCount> buffer;
   const detail::SampleArrays arrays = detail::sample_arrays(buffer.data(), kCount);
-  const detail::SampleKernels& kernels = detail::sample_kernels();
+  const detail::SampleKernels& kernels = detail::sample_kernels(spec.vector_unit);
   detail::PieceScreenInput in;
   in.count = kCount;
   in.hip = {spec.hip_center.x(), spec.hip_center.y(), spec.hip_center.z()};
@@ -488,8 +493,8 @@ struct Violations {
   bool speed = false, accel = false, duration = false, clearance = false, workspace = false,
        floor = false;
   bool any() const { return speed || accel || duration || clearance || workspace || floor; }
-  // In the order of limit_excess.
-  std::array<bool, 6> flags() const { return {speed, accel, duration, clearance, workspace, floor}; }
+  // A speed, acceleration or duration limit broken.
+  bool rate() const { return speed || accel || duration; }
 };
 
 // Written as "not within" so that a NaN figure counts as a broken limit.
@@ -535,87 +540,331 @@ void grow_weights(PenaltyWeights& w, const Violations& v, double growth) {
 
 // How far a plan is past each limit (<= 0 where it holds): relative for the rates and the
 // duration, metres for the lengths.
-std::array<double, 6> limit_excess(const SwingSpec& s, const PlanCheck& c) {
-  return {c.max_speed / s.limits.v_max - 1.0,          c.max_accel / s.limits.a_max - 1.0,
-          c.max_duration / s.limits.t_max - 1.0,       -c.min_clearance,
-          c.max_hip_distance - s.workspace_radius,     -c.min_floor_margin};
+struct LimitExcess {
+  double speed = 0.0, accel = 0.0, duration = 0.0, clearance = 0.0, workspace = 0.0, floor = 0.0;
+};
+
+LimitExcess limit_excess(const SwingSpec& s, const PlanCheck& c) {
+  LimitExcess e;
+  e.speed = c.max_speed / s.limits.v_max - 1.0;
+  e.accel = c.max_accel / s.limits.a_max - 1.0;
+  e.duration = c.max_duration / s.limits.t_max - 1.0;
+  e.clearance = -c.min_clearance;
+  e.workspace = c.max_hip_distance - s.workspace_radius;
+  e.floor = -c.min_floor_margin;
+  return e;
 }
 
-// When a level that can still be refined ends a round with a broken limit, which does the next
-// solve: the same waypoint count with grown weights, or one more free waypoint per segment?
-//  - A speed, acceleration or duration limit broken: refine, unless the first round left it
-//    within kOneRoundRateExcess tolerances, which one more round usually clears. The finer
-//    family contains every plan of the coarser one (see swing_problem.h), so refining loses
-//    nothing, and the kicks that break a rate limit by more are fast strikes in little room.
-//    On datasets/kicks-200 25 plans refine, 21 of them kicks that the hard-constrained
-//    reference refines too (two pieces break a_max by 3-20 % round after round). Growing weights
-//    at two pieces first spent two to four rounds on those, a third to a half of their time, to
-//    find that out.
-//  - Only a length limit broken (clearance, workspace, floor): grow the weights while a round
-//    meets the limit or cuts its excess below this share of the round before. A violation the
-//    weights cannot reach stays as it is, round after round.
-//  - A first round deep inside the other leg: refine (kRefineClearanceDepth).
-constexpr double kStalledExcessRatio = 0.9;
-
-// A weight round cut the rate excesses of the two-piece kicks of datasets/kicks-200 that it
-// could fix to 0.3-0.75 of the round before (most to under a half), so an excess of up to twice
-// the tolerance gets that one round before the finer family is tried: the 4 such kicks then
-// plan with two pieces in one round more, instead of a refined solve that costs twice the
-// evaluations (of which 3 would have planned a quarter cheaper).
-constexpr double kOneRoundRateExcess = 2.0;
-
-// A first round that leaves the foot deeper than this in the other leg (m) refines at once, with
-// the collision weight grown as the next round would have it. Clearing the leg by that much
-// bends the two-piece path far around it, which the strike's acceleration pays for: on
-// datasets/kicks-200 the two kicks that deep (4.0 and 6.3 cm) cleared the leg in a second
-// two-piece round, 60-100 evaluations, only to break a_max by 20-26 % and refine anyway; the
-// next deepest (1.9 cm and less) plan with two pieces. Refining loses no plan (the finer family
-// holds the coarser one), so a kick this rule refines needlessly costs only time.
-constexpr double kRefineClearanceDepth = 0.03;
-
-// The first round of a level that can still be refined is checked at kEarlyRefineIteration
-// (stoft.h) as well as at its end: when the plan so far already calls for refining
-// (refines_after_first_round), the round stops there and the finer family starts from it. On
-// datasets/kicks-200 the 25 kicks that refine end that round after 25-39 iterations, and their
-// plans show the call from iteration 5 on; of the 175 that do not refine, 17 show it (falsely)
-// at iteration 5, 2 at 10, 1 at 15 and none from 20. Stopping at 20 cut the refined kicks'
-// evaluations from 2278 to 1975 (problem 13: 102 -> 72, 197: 129 -> 90) with every plan within
-// 1 % of the reference as before; the plans that do not refine are untouched (the check only
-// ever stops a solve). Only backends that call Options::on_iteration (the in-tree L-BFGS) do
-// this.
-
-// The foot deeper than kRefineClearanceDepth in the other leg, or a speed, acceleration or
-// duration limit broken by more than one weight round clears (see above): the first round's
-// plan goes to the finer family.
+// The foot deeper than RefinementPolicy::refine_clearance_depth in the other leg, or a rate
+// limit broken by more than one weight round clears: the first round's plan goes to the finer
+// family.
 bool refines_after_first_round(const SwingSpec& spec, const PlanCheck& check,
                                const FeasibilityTolerance& tolerance) {
-  const std::array<double, 6> excess = limit_excess(spec, check);
-  if (excess[3] > kRefineClearanceDepth) return true;
-  const std::array<bool, 6> broken = violations(spec, check, tolerance).flags();
-  const double rate_excess = std::max({excess[0] / tolerance.speed, excess[1] / tolerance.accel,
-                                       excess[2] / tolerance.duration});
-  return (broken[0] || broken[1] || broken[2]) && rate_excess > kOneRoundRateExcess;
+  const RefinementPolicy& policy = spec.refinement;
+  const LimitExcess excess = limit_excess(spec, check);
+  if (excess.clearance > policy.refine_clearance_depth) return true;
+  const double rate_excess = std::max({excess.speed / tolerance.speed, excess.accel / tolerance.accel,
+                                       excess.duration / tolerance.duration});
+  return violations(spec, check, tolerance).rate() && rate_excess > policy.one_round_rate_excess;
 }
 
-// A level with free waypoints solves to this multiple of Options::relative_cost_tolerance. Its
-// cost is nearly flat along a valley (sliding a split time while the waypoint slides along the
-// path: two near-zero eigenvalues of the Hessian at such an optimum), where L-BFGS's last
-// iterations crawl for decreases that do not change the plan. Measured on datasets/kicks-200
-// (bench/plan_tuning.cpp): 100x (1e-5 at the default) cut the refined kicks' evaluations from
-// 408 to 296 on average, and 194 of 197 plans stayed within 1 % of the reference as before.
-// Re-measured with the floor window and the carried curvature: 300x (3e-5) cuts them from 111
-// to 103 with every refined plan still within 0.07 % of the reference; 1e-4 leaves one 1.5 %
-// dearer, so this stays a factor of three below that.
-constexpr double kRefinedToleranceFactor = 300.0;
-constexpr double kRefinedToleranceCap = 3e-5;
+// Whether the last weight round helped a broken length limit: one broken before now holds, or
+// its excess fell to at most `ratio` of the round before.
+bool length_progress(const Violations& was_broken, const LimitExcess& was, const Violations& broken,
+                     const LimitExcess& now, double ratio) {
+  auto helped = [ratio](bool before, double e_before, bool after, double e_after) {
+    return before && (!after || e_after <= ratio * e_before);
+  };
+  return helped(was_broken.clearance, was.clearance, broken.clearance, now.clearance) ||
+         helped(was_broken.workspace, was.workspace, broken.workspace, now.workspace) ||
+         helped(was_broken.floor, was.floor, broken.floor, now.floor);
+}
+
+// The relative cost tolerance of a level with `extra` free waypoints (RefinementPolicy): never
+// looser than the cap unless the caller's own tolerance is.
+double level_cost_tolerance(const RefinementPolicy& policy, double tolerance, int extra) {
+  if (extra == 0) return tolerance;
+  return std::min(tolerance * policy.refined_tolerance_factor,
+                  std::max(tolerance, policy.refined_tolerance_cap));
+}
+
+// Every figure a user reads must be a number: a NaN or inf anywhere is a failed plan (but the
+// clearance without capsules and the floor margin without a floor, which are +inf).
+bool finite_figures(const SwingPlan& plan) {
+  const PlanCheck& c = plan.check;
+  return std::isfinite(plan.cost) && std::isfinite(plan.objective) && std::isfinite(c.max_speed) &&
+         std::isfinite(c.max_accel) && !std::isnan(c.min_clearance) &&
+         c.min_clearance != -std::numeric_limits<double>::infinity() &&
+         std::isfinite(c.max_hip_distance) && std::isfinite(c.max_duration) &&
+         std::isfinite(c.backswing) && !std::isnan(c.min_floor_margin) &&
+         std::isfinite(plan.impact_time) && std::isfinite(plan.swing_time);
+}
+
+// One run of plan_swing: the levels (waypoint counts) from spec.extra_waypoints up, each with
+// its weight rounds, under one time budget.
+class SwingPlanner {
+ public:
+  SwingPlanner(const SwingSpec& spec, const solvers::Options& options,
+               const FeasibilityTolerance& tolerance)
+      : spec_(spec), options_(options), tolerance_(tolerance), refined_(spec) {
+    // A backend that enforces constraints gets the hard-constrained formulation (one solve, no
+    // weights to grow); every other backend the penalty method of the paper.
+    backend_ = solvers::find_backend(options.backend);
+    formulation_ = backend_ != nullptr && backend_->handles_constraints() ? Formulation::constrained
+                                                                          : Formulation::penalty;
+    rounds_ = formulation_ == Formulation::constrained ? 1 : spec.penalty_rounds;
+    last_extra_ = std::max(spec.extra_waypoints, spec.max_extra_waypoints);
+    plan_.formulation = formulation_;
+    // Options::time_limit_s is the budget of the whole plan, measured from here (the planner's
+    // own work between solves counts): each solve gets what is left of it.
+    if (options.time_limit_s > 0.0) start_ = std::chrono::steady_clock::now();
+  }
+
+  SwingPlan run() {
+    Trajectory previous;
+    int previous_impact_piece = -1;
+    for (int extra = spec_.extra_waypoints; extra <= last_extra_; ++extra) {
+      if (!solve_level(extra, previous, previous_impact_piece)) return plan_;
+      if (!violated_.any() || out_of_time_) break;
+      previous = plan_.trajectory;
+      previous_impact_piece = extra;  // B ends piece extra_waypoints (SwingProblem's layout)
+    }
+    if (out_of_time_ && plan_.penalty_rounds == 0) {
+      // The budget ended before any solve (setting the problem up took it all): there is no
+      // trajectory to report, and the reason says so rather than blame the solver.
+      end_unplanned(solvers::Termination::stopped, "the time budget ran out before the first solve");
+      plan_.summary.wall_time_s = elapsed();
+      return plan_;
+    }
+    if (budget() > 0.0 && elapsed() >= budget()) out_of_time_ = true;
+    plan_.summary.iterations = iterations_;
+    plan_.summary.evaluations = evaluations_;
+    plan_.summary.wall_time_s = wall_time_;
+    plan_.durations = plan_.trajectory.durations();
+    plan_.swing_time = plan_.trajectory.total_duration();
+    judge();
+    return plan_;
+  }
+
+ private:
+  double budget() const { return options_.time_limit_s; }
+  double elapsed() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+  // A failed plan whose last solve (if any) is not what failed.
+  void end_unplanned(solvers::Termination termination, const std::string& reason) {
+    plan_.status = PlanStatus::failed;
+    plan_.reason = reason;
+    plan_.summary.termination = termination;
+    plan_.summary.message = reason;
+    plan_.summary.backend = options_.backend;
+  }
+
+  // The weight rounds of one waypoint count. False when the plan ends here (plan_ says why).
+  bool solve_level(int extra, const Trajectory& previous, int previous_impact_piece) {
+    // The weights carry over from the coarser level: a limit whose weight had to grow there has
+    // a multiplier that large in the finer family too (same limit, nearby plan).
+    refined_.extra_waypoints = extra;
+    // One problem per waypoint count: a round only changes the weights, which leave the cost
+    // scale (set by the smooth part) alone.
+    SwingProblem problem(refined_, formulation_);
+    Eigen::VectorXd x = previous_impact_piece < 0
+                            ? problem.initial_point()
+                            : problem.initial_point_from(previous, previous_impact_piece);
+    if (!x.allFinite()) {
+      // Limits so extreme that the starting durations over- or underflow: there is nothing
+      // to solve from (the spec itself was valid, so this is the planner's failure).
+      end_unplanned(solvers::Termination::failed,
+                    "the starting point is not finite (limits or weights too extreme to plan with)");
+      return false;
+    }
+    solvers::Options level_options = options_;
+    level_options.relative_cost_tolerance =
+        level_cost_tolerance(spec_.refinement, options_.relative_cost_tolerance, extra);
+    // A round's solve starts from the curvature the round before learned on the same variables
+    // (see solvers/curvature_memory.h): only the weights of the broken limits changed.
+    solvers::CurvatureMemory memory;
+    for (int round = 0; round < rounds_; ++round) {
+      if (round > 0) {
+        if (extra < last_extra_ && !another_round(round)) break;
+        grow_weights(refined_.weights, violated_, spec_.penalty_growth);
+        problem.set_weights(refined_.weights);
+      }
+      solvers::Options round_options = level_options;
+      if (budget() > 0.0) {
+        const double left = budget() - elapsed();
+        if (left <= 0.0) {
+          out_of_time_ = true;
+          break;
+        }
+        round_options.time_limit_s = left;
+      }
+      if (round == 0 && extra < last_extra_) add_early_look(problem, round_options);
+      if (!solve_round(problem, round_options, extra, x, memory)) return false;
+      if (!violated_.any()) break;
+      if (budget() > 0.0 && elapsed() >= budget()) {
+        out_of_time_ = true;
+        break;
+      }
+    }
+    return true;
+  }
+
+  // At a level that can still be refined, whether round `round` (>= 1) grows the weights at
+  // the same waypoint count (true) or the plan moves on to the finer family (RefinementPolicy).
+  bool another_round(int round) {
+    const LimitExcess excess = limit_excess(spec_, plan_.check);
+    const Violations broken = violated_;
+    bool grow = true;
+    if (round == 1) {
+      if (refines_after_first_round(spec_, plan_.check, tolerance_)) {
+        // From deep inside the other leg the finer family starts with the next round's weights.
+        if (excess.clearance > spec_.refinement.refine_clearance_depth) {
+          grow_weights(refined_.weights, violated_, spec_.penalty_growth);
+        }
+        grow = false;
+      }
+    } else {
+      grow = !broken.rate() && length_progress(last_broken_, last_excess_, broken, excess,
+                                               spec_.refinement.stalled_excess_ratio);
+    }
+    if (grow) {
+      last_excess_ = excess;
+      last_broken_ = broken;
+    }
+    return grow;
+  }
+
+  // The early look at the first round (RefinementPolicy::early_refine_iteration), after the
+  // caller's own callback, if any; only for backends that call Options::on_iteration.
+  void add_early_look(SwingProblem& problem, solvers::Options& round_options) const {
+    const int at_iteration = spec_.refinement.early_refine_iteration;
+    if (at_iteration <= 0 || backend_ == nullptr || !backend_->calls_iteration_callback()) return;
+    round_options.on_iteration = [this, &problem, at_iteration](int iteration, const double* at,
+                                                                double cost) {
+      if (options_.on_iteration && !options_.on_iteration(iteration, at, cost)) return false;
+      if (iteration != at_iteration) return true;
+      const Trajectory so_far =
+          problem.trajectory(Eigen::Map<const Eigen::VectorXd>(at, problem.dimension()));
+      return !refines_after_first_round(
+          spec_, check_trajectory(spec_, so_far, problem.impact_piece()), tolerance_);
+    };
+  }
+
+  // One solve and what it gives: the trajectory, its check and which limits it breaks. False
+  // when the plan ends here (the solver refused the problem or returned a non-finite point).
+  bool solve_round(SwingProblem& problem, const solvers::Options& round_options, int extra,
+                   Eigen::VectorXd& x, solvers::CurvatureMemory& memory) {
+    plan_.summary = solvers::minimize(problem, round_options, x, &memory);
+    ++plan_.penalty_rounds;
+    iterations_ += plan_.summary.iterations;
+    evaluations_ += plan_.summary.evaluations;
+    wall_time_ += plan_.summary.wall_time_s;
+    if (plan_.summary.termination == solvers::Termination::invalid_input) {
+      plan_.status = PlanStatus::invalid_input;
+      plan_.reason = plan_.summary.message;
+      return false;
+    }
+    if (!x.allFinite()) {
+      plan_.status = PlanStatus::failed;
+      plan_.reason = "solver returned a non-finite point: " + plan_.summary.message;
+      return false;
+    }
+    plan_.trajectory = problem.trajectory(x);
+    plan_.extra_waypoints = extra;
+    plan_.check = check_trajectory(spec_, plan_.trajectory, problem.impact_piece());
+    plan_.impact_time = plan_.trajectory.piece_start(problem.impact_piece() + 1);
+    double cost = 0.0;
+    const bool evaluated = problem.evaluate(x.data(), &cost, nullptr);
+    plan_.cost = (evaluated ? cost : plan_.summary.final_cost) / problem.cost_scale();
+    const auto& terms = problem.term_values();
+    plan_.objective = evaluated ? terms[static_cast<size_t>(CostTerm::energy)] +
+                                      terms[static_cast<size_t>(CostTerm::time)]
+                                : plan_.cost;
+    violated_ = violations(spec_, plan_.check, tolerance_);
+    return true;
+  }
+
+  // The status is honest: converged or feasible only when every limit holds on the dense check.
+  void judge() {
+    const std::string termination(solvers::to_string(plan_.summary.termination));
+    if (!finite_figures(plan_)) {
+      plan_.status = PlanStatus::failed;
+      plan_.reason = "the plan has a non-finite cost, time or limit figure (solver: " +
+                     termination + ": " + plan_.summary.message + ")";
+    } else if (plan_.summary.termination == solvers::Termination::failed && iterations_ == 0) {
+      // The solver could not take a single step: the trajectory is the unoptimized start.
+      plan_.status = PlanStatus::failed;
+      plan_.reason = "the solver failed at its starting point: " + plan_.summary.message;
+    } else if (violated_.any()) {
+      plan_.status = PlanStatus::infeasible;
+      plan_.reason = describe(spec_, plan_.check, violated_) + " after " +
+                     std::to_string(plan_.penalty_rounds) + " solves, up to " +
+                     std::to_string(plan_.extra_waypoints) + " extra waypoints (solver: " +
+                     termination + ")" + (out_of_time_ ? "; the time budget ran out" : "");
+    } else if (plan_.summary.termination == solvers::Termination::converged) {
+      plan_.status = PlanStatus::converged;
+      plan_.reason = "solver converged and every limit holds";
+    } else {
+      plan_.status = PlanStatus::feasible;
+      plan_.reason =
+          "every limit holds; solver ended with " + termination + ": " + plan_.summary.message;
+      if (out_of_time_) plan_.reason += " (the time budget ran out)";
+    }
+  }
+
+  const SwingSpec& spec_;
+  const solvers::Options& options_;
+  const FeasibilityTolerance& tolerance_;
+  const solvers::Backend* backend_ = nullptr;
+  Formulation formulation_ = Formulation::penalty;
+  int rounds_ = 1;
+  int last_extra_ = 0;
+  std::chrono::steady_clock::time_point start_{};
+  SwingSpec refined_;  // the spec with the level's waypoint count and the grown weights
+  SwingPlan plan_;
+  Violations violated_;  // by the last round's plan
+  // The round before the last, for the stall test at a refinable level.
+  LimitExcess last_excess_;
+  Violations last_broken_;
+  bool out_of_time_ = false;
+  int iterations_ = 0, evaluations_ = 0;
+  double wall_time_ = 0.0;
+};
 
 }  // namespace
 
+bool RefinementPolicy::validate(std::string* why) const {
+  struct Positive {
+    const char* name;
+    double value;
+  };
+  for (const Positive& p : {Positive{"refinement.one_round_rate_excess", one_round_rate_excess},
+                            Positive{"refinement.refine_clearance_depth", refine_clearance_depth},
+                            Positive{"refinement.refined_tolerance_cap", refined_tolerance_cap}}) {
+    if (!(std::isfinite(p.value) && p.value > 0.0)) {
+      return fail(why, std::string(p.name) + ": must be finite and > 0");
+    }
+  }
+  if (!(stalled_excess_ratio > 0.0 && stalled_excess_ratio <= 1.0)) {
+    return fail(why, "refinement.stalled_excess_ratio: must be in (0, 1]");
+  }
+  if (!(std::isfinite(refined_tolerance_factor) && refined_tolerance_factor >= 1.0)) {
+    return fail(why, "refinement.refined_tolerance_factor: must be finite and >= 1");
+  }
+  if (early_refine_iteration < 0 || early_refine_iteration > 10000) {
+    return fail(why, "refinement.early_refine_iteration: must be in [0, 10000] (got " +
+                         std::to_string(early_refine_iteration) + ")");
+  }
+  return true;
+}
+
 SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
                      const FeasibilityTolerance& tolerance) {
-  SwingPlan plan;
   std::string why;
   if (!spec.validate(&why)) {
+    SwingPlan plan;
     plan.status = PlanStatus::invalid_input;
     plan.reason = why;
     plan.summary.termination = solvers::Termination::invalid_input;
@@ -623,207 +872,7 @@ SwingPlan plan_swing(const SwingSpec& spec, const solvers::Options& options,
     plan.summary.backend = options.backend;
     return plan;
   }
-
-  int iterations = 0, evaluations = 0;
-  double wall_time = 0.0;
-  Violations violated;
-  // Options::time_limit_s is the budget of the whole plan, measured from here (the planner's
-  // own work between solves counts): each solve gets what is left of it.
-  const double budget = options.time_limit_s;
-  const auto plan_start = budget > 0.0 ? std::chrono::steady_clock::now()
-                                       : std::chrono::steady_clock::time_point{};
-  auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - plan_start).count();
-  };
-  bool out_of_time = false;
-  // A backend that enforces constraints gets the hard-constrained formulation (one solve, no
-  // weights to grow); every other backend the penalty method of the paper.
-  const solvers::Backend* backend = solvers::find_backend(options.backend);
-  const Formulation formulation = backend != nullptr && backend->handles_constraints()
-                                      ? Formulation::constrained
-                                      : Formulation::penalty;
-  plan.formulation = formulation;
-  const int rounds = formulation == Formulation::constrained ? 1 : spec.penalty_rounds;
-  const int last_extra = std::max(spec.extra_waypoints, spec.max_extra_waypoints);
-
-  SwingSpec refined = spec;
-  Trajectory previous;
-  int previous_impact_piece = -1;
-  for (int extra = spec.extra_waypoints; extra <= last_extra; ++extra) {
-    // The weights carry over from the coarser level: a limit whose weight had to grow there has
-    // a multiplier that large in the finer family too (same limit, nearby plan). Measured on
-    // datasets/kicks-200: the two slowest plans, whose clearance or floor weights grew at two
-    // pieces, took 274 and 267 instead of 326 and 309 evaluations; the rest are unchanged
-    // (they refine with the start weights).
-    refined.extra_waypoints = extra;
-    // One problem per waypoint count: a round only changes the weights, which leave the cost
-    // scale (set by the smooth part) alone.
-    SwingProblem problem(refined, formulation);
-    Eigen::VectorXd x = previous_impact_piece < 0
-                            ? problem.initial_point()
-                            : problem.initial_point_from(previous, previous_impact_piece);
-    if (!x.allFinite()) {
-      // Limits so extreme that the starting durations over- or underflow: there is nothing
-      // to solve from (the spec itself was valid, so this is the planner's failure).
-      plan.status = PlanStatus::failed;
-      plan.reason = "the starting point is not finite (limits or weights too extreme to plan with)";
-      plan.summary.termination = solvers::Termination::failed;
-      plan.summary.message = plan.reason;
-      plan.summary.backend = options.backend;
-      return plan;
-    }
-    solvers::Options level_options = options;
-    if (extra > 0) {
-      // Never looser than the cap unless the caller's own tolerance is.
-      const double tol = options.relative_cost_tolerance;
-      level_options.relative_cost_tolerance =
-          std::min(tol * kRefinedToleranceFactor, std::max(tol, kRefinedToleranceCap));
-    }
-    // A round's solve starts from the curvature the round before learned on the same variables
-    // (see solvers/curvature_memory.h): only the weights of the broken limits changed.
-    solvers::CurvatureMemory memory;
-    std::array<double, 6> last_excess{};
-    std::array<bool, 6> last_broken{};
-    for (int round = 0; round < rounds; ++round) {
-      if (round > 0) {
-        const std::array<double, 6> excess = limit_excess(spec, plan.check);
-        const std::array<bool, 6> broken = violated.flags();
-        if (extra < last_extra) {
-          if (round == 1) {
-            if (refines_after_first_round(spec, plan.check, tolerance)) {
-              // From deep inside the other leg the finer family starts with the next round's
-              // weights.
-              if (excess[3] > kRefineClearanceDepth) {
-                grow_weights(refined.weights, violated, spec.penalty_growth);
-              }
-              break;
-            }
-          } else {
-            bool progress = false;  // on the length limits, from the round before
-            for (size_t k = 3; k < excess.size(); ++k) {
-              if (last_broken[k] && (!broken[k] || excess[k] <= kStalledExcessRatio * last_excess[k])) {
-                progress = true;
-              }
-            }
-            if (broken[0] || broken[1] || broken[2] || !progress) break;
-          }
-        }
-        last_excess = excess;
-        last_broken = broken;
-        grow_weights(refined.weights, violated, spec.penalty_growth);
-        problem.set_weights(refined.weights);
-      }
-      solvers::Options round_options = level_options;
-      if (budget > 0.0) {
-        const double left = budget - elapsed();
-        if (left <= 0.0) {
-          out_of_time = true;
-          break;
-        }
-        round_options.time_limit_s = left;
-      }
-      if (round == 0 && extra < last_extra && backend != nullptr &&
-          backend->calls_iteration_callback()) {
-        // The early look at the first round (kEarlyRefineIteration), after the caller's own
-        // callback, if any.
-        round_options.on_iteration = [&](int iteration, const double* at, double cost) {
-          if (options.on_iteration && !options.on_iteration(iteration, at, cost)) return false;
-          if (iteration != kEarlyRefineIteration) return true;
-          const Trajectory so_far =
-              problem.trajectory(Eigen::Map<const Eigen::VectorXd>(at, problem.dimension()));
-          return !refines_after_first_round(
-              spec, check_trajectory(spec, so_far, problem.impact_piece()), tolerance);
-        };
-      }
-      plan.summary = solvers::minimize(problem, round_options, x, &memory);
-      ++plan.penalty_rounds;
-      iterations += plan.summary.iterations;
-      evaluations += plan.summary.evaluations;
-      wall_time += plan.summary.wall_time_s;
-      if (plan.summary.termination == solvers::Termination::invalid_input) {
-        plan.status = PlanStatus::invalid_input;
-        plan.reason = plan.summary.message;
-        return plan;
-      }
-      if (!x.allFinite()) {
-        plan.status = PlanStatus::failed;
-        plan.reason = "solver returned a non-finite point: " + plan.summary.message;
-        return plan;
-      }
-      plan.trajectory = problem.trajectory(x);
-      plan.extra_waypoints = extra;
-      plan.check = check_trajectory(spec, plan.trajectory, problem.impact_piece());
-      plan.impact_time = plan.trajectory.piece_start(problem.impact_piece() + 1);
-      double cost = 0.0;
-      const bool evaluated = problem.evaluate(x.data(), &cost, nullptr);
-      plan.cost = (evaluated ? cost : plan.summary.final_cost) / problem.cost_scale();
-      const auto& terms = problem.term_values();
-      plan.objective = evaluated ? terms[static_cast<size_t>(CostTerm::energy)] +
-                                       terms[static_cast<size_t>(CostTerm::time)]
-                                 : plan.cost;
-      violated = violations(spec, plan.check, tolerance);
-      if (!violated.any()) break;
-      if (budget > 0.0 && elapsed() >= budget) {
-        out_of_time = true;
-        break;
-      }
-    }
-    if (!violated.any() || out_of_time) break;
-    previous = plan.trajectory;
-    previous_impact_piece = extra;  // B ends piece extra_waypoints (SwingProblem's layout)
-  }
-  if (out_of_time && plan.penalty_rounds == 0) {
-    // The budget ended before any solve (setting the problem up took it all): there is no
-    // trajectory to report, and the reason says so rather than blame the solver.
-    plan.status = PlanStatus::failed;
-    plan.reason = "the time budget ran out before the first solve";
-    plan.summary.termination = solvers::Termination::stopped;
-    plan.summary.message = plan.reason;
-    plan.summary.backend = options.backend;
-    plan.summary.wall_time_s = elapsed();
-    return plan;
-  }
-  if (budget > 0.0 && elapsed() >= budget) out_of_time = true;
-  plan.summary.iterations = iterations;
-  plan.summary.evaluations = evaluations;
-  plan.summary.wall_time_s = wall_time;
-  plan.durations = plan.trajectory.durations();
-  plan.swing_time = plan.trajectory.total_duration();
-
-  const std::string termination(solvers::to_string(plan.summary.termination));
-  // Every figure a user reads must be a number: a NaN or inf anywhere is a failed plan (but
-  // the clearance without capsules and the floor margin without a floor, which are +inf).
-  const PlanCheck& c = plan.check;
-  const bool finite_figures =
-      std::isfinite(plan.cost) && std::isfinite(plan.objective) && std::isfinite(c.max_speed) &&
-      std::isfinite(c.max_accel) && !std::isnan(c.min_clearance) &&
-      c.min_clearance != -std::numeric_limits<double>::infinity() &&
-      std::isfinite(c.max_hip_distance) && std::isfinite(c.max_duration) &&
-      std::isfinite(c.backswing) && !std::isnan(c.min_floor_margin) &&
-      std::isfinite(plan.impact_time) && std::isfinite(plan.swing_time);
-  if (!finite_figures) {
-    plan.status = PlanStatus::failed;
-    plan.reason = "the plan has a non-finite cost, time or limit figure (solver: " + termination +
-                  ": " + plan.summary.message + ")";
-  } else if (plan.summary.termination == solvers::Termination::failed && iterations == 0) {
-    // The solver could not take a single step: the trajectory is the unoptimized start.
-    plan.status = PlanStatus::failed;
-    plan.reason = "the solver failed at its starting point: " + plan.summary.message;
-  } else if (violated.any()) {
-    plan.status = PlanStatus::infeasible;
-    plan.reason = describe(spec, plan.check, violated) + " after " +
-                  std::to_string(plan.penalty_rounds) + " solves, up to " +
-                  std::to_string(plan.extra_waypoints) + " extra waypoints (solver: " + termination +
-                  ")" + (out_of_time ? "; the time budget ran out" : "");
-  } else if (plan.summary.termination == solvers::Termination::converged) {
-    plan.status = PlanStatus::converged;
-    plan.reason = "solver converged and every limit holds";
-  } else {
-    plan.status = PlanStatus::feasible;
-    plan.reason = "every limit holds; solver ended with " + termination + ": " + plan.summary.message;
-    if (out_of_time) plan.reason += " (the time budget ran out)";
-  }
-  return plan;
+  return SwingPlanner(spec, options, tolerance).run();
 }
 
 }  // namespace stoft::planners

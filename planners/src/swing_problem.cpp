@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "stoft/planners/sample_kernels.h"
+#include "sample_kernels.h"
 
 namespace stoft::planners {
 namespace {
@@ -212,10 +212,9 @@ Eigen::VectorXd SwingProblem::initial_point_from(const Trajectory& previous, int
   // the end of the backswing (the point farthest behind B along the kick direction) before
   // impact, the end of the follow-through (farthest ahead) after it. The plans the coarse family
   // cannot make are fast strikes, whose optimum spends most of each segment's time reaching
-  // those points slowly and the rest on a short, hard strike or stop between them and B
-  // (measured on datasets/kicks-200: splits near 0.85 s / 0.35 s). Evenly split times start
-  // the solver far along that valley (two to three times the evaluations). The other free
-  // waypoints split the rest of their segment evenly.
+  // those points slowly and the rest on a short, hard strike or stop between them and B.
+  // Evenly split times start the solver far along that valley. The other free waypoints split
+  // the rest of their segment evenly.
   const int E = spec_.extra_waypoints;
   // Times of segment 0's last free waypoint and of segment 1's first (evenly split by default).
   double first = t_impact * E / per_segment_;
@@ -360,8 +359,8 @@ bool SwingProblem::sample_penalties(const Sample& x, const PieceSampling& piece,
   }
   // The floor holds the lowest point of the sample's window (see floor_dip) above it, not a
   // margin: the start and the foothold sit on the floor, so the samples next to them could
-  // never clear one, and paying for it biased every plan towards short durations (measured: 31 %
-  // above the constrained optimum on a slow kick). By the envelope theorem the dip's partials
+  // never clear one, and paying for it biased every plan towards short durations (slow kicks
+  // most). By the envelope theorem the dip's partials
   // are those of z + vz t + az t^2 / 2 at the lowest time t, plus the window's own growth with h.
   if (screen.floor) {
     const FloorDip& dip = screen.floor_dip;
@@ -386,7 +385,7 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
   const bool collision = on(CostTerm::collision) && w.collision > 0.0;
   const bool workspace = on(CostTerm::workspace) && w.workspace > 0.0;
   const bool floor = on(CostTerm::floor) && w.floor > 0.0;
-  const detail::SampleKernels& kernels = detail::sample_kernels();
+  const detail::SampleKernels& kernels = detail::sample_kernels(spec_.vector_unit);
   SampleGradient g;
   Screen screen;
   for (int i = 0; i < pieces_; ++i) {

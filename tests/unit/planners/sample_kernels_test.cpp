@@ -14,7 +14,7 @@
 #include <string_view>
 #include <vector>
 
-#include "stoft/planners/sample_kernels.h"
+#include "sample_kernels.h"  // planners/src: an internal header
 
 namespace stoft::planners::detail {
 namespace {
@@ -194,10 +194,9 @@ TEST(SampleKernels, Avx2KernelsAreBitIdenticalToThePortableOnes) {
   if (avx2 == nullptr) GTEST_SKIP() << "this CPU has no AVX2";
   EXPECT_EQ(avx2->isa, "avx2");
   // The planner uses them on this CPU unless told otherwise.
-  const char* pick = std::getenv("STOFT_SAMPLE_KERNELS");
-  if (pick == nullptr || std::string_view(pick) != "baseline") {
-    EXPECT_EQ(sample_kernels().isa, "avx2");
-  }
+  EXPECT_EQ(sample_kernels(VectorUnit::automatic).isa, "avx2");
+  EXPECT_EQ(sample_kernels(VectorUnit::baseline).isa, "baseline");
+  EXPECT_EQ(resolve(VectorUnit::automatic), VectorUnit::avx2);
   const SampleKernels& portable = portable_sample_kernels();
   std::mt19937_64 rng(17);
   for (int trial = 0; trial < 500; ++trial) {

@@ -169,7 +169,7 @@ TEST(Stoft, AFirstRoundThatCallsForRefiningStopsAtTheEarlyLook) {
   EXPECT_EQ(plan.extra_waypoints, 1);
   ASSERT_GE(solves.size(), 2u);
   // The two-piece round ended at the early look, not at its convergence (34 iterations).
-  EXPECT_EQ(solves.front().back(), kEarlyRefineIteration);
+  EXPECT_EQ(solves.front().back(), spec.refinement.early_refine_iteration);
   int total = 0;
   for (const auto& s : solves) total += s.back();
   EXPECT_LE(total, plan.summary.iterations);  // a solve's converging iteration is not shown
@@ -186,6 +186,108 @@ TEST(Stoft, AFirstRoundThatCallsForRefiningStopsAtTheEarlyLook) {
   expect_within_limits(spec, other, "problem 13, nlopt");
   EXPECT_EQ(other.extra_waypoints, 1);
   EXPECT_EQ(other.summary.message.find("callback"), std::string::npos) << other.summary.message;
+}
+
+TEST(Stoft, TheEarlyLookIsAnOptionThatOnlyEverStopsTheFirstRound) {
+  // Problem 13 again (see above), with the look moved and turned off.
+  SwingSpec spec = default_kick_spec();
+  spec.via = Eigen::Vector3d(0.1505, 0.0252, -0.5907);
+  spec.via_velocity = Eigen::Vector3d(3.8397, 0.4647, 1.0003);
+  auto first_solve_iterations = [](const SwingSpec& s, SwingPlan* plan) {
+    std::vector<int> last;
+    solvers::Options watched;
+    watched.on_iteration = [&](int iteration, const double*, double) {
+      if (iteration == 1) last.push_back(0);
+      last.back() = iteration;
+      return true;
+    };
+    *plan = plan_swing(s, watched);
+    return last.empty() ? 0 : last.front();
+  };
+  SwingPlan at20, at10, never;
+  const int stop20 = first_solve_iterations(spec, &at20);
+  spec.refinement.early_refine_iteration = 10;
+  const int stop10 = first_solve_iterations(spec, &at10);
+  spec.refinement.early_refine_iteration = 0;
+  const int full = first_solve_iterations(spec, &never);
+  EXPECT_EQ(stop20, 20);
+  EXPECT_EQ(stop10, 10);
+  // Without the look the first round runs to its own end, later than either look.
+  EXPECT_GT(full, 20);
+  // Every variant refines and holds the limits; where the finer family starts changes the
+  // optimum it finds only a little.
+  for (const SwingPlan* p : {&at20, &at10, &never}) {
+    expect_within_limits(spec, *p, "problem 13");
+    EXPECT_EQ(p->extra_waypoints, 1);
+    EXPECT_NEAR(p->objective, at20.objective, 0.01 * at20.objective);
+  }
+}
+
+TEST(Stoft, TheRefinedLevelsToleranceIsTheCallersWhenThePolicySaysSo) {
+  // A kick that refines (problem 13). With refined_tolerance_factor 1 the refined level solves
+  // to the caller's own tolerance: it can only take at least as many iterations, and its plan
+  // is at least as good up to the solver's stopping slack.
+  SwingSpec spec = default_kick_spec();
+  spec.via = Eigen::Vector3d(0.1505, 0.0252, -0.5907);
+  spec.via_velocity = Eigen::Vector3d(3.8397, 0.4647, 1.0003);
+  const SwingPlan loose = plan_swing(spec);
+  spec.refinement.refined_tolerance_factor = 1.0;
+  const SwingPlan tight = plan_swing(spec);
+  ASSERT_TRUE(loose.ok() && tight.ok()) << loose.reason << " / " << tight.reason;
+  ASSERT_EQ(loose.extra_waypoints, 1);
+  ASSERT_EQ(tight.extra_waypoints, 1);
+  EXPECT_GE(tight.summary.iterations, loose.summary.iterations);
+  EXPECT_LE(tight.objective, loose.objective * (1.0 + 1e-3));
+}
+
+TEST(Stoft, ARefinementPolicyOutOfRangeIsRefusedByName) {
+  struct Case {
+    const char* field;
+    void (*set)(RefinementPolicy&);
+  };
+  const Case cases[] = {
+      {"refinement.one_round_rate_excess", [](RefinementPolicy& p) { p.one_round_rate_excess = 0; }},
+      {"refinement.refine_clearance_depth",
+       [](RefinementPolicy& p) { p.refine_clearance_depth = std::nan(""); }},
+      {"refinement.stalled_excess_ratio", [](RefinementPolicy& p) { p.stalled_excess_ratio = 1.5; }},
+      {"refinement.early_refine_iteration", [](RefinementPolicy& p) { p.early_refine_iteration = -1; }},
+      {"refinement.refined_tolerance_factor",
+       [](RefinementPolicy& p) { p.refined_tolerance_factor = 0.5; }},
+      {"refinement.refined_tolerance_cap", [](RefinementPolicy& p) { p.refined_tolerance_cap = -1; }},
+  };
+  for (const Case& c : cases) {
+    SwingSpec spec = default_kick_spec();
+    c.set(spec.refinement);
+    std::string why;
+    EXPECT_FALSE(spec.validate(&why)) << c.field;
+    EXPECT_EQ(why.rfind(c.field, 0), 0u) << why;
+    const SwingPlan plan = plan_swing(spec);
+    EXPECT_EQ(plan.status, PlanStatus::invalid_input) << c.field;
+  }
+  std::string why;
+  EXPECT_TRUE(RefinementPolicy{}.validate(&why)) << why;
+}
+
+TEST(Stoft, EveryVectorUnitGivesTheSamePlanBitForBit) {
+  SwingSpec spec = default_kick_spec();
+  spec.vector_unit = VectorUnit::baseline;
+  const SwingPlan baseline = plan_swing(spec);
+  spec.vector_unit = VectorUnit::automatic;
+  const SwingPlan automatic = plan_swing(spec);
+  ASSERT_TRUE(baseline.ok()) << baseline.reason;
+  EXPECT_EQ(baseline.cost, automatic.cost);
+  EXPECT_EQ(baseline.durations, automatic.durations);
+  EXPECT_EQ(baseline.summary.evaluations, automatic.summary.evaluations);
+  EXPECT_EQ(baseline.check.max_speed, automatic.check.max_speed);
+  EXPECT_EQ(baseline.check.min_clearance, automatic.check.min_clearance);
+  spec.vector_unit = VectorUnit::avx2;
+  std::string why;
+  EXPECT_EQ(spec.validate(&why), vector_unit_available(VectorUnit::avx2)) << why;
+  if (!vector_unit_available(VectorUnit::avx2)) {
+    EXPECT_EQ(why.rfind("vector_unit:", 0), 0u);
+  }
+  EXPECT_EQ(parse_vector_unit("avx2"), VectorUnit::avx2);
+  EXPECT_EQ(parse_vector_unit("avx9000"), std::nullopt);
 }
 
 TEST(Stoft, ReportsInfeasibleInsteadOfSilentBadTrajectory) {

@@ -22,6 +22,7 @@
 
 #include "stoft/model/leg.h"
 #include "stoft/planners/trajectory.h"
+#include "stoft/planners/vector_unit.h"
 #include "stoft/solvers/options.h"
 
 namespace stoft::planners {
@@ -52,11 +53,8 @@ struct Limits {
 // planners/penalty.h) so one set of weights serves slow and fast kicks. These are the weights
 // a plan starts from; where one proves too small for a kick, SwingSpec::penalty_rounds raises
 // it. Weak starting weights keep the cost well conditioned, so most kicks converge in a few
-// dozen iterations and only the ones that need it pay for stiffer weights, on the limit that is
-// actually violated. Measured on datasets/kicks-200 (bench/plan_tuning.cpp): starting at 3e3
-// rather than 1e5 takes 56 instead of 71 evaluations for the median plan and plans 194 instead
-// of 175 of the 197 kicks within 1 % of the constrained optimum (stiff weights end solves early
-// in narrow valleys). 1e3-1e5 were tried.
+// dozen iterations and only the kicks that need it pay for stiffer weights, on the limit that is
+// actually violated (stiff weights from the start end solves early in narrow valleys).
 struct PenaltyWeights {
   double time_bound = 3e3;
   double velocity = 3e3;
@@ -73,6 +71,42 @@ inline constexpr int kMaxExtraWaypoints = 4;
 
 // The most capsules SwingSpec::other_leg may hold (the planner screens them in fixed storage).
 inline constexpr int kMaxOtherLegCapsules = 8;
+
+// How plan_swing moves between weight rounds and finer families (more free waypoints) when a
+// round ends with a limit broken, and how it solves the finer families. The defaults were
+// chosen on a seeded problem set (bench/plan_tuning.cpp measures a change); each field says
+// what it trades. The finer family holds every plan of the coarser one (swing_problem.h), so
+// refining never loses a plan, only time.
+struct RefinementPolicy {
+  // After the first round, a speed, acceleration or duration limit broken by at most this many
+  // of its tolerances gets one more weight round at the same waypoint count, which usually
+  // clears it; broken by more, the plan goes to the finer family at once. Larger: more kicks
+  // stay with fewer pieces at the price of more rounds.
+  double one_round_rate_excess = 2.0;
+  // A first round that leaves the foot deeper than this inside the other leg (m) refines at
+  // once, with the collision weight already grown: clearing the leg by that much bends the
+  // two-piece path so far that its acceleration breaks a_max anyway.
+  double refine_clearance_depth = 0.03;
+  // With only a length limit broken (clearance, workspace, floor), weight rounds go on while
+  // each cuts the excess to at most this share of the round before; a round that does not
+  // refines. Closer to 1: more rounds before refining.
+  double stalled_excess_ratio = 0.9;
+  // The first round of a level that can still be refined is also looked at after this many
+  // iterations (backends that call solvers::Options::on_iteration, the in-tree L-BFGS): a plan
+  // that already calls for refining stops there and the finer family starts from it. 0: no
+  // early look. Too early a look refines kicks that would have planned with fewer pieces.
+  int early_refine_iteration = 20;
+  // Levels with free waypoints solve to relative_cost_tolerance times this factor, at most
+  // refined_tolerance_cap unless the caller's own tolerance is looser: their cost is nearly
+  // flat along a valley (a split time sliding with its waypoint), where the last iterations
+  // buy decreases that do not change the plan. 1 keeps the caller's tolerance on every level.
+  double refined_tolerance_factor = 300.0;
+  double refined_tolerance_cap = 3e-5;
+
+  // False with a reason naming the field: the ratios and depth finite and > 0 (the stall ratio
+  // in (0, 1]), the factor >= 1, the iteration in [0, 10000].
+  bool validate(std::string* why) const;
+};
 
 // A capsule: the segment a-b swept by a sphere of `radius`.
 struct Capsule {
@@ -124,23 +158,24 @@ struct SwingSpec {
   // Continuation on the penalty weights: when a solve ends with a limit violated, the weights of
   // the violated terms grow by penalty_growth and the solve resumes from where it stopped, up to
   // penalty_rounds solves per waypoint count. An exact penalty holds a limit only once its weight
-  // exceeds the limit's multiplier, which varies with the kick; this finds it per problem. While
-  // max_extra_waypoints allows a finer family, a speed, acceleration or duration limit broken by
-  // more than twice its tolerance moves on to it at once (by less, after one more round), and
-  // so do a broken length limit that a round leaves as it was (less than 10 % smaller) and a
-  // first round that leaves the foot over 3 cm inside the other leg, keeping the weights grown
-  // so far: see plan_swing.
+  // exceeds the limit's multiplier, which varies with the kick; this finds it per problem.
+  // While max_extra_waypoints allows a finer family, `refinement` decides when a plan moves on
+  // to it instead of growing weights.
   int penalty_rounds = 5;
   double penalty_growth = 10.0;
   // When the plan still breaks a limit, add one free waypoint per segment and solve again from
   // the coarser plan, up to this many in all. Fast lofted kicks near the edge of the workspace
-  // need the extra shape (the M = 2 family holds 87.5 % of kicks-200, one waypoint more 100 %).
+  // need the extra shape the paper's M = 2 family lacks.
   int max_extra_waypoints = 1;
+  RefinementPolicy refinement;
+  // Which vector unit runs the sample passes; the plan is the same with any.
+  VectorUnit vector_unit = VectorUnit::automatic;
 
   // False with a reason naming the field (e.g. "via_velocity: speed 6 exceeds v_max 5"). Besides
   // signs and finiteness it holds the ranges above (kMaxSpeedLimit ...), samples_per_piece to
   // [2, 1000], penalty_rounds to [1, 20], penalty_growth to [1, 1e3], penalty_smoothing to
-  // (0, 1] and extra_waypoints, max_extra_waypoints to [0, kMaxExtraWaypoints].
+  // (0, 1], extra_waypoints, max_extra_waypoints to [0, kMaxExtraWaypoints], `refinement`
+  // (its reasons prefixed "refinement.") and a vector_unit this CPU has.
   bool validate(std::string* why) const;
 };
 
@@ -220,11 +255,6 @@ struct FeasibilityTolerance {
 // passes them holds its limits everywhere. A trajectory with a non-finite number has NaN
 // figures.
 PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, int impact_piece);
-
-// The iteration at which the first solve of a level that can still be refined is looked at: a
-// plan that already calls for the finer family stops there and refines (with backends that call
-// solvers::Options::on_iteration; the measurements behind 20 are in stoft.cpp).
-inline constexpr int kEarlyRefineIteration = 20;
 
 // Plans one swing. Never throws; a refused spec gives PlanStatus::invalid_input. A caller's
 // Options::on_iteration sees the iterations of every solve of the plan (each counts from 1);

@@ -9,18 +9,16 @@
 // segment.
 //
 // A free waypoint pins its whole state, which the solver chooses, rather than only its position
-// with the velocity and acceleration left to jerk optimality. Two reasons (measured on
-// datasets/kicks-200, bench/plan_tuning.cpp): every plan with fewer pieces is a point of the
-// finer family (split a quintic anywhere and its halves are quintics meeting in p, v, a), so
-// refining never loses a plan, and its optima are 0.2-0.6 % cheaper than the position-only
-// family's, a quarter cheaper where it replaces a two-piece plan; and in kick mode all the pins
-// then decouple the pieces, so each evaluation takes MINCO's closed form instead of the band
-// solve (2.5 instead of 3.5 us for four pieces).
+// with the velocity and acceleration left to jerk optimality. Two reasons: every plan with
+// fewer pieces is a point of the finer family (split a quintic anywhere and its halves are
+// quintics meeting in p, v, a), so refining never loses a plan and finds cheaper optima than
+// the position-only family; and in kick mode all the pins then decouple the pieces, so each
+// evaluation takes MINCO's closed form instead of the band solve.
 //
 // In kick mode B pins p_B and v_B (eqs. phi_con, phi_con_v). The spatial freedom those pins
 // leave at B is its acceleration: minimum-jerk optimality alone would fix it (jerk continuity),
 // which bends the path through the ball so sharply that the centripetal acceleration breaks
-// a_max for fast kicks in a leg-sized workspace (measured: 19.6 m/s^2 for the default kick).
+// a_max for fast kicks in a leg-sized workspace (the default kick among them).
 // Making a_B a decision variable lets the penalties straighten the strike. It is scaled by
 // a_max so that every variable is O(1). Walk mode pins only the apex position.
 //
@@ -74,12 +72,9 @@ class SwingProblem final : public solvers::SmoothProblem {
 
   // The workspace penalty aims this far inside the sphere (m). An exact penalty holds a limit
   // only to within its residual (smoothing, and a weight just above the multiplier), and the
-  // refined kicks of datasets/kicks-200, which all press against the sphere, ended their first
-  // refined round 0.2-1.6 mm beyond it, and four of them then paid a second round to get under
-  // FeasibilityTolerance::workspace (1 mm). Aiming half a millimetre inside (bench/plan_tuning.cpp):
-  // refined plans 103 -> 99 evaluations, the costliest plans after the two slowest 12 % fewer
-  // instructions, objectives 0.04 % dearer at the median. The hard-constrained formulation holds
-  // the sphere itself.
+  // refined kicks, which press against the sphere, would otherwise end their first refined
+  // round just beyond FeasibilityTolerance::workspace and pay a second round to get under it.
+  // The hard-constrained formulation holds the sphere itself.
   static constexpr double kWorkspaceAim = 0.5e-3;
 
   int dimension() const override { return dimension_; }
@@ -130,8 +125,6 @@ class SwingProblem final : public solvers::SmoothProblem {
   // (m/s) and acceleration (a_max) variables bend the jerk energy alike on the short strike
   // pieces: a quintic's energy has curvature 720/T^5 in an end position and 192/T^3 in an end
   // velocity, equal for a length unit of 0.52 T, 0.1-0.2 m for the 0.2-0.35 s strikes.
-  // Measured (bench/plan_tuning.cpp, datasets/kicks-200): 59.4 instead of 65.6 evaluations per
-  // plan, the same within a few tenths from 0.12 to 0.25 m.
   static constexpr double kWaypointLength = 0.15;
   void set_free_waypoint(int f, const TrajectoryPoint& state, Eigen::VectorXd* x) const;
   // Which of a quadrature sample's position, velocity and acceleration the decision variables

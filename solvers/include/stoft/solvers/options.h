@@ -36,8 +36,7 @@ struct Options {
   double gradient_tolerance = 1e-6;
 
   // Converged when (f_{k-past} - f_k) / max(1, |f_k|) <= relative_cost_tolerance. The default
-  // suits the planners' costs, which are scaled to O(1): on datasets/kicks-200, 1e-7 instead of
-  // 1e-9 cut the iterations by a fifth and moved no plan's cost by more than 0.1 %.
+  // suits the planners' costs, which are scaled to O(1): tighter buys iterations, not plans.
   double relative_cost_tolerance = 1e-7;
 
   // Iterations back for the relative decrease test (LBFGS-Lite's `past`); >= 1.
@@ -47,10 +46,8 @@ struct Options {
   double time_limit_s = 0.0;
 
   // Number of (s, y) pairs kept by limited-memory methods. The planners' problems have 5-13
-  // variables, so a memory that covers the dimension costs next to nothing per iteration: on
-  // datasets/kicks-200, 16 instead of 8 pairs cut the in-tree L-BFGS's evaluations by 14 % (18 %
-  // on the kicks that need a free waypoint per segment) without moving any plan's cost gap
-  // across 1 %.
+  // variables, so a memory that covers the dimension costs next to nothing per iteration and
+  // saves evaluations, most on the kicks that need a free waypoint per segment.
   int memory = 16;
 
   // Line search: sufficient decrease (Armijo) c1 and curvature (weak Wolfe) c2, 0 < c1 < c2 < 1.
