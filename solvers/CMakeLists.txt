@@ -14,6 +14,7 @@ stoft_layer(solvers
     src/qp_range_space.cpp
     src/dense_kernels.cpp
     src/qp_ipopt.cpp
+    src/gradient_checker.cpp
   DEPS Eigen3::Eigen
   PRIVATE_DEPS NLopt::nlopt PkgConfig::IPOPT Ceres::ceres)
 # The QP's dense kernels are built for the baseline target and for AVX2 + FMA in one file

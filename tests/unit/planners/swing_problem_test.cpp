@@ -7,6 +7,7 @@
 
 #include "stoft/planners/penalty.h"
 #include "stoft/planners/swing_problem.h"
+#include "stoft/solvers/gradient_checker.h"
 
 namespace stoft::planners {
 namespace {
@@ -127,26 +128,13 @@ SwingSpec random_spec(std::mt19937_64& rng, SwingMode mode) {
 }
 
 void expect_gradient_matches(SwingProblem& problem, const Eigen::VectorXd& x, const char* what) {
-  const int n = problem.dimension();
-  Eigen::VectorXd g(n);
-  double f = 0.0;
-  ASSERT_TRUE(problem.evaluate(x.data(), &f, g.data()));
-  Eigen::VectorXd fd(n);
-  for (int i = 0; i < n; ++i) {
-    const double h = 1e-5 * std::max(1.0, std::abs(x(i)));
-    auto at = [&](double d) {
-      Eigen::VectorXd y = x;
-      y(i) += d;
-      double v = 0.0;
-      EXPECT_TRUE(problem.evaluate(y.data(), &v, nullptr));
-      return v;
-    };
-    // Fourth-order central differences.
-    fd(i) = (8.0 * (at(h) - at(-h)) - (at(2 * h) - at(-2 * h))) / (12.0 * h);
-  }
-  const double scale = std::max(1.0, fd.cwiseAbs().maxCoeff());
-  EXPECT_LT((g - fd).cwiseAbs().maxCoeff() / scale, 1e-6)
-      << what << "\nanalytic " << g.transpose() << "\nnumeric  " << fd.transpose();
+  solvers::GradientCheckOptions options;
+  options.fourth_order = true;
+  options.relative_step = 1e-5;
+  options.scale_by_largest = true;
+  const solvers::DerivativeCheck check = solvers::check_gradient(problem, x, options);
+  EXPECT_TRUE(check.passed) << what << ": " << check.message << "\nanalytic " << check.analytic
+                            << "\nnumeric  " << check.numeric;
 }
 
 class TermGradient : public ::testing::TestWithParam<int> {};
@@ -395,25 +383,14 @@ TEST(ConstrainedFormulation, JacobianMatchesFiniteDifferences) {
         ASSERT_EQ(m, 2 + unique * (2 + position_rows) - (position_rows - 1) -
                          (mode == SwingMode::kick ? 1 : 0));
         const Eigen::VectorXd x = random_point(rng, problem);
-        Eigen::VectorXd c(m);
-        Eigen::MatrixXd jac(n, m);  // column-major n x m holds the row-major m x n Jacobian
-        ASSERT_TRUE(problem.evaluate_constraints(x.data(), c.data(), jac.data()));
-        for (int k = 0; k < n; ++k) {
-          // Length constraints are normalized by 1 cm, so the 1e-12 m rounding of the MINCO
-          // solve becomes ~1e-5 after the division by h: that is the absolute slack below.
-          const double h = 1e-5 * std::max(1.0, std::abs(x(k)));
-          auto at = [&](double d) {
-            Eigen::VectorXd y = x, cy(m);
-            y(k) += d;
-            EXPECT_TRUE(problem.evaluate_constraints(y.data(), cy.data(), nullptr));
-            return cy;
-          };
-          const Eigen::VectorXd fd = (8.0 * (at(h) - at(-h)) - (at(2 * h) - at(-2 * h))) / (12.0 * h);
-          for (int r = 0; r < m; ++r) {
-            EXPECT_NEAR(jac(k, r), fd(r), 1e-6 * std::max(1.0, std::abs(fd(r))) + 2e-5)
-                << "constraint " << r << " variable " << k;
-          }
-        }
+        // Length constraints are normalized by 1 cm, so the 1e-12 m rounding of the MINCO solve
+        // becomes ~1e-5 after the division by the step: that is the tolerance.
+        solvers::GradientCheckOptions options;
+        options.fourth_order = true;
+        options.relative_step = 1e-5;
+        options.tolerance = 2e-5;
+        const solvers::DerivativeCheck check = solvers::check_constraint_jacobian(problem, x, options);
+        EXPECT_TRUE(check.passed) << check.message << " (n " << n << ")";
         double f = 0.0;
         ASSERT_TRUE(problem.evaluate(x.data(), &f, nullptr));
         EXPECT_EQ(problem.term_values()[static_cast<size_t>(CostTerm::velocity)], 0.0);

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "backend_test.h"
+#include "stoft/solvers/gradient_checker.h"
 #include "stoft/solvers/options.h"
 #include "stoft/solvers/problem.h"
 #include "stoft/solvers/registry.h"
@@ -143,25 +144,8 @@ class ConstraintsThrow final : public TaskHalfPlane {
 
 // The constraint Jacobians are only as good as the test problems: central differences.
 void expect_jacobian_matches(SmoothProblem& problem, const Eigen::VectorXd& x) {
-  const int n = problem.dimension();
-  const int m = problem.constraint_count();
-  Eigen::VectorXd c(m);
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> j(m, n);
-  ASSERT_TRUE(problem.evaluate_constraints(x.data(), c.data(), j.data()));
-  for (int k = 0; k < n; ++k) {
-    const double h = 1e-6;
-    Eigen::VectorXd xp = x;
-    Eigen::VectorXd xm = x;
-    xp[k] += h;
-    xm[k] -= h;
-    Eigen::VectorXd cp(m);
-    Eigen::VectorXd cm(m);
-    ASSERT_TRUE(problem.evaluate_constraints(xp.data(), cp.data(), nullptr));
-    ASSERT_TRUE(problem.evaluate_constraints(xm.data(), cm.data(), nullptr));
-    for (int i = 0; i < m; ++i) {
-      EXPECT_NEAR(j(i, k), (cp[i] - cm[i]) / (2.0 * h), 1e-6) << "row " << i << " column " << k;
-    }
-  }
+  const DerivativeCheck check = check_constraint_jacobian(problem, x);
+  EXPECT_TRUE(check.passed) << check.message;
 }
 
 TEST(ConstrainedTestProblems, JacobiansMatchCentralDifferences) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "backend_test.h"
+#include "stoft/solvers/gradient_checker.h"
 #include "stoft/solvers/options.h"
 #include "stoft/solvers/problem.h"
 #include "stoft/solvers/registry.h"
@@ -24,23 +25,54 @@ using namespace problems;  // NOLINT(google-build-using-namespace): the shared t
 
 // The test problems are only as good as their gradients: central differences at a few points.
 void expect_gradient_matches(SmoothProblem& problem, const Eigen::VectorXd& x) {
-  const int n = problem.dimension();
-  Eigen::VectorXd g(n);
-  double f = 0.0;
-  ASSERT_TRUE(problem.evaluate(x.data(), &f, g.data()));
-  for (int i = 0; i < n; ++i) {
-    const double h = 1e-6 * std::max(1.0, std::abs(x[i]));
-    Eigen::VectorXd xp = x;
-    Eigen::VectorXd xm = x;
-    xp[i] += h;
-    xm[i] -= h;
-    double fp = 0.0;
-    double fm = 0.0;
-    ASSERT_TRUE(problem.evaluate(xp.data(), &fp, nullptr));
-    ASSERT_TRUE(problem.evaluate(xm.data(), &fm, nullptr));
-    EXPECT_NEAR(g[i], (fp - fm) / (2.0 * h), 1e-5 * std::max(1.0, std::abs(g[i])))
-        << "coordinate " << i;
-  }
+  GradientCheckOptions options;
+  options.tolerance = 1e-5;
+  const DerivativeCheck check = check_gradient(problem, x, options);
+  EXPECT_TRUE(check.passed) << check.message;
+}
+
+// The checker itself: exact on a cubic with fourth-order differences, and it names the entry
+// of a gradient that is wrong.
+TEST(GradientChecker, FindsTheWrongEntryAndPassesTheRightOnes) {
+  // f(x) = x0^3 + 2 x0 x1 - x1^2: fourth-order central differences are exact for a cubic.
+  const VectorFunction f = [](const Eigen::VectorXd& x, Eigen::VectorXd* y) {
+    y->resize(1);
+    (*y)[0] = x[0] * x[0] * x[0] + 2.0 * x[0] * x[1] - x[1] * x[1];
+    return true;
+  };
+  const Eigen::Vector2d x(0.7, -1.3);
+  Eigen::MatrixXd right(1, 2);
+  right << 3.0 * x[0] * x[0] + 2.0 * x[1], 2.0 * x[0] - 2.0 * x[1];
+  GradientCheckOptions fourth;
+  fourth.fourth_order = true;
+  fourth.relative_step = 1e-3;
+  const DerivativeCheck good = check_jacobian(f, right, x, fourth);
+  EXPECT_TRUE(good.passed) << good.message;
+  EXPECT_LT(good.max_error, 1e-10);
+  Eigen::MatrixXd wrong = right;
+  wrong(0, 1) += 1e-3;
+  const DerivativeCheck bad = check_jacobian(f, wrong, x, fourth);
+  EXPECT_TRUE(bad.evaluated);
+  EXPECT_FALSE(bad.passed);
+  EXPECT_EQ(bad.worst_column, 1);
+  EXPECT_NEAR(bad.max_error, 1e-3 / std::max(1.0, std::abs(right(0, 1))), 1e-9);
+  EXPECT_NE(bad.message.find("exceeds"), std::string::npos) << bad.message;
+  // A function that fails at a step, a wrong shape and bad options are said, not passed.
+  const VectorFunction partial = [](const Eigen::VectorXd& at, Eigen::VectorXd* y) {
+    y->resize(1);
+    (*y)[0] = std::log(at[0]);
+    return at[0] > 0.0;
+  };
+  const DerivativeCheck edge = check_jacobian(partial, Eigen::MatrixXd::Ones(1, 1),
+                                              Eigen::VectorXd::Constant(1, 1e-9), fourth);
+  EXPECT_FALSE(edge.evaluated);
+  EXPECT_FALSE(edge.passed);
+  EXPECT_FALSE(check_jacobian(f, Eigen::MatrixXd::Zero(2, 2), x).evaluated);
+  GradientCheckOptions nonsense;
+  nonsense.relative_step = 0.0;
+  const DerivativeCheck refused = check_jacobian(f, right, x, nonsense);
+  EXPECT_FALSE(refused.evaluated);
+  EXPECT_EQ(refused.message.rfind("relative_step", 0), 0u) << refused.message;
 }
 
 TEST(TestProblems, GradientsMatchCentralDifferences) {
