@@ -20,9 +20,9 @@ SANITIZE_DIR ?= build-sanitize
 APT_PACKAGES := build-essential cmake pkg-config \
   libeigen3-dev libnlopt-cxx-dev libceres-dev coinor-libipopt-dev \
   libmujoco-dev libqhull-dev liburdfdom-dev \
-  libgtest-dev libgmock-dev libbenchmark-dev \
-  libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libfmt-dev \
-  libegl-dev libegl-mesa0 libgl1-mesa-dri gnuplot-nox can-utils
+  libgtest-dev libbenchmark-dev libgoogle-glog-dev \
+  libcli11-dev nlohmann-json3-dev libyaml-cpp-dev \
+  libegl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg gnuplot-nox
 
 SUDO := $(shell [ "$$(id -u)" = "0" ] || echo sudo)
 

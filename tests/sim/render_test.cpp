@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -133,6 +134,48 @@ TEST(Render, Mp4WithoutFfmpegIsAClearError) {
   EXPECT_EQ(r.err_lines(), 1);
   EXPECT_NE(r.err.find("ffmpeg"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty());
+}
+
+// make deps installs ffmpeg: frames go in, an MP4 with those frames comes out (read back with
+// ffprobe, which comes with it).
+TEST(Render, TheVideoEncoderWritesAnMp4OfItsFrames) {
+  if (!ffmpeg_available()) GTEST_SKIP() << "ffmpeg is not installed (make deps installs it)";
+  const std::string path = stoft::testing::test_dir() + "/frames.mp4";
+  std::string why;
+  auto encoder = VideoEncoder::open(path, 64, 48, 30, &why);
+  ASSERT_NE(encoder, nullptr) << why;
+  Image frame;
+  frame.width = 64;
+  frame.height = 48;
+  constexpr int kFrames = 12;
+  for (int k = 0; k < kFrames; ++k) {
+    frame.rgb.assign(64 * 48 * 3, 0);
+    for (int y = 0; y < 48; ++y) {
+      for (int x = 0; x < 64; ++x) {
+        frame.rgb[static_cast<std::size_t>(3 * (64 * y + x))] = static_cast<std::uint8_t>(4 * x);
+        frame.rgb[static_cast<std::size_t>(3 * (64 * y + x) + 1)] = static_cast<std::uint8_t>(20 * k);
+      }
+    }
+    ASSERT_TRUE(encoder->add_frame(frame, &why)) << why;
+  }
+  ASSERT_TRUE(encoder->close(&why)) << why;
+  // An ISO base media file: the first box is `ftyp`.
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  ASSERT_NE(f, nullptr);
+  unsigned char head[8] = {};
+  ASSERT_EQ(std::fread(head, 1, 8, f), 8u);
+  std::fclose(f);
+  EXPECT_EQ(std::string(reinterpret_cast<char*>(head + 4), 4), "ftyp");
+  const std::string probe = "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                            "stream=nb_read_frames,width,height -of csv=p=0 '" + path + "'";
+  std::FILE* pipe = ::popen(probe.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  char line[128] = {};
+  const bool read = std::fgets(line, sizeof line, pipe) != nullptr;
+  ::pclose(pipe);
+  ASSERT_TRUE(read);
+  EXPECT_EQ(std::string(line).substr(0, std::string(line).find_last_not_of("\r\n") + 1),
+            "64,48," + std::to_string(kFrames));
 }
 
 }  // namespace
