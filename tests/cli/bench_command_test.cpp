@@ -36,8 +36,8 @@ void expect_bench_keys(const json& j, int problems, int solves) {
   }
   EXPECT_EQ(j["problems"], problems);
   EXPECT_EQ(j["solves"], solves);
-  EXPECT_GE(j["success_rate"].get<double>(), 0.0);
-  EXPECT_LE(j["success_rate"].get<double>(), 1.0);
+  // Every problem of these small sets plans (each is planned by `stoft plan` in its own tests).
+  EXPECT_EQ(j["success_rate"].get<double>(), 1.0) << j["solver"];
   EXPECT_GT(j["median_us"].get<double>(), 0.0);
   EXPECT_LE(j["median_us"].get<double>(), j["p90_us"].get<double>());
   EXPECT_LE(j["p90_us"].get<double>(), j["p99_us"].get<double>());
@@ -50,7 +50,7 @@ TEST(BenchCommand, PrintsTheSummaryKeys) {
   const json j = json::parse(r.out);
   EXPECT_EQ(j["solver"], "lbfgs");
   expect_bench_keys(j, 3, 3);
-  // Which vector kernels the sampled penalties ran on (see planners/sample_kernels.h).
+  // Which vector unit ran the sample passes (planners/vector_unit.h).
   ASSERT_TRUE(j.contains("sample_kernels"));
   EXPECT_TRUE(j["sample_kernels"] == "avx2" || j["sample_kernels"] == "baseline") << j["sample_kernels"];
 }

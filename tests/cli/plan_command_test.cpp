@@ -1,6 +1,8 @@
 // `stoft plan`, `stoft solvers` and --help as a user runs them.
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -42,8 +44,9 @@ TEST(PlanCommand, DefaultPrintsEveryRequiredKey) {
 
 TEST(PlanCommand, SamplesSpanTheSwingFromTheStartState) {
   const RunResult r = run_stoft({"plan", "--samples", "5"});
-  ASSERT_LE(r.exit_code, 1) << r.err;
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   const json j = parse_or_fail(r.out);
+  EXPECT_EQ(j["status"], "converged");
   ASSERT_TRUE(j.contains("samples"));
   const json& s = j["samples"];
   ASSERT_EQ(s.size(), 5u);
@@ -71,8 +74,10 @@ TEST(PlanCommand, FlagsOverrideTheProblemFile) {
                                       "rho: 1500\n");
   const RunResult r = run_stoft({"plan", "--problem", file, "--kick-vel", "2.5,0.5,0", "--rho",
                                  "1800"});
-  ASSERT_LE(r.exit_code, 1) << r.err;
-  const json p = parse_or_fail(r.out)["problem"];
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = parse_or_fail(r.out);
+  EXPECT_EQ(j["status"], "converged");
+  const json& p = j["problem"];
   EXPECT_EQ(p["kick_vel"], json::array({2.5, 0.5, 0.0}));    // flag
   EXPECT_EQ(p["rho"], 1800.0);                                // flag
   EXPECT_EQ(p["kick_pos"], json::array({0.25, -0.05, -0.64}));  // file
@@ -101,8 +106,9 @@ TEST(PlanCommand, YamlAndJsonFilesGiveTheSamePlan) {
   std::vector<json> plans;
   for (const auto& file : {yaml, json_file, yaml_noext, json_noext}) {
     const RunResult r = run_stoft({"plan", "--problem", file, "--samples", "7"});
-    ASSERT_LE(r.exit_code, 1) << file << ": " << r.err;
+    ASSERT_EQ(r.exit_code, 0) << file << ": " << r.err;
     json j = parse_or_fail(r.out);
+    EXPECT_EQ(j["status"], "converged") << file;
     j.erase("solve_time_us");  // the only field that may differ between two runs
     plans.push_back(std::move(j));
   }
@@ -117,21 +123,46 @@ TEST(PlanCommand, InfeasiblePlanStillPrintsItsJsonWithExitOne) {
   const RunResult r = run_stoft({"plan", "--kick-vel", "4,0,0", "--t-max", "0.05"});
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   const json j = parse_or_fail(r.out);
-  EXPECT_TRUE(j["status"] == "infeasible" || j["status"] == "failed") << j["status"];
-  EXPECT_FALSE(j["reason"].get<std::string>().empty());
+  // The solver converged on a plan that breaks a limit: infeasible, naming the limit.
+  EXPECT_EQ(j["status"], "infeasible");
+  EXPECT_NE(j["reason"].get<std::string>().find("a_max"), std::string::npos) << j["reason"];
 }
 
 TEST(PlanCommand, WalkModeIsAccepted) {
   const RunResult r = run_stoft({"plan", "--mode", "walk"});
-  ASSERT_LE(r.exit_code, 1) << r.err;
-  EXPECT_EQ(parse_or_fail(r.out)["mode"], "walk");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = parse_or_fail(r.out);
+  EXPECT_EQ(j["mode"], "walk");
+  EXPECT_EQ(j["status"], "converged");
 }
 
 TEST(PlanCommand, EveryBackendPlansTheDefaultKick) {
-  for (const char* solver : {"lbfgs", "nlopt"}) {
+  // Every backend `stoft solvers` lists converges on the paper's toe kick, and the penalty and
+  // the hard-constrained formulations agree on its objective within the 1 % bar.
+  const RunResult listed = run_stoft({"solvers"});
+  ASSERT_EQ(listed.exit_code, 0);
+  std::vector<std::string> solvers;
+  for (std::size_t from = 0, to; (to = listed.out.find('\n', from)) != std::string::npos; from = to + 1) {
+    const std::string line = listed.out.substr(from, to - from);
+    solvers.push_back(line.substr(0, line.find_first_of(" \t")));
+  }
+  ASSERT_EQ(solvers.size(), 6u) << listed.out;
+  // `cost` is the objective plus any penalty, so comparing it is the stricter test.
+  std::vector<double> costs;
+  double reference = 0.0;
+  for (const std::string& solver : solvers) {
     const RunResult r = run_stoft({"plan", "--solver", solver});
     EXPECT_EQ(r.exit_code, 0) << solver << ": " << r.err;
-    EXPECT_EQ(parse_or_fail(r.out)["solver"], solver);
+    const json j = parse_or_fail(r.out);
+    EXPECT_EQ(j["solver"], solver);
+    EXPECT_EQ(j["status"], "converged") << solver << ": " << j["reason"];
+    costs.push_back(j["cost"].get<double>());
+    if (solver == "ipopt-hard") reference = costs.back();
+  }
+  ASSERT_GT(reference, 0.0);
+  for (std::size_t i = 0; i < solvers.size(); ++i) {
+    EXPECT_GE(costs[i], reference * (1.0 - 1e-6)) << solvers[i] << ": below the constrained optimum";
+    EXPECT_LE(costs[i], reference * 1.01) << solvers[i];
   }
 }
 
