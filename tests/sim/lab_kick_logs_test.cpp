@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -61,15 +62,49 @@ double mujoco_rolling_deceleration(const planners::BallParams& ball, const Conta
   return (speed - data->qvel[dof]) / duration;
 }
 
+// The committed file is what the command writes, within tolerances rather than byte for byte: a
+// planner change that moves the executed foot a little (the kick velocity is pinned by the
+// plan, the path to it is not) must not force regenerating the file, while a change to what a
+// log holds, its kicks or the ball's physics must fail here. Tolerances: 0.03 m/s + 2 % on the
+// foot's and the ball's velocities, 2 cm on the tracked positions, and a track may end one
+// sample earlier or later (its end is where the ball's speed crosses the recorder's cut-off).
 TEST(LabKickLogs, CommittedFileIsWhatTheCommandWrites) {
   const std::string out = testing::test_dir() + "/lab.csv";
   const auto r = testing::run_stoft(
       {"dataset", "lab-kick-logs", "--count", "40", "--seed", "1", "--jobs", "2", "--out", out});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(testing::read_file(out) == testing::read_file(kCommitted))
-      << kCommitted << " differs from `stoft dataset lab-kick-logs --count 40 --seed 1`: "
-      << "regenerate it and say why in the commit";
   EXPECT_NE(r.out.find("\"skidded_samples_left_out\""), std::string::npos) << r.out;
+  std::vector<planners::KickLog> fresh;
+  std::string why;
+  ASSERT_TRUE(planners::parse_kick_logs(testing::read_file(out), &fresh, &why)) << why;
+  const std::vector<planners::KickLog> committed = committed_logs();
+  const std::string regenerate = "; regenerate " + kCommitted +
+                                 " with `stoft dataset lab-kick-logs --count 40 --seed 1` and say "
+                                 "why in the commit";
+  ASSERT_EQ(fresh.size(), committed.size()) << regenerate;
+  auto near = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return (a - b).norm() <= 0.03 + 0.02 * b.norm();
+  };
+  for (std::size_t k = 0; k < committed.size(); ++k) {
+    const planners::KickLog& c = committed[k];
+    const planners::KickLog& f = fresh[k];
+    ASSERT_EQ(f.kick_id, c.kick_id) << regenerate;
+    EXPECT_TRUE(near(f.foot_velocity, c.foot_velocity))
+        << "kick " << c.kick_id << " foot " << f.foot_velocity.transpose() << " vs "
+        << c.foot_velocity.transpose() << regenerate;
+    EXPECT_TRUE(near(f.ball_velocity_in, c.ball_velocity_in)) << "kick " << c.kick_id << regenerate;
+    EXPECT_TRUE(near(f.ball_velocity_out, c.ball_velocity_out))
+        << "kick " << c.kick_id << " ball " << f.ball_velocity_out.transpose() << " vs "
+        << c.ball_velocity_out.transpose() << regenerate;
+    const long long samples_f = static_cast<long long>(f.track.size());
+    const long long samples_c = static_cast<long long>(c.track.size());
+    EXPECT_LE(std::llabs(samples_f - samples_c), 1) << "kick " << c.kick_id << regenerate;
+    for (std::size_t j = 0; j < std::min(f.track.size(), c.track.size()); ++j) {
+      EXPECT_NEAR(f.track[j].t, c.track[j].t, 1e-9) << "kick " << c.kick_id << " sample " << j;
+      EXPECT_LE((f.track[j].p - c.track[j].p).norm(), 0.02)
+          << "kick " << c.kick_id << " sample " << j << regenerate;
+    }
+  }
 }
 
 TEST(LabKickLogs, CalibrationRecoversTheLabsParameters) {
