@@ -126,9 +126,9 @@ std::string command_line(const sim::RobotKickExperiment& e) {
   std::string s = "stoft sim --scenario kick --angle " + format_number(e.angle_deg) +
                   " --impact-speed " + format_number(c.impact_speed);
   if (c.style) s += " --style " + std::string(planners::to_string(*c.style));
-  if (c.ball_ahead > 0.0) s += " --ball-ahead " + format_number(c.ball_ahead);
-  if (c.a_max > 0.0) s += " --a-max " + format_number(c.a_max);
-  s += " --rho " + format_number(c.rho);
+  if (c.chain.ball_ahead > 0.0) s += " --ball-ahead " + format_number(c.chain.ball_ahead);
+  if (c.chain.a_max > 0.0) s += " --a-max " + format_number(c.chain.a_max);
+  s += " --rho " + format_number(c.chain.rho);
   return s + " --seed " + std::to_string(c.kick.seed) + " --log " + e.name + ".csv";
 }
 

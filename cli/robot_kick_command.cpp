@@ -166,15 +166,15 @@ int SimCommand::run_robot_kick() const {
     }
   }
   if (command_->count("--ball-ahead") > 0 &&
-      (!parse_finite(ball_ahead_, &config.ball_ahead) || config.ball_ahead < 0.2 || config.ball_ahead > 1.0)) {
+      (!parse_finite(ball_ahead_, &config.chain.ball_ahead) || config.chain.ball_ahead < 0.2 || config.chain.ball_ahead > 1.0)) {
     return refuse_flag("--ball-ahead", "expected metres in [0.2, 1], got '" + ball_ahead_ + "'");
   }
   if (command_->count("--a-max") > 0 &&
-      (!parse_finite(a_max_, &config.a_max) || config.a_max <= 0.0 || config.a_max > 100.0)) {
+      (!parse_finite(a_max_, &config.chain.a_max) || config.chain.a_max <= 0.0 || config.chain.a_max > 100.0)) {
     return refuse_flag("--a-max", "expected m/s^2 in (0, 100], got '" + a_max_ + "'");
   }
   if (command_->count("--rho") > 0 &&
-      (!parse_finite(rho_, &config.rho) || config.rho <= 0.0 || config.rho > 1e8)) {
+      (!parse_finite(rho_, &config.chain.rho) || config.chain.rho <= 0.0 || config.chain.rho > 1e8)) {
     return refuse_flag("--rho", "expected a time weight in (0, 1e8], got '" + rho_ + "'");
   }
   if (command_->count("--seed") > 0 && !parse_seed(seed_, &config.kick.seed)) {

@@ -247,7 +247,7 @@ int SweepCommand::run() const {
     table.config["approach"] = approach_;
     table.config["estimator"] = estimator_;
     table.config["placement_spread"] = robot_config.placement_spread;
-    table.config["rho"] = robot_config.rho;
+    table.config["rho"] = robot_config.chain.rho;
     robot_config.kick = spec.base;
     const auto results = sim::run_robot_sweep(spec, robot_config, episodes, jobs, progress);
     for (std::size_t i = 0; i < episodes.size(); ++i) {

@@ -57,6 +57,40 @@ std::string_view to_string(KickPhase phase) {
   return "unknown";
 }
 
+bool RobotKickChain::validate(std::string* why) const {
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!positive(rho)) return fail(why, "rho: must be > 0");
+  if (!positive(t_max)) return fail(why, "t_max: must be > 0");
+  if (!std::isfinite(a_max) || a_max < 0.0) return fail(why, "a_max: must be finite and >= 0");
+  if (!std::isfinite(ball_ahead) || ball_ahead < 0.0 || ball_ahead > 1.0) {
+    return fail(why, "ball_ahead: must be in [0, 1] m");
+  }
+  if (!std::isfinite(inside_kick_point_x) || !std::isfinite(toe_kick_point_x)) {
+    return fail(why, "toe_kick_point_x, inside_kick_point_x: must be finite");
+  }
+  if (!std::isfinite(foot_mass) || foot_mass < 0.0) return fail(why, "foot_mass: must be >= 0");
+  if (!positive(baseline_kick_speed)) return fail(why, "baseline_kick_speed: must be > 0");
+  if (!positive(baseline_set_down) || !positive(baseline_windup)) {
+    return fail(why, "baseline_set_down, baseline_windup: must be > 0");
+  }
+  return true;
+}
+
+planners::KickChainOptions RobotKickChain::apply(planners::KickChainOptions lab) const {
+  lab.swing.rho = rho;
+  lab.swing.limits.t_max = t_max;
+  if (a_max > 0.0) lab.swing.limits.a_max = a_max;
+  lab.placement.toe_kick_point_x =
+      ball_ahead > 0.0 ? ball_ahead - lab.ball.radius - lab.swing.foot_radius : toe_kick_point_x;
+  lab.placement.inside_kick_point_x = inside_kick_point_x;
+  lab.foot_mass = foot_mass;
+  lab.baseline_kick_speed = baseline_kick_speed;
+  lab.baseline.set_down_at_foothold = true;
+  lab.baseline.set_down_duration = baseline_set_down;
+  lab.baseline.windup_duration = baseline_windup;
+  return lab;
+}
+
 bool KickControlOptions::validate(std::string* why) const {
   std::string sub;
   if (!chain.validate(&sub)) {

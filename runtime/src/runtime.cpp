@@ -91,6 +91,8 @@ std::unique_ptr<Runtime> Runtime::create(const RuntimeConfig& config, const Runt
   bo.controller.control_dt = 1.0 / config.rate_hz;
   bo.controller.estimator.kind = control::EstimatorKind::kf;
   bo.controller.external_mpc = options.mpc_thread;
+  // The robot's kick chain (the simulated robot kick plans with the same).
+  bo.controller.kick.chain = control::RobotKickChain{}.apply(bo.controller.kick.chain);
   Eigen::Vector3d com_offset;
   if (!control::configure_for_biped(*robot, *r->kinematics_, r->q_stand_, &bo, &com_offset, why)) return nullptr;
   // The leg dynamics give the kick swing its inverse-dynamics feed-forward.

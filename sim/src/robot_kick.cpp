@@ -122,20 +122,11 @@ bool RobotKickConfig::validate(std::string* why) const {
   if (std::abs(ratio - std::round(ratio)) > 1e-9 || std::round(ratio) < 1.0) {
     return fail(why, "scene.timestep: must divide the controller's control_dt");
   }
-  if (!positive(rho)) return fail(why, "rho: must be > 0");
   if (!std::isfinite(impact_speed) || impact_speed < 0.0) {
     return fail(why, "impact_speed: must be finite and >= 0");
   }
-  if (!positive(t_max)) return fail(why, "t_max: must be > 0");
-  if (!std::isfinite(a_max) || a_max < 0.0) return fail(why, "a_max: must be finite and >= 0");
-  if (!std::isfinite(ball_ahead) || ball_ahead < 0.0 || ball_ahead > 1.0) {
-    return fail(why, "ball_ahead: must be in [0, 1] m");
-  }
-  if (!std::isfinite(inside_kick_point_x) || !std::isfinite(toe_kick_point_x)) {
-    return fail(why, "toe_kick_point_x, inside_kick_point_x: must be finite");
-  }
-  if (!std::isfinite(foot_mass) || foot_mass < 0.0) return fail(why, "foot_mass: must be >= 0");
-  if (!positive(baseline_kick_speed)) return fail(why, "baseline_kick_speed: must be > 0");
+  std::string sub;
+  if (!chain.validate(&sub)) return fail(why, "chain." + sub);
   if (!std::isfinite(settle_time) || settle_time < 0.0) return fail(why, "settle_time: must be >= 0");
   if (!std::isfinite(stand_after) || stand_after < 0.0) return fail(why, "stand_after: must be >= 0");
   if (!positive(timeout) || timeout > 600.0) return fail(why, "timeout: must be in (0, 600] s");
@@ -191,22 +182,7 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
   }
 
   // The kick chain the controller plans with.
-  planners::KickChainOptions chain = kc.chain_options();
-  chain.swing.rho = config.rho;
-  chain.swing.limits.t_max = config.t_max;
-  if (config.a_max > 0.0) chain.swing.limits.a_max = config.a_max;
-  chain.placement.toe_kick_point_x =
-      config.ball_ahead > 0.0 ? config.ball_ahead - nominal.radius - chain.swing.foot_radius
-                              : config.toe_kick_point_x;
-  chain.placement.inside_kick_point_x = config.inside_kick_point_x;
-  chain.foot_mass = config.foot_mass;
-  chain.baseline_kick_speed = config.baseline_kick_speed;
-  // The robot's baseline lands where its stance wants the foot, a set-down long enough to come
-  // back from the follow-through within a_max; its short wind-up keeps the single support near
-  // STOFT's.
-  chain.baseline.set_down_at_foothold = true;
-  chain.baseline.set_down_duration = 0.4;
-  chain.baseline.windup_duration = 0.3;
+  planners::KickChainOptions chain = config.chain.apply(kc.chain_options());
   const auto planner = planners::make_kick_planner(kc.planner, chain, &why);
   if (!planner) return error(why);
 

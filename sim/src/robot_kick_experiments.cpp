@@ -23,9 +23,9 @@ std::vector<RobotKickExperiment> robot_kick_experiments() {
                 "places it); a_max 30 m/s^2, rho 1e6 (see the hardware-like kick).";
   toe.angle_deg = 0.0;
   toe.config.impact_speed = 3.5;
-  toe.config.ball_ahead = 0.3;
-  toe.config.a_max = kFastAMax;
-  toe.config.rho = kFastRho;
+  toe.config.chain.ball_ahead = 0.3;
+  toe.config.chain.a_max = kFastAMax;
+  toe.config.chain.rho = kFastRho;
   toe.config.style = planners::KickStyle::toe;
   out.push_back(toe);
 
@@ -52,9 +52,9 @@ std::vector<RobotKickExperiment> robot_kick_experiments() {
                      "a_max 30 m/s^2 and rho 1e6, which plan a swing of about 0.6 s.";
   hardware.angle_deg = 0.0;
   hardware.config.impact_speed = 3.0;
-  hardware.config.ball_ahead = 0.33;
-  hardware.config.a_max = kFastAMax;
-  hardware.config.rho = kFastRho;
+  hardware.config.chain.ball_ahead = 0.33;
+  hardware.config.chain.a_max = kFastAMax;
+  hardware.config.chain.rho = kFastRho;
   hardware.config.style = planners::KickStyle::toe;
   out.push_back(hardware);
 

@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include "stoft/runtime/operator.h"
 #include "stoft/runtime/runtime.h"
 #include "stoft/sim/hil.h"
 
@@ -141,6 +142,48 @@ TEST(Hil, RuntimeStandsTheEmulatedRobotOverUdp) {
   EXPECT_TRUE(!e.fell || (e.all_damped_time >= 0.0 && e.fall_time >= e.all_damped_time))
       << "fell at " << e.fall_time;
   EXPECT_LT(std::abs(e.distance_x), 0.1);
+}
+
+// The kick through the runtime (runtime/config/kick.txt, sooner): the robot steps to its stance,
+// shifts its weight, swings and stands again, with no soft limit, tilt or torque tripped on
+// the way, and no fall while the controller holds it. The emulator has no ball.
+TEST(Hil, RuntimeKicksAndStandsAgainOverUdp) {
+  const runtime::RuntimeConfig robot = test_config();
+  sim::HilConfig hil;
+  hil.robot = robot;
+  hil.duration = 30.0;  // ends earlier: when the runtime leaves motor mode
+  hil.realtime = false;
+  std::optional<sim::HilResult> emulated;
+  std::string hil_why;
+  std::atomic<bool> stop{false};
+  std::thread emulator([&] { emulated = sim::run_hil(hil, &stop, &hil_why); });
+
+  runtime::RuntimeOptions options;
+  options.duration = 8.0;
+  options.realtime = false;
+  options.operator_port = false;
+  std::string why;
+  const auto kick = runtime::load_script(std::string(STOFT_SOURCE_DIR) + "/runtime/config/kick.txt", &why);
+  ASSERT_TRUE(kick) << why;
+  options.script = *kick;
+  for (runtime::OperatorCommand& c : options.script) {
+    if (c.action == runtime::OperatorAction::kick) c.time = 0.5;  // not 2 s: a shorter test
+  }
+  auto rt = runtime::Runtime::create(robot, options, &why);
+  ASSERT_TRUE(rt) << why;
+  const bool started = rt->start(&why);
+  if (started) rt->run(nullptr);
+  emulator.join();
+  ASSERT_TRUE(started) << why;
+  ASSERT_TRUE(emulated) << hil_why;
+
+  const runtime::RuntimeReport r = rt->report();
+  EXPECT_EQ(r.fault, runtime::Fault::none) << runtime::to_string(r.fault) << " " << r.fault_joint;
+  EXPECT_EQ(r.kick_phase, "done") << r.kick_reason;
+  const sim::HilResult& e = *emulated;
+  EXPECT_EQ(e.commands_out_of_range, 0);
+  EXPECT_TRUE(!e.fell || (e.all_damped_time >= 0.0 && e.fall_time >= e.all_damped_time))
+      << "fell at " << e.fall_time;
 }
 
 TEST(Hil, RuntimeRefusesToStartWithAJointOutsideItsLimits) {

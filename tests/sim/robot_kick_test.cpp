@@ -86,9 +86,9 @@ TEST(RobotKick, StartingAwayFromTheStanceStepsThereAndScores) {
 TEST(RobotKick, FastShortSwingMeetsThePlannedSpeed) {
   RobotKickConfig c;
   c.impact_speed = 3.0;
-  c.ball_ahead = 0.33;
-  c.a_max = 30.0;
-  c.rho = 1e6;
+  c.chain.ball_ahead = 0.33;
+  c.chain.a_max = 30.0;
+  c.chain.rho = 1e6;
   c.kick.seed = 1;
   c.stand_after = 1.0;
   MjcfCompiler compiler;

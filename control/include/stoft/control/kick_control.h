@@ -34,6 +34,48 @@ namespace stoft::control {
 enum class KickPhase { idle, approach, shift, swing, recover, done, refused };
 std::string_view to_string(KickPhase phase);
 
+// The kick chain of the whole robot over the lab's (the floating foot's): the same planners,
+// with a swing fast enough for a line foot's single support and the robot's kick points, foot
+// mass and baseline. The simulated robot kick and the runtime both plan with it.
+struct RobotKickChain {
+  // The swing's time weight (larger: a faster swing and a shorter single support) and its
+  // duration bound per segment. A line foot cannot hold a long single support (the CoM's
+  // lateral error grows as cosh(t sqrt(g / h))), so the robot's swing is made about three
+  // times faster than the lab's: a 1.6 m/s kick swings in about 0.65 s (the paper's hardware
+  // kick: 0.59 s).
+  double rho = 5e4;
+  double t_max = 1.2;
+  // The swing's acceleration limit (m/s^2; 0: the lab's, the paper's 15). At 15 a 3.5 m/s toe
+  // kick needs a swing of about 1.5 s, longer than a line foot's single support holds well.
+  double a_max = 0.0;
+  // The kick points B ahead of the hip (m), over the lab's placement: the robot's foot rests
+  // with its toe striker 0.13 m ahead of the hip, so the ball sits further out than the lab's,
+  // clear of both toes by more than the placement spread.
+  double toe_kick_point_x = 0.22;
+  // Toe kicks, when > 0: the ball's centre this far ahead of the kicking hip instead (m); the
+  // kick point is then one contact distance (ball radius + foot radius) behind it.
+  double ball_ahead = 0.0;
+  double inside_kick_point_x = 0.32;
+  // Effective mass of the striking foot (KickChainOptions::foot_mass): the leg's 2.5 kg under
+  // its swing control strikes like 1.3-1.5 kg (ball speed after / ((1 + alpha) foot speed)
+  // over a sweep of the angles).
+  double foot_mass = 1.4;
+  // The baseline's fixed straight kick on the robot (m/s at impact), over the lab's 3 m/s: its
+  // follow-through (v^2 / (2 a_max) past the kick point) must stay within the leg's reach from
+  // the robot's kick point; 2.5 m/s still sends the ball well past a 3 m goal.
+  double baseline_kick_speed = 2.5;
+  // The robot's baseline lands where its stance wants the foot, a set-down long enough to come
+  // back from the follow-through within a_max; its short wind-up keeps the single support near
+  // STOFT's (s).
+  double baseline_set_down = 0.4;
+  double baseline_windup = 0.3;
+
+  // False naming the field.
+  bool validate(std::string* why) const;
+  // `lab` with these settings.
+  planners::KickChainOptions apply(planners::KickChainOptions lab) const;
+};
+
 struct KickControlOptions {
   planners::KickPlannerKind planner = planners::KickPlannerKind::stoft;
   planners::KickChainOptions chain;

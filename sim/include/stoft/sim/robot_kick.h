@@ -54,32 +54,9 @@ struct RobotKickConfig {
   SensorNoise sensor_noise;        // kf estimator only
   BipedSceneSpec scene;            // timestep is the physics step (2 kHz)
   control::BipedControllerOptions options;  // robot-derived fields are filled from the scene
-  // Kick-chain settings of the robot, over the lab's: the swing's time weight (larger: a faster
-  // swing and a shorter single support) and its duration bound per segment. A line foot cannot
-  // hold a long single support (the CoM's lateral error grows as cosh(t sqrt(g / h))), so the
-  // robot's swing is made about three times faster than the lab's: a 1.6 m/s kick swings in
-  // about 0.65 s (the paper's hardware kick: 0.59 s).
-  double rho = 5e4;
-  double t_max = 1.2;
-  // The swing's acceleration limit (m/s^2; 0: the lab's, the paper's 15). At 15 a 3.5 m/s toe
-  // kick needs a swing of about 1.5 s, longer than a line foot's single support holds well.
-  double a_max = 0.0;
-  // The kick points B ahead of the hip (m), over the lab's placement: the robot's foot rests with
-  // its toe striker 0.13 m ahead of the hip, so the ball sits further out than the lab's, clear
-  // of both toes by more than the placement spread.
-  double toe_kick_point_x = 0.22;
-  // Toe kicks, when > 0: the ball's centre this far ahead of the kicking hip instead (m); the
-  // kick point is then one contact distance (ball radius + foot radius) behind it.
-  double ball_ahead = 0.0;
-  double inside_kick_point_x = 0.32;
-  // Effective mass of the striking foot (KickChainOptions::foot_mass): the leg's 2.5 kg under its
-  // swing control strike like 1.3-1.5 kg (measured: ball speed after / ((1 + alpha) foot speed)
-  // over a sweep of the angles, 0.76 median).
-  double foot_mass = 1.4;
-  // The baseline's fixed straight kick on the robot (m/s at impact), over the lab's 3 m/s: its
-  // follow-through (v^2 / (2 a_max) past the kick point) must stay within the leg's reach from
-  // the robot's kick point; 2.5 m/s still sends the ball well past a 3 m goal.
-  double baseline_kick_speed = 2.5;
+  // The robot's kick chain over the lab's (`kick`'s chain_options()): swing speed, kick points,
+  // foot mass, baseline (control::RobotKickChain, which the runtime plans with too).
+  control::RobotKickChain chain;
   // Foot speed at impact the request asks for (m/s; 0: the shot's), as KickRequest::impact_speed:
   // the paper's experiments name their impact speeds.
   double impact_speed = 0.0;
