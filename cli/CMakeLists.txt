@@ -23,13 +23,15 @@ target_sources(stoft PRIVATE compare_command.cpp)
 # `stoft sim`, `stoft sweep`, `stoft merge`: the MuJoCo kick lab and the accuracy study.
 target_sources(stoft PRIVATE sim_command.cpp hil_command.cpp sweep_command.cpp sweep_report.cpp
   cli_number.cpp robot_kick_command.cpp)
+# `stoft config`, --config/--set and `stoft sweep --grid` (config/: the tree and the grids).
+target_sources(stoft PRIVATE config_command.cpp grid_sweep.cpp svg_heatmap.cpp)
 # `stoft report kicks`: the paper's kick experiments on the robot, their logs and figures.
 target_sources(stoft PRIVATE kick_report_command.cpp)
 # `stoft dataset lab-kick-logs`: kick logs recorded in the lab (datasets/kick-logs-lab.csv).
 target_sources(stoft PRIVATE lab_kick_logs_command.cpp)
 # `stoft bench mpc`: its phases and the closed-loop QP sequences recorded in the simulator.
 target_sources(stoft PRIVATE mpc_phases.cpp)
-target_link_libraries(stoft PRIVATE stoft::cli stoft::sim CLI11::CLI11 glog::glog)
+target_link_libraries(stoft PRIVATE stoft::cli stoft::sim stoft::config CLI11::CLI11 glog::glog)
 stoft_target_defaults(stoft)
 
 # `stoft-runtime`: the deployable runtime (runtime/), its own binary so the robot needs no sim/.

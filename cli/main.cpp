@@ -27,6 +27,7 @@
 #include "bench.h"
 #include "calibrate_command.h"
 #include "compare_command.h"
+#include "config_command.h"
 #include "kick_dataset.h"
 #include "kick_report_command.h"
 #include "lab_kick_logs_command.h"
@@ -541,6 +542,7 @@ int run(int argc, char** argv) {
   stoft::cli::SimCommand sim(app);              // cli/sim_command.h
   stoft::cli::SweepCommand sweep(app);          // cli/sweep_command.h
   stoft::cli::MergeCommand merge(app);          // cli/sweep_command.h
+  stoft::cli::ConfigCommand config(app);        // cli/config_command.h
   CLI::App* report = app.add_subcommand("report", "Generated reports");
   report->require_subcommand(1);
   stoft::cli::KickReportCommand report_kicks(*report);      // cli/kick_report_command.h
@@ -575,6 +577,7 @@ int run(int argc, char** argv) {
   if (sim.parsed()) return sim.run();
   if (sweep.parsed()) return sweep.run();
   if (merge.parsed()) return merge.run();
+  if (config.parsed()) return config.run();
   if (report_kicks.parsed()) return report_kicks.run();
   if (runtime_report.parsed()) return runtime_report.run(argv[0]);
   return kExitBadInput;

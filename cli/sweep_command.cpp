@@ -13,6 +13,8 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_number.h"
+#include "grid_sweep.h"
+#include "stoft/config/grid.h"
 #include "problem_io.h"
 #include "sim_command.h"
 #include "sweep_report.h"
@@ -159,61 +161,140 @@ SweepCommand::SweepCommand(CLI::App& app) {
   c->add_option("--shard", shard_,
                 "Run only shard I of N (I in 1..N): episodes i with i mod N = I - 1; join the "
                 "shards' directories with `stoft merge`");
+  c->add_option("--grid", grid_,
+                "KEY=V1,V2,... or KEY=START:STOP:STEP: sweep a configuration key (`stoft config "
+                "schema`; the goal angle is `angle`, in degrees), repeatable: the cells are the "
+                "Cartesian product, each run for --trials trials per planner with seeds from the "
+                "cell and the trial. Writes the grid files (trials.csv with a column per key, "
+                "summary.json per cell, report.md with tables, heatmaps and line plots) unless "
+                "only the angle is swept")
+      ->type_name("KEY=VALUES")
+      ->allow_extra_args(false);
+  add_config_flags(c, &config_);
   c->add_option("--out", out_, "Output directory")->required();
 }
 
 bool SweepCommand::parsed() const { return command_->parsed(); }
 
+namespace {
+
+// The key of a "KEY=..." grid text ("" when malformed; parse_axis says why later).
+std::string grid_key(const std::string& text) {
+  const auto eq = text.find('=');
+  return eq == std::string::npos ? std::string() : text.substr(0, eq);
+}
+
+// The keys summary.json's "config" of an angle-only sweep records already (sweep_config_json
+// and the robot's additions); others that differ from the defaults go under "settings".
+bool recorded_by_angle_sweep(const std::string& key) {
+  static const std::vector<std::string> recorded = {
+      "scenario.name", "angle", "scenario.distance", "scenario.arrival_speed",
+      "scenario.baseline_kick_speed", "scenario.timestep", "contact.stiffness", "solver.backend",
+      "ball.radius", "ball.mass", "ball.restitution", "ball.rolling_deceleration",
+      "ball.skid_friction", "robot.approach", "robot.estimator", "robot.placement_spread",
+      "robot.rho"};
+  return key.rfind("sweep.", 0) == 0 || key.rfind("noise.", 0) == 0 ||
+         std::find(recorded.begin(), recorded.end(), key) != recorded.end();
+}
+
+}  // namespace
+
 int SweepCommand::run() const {
-  const auto& scenarios = scenario_names();
-  if (std::find(scenarios.begin(), scenarios.end(), scenario_) == scenarios.end()) {
-    std::string list;
-    for (const auto& s : scenarios) list += (list.empty() ? "" : ", ") + s;
-    return refuse("--scenario", "unknown scenario '" + scenario_ + "' (valid: " + list + ")");
+  const bool configured = config_.given() || !grid_.empty();
+  config::RunConfig rc;
+  std::string why;
+  if (config_.given() && !load_config(config_, &rc, &why)) {
+    std::cerr << "stoft: " << why << '\n';
+    return kExitBadInput;
   }
-  const bool robot = scenario_ == "kick";
-  sim::RobotKickConfig robot_config;
+  auto given = [this](const char* flag) { return command_->count(flag) > 0; };
+  if (given("--scenario") || !configured) {
+    const auto& scenarios = scenario_names();
+    if (std::find(scenarios.begin(), scenarios.end(), scenario_) == scenarios.end()) {
+      std::string list;
+      for (const auto& s : scenarios) list += (list.empty() ? "" : ", ") + s;
+      return refuse("--scenario", "unknown scenario '" + scenario_ + "' (valid: " + list + ")");
+    }
+    rc.scenario = scenario_;
+  }
+  const bool robot = rc.scenario == "kick";
   if (!robot) {
     for (const char* flag : {"--approach", "--estimator"}) {
-      if (command_->count(flag) > 0) return refuse(flag, "only for --scenario kick");
+      if (given(flag)) return refuse(flag, "only for --scenario kick");
     }
   } else {
-    const auto approach = sim::kick_approach_from_string(approach_);
-    if (!approach) return refuse("--approach", "expected stand or walk, got '" + approach_ + "'");
-    robot_config.approach = *approach;
-    const auto estimator = control::estimator_from_string(estimator_);
-    if (!estimator) return refuse("--estimator", "expected truth or kf, got '" + estimator_ + "'");
-    robot_config.estimator = *estimator;
-  }
-  sim::SweepSpec spec;
-  std::string why;
-  if (!parse_angles(angles_, &spec.angles_deg, &why)) return refuse("--angles", why);
-  if (!parse_int(trials_, 1, kMaxTrials, &spec.trials)) {
-    return refuse("--trials", "expected an integer in [1, " + std::to_string(kMaxTrials) +
-                                  "], got '" + trials_ + "'");
-  }
-  if (!parse_finite(distance_, &spec.base.distance) || spec.base.distance <= 0.0 ||
-      spec.base.distance > 50.0) {
-    return refuse("--distance", "expected a number of metres in (0, 50], got '" + distance_ + "'");
-  }
-  spec.planners.clear();
-  for (const auto& name : split(planners_, ',')) {
-    const auto p = planners::kick_planner_from_string(name);
-    if (!p) return refuse("--planners", "unknown planner '" + name + "' (known: stoft, baseline)");
-    if (std::find(spec.planners.begin(), spec.planners.end(), *p) != spec.planners.end()) {
-      return refuse("--planners", "planner '" + name + "' listed twice");
+    if (given("--approach") || !configured) {
+      const auto approach = sim::kick_approach_from_string(approach_);
+      if (!approach) return refuse("--approach", "expected stand or walk, got '" + approach_ + "'");
+      rc.robot.approach = *approach;
     }
-    spec.planners.push_back(*p);
+    if (given("--estimator") || !configured) {
+      const auto estimator = control::estimator_from_string(estimator_);
+      if (!estimator) return refuse("--estimator", "expected truth or kf, got '" + estimator_ + "'");
+      rc.robot.estimator = *estimator;
+    }
+  }
+  if (given("--angles") || !configured) {
+    std::vector<double> angles;
+    if (!parse_angles(angles_, &angles, &why)) return refuse("--angles", why);
+    std::string text = "angle=";
+    for (std::size_t i = 0; i < angles.size(); ++i) text += (i ? "," : "") + config::value_text(config::Json(angles[i]));
+    for (auto& g : rc.sweep.grid) {
+      if (grid_key(g) == "angle") g = text;
+    }
+    if (std::none_of(rc.sweep.grid.begin(), rc.sweep.grid.end(),
+                     [](const std::string& g) { return grid_key(g) == "angle"; })) {
+      rc.sweep.grid.insert(rc.sweep.grid.begin(), text);
+    }
+  }
+  // --grid flags replace the configuration's axes of the same keys and add the others.
+  for (const auto& g : grid_) {
+    const std::string key = grid_key(g);
+    if (key == "angle" && given("--angles")) return refuse("--grid", "angle: give --angles or --grid angle=..., not both");
+    auto same = std::find_if(rc.sweep.grid.begin(), rc.sweep.grid.end(),
+                             [&key](const std::string& e) { return grid_key(e) == key; });
+    for (const auto* h = grid_.data(); h != &g; ++h) {
+      if (grid_key(*h) == key) return refuse("--grid " + key, "swept twice");
+    }
+    if (same != rc.sweep.grid.end()) {
+      *same = g;
+    } else {
+      rc.sweep.grid.push_back(g);
+    }
+  }
+  if (given("--trials") || !configured) {
+    if (!parse_int(trials_, 1, kMaxTrials, &rc.sweep.trials)) {
+      return refuse("--trials", "expected an integer in [1, " + std::to_string(kMaxTrials) +
+                                    "], got '" + trials_ + "'");
+    }
+  }
+  if (given("--distance") || !configured) {
+    if (!parse_finite(distance_, &rc.robot.kick.distance) || rc.robot.kick.distance <= 0.0 ||
+        rc.robot.kick.distance > 50.0) {
+      return refuse("--distance", "expected a number of metres in (0, 50], got '" + distance_ + "'");
+    }
+  }
+  if (given("--planners") || !configured) {
+    rc.sweep.planners.clear();
+    for (const auto& name : split(planners_, ',')) {
+      if (!planners::kick_planner_from_string(name)) {
+        return refuse("--planners", "unknown planner '" + name + "' (known: stoft, baseline)");
+      }
+      if (std::find(rc.sweep.planners.begin(), rc.sweep.planners.end(), name) != rc.sweep.planners.end()) {
+        return refuse("--planners", "planner '" + name + "' listed twice");
+      }
+      rc.sweep.planners.push_back(name);
+    }
+  }
+  if ((given("--seed") || !configured) && !parse_seed(seed_, &rc.sweep.seed)) {
+    return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
   }
   int jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
   if (!jobs_.empty() && !parse_int(jobs_, 1, 256, &jobs)) {
     return refuse("--jobs", "expected an integer in [1, 256], got '" + jobs_ + "'");
   }
-  if (!parse_seed(seed_, &spec.seed)) {
-    return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
-  }
   std::optional<sim::Shard> shard;
-  if (command_->count("--shard") > 0) {
+  if (given("--shard")) {
     const auto parts = split(shard_, '/');
     sim::Shard s;
     if (parts.size() != 2 || !parse_int(parts[0], 1, kMaxEpisodes, &s.index) ||
@@ -222,62 +303,124 @@ int SweepCommand::run() const {
     }
     shard = s;
   }
+  if (!config::run_schema().validate(rc, &why)) {
+    std::cerr << "stoft: " << why << '\n';
+    return kExitBadInput;
+  }
+  std::vector<config::GridAxis> axes;
+  if (!config::parse_grid(rc.sweep.grid, &axes, &why)) {
+    std::cerr << "stoft: " << why << '\n';
+    return kExitBadInput;
+  }
+  const bool angle_only = axes.size() == 1 && axes.front().key == "angle";
+  const double cells = config::cell_count(axes);
   const double episodes_total =
-      static_cast<double>(spec.angles_deg.size()) * spec.trials * static_cast<double>(spec.planners.size());
-  if (episodes_total > kMaxEpisodes) {
-    return refuse("--trials", std::to_string(spec.angles_deg.size()) + " angles x " +
-                                  std::to_string(spec.trials) + " trials x " +
-                                  std::to_string(spec.planners.size()) + " planners is " +
+      cells * rc.sweep.trials * static_cast<double>(rc.sweep.planners.size());
+  if (episodes_total > kMaxEpisodes || cells == 0) {
+    return refuse("--trials", (angle_only ? std::to_string(axes.front().values.size()) + " angles x "
+                                          : format_number(cells) + " grid cells x ") +
+                                  std::to_string(rc.sweep.trials) + " trials x " +
+                                  std::to_string(rc.sweep.planners.size()) + " planners is " +
                                   format_number(episodes_total) + " episodes, more than the " +
                                   std::to_string(kMaxEpisodes) +
                                   " a sweep may run (run several sweeps with their own --seed)");
   }
-  if (!spec.validate(&why)) return refuse("sweep", why);
 
-  std::vector<sim::SweepEpisode> episodes;
-  for (const auto& e : sim::sweep_episodes(spec)) {
-    if (!shard || shard->contains(e.index)) episodes.push_back(e);
+  // The command as given (the angle-only defaults keep today's spelling of every flag).
+  std::string command;
+  if (!configured) {
+    command = "stoft sweep --angles " + angles_ + " --trials " + trials_ + " --distance " +
+              distance_ + " --planners " + planners_ + " --scenario " + scenario_ + " --jobs " +
+              std::to_string(jobs) + " --seed " + seed_;
+    if (robot) command += " --approach " + approach_ + " --estimator " + estimator_;
+  } else {
+    command = "stoft sweep";
+    if (given("--config")) command += " --config " + config_.file;
+    for (const auto& set : config_.sets) command += " --set " + set;
+    for (const auto& g : grid_) command += " --grid " + g;
+    for (const auto& [flag, value] :
+         {std::pair{"--angles", &angles_}, std::pair{"--trials", &trials_},
+          std::pair{"--distance", &distance_}, std::pair{"--planners", &planners_},
+          std::pair{"--scenario", &scenario_}, std::pair{"--seed", &seed_},
+          std::pair{"--approach", &approach_}, std::pair{"--estimator", &estimator_}}) {
+      if (given(flag)) command += std::string(" ") + flag + " " + *value;
+    }
+    command += " --jobs " + std::to_string(jobs);
   }
+  if (shard) command += " --shard " + shard_;
+  command += " --out " + out_;
+
   const auto start = std::chrono::steady_clock::now();
   const ProgressBar bar(::isatty(STDERR_FILENO) != 0);
   const auto progress = [&bar](int done, int total) { bar.update(done, total); };
-  SweepTable table;
-  table.config = sweep_config_json(spec, scenario_);
-  if (robot) {
-    table.config["approach"] = approach_;
-    table.config["estimator"] = estimator_;
-    table.config["placement_spread"] = robot_config.placement_spread;
-    table.config["rho"] = robot_config.rho;
-    robot_config.kick = spec.base;
-    const auto results = sim::run_robot_sweep(spec, robot_config, episodes, jobs, progress);
-    for (std::size_t i = 0; i < episodes.size(); ++i) {
-      if (results[i].shot.outcome == sim::Outcome::error) {
-        return refuse("sweep", "episode " + std::to_string(episodes[i].index) + ": " +
-                                   results[i].shot.error);
-      }
-      table.rows.push_back(trial_row(episodes[i], results[i]));
-    }
-  } else {
-    const auto results = sim::run_sweep(spec, episodes, jobs, progress);
-    for (std::size_t i = 0; i < episodes.size(); ++i) {
-      if (results[i].outcome == sim::Outcome::error) {
-        return refuse("sweep", "episode " + std::to_string(episodes[i].index) + ": " + results[i].error);
-      }
-      table.rows.push_back(trial_row(episodes[i], results[i]));
-    }
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   SweepRun run;
-  std::string command = "stoft sweep --angles " + angles_ + " --trials " + trials_ +
-                        " --distance " + distance_ + " --planners " + planners_ + " --scenario " +
-                        scenario_ + " --jobs " + std::to_string(jobs) + " --seed " + seed_;
-  if (robot) command += " --approach " + approach_ + " --estimator " + estimator_;
-  if (shard) command += " --shard " + shard_;
-  run.commands = {command + " --out " + out_};
-  run.wall_time_s = wall;
+  run.commands = {command};
   run.jobs = jobs;
-  if (!write_sweep(out_, table, shard, run, &why)) return refuse("--out", why);
-  std::cout << "sweep: " << episodes.size() << " episodes in " << std::lround(wall) << " s; report "
+  run.config = config::run_schema().to_tree(rc);
+  std::size_t ran = 0;
+  if (!angle_only) {
+    GridTable table{rc, axes, {}};
+    if (!run_grid_sweep(&table, shard, jobs, progress, &why)) return refuse("sweep", why);
+    run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!write_grid_sweep(out_, table, shard, run, &why)) return refuse("--out", why);
+    ran = table.rows.size();
+  } else {
+    sim::SweepSpec spec;
+    for (const auto& v : axes.front().values) spec.angles_deg.push_back(v.get<double>());
+    spec.trials = rc.sweep.trials;
+    spec.seed = rc.sweep.seed;
+    spec.planners.clear();
+    for (const auto& name : rc.sweep.planners) spec.planners.push_back(*planners::kick_planner_from_string(name));
+    spec.base = rc.robot.kick;
+    spec.base.angle = 0.0;
+    if (!spec.validate(&why)) return refuse("sweep", why);
+    std::vector<sim::SweepEpisode> episodes;
+    for (const auto& e : sim::sweep_episodes(spec)) {
+      if (!shard || shard->contains(e.index)) episodes.push_back(e);
+    }
+    SweepTable table;
+    table.config = sweep_config_json(spec, rc.scenario);
+    sim::RobotKickConfig robot_config = rc.robot;
+    if (robot) {
+      table.config["approach"] = std::string(sim::to_string(robot_config.approach));
+      table.config["estimator"] = std::string(control::to_string(robot_config.estimator));
+      table.config["placement_spread"] = robot_config.placement_spread;
+      table.config["rho"] = robot_config.rho;
+    }
+    // Settings from --config/--set that the record above does not hold.
+    const auto now = config::run_schema().to_values(rc);
+    const auto defaults = config::run_schema().to_values(config::RunConfig{});
+    nlohmann::ordered_json settings = nlohmann::ordered_json::object();
+    for (std::size_t i = 0; i < now.size(); ++i) {
+      if (!recorded_by_angle_sweep(now[i].first) && now[i].second != defaults[i].second) {
+        settings[now[i].first] = now[i].second;
+      }
+    }
+    if (!settings.empty()) table.config["settings"] = settings;
+    if (robot) {
+      robot_config.kick = spec.base;
+      const auto results = sim::run_robot_sweep(spec, robot_config, episodes, jobs, progress);
+      for (std::size_t i = 0; i < episodes.size(); ++i) {
+        if (results[i].shot.outcome == sim::Outcome::error) {
+          return refuse("sweep", "episode " + std::to_string(episodes[i].index) + ": " +
+                                     results[i].shot.error);
+        }
+        table.rows.push_back(trial_row(episodes[i], results[i]));
+      }
+    } else {
+      const auto results = sim::run_sweep(spec, episodes, jobs, progress);
+      for (std::size_t i = 0; i < episodes.size(); ++i) {
+        if (results[i].outcome == sim::Outcome::error) {
+          return refuse("sweep", "episode " + std::to_string(episodes[i].index) + ": " + results[i].error);
+        }
+        table.rows.push_back(trial_row(episodes[i], results[i]));
+      }
+    }
+    run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!write_sweep(out_, table, shard, run, &why)) return refuse("--out", why);
+    ran = episodes.size();
+  }
+  std::cout << "sweep: " << ran << " episodes in " << std::lround(run.wall_time_s) << " s; report "
             << out_ << "/report.md\n";
   return 0;
 }
@@ -298,6 +441,14 @@ int MergeCommand::run() const {
   SweepTable table;
   SweepRun run;
   std::string why;
+  if (!dirs_.empty() && is_grid_sweep(dirs_.front())) {
+    GridTable grid;
+    if (!merge_grid_sweeps(dirs_, &grid, &run, &why)) return refuse("merge", why);
+    if (!write_grid_sweep(out_, grid, std::nullopt, run, &why)) return refuse("--out", why);
+    std::cout << "merge: " << grid.rows.size() << " episodes from " << dirs_.size()
+              << " directories; report " << out_ << "/report.md\n";
+    return 0;
+  }
   if (!merge_sweeps(dirs_, &table, &run, &why)) return refuse("merge", why);
   if (!write_sweep(out_, table, std::nullopt, run, &why)) return refuse("--out", why);
   std::cout << "merge: " << table.rows.size() << " episodes from " << dirs_.size()

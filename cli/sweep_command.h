@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "config_command.h"
+
 namespace CLI {
 class App;
 }  // namespace CLI
@@ -23,6 +25,8 @@ class SweepCommand {
   std::string angles_ = "-90:90:10", trials_ = "10", distance_ = "3", planners_ = "stoft,baseline",
               scenario_ = "foot-kick", jobs_, seed_ = "1", shard_, out_, approach_ = "stand",
               estimator_ = "truth";
+  ConfigFlags config_;
+  std::vector<std::string> grid_;
 };
 
 class MergeCommand {

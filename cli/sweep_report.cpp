@@ -603,6 +603,7 @@ bool write_sweep(const std::string& dir, const SweepTable& table, const std::opt
   run_json["commands"] = run.commands;
   run_json["wall_time_s"] = run.wall_time_s;
   run_json["jobs"] = run.jobs;
+  if (!run.config.is_null()) run_json["config"] = run.config;
   // All five files or none (cli/atomic_output.h).
   AtomicFiles files;
   const bool written =
@@ -657,6 +658,7 @@ bool merge_sweeps(const std::vector<std::string>& dirs, SweepTable* table, Sweep
         for (const auto& command : r.at("commands")) run->commands.push_back(command.get<std::string>());
         run->wall_time_s += r.at("wall_time_s").get<double>();
         run->jobs = std::max(run->jobs, r.at("jobs").get<int>());
+        if (run->config.is_null() && r.contains("config")) run->config = r.at("config");
       } catch (const nlohmann::json::exception&) {
         // run.json only feeds the report's "Run" section.
       }

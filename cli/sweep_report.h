@@ -30,6 +30,9 @@ struct SweepRun {
   std::vector<std::string> commands;  // one per process that ran episodes
   double wall_time_s = 0.0;           // summed over those processes
   int jobs = 1;                       // threads per process
+  // The full effective configuration (config/run_config.h's tree), recorded in run.json so that
+  // `--config run.json` reruns the sweep; null to leave it out.
+  nlohmann::ordered_json config;
 };
 
 // The configuration record of a sweep (what merge checks the shards agree on).

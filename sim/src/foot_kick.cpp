@@ -124,7 +124,7 @@ planners::KickChainOptions FootKickConfig::chain_options() const {
   o.arrival_speed = arrival_speed;
   o.baseline_kick_speed = baseline_kick_speed;
   o.baseline = baseline;
-  o.swing = planners::default_kick_spec();
+  o.swing = swing;
   o.solver = solver;
   return o;
 }

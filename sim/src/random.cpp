@@ -36,4 +36,10 @@ std::uint64_t derive_seed(std::uint64_t base, std::initializer_list<std::uint64_
   return h;
 }
 
+std::uint64_t derive_seed(std::uint64_t base, const std::vector<std::uint64_t>& indices) {
+  std::uint64_t h = mix64(base);
+  for (const std::uint64_t i : indices) h = mix64(h ^ mix64(i + 0x632be59bd9b4e019ULL));
+  return h;
+}
+
 }  // namespace stoft::sim

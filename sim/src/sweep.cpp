@@ -137,4 +137,20 @@ std::vector<RobotKickResult> run_robot_sweep(const SweepSpec& spec, const RobotK
       progress);
 }
 
+std::vector<FootKickResult> run_foot_kicks(const std::vector<FootKickConfig>& configs, int jobs,
+                                           const std::function<void(int, int)>& progress) {
+  MjcfCompiler compiler;
+  return run_pool<FootKickResult>(
+      static_cast<int>(configs.size()), jobs,
+      [&](int i) { return run_foot_kick(configs[static_cast<std::size_t>(i)], compiler); }, progress);
+}
+
+std::vector<RobotKickResult> run_robot_kicks(const std::vector<RobotKickConfig>& configs, int jobs,
+                                             const std::function<void(int, int)>& progress) {
+  MjcfCompiler compiler;
+  return run_pool<RobotKickResult>(
+      static_cast<int>(configs.size()), jobs,
+      [&](int i) { return run_robot_kick(configs[static_cast<std::size_t>(i)], compiler); }, progress);
+}
+
 }  // namespace stoft::sim

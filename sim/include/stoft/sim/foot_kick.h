@@ -66,6 +66,9 @@ struct FootKickConfig {
   KickPlacement placement;
   ContactParams contact;
   solvers::Options solver;  // for plan_swing
+  // The swing's limits, time weight, penalty weights and shape (its A, B, C and other leg are
+  // filled per kick): default_kick_spec()'s, so the lab plans as the paper's toe kick does.
+  planners::SwingSpec swing = planners::default_kick_spec();
   // Ball speed the shot asks for at the goal line (shot_velocity's arrival_speed): enough to
   // roll into the net with the rolling resistance 20 % high (the noise) at 8 m (0.5 m/s
   // left there), slow enough that a 3 m kick needs only ~2.6 m/s of launch.

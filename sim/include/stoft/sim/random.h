@@ -4,7 +4,9 @@
 // here from raw 64-bit draws.
 
 #include <cstdint>
+#include <initializer_list>
 #include <random>
+#include <vector>
 
 namespace stoft::sim {
 
@@ -24,5 +26,7 @@ double truncated_normal(Rng& rng, double mean, double sigma, double clip);
 std::uint64_t mix64(std::uint64_t x);
 // A seed derived from a base seed and a list of indices (order matters).
 std::uint64_t derive_seed(std::uint64_t base, std::initializer_list<std::uint64_t> indices);
+// The same for a list whose length is known at run time (a grid sweep's cell indices).
+std::uint64_t derive_seed(std::uint64_t base, const std::vector<std::uint64_t>& indices);
 
 }  // namespace stoft::sim

@@ -59,4 +59,11 @@ std::vector<RobotKickResult> run_robot_sweep(const SweepSpec& spec, const RobotK
                                              const std::vector<SweepEpisode>& episodes, int jobs,
                                              const std::function<void(int done, int total)>& progress = {});
 
+// Runs one episode per config (a grid sweep's, each with its own angle, planner and seed) on
+// `jobs` threads; results in the configs' order, whatever the number of threads.
+std::vector<FootKickResult> run_foot_kicks(const std::vector<FootKickConfig>& configs, int jobs,
+                                           const std::function<void(int done, int total)>& progress = {});
+std::vector<RobotKickResult> run_robot_kicks(const std::vector<RobotKickConfig>& configs, int jobs,
+                                             const std::function<void(int done, int total)>& progress = {});
+
 }  // namespace stoft::sim

@@ -1,0 +1,119 @@
+#include "config_command.h"
+
+#include <algorithm>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "problem_io.h"
+#include "stoft/config/schema.h"
+
+namespace stoft::cli {
+namespace {
+
+constexpr int kExitBadInput = 2;
+
+int refuse(const std::string& message) {
+  std::string line = message;
+  for (char& c : line) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  std::cerr << "stoft: " << line << '\n';
+  return kExitBadInput;
+}
+
+}  // namespace
+
+bool ConfigFlags::given() const {
+  return (file_option != nullptr && file_option->count() > 0) ||
+         (set_option != nullptr && set_option->count() > 0);
+}
+
+void add_config_flags(CLI::App* app, ConfigFlags* flags) {
+  flags->file_option =
+      app->add_option("--config", flags->file,
+                      "Configuration file (YAML or JSON; keys as `stoft config schema` lists them, "
+                      "nested or dotted; a sweep's run.json reruns that sweep); --set and the "
+                      "flags override it")
+          ->type_name("FILE");
+  flags->set_option = app->add_option("--set", flags->sets,
+                                      "KEY=VALUE over the configuration (repeatable; vectors "
+                                      "X,Y,Z, lists ';'-separated); the flags override it")
+                          ->type_name("KEY=VALUE")
+                          ->allow_extra_args(false);
+}
+
+bool load_config(const ConfigFlags& flags, config::RunConfig* out, std::string* why) {
+  nlohmann::json document;
+  if (flags.file_option != nullptr && flags.file_option->count() > 0) {
+    std::string reason;
+    if (!read_document(flags.file, &document, &reason)) {
+      *why = "--config: " + reason;
+      return false;
+    }
+  }
+  config::Json ordered = document.is_null() ? config::Json() : config::Json::parse(document.dump());
+  std::string reason;
+  if (!config::load(ordered, flags.sets, out, &reason)) {
+    // A --set's message names its flag already; the rest came from the file.
+    *why = reason.rfind("--set", 0) == 0 ? reason : "--config '" + flags.file + "': " + reason;
+    return false;
+  }
+  return true;
+}
+
+ConfigCommand::ConfigCommand(CLI::App& app) {
+  CLI::App* c = app.add_subcommand("config", "The configuration tree of `stoft sim` and `stoft sweep`");
+  c->require_subcommand(1);
+  show_ = c->add_subcommand(
+      "show", "Print the full effective configuration (defaults, then --config, then --set) as JSON");
+  add_config_flags(show_, &flags_);
+  schema_ = c->add_subcommand(
+      "schema", "Print every key: name, type, unit, default, range and a one-line description");
+  schema_->add_option("--format", format_, "text (aligned columns, default), md (a Markdown table) or tsv");
+}
+
+bool ConfigCommand::parsed() const { return show_->parsed() || schema_->parsed(); }
+
+int ConfigCommand::run() const {
+  if (show_->parsed()) {
+    config::RunConfig c;
+    std::string why;
+    if (!load_config(flags_, &c, &why)) return refuse(why);
+    std::cout << config::run_schema().to_tree(c).dump(2) << '\n';
+    return 0;
+  }
+  if (format_ != "text" && format_ != "md" && format_ != "tsv") {
+    return refuse("--format: expected text, md or tsv, got '" + format_ + "'");
+  }
+  const std::vector<std::string> header = {"key", "type", "unit", "default", "range", "description"};
+  auto rows = config::describe(config::run_schema(), config::RunConfig{});
+  if (format_ == "tsv" || format_ == "md") {
+    const std::string sep = format_ == "tsv" ? "\t" : " | ";
+    const std::string open = format_ == "md" ? "| " : "", close = format_ == "md" ? " |" : "";
+    auto line = [&](const std::vector<std::string>& r) {
+      std::string out = open;
+      for (std::size_t i = 0; i < r.size(); ++i) out += (i ? sep : "") + r[i];
+      return out + close;
+    };
+    std::cout << line(header) << '\n';
+    if (format_ == "md") std::cout << "|---|---|---|---|---|---|\n";
+    for (const auto& r : rows) std::cout << line(r) << '\n';
+    return 0;
+  }
+  std::vector<std::size_t> width(header.size() - 1, 0);
+  rows.insert(rows.begin(), header);
+  for (const auto& r : rows) {
+    for (std::size_t i = 0; i + 1 < r.size(); ++i) width[i] = std::max(width[i], r[i].size());
+  }
+  for (const auto& r : rows) {
+    std::string out;
+    for (std::size_t i = 0; i + 1 < r.size(); ++i) {
+      out += r[i] + std::string(width[i] - r[i].size() + 2, ' ');
+    }
+    std::cout << out << r.back() << '\n';
+  }
+  return 0;
+}
+
+}  // namespace stoft::cli

@@ -1,0 +1,47 @@
+#pragma once
+// The schema tables of each layer's Options structs (config/schema.h), one function per struct,
+// grouped by the layer that owns the struct. Each returns the same table every call. Names are
+// relative to the struct; run_config.h mounts them into the tree.
+
+#include "stoft/config/schema.h"
+#include "stoft/control/biped_controller.h"
+#include "stoft/planners/ball.h"
+#include "stoft/planners/bezier.h"
+#include "stoft/planners/kick.h"
+#include "stoft/planners/stoft.h"
+#include "stoft/sim/foot_kick.h"
+#include "stoft/sim/robot_kick.h"
+#include "stoft/solvers/options.h"
+
+namespace stoft::config {
+
+// planners/
+const Table<planners::Limits>& limits_table();
+const Table<planners::PenaltyWeights>& penalty_weights_table();
+// The swing's shape and weights (SwingSpec without its per-kick points and limits).
+const Table<planners::SwingSpec>& swing_table();
+const Table<planners::BallParams>& ball_table();
+const Table<planners::StrategyParams>& strategy_table();
+const Table<planners::KickPlacement>& placement_table();
+const Table<planners::BezierKickOptions>& baseline_table();
+
+// solvers/
+const Table<solvers::Options>& solver_table();
+
+// control/
+const Table<control::GaitOptions>& gait_table();
+const Table<control::SwingGains>& swing_gains_table();
+const Table<control::FootholdOptions>& foothold_table();
+const Table<control::ControllerOptions>& controller_table();
+const Table<control::SrbMpcOptions>& mpc_table();
+
+// sim/
+const Table<sim::NoiseParams>& noise_table();
+const Table<sim::ContactParams>& contact_table();
+// The lab's episode: the shot (angle, distance), the scenario's settings and every table above
+// that it holds (planner, limits, solver, ball, noise, strategy, placement, baseline, contact).
+const Table<sim::FootKickConfig>& foot_kick_table();
+// The whole robot: the lab's tree plus robot.*, controller.* and mpc.*.
+const Table<sim::RobotKickConfig>& robot_kick_table();
+
+}  // namespace stoft::config

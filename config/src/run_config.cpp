@@ -1,0 +1,104 @@
+#include "stoft/config/run_config.h"
+
+#include <map>
+
+#include "stoft/config/tables.h"
+#include "stoft/planners/kick.h"
+
+namespace stoft::config {
+namespace {
+
+bool fail(std::string* why, const std::string& message) {
+  if (why) *why = message;
+  return false;
+}
+
+}  // namespace
+
+const Table<RunConfig>& run_schema() {
+  static const Table<RunConfig> t = [] {
+    Table<RunConfig> t;
+    t.add(KeyInfo{"scenario.name", Kind::choice, "", -kUnbounded, kUnbounded, false, false,
+                  {"foot-kick", "kick"}, "foot-kick (the floating-foot lab) or kick (the whole robot)"},
+          [](const RunConfig& c) { return Json(c.scenario); },
+          [](RunConfig& c, const Json& v) { c.scenario = v.get<std::string>(); });
+    Table<SweepSettings> sweep;
+    sweep.integer("trials", &SweepSettings::trials, "", 1, 1000, "episodes per grid cell and planner");
+    sweep.add(KeyInfo{"seed", Kind::integer, "", 0, 9007199254740992.0, false, false, {},
+                      "base seed; each episode's is derived from it, its cell and its trial"},
+              [](const SweepSettings& s) { return Json(s.seed); },
+              [](SweepSettings& s, const Json& v) { s.seed = v.get<std::uint64_t>(); });
+    std::vector<std::string> planner_names;
+    for (const auto p : planners::kKickPlanners) planner_names.emplace_back(planners::to_string(p));
+    sweep.add(KeyInfo{"planners", Kind::list, "", -kUnbounded, kUnbounded, false, false, planner_names,
+                      "planners every cell runs, in order"},
+              [](const SweepSettings& s) { return Json(s.planners); },
+              [](SweepSettings& s, const Json& v) { s.planners = v.get<std::vector<std::string>>(); });
+    sweep.add(KeyInfo{"grid", Kind::list, "", -kUnbounded, kUnbounded, false, false, {},
+                      "swept keys, KEY=V1,V2,... or KEY=START:STOP:STEP each, first the slowest"},
+              [](const SweepSettings& s) { return Json(s.grid); },
+              [](SweepSettings& s, const Json& v) { s.grid = v.get<std::vector<std::string>>(); });
+    sweep.check([](const SweepSettings& s, std::string* why) {
+      if (s.planners.empty()) return fail(why, "planners: at least one planner");
+      return true;
+    });
+    t.mount("sweep", &RunConfig::sweep, sweep);
+    t.mount("", &RunConfig::robot, robot_kick_table());
+    return t;
+  }();
+  return t;
+}
+
+bool sweepable(const std::string& key) {
+  return key != "scenario.name" && key.rfind("sweep.", 0) != 0 && run_schema().find(key) != nullptr;
+}
+
+bool load(const Json& document, const std::vector<std::string>& sets, RunConfig* config,
+          std::string* why) {
+  const Table<RunConfig>& schema = run_schema();
+  Values merged;
+  std::map<std::string, std::size_t> position;
+  auto put = [&](const std::string& key, const Json& value) {
+    const auto found = position.find(key);
+    if (found != position.end()) {
+      merged[found->second].second = value;
+    } else {
+      position[key] = merged.size();
+      merged.emplace_back(key, value);
+    }
+  };
+  if (!document.is_null()) {
+    // A sweep's run.json records its configuration under "config".
+    const bool record = document.is_object() && document.contains("config") &&
+                        document.contains("commands");
+    Values values;
+    if (!flatten(record ? document.at("config") : document, &values, why)) return false;
+    for (const auto& [key, value] : values) put(key, value);
+  }
+  std::map<std::string, bool> set_once;
+  for (const auto& text : sets) {
+    const auto eq = text.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      return fail(why, "--set: expected KEY=VALUE, got '" + text + "'");
+    }
+    const std::string key = text.substr(0, eq);
+    const Key<RunConfig>* k = schema.find(key);
+    if (k == nullptr) {
+      std::string reason;
+      RunConfig probe = *config;
+      schema.apply({{key, Json()}}, &probe, &reason);  // the unknown-key message with its hint
+      return fail(why, "--set " + reason);
+    }
+    if (set_once[key]) return fail(why, "--set " + key + ": given twice");
+    set_once[key] = true;
+    Json value;
+    std::string reason;
+    if (!parse_text(k->info, text.substr(eq + 1), &value, &reason)) {
+      return fail(why, "--set " + key + ": " + reason);
+    }
+    put(key, value);
+  }
+  return schema.apply(merged, config, why);
+}
+
+}  // namespace stoft::config

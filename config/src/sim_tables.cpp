@@ -1,0 +1,168 @@
+// Schema tables of sim/ (the noise, the contact, the lab's episode, the whole robot's episode),
+// which hold the tables of the layers below. The tree they make:
+//   angle, scenario.*            the shot and the episode's settings
+//   planner.*, limits.*          the swing (SwingSpec), solver.* its solve
+//   ball.*, noise.*, contact.*   the ball the planner assumes, its noise, the sim's contact
+//   strategy.*, placement.*, baseline.*
+//   robot.*, controller.*, mpc.* the whole robot (scenario kick)
+
+#include <cmath>
+#include <numbers>
+
+#include "stoft/config/tables.h"
+
+namespace stoft::config {
+
+using namespace stoft::sim;
+
+const Table<NoiseParams>& noise_table() {
+  // NoiseParams::validate names its fields as noise.*: FootKickConfig's check runs it.
+  static const Table<NoiseParams> t = [] {
+    Table<NoiseParams> t;
+    t.boolean("enabled", &NoiseParams::enabled, "draw the noise below per episode (false: none)");
+    t.number("ball_position_sigma", &NoiseParams::ball_position_sigma, "m", 0.0, 0.05,
+             "ball position error per horizontal axis (normal, truncated at 3 sigma)");
+    t.number("restitution_spread", &NoiseParams::restitution_spread, "", 0.0, 1.0,
+             "restitution uniform in nominal +- this");
+    t.number("rolling_spread", &NoiseParams::rolling_spread, "", 0.0, 1.0,
+             "rolling deceleration uniform in nominal * (1 +- this)", false, true);
+    t.number("sliding_friction_lo", &NoiseParams::sliding_friction_lo, "", 0.0, 5.0,
+             "ball-grass sliding friction, lower end of its uniform draw");
+    t.number("sliding_friction_hi", &NoiseParams::sliding_friction_hi, "", 0.0, 5.0,
+             "ball-grass sliding friction, upper end of its uniform draw");
+    return t;
+  }();
+  return t;
+}
+
+const Table<ContactParams>& contact_table() {
+  static const Table<ContactParams> t = [] {
+    Table<ContactParams> t;
+    t.number("stiffness", &ContactParams::stiffness, "1/s^2", 1e2, 1e7,
+             "ball contact stiffness (the damping follows from the restitution)");
+    t.number("ground_sliding_friction", &ContactParams::ground_sliding_friction, "", 0.0, 5.0,
+             "ball on grass, nominal sliding friction");
+    t.number("ground_torsional_friction", &ContactParams::ground_torsional_friction, "", 0.0, 1.0,
+             "ball on grass, torsional friction");
+    t.number("foot_friction", &ContactParams::foot_friction, "", 0.0, 5.0, "shoe on ball friction");
+    t.number("post_restitution", &ContactParams::post_restitution, "", 0.0, 1.0,
+             "ball off a goal post or the bar", false, true);
+    return t;
+  }();
+  return t;
+}
+
+const Table<FootKickConfig>& foot_kick_table() {
+  static const Table<FootKickConfig> t = [] {
+    Table<FootKickConfig> t;
+    constexpr double kDeg = 180.0 / std::numbers::pi;
+    t.add(KeyInfo{"angle", Kind::number, "deg", -90.0, 90.0, false, false, {},
+                  "goal direction from the robot's heading, positive left (a sweep's grid key)"},
+          // Degrees rounded to 1e-9, so that 30 reads back as 30 and not 30.000000000000004.
+          [kDeg](const FootKickConfig& c) { return Json(std::round(c.angle * kDeg * 1e9) / 1e9); },
+          [](FootKickConfig& c, const Json& v) { c.angle = v.get<double>() * std::numbers::pi / 180.0; });
+    t.number("scenario.distance", &FootKickConfig::distance, "m", 0.0, 50.0, "ball to goal centre", true);
+    t.number("scenario.arrival_speed", &FootKickConfig::arrival_speed, "m/s", 0.0, 20.0,
+             "ball speed the shot asks for at the goal line", true);
+    t.number("scenario.baseline_kick_speed", &FootKickConfig::baseline_kick_speed, "m/s", 0.0, 20.0,
+             "the baseline's fixed straight kick speed", true);
+    t.number("scenario.timestep", &FootKickConfig::timestep, "s", 0.0, 0.002, "physics timestep", true);
+    t.number("scenario.settle_time", &FootKickConfig::settle_time, "s", 0.0, 10.0,
+             "the ball rests on the grass this long before the swing");
+    t.number("scenario.timeout", &FootKickConfig::timeout, "s", 0.0, 600.0,
+             "episode end after the swing starts", true);
+    t.number("scenario.rest_speed", &FootKickConfig::rest_speed, "m/s", 0.0, 10.0,
+             "the ball is at rest below this speed", true);
+    // planner.* and limits.* are both fields of the swing spec.
+    Table<planners::SwingSpec> swing;
+    for (const auto& k : swing_table().keys()) {
+      KeyInfo info = k.info;
+      info.name = "planner." + info.name;
+      swing.add(std::move(info), k.get, k.set);
+    }
+    swing.mount("limits", &planners::SwingSpec::limits, limits_table());
+    t.mount("", &FootKickConfig::swing, swing);
+    t.mount("solver", &FootKickConfig::solver, solver_table());
+    t.mount("ball", &FootKickConfig::ball, ball_table());
+    t.mount("noise", &FootKickConfig::noise, noise_table());
+    t.mount("contact", &FootKickConfig::contact, contact_table());
+    t.mount("strategy", &FootKickConfig::strategy, strategy_table());
+    t.mount("placement", &FootKickConfig::placement, placement_table());
+    t.mount("baseline", &FootKickConfig::baseline, baseline_table());
+    t.check([](const FootKickConfig& c, std::string* why) { return c.validate(why); },
+            {{"distance", "scenario.distance"},
+             {"arrival_speed", "scenario.arrival_speed"},
+             {"baseline_kick_speed", "scenario.baseline_kick_speed"},
+             {"timestep", "scenario.timestep"},
+             {"settle_time", "scenario.settle_time"},
+             {"timeout", "scenario.timeout"},
+             {"rest_speed", "scenario.rest_speed"}});
+    // The kick chain's own check (the swing's foot radius and floor).
+    t.check([](const FootKickConfig& c, std::string* why) { return c.chain_options().validate(why); },
+            {{"swing:", "planner:"}});
+    return t;
+  }();
+  return t;
+}
+
+const Table<RobotKickConfig>& robot_kick_table() {
+  static const Table<RobotKickConfig> t = [] {
+    Table<RobotKickConfig> t;
+    t.mount("", &RobotKickConfig::kick, foot_kick_table());
+    t.choice<KickApproach>(
+        "robot.approach", &RobotKickConfig::approach, {"stand", "walk"},
+        [](KickApproach a) { return std::string(to_string(a)); },
+        [](const std::string& s) { return *kick_approach_from_string(s); },
+        "stand: starts at its stance; walk: walks up to the ball");
+    t.choice<control::EstimatorKind>(
+        "robot.estimator", &RobotKickConfig::estimator, {"truth", "kf"},
+        [](control::EstimatorKind k) { return std::string(control::to_string(k)); },
+        [](const std::string& s) { return *control::estimator_from_string(s); },
+        "truth, or kf (IMU + encoders through the Kalman filter)");
+    t.number("robot.placement_spread", &RobotKickConfig::placement_spread, "m", 0.0, 0.1,
+             "ball placed uniformly within +- this of its spot per horizontal axis");
+    t.number("robot.approach_distance", &RobotKickConfig::approach_distance, "m", 0.0, 5.0,
+             "walk approach: starts this far behind its stance");
+    t.number("robot.approach_speed", &RobotKickConfig::approach_speed, "m/s", 0.0, 2.0,
+             "walk approach: walking speed before the kick", true);
+    t.number("robot.rho", &RobotKickConfig::rho, "1/s", 0.0, planners::kMaxWeight,
+             "the robot's swing time weight (over planner.rho)", true);
+    t.number("robot.t_max", &RobotKickConfig::t_max, "s", 0.0, planners::kMaxDurationLimit,
+             "the robot's bound on each swing segment (over limits.t_max)", true);
+    t.number("robot.a_max", &RobotKickConfig::a_max, "m/s^2", 0.0, planners::kMaxAccelerationLimit,
+             "the robot's swing acceleration limit (0: limits.a_max)");
+    t.number("robot.toe_kick_point_x", &RobotKickConfig::toe_kick_point_x, "m", -1.0, 1.0,
+             "toe kick point ahead of the hip (over placement.toe_kick_point_x)");
+    t.number("robot.inside_kick_point_x", &RobotKickConfig::inside_kick_point_x, "m", -1.0, 1.0,
+             "inside kick point ahead of the hip (over placement.inside_kick_point_x)");
+    t.number("robot.ball_ahead", &RobotKickConfig::ball_ahead, "m", 0.0, 1.0,
+             "toe kicks: ball centre this far ahead of the hip when > 0");
+    t.number("robot.foot_mass", &RobotKickConfig::foot_mass, "kg", 0.0, 100.0,
+             "effective mass of the striking foot");
+    t.number("robot.baseline_kick_speed", &RobotKickConfig::baseline_kick_speed, "m/s", 0.0, 20.0,
+             "the baseline's straight kick on the robot", true);
+    t.number("robot.impact_speed", &RobotKickConfig::impact_speed, "m/s", 0.0, 20.0,
+             "foot speed at impact the request asks for (0: the shot's)");
+    t.number("robot.settle_time", &RobotKickConfig::settle_time, "s", 0.0, 60.0,
+             "standing before the kick request");
+    t.number("robot.stand_after", &RobotKickConfig::stand_after, "s", 0.0, 60.0,
+             "the robot must stand this long after the kick");
+    t.number("robot.timeout", &RobotKickConfig::timeout, "s", 0.0, 600.0, "simulated time in all", true);
+    Table<control::BipedControllerOptions> biped;
+    biped.mount("controller", &control::BipedControllerOptions::controller, controller_table());
+    biped.mount("mpc", &control::BipedControllerOptions::mpc, mpc_table());
+    t.mount("", &RobotKickConfig::options, biped);
+    std::vector<std::pair<std::string, std::string>> renames;
+    for (const char* field : {"placement_spread", "start_offset", "approach_distance", "approach_speed",
+                              "rho", "impact_speed", "t_max", "a_max", "ball_ahead",
+                              "toe_kick_point_x, inside_kick_point_x", "foot_mass",
+                              "baseline_kick_speed", "settle_time", "stand_after", "timeout"}) {
+      renames.emplace_back(std::string(field) + ":", "robot." + std::string(field) + ":");
+    }
+    t.check([](const RobotKickConfig& c, std::string* why) { return c.validate(why); }, renames);
+    return t;
+  }();
+  return t;
+}
+
+}  // namespace stoft::config
