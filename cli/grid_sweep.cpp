@@ -321,10 +321,15 @@ std::string line_svg(const GridTable& t, const Figures& f, std::size_t k) {
       return i < axis.values.size() ? config::value_text(axis.values[i]) : std::string();
     };
   }
+  if (by_value) {
+    for (const auto& v : axis.values) x.ticks.push_back(v.get<double>());
+  }
+  // A little room above 100 % and below 0 %, so that a line at either is not hidden by the frame.
   svg::Axis y;
   y.label = "success rate (%)";
-  y.min = 0.0;
-  y.max = 100.0;
+  y.min = -3.0;
+  y.max = 103.0;
+  y.ticks = {0.0, 20.0, 40.0, 60.0, 80.0, 100.0};
   svg::Chart chart("Scoring success rate over " + axis.key + (t.axes.size() > 1 ? " (over every other swept key)" : ""),
                    x, y);
   for (std::size_t p = 0; p < t.config.sweep.planners.size(); ++p) {

@@ -50,8 +50,10 @@ std::string Heatmap::render() const {
   const double left = 90, top = 70, gap = 60, legend = 90, bottom = 60;
   const double panel_w = cell_w * static_cast<double>(columns.size());
   const double panel_h = cell_h * static_cast<double>(rows.size());
-  const double width =
-      left + static_cast<double>(panels.size()) * (panel_w + gap) - gap + legend + 20;
+  // Wide enough for the panels and for the title (about 7.5 px per character at 15 px).
+  const double width = std::max(
+      left + static_cast<double>(panels.size()) * (panel_w + gap) - gap + legend + 20,
+      7.5 * static_cast<double>(title.size()) + 40.0);
   const double height = top + std::max(panel_h, 100.0) + bottom;
   const double span = max > min ? max - min : 1.0;
   std::ostringstream s;
