@@ -7,12 +7,13 @@ add_executable(sim_tests
   episode_test.cpp
   render_test.cpp
   sweep_test.cpp
+  grid_sweep_test.cpp
   lab_kick_logs_test.cpp
   locomotion_test.cpp
   robot_kick_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/cli/run_stoft.cpp)
 target_include_directories(sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
-target_link_libraries(sim_tests PRIVATE stoft::sim GTest::gtest_main)
+target_link_libraries(sim_tests PRIVATE stoft::sim nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(sim_tests PRIVATE STOFT_EXE="$<TARGET_FILE:stoft>"
   STOFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(sim_tests stoft)
