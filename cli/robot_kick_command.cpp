@@ -125,13 +125,17 @@ int SimCommand::run_robot_kick() const {
                            "--swing", "--gait", "--swing-height"}) {
     if (command_->count(flag) > 0) return refuse_flag(flag, "not for --scenario kick");
   }
-  if (command_->count("--angle") == 0) return refuse_flag("--angle", "required for kick");
-  sim::RobotKickConfig config;
-  double angle_deg = 0.0;
-  if (!parse_finite(angle_, &angle_deg) || std::abs(angle_deg) > 90.0) {
-    return refuse_flag("--angle", "expected degrees in [-90, 90], got '" + angle_ + "'");
+  if (command_->count("--angle") == 0 && !configured()) return refuse_flag("--angle", "required for kick");
+  config::RunConfig tree;
+  if (int code = 0; configured() && !run_config(&tree, &code)) return code;
+  sim::RobotKickConfig config = tree.robot;
+  double angle_deg = config::run_schema().find("angle")->get(tree).get<double>();
+  if (command_->count("--angle") > 0) {
+    if (!parse_finite(angle_, &angle_deg) || std::abs(angle_deg) > 90.0) {
+      return refuse_flag("--angle", "expected degrees in [-90, 90], got '" + angle_ + "'");
+    }
+    config.kick.angle = angle_deg * kDegree;
   }
-  config.kick.angle = angle_deg * kDegree;
   if (command_->count("--distance") > 0 &&
       (!parse_finite(distance_, &config.kick.distance) || config.kick.distance <= 0.0 ||
        config.kick.distance > 50.0)) {
@@ -199,7 +203,14 @@ int SimCommand::run_robot_kick() const {
   if (want_log && !outputs.stage(log_, log.str(), &why)) return refuse_flag("--log", why);
   if (want_render && !recorder.ok(&why)) return refuse_flag("--render", why);
   if (!outputs.commit(&why)) return refuse_flag(want_log ? "--log" : "--render", why);
-  std::cout << robot_episode_json(angle_deg, r).dump(2) << '\n';
+  auto out = robot_episode_json(angle_deg, r);
+  if (configured()) {
+    // The effective configuration, flags applied: what reruns this episode with --config.
+    tree.robot = config;
+    tree.scenario = "kick";
+    out["config"] = config::run_schema().to_tree(tree);
+  }
+  std::cout << out.dump(2) << '\n';
   return r.shot.outcome == sim::Outcome::not_kicked ? 1 : 0;
 }
 

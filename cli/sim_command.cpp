@@ -16,6 +16,7 @@
 
 #include "atomic_output.h"
 #include "cli_number.h"
+#include "config_command.h"
 #include "hil_command.h"
 #include "problem_io.h"
 #include "stoft/sim/locomotion.h"
@@ -212,11 +213,38 @@ SimCommand::SimCommand(CLI::App& app) {
   command_->add_option("--faults", hil_.faults,
                        "hil: e.g. loss=0.05,delay_ms=2,jitter_ms=1,malformed=0.01,"
                        "silent=right_knee@5,busoff@8 (times in s after the physics start)");
-  command_->add_option("--config", hil_.config, "hil: the robot's YAML (default runtime/config/pearl.yaml)");
+  command_->add_option("--config", hil_.config,
+                       "foot-kick, kick: a configuration file (keys of `stoft config schema`; the "
+                       "flags override it); hil: the robot's YAML (default "
+                       "runtime/config/pearl.yaml)");
+  command_->add_option("--set", sets_,
+                       "foot-kick, kick: KEY=VALUE over the configuration (repeatable; the flags "
+                       "override it)")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
   command_->add_option("--measure", hil_.measure, "hil: FROM,TO window of the mean velocities (s)");
 }
 
 bool SimCommand::parsed() const { return command_->parsed(); }
+
+bool SimCommand::configured() const {
+  return command_->count("--config") > 0 || command_->count("--set") > 0;
+}
+
+bool SimCommand::run_config(config::RunConfig* config, int* code) const {
+  ConfigFlags flags;
+  flags.file = hil_.config;
+  flags.sets = sets_;
+  flags.file_option = command_->get_option("--config");
+  flags.set_option = command_->get_option("--set");
+  std::string why;
+  if (!load_config(flags, config, &why)) {
+    std::cerr << "stoft: " << why << '\n';
+    *code = kExitBadInput;
+    return false;
+  }
+  return true;
+}
 
 int SimCommand::run() const {
   if (scenario_ == "hil") {
@@ -230,10 +258,16 @@ int SimCommand::run() const {
     args.seed = seed_;
     return run_hil_scenario(args);
   }
-  for (const char* flag : {"--transport", "--faults", "--config", "--measure"}) {
+  if (scenario_ == "hil" && command_->count("--set") > 0) return refuse("--set", "not for --scenario hil");
+  for (const char* flag : {"--transport", "--faults", "--measure"}) {
     if (command_->count(flag) > 0) return refuse(flag, "only for --scenario hil");
   }
-  if (sim::locomotion_scenario_from_string(scenario_)) return run_locomotion();
+  if (sim::locomotion_scenario_from_string(scenario_)) {
+    for (const char* flag : {"--config", "--set"}) {
+      if (command_->count(flag) > 0) return refuse(flag, "only for --scenario foot-kick, kick or hil");
+    }
+    return run_locomotion();
+  }
   if (scenario_ == "kick") return run_robot_kick();
   for (const char* flag : {"--approach", "--impact-speed", "--style", "--ball-ahead", "--a-max", "--rho"}) {
     if (command_->count(flag) > 0) return refuse(flag, "only for --scenario kick");
@@ -249,16 +283,20 @@ int SimCommand::run() const {
                            "--qp", "--mpc-rate", "--swing", "--gait", "--swing-height"}) {
     if (command_->count(flag) > 0) return refuse(flag, "only for --scenario stand or walk");
   }
-  if (command_->count("--angle") == 0) return refuse("--angle", "required for foot-kick");
-  sim::FootKickConfig config;
-  double angle_deg = 0.0;
-  if (!parse_finite(angle_, &angle_deg)) {
-    return refuse("--angle", "expected a finite number of degrees, got '" + angle_ + "'");
+  if (command_->count("--angle") == 0 && !configured()) return refuse("--angle", "required for foot-kick");
+  config::RunConfig tree;
+  if (int code = 0; configured() && !run_config(&tree, &code)) return code;
+  sim::FootKickConfig config = tree.robot.kick;
+  double angle_deg = config::run_schema().find("angle")->get(tree).get<double>();
+  if (command_->count("--angle") > 0) {
+    if (!parse_finite(angle_, &angle_deg)) {
+      return refuse("--angle", "expected a finite number of degrees, got '" + angle_ + "'");
+    }
+    if (std::abs(angle_deg) > 90.0) {
+      return refuse("--angle", "must be within [-90, 90] degrees, got " + angle_);
+    }
+    config.angle = angle_deg * kDegree;
   }
-  if (std::abs(angle_deg) > 90.0) {
-    return refuse("--angle", "must be within [-90, 90] degrees, got " + angle_);
-  }
-  config.angle = angle_deg * kDegree;
   if (!distance_.empty() || command_->count("--distance") > 0) {
     if (!parse_finite(distance_, &config.distance) || config.distance <= 0.0 ||
         config.distance > 50.0) {
@@ -311,7 +349,15 @@ int SimCommand::run() const {
     return refuse("--render", why);
   }
   if (!outputs.commit(&why)) return refuse(want_log ? "--log" : "--render", why);
-  std::cout << episode_json(angle_deg, result).dump(2) << '\n';
+  auto out = episode_json(angle_deg, result);
+  if (configured()) {
+    // The effective configuration, flags applied: what reruns this episode with --config.
+    tree.robot.kick = config;
+    tree.robot.kick.textured = false;
+    tree.scenario = "foot-kick";
+    out["config"] = config::run_schema().to_tree(tree);
+  }
+  std::cout << out.dump(2) << '\n';
   return result.outcome == sim::Outcome::not_kicked ? kExitRefused : 0;
 }
 

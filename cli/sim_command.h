@@ -6,6 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "stoft/config/run_config.h"
+#include <vector>
+
 #include <nlohmann/json.hpp>
 
 #include "hil_command.h"
@@ -53,6 +56,12 @@ class SimCommand {
   std::string vx_, vy_, yaw_rate_, duration_, push_, estimator_, qp_, swing_, gait_, swing_height_;
   HilArgs hil_;  // hil
   std::string mpc_rate_;
+  // --set KEY=VALUE, and --config FILE outside hil (hil's --config is the robot's YAML): the
+  // configuration tree of config/run_config.h for foot-kick and kick.
+  std::vector<std::string> sets_;
+  bool configured() const;
+  // Defaults, --config, --set; false with the refusal printed (*code its exit code).
+  bool run_config(config::RunConfig* config, int* code) const;
 };
 
 }  // namespace stoft::cli
