@@ -25,6 +25,8 @@ target_sources(stoft PRIVATE sim_command.cpp hil_command.cpp sweep_command.cpp s
   cli_number.cpp robot_kick_command.cpp)
 # `stoft config`, --config/--set and `stoft sweep --grid` (config/: the tree and the grids).
 target_sources(stoft PRIVATE config_command.cpp grid_sweep.cpp svg_heatmap.cpp)
+# `stoft plan --grid/--set` over a problem's keys.
+target_sources(stoft PRIVATE plan_grid.cpp)
 # `stoft report kicks`: the paper's kick experiments on the robot, their logs and figures.
 target_sources(stoft PRIVATE kick_report_command.cpp)
 # `stoft dataset lab-kick-logs`: kick logs recorded in the lab (datasets/kick-logs-lab.csv).

@@ -32,6 +32,7 @@
 #include "kick_report_command.h"
 #include "lab_kick_logs_command.h"
 #include "mpc_phases.h"
+#include "plan_grid.h"
 #include "problem_io.h"
 #include "runtime_report_command.h"
 #include "sim_command.h"
@@ -174,7 +175,8 @@ constexpr double kMaxPlanTimeLimit = 3600.0;
 
 struct PlanArgs {
   Flag kick_pos, kick_vel, start_pos, foothold, solver, samples, problem;
-  Flag v_max, a_max, t_max, rho, extra_waypoints, mode, time_limit;
+  Flag v_max, a_max, t_max, rho, extra_waypoints, mode, time_limit, out;
+  std::vector<std::string> grid, sets;  // cli/plan_grid.h
 };
 
 void add_plan_options(CLI::App* app, PlanArgs& a) {
@@ -201,6 +203,19 @@ void add_plan_options(CLI::App* app, PlanArgs& a) {
                std::to_string(int(kMaxPlanTimeLimit)) + "]; default " +
                std::to_string(int(kDefaultPlanTimeLimit)) +
                "): when it runs out the plan so far is returned and checked");
+  app->add_option("--set", a.sets,
+                  "KEY=VALUE over the problem (its dotted keys, as in the output's \"problem\": "
+                  "rho, limits.v_max, kick_pos=X,Y,Z, ...; repeatable): over --problem, under "
+                  "the flags")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+  app->add_option("--grid", a.grid,
+                  "KEY=V1,V2,... or KEY=START:STOP:STEP over a problem key (vectors: "
+                  "X,Y,Z;X,Y,Z); repeatable: plans every cell of the Cartesian product and "
+                  "writes one CSV row per cell (status, durations, cost, solve time) to --out")
+      ->type_name("KEY=VALUES")
+      ->allow_extra_args(false);
+  add_flag(app, a.out, "--out", "FILE.csv", "With --grid: the CSV file to write");
   add_flag(app, a.mode, "--mode", "kick|walk",
            "kick (default: the paper's 3.5 m/s toe kick, ball 0.3 m ahead) or walk (default: a "
            "0.2 m forward step, 0.08 m apex)");
@@ -270,6 +285,22 @@ int run_plan(const PlanArgs& a) {
       refuse("problem file '" + a.problem.value + "'", why);
     }
   }
+  if (!a.sets.empty()) {
+    nlohmann::json document = stoft::cli::problem_to_json(spec);
+    std::vector<std::string> seen;
+    for (const auto& text : a.sets) {
+      stoft::cli::PlanAxis value;
+      std::string why;
+      if (!stoft::cli::parse_plan_axis(document, text, true, &value, &why)) throw BadInput{why};
+      if (std::find(seen.begin(), seen.end(), value.key) != seen.end()) {
+        refuse("--set " + value.key, "given twice");
+      }
+      seen.push_back(value.key);
+      stoft::cli::set_problem_key(&document, value.key, value.values.front());
+    }
+    std::string why;
+    if (!stoft::cli::spec_from_document(document, &spec, &why)) refuse("--set", why);
+  }
   if (mode) spec.mode = *mode;
   if (kick_pos) spec.via = *kick_pos;
   if (kick_vel) spec.via_velocity = *kick_vel;
@@ -282,6 +313,29 @@ int run_plan(const PlanArgs& a) {
   if (extra_waypoints) spec.extra_waypoints = *extra_waypoints;
 
   std::string why;
+  if (!a.grid.empty()) {
+    if (!a.out.given()) refuse("--grid", "needs --out FILE.csv");
+    if (a.samples.given()) refuse("--samples", "not with --grid");
+    const nlohmann::json document = stoft::cli::problem_to_json(spec);
+    std::vector<stoft::cli::PlanAxis> axes;
+    double cells = 1.0;
+    for (const auto& text : a.grid) {
+      stoft::cli::PlanAxis axis;
+      if (!stoft::cli::parse_plan_axis(document, text, false, &axis, &why)) throw BadInput{why};
+      for (const auto& other : axes) {
+        if (other.key == axis.key) refuse("--grid " + axis.key, "swept twice");
+      }
+      cells *= static_cast<double>(axis.values.size());
+      axes.push_back(std::move(axis));
+    }
+    // A million plans is minutes with the penalty backends; more is several runs.
+    if (cells > 1e6) refuse("--grid", "more than 1000000 cells");
+    const std::string csv = stoft::cli::run_plan_grid(spec, options, axes);
+    if (!stoft::cli::write_file_atomically(a.out.value, csv, &why)) refuse(a.out.name(), why);
+    std::cout << "plan: " << static_cast<long long>(cells) << " cells; " << a.out.value << '\n';
+    return 0;
+  }
+  if (a.out.given()) refuse(a.out.name(), "only with --grid");
   if (!spec.validate(&why)) throw BadInput{"invalid problem: " + in_user_terms(why)};
 
   const auto plan = stoft::planners::plan_swing(spec, options);

@@ -9,7 +9,8 @@ add_executable(stoft_cli_tests
   bench_command_test.cpp
   compare_command_test.cpp
   hostile_input_test.cpp
-  kick_report_test.cpp)
+  kick_report_test.cpp
+  plan_grid_test.cpp)
 target_link_libraries(stoft_cli_tests PRIVATE stoft::cli GTest::gtest_main)
 target_compile_definitions(stoft_cli_tests PRIVATE
   STOFT_EXE="$<TARGET_FILE:stoft>"
