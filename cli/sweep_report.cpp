@@ -350,6 +350,13 @@ std::string report_md(const SweepTable& table, const std::optional<sim::Shard>& 
       << "**: these rows are every " << shard->count << "th episode; `stoft merge` joins the "
       << "shards into the whole sweep.\n\n";
   }
+  // Settings given by --config/--set beyond what the record below spells out (none for the
+  // defaults, whose report stays as it was).
+  if (c.contains("settings")) {
+    m << "Settings that differ from the defaults (the full tree is in run.json):";
+    for (const auto& [key, value] : c.at("settings").items()) m << " `" << key << "` = " << value.dump() << ";";
+    m << "\n\n";
+  }
   if (is_robot(table)) {
     m << "The whole PEARL-like biped in MuJoCo " << c.at("mujoco").get<std::string>()
       << " (approach " << c.value("approach", std::string("stand")) << ", estimator "

@@ -115,6 +115,20 @@ TEST(GridSweep, AngleOnlyGridIsTheAngleSweep) {
   }
 }
 
+TEST(GridSweep, AngleOnlySweepRecordsTheSettingsItWasGiven) {
+  const std::string dir = test_dir();
+  ASSERT_EQ(run_stoft({"sweep", "--angles", "0", "--trials", "1", "--planners", "stoft", "--set",
+                       "limits.v_max=4.5", "--out", dir + "/set"}).exit_code, 0);
+  const auto summary = nlohmann::json::parse(read_file(dir + "/set/summary.json"));
+  EXPECT_EQ(summary["config"]["settings"], nlohmann::json({{"limits.v_max", 4.5}}));
+  EXPECT_NE(read_file(dir + "/set/report.md").find("`limits.v_max` = 4.5"), std::string::npos);
+  EXPECT_EQ(run_config(dir + "/set")["limits"]["v_max"], 4.5);
+  // Without settings the record has none (the committed reports stay as they were).
+  ASSERT_EQ(run_stoft({"sweep", "--angles", "0", "--trials", "1", "--planners", "stoft", "--out",
+                       dir + "/plain"}).exit_code, 0);
+  EXPECT_FALSE(nlohmann::json::parse(read_file(dir + "/plain/summary.json"))["config"].contains("settings"));
+}
+
 TEST(GridSweep, BadKeysValuesAndFilesExitTwoNamingTheKey) {
   const std::string dir = test_dir();
   struct Case {
