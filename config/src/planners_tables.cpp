@@ -42,6 +42,27 @@ const Table<PenaltyWeights>& penalty_weights_table() {
   return t;
 }
 
+const Table<RefinementPolicy>& refinement_table() {
+  static const Table<RefinementPolicy> t = [] {
+    Table<RefinementPolicy> t;
+    t.number("one_round_rate_excess", &RefinementPolicy::one_round_rate_excess, "", 0.0, 1e6,
+             "a rate limit broken by at most this many tolerances gets one more weight round", true);
+    t.number("refine_clearance_depth", &RefinementPolicy::refine_clearance_depth, "m", 0.0, 10.0,
+             "a first round this deep inside the other leg refines at once", true);
+    t.number("stalled_excess_ratio", &RefinementPolicy::stalled_excess_ratio, "", 0.0, 1.0,
+             "length-limit rounds go on while each cuts the excess to this share", true);
+    t.integer("early_refine_iteration", &RefinementPolicy::early_refine_iteration, "", 0, 10000,
+              "first-round iteration of the early look at refining (0: none)");
+    t.number("refined_tolerance_factor", &RefinementPolicy::refined_tolerance_factor, "", 1.0, 1e6,
+             "refined levels solve to relative_cost_tolerance times this");
+    t.number("refined_tolerance_cap", &RefinementPolicy::refined_tolerance_cap, "", 0.0, 1.0,
+             "at most this tolerance on refined levels, unless the caller's is looser", true);
+    t.check([](const RefinementPolicy& r, std::string* why) { return r.validate(why); });
+    return t;
+  }();
+  return t;
+}
+
 const Table<SwingSpec>& swing_table() {
   static const Table<SwingSpec> t = [] {
     Table<SwingSpec> t;
@@ -69,6 +90,7 @@ const Table<SwingSpec>& swing_table() {
              "continuation: factor on the weights of the violated terms per round");
     t.integer("max_extra_waypoints", &SwingSpec::max_extra_waypoints, "", 0, kMaxExtraWaypoints,
               "refinement: free waypoints per segment the plan may grow to");
+    t.mount("refinement", &SwingSpec::refinement, refinement_table());
     return t;
   }();
   return t;

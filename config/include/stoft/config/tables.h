@@ -18,6 +18,7 @@ namespace stoft::config {
 // planners/
 const Table<planners::Limits>& limits_table();
 const Table<planners::PenaltyWeights>& penalty_weights_table();
+const Table<planners::RefinementPolicy>& refinement_table();
 // The swing's shape and weights (SwingSpec without its per-kick points and limits).
 const Table<planners::SwingSpec>& swing_table();
 const Table<planners::BallParams>& ball_table();
