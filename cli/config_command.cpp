@@ -56,7 +56,15 @@ bool load_config(const ConfigFlags& flags, config::RunConfig* out, std::string* 
   std::string reason;
   if (!config::load(ordered, flags.sets, out, &reason)) {
     // A --set's message names its flag already; the rest came from the file.
-    *why = reason.rfind("--set", 0) == 0 ? reason : "--config '" + flags.file + "': " + reason;
+    const bool file = flags.file_option != nullptr && flags.file_option->count() > 0;
+    if (reason.rfind("--set", 0) == 0) {
+      *why = reason;
+    } else if (!file) {
+      *why = "--set " + reason;
+    } else {
+      // From the file, or a --set value the checks refused after both were applied.
+      *why = (flags.sets.empty() ? "--config '" + flags.file + "': " : std::string()) + reason;
+    }
     return false;
   }
   return true;

@@ -57,7 +57,9 @@ const Table<RefinementPolicy>& refinement_table() {
              "refined levels solve to relative_cost_tolerance times this");
     t.number("refined_tolerance_cap", &RefinementPolicy::refined_tolerance_cap, "", 0.0, 1.0,
              "at most this tolerance on refined levels, unless the caller's is looser", true);
-    t.check([](const RefinementPolicy& r, std::string* why) { return r.validate(why); });
+    // Its reasons are prefixed "refinement." already; the mount adds the tree's prefix.
+    t.check([](const RefinementPolicy& r, std::string* why) { return r.validate(why); },
+            {{"refinement.", ""}});
     return t;
   }();
   return t;
