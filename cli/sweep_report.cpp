@@ -350,6 +350,13 @@ std::string report_md(const SweepTable& table, const std::optional<sim::Shard>& 
       << "**: these rows are every " << shard->count << "th episode; `stoft merge` joins the "
       << "shards into the whole sweep.\n\n";
   }
+  // Settings given by --config/--set beyond what the record below spells out (none for the
+  // defaults, whose report stays as it was).
+  if (c.contains("settings")) {
+    m << "Settings that differ from the defaults (the full tree is in run.json):";
+    for (const auto& [key, value] : c.at("settings").items()) m << " `" << key << "` = " << value.dump() << ";";
+    m << "\n\n";
+  }
   if (is_robot(table)) {
     m << "The whole PEARL-like biped in MuJoCo " << c.at("mujoco").get<std::string>()
       << " (approach " << c.value("approach", std::string("stand")) << ", estimator "
@@ -603,6 +610,7 @@ bool write_sweep(const std::string& dir, const SweepTable& table, const std::opt
   run_json["commands"] = run.commands;
   run_json["wall_time_s"] = run.wall_time_s;
   run_json["jobs"] = run.jobs;
+  if (!run.config.is_null()) run_json["config"] = run.config;
   // All five files or none (cli/atomic_output.h).
   AtomicFiles files;
   const bool written =
@@ -657,6 +665,7 @@ bool merge_sweeps(const std::vector<std::string>& dirs, SweepTable* table, Sweep
         for (const auto& command : r.at("commands")) run->commands.push_back(command.get<std::string>());
         run->wall_time_s += r.at("wall_time_s").get<double>();
         run->jobs = std::max(run->jobs, r.at("jobs").get<int>());
+        if (run->config.is_null() && r.contains("config")) run->config = r.at("config");
       } catch (const nlohmann::json::exception&) {
         // run.json only feeds the report's "Run" section.
       }
