@@ -66,7 +66,7 @@ TEST(ConfigSchema, DefaultsAreTheStructsOwn) {
   EXPECT_EQ(get("ball.restitution").get<double>(), stoft::sim::nominal_ball().restitution);
   EXPECT_EQ(get("solver.backend").get<std::string>(), stoft::solvers::Options{}.backend);
   EXPECT_EQ(get("scenario.distance").get<double>(), stoft::sim::FootKickConfig{}.distance);
-  EXPECT_EQ(get("robot.rho").get<double>(), stoft::sim::RobotKickConfig{}.rho);
+  EXPECT_EQ(get("robot.rho").get<double>(), stoft::sim::RobotKickConfig{}.chain.rho);
   const Eigen::Vector3d kp = stoft::control::SwingGains{}.kp;
   EXPECT_EQ(get("controller.swing_gains.kp"), Json::array({kp.x(), kp.y(), kp.z()}));
   EXPECT_EQ(get("mpc.f_max").get<double>(), stoft::control::SrbMpcOptions{}.f_max);
