@@ -26,6 +26,7 @@ add_subdirectory(planners)
 add_subdirectory(control)
 add_subdirectory(runtime)
 add_subdirectory(sim)
+add_subdirectory(reports)
 add_subdirectory(cli)
 
 # `cmake --install`: libraries, headers, binaries, assets and the CMake package; and the build

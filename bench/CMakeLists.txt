@@ -7,5 +7,5 @@ target_link_libraries(stoft_model_bench PRIVATE stoft::sim benchmark::benchmark)
 stoft_target_defaults(stoft_model_bench)
 
 add_executable(stoft_plan_tuning plan_tuning.cpp)
-target_link_libraries(stoft_plan_tuning PRIVATE stoft::cli)
+target_link_libraries(stoft_plan_tuning PRIVATE stoft::reports)
 stoft_target_defaults(stoft_plan_tuning)

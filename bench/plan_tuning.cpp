@@ -16,21 +16,21 @@
 #include <string>
 #include <vector>
 
-#include "bench.h"
-#include "problem_io.h"
-#include "solver_comparison.h"
+#include "stoft/reports/bench.h"
+#include "stoft/reports/problem_io.h"
+#include "stoft/reports/solver_comparison.h"
 
 using namespace stoft;
 
 int main(int argc, char** argv) {
-  std::vector<cli::NamedProblem> problems;
+  std::vector<reports::NamedProblem> problems;
   std::string why;
-  if (!cli::load_problem_set("datasets/kicks-200.json", &problems, &why)) {
+  if (!reports::load_problem_set("datasets/kicks-200.json", &problems, &why)) {
     std::fprintf(stderr, "%s\n", why.c_str());
     return 2;
   }
-  cli::ReferenceSet ref;
-  if (!cli::load_reference_set("datasets/kicks-200-reference.json", &ref, &why)) {
+  reports::ReferenceSet ref;
+  if (!reports::load_reference_set("datasets/kicks-200-reference.json", &ref, &why)) {
     std::fprintf(stderr, "%s\n", why.c_str());
     return 2;
   }
@@ -106,11 +106,11 @@ int main(int argc, char** argv) {
   const double n = double(problems.size());
   std::printf("ok %.3f refined %d | median %.0f p90 %.0f p99 %.0f max %.0f | plain n=%zu med %.0f p99 %.0f | "
               "refined n=%zu med %.0f | solver med %.0f | it %.1f ev %.1f | within1%% %d/%d gap med %.4f p95 %.4f max %.4f (%s)\n",
-              ok / n, refined, cli::percentile(times, 50), cli::percentile(times, 90),
-              cli::percentile(times, 99), cli::percentile(times, 100), times_plain.size(),
-              cli::percentile(times_plain, 50), cli::percentile(times_plain, 99), times_refined.size(),
-              cli::percentile(times_refined, 50), cli::percentile(solver_times, 50), iters / n, evals / n, within, compared,
-              cli::percentile(gaps, 50), cli::percentile(gaps, 95), cli::percentile(gaps, 100),
+              ok / n, refined, reports::percentile(times, 50), reports::percentile(times, 90),
+              reports::percentile(times, 99), reports::percentile(times, 100), times_plain.size(),
+              reports::percentile(times_plain, 50), reports::percentile(times_plain, 99), times_refined.size(),
+              reports::percentile(times_refined, 50), reports::percentile(solver_times, 50), iters / n, evals / n, within, compared,
+              reports::percentile(gaps, 50), reports::percentile(gaps, 95), reports::percentile(gaps, 100),
               worst.empty() ? "" : worst.front().second.c_str());
   return 0;
 }

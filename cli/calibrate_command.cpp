@@ -7,11 +7,14 @@
 #include <sstream>
 
 #include "command_support.h"
-#include "problem_io.h"
+#include "stoft/reports/problem_io.h"
 #include "stoft/planners/calibration.h"
 #include "stoft/planners/kick_log.h"
 
 namespace stoft::cli {
+
+// The libraries this command calls (stoft/reports/...).
+using namespace stoft::reports;
 namespace {
 
 constexpr int kExitUnfitted = 1;

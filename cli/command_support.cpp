@@ -1,6 +1,6 @@
 #include "command_support.h"
 
-#include "atomic_output.h"
+#include "stoft/reports/atomic_output.h"
 
 #include <CLI/CLI.hpp>
 #include <cerrno>
@@ -10,6 +10,9 @@
 #include <sstream>
 
 namespace stoft::cli {
+
+// The libraries this command calls (stoft/reports/...).
+using namespace stoft::reports;
 
 bool given(const CLI::Option* option) { return option != nullptr && option->count() > 0; }
 

@@ -9,16 +9,19 @@
 #include <iostream>
 #include <vector>
 
-#include "atomic_output.h"
+#include "stoft/reports/atomic_output.h"
 #include "command_support.h"
-#include "comparison_report.h"
-#include "problem_io.h"
-#include "solver_comparison.h"
+#include "stoft/reports/comparison_report.h"
+#include "stoft/reports/problem_io.h"
+#include "stoft/reports/solver_comparison.h"
 #include "stoft/model/assets.h"
 #include "stoft/solvers/registry.h"
 
 
 namespace stoft::cli {
+
+// The libraries this command calls (stoft/reports/...).
+using namespace stoft::reports;
 namespace {
 
 constexpr int kExitBadInput = 2;

@@ -8,13 +8,16 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli_number.h"
+#include "stoft/reports/number_text.h"
 #include "stoft/model/assets.h"
 #include "stoft/runtime/config.h"
 #include "stoft/sim/hil.h"
 
 
 namespace stoft::cli {
+
+// The libraries this command calls (stoft/reports/...).
+using namespace stoft::reports;
 namespace {
 
 std::atomic<bool> g_hil_stop{false};

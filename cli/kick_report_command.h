@@ -1,18 +1,17 @@
 #pragma once
-// `stoft report kicks`: the paper's kick experiments on the whole robot
-// (sim/robot_kick_experiments.h), each run once and written as its log, its episode and the
-// figures of the paper's Fig. 3 (foot position and velocity, reference and actual, in the kick
-// frame at the kicking hip; the body's velocity; the foot's Euler angles; the hit marked).
+// `stoft report kicks` and `stoft report paper`: their flags; the reports themselves are
+// stoft::reports (reports/include/stoft/reports/kick_report.h, paper_report.h).
 //
 //   stoft report kicks [--out DIR] [--only NAME[,NAME...]]
+//   stoft report paper [--out DIR] [--quick] [--jobs N]
 //
-// Files in DIR (default reports/robot-kicks): report.md; per experiment NAME.csv (the
-// `stoft sim --scenario kick --log` columns), NAME.json (its `stoft sim` object) and
-// NAME-foot-position.svg, NAME-foot-velocity.svg, NAME-body-velocity.svg, NAME-foot-euler.svg.
-// Exit codes: 0 written (the report says how each kick went); 2 bad input (one line naming the
-// flag, nothing written). Every file appears when all are complete.
+// Exit codes: 0 written; 1 (paper) an experiment could not run; 2 bad input (one line naming
+// the flag, nothing written).
 
 #include <string>
+
+#include "stoft/reports/kick_report.h"
+#include "stoft/reports/paper_report.h"
 
 namespace CLI {
 class App;
@@ -32,8 +31,23 @@ class KickReportCommand {
 
  private:
   CLI::App* command_ = nullptr;
-  std::string out_ = "reports/robot-kicks";
-  std::string only_;
+  reports::KickReportOptions options_;
+};
+
+class PaperReportCommand {
+ public:
+  // Adds `paper` to the `report` subcommand; the object must outlive the parse.
+  explicit PaperReportCommand(CLI::App& report);
+  PaperReportCommand(const PaperReportCommand&) = delete;
+  PaperReportCommand& operator=(const PaperReportCommand&) = delete;
+
+  bool parsed() const;
+  int run() const;
+
+ private:
+  CLI::App* command_ = nullptr;
+  reports::PaperReportOptions options_;
+  std::string jobs_;
 };
 
 }  // namespace stoft::cli

@@ -8,12 +8,15 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "cli_number.h"
+#include "stoft/reports/number_text.h"
 #include "command_support.h"
 #include "stoft/planners/kick_log.h"
 #include "stoft/sim/kick_log_recorder.h"
 
 namespace stoft::cli {
+
+// The libraries this command calls (stoft/reports/...).
+using namespace stoft::reports;
 namespace {
 
 constexpr int kExitNoSet = 1;

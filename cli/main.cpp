@@ -23,15 +23,15 @@
 #include <glog/logging.h>
 #include <nlohmann/json.hpp>
 
-#include "atomic_output.h"
-#include "bench.h"
+#include "stoft/reports/atomic_output.h"
+#include "stoft/reports/bench.h"
 #include "calibrate_command.h"
 #include "compare_command.h"
-#include "kick_dataset.h"
+#include "stoft/reports/kick_dataset.h"
 #include "kick_report_command.h"
 #include "lab_kick_logs_command.h"
 #include "mpc_phases.h"
-#include "problem_io.h"
+#include "stoft/reports/problem_io.h"
 #include "runtime_report_command.h"
 #include "sim_command.h"
 #include "sweep_command.h"
@@ -88,7 +88,7 @@ Flag& add_flag(CLI::App* app, Flag& flag, const std::string& name, const std::st
 
 Eigen::Vector3d vector_flag(const Flag& f) {
   Eigen::Vector3d v;
-  if (!stoft::cli::parse_vector3(f.value, &v)) {
+  if (!stoft::reports::parse_vector3(f.value, &v)) {
     refuse(f.name(), "expected 3 comma-separated finite numbers, got '" + f.value + "'");
   }
   return v;
@@ -96,7 +96,7 @@ Eigen::Vector3d vector_flag(const Flag& f) {
 
 double number_flag(const Flag& f) {
   double x = 0.0;
-  if (!stoft::cli::parse_finite(f.value, &x)) {
+  if (!stoft::reports::parse_finite(f.value, &x)) {
     refuse(f.name(), "expected a finite number, got '" + f.value + "'");
   }
   return x;
@@ -253,19 +253,19 @@ int run_plan(const PlanArgs& a) {
         int(integer_flag(a.extra_waypoints, 0, stoft::planners::kMaxExtraWaypoints));
   }
 
-  SwingSpec spec = stoft::cli::default_spec(mode.value_or(SwingMode::kick));
+  SwingSpec spec = stoft::reports::default_spec(mode.value_or(SwingMode::kick));
   if (a.problem.given()) {
     nlohmann::json document;
     std::string why;
-    if (!stoft::cli::read_document(a.problem.value, &document, &why)) {
+    if (!stoft::reports::read_document(a.problem.value, &document, &why)) {
       refuse(a.problem.name(), why);
     }
     if (mode) {
-      spec = stoft::cli::default_spec(*mode);
-      if (!stoft::cli::problem_from_json(document, &spec, &why)) {
+      spec = stoft::reports::default_spec(*mode);
+      if (!stoft::reports::problem_from_json(document, &spec, &why)) {
         refuse("problem file '" + a.problem.value + "'", why);
       }
-    } else if (!stoft::cli::spec_from_document(document, &spec, &why)) {
+    } else if (!stoft::reports::spec_from_document(document, &spec, &why)) {
       refuse("problem file '" + a.problem.value + "'", why);
     }
   }
@@ -287,7 +287,7 @@ int run_plan(const PlanArgs& a) {
   if (plan.status == stoft::planners::PlanStatus::invalid_input) {
     throw BadInput{"invalid problem: " + in_user_terms(plan.reason)};
   }
-  const auto report = stoft::cli::plan_to_json(spec, options, plan, samples);
+  const auto report = stoft::reports::plan_to_json(spec, options, plan, samples);
   std::cout << report.dump(2, ' ', false, kReplaceInvalidUtf8) << '\n';
   return plan.ok() ? 0 : kExitInfeasible;
 }
@@ -307,9 +307,9 @@ int run_bench_plan(const BenchArgs& a) {
   long long repeats = 0;
   if (a.repeats.given()) repeats = integer_flag(a.repeats, 1, 100'000);
 
-  std::vector<stoft::cli::NamedProblem> problems;
+  std::vector<stoft::reports::NamedProblem> problems;
   std::string why;
-  if (!stoft::cli::load_problem_set(path, &problems, &why)) refuse("--problems", why);
+  if (!stoft::reports::load_problem_set(path, &problems, &why)) refuse("--problems", why);
   if (problems.empty()) refuse("--problems", "'" + path + "' holds no problems");
   if (repeats == 0) {
     // Enough solves per backend for stable tail percentiles (p99 over >= 2000 samples).
@@ -333,19 +333,19 @@ int run_bench_plan(const BenchArgs& a) {
     std::fprintf(stderr, "\rbench plan: %d/%d problems", done, total);
     if (done == total) std::fprintf(stderr, "\n");
   };
-  const auto results = stoft::cli::run_plan_bench(problems, solvers, int(repeats), progress);
+  const auto results = stoft::reports::run_plan_bench(problems, solvers, int(repeats), progress);
 
-  const stoft::cli::BenchResult* reference = nullptr;
+  const stoft::reports::BenchResult* reference = nullptr;
   for (const auto& r : results) {
     if (r.solver == "lbfgs") reference = &r;
   }
   nlohmann::json out;
   if (results.size() == 1) {
-    out = stoft::cli::bench_result_to_json(results.front(), nullptr);
+    out = stoft::reports::bench_result_to_json(results.front(), nullptr);
   } else {
     out = nlohmann::json{{"solvers", nlohmann::json::array()}};
     for (const auto& r : results) {
-      out["solvers"].push_back(stoft::cli::bench_result_to_json(r, reference));
+      out["solvers"].push_back(stoft::reports::bench_result_to_json(r, reference));
     }
   }
   out["problems_file"] = path;
@@ -416,12 +416,12 @@ int run_bench_mpc(const BenchMpcArgs& a) {
     return 1;
   }
   const auto results =
-      stoft::cli::run_mpc_bench(*sets, backends, int(repeats), int(ipopt_every), &why);
+      stoft::reports::run_mpc_bench(*sets, backends, int(repeats), int(ipopt_every), &why);
   if (results.empty() && !sets->empty()) {
     std::cerr << "stoft: " << why << '\n';
     return 1;
   }
-  out["sets"] = stoft::cli::mpc_bench_to_json(results);
+  out["sets"] = stoft::reports::mpc_bench_to_json(results);
   out["load_average_after"] = load_average();
   out["backends"] = backends;
   out["per_scenario"] = count;
@@ -434,7 +434,7 @@ int run_bench_mpc(const BenchMpcArgs& a) {
       "first), closed-loop sequences in order warm-started and replayed `repeats` times; "
       "in-tree backends interleaved per QP; percentiles nearest-rank; previous_over_new = "
       "inhouse_dense / inhouse";
-  std::cerr << stoft::cli::mpc_bench_table(results);
+  std::cerr << stoft::reports::mpc_bench_table(results);
   std::cout << out.dump(2, ' ', false, kReplaceInvalidUtf8) << '\n';
   // 1 when the first (timed) backend failed on any QP.
   for (const auto& r : results) {
@@ -462,9 +462,9 @@ int run_dataset_kicks(const DatasetArgs& a) {
   }
   nlohmann::json dataset;
   std::string why;
-  if (!stoft::cli::generate_kick_dataset(count, seed, &dataset, &why)) refuse("dataset kicks", why);
-  const std::string text = stoft::cli::kick_dataset_text(dataset);
-  if (!stoft::cli::write_file_atomically(a.out.value, text, &why)) refuse(a.out.name(), why);
+  if (!stoft::reports::generate_kick_dataset(count, seed, &dataset, &why)) refuse("dataset kicks", why);
+  const std::string text = stoft::reports::kick_dataset_text(dataset);
+  if (!stoft::reports::write_file_atomically(a.out.value, text, &why)) refuse(a.out.name(), why);
   return 0;
 }
 
@@ -544,6 +544,7 @@ int run(int argc, char** argv) {
   CLI::App* report = app.add_subcommand("report", "Generated reports");
   report->require_subcommand(1);
   stoft::cli::KickReportCommand report_kicks(*report);      // cli/kick_report_command.h
+  stoft::cli::PaperReportCommand report_paper(*report);     // cli/kick_report_command.h
   stoft::cli::RuntimeReportCommand runtime_report(*report);  // cli/runtime_report_command.h
 
   try {
@@ -576,6 +577,7 @@ int run(int argc, char** argv) {
   if (sweep.parsed()) return sweep.run();
   if (merge.parsed()) return merge.run();
   if (report_kicks.parsed()) return report_kicks.run();
+  if (report_paper.parsed()) return report_paper.run();
   if (runtime_report.parsed()) return runtime_report.run(argv[0]);
   return kExitBadInput;
 }

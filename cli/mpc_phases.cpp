@@ -4,6 +4,9 @@
 
 namespace stoft::cli {
 
+// The libraries this command calls (stoft/reports/...).
+using namespace stoft::reports;
+
 namespace {
 
 sim::LocomotionConfig walking(double seconds, double vx, double yaw_rate) {

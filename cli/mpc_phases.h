@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "bench.h"
+#include "stoft/reports/bench.h"
 #include "stoft/control/mpc_scenarios.h"
 #include "stoft/sim/locomotion.h"
 #include "stoft/sim/robot_kick.h"
@@ -33,7 +33,7 @@ const std::vector<MpcPhase>& mpc_phases();
 // The sets of every phase: `per_scenario` generated states per scenario (seed `seed`) and the
 // closed-loop sequences of `sim_seconds` each (none when 0; a kick phase runs one whole kick). Nothing, with *why, when a
 // simulation could not run.
-std::optional<std::vector<MpcBenchSet>> make_mpc_bench_sets(int per_scenario, std::uint64_t seed,
+std::optional<std::vector<reports::MpcBenchSet>> make_mpc_bench_sets(int per_scenario, std::uint64_t seed,
                                                             double sim_seconds, std::string* why);
 
 }  // namespace stoft::cli

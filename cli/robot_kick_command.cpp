@@ -1,4 +1,4 @@
-#include "robot_kick_command.h"
+#include "stoft/reports/episode_records.h"
 
 #include <cerrno>
 #include <cmath>
@@ -10,104 +10,20 @@
 
 #include <CLI/CLI.hpp>
 
-#include "atomic_output.h"
-#include "cli_number.h"
-#include "problem_io.h"
+#include "stoft/reports/atomic_output.h"
+#include "stoft/reports/number_text.h"
+#include "stoft/reports/problem_io.h"
 #include "sim_command.h"
 #include "stoft/sim/render.h"
-
-namespace stoft::cli {
-namespace {
-
-nlohmann::ordered_json number_or_null(double x) {
-  return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
-}
-
-nlohmann::ordered_json vector_json(const Eigen::Vector3d& v) {
-  return nlohmann::ordered_json::array({v.x(), v.y(), v.z()});
-}
-
-constexpr double kDegree = std::numbers::pi / 180.0;
-
-}  // namespace
-
-nlohmann::ordered_json robot_episode_json(double angle_deg, const sim::RobotKickResult& r) {
-  nlohmann::ordered_json j;
-  j["scenario"] = "kick";
-  j["approach"] = std::string(sim::to_string(r.approach));
-  j["estimator"] = std::string(control::to_string(r.estimator));
-  const nlohmann::ordered_json shot = episode_json(angle_deg, r.shot);
-  for (auto it = shot.begin(); it != shot.end(); ++it) j[it.key()] = it.value();
-  j["kick_phase"] = r.kick_phase;
-  j["refusal"] = r.refusal;
-  j["fell"] = r.fell;
-  j["fall_time"] = r.fell ? nlohmann::ordered_json(r.fall_time) : nlohmann::ordered_json(nullptr);
-  j["stood_after"] = r.stood_after;
-  j["peak_tilt_after_deg"] = r.peak_tilt_after / kDegree;
-  j["velocity_disturbance"] = r.velocity_disturbance;
-  j["settle_time"] = number_or_null(r.settle_time);
-  j["max_heading_change_deg"] = r.max_heading_change / kDegree;
-  j["swing_duration"] = r.swing_duration;
-  j["single_support"] = r.single_support;
-  j["planned_swing_time"] = r.planned_swing_time;
-  j["planned_impact_point"] = vector_json(r.planned_impact_point);
-  j["measured_impact_point"] = vector_json(r.measured_impact_point);
-  j["impact_point_error"] = number_or_null(r.impact_point_error);
-  j["impact_speed_error"] = number_or_null(r.impact_speed_error);
-  j["plans"] = r.plans;
-  j["rejected_replans"] = r.rejected_replans;
-  j["plan_us"] = {{"max", r.max_plan_us}, {"last", r.last_plan_us}};
-  j["mpc_solve_us"] = {{"median", r.mpc_solve_us.median},
-                       {"p99", r.mpc_solve_us.p99},
-                       {"max", r.mpc_solve_us.max},
-                       {"solves", r.mpc_solve_us.count}};
-  j["realtime_factor"] = r.realtime_factor;
-  return j;
-}
-
-const std::vector<std::string>& robot_episode_csv_columns() {
-  static const std::vector<std::string> columns = [] {
-    std::vector<std::string> c = episode_csv_columns();
-    for (const char* name : {"approach", "estimator", "kick_phase", "fell", "stood_after",
-                             "peak_tilt_after_deg", "velocity_disturbance", "settle_time",
-                             "max_heading_change_deg", "single_support", "planned_swing_time",
-                             "impact_point_error", "impact_speed_error", "plans"}) {
-      c.push_back(name);
-    }
-    return c;
-  }();
-  return columns;
-}
-
-std::string robot_episode_csv_row(double angle_deg, const sim::RobotKickResult& r) {
-  auto num = [](double x) { return std::isfinite(x) ? format_number(x) : std::string(); };
-  std::string row = episode_csv_row(angle_deg, r.shot);
-  const std::string fields[] = {
-      std::string(sim::to_string(r.approach)),
-      std::string(control::to_string(r.estimator)),
-      r.kick_phase,
-      r.fell ? "1" : "0",
-      r.stood_after ? "1" : "0",
-      num(r.peak_tilt_after / kDegree),
-      num(r.velocity_disturbance),
-      num(r.settle_time),
-      num(r.max_heading_change / kDegree),
-      num(r.single_support),
-      num(r.planned_swing_time),
-      num(r.impact_point_error),
-      num(r.impact_speed_error),
-      std::to_string(r.plans),
-  };
-  for (const auto& f : fields) row += "," + f;
-  return row;
-}
-
-}  // namespace stoft::cli
-
 // `stoft sim --scenario kick`.
 
 namespace stoft::cli {
+
+// The libraries this command calls (stoft/reports/...).
+using namespace stoft::reports;
 namespace {
+
+constexpr double kDegree = std::numbers::pi / 180.0;
 
 int refuse_flag(const std::string& field, const std::string& reason) {
   std::string line = field + ": " + reason;

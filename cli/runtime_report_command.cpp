@@ -24,7 +24,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "atomic_output.h"
+#include "stoft/reports/atomic_output.h"
 #include "stoft/model/assets.h"
 #include "stoft/runtime/config.h"
 #include "stoft/sim/hil.h"
@@ -33,6 +33,9 @@
 extern char** environ;
 
 namespace stoft::cli {
+
+// The libraries this command calls (stoft/reports/...).
+using namespace stoft::reports;
 namespace {
 
 using json = nlohmann::ordered_json;

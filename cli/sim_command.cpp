@@ -14,14 +14,18 @@
 
 #include <CLI/CLI.hpp>
 
-#include "atomic_output.h"
-#include "cli_number.h"
+#include "stoft/reports/atomic_output.h"
+#include "stoft/reports/number_text.h"
 #include "hil_command.h"
-#include "problem_io.h"
+#include "stoft/reports/episode_records.h"
+#include "stoft/reports/problem_io.h"
 #include "stoft/sim/locomotion.h"
 #include "stoft/sim/render.h"
 
 namespace stoft::cli {
+
+// The libraries this command calls (stoft/reports/...).
+using namespace stoft::reports;
 namespace {
 
 constexpr int kExitRefused = 1;
@@ -42,10 +46,6 @@ int refuse(const std::string& field, const std::string& reason) {
 
 nlohmann::ordered_json number_or_null(double x) {
   return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
-}
-
-nlohmann::ordered_json optional_number(const std::optional<double>& x) {
-  return x ? number_or_null(*x) : nlohmann::ordered_json(nullptr);
 }
 
 // A per-step log of the episode (world frame, SI units).
@@ -73,84 +73,6 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 const std::vector<std::string>& scenario_names() {
   static const std::vector<std::string> names = {"foot-kick", "kick"};
   return names;
-}
-
-nlohmann::ordered_json episode_json(double angle_deg, const sim::FootKickResult& r) {
-  nlohmann::ordered_json j;
-  j["angle"] = angle_deg;
-  j["distance"] = r.distance;
-  j["planner"] = std::string(planners::to_string(r.planner));
-  j["foot"] = std::string(planners::to_string(r.foot));
-  j["strategy"] = std::string(planners::to_string(r.style));
-  j["plan_status"] = std::string(planners::to_string(r.plan_status));
-  j["planned_impact_speed"] = number_or_null(r.planned_impact_speed);
-  j["measured_impact_speed"] = number_or_null(r.measured_impact_speed);
-  j["ball_speed_after"] = number_or_null(r.ball_speed_after);
-  j["predicted_ball_speed"] = number_or_null(r.predicted_ball_speed);
-  j["crossing_y"] = optional_number(r.crossing_y);
-  j["crossing_z"] = optional_number(r.crossing_z);
-  j["scored"] = r.scored;
-  j["seed"] = r.seed;
-  j["outcome"] = std::string(sim::to_string(r.outcome));
-  j["planned_impact_time"] = number_or_null(r.planned_impact_time);
-  j["measured_impact_time"] = number_or_null(r.measured_impact_time);
-  j["ball_direction_error_deg"] = number_or_null(r.ball_direction_error / kDegree);
-  j["noise"] = {
-      {"ball_offset_x", r.ball_offset.x()},
-      {"ball_offset_y", r.ball_offset.y()},
-      {"restitution", r.restitution},
-      {"rolling_deceleration", r.rolling_deceleration},
-      {"sliding_friction", r.sliding_friction},
-  };
-  j["strategy_reason"] = r.strategy_reason;
-  j["plan_reason"] = r.plan_reason;
-  j["sim_time"] = r.sim_time;
-  j["mujoco_warnings"] = r.warnings;
-  return j;
-}
-
-const std::vector<std::string>& episode_csv_columns() {
-  static const std::vector<std::string> columns = {
-      "angle", "distance", "planner", "foot", "strategy", "plan_status",
-      "planned_impact_speed", "measured_impact_speed", "ball_speed_after",
-      "predicted_ball_speed", "crossing_y", "crossing_z", "scored", "seed", "outcome",
-      "planned_impact_time", "measured_impact_time", "ball_direction_error_deg",
-      "ball_offset_x", "ball_offset_y", "restitution", "rolling_deceleration",
-      "sliding_friction"};
-  return columns;
-}
-
-std::string episode_csv_row(double angle_deg, const sim::FootKickResult& r) {
-  auto num = [](double x) { return std::isfinite(x) ? format_number(x) : std::string(); };
-  auto opt = [&num](const std::optional<double>& x) { return x ? num(*x) : std::string(); };
-  const std::string fields[] = {
-      num(angle_deg),
-      num(r.distance),
-      std::string(planners::to_string(r.planner)),
-      std::string(planners::to_string(r.foot)),
-      std::string(planners::to_string(r.style)),
-      std::string(planners::to_string(r.plan_status)),
-      num(r.planned_impact_speed),
-      num(r.measured_impact_speed),
-      num(r.ball_speed_after),
-      num(r.predicted_ball_speed),
-      opt(r.crossing_y),
-      opt(r.crossing_z),
-      r.scored ? "1" : "0",
-      std::to_string(r.seed),
-      std::string(sim::to_string(r.outcome)),
-      num(r.planned_impact_time),
-      num(r.measured_impact_time),
-      num(r.ball_direction_error / kDegree),
-      num(r.ball_offset.x()),
-      num(r.ball_offset.y()),
-      num(r.restitution),
-      num(r.rolling_deceleration),
-      num(r.sliding_friction),
-  };
-  std::string row;
-  for (const auto& f : fields) row += (row.empty() ? "" : ",") + f;
-  return row;
 }
 
 SimCommand::SimCommand(CLI::App& app) {

@@ -1,6 +1,6 @@
 #pragma once
-// `stoft sim`: one episode of a simulated scenario, printed as one JSON object. Also the
-// episode's fields shared with `stoft sweep` (its trials.csv rows).
+// `stoft sim`: one episode of a simulated scenario, printed as one JSON object (its fields:
+// stoft/reports/episode_records.h).
 
 #include <cstdint>
 #include <string>
@@ -20,15 +20,6 @@ namespace stoft::cli {
 
 // The scenarios `stoft sim` and `stoft sweep` know.
 const std::vector<std::string>& scenario_names();
-
-// One episode as the JSON object `stoft sim` prints; `angle_deg` is the angle as the user
-// gave it (the result holds radians).
-nlohmann::ordered_json episode_json(double angle_deg, const sim::FootKickResult& r);
-
-// The columns of a trials.csv row and the row itself (the JSON fields of episode_json without
-// the free-text reasons, numbers in shortest round-trip form, empty for none).
-const std::vector<std::string>& episode_csv_columns();
-std::string episode_csv_row(double angle_deg, const sim::FootKickResult& r);
 
 class SimCommand {
  public:

@@ -12,12 +12,15 @@
 
 #include <CLI/CLI.hpp>
 
-#include "cli_number.h"
-#include "problem_io.h"
+#include "stoft/reports/number_text.h"
+#include "stoft/reports/problem_io.h"
 #include "sim_command.h"
-#include "sweep_report.h"
+#include "stoft/reports/sweep_report.h"
 
 namespace stoft::cli {
+
+// The libraries this command calls (stoft/reports/...).
+using namespace stoft::reports;
 namespace {
 
 constexpr int kExitBadInput = 2;
@@ -242,29 +245,8 @@ int SweepCommand::run() const {
   const ProgressBar bar(::isatty(STDERR_FILENO) != 0);
   const auto progress = [&bar](int done, int total) { bar.update(done, total); };
   SweepTable table;
-  table.config = sweep_config_json(spec, scenario_);
-  if (robot) {
-    table.config["approach"] = approach_;
-    table.config["estimator"] = estimator_;
-    table.config["placement_spread"] = robot_config.placement_spread;
-    table.config["rho"] = robot_config.rho;
-    robot_config.kick = spec.base;
-    const auto results = sim::run_robot_sweep(spec, robot_config, episodes, jobs, progress);
-    for (std::size_t i = 0; i < episodes.size(); ++i) {
-      if (results[i].shot.outcome == sim::Outcome::error) {
-        return refuse("sweep", "episode " + std::to_string(episodes[i].index) + ": " +
-                                   results[i].shot.error);
-      }
-      table.rows.push_back(trial_row(episodes[i], results[i]));
-    }
-  } else {
-    const auto results = sim::run_sweep(spec, episodes, jobs, progress);
-    for (std::size_t i = 0; i < episodes.size(); ++i) {
-      if (results[i].outcome == sim::Outcome::error) {
-        return refuse("sweep", "episode " + std::to_string(episodes[i].index) + ": " + results[i].error);
-      }
-      table.rows.push_back(trial_row(episodes[i], results[i]));
-    }
+  if (!run_sweep_table(spec, scenario_, robot_config, episodes, jobs, progress, &table, &why)) {
+    return refuse("sweep", why);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   SweepRun run;

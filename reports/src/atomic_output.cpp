@@ -1,4 +1,4 @@
-#include "atomic_output.h"
+#include "stoft/reports/atomic_output.h"
 
 #include <unistd.h>
 
@@ -7,7 +7,7 @@
 #include <cstring>
 #include <filesystem>
 
-namespace stoft::cli {
+namespace stoft::reports {
 namespace {
 
 // "<folder>/.stoft-tmp-<pid>-<n>-<name>": hidden, beside the target, unique within the process
@@ -150,4 +150,4 @@ bool write_file_atomically(const std::string& path, const std::string& text, std
   return files.stage(path, text, why) && files.commit(why);
 }
 
-}  // namespace stoft::cli
+}  // namespace stoft::reports

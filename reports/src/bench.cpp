@@ -1,4 +1,4 @@
-#include "bench.h"
+#include "stoft/reports/bench.h"
 
 #include <algorithm>
 #include <chrono>
@@ -7,7 +7,7 @@
 #include <ctime>
 #include <memory>
 
-namespace stoft::cli {
+namespace stoft::reports {
 
 double percentile(std::vector<double> samples, double p) {
   if (samples.empty()) return 0.0;
@@ -164,9 +164,9 @@ nlohmann::json bench_result_to_json(const BenchResult& r, const BenchResult* ref
   return out;
 }
 
-}  // namespace stoft::cli
+}  // namespace stoft::reports
 
-namespace stoft::cli {
+namespace stoft::reports {
 
 namespace {
 double thread_cpu_us() {
@@ -352,4 +352,4 @@ std::string mpc_bench_table(const std::vector<MpcSetResult>& results) {
   return out;
 }
 
-}  // namespace stoft::cli
+}  // namespace stoft::reports

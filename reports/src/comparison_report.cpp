@@ -1,4 +1,4 @@
-#include "comparison_report.h"
+#include "stoft/reports/comparison_report.h"
 
 #include <unistd.h>
 
@@ -12,10 +12,10 @@
 #include <fstream>
 #include <map>
 
-#include "bench.h"
-#include "svg_plot.h"
+#include "stoft/reports/bench.h"
+#include "stoft/reports/svg_plot.h"
 
-namespace stoft::cli {
+namespace stoft::reports {
 namespace {
 
 // --- number text ------------------------------------------------------------------------------
@@ -472,4 +472,4 @@ std::string cost_gap_svg(const Comparison& c) {
   return chart.render();
 }
 
-}  // namespace stoft::cli
+}  // namespace stoft::reports

@@ -1,4 +1,4 @@
-#include "kick_dataset.h"
+#include "stoft/reports/kick_dataset.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,10 +7,10 @@
 #include <numbers>
 #include <random>
 
-#include "problem_io.h"
+#include "stoft/reports/problem_io.h"
 #include "stoft/planners/stoft.h"
 
-namespace stoft::cli {
+namespace stoft::reports {
 namespace {
 
 // Uniform draws from the raw engine output: the top 53 bits give every double in [0, 1) on a
@@ -199,4 +199,4 @@ std::string kick_dataset_text(const nlohmann::json& dataset) {
   return text;
 }
 
-}  // namespace stoft::cli
+}  // namespace stoft::reports

@@ -1,4 +1,4 @@
-#include "kick_report_command.h"
+#include "stoft/reports/kick_report.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,15 +8,13 @@
 #include <sstream>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
-#include "atomic_output.h"
-#include "cli_number.h"
-#include "robot_kick_command.h"
+#include "stoft/reports/atomic_output.h"
+#include "stoft/reports/number_text.h"
+#include "stoft/reports/episode_records.h"
 #include "stoft/sim/robot_kick_experiments.h"
-#include "svg_plot.h"
+#include "stoft/reports/svg_plot.h"
 
-namespace stoft::cli {
+namespace stoft::reports {
 namespace {
 
 // The log of one episode, column by column (the numeric ones; kick_phase as text).
@@ -141,19 +139,9 @@ std::string number_or_dash(double x, int digits) {
 
 }  // namespace
 
-KickReportCommand::KickReportCommand(CLI::App& report) {
-  command_ = report.add_subcommand(
-      "kicks",
-      "The paper's kick experiments on the whole robot (toe kick at 3.5 m/s, inside-foot kick at "
-      "2.4 m/s, the hardware-like 3 m/s kick): logs, episodes, the Fig. 3 figures (SVG) and "
-      "report.md in --out");
-  command_->add_option("--out", out_, "Output folder (default reports/robot-kicks)");
-  command_->add_option("--only", only_, "Comma-separated experiment names (toe, inside, hardware)");
-}
-
-bool KickReportCommand::parsed() const { return command_->parsed(); }
-
-int KickReportCommand::run() const {
+int write_kick_report(const KickReportOptions& options, std::ostream& progress, std::string* why) {
+  const std::string& out_ = options.out;
+  const std::string& only_ = options.only;
   std::vector<sim::RobotKickExperiment> experiments = sim::robot_kick_experiments();
   if (!only_.empty()) {
     std::vector<sim::RobotKickExperiment> chosen;
@@ -162,17 +150,16 @@ int KickReportCommand::run() const {
       const auto it = std::find_if(experiments.begin(), experiments.end(),
                                    [&](const sim::RobotKickExperiment& e) { return e.name == name; });
       if (it == experiments.end()) {
-        std::cerr << "stoft: --only: unknown experiment '" << name << "' (valid: toe, inside, hardware)\n";
+        *why = "--only: unknown experiment '" + name + "' (valid: toe, inside, hardware)";
         return 2;
       }
       chosen.push_back(*it);
     }
     experiments = chosen;
   }
-  std::string why;
   OutputFolder folder;
-  if (!folder.create(out_, &why)) {
-    std::cerr << "stoft: --out: " << why << '\n';
+  if (!folder.create(out_, why)) {
+    *why = "--out: " + *why;
     return 2;
   }
   AtomicFiles files;
@@ -192,7 +179,7 @@ int KickReportCommand::run() const {
     sim::MjcfCompiler compiler;
     const sim::RobotKickResult r = sim::run_robot_kick(e.config, compiler, &log_text);
     if (r.shot.outcome == sim::Outcome::error) {
-      std::cerr << "stoft: " << e.name << ": " << r.shot.error << '\n';
+      *why = e.name + ": " + r.shot.error;
       return 2;
     }
     const std::string log = log_text.str();
@@ -208,9 +195,9 @@ int KickReportCommand::run() const {
         if (row == 0 || (row - 1 >= w.begin && row - 1 < w.end)) shown += line + "\n";
       }
     }
-    if (!files.stage(dir + e.name + ".csv", shown, &why) ||
-        !files.stage(dir + e.name + ".json", episode.dump(2) + "\n", &why)) {
-      std::cerr << "stoft: --out: " << why << '\n';
+    if (!files.stage(dir + e.name + ".csv", shown, why) ||
+        !files.stage(dir + e.name + ".json", episode.dump(2) + "\n", why)) {
+      *why = "--out: " + *why;
       return 2;
     }
     const std::string frame = "Kick frame at the kicking hip at lift-off (x forward, y left, z up).";
@@ -240,8 +227,8 @@ int KickReportCommand::run() const {
                "roll is free, its yaw turns to the strike and back.")},
     };
     for (const auto& [suffix, svg_text] : figures) {
-      if (!files.stage(dir + e.name + "-" + suffix + ".svg", svg_text, &why)) {
-        std::cerr << "stoft: --out: " << why << '\n';
+      if (!files.stage(dir + e.name + "-" + suffix + ".svg", svg_text, why)) {
+        *why = "--out: " + *why;
         return 2;
       }
     }
@@ -268,17 +255,17 @@ int KickReportCommand::run() const {
     for (const auto& [suffix, svg_text] : figures) {
       md << "![" << e.name << " " << suffix << "](" << e.name << "-" << suffix << ".svg)\n\n";
     }
-    std::cout << e.name << ": " << sim::to_string(s.outcome) << (r.fell ? ", fell" : "")
+    progress << e.name << ": " << sim::to_string(s.outcome) << (r.fell ? ", fell" : "")
               << ", foot " << number_or_dash(s.measured_impact_speed, 3) << " m/s (plan "
               << number_or_dash(s.planned_impact_speed, 3) << "), swing "
               << number_or_dash(r.single_support, 3) << " s\n";
   }
-  if (!files.stage(dir + "report.md", md.str(), &why) || !files.commit(&why)) {
-    std::cerr << "stoft: --out: " << why << '\n';
+  if (!files.stage(dir + "report.md", md.str(), why) || !files.commit(why)) {
+    *why = "--out: " + *why;
     return 2;
   }
   folder.keep();
   return 0;
 }
 
-}  // namespace stoft::cli
+}  // namespace stoft::reports

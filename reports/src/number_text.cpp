@@ -1,9 +1,9 @@
-#include "cli_number.h"
+#include "stoft/reports/number_text.h"
 
 #include <array>
 #include <charconv>
 
-namespace stoft::cli {
+namespace stoft::reports {
 
 std::string format_number(double x) {
   std::array<char, 32> buffer{};
@@ -20,4 +20,4 @@ bool parse_seed(const std::string& text, std::uint64_t* value) {
   return true;
 }
 
-}  // namespace stoft::cli
+}  // namespace stoft::reports

@@ -1,4 +1,4 @@
-#include "problem_io.h"
+#include "stoft/reports/problem_io.h"
 
 #include <cerrno>
 #include <charconv>
@@ -15,7 +15,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-namespace stoft::cli {
+namespace stoft::reports {
 namespace {
 
 using nlohmann::json;
@@ -766,4 +766,4 @@ bool load_problem_set(const std::string& path, std::vector<NamedProblem>* proble
   return true;
 }
 
-}  // namespace stoft::cli
+}  // namespace stoft::reports

@@ -1,4 +1,4 @@
-#include "solver_comparison.h"
+#include "stoft/reports/solver_comparison.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -7,10 +7,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bench.h"
+#include "stoft/reports/bench.h"
 #include "stoft/solvers/registry.h"
 
-namespace stoft::cli {
+namespace stoft::reports {
 namespace {
 
 using nlohmann::json;
@@ -377,4 +377,4 @@ std::vector<SolverSummary> summarize(const Comparison& c) {
   return out;
 }
 
-}  // namespace stoft::cli
+}  // namespace stoft::reports

@@ -1,11 +1,11 @@
-#include "svg_plot.h"
+#include "stoft/reports/svg_plot.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <utility>
 
-namespace stoft::cli::svg {
+namespace stoft::reports::svg {
 namespace {
 
 constexpr double kWidth = 820.0;
@@ -155,6 +155,16 @@ void Chart::add_line(int series, const std::string& label, const std::vector<Poi
   steps_.push_back({series, label, points, true, dashed});
 }
 
+void Chart::add_points(int series, const std::string& label, const std::vector<Point>& points) {
+  Steps s{series, label, points};
+  s.markers = true;
+  steps_.push_back(std::move(s));
+}
+
+void Chart::add_interval(int row, double from, double to, int series, const std::string& label) {
+  intervals_.push_back({row, from, to, series, label});
+}
+
 void Chart::add_vertical_line(double x, const std::string& label) { markers_.push_back({x, label}); }
 
 void Chart::add_box(int row, const Box& box) { boxes_.push_back({row, box}); }
@@ -239,7 +249,10 @@ void Chart::render_axes(std::string& out) const {
 
 std::string Chart::render() const {
   const double bottom = kTopMargin + plot_height();
-  const double height = bottom + kBottomMargin + kNoteHeight * static_cast<double>(notes_.size());
+  const bool legend_below = legend_corner_ == Corner::below;
+  const double legend_height = legend_below ? 22.0 : 0.0;
+  const double height =
+      bottom + kBottomMargin + legend_height + kNoteHeight * static_cast<double>(notes_.size());
   std::string out = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + number(kWidth) +
                     "\" height=\"" + number(height) + "\" viewBox=\"0 0 " + number(kWidth) + " " +
                     number(height) + "\" font-family=\"Helvetica, Arial, sans-serif\">\n";
@@ -248,6 +261,12 @@ std::string Chart::render() const {
   render_axes(out);
 
   const double band = 0.5 * kRowHeight;
+  for (const Interval& i : intervals_) {
+    const double x1 = x_pixel(i.from), x2 = x_pixel(i.to);
+    out += "<rect x=\"" + number(x1) + "\" y=\"" + number(row_centre(i.row) - 0.7 * band) +
+           "\" width=\"" + number(std::max(x2 - x1, 0.5)) + "\" height=\"" + number(1.4 * band) +
+           "\" fill=\"" + colour(i.series) + "\" fill-opacity=\"0.8\"/>\n";
+  }
   for (const Strip& s : strips_) {
     const std::string c = colour(s.row);
     for (std::size_t i = 0; i < s.values.size(); ++i) {
@@ -297,7 +316,14 @@ std::string Chart::render() const {
            "\" stroke-width=\"1.5\"" + (s.dashed ? kDash : "") + "/>\n";
   }
   for (const Steps& s : steps_) {
-    if (s.points.empty() || s.polyline) continue;
+    if (!s.markers) continue;
+    for (const Point& p : s.points) {
+      out += "<circle cx=\"" + number(x_pixel(p.x)) + "\" cy=\"" + number(y_pixel(p.y)) +
+             "\" r=\"2.6\" fill=\"" + colour(s.series) + "\" fill-opacity=\"0.6\"/>\n";
+    }
+  }
+  for (const Steps& s : steps_) {
+    if (s.points.empty() || s.polyline || s.markers) continue;
     // Appended piece by piece: GCC 12 reports a false -Wrestrict on "literal" + std::string.
     std::string path("M");
     path.append(number(x_pixel(x_.min))).append(" ").append(number(y_pixel(y_.min)));
@@ -308,23 +334,59 @@ std::string Chart::render() const {
     out += "<path d=\"" + path + "\" fill=\"none\" stroke=\"" + colour(s.series) +
            "\" stroke-width=\"1.8\"/>\n";
   }
-  // Legend in the lower right corner, where a CDF leaves room.
-  if (!steps_.empty()) {
-    const double right = x_pixel(x_.max) - 10.0;
-    const double rows = static_cast<double>(steps_.size());
-    double y = bottom - 12.0 - 16.0 * (rows - 1.0);
-    out += "<rect x=\"" + number(right - 158.0) + "\" y=\"" + number(y - 16.0) +
-           "\" width=\"160\" height=\"" + number(16.0 * rows + 8.0) +
+  // The legend: one entry per curve, then one per interval label.
+  struct Entry {
+    int series;
+    std::string label;
+    char kind;  // 'l' line, 'd' dashed line, 'm' marker, 's' swatch
+  };
+  std::vector<Entry> entries;
+  for (const Steps& s : steps_) entries.push_back({s.series, s.label, s.markers ? 'm' : s.dashed ? 'd' : 'l'});
+  for (const Interval& i : intervals_) {
+    bool seen = false;
+    for (const Entry& e : entries) seen = seen || (e.kind == 's' && e.label == i.label);
+    if (!seen) entries.push_back({i.series, i.label, 's'});
+  }
+  const auto sample_of = [&](const Entry& e, double sample, double y) {
+    if (e.kind == 'm') {
+      out += "<circle cx=\"" + number(sample + 11.0) + "\" cy=\"" + number(y - 4.0) +
+             "\" r=\"3\" fill=\"" + colour(e.series) + "\"/>\n";
+    } else if (e.kind == 's') {
+      out += "<rect x=\"" + number(sample) + "\" y=\"" + number(y - 10.0) +
+             "\" width=\"22\" height=\"11\" fill=\"" + colour(e.series) + "\" fill-opacity=\"0.8\"/>\n";
+    } else {
+      line(out, sample, y - 4.0, sample + 22.0, y - 4.0, colour(e.series), 2.5, e.kind == 'd' ? kDash : "");
+    }
+    text(out, sample + 28.0, y, e.label, "start", 11);
+  };
+  if (legend_below) {
+    double x = x_pixel(x_.min);
+    const double y = bottom + kBottomMargin + 6.0;
+    for (const Entry& e : entries) {
+      sample_of(e, x, y);
+      x += 44.0 + 6.2 * static_cast<double>(e.label.size());
+    }
+  } else if (!entries.empty()) {
+    std::size_t longest = 0;
+    for (const Entry& e : entries) longest = std::max(longest, e.label.size());
+    // About 6.2 px per character at 11 px, after the 38 px of the sample.
+    const double width = std::max(160.0, 44.0 + 6.2 * static_cast<double>(longest));
+    const double rows = static_cast<double>(entries.size());
+    const bool right_side = legend_corner_ == Corner::lower_right || legend_corner_ == Corner::upper_right;
+    const bool lower = legend_corner_ == Corner::lower_right || legend_corner_ == Corner::lower_left;
+    const double right = right_side ? x_pixel(x_.max) - 10.0 : x_pixel(x_.min) + 12.0 + width;
+    double y = lower ? bottom - 12.0 - 16.0 * (rows - 1.0) : kTopMargin + 24.0;
+    out += "<rect x=\"" + number(right - width + 2.0) + "\" y=\"" + number(y - 16.0) +
+           "\" width=\"" + shortest(width) + "\" height=\"" + number(16.0 * rows + 8.0) +
            "\" fill=\"white\" fill-opacity=\"0.85\" stroke=\"#cccccc\"/>\n";
-    for (const Steps& s : steps_) {
-      line(out, right - 150.0, y - 4.0, right - 128.0, y - 4.0, colour(s.series), 2.5,
-           s.dashed ? kDash : "");
-      text(out, right - 122.0, y, s.label, "start", 11);
+    const double sample = right - width + 10.0;
+    for (const Entry& e : entries) {
+      sample_of(e, sample, y);
       y += 16.0;
     }
   }
 
-  double note_y = bottom + kBottomMargin;
+  double note_y = bottom + kBottomMargin + legend_height;
   for (const std::string& n : notes_) {
     text(out, 12.0, note_y, n, "start", 11, " fill=\"#444444\"");
     note_y += kNoteHeight;
@@ -333,4 +395,4 @@ std::string Chart::render() const {
   return out;
 }
 
-}  // namespace stoft::cli::svg
+}  // namespace stoft::reports::svg

@@ -1,4 +1,4 @@
-#include "sweep_report.h"
+#include "stoft/reports/sweep_report.h"
 
 #include <algorithm>
 #include <charconv>
@@ -10,12 +10,12 @@
 #include <set>
 #include <sstream>
 
-#include "atomic_output.h"
-#include "cli_number.h"
-#include "robot_kick_command.h"
-#include "sim_command.h"
+#include "stoft/reports/atomic_output.h"
+#include "stoft/reports/number_text.h"
+#include "stoft/reports/episode_records.h"
 
-namespace stoft::cli {
+
+namespace stoft::reports {
 namespace {
 
 using Json = nlohmann::ordered_json;
@@ -720,4 +720,39 @@ bool merge_sweeps(const std::vector<std::string>& dirs, SweepTable* table, Sweep
   return true;
 }
 
-}  // namespace stoft::cli
+bool run_sweep_table(const sim::SweepSpec& spec, const std::string& scenario,
+                     const sim::RobotKickConfig& robot,
+                     const std::vector<sim::SweepEpisode>& episodes, int jobs,
+                     const std::function<void(int, int)>& progress, SweepTable* table,
+                     std::string* why) {
+  table->config = sweep_config_json(spec, scenario);
+  table->rows.clear();
+  if (scenario == "kick") {
+    table->config["approach"] = std::string(sim::to_string(robot.approach));
+    table->config["estimator"] = std::string(control::to_string(robot.estimator));
+    table->config["placement_spread"] = robot.placement_spread;
+    table->config["rho"] = robot.rho;
+    sim::RobotKickConfig config = robot;
+    config.kick = spec.base;
+    const auto results = sim::run_robot_sweep(spec, config, episodes, jobs, progress);
+    for (std::size_t i = 0; i < episodes.size(); ++i) {
+      if (results[i].shot.outcome == sim::Outcome::error) {
+        *why = "episode " + std::to_string(episodes[i].index) + ": " + results[i].shot.error;
+        return false;
+      }
+      table->rows.push_back(trial_row(episodes[i], results[i]));
+    }
+    return true;
+  }
+  const auto results = sim::run_sweep(spec, episodes, jobs, progress);
+  for (std::size_t i = 0; i < episodes.size(); ++i) {
+    if (results[i].outcome == sim::Outcome::error) {
+      *why = "episode " + std::to_string(episodes[i].index) + ": " + results[i].error;
+      return false;
+    }
+    table->rows.push_back(trial_row(episodes[i], results[i]));
+  }
+  return true;
+}
+
+}  // namespace stoft::reports

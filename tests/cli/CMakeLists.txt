@@ -10,7 +10,7 @@ add_executable(stoft_cli_tests
   compare_command_test.cpp
   hostile_input_test.cpp
   kick_report_test.cpp)
-target_link_libraries(stoft_cli_tests PRIVATE stoft::cli GTest::gtest_main)
+target_link_libraries(stoft_cli_tests PRIVATE stoft::reports GTest::gtest_main)
 target_compile_definitions(stoft_cli_tests PRIVATE
   STOFT_EXE="$<TARGET_FILE:stoft>"
   STOFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -5,7 +5,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "bench.h"
+#include "stoft/reports/bench.h"
 #include "run_stoft.h"
 
 namespace stoft::testing {
@@ -107,12 +107,12 @@ TEST(BenchCommand, NamesTheSlowestProblems) {
 TEST(BenchPercentile, NearestRank) {
   std::vector<double> v;
   for (int i = 100; i >= 1; --i) v.push_back(i);
-  EXPECT_EQ(cli::percentile(v, 50), 50.0);
-  EXPECT_EQ(cli::percentile(v, 90), 90.0);
-  EXPECT_EQ(cli::percentile(v, 99), 99.0);
-  EXPECT_EQ(cli::percentile(v, 100), 100.0);
-  EXPECT_EQ(cli::percentile({7.0}, 99), 7.0);
-  EXPECT_EQ(cli::percentile({}, 50), 0.0);
+  EXPECT_EQ(reports::percentile(v, 50), 50.0);
+  EXPECT_EQ(reports::percentile(v, 90), 90.0);
+  EXPECT_EQ(reports::percentile(v, 99), 99.0);
+  EXPECT_EQ(reports::percentile(v, 100), 100.0);
+  EXPECT_EQ(reports::percentile({7.0}, 99), 7.0);
+  EXPECT_EQ(reports::percentile({}, 50), 0.0);
 }
 
 // Every phase from the generator and (0.3 simulated seconds) from the closed loop, every

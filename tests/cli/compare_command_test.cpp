@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "run_stoft.h"
-#include "solver_comparison.h"
+#include "stoft/reports/solver_comparison.h"
 
 namespace stoft::testing {
 namespace {
@@ -135,9 +135,9 @@ TEST(DatasetReference, WritesOneEntryPerProblemThatCompareReads) {
   const RunResult r = run_stoft({"dataset", "reference", "--problems", problems, "--out", path});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "");
-  cli::ReferenceSet set;
+  reports::ReferenceSet set;
   std::string why;
-  ASSERT_TRUE(cli::load_reference_set(path, &set, &why)) << why;
+  ASSERT_TRUE(reports::load_reference_set(path, &set, &why)) << why;
   ASSERT_EQ(set.entries.size(), 2u);
   EXPECT_EQ(set.entries[0].id, "0");
   EXPECT_EQ(set.entries[1].id, "1");
@@ -158,20 +158,20 @@ TEST(WorstViolation, NormalizesEachLimitInItsUnits) {
   check.min_clearance = 0.02;
   check.max_hip_distance = 0.5 * spec.workspace_radius;
   check.min_floor_margin = 0.01;
-  EXPECT_EQ(cli::worst_violation(spec, check).value, 0.0);
-  EXPECT_EQ(cli::worst_violation(spec, check).limit, "");
+  EXPECT_EQ(reports::worst_violation(spec, check).value, 0.0);
+  EXPECT_EQ(reports::worst_violation(spec, check).limit, "");
 
   check.max_speed = 1.02 * spec.limits.v_max;  // 2 % over
-  EXPECT_EQ(cli::worst_violation(spec, check).limit, "v_max");
-  EXPECT_NEAR(cli::worst_violation(spec, check).value, 0.02, 1e-12);
+  EXPECT_EQ(reports::worst_violation(spec, check).limit, "v_max");
+  EXPECT_NEAR(reports::worst_violation(spec, check).value, 0.02, 1e-12);
   check.min_floor_margin = -0.0001;  // 0.01 cm below the floor: less than 2 %
-  EXPECT_EQ(cli::worst_violation(spec, check).limit, "v_max");
+  EXPECT_EQ(reports::worst_violation(spec, check).limit, "v_max");
   check.min_floor_margin = -0.003;  // 0.3 cm
-  EXPECT_EQ(cli::worst_violation(spec, check).limit, "floor");
-  EXPECT_NEAR(cli::worst_violation(spec, check).value, 0.3, 1e-12);
+  EXPECT_EQ(reports::worst_violation(spec, check).limit, "floor");
+  EXPECT_NEAR(reports::worst_violation(spec, check).value, 0.3, 1e-12);
   check.min_clearance = -0.05;  // 5 cm into the other leg
-  EXPECT_EQ(cli::worst_violation(spec, check).limit, "clearance");
-  EXPECT_NEAR(cli::worst_violation(spec, check).value, 5.0, 1e-12);
+  EXPECT_EQ(reports::worst_violation(spec, check).limit, "clearance");
+  EXPECT_NEAR(reports::worst_violation(spec, check).value, 5.0, 1e-12);
 }
 
 }  // namespace

@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "kick_dataset.h"
-#include "problem_io.h"
+#include "stoft/reports/kick_dataset.h"
+#include "stoft/reports/problem_io.h"
 #include "run_stoft.h"
 
 namespace stoft::testing {
@@ -35,7 +35,7 @@ TEST(KickDataset, CommittedFileIsWhatTheGeneratorWrites) {
 json generate(int count, std::uint64_t seed) {
   json dataset;
   std::string why;
-  EXPECT_TRUE(cli::generate_kick_dataset(count, seed, &dataset, &why)) << why;
+  EXPECT_TRUE(reports::generate_kick_dataset(count, seed, &dataset, &why)) << why;
   return dataset;
 }
 
@@ -56,7 +56,7 @@ TEST(KickRoom, TheBoundSeesTheStoppingDistance) {
   s.floor_height = -1.0;
   s.via = Eigen::Vector3d(0.0, 0.0, -0.5);
   s.via_velocity = Eigen::Vector3d(0.0, 0.0, 3.0);  // straight up, k = 9 / 30 = 0.3 m
-  const cli::KickRoom up = cli::kick_room(s, 15.0);
+  const reports::KickRoom up = reports::kick_room(s, 15.0);
   // Along u = -z the foot came from 0.5 + 0.3 m below the hip; along +z it rises to 0.3 - 0.5.
   EXPECT_NEAR(up.workspace, 10.0 - 0.8, 1e-9);
   EXPECT_NEAR(up.floor, 0.5 - 0.3, 1e-12);
@@ -65,7 +65,7 @@ TEST(KickRoom, TheBoundSeesTheStoppingDistance) {
   s.via_velocity = Eigen::Vector3d(0.0, 3.0, 0.0);  // sideways through b normal to d
   s.other_leg = {{{0.0, 0.2, 0.0}, {0.0, 0.2, -0.7}, 0.05}};
   s.foot_radius = 0.05;
-  const cli::KickRoom side = cli::kick_room(s, 15.0);
+  const reports::KickRoom side = reports::kick_room(s, 15.0);
   // b_e = 0.5 < 2k = 0.6: the worst direction tilts, reach = k + b_e^2 / (4k).
   EXPECT_NEAR(side.workspace, 10.0 - (0.3 + 0.25 / 1.2), 1e-9);
   EXPECT_NEAR(side.other_leg, 0.2 - 0.05 - 0.05 - 0.3, 1e-12);
@@ -73,9 +73,9 @@ TEST(KickRoom, TheBoundSeesTheStoppingDistance) {
 }
 
 TEST(KickDataset, ProblemsAreVariedValidKicks) {
-  std::vector<cli::NamedProblem> problems;
+  std::vector<reports::NamedProblem> problems;
   std::string why;
-  ASSERT_TRUE(cli::load_problem_set(kCommitted, &problems, &why)) << why;
+  ASSERT_TRUE(reports::load_problem_set(kCommitted, &problems, &why)) << why;
   ASSERT_EQ(problems.size(), 200u);
 
   const planners::SwingSpec base = planners::default_kick_spec();
@@ -85,7 +85,7 @@ TEST(KickDataset, ProblemsAreVariedValidKicks) {
   for (const auto& p : problems) {
     const auto& s = p.spec;
     ASSERT_TRUE(s.validate(&why)) << p.id << ": " << why;
-    EXPECT_GE(cli::kick_room(s, cli::kRoomAccelerationShare * s.limits.a_max).min(), 0.0)
+    EXPECT_GE(reports::kick_room(s, reports::kRoomAccelerationShare * s.limits.a_max).min(), 0.0)
         << p.id;
     EXPECT_EQ(s.mode, planners::SwingMode::kick);
     EXPECT_EQ(s.other_leg.size(), base.other_leg.size()) << p.id;

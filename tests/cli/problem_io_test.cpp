@@ -5,10 +5,10 @@
 
 #include <gtest/gtest.h>
 
-#include "problem_io.h"
+#include "stoft/reports/problem_io.h"
 #include "run_stoft.h"
 
-namespace stoft::cli {
+namespace stoft::reports {
 namespace {
 
 using nlohmann::json;
@@ -184,4 +184,4 @@ TEST(CommandLineValues, StrictNumbersAndVectors) {
 }
 
 }  // namespace
-}  // namespace stoft::cli
+}  // namespace stoft::reports

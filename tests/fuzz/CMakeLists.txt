@@ -3,7 +3,7 @@
 # planner_chunks.sh runs the long planner fuzz in seeded chunks and sums them).
 add_library(stoft_fuzz_lib STATIC planner_fuzz.cpp parser_fuzz.cpp)
 target_include_directories(stoft_fuzz_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(stoft_fuzz_lib PUBLIC stoft::cli stoft::planners)
+target_link_libraries(stoft_fuzz_lib PUBLIC stoft::reports stoft::planners)
 stoft_target_defaults(stoft_fuzz_lib)
 
 add_executable(stoft_fuzz fuzz_main.cpp)

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fuzz.h"
-#include "problem_io.h"
+#include "stoft/reports/problem_io.h"
 #include "stoft/planners/kick_log.h"
 #include "stoft/planners/stoft.h"
 
@@ -126,7 +126,7 @@ ParserFuzzCounts fuzz_parsers(const ParserFuzzOptions& options) {
     counts.examples.push_back(what + ": " + nlohmann::json(input).dump(-1, ' ', false,
                                                            nlohmann::json::error_handler_t::replace));
   };
-  const nlohmann::json base = cli::problem_to_json(planners::default_kick_spec());
+  const nlohmann::json base = reports::problem_to_json(planners::default_kick_spec());
   const std::string json_text = base.dump(1);
   const std::string yaml_text = to_yaml(base);
   std::vector<planners::KickLog> logs;
@@ -152,8 +152,8 @@ ParserFuzzCounts fuzz_parsers(const ParserFuzzOptions& options) {
         nlohmann::json doc;
         planners::SwingSpec spec;
         std::string reason;
-        const bool accepted = cli::read_document(path, &doc, &reason) &&
-                              cli::spec_from_document(doc, &spec, &reason);
+        const bool accepted = reports::read_document(path, &doc, &reason) &&
+                              reports::spec_from_document(doc, &spec, &reason);
         if (!accepted) {
           ++counts.refused_files;
           if (!good_message(reason)) {
@@ -176,8 +176,8 @@ ParserFuzzCounts fuzz_parsers(const ParserFuzzOptions& options) {
       try {
         double x = 0.0;
         Eigen::Vector3d v;
-        const bool number = cli::parse_finite(text, &x);
-        const bool vector = cli::parse_vector3(text, &v);
+        const bool number = reports::parse_finite(text, &x);
+        const bool vector = reports::parse_vector3(text, &v);
         if (!number && !vector) ++counts.refused_numbers;
         if ((number && !std::isfinite(x)) || (vector && !v.allFinite())) {
           ++counts.non_finite_accepted;

@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fuzz.h"
-#include "problem_io.h"
+#include "stoft/reports/problem_io.h"
 #include "stoft/planners/stoft.h"
 #include "stoft/solvers/registry.h"
 
@@ -215,7 +215,7 @@ PlannerFuzzCounts fuzz_planner(const PlannerFuzzOptions& options) {
   auto note = [&](const std::string& what, const SwingSpec& spec, const std::string& solver) {
     if (static_cast<int>(counts.examples.size()) >= options.keep_examples) return;
     counts.examples.push_back(what + " (solver " + solver + "): " +
-                              cli::problem_to_json(spec).dump());
+                              reports::problem_to_json(spec).dump());
   };
   for (long k = 0; k < options.count; ++k) {
     const SwingSpec spec = random_spec(d);

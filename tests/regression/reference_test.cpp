@@ -6,10 +6,10 @@
 #include <cmath>
 #include <map>
 
-#include "problem_io.h"
-#include "solver_comparison.h"
+#include "stoft/reports/problem_io.h"
+#include "stoft/reports/solver_comparison.h"
 
-namespace stoft::cli {
+namespace stoft::reports {
 namespace {
 
 const std::string kSource = STOFT_SOURCE_DIR;
@@ -111,4 +111,4 @@ TEST(LbfgsPlans, StayCloseToTheReferenceOnTheSubset) {
 }
 
 }  // namespace
-}  // namespace stoft::cli
+}  // namespace stoft::reports

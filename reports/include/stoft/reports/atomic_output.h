@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace stoft::cli {
+namespace stoft::reports {
 
 class AtomicFiles {
  public:
@@ -67,4 +67,4 @@ bool can_create(const std::string& path, std::string* why);
 // One file through AtomicFiles.
 bool write_file_atomically(const std::string& path, const std::string& text, std::string* why);
 
-}  // namespace stoft::cli
+}  // namespace stoft::reports

@@ -14,11 +14,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "problem_io.h"
+#include "stoft/reports/problem_io.h"
 #include "stoft/control/mpc_scenarios.h"
 #include "stoft/solvers/qp.h"
 
-namespace stoft::cli {
+namespace stoft::reports {
 
 struct BenchFailure {
   std::string id;
@@ -90,9 +90,9 @@ std::vector<BenchResult> run_plan_bench(const std::vector<NamedProblem>& problem
 // ratio_to_lbfgs = median_us / reference->median_us.
 nlohmann::json bench_result_to_json(const BenchResult& result, const BenchResult* reference);
 
-}  // namespace stoft::cli
+}  // namespace stoft::reports
 
-namespace stoft::cli {
+namespace stoft::reports {
 
 // `stoft bench mpc`: the SRB MPC's QPs of every phase (standing, walking, turning, pushed, ...)
 // solved by every QP backend in one run. A phase's QPs come from two sources: the seeded
@@ -150,4 +150,4 @@ nlohmann::json mpc_bench_to_json(const std::vector<MpcSetResult>& results);
 // One line per set and backend: phase, source, median / p99 wall and CPU, difference, ratio.
 std::string mpc_bench_table(const std::vector<MpcSetResult>& results);
 
-}  // namespace stoft::cli
+}  // namespace stoft::reports

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "solver_comparison.h"
+#include "stoft/reports/solver_comparison.h"
 
-namespace stoft::cli {
+namespace stoft::reports {
 
 inline constexpr const char* kSolveTimeFigure = "solve-time.svg";
 inline constexpr const char* kCostGapFigure = "cost-gap.svg";
@@ -49,4 +49,4 @@ std::string comparison_findings(const Comparison& comparison,
 std::string solve_time_svg(const Comparison& comparison);
 std::string cost_gap_svg(const Comparison& comparison);
 
-}  // namespace stoft::cli
+}  // namespace stoft::reports

@@ -13,7 +13,7 @@
 
 #include "stoft/planners/stoft.h"
 
-namespace stoft::cli {
+namespace stoft::reports {
 
 // Room a kick needs around its kick point B, from a bound that holds for every trajectory
 // whose acceleration stays within `acceleration`: moving through B with velocity v = s d,
@@ -50,4 +50,4 @@ bool generate_kick_dataset(int count, std::uint64_t seed, nlohmann::json* datase
 // The file text: one problem per line, so that diffs of a regenerated set stay readable.
 std::string kick_dataset_text(const nlohmann::json& dataset);
 
-}  // namespace stoft::cli
+}  // namespace stoft::reports

@@ -5,10 +5,10 @@
 #include <cstdint>
 #include <string>
 
-namespace stoft::cli {
+namespace stoft::reports {
 
 std::string format_number(double x);
 // The whole text must be a non-negative decimal integer that fits 64 bits.
 bool parse_seed(const std::string& text, std::uint64_t* value);
 
-}  // namespace stoft::cli
+}  // namespace stoft::reports

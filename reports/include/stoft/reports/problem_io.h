@@ -25,7 +25,7 @@
 #include "stoft/planners/stoft.h"
 #include "stoft/solvers/options.h"
 
-namespace stoft::cli {
+namespace stoft::reports {
 
 // Reads a YAML or JSON document into JSON. The format follows the extension (.json, .yaml,
 // .yml) and otherwise the content (a leading '{' or '[' means JSON). YAML scalars become
@@ -77,4 +77,4 @@ bool parse_finite(const std::string& text, double* value);
 // "X,Y,Z" with exactly three finite numbers.
 bool parse_vector3(const std::string& text, Eigen::Vector3d* value);
 
-}  // namespace stoft::cli
+}  // namespace stoft::reports

@@ -17,10 +17,10 @@
 #include <string_view>
 #include <vector>
 
-#include "problem_io.h"
+#include "stoft/reports/problem_io.h"
 #include "stoft/planners/stoft.h"
 
-namespace stoft::cli {
+namespace stoft::reports {
 
 // --- The reference optimum ------------------------------------------------------------------
 
@@ -176,4 +176,4 @@ struct SolverSummary {
 
 std::vector<SolverSummary> summarize(const Comparison& comparison);
 
-}  // namespace stoft::cli
+}  // namespace stoft::reports

@@ -1,5 +1,5 @@
 #pragma once
-// A small SVG chart writer for the generated reports (`stoft compare`).
+// A small SVG chart writer for the generated reports (`stoft compare`, `stoft report ...`).
 //
 // Why the project's own writer rather than gnuplot (which this machine has): a report must come
 // out of one `stoft` run wherever the toolkit builds, with no external program, version or
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace stoft::cli::svg {
+namespace stoft::reports::svg {
 
 enum class Scale {
   linear,
@@ -58,6 +58,9 @@ class Chart {
   // colour of `series` and named in the legend. Values outside the y range are drawn at its edge.
   void add_line(int series, const std::string& label, const std::vector<Point>& points,
                 bool dashed = false);
+  // Numeric charts: one marker per point (a scatter), in the colour of `series`, named in the
+  // legend.
+  void add_points(int series, const std::string& label, const std::vector<Point>& points);
   // A dashed vertical line across the plot, labelled at its top.
   void add_vertical_line(double x, const std::string& label);
 
@@ -67,6 +70,13 @@ class Chart {
   void add_box(int row, const Box& box);
   void add_strip(int row, const std::vector<double>& values, const std::vector<bool>& hollow);
 
+  // Row charts: a filled span [from, to] of band `row` in the colour of `series`; the first
+  // span of each label names it in the legend (a Gantt chart, e.g. a gait schedule).
+  void add_interval(int row, double from, double to, int series, const std::string& label);
+  // Where the legend goes (default: the lower right corner, where a CDF leaves room; `below`:
+  // one line under the x axis, outside the plot).
+  enum class Corner { lower_right, upper_right, upper_left, lower_left, below };
+  void set_legend_corner(Corner corner) { legend_corner_ = corner; }
   // Explanation under the chart, wrapped to its width.
   void add_note(const std::string& text);
 
@@ -79,6 +89,13 @@ class Chart {
     std::vector<Point> points;
     bool polyline = false;
     bool dashed = false;
+    bool markers = false;
+  };
+  struct Interval {
+    int row;
+    double from, to;
+    int series;
+    std::string label;
   };
   struct RowBox {
     int row;
@@ -109,10 +126,12 @@ class Chart {
   std::vector<RowBox> boxes_;
   std::vector<Strip> strips_;
   std::vector<Marker> markers_;
+  std::vector<Interval> intervals_;
+  Corner legend_corner_ = Corner::lower_right;
   std::vector<std::string> notes_;
 };
 
 // The colour of series or row `index` (a fixed palette, repeating).
 std::string colour(int index);
 
-}  // namespace stoft::cli::svg
+}  // namespace stoft::reports::svg

@@ -11,15 +11,17 @@
 // Every file but run.json and report.md's "Run" section is a function of the configuration
 // and the rows alone, so merging shards reproduces the unsharded files byte for byte.
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "stoft/sim/robot_kick.h"
 #include "stoft/sim/sweep.h"
 
-namespace stoft::cli {
+namespace stoft::reports {
 
 struct SweepTable {
   nlohmann::ordered_json config;             // summary.json's "config"
@@ -40,6 +42,16 @@ const std::vector<std::string>& trial_columns(const std::string& scenario = "foo
 std::vector<std::string> trial_row(const sim::SweepEpisode& episode, const sim::FootKickResult& result);
 std::vector<std::string> trial_row(const sim::SweepEpisode& episode, const sim::RobotKickResult& result);
 
+// Runs `episodes` (of sweep_episodes(spec)) on `jobs` threads and fills *table: its config
+// and one row per episode. scenario "foot-kick" runs the floating-foot lab; "kick" the whole
+// robot with `robot` (its kick taken from spec.base). `progress(done, total)` as in
+// sim::run_sweep. False with *why ("episode N: ...") when an episode could not run.
+bool run_sweep_table(const sim::SweepSpec& spec, const std::string& scenario,
+                     const sim::RobotKickConfig& robot,
+                     const std::vector<sim::SweepEpisode>& episodes, int jobs,
+                     const std::function<void(int, int)>& progress, SweepTable* table,
+                     std::string* why);
+
 // Writes the five files into `dir` (created if missing). `shard`: the shard these rows are
 // (recorded in summary.json); none for a whole or merged sweep.
 bool write_sweep(const std::string& dir, const SweepTable& table, const std::optional<sim::Shard>& shard,
@@ -51,4 +63,4 @@ bool write_sweep(const std::string& dir, const SweepTable& table, const std::opt
 bool merge_sweeps(const std::vector<std::string>& dirs, SweepTable* table, SweepRun* run,
                   std::string* why);
 
-}  // namespace stoft::cli
+}  // namespace stoft::reports

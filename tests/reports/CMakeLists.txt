@@ -1,0 +1,13 @@
+# `stoft report paper --quick`: the whole reduced paper report, run once as a user runs it (the
+# built binary), then its report.md, results.json and every figure parsed and checked. One ctest
+# case (the run takes a few minutes), labelled `paper` so that `ctest -LE paper` can skip it.
+add_executable(stoft_paper_report_test ../cli/run_stoft.cpp paper_report_test.cpp)
+target_include_directories(stoft_paper_report_test PRIVATE ../cli)
+target_link_libraries(stoft_paper_report_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(stoft_paper_report_test PRIVATE
+  STOFT_EXE="$<TARGET_FILE:stoft>"
+  STOFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(stoft_paper_report_test stoft)
+stoft_target_defaults(stoft_paper_report_test)
+add_test(NAME paper_report_quick COMMAND stoft_paper_report_test)
+set_tests_properties(paper_report_quick PROPERTIES TIMEOUT 900 LABELS paper)
