@@ -251,12 +251,17 @@ bool planning_time(Context& c, std::vector<Experiment>* out, std::string* why) {
                            " ms; the " + fixed(100.0 * refined.size() / std::max<std::size_t>(l.size(), 1), 1) +
                            " % of plans that refine (free waypoints, more solves): median " +
                            fixed(percentile(refined, 50), 3) + " ms; load average " + fixed(load_average()[0], 1)));
+  const auto over = [](const std::vector<double>& v) {
+    return std::count_if(v.begin(), v.end(), [](double x) { return x >= 1.0; });
+  };
   e.rows.push_back(row("share of plans under 1 ms", "every plan (l. 581)", fraction_under(l, 1.0), "%",
                        fixed(fraction_under(l, 1.0), 1) + " %, slowest " + fixed(worst, 2) + " ms",
                        worst < 1.0,
-                       worst < 1.0 ? "every plan" : "the slowest plans (refined problems, or a "
-                                                    "preempted thread on this shared 2-core machine) "
-                                                    "exceed 1 ms"));
+                       worst < 1.0 ? std::string("every plan")
+                                   : std::to_string(over(two_piece)) + " two-piece and " +
+                                         std::to_string(over(refined)) + " refined plans take 1 ms or more, "
+                                         "wall time on a shared " + std::to_string(machine.cores) +
+                                         "-core machine at load average " + fixed(load_average()[0], 1)));
   e.rows.push_back(extra_row("NLopt L-BFGS median / ours, same run", "- (the paper uses LBFGS-Lite, l. 507)",
                              ratio, "1", fixed(ratio, 2) + " x", "a reference measured in the same run"));
   e.figures.push_back({"planning-time.svg", "Distribution of the planning time, against the paper's 1 ms."});

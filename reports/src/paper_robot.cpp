@@ -217,7 +217,10 @@ Experiment inside_kick(const nlohmann::json& j, const Log& log) {
 // The gait schedule of a kick: each leg's stance and swing, the support, the kick's phases.
 std::string schedule_svg(const Log& log, double hit) {
   const auto& t = log.at("t");
-  svg::Axis x{"time (s)", svg::Scale::linear, t.front(), t.back(), 1.0, {}, {}};
+  std::vector<double> ticks;
+  for (double tick = std::ceil(t.front() / 0.2) * 0.2; tick <= t.back(); tick += 0.2) ticks.push_back(tick);
+  svg::Axis x{"time (s)", svg::Scale::linear, t.front(), t.back(), 1.0, ticks,
+              [](double v) { return fixed(v, 1); }};
   svg::Chart chart("Hardware-like kick: the gait schedule", x,
                    std::vector<std::string>{"right leg", "left leg", "support", "kick phase"});
   const auto runs = [&](const std::function<std::string(std::size_t)>& state, int row,

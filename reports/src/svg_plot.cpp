@@ -360,11 +360,11 @@ std::string Chart::render() const {
     text(out, sample + 28.0, y, e.label, "start", 11);
   };
   if (legend_below) {
-    double x = x_pixel(x_.min);
+    double x = 12.0;
     const double y = bottom + kBottomMargin + 6.0;
     for (const Entry& e : entries) {
       sample_of(e, x, y);
-      x += 44.0 + 6.2 * static_cast<double>(e.label.size());
+      x += 40.0 + 6.0 * static_cast<double>(e.label.size());
     }
   } else if (!entries.empty()) {
     std::size_t longest = 0;

@@ -31,7 +31,7 @@ std::pair<double, double> range_of(const std::string& unit) {
       {"%", {0.0, 100.0}},  {"m/s", {0.0, 10.0}}, {"ms", {1e-4, 1e4}},
       {"s", {0.0, 5.0}},    {"cm", {0.0, 200.0}}, {"1", {1e-3, 1e5}}};
   const auto it = ranges.find(unit);
-  return it == ranges.end() ? std::pair{NAN, NAN} : it->second;
+  return it == ranges.end() ? std::pair<double, double>{NAN, NAN} : it->second;
 }
 
 std::vector<std::string> cells(const std::string& line) {
@@ -126,7 +126,9 @@ TEST(PaperReport, QuickRunWritesEveryExperimentsRowsAndFigures) {
       const std::string verdict = s.rows[i][4];
       EXPECT_TRUE(verdict == "yes" || verdict == "**no**" || verdict == "n/a") << verdict;
       EXPECT_EQ(verdict == "n/a", row["verdict"] == "n/a");
-      if (verdict == "**no**") EXPECT_FALSE(s.rows[i][5].empty()) << "a shortfall says why";
+      if (verdict == "**no**") {
+        EXPECT_FALSE(s.rows[i][5].empty()) << "a shortfall says why";
+      }
     }
     ASSERT_FALSE(s.figures.empty()) << "every experiment has a figure";
     for (const std::string& f : s.figures) expect_chart(out + "/" + f);
