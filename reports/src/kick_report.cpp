@@ -139,9 +139,11 @@ std::string number_or_dash(double x, int digits) {
 
 }  // namespace
 
-int write_kick_report(const KickReportOptions& options, std::ostream& progress, std::string* why) {
-  const std::string& out_ = options.out;
-  const std::string& only_ = options.only;
+namespace {
+
+// The experiments named in `only` (comma-separated; empty: all), in the order given.
+bool select_experiments(const std::string& only_, std::vector<sim::RobotKickExperiment>* out,
+                        std::string* why) {
   std::vector<sim::RobotKickExperiment> experiments = sim::robot_kick_experiments();
   if (!only_.empty()) {
     std::vector<sim::RobotKickExperiment> chosen;
@@ -151,12 +153,78 @@ int write_kick_report(const KickReportOptions& options, std::ostream& progress, 
                                    [&](const sim::RobotKickExperiment& e) { return e.name == name; });
       if (it == experiments.end()) {
         *why = "--only: unknown experiment '" + name + "' (valid: toe, inside, hardware)";
-        return 2;
+        return false;
       }
       chosen.push_back(*it);
     }
     experiments = chosen;
   }
+  *out = experiments;
+  return true;
+}
+
+// The Fig. 3 charts of one kick: (file suffix, SVG text).
+std::vector<std::pair<std::string, std::string>> kick_figures(const Log& parsed, const Window& w,
+                                                              const sim::RobotKickExperiment& e) {
+  const std::string frame = "Kick frame at the kicking hip at lift-off (x forward, y left, z up).";
+  return {
+      {"foot-position",
+       chart(parsed, w, e.title + ": foot position", "position (m)",
+             {{"foot_x", "x", 0, false}, {"foot_ref_x", "x reference", 0, true},
+              {"foot_y", "y", 1, false}, {"foot_ref_y", "y reference", 1, true},
+              {"foot_z", "z", 2, false}, {"foot_ref_z", "z reference", 2, true}},
+             frame)},
+      {"foot-velocity",
+       chart(parsed, w, e.title + ": foot velocity", "velocity (m/s)",
+             {{"foot_vx", "vx", 0, false}, {"foot_ref_vx", "vx reference", 0, true},
+              {"foot_vy", "vy", 1, false}, {"foot_ref_vy", "vy reference", 1, true},
+              {"foot_vz", "vz", 2, false}, {"foot_ref_vz", "vz reference", 2, true}},
+             frame)},
+      {"body-velocity",
+       chart(parsed, w, e.title + ": body velocity", "velocity (m/s)",
+             {{"base_vx", "vx", 0, false}, {"base_vy", "vy", 1, false}, {"base_vz", "vz", 2, false}},
+             "The base's linear velocity in the world frame (x along the heading at the start).")},
+      {"foot-euler",
+       chart(parsed, w, e.title + ": foot orientation", "angle (deg)",
+             {{"foot_roll", "roll", 0, false, 180.0 / M_PI},
+              {"foot_pitch", "pitch", 1, false, 180.0 / M_PI},
+              {"foot_yaw", "yaw", 2, false, 180.0 / M_PI}},
+             "The kicking foot's roll, pitch and yaw relative to the kick frame; the line foot's "
+             "roll is free, its yaw turns to the strike and back.")},
+  };
+}
+
+// One kick's section of report.md, up to its figures.
+void kick_section(const sim::RobotKickExperiment& e, const sim::RobotKickResult& r, std::ostringstream& md) {
+  const sim::FootKickResult& s = r.shot;
+  md << "## " << e.title << "\n\n"
+     << "`" << command_line(e) << "`\n\n"
+     << "The paper: " << e.paper << "\n\nOur reading: " << e.reading << "\n\n"
+     << "| | planned | measured |\n|---|---:|---:|\n"
+     << "| foot speed at impact (m/s) | " << number_or_dash(s.planned_impact_speed, 3) << " | "
+     << number_or_dash(s.measured_impact_speed, 3) << " |\n"
+     << "| impact after lift-off (s) | " << number_or_dash(s.planned_impact_time, 3) << " | "
+     << number_or_dash(s.measured_impact_time, 3) << " |\n"
+     << "| swing = single support (s) | " << number_or_dash(r.planned_swing_time, 3) << " | "
+     << number_or_dash(r.single_support, 3) << " |\n"
+     << "| ball speed after the hit (m/s) | " << number_or_dash(s.predicted_ball_speed, 3)
+     << " | " << number_or_dash(s.ball_speed_after, 3) << " |\n\n"
+     << "Impact point " << number_or_dash(1000.0 * r.impact_point_error, 1)
+     << " mm from the plan; foot speed " << number_or_dash(100.0 * r.impact_speed_error, 1)
+     << " % off the plan; " << r.plans << " plan(s); outcome " << sim::to_string(s.outcome)
+     << "; " << (r.fell ? "the robot fell" : "the robot stayed up")
+     << ", peak tilt after the hit " << number_or_dash(r.peak_tilt_after * 180.0 / M_PI, 2)
+     << " deg, largest body velocity change " << number_or_dash(r.velocity_disturbance, 3)
+     << " m/s, settled " << number_or_dash(r.settle_time, 2) << " s after the hit.\n\n";
+}
+
+}  // namespace
+
+int write_kick_report(const KickReportOptions& options, std::ostream& progress, std::string* why) {
+  const std::string& out_ = options.out;
+  const std::string& only_ = options.only;
+  std::vector<sim::RobotKickExperiment> experiments;
+  if (!select_experiments(only_, &experiments, why)) return 2;
   OutputFolder folder;
   if (!folder.create(out_, why)) {
     *why = "--out: " + *why;
@@ -200,65 +268,21 @@ int write_kick_report(const KickReportOptions& options, std::ostream& progress, 
       *why = "--out: " + *why;
       return 2;
     }
-    const std::string frame = "Kick frame at the kicking hip at lift-off (x forward, y left, z up).";
-    const std::vector<std::pair<std::string, std::string>> figures = {
-        {"foot-position",
-         chart(parsed, w, e.title + ": foot position", "position (m)",
-               {{"foot_x", "x", 0, false}, {"foot_ref_x", "x reference", 0, true},
-                {"foot_y", "y", 1, false}, {"foot_ref_y", "y reference", 1, true},
-                {"foot_z", "z", 2, false}, {"foot_ref_z", "z reference", 2, true}},
-               frame)},
-        {"foot-velocity",
-         chart(parsed, w, e.title + ": foot velocity", "velocity (m/s)",
-               {{"foot_vx", "vx", 0, false}, {"foot_ref_vx", "vx reference", 0, true},
-                {"foot_vy", "vy", 1, false}, {"foot_ref_vy", "vy reference", 1, true},
-                {"foot_vz", "vz", 2, false}, {"foot_ref_vz", "vz reference", 2, true}},
-               frame)},
-        {"body-velocity",
-         chart(parsed, w, e.title + ": body velocity", "velocity (m/s)",
-               {{"base_vx", "vx", 0, false}, {"base_vy", "vy", 1, false}, {"base_vz", "vz", 2, false}},
-               "The base's linear velocity in the world frame (x along the heading at the start).")},
-        {"foot-euler",
-         chart(parsed, w, e.title + ": foot orientation", "angle (deg)",
-               {{"foot_roll", "roll", 0, false, 180.0 / M_PI},
-                {"foot_pitch", "pitch", 1, false, 180.0 / M_PI},
-                {"foot_yaw", "yaw", 2, false, 180.0 / M_PI}},
-               "The kicking foot's roll, pitch and yaw relative to the kick frame; the line foot's "
-               "roll is free, its yaw turns to the strike and back.")},
-    };
+    const auto figures = kick_figures(parsed, w, e);
     for (const auto& [suffix, svg_text] : figures) {
       if (!files.stage(dir + e.name + "-" + suffix + ".svg", svg_text, why)) {
         *why = "--out: " + *why;
         return 2;
       }
     }
-    const sim::FootKickResult& s = r.shot;
-    md << "## " << e.title << "\n\n"
-       << "`" << command_line(e) << "`\n\n"
-       << "The paper: " << e.paper << "\n\nOur reading: " << e.reading << "\n\n"
-       << "| | planned | measured |\n|---|---:|---:|\n"
-       << "| foot speed at impact (m/s) | " << number_or_dash(s.planned_impact_speed, 3) << " | "
-       << number_or_dash(s.measured_impact_speed, 3) << " |\n"
-       << "| impact after lift-off (s) | " << number_or_dash(s.planned_impact_time, 3) << " | "
-       << number_or_dash(s.measured_impact_time, 3) << " |\n"
-       << "| swing = single support (s) | " << number_or_dash(r.planned_swing_time, 3) << " | "
-       << number_or_dash(r.single_support, 3) << " |\n"
-       << "| ball speed after the hit (m/s) | " << number_or_dash(s.predicted_ball_speed, 3)
-       << " | " << number_or_dash(s.ball_speed_after, 3) << " |\n\n"
-       << "Impact point " << number_or_dash(1000.0 * r.impact_point_error, 1)
-       << " mm from the plan; foot speed " << number_or_dash(100.0 * r.impact_speed_error, 1)
-       << " % off the plan; " << r.plans << " plan(s); outcome " << sim::to_string(s.outcome)
-       << "; " << (r.fell ? "the robot fell" : "the robot stayed up")
-       << ", peak tilt after the hit " << number_or_dash(r.peak_tilt_after * 180.0 / M_PI, 2)
-       << " deg, largest body velocity change " << number_or_dash(r.velocity_disturbance, 3)
-       << " m/s, settled " << number_or_dash(r.settle_time, 2) << " s after the hit.\n\n";
+    kick_section(e, r, md);
     for (const auto& [suffix, svg_text] : figures) {
       md << "![" << e.name << " " << suffix << "](" << e.name << "-" << suffix << ".svg)\n\n";
     }
-    progress << e.name << ": " << sim::to_string(s.outcome) << (r.fell ? ", fell" : "")
-              << ", foot " << number_or_dash(s.measured_impact_speed, 3) << " m/s (plan "
-              << number_or_dash(s.planned_impact_speed, 3) << "), swing "
-              << number_or_dash(r.single_support, 3) << " s\n";
+    progress << e.name << ": " << sim::to_string(r.shot.outcome) << (r.fell ? ", fell" : "")
+             << ", foot " << number_or_dash(r.shot.measured_impact_speed, 3) << " m/s (plan "
+             << number_or_dash(r.shot.planned_impact_speed, 3) << "), swing "
+             << number_or_dash(r.single_support, 3) << " s\n";
   }
   if (!files.stage(dir + "report.md", md.str(), why) || !files.commit(why)) {
     *why = "--out: " + *why;

@@ -247,19 +247,8 @@ void Chart::render_axes(std::string& out) const {
          "\" fill=\"none\" stroke=\"#333333\" stroke-width=\"1\"/>\n";
 }
 
-std::string Chart::render() const {
+void Chart::render_data(std::string& out) const {
   const double bottom = kTopMargin + plot_height();
-  const bool legend_below = legend_corner_ == Corner::below;
-  const double legend_height = legend_below ? 22.0 : 0.0;
-  const double height =
-      bottom + kBottomMargin + legend_height + kNoteHeight * static_cast<double>(notes_.size());
-  std::string out = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + number(kWidth) +
-                    "\" height=\"" + number(height) + "\" viewBox=\"0 0 " + number(kWidth) + " " +
-                    number(height) + "\" font-family=\"Helvetica, Arial, sans-serif\">\n";
-  out += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  text(out, 0.5 * kWidth, 26.0, title_, "middle", 15, " font-weight=\"bold\"");
-  render_axes(out);
-
   const double band = 0.5 * kRowHeight;
   for (const Interval& i : intervals_) {
     const double x1 = x_pixel(i.from), x2 = x_pixel(i.to);
@@ -334,6 +323,12 @@ std::string Chart::render() const {
     out += "<path d=\"" + path + "\" fill=\"none\" stroke=\"" + colour(s.series) +
            "\" stroke-width=\"1.8\"/>\n";
   }
+}
+
+void Chart::render_legend(std::string& out) const {
+  const double bottom = kTopMargin + plot_height();
+  const bool legend_below = legend_corner_ == Corner::below;
+  const char* kDash = " stroke-dasharray=\"6,3\"";
   // The legend: one entry per curve, then one per interval label.
   struct Entry {
     int series;
@@ -385,6 +380,23 @@ std::string Chart::render() const {
       y += 16.0;
     }
   }
+}
+
+std::string Chart::render() const {
+  const double bottom = kTopMargin + plot_height();
+  const bool legend_below = legend_corner_ == Corner::below;
+  const double legend_height = legend_below ? 22.0 : 0.0;
+  const double height =
+      bottom + kBottomMargin + legend_height + kNoteHeight * static_cast<double>(notes_.size());
+  std::string out = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + number(kWidth) +
+                    "\" height=\"" + number(height) + "\" viewBox=\"0 0 " + number(kWidth) + " " +
+                    number(height) + "\" font-family=\"Helvetica, Arial, sans-serif\">\n";
+  out += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  text(out, 0.5 * kWidth, 26.0, title_, "middle", 15, " font-weight=\"bold\"");
+  render_axes(out);
+
+  render_data(out);
+  render_legend(out);
 
   double note_y = bottom + kBottomMargin + legend_height;
   for (const std::string& n : notes_) {

@@ -603,7 +603,7 @@ bool write_sweep(const std::string& dir, const SweepTable& table, const std::opt
   run_json["commands"] = run.commands;
   run_json["wall_time_s"] = run.wall_time_s;
   run_json["jobs"] = run.jobs;
-  // All five files or none (cli/atomic_output.h).
+  // All five files or none (stoft/reports/atomic_output.h).
   AtomicFiles files;
   const bool written =
       files.stage((d / "trials.csv").string(), trials_csv(table), why) &&

@@ -116,6 +116,8 @@ class Chart {
   double row_centre(int row) const;
   double plot_height() const;
   void render_axes(std::string& out) const;
+  void render_data(std::string& out) const;
+  void render_legend(std::string& out) const;
 
   std::string title_;
   Axis x_;
