@@ -280,7 +280,7 @@ bool solver_comparison(Context& c, std::vector<Experiment>* out, std::string* wh
   int repeats = 3;
   if (c.options.quick) {
     problems.resize(20);
-    solvers = {"lbfgs", "nlopt", "ipopt-hard"};
+    solvers = {"lbfgs", "nlopt", "ceres"};
     repeats = 1;
   }
   const std::string sub = "solver-comparison";

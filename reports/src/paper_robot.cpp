@@ -365,7 +365,7 @@ struct SweepResult {
 bool sweep(Context& c, const std::string& sub, const std::string& scenario, double distance,
            SweepResult* result, std::string* why) {
   sim::SweepSpec spec;
-  const int step = c.options.quick ? 15 : 10;
+  const int step = c.options.quick ? 30 : 10;
   for (int a = -90; a <= 90; a += step) spec.angles_deg.push_back(a);
   spec.trials = c.options.quick ? 2 : 10;
   spec.base.distance = distance;

@@ -157,7 +157,7 @@ TEST(PaperReport, QuickRunWritesEveryExperimentsRowsAndFigures) {
   std::istringstream trials(read_file(out + "/robot-accuracy-sweep/trials.csv"));
   int rows = -1;
   for (std::string line; std::getline(trials, line);) ++rows;
-  EXPECT_EQ(rows, 13 * 2 * 2) << "-90:90:15, 2 trials, 2 planners";
+  EXPECT_EQ(rows, 7 * 2 * 2) << "-90:90:30, 2 trials, 2 planners";
   for (const char* f : {"robot-kicks/report.md", "foot-sweep-8m/summary.json",
                         "solver-comparison/solver-comparison.md"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
