@@ -5,10 +5,12 @@
 
 #include <CLI/CLI.hpp>
 
-#include "problem_io.h"
+#include "stoft/reports/problem_io.h"
 #include "stoft/config/schema.h"
 
 namespace stoft::cli {
+
+using namespace stoft::reports;
 namespace {
 
 constexpr int kExitBadInput = 2;

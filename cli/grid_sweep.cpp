@@ -10,15 +10,16 @@
 #include <set>
 #include <sstream>
 
-#include "atomic_output.h"
-#include "cli_number.h"
-#include "robot_kick_command.h"
-#include "sim_command.h"
+#include "stoft/reports/atomic_output.h"
+#include "stoft/reports/number_text.h"
+#include "stoft/reports/episode_records.h"
 #include "stoft/planners/kick.h"
 #include "svg_heatmap.h"
-#include "svg_plot.h"
+#include "stoft/reports/svg_plot.h"
 
 namespace stoft::cli {
+
+using namespace stoft::reports;
 namespace {
 
 using config::Json;

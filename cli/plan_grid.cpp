@@ -3,10 +3,12 @@
 #include <chrono>
 #include <cmath>
 
-#include "cli_number.h"
-#include "problem_io.h"
+#include "stoft/reports/number_text.h"
+#include "stoft/reports/problem_io.h"
 
 namespace stoft::cli {
+
+using namespace stoft::reports;
 namespace {
 
 using nlohmann::json;

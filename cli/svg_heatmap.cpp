@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
-namespace stoft::cli::svg {
+namespace stoft::reports::svg {
 namespace {
 
 std::string fixed(double x, int decimals) {
@@ -121,4 +121,4 @@ std::string Heatmap::render() const {
   return s.str();
 }
 
-}  // namespace stoft::cli::svg
+}  // namespace stoft::reports::svg

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace stoft::cli::svg {
+namespace stoft::reports::svg {
 
 struct HeatmapPanel {
   std::string title;                       // above the panel (e.g. the planner)
@@ -27,4 +27,4 @@ struct Heatmap {
   std::string render() const;
 };
 
-}  // namespace stoft::cli::svg
+}  // namespace stoft::reports::svg

@@ -12,14 +12,17 @@
 
 #include <CLI/CLI.hpp>
 
-#include "cli_number.h"
+#include "stoft/reports/number_text.h"
 #include "grid_sweep.h"
 #include "stoft/config/grid.h"
-#include "problem_io.h"
+#include "stoft/reports/problem_io.h"
 #include "sim_command.h"
-#include "sweep_report.h"
+#include "stoft/reports/sweep_report.h"
 
 namespace stoft::cli {
+
+// The libraries this command calls (stoft/reports/...).
+using namespace stoft::reports;
 namespace {
 
 constexpr int kExitBadInput = 2;

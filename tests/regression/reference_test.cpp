@@ -7,10 +7,10 @@
 #include <cmath>
 #include <map>
 
-#include "problem_io.h"
-#include "solver_comparison.h"
+#include "stoft/reports/problem_io.h"
+#include "stoft/reports/solver_comparison.h"
 
-namespace stoft::cli {
+namespace stoft::reports {
 namespace {
 
 const std::string kSource = STOFT_SOURCE_DIR;
@@ -166,4 +166,4 @@ TEST(HeldOutSet, EveryKickPlansAndNearlyAllWithinOnePercentOfTheReference) {
 }
 
 }  // namespace
-}  // namespace stoft::cli
+}  // namespace stoft::reports
