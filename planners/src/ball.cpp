@@ -8,6 +8,7 @@
 
 #include "field_checks.h"
 #include "rolling.h"
+#include "stoft/model/fail.h"
 
 namespace stoft::planners {
 namespace {
@@ -15,11 +16,6 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 // Angles a user typed in degrees and converted come back within rounding of pi/2.
 constexpr double kAngleSlack = 1e-12;
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 // shot_velocity's refusals: the reason for the caller, no velocity.
 std::nullopt_t refuse(std::string* why, const std::string& message) {
