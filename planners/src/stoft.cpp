@@ -11,6 +11,7 @@
 #include "sample_kernels.h"
 #include "stoft/planners/swing_problem.h"
 #include "stoft/solvers/registry.h"
+#include "stoft/model/fail.h"
 
 namespace stoft::planners {
 namespace {
@@ -26,11 +27,6 @@ std::string vec_str(const Eigen::Vector3d& v) {
   std::ostringstream s;
   s << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
   return s.str();
-}
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
 }
 
 bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
@@ -92,25 +88,39 @@ std::string_view to_string(PlanStatus status) {
   return "unknown";
 }
 
-bool SwingSpec::validate(std::string* why) const {
-  const bool kick = mode == SwingMode::kick;
-  const std::string via_name = kick ? "kick_pos" : "apex";
-  struct NamedVector {
-    const char* name;
-    const Eigen::Vector3d* value;
-  };
-  const NamedVector vectors[] = {
-      {"start.p", &start.p},     {"start.v", &start.v},   {"start.a", &start.a},
-      {"foothold.p", &end.p},    {"foothold.v", &end.v},  {"foothold.a", &end.a},
-      {"hip_center", &hip_center},
-  };
+namespace {
+
+// A vector field of the spec, named as the error messages name it.
+struct NamedVector {
+  const char* name;
+  const Eigen::Vector3d* value;
+};
+constexpr int kNamedVectors = 7;
+
+std::array<NamedVector, kNamedVectors> named_vectors(const SwingSpec& s) {
+  return {{
+      {"start.p", &s.start.p},     {"start.v", &s.start.v},   {"start.a", &s.start.a},
+      {"foothold.p", &s.end.p},    {"foothold.v", &s.end.v},  {"foothold.a", &s.end.a},
+      {"hip_center", &s.hip_center},
+  }};
+}
+
+// Every vector finite, the via point and (for a kick) the kick velocity too.
+bool check_finite_vectors(const SwingSpec& s, const std::array<NamedVector, kNamedVectors>& vectors,
+                          const std::string& via_name, std::string* why) {
   for (const auto& v : vectors) {
     if (!finite(*v.value)) return fail(why, std::string(v.name) + ": must be finite");
   }
-  if (!finite(via)) return fail(why, via_name + ": must be finite");
-  if (kick && !finite(via_velocity)) return fail(why, "kick_vel: must be finite");
+  if (!finite(s.via)) return fail(why, via_name + ": must be finite");
+  if (s.mode == SwingMode::kick && !finite(s.via_velocity)) {
+    return fail(why, "kick_vel: must be finite");
+  }
+  return true;
+}
 
-  // The upper bounds keep every product the planner forms finite (stoft.h, SwingSpec).
+// The limits, weights and shape scalars within their ranges. The upper bounds keep every
+// product the planner forms finite (stoft.h, SwingSpec).
+bool check_scalars(const SwingSpec& spec, std::string* why) {
   struct NamedScalar {
     const char* name;
     double value;
@@ -119,20 +129,20 @@ bool SwingSpec::validate(std::string* why) const {
     double highest;
   };
   const NamedScalar scalars[] = {
-      {"limits.v_max", limits.v_max, true, kMinSpeedLimit, kMaxSpeedLimit},
-      {"limits.a_max", limits.a_max, true, kMinAccelerationLimit, kMaxAccelerationLimit},
-      {"limits.t_max", limits.t_max, true, kMinDurationLimit, kMaxDurationLimit},
-      {"rho", rho, false, 0.0, kMaxWeight},
-      {"weights.time_bound", weights.time_bound, false, 0.0, kMaxWeight},
-      {"weights.velocity", weights.velocity, false, 0.0, kMaxWeight},
-      {"weights.acceleration", weights.acceleration, false, 0.0, kMaxWeight},
-      {"weights.collision", weights.collision, false, 0.0, kMaxWeight},
-      {"weights.workspace", weights.workspace, false, 0.0, kMaxWeight},
-      {"weights.floor", weights.floor, false, 0.0, kMaxWeight},
-      {"foot_radius", foot_radius, false, 0.0, kMaxLength},
-      {"penalty_smoothing", penalty_smoothing, true, 0.0, 1.0},
-      {"penalty_growth", penalty_growth, true, 0.0, 1e3},
-      {"workspace_radius", workspace_radius, true, 0.0, kMaxLength},
+      {"limits.v_max", spec.limits.v_max, true, kMinSpeedLimit, kMaxSpeedLimit},
+      {"limits.a_max", spec.limits.a_max, true, kMinAccelerationLimit, kMaxAccelerationLimit},
+      {"limits.t_max", spec.limits.t_max, true, kMinDurationLimit, kMaxDurationLimit},
+      {"rho", spec.rho, false, 0.0, kMaxWeight},
+      {"weights.time_bound", spec.weights.time_bound, false, 0.0, kMaxWeight},
+      {"weights.velocity", spec.weights.velocity, false, 0.0, kMaxWeight},
+      {"weights.acceleration", spec.weights.acceleration, false, 0.0, kMaxWeight},
+      {"weights.collision", spec.weights.collision, false, 0.0, kMaxWeight},
+      {"weights.workspace", spec.weights.workspace, false, 0.0, kMaxWeight},
+      {"weights.floor", spec.weights.floor, false, 0.0, kMaxWeight},
+      {"foot_radius", spec.foot_radius, false, 0.0, kMaxLength},
+      {"penalty_smoothing", spec.penalty_smoothing, true, 0.0, 1.0},
+      {"penalty_growth", spec.penalty_growth, true, 0.0, 1e3},
+      {"workspace_radius", spec.workspace_radius, true, 0.0, kMaxLength},
   };
   for (const auto& s : scalars) {
     if (!std::isfinite(s.value)) return fail(why, std::string(s.name) + ": must be finite");
@@ -149,44 +159,61 @@ bool SwingSpec::validate(std::string* why) const {
       return fail(why, m.str());
     }
   }
+  return true;
+}
+
+// Positions within +-1e5 and the floor finite (or -inf, no floor) within +-kMaxLength.
+bool check_magnitudes(const SwingSpec& s, const std::array<NamedVector, kNamedVectors>& vectors,
+                      const std::string& via_name, std::string* why) {
   for (const auto& v : vectors) {
     if (v.value->lpNorm<Eigen::Infinity>() > kMaxLength * 1e3) {
       return fail(why, std::string(v.name) + ": entries must be within +-1e5");
     }
   }
-  if (via.lpNorm<Eigen::Infinity>() > kMaxLength * 1e3) {
+  if (s.via.lpNorm<Eigen::Infinity>() > kMaxLength * 1e3) {
     return fail(why, via_name + ": entries must be within +-1e5");
   }
-  if (std::isnan(floor_height) || floor_height == std::numeric_limits<double>::infinity()) {
+  if (std::isnan(s.floor_height) || s.floor_height == std::numeric_limits<double>::infinity()) {
     return fail(why, "floor_height: must be finite or -inf (no floor)");
   }
-  if (std::isfinite(floor_height) && std::abs(floor_height) > kMaxLength) {
+  if (std::isfinite(s.floor_height) && std::abs(s.floor_height) > kMaxLength) {
     return fail(why, "floor_height: must be within +-" + std::to_string(int(kMaxLength)) +
                          " m or -inf (no floor)");
   }
-  if (samples_per_piece < 2 || samples_per_piece > 1000) {
+  return true;
+}
+
+// The sample, round and waypoint counts within their ranges.
+bool check_counts(const SwingSpec& s, std::string* why) {
+  if (s.samples_per_piece < 2 || s.samples_per_piece > 1000) {
     return fail(why, "samples_per_piece: must be in [2, 1000] (got " +
-                         std::to_string(samples_per_piece) + ")");
+                         std::to_string(s.samples_per_piece) + ")");
   }
-  if (penalty_rounds < 1 || penalty_rounds > 20) {
-    return fail(why, "penalty_rounds: must be in [1, 20] (got " + std::to_string(penalty_rounds) + ")");
+  if (s.penalty_rounds < 1 || s.penalty_rounds > 20) {
+    return fail(why, "penalty_rounds: must be in [1, 20] (got " +
+                         std::to_string(s.penalty_rounds) + ")");
   }
-  if (penalty_growth < 1.0) return fail(why, "penalty_growth: must be >= 1");
+  if (s.penalty_growth < 1.0) return fail(why, "penalty_growth: must be >= 1");
   const std::string waypoint_range = "[0, " + std::to_string(kMaxExtraWaypoints) + "]";
-  if (max_extra_waypoints < 0 || max_extra_waypoints > kMaxExtraWaypoints) {
+  if (s.max_extra_waypoints < 0 || s.max_extra_waypoints > kMaxExtraWaypoints) {
     return fail(why, "max_extra_waypoints: must be in " + waypoint_range + " (got " +
-                         std::to_string(max_extra_waypoints) + ")");
+                         std::to_string(s.max_extra_waypoints) + ")");
   }
-  if (extra_waypoints < 0 || extra_waypoints > kMaxExtraWaypoints) {
+  if (s.extra_waypoints < 0 || s.extra_waypoints > kMaxExtraWaypoints) {
     return fail(why, "extra_waypoints: must be in " + waypoint_range + " (got " +
-                         std::to_string(extra_waypoints) + ")");
+                         std::to_string(s.extra_waypoints) + ")");
   }
-  if (other_leg.size() > static_cast<size_t>(kMaxOtherLegCapsules)) {
+  return true;
+}
+
+// At most kMaxOtherLegCapsules capsules, each finite, non-negative radius, within bounds.
+bool check_other_leg(const SwingSpec& s, std::string* why) {
+  if (s.other_leg.size() > static_cast<size_t>(kMaxOtherLegCapsules)) {
     return fail(why, "other_leg: at most " + std::to_string(kMaxOtherLegCapsules) +
-                         " capsules (got " + std::to_string(other_leg.size()) + ")");
+                         " capsules (got " + std::to_string(s.other_leg.size()) + ")");
   }
-  for (size_t k = 0; k < other_leg.size(); ++k) {
-    const Capsule& c = other_leg[k];
+  for (size_t k = 0; k < s.other_leg.size(); ++k) {
+    const Capsule& c = s.other_leg[k];
     const std::string name = "other_leg[" + std::to_string(k) + "]";
     if (!finite(c.a) || !finite(c.b) || !std::isfinite(c.radius)) {
       return fail(why, name + ": must be finite");
@@ -197,29 +224,46 @@ bool SwingSpec::validate(std::string* why) const {
       return fail(why, name + ": entries must be within +-1e5 and radius <= 100");
     }
   }
+  return true;
+}
 
+// The boundary velocities and accelerations (and a kick's velocity) within the limits.
+bool check_boundary_rates(const SwingSpec& s, std::string* why) {
   auto speed_check = [&](const char* name, const Eigen::Vector3d& v) {
-    if (v.norm() > limits.v_max) {
+    if (v.norm() > s.limits.v_max) {
       std::ostringstream m;
-      m << name << ": speed " << v.norm() << " m/s exceeds limits.v_max " << limits.v_max;
+      m << name << ": speed " << v.norm() << " m/s exceeds limits.v_max " << s.limits.v_max;
       return fail(why, m.str());
     }
     return true;
   };
   auto accel_check = [&](const char* name, const Eigen::Vector3d& a) {
-    if (a.norm() > limits.a_max) {
+    if (a.norm() > s.limits.a_max) {
       std::ostringstream m;
       m << name << ": acceleration " << a.norm() << " m/s^2 exceeds limits.a_max "
-        << limits.a_max;
+        << s.limits.a_max;
       return fail(why, m.str());
     }
     return true;
   };
-  if (!speed_check("start.v", start.v) || !speed_check("foothold.v", end.v)) return false;
-  if (!accel_check("start.a", start.a) || !accel_check("foothold.a", end.a)) return false;
-  if (kick) {
-    if (via_velocity.norm() == 0.0) return fail(why, "kick_vel: must be nonzero for a kick");
-    if (!speed_check("kick_vel", via_velocity)) return false;
+  if (!speed_check("start.v", s.start.v) || !speed_check("foothold.v", s.end.v)) return false;
+  if (!accel_check("start.a", s.start.a) || !accel_check("foothold.a", s.end.a)) return false;
+  if (s.mode == SwingMode::kick) {
+    if (s.via_velocity.norm() == 0.0) return fail(why, "kick_vel: must be nonzero for a kick");
+    if (!speed_check("kick_vel", s.via_velocity)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool SwingSpec::validate(std::string* why) const {
+  const std::string via_name = mode == SwingMode::kick ? "kick_pos" : "apex";
+  const std::array<NamedVector, kNamedVectors> vectors = named_vectors(*this);
+  if (!check_finite_vectors(*this, vectors, via_name, why) || !check_scalars(*this, why) ||
+      !check_magnitudes(*this, vectors, via_name, why) || !check_counts(*this, why) ||
+      !check_other_leg(*this, why) || !check_boundary_rates(*this, why)) {
+    return false;
   }
   if (!refinement.validate(why)) return false;
   if (!vector_unit_available(vector_unit)) {
@@ -309,24 +353,146 @@ double segment_distance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
   return (r + s * d - u * axis).norm();
 }
 
-}  // namespace
+// Every duration finite and positive and every coefficient finite (and at least one piece).
+bool finite_trajectory(const Trajectory& trajectory) {
+  bool finite = trajectory.piece_count() > 0;
+  for (int i = 0; i < trajectory.piece_count(); ++i) {
+    const double T = trajectory.durations()[static_cast<size_t>(i)];
+    finite = finite && std::isfinite(T) && T > 0.0 &&
+             trajectory.pieces()[static_cast<size_t>(i)].allFinite();
+  }
+  return finite;
+}
 
-PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, int impact_piece) {
-  PlanCheck check;
+// The smallest distance from the capsule's core segment to the piece's path sampled in
+// `arrays` (count samples, the chords between them at most `chord` long; the path's bend off
+// the chords is the caller's to subtract). A chord can pass closer than the nearest sample only
+// if an end is within chord / 2 of it. Along a chord the distance to the core is convex, so the
+// tangents at its ends bound it from below; only a chord whose tangent bound falls under the
+// nearest sample gets the exact chord-to-core distance. `along` holds each sample's clamped
+// parameter on the core, so o_j = p_j - a - along_j ab is the offset from its nearest core point.
+double path_core_distance(const Capsule& capsule, const detail::SampleArrays& arrays,
+                          const detail::SampleKernels& kernels, int count, double chord) {
+  const double* P = arrays.p;
+  detail::CapsuleScreenInput core;
+  const Eigen::Vector3d ab = capsule.b - capsule.a;
+  const double len2 = ab.squaredNorm();
+  core.a = {capsule.a.x(), capsule.a.y(), capsule.a.z()};
+  core.axis = {ab.x(), ab.y(), ab.z()};
+  core.inv_length2 = len2 > 0.0 ? 1.0 / len2 : 0.0;
+  core.count = count;
+  double nearest = std::sqrt(kernels.nearest_capsule2(core, arrays));
+  const double within2 = (nearest + 0.5 * chord) * (nearest + 0.5 * chord);
+  const double* along = arrays.along;
+  auto offset = [&](int j) {
+    return Eigen::Vector3d(P[j] - capsule.a.x() - along[j] * ab.x(),
+                           P[count + j] - capsule.a.y() - along[j] * ab.y(),
+                           P[2 * count + j] - capsule.a.z() - along[j] * ab.z());
+  };
+  Eigen::Vector3d o0 = offset(0);
+  double off0 = o0.squaredNorm();
+  for (int j = 0; j + 1 < count; ++j) {
+    const Eigen::Vector3d o1 = offset(j + 1);
+    const double off1 = o1.squaredNorm();
+    if (off0 <= within2 || off1 <= within2) {
+      const Eigen::Vector3d p0(P[j], P[count + j], P[2 * count + j]);
+      const Eigen::Vector3d p1(P[j + 1], P[count + j + 1], P[2 * count + j + 1]);
+      const double d0 = std::sqrt(off0), d1 = std::sqrt(off1);
+      double bound = 0.0;  // on the core: no tangent, measure
+      if (d0 > 0.0 && d1 > 0.0) {
+        const Eigen::Vector3d step = p1 - p0;
+        const double slope0 = o0.dot(step) / d0, slope1 = o1.dot(step) / d1;
+        if (slope0 >= 0.0) {
+          bound = d0;  // rising from the start: no lower than it
+        } else if (slope1 <= 0.0) {
+          bound = d1;  // falling to the end
+        } else {
+          const double s = std::clamp((d1 - slope1 - d0) / (slope0 - slope1), 0.0, 1.0);
+          bound = d0 + s * slope0;
+        }
+      }
+      if (bound < nearest) nearest = std::min(nearest, segment_distance(p0, p1, capsule.a, ab));
+    }
+    o0 = o1;
+    off0 = off1;
+  }
+  return nearest;
+}
+
+// The exact suprema over a piece of duration T of the jerk's and the snap's norms (per
+// coordinate the jerk is a quadratic and the snap linear in t).
+struct JerkSnap {
+  double jerk, snap;
+};
+JerkSnap jerk_snap_sup(const Trajectory::Coefficients& c, double T) {
+  double J2 = 0.0, S2 = 0.0;
+  for (int d = 0; d < 3; ++d) {
+    const double J = quadratic_sup(6.0 * c(d, 3), 24.0 * c(d, 4), 60.0 * c(d, 5), T);
+    const double S = std::max(std::abs(24.0 * c(d, 4)), std::abs(24.0 * c(d, 4) + 120.0 * c(d, 5) * T));
+    J2 += J * J;
+    S2 += S * S;
+  }
+  return {std::sqrt(J2), std::sqrt(S2)};
+}
+
+// The largest backswing so far and over the piece's samples: how far behind the start the
+// foot goes along `direction`.
+double piece_backswing(const detail::SampleArrays& arrays, int count, const Eigen::Vector3d& start,
+                       const Eigen::Vector3d& direction, double backswing) {
+  const double* P = arrays.p;
+  for (int j = 0; j < count; ++j) {
+    const double along = (P[j] - start.x()) * direction.x() +
+                         (P[count + j] - start.y()) * direction.y() +
+                         (P[2 * count + j] - start.z()) * direction.z();
+    backswing = std::max(backswing, -along);
+  }
+  return backswing;
+}
+
+// The largest squared speed, acceleration and hip distance among a piece's samples.
+struct SampleMaxima {
+  double v2 = 0.0, a2 = 0.0, w2 = 0.0;
+};
+SampleMaxima sample_maxima(const detail::SampleArrays& arrays, int count) {
+  SampleMaxima m;
+  for (int j = 0; j < count; ++j) {
+    m.v2 = arrays.v2[j] > m.v2 ? arrays.v2[j] : m.v2;
+    m.a2 = arrays.a2[j] > m.a2 ? arrays.a2[j] : m.a2;
+    m.w2 = arrays.w2[j] > m.w2 ? arrays.w2[j] : m.w2;
+  }
+  return m;
+}
+
+// The unit direction the backswing is measured against: a kick's velocity, or a step's
+// horizontal start-to-foothold direction (zero when there is none).
+Eigen::Vector3d swing_direction(const SwingSpec& spec) {
   Eigen::Vector3d direction = spec.mode == SwingMode::kick ? spec.via_velocity
                                                            : Eigen::Vector3d(spec.end.p - spec.start.p);
   if (spec.mode == SwingMode::walk) direction.z() = 0.0;
   if (direction.norm() > 0.0) direction.normalize();
+  return direction;
+}
+
+// The longer of the two segments' durations (the time bound is per segment, not per MINCO
+// piece; the first half of the pieces make the first segment).
+double longest_segment(const Trajectory& trajectory) {
+  const int per_segment = trajectory.piece_count() / 2;
+  double seg0 = 0.0, seg1 = 0.0;
+  for (int i = 0; i < trajectory.piece_count(); ++i) {
+    (i < per_segment ? seg0 : seg1) += trajectory.durations()[static_cast<size_t>(i)];
+  }
+  return std::max(seg0, seg1);
+}
+
+}  // namespace
+
+PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, int impact_piece) {
+  PlanCheck check;
+  const Eigen::Vector3d direction = swing_direction(spec);
 
   // A trajectory with a non-finite number in it has no meaningful extremes: every figure is NaN,
   // which violations() counts as a broken limit.
-  bool finite_trajectory = trajectory.piece_count() > 0;
-  for (int i = 0; i < trajectory.piece_count(); ++i) {
-    const double T = trajectory.durations()[static_cast<size_t>(i)];
-    finite_trajectory = finite_trajectory && std::isfinite(T) && T > 0.0 &&
-                        trajectory.pieces()[static_cast<size_t>(i)].allFinite();
-  }
-  if (!finite_trajectory) {
+  if (!finite_trajectory(trajectory)) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     check.max_speed = check.max_accel = check.min_clearance = check.max_hip_distance = nan;
     check.min_floor_margin = check.max_duration = check.backswing = nan;
@@ -374,24 +540,13 @@ PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, 
       for (int k = 0; k < 6; ++k) in.c[static_cast<size_t>(6 * d + k)] = c(d, k);
     }
     const detail::SampleBox box = kernels.sample(in, arrays);
-    const double* P = arrays.p;
-    double piece_v2 = 0.0, piece_a2 = 0.0, piece_w2 = 0.0;
-    for (int j = 0; j < kCount; ++j) {
-      piece_v2 = arrays.v2[j] > piece_v2 ? arrays.v2[j] : piece_v2;
-      piece_a2 = arrays.a2[j] > piece_a2 ? arrays.a2[j] : piece_a2;
-      piece_w2 = arrays.w2[j] > piece_w2 ? arrays.w2[j] : piece_w2;
-    }
+    const SampleMaxima most = sample_maxima(arrays, kCount);
+    const double piece_v2 = most.v2, piece_a2 = most.a2, piece_w2 = most.w2;
     // Suprema over the piece (see above): the jerk's and the snap's exactly, per coordinate;
     // |a|, |v| and |p - hip| from the largest sample plus what the next derivative allows
     // between samples.
-    double J2 = 0.0, S2 = 0.0;
-    for (int d = 0; d < 3; ++d) {
-      const double J = quadratic_sup(6.0 * c(d, 3), 24.0 * c(d, 4), 60.0 * c(d, 5), T);
-      const double S = std::max(std::abs(24.0 * c(d, 4)), std::abs(24.0 * c(d, 4) + 120.0 * c(d, 5) * T));
-      J2 += J * J;
-      S2 += S * S;
-    }
-    const double J = std::sqrt(J2), S = std::sqrt(S2);
+    const JerkSnap sup = jerk_snap_sup(c, T);
+    const double J = sup.jerk, S = sup.snap;
     const double A = std::sqrt(piece_a2) + S * sag;
     const double V = std::sqrt(piece_v2) + J * sag;
     const double W = std::sqrt(piece_w2) + A * sag;
@@ -401,12 +556,7 @@ PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, 
     // (Rounding is monotonic, so the lowest sample has the smallest margin.)
     floor_margin = std::min(floor_margin, box.lo[2] - A * sag - spec.floor_height);
     if (i <= impact_piece) {
-      for (int j = 0; j < kCount; ++j) {
-        const double along = (P[j] - spec.start.p.x()) * direction.x() +
-                             (P[kCount + j] - spec.start.p.y()) * direction.y() +
-                             (P[2 * kCount + j] - spec.start.p.z()) * direction.z();
-        check.backswing = std::max(check.backswing, -along);
-      }
+      check.backswing = piece_backswing(arrays, kCount, spec.start.p, direction, check.backswing);
     }
     // The path between samples stays within `bend` of the chord; no chord is longer than
     // `chord` (the speed bound times h).
@@ -421,53 +571,7 @@ PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, 
                                       .cwiseMax(0.0);
       const double reach = capsule.radius + spec.foot_radius + 0.5 * chord + bend;
       if (gap.norm() - reach >= clearance) continue;
-      detail::CapsuleScreenInput core;
-      const Eigen::Vector3d ab = capsule.b - capsule.a;
-      const double len2 = ab.squaredNorm();
-      core.a = {capsule.a.x(), capsule.a.y(), capsule.a.z()};
-      core.axis = {ab.x(), ab.y(), ab.z()};
-      core.inv_length2 = len2 > 0.0 ? 1.0 / len2 : 0.0;
-      core.count = kCount;
-      double nearest = std::sqrt(kernels.nearest_capsule2(core, arrays));
-      // A chord can pass closer than the nearest sample only if an end is within chord / 2 of
-      // it. Along a chord the distance to the core is convex, so the tangents at its ends
-      // bound it from below; only a chord whose tangent bound falls under the nearest sample
-      // gets the exact chord-to-core distance. `along` holds each sample's clamped parameter
-      // on the core, so o_j = p_j - a - along_j ab is the offset from its nearest core point.
-      const double within2 = (nearest + 0.5 * chord) * (nearest + 0.5 * chord);
-      const double* along = arrays.along;
-      auto offset = [&](int j) {
-        return Eigen::Vector3d(P[j] - capsule.a.x() - along[j] * ab.x(),
-                               P[kCount + j] - capsule.a.y() - along[j] * ab.y(),
-                               P[2 * kCount + j] - capsule.a.z() - along[j] * ab.z());
-      };
-      Eigen::Vector3d o0 = offset(0);
-      double off0 = o0.squaredNorm();
-      for (int j = 0; j + 1 < kCount; ++j) {
-        const Eigen::Vector3d o1 = offset(j + 1);
-        const double off1 = o1.squaredNorm();
-        if (off0 <= within2 || off1 <= within2) {
-          const Eigen::Vector3d p0(P[j], P[kCount + j], P[2 * kCount + j]);
-          const Eigen::Vector3d p1(P[j + 1], P[kCount + j + 1], P[2 * kCount + j + 1]);
-          const double d0 = std::sqrt(off0), d1 = std::sqrt(off1);
-          double bound = 0.0;  // on the core: no tangent, measure
-          if (d0 > 0.0 && d1 > 0.0) {
-            const Eigen::Vector3d step = p1 - p0;
-            const double slope0 = o0.dot(step) / d0, slope1 = o1.dot(step) / d1;
-            if (slope0 >= 0.0) {
-              bound = d0;  // rising from the start: no lower than it
-            } else if (slope1 <= 0.0) {
-              bound = d1;  // falling to the end
-            } else {
-              const double s = std::clamp((d1 - slope1 - d0) / (slope0 - slope1), 0.0, 1.0);
-              bound = d0 + s * slope0;
-            }
-          }
-          if (bound < nearest) nearest = std::min(nearest, segment_distance(p0, p1, capsule.a, ab));
-        }
-        o0 = o1;
-        off0 = off1;
-      }
+      const double nearest = path_core_distance(capsule, arrays, kernels, kCount, chord);
       clearance = std::min(clearance, nearest - bend - capsule.radius - spec.foot_radius);
     }
   }
@@ -476,13 +580,7 @@ PlanCheck check_trajectory(const SwingSpec& spec, const Trajectory& trajectory, 
   check.max_hip_distance = std::sqrt(hip2);
   check.min_clearance = clearance;
   check.min_floor_margin = floor_margin;
-  // Segment durations (the time bound is per segment, not per MINCO piece).
-  const int per_segment = trajectory.piece_count() / 2;
-  double seg0 = 0.0, seg1 = 0.0;
-  for (int i = 0; i < trajectory.piece_count(); ++i) {
-    (i < per_segment ? seg0 : seg1) += trajectory.durations()[static_cast<size_t>(i)];
-  }
-  check.max_duration = std::max(seg0, seg1);
+  check.max_duration = longest_segment(trajectory);
   return check;
 }
 
