@@ -91,6 +91,43 @@ double segment_time_guess(const Eigen::Vector3d& from, const Eigen::Vector3d& to
   return std::clamp(by_distance + by_speed, 0.1, limits.t_max);
 }
 
+// The squared speed, acceleration and workspace bounds under which a sample's limit holds
+// over its whole window (-1 where none does): over a piece of duration T
+// |jerk| <= 6|c3| + 24|c4| T + 60|c5| T^2 and |snap| <= 24|c4| + 120|c5| T, so
+// |v| <= v_max - jerk_bound h^2/8 implies that the speed's peak bound holds (likewise for the
+// acceleration).
+struct FreeBounds {
+  double v2, a2, w2;
+};
+FreeBounds free_bounds(const Eigen::RowVector3d& c3, const Eigen::RowVector3d& c4,
+                       const Eigen::RowVector3d& c5, double T, double sag, const Limits& lim,
+                       double work_bound) {
+  const double n3 = c3.norm(), n4 = c4.norm(), n5 = c5.norm();
+  const double v_free = lim.v_max - sag * (6.0 * n3 + 24.0 * n4 * T + 60.0 * n5 * T * T);
+  const double a_free = lim.a_max - sag * (24.0 * n4 + 120.0 * n5 * T);
+  FreeBounds b;
+  b.v2 = v_free > 0.0 ? v_free * v_free : -1.0;
+  b.a2 = a_free > 0.0 ? a_free * a_free : -1.0;
+  b.w2 = work_bound > 0.0 ? work_bound * work_bound : -1.0;
+  return b;
+}
+
+// The sample kernels' input for a piece with coefficients ci (rows: powers of t), `count`
+// samples `step` apart; the screens' limits are the caller's to set.
+detail::PieceScreenInput piece_screen_input(const Eigen::Matrix<double, 6, 3>& ci, int count,
+                                            double step, double sag, const Eigen::Vector3d& hip) {
+  detail::PieceScreenInput in;
+  for (int d = 0; d < 3; ++d) {
+    for (int k = 0; k < 6; ++k) in.c[static_cast<size_t>(6 * d + k)] = ci(k, d);
+  }
+  in.count = count;
+  in.step = step;
+  in.half_step = 0.5 * step;
+  in.sag = sag;
+  in.hip = {hip.x(), hip.y(), hip.z()};
+  return in;
+}
+
 }  // namespace
 
 std::string_view to_string(CostTerm term) {
@@ -375,6 +412,115 @@ bool SwingProblem::sample_penalties(const Sample& x, const PieceSampling& piece,
   return active;
 }
 
+SwingProblem::PieceSampling SwingProblem::piece_sampling(double T) const {
+  const int kappa = spec_.samples_per_piece;
+  const Limits& lim = spec_.limits;
+  PieceSampling piece;
+  piece.T = T;
+  const double step = piece.T / kappa;
+  piece.step = step;
+  piece.step2 = step * step;
+  // Between two samples h apart a path with |a| <= a_max strays at most a_max h^2 / 8 from
+  // their chord. The workspace ball therefore holds everywhere when it holds at the samples
+  // with that margin (the floor sees between the samples through its windows instead: see
+  // sample_penalties).
+  piece.margin = lim.a_max * piece.step2 / 8.0;
+  piece.dmargin_dT = lim.a_max * step / (4.0 * kappa);
+  piece.work_bound = spec_.workspace_radius - piece.margin - kWorkspaceAim;
+  return piece;
+}
+
+unsigned SwingProblem::reachable_capsules(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                                          double v2_max, const PieceSampling& piece) const {
+  unsigned near_capsules = 0;
+  // (The largest sample |v|^2 sets the largest chord.)
+  for (size_t k = 0; k < capsules_.size(); ++k) {
+    const BoundedCapsule& bc = capsules_[k];
+    const double reach = bc.capsule.radius + spec_.foot_radius + piece.margin +
+                         v2_max * piece.step2 * bc.inv_8_reach;
+    const Eigen::Vector3d box_lo = bc.capsule.a.cwiseMin(bc.capsule.b).array() - reach;
+    const Eigen::Vector3d box_hi = bc.capsule.a.cwiseMax(bc.capsule.b).array() + reach;
+    if ((lo.array() <= box_hi.array()).all() && (hi.array() >= box_lo.array()).all()) {
+      near_capsules |= 1u << k;
+    }
+  }
+  return near_capsules;
+}
+
+void SwingProblem::screen_capsules(const Eigen::Vector3d& p, double v2, unsigned near_capsules,
+                                   const PieceSampling& piece, Screen* screen) const {
+  for (size_t k = 0; k < capsules_.size(); ++k) {
+    if ((near_capsules & (1u << k)) == 0) continue;
+    const BoundedCapsule& bc = capsules_[k];
+    // The capsule is not convex from outside: a chord of length |v| h between two clear
+    // samples can still dip (|v| h)^2 / (8 R) into a cylinder of radius R, on top of the
+    // path's own a_max h^2 / 8.
+    const double chord = v2 * piece.step2 * bc.inv_8_reach;
+    const double margin = piece.margin + chord;
+    // capsule_distance, with the square root only for a point the margin reaches.
+    const Eigen::Vector3d ap = p - bc.capsule.a;
+    const double along = std::clamp(ap.dot(bc.axis) * bc.inv_length2, 0.0, 1.0);
+    const Eigen::Vector3d off = ap - along * bc.axis;
+    const double reach = bc.capsule.radius + spec_.foot_radius + margin;
+    const double off2 = off.squaredNorm();
+    if (off2 >= reach * reach) continue;
+    Screen::CapsuleHit& hit = screen->capsules[screen->capsule_count];
+    const double off_norm = std::sqrt(off2);
+    hit.distance = off_norm - bc.capsule.radius;
+    hit.gradient = off_norm > 1e-12 ? Eigen::Vector3d(off / off_norm) : Eigen::Vector3d::UnitX();
+    hit.margin = margin;
+    hit.chord = chord;
+    hit.capsule = static_cast<int>(k);
+    ++screen->capsule_count;
+  }
+}
+
+void SwingProblem::add_coefficient_gradient(const SampleGradient& g, double t, double weight,
+                                            Eigen::Matrix<double, 6, 3>* gci) {
+  // d(sample)/d(coefficient m) for p, v, a, jerk, snap: t^m and its derivatives.
+  double tp[6];
+  tp[0] = 1.0;
+  for (int m = 1; m < 6; ++m) tp[m] = tp[m - 1] * t;
+  for (int m = 0; m < 6; ++m) {
+    Eigen::Vector3d row = tp[m] * g.dp;
+    if (m >= 1) row += (m * tp[m - 1]) * g.dv;
+    if (m >= 2) row += (m * (m - 1) * tp[m - 2]) * g.da;
+    if (m >= 3) row += (m * (m - 1) * (m - 2) * tp[m - 3]) * g.dj;
+    if (m >= 4) row += (m * (m - 1) * (m - 2) * (m - 3) * tp[m - 4]) * g.ds;
+    gci->row(m) += weight * row.transpose();
+  }
+}
+
+void SwingProblem::flag_capsules(unsigned near_capsules, const PieceSampling& piece,
+                                 const detail::SampleKernels& kernels,
+                                 const detail::SampleArrays& arrays, int count) const {
+  for (size_t k = 0; k < capsules_.size(); ++k) {
+    if ((near_capsules & (1u << k)) == 0) continue;
+    const BoundedCapsule& bc = capsules_[k];
+    detail::CapsuleScreenInput cap;
+    cap.a = {bc.capsule.a.x(), bc.capsule.a.y(), bc.capsule.a.z()};
+    cap.axis = {bc.axis.x(), bc.axis.y(), bc.axis.z()};
+    cap.inv_length2 = bc.inv_length2;
+    cap.base = bc.capsule.radius + spec_.foot_radius + piece.margin;
+    cap.chord_per_v2 = piece.step2 * bc.inv_8_reach;
+    cap.count = count;
+    kernels.flag_capsule(cap, arrays);
+  }
+}
+
+double SwingProblem::sample_time_gradient(const SampleGradient& g, const Sample& x, int j,
+                                          int kappa, double omega, double weight,
+                                          const Eigen::RowVector3d& c5) {
+  // The sample sits at s T: moving T moves it along the trajectory (each derivative by the
+  // next one; crackle is 120 c5), and the step grows.
+  const double s = static_cast<double>(j) / kappa;
+  const Eigen::Vector3d crackle = 120.0 * c5.transpose();
+  return omega * g.value / kappa +
+         weight * (s * (g.dp.dot(x.v) + g.dv.dot(x.a) + g.da.dot(x.j) + g.dj.dot(x.s) +
+                        g.ds.dot(crackle)) +
+                   g.dT_margin);
+}
+
 void SwingProblem::add_sampled_penalties(bool want_gradient) {
   const int kappa = spec_.samples_per_piece;
   const Eigen::MatrixX3d& c = minco_.coefficients();
@@ -389,35 +535,19 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
   SampleGradient g;
   Screen screen;
   for (int i = 0; i < pieces_; ++i) {
-    PieceSampling piece;
-    piece.T = T_(i);
-    const double step = piece.T / kappa;
-    piece.step = step;
-    piece.step2 = step * step;
+    PieceSampling piece = piece_sampling(T_(i));
+    const double step = piece.step;
     const double half_step = 0.5 * step;  // a sample's floor window reaches this far each way
-    // Between two samples h apart a path with |a| <= a_max strays at most a_max h^2 / 8 from
-    // their chord. The workspace ball therefore holds everywhere when it holds at the samples
-    // with that margin (the floor sees between the samples through its windows instead: see
-    // sample_penalties).
-    piece.margin = lim.a_max * piece.step2 / 8.0;
-    piece.dmargin_dT = lim.a_max * step / (4.0 * kappa);
-    piece.work_bound = spec_.workspace_radius - piece.margin - kWorkspaceAim;
     // Coefficients of p and of its derivatives up to snap, for Horner evaluation.
     const Eigen::Matrix<double, 6, 3> ci = c.middleRows<6>(6 * i);
     const Eigen::RowVector3d c3 = ci.row(3), c4 = ci.row(4), c5 = ci.row(5);
     // Most samples of a good plan hold every limit, and a screen that is never wrong about a
-    // limit holding skips its penalty. Over the piece |jerk| <= 6|c3| + 24|c4| T + 60|c5| T^2
-    // and |snap| <= 24|c4| + 120|c5| T, so |v| <= v_max - jerk_bound h^2/8 implies that the
-    // speed's peak bound holds (likewise for the acceleration); a capsule is measured only for
-    // pieces whose samples' box it can reach, and gets its square root only at samples within
-    // the margin.
-    const double n3 = c3.norm(), n4 = c4.norm(), n5 = c5.norm(), T = piece.T;
+    // limit holding skips its penalty (free_bounds); a capsule is measured only for pieces
+    // whose samples' box it can reach, and gets its square root only at samples within the
+    // margin.
     const double sag = piece.step2 / 8.0;
-    const double v_free = lim.v_max - sag * (6.0 * n3 + 24.0 * n4 * T + 60.0 * n5 * T * T);
-    const double a_free = lim.a_max - sag * (24.0 * n4 + 120.0 * n5 * T);
-    const double v_free2 = v_free > 0.0 ? v_free * v_free : -1.0;
-    const double a_free2 = a_free > 0.0 ? a_free * a_free : -1.0;
-    const double work_bound2 = piece.work_bound > 0.0 ? piece.work_bound * piece.work_bound : -1.0;
+    const FreeBounds free = free_bounds(c3, c4, c5, piece.T, sag, lim, piece.work_bound);
+    const double v_free2 = free.v2, a_free2 = free.a2, work_bound2 = free.w2;
 
     Eigen::Matrix<double, 6, 3> gci = Eigen::Matrix<double, 6, 3>::Zero();
     double gTi = 0.0;
@@ -434,15 +564,7 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
     const double* A2 = arrays.a2;
     const double* W2 = arrays.w2;
     const double* flagged = arrays.flagged;
-    detail::PieceScreenInput in;
-    for (int d = 0; d < 3; ++d) {
-      for (int k = 0; k < 6; ++k) in.c[static_cast<size_t>(6 * d + k)] = ci(k, d);
-    }
-    in.count = count;
-    in.step = step;
-    in.half_step = half_step;
-    in.sag = sag;
-    in.hip = {spec_.hip_center.x(), spec_.hip_center.y(), spec_.hip_center.z()};
+    detail::PieceScreenInput in = piece_screen_input(ci, count, step, sag, spec_.hip_center);
     in.v_limit = velocity ? v_free2 : std::numeric_limits<double>::infinity();
     in.a_limit = acceleration ? a_free2 : std::numeric_limits<double>::infinity();
     in.w_limit = workspace ? work_bound2 : std::numeric_limits<double>::infinity();
@@ -453,32 +575,11 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
     // margin, misses the capsule's) are left out of the capsule screen.
     if (collision) {
       const Eigen::Vector3d lo(box.lo[0], box.lo[1], box.lo[2]), hi(box.hi[0], box.hi[1], box.hi[2]);
-      // (The largest sample |v|^2 sets the largest chord.)
-      for (size_t k = 0; k < capsules_.size(); ++k) {
-        const BoundedCapsule& bc = capsules_[k];
-        const double reach = bc.capsule.radius + spec_.foot_radius + piece.margin +
-                             box.v2_max * piece.step2 * bc.inv_8_reach;
-        const Eigen::Vector3d box_lo = bc.capsule.a.cwiseMin(bc.capsule.b).array() - reach;
-        const Eigen::Vector3d box_hi = bc.capsule.a.cwiseMax(bc.capsule.b).array() + reach;
-        if ((lo.array() <= box_hi.array()).all() && (hi.array() >= box_lo.array()).all()) {
-          near_capsules |= 1u << k;
-        }
-      }
+      near_capsules = reachable_capsules(lo, hi, box.v2_max, piece);
     }
     // The capsules the piece can reach: the per-sample test (squared distance to the core
     // segment against the reach with the margins), for every sample at once.
-    for (size_t k = 0; k < capsules_.size(); ++k) {
-      if ((near_capsules & (1u << k)) == 0) continue;
-      const BoundedCapsule& bc = capsules_[k];
-      detail::CapsuleScreenInput cap;
-      cap.a = {bc.capsule.a.x(), bc.capsule.a.y(), bc.capsule.a.z()};
-      cap.axis = {bc.axis.x(), bc.axis.y(), bc.axis.z()};
-      cap.inv_length2 = bc.inv_length2;
-      cap.base = bc.capsule.radius + spec_.foot_radius + piece.margin;
-      cap.chord_per_v2 = piece.step2 * bc.inv_8_reach;
-      cap.count = count;
-      kernels.flag_capsule(cap, arrays);
-    }
+    flag_capsules(near_capsules, piece, kernels, arrays, count);
     for (int j = 0; j <= kappa; ++j) {
       if (flagged[j] == 0.0) continue;
       const double t = j * step;
@@ -499,32 +600,7 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
       }
       screen.workspace = workspace && W2[j] > work_bound2;
       screen.capsule_count = 0;
-      if (near_capsules != 0) {
-        for (size_t k = 0; k < capsules_.size(); ++k) {
-          if ((near_capsules & (1u << k)) == 0) continue;
-          const BoundedCapsule& bc = capsules_[k];
-          // The capsule is not convex from outside: a chord of length |v| h between two clear
-          // samples can still dip (|v| h)^2 / (8 R) into a cylinder of radius R, on top of the
-          // path's own a_max h^2 / 8.
-          const double chord = v2 * piece.step2 * bc.inv_8_reach;
-          const double margin = piece.margin + chord;
-          // capsule_distance, with the square root only for a point the margin reaches.
-          const Eigen::Vector3d ap = x.p - bc.capsule.a;
-          const double along = std::clamp(ap.dot(bc.axis) * bc.inv_length2, 0.0, 1.0);
-          const Eigen::Vector3d off = ap - along * bc.axis;
-          const double reach = bc.capsule.radius + spec_.foot_radius + margin;
-          const double off2 = off.squaredNorm();
-          if (off2 >= reach * reach) continue;
-          Screen::CapsuleHit& hit = screen.capsules[screen.capsule_count];
-          const double off_norm = std::sqrt(off2);
-          hit.distance = off_norm - bc.capsule.radius;
-          hit.gradient = off_norm > 1e-12 ? Eigen::Vector3d(off / off_norm) : Eigen::Vector3d::UnitX();
-          hit.margin = margin;
-          hit.chord = chord;
-          hit.capsule = static_cast<int>(k);
-          ++screen.capsule_count;
-        }
-      }
+      if (near_capsules != 0) screen_capsules(x.p, v2, near_capsules, piece, &screen);
       if (!screen.any()) continue;
       x.j = (6.0 * c3 + t * (24.0 * c4 + t * (60.0 * c5))).transpose();
       x.s = (24.0 * c4 + t * (120.0 * c5)).transpose();
@@ -532,26 +608,8 @@ void SwingProblem::add_sampled_penalties(bool want_gradient) {
       const double omega = (j == 0 || j == kappa) ? 0.5 : 1.0;
       piece.weight = step * omega;
       if (!sample_penalties(x, piece, screen, &g) || !want_gradient) continue;
-      // d(sample)/d(coefficient m) for p, v, a, jerk, snap: t^m and its derivatives.
-      double tp[6];
-      tp[0] = 1.0;
-      for (int m = 1; m < 6; ++m) tp[m] = tp[m - 1] * t;
-      for (int m = 0; m < 6; ++m) {
-        Eigen::Vector3d row = tp[m] * g.dp;
-        if (m >= 1) row += (m * tp[m - 1]) * g.dv;
-        if (m >= 2) row += (m * (m - 1) * tp[m - 2]) * g.da;
-        if (m >= 3) row += (m * (m - 1) * (m - 2) * tp[m - 3]) * g.dj;
-        if (m >= 4) row += (m * (m - 1) * (m - 2) * (m - 3) * tp[m - 4]) * g.ds;
-        gci.row(m) += piece.weight * row.transpose();
-      }
-      // The sample sits at s T: moving T moves it along the trajectory (each derivative by the
-      // next one; crackle is 120 c5), and the step grows.
-      const double s = static_cast<double>(j) / kappa;
-      const Eigen::Vector3d crackle = 120.0 * c5.transpose();
-      gTi += omega * g.value / kappa +
-             piece.weight * (s * (g.dp.dot(x.v) + g.dv.dot(x.a) + g.da.dot(x.j) +
-                                  g.dj.dot(x.s) + g.ds.dot(crackle)) +
-                             g.dT_margin);
+      add_coefficient_gradient(g, t, piece.weight, &gci);
+      gTi += sample_time_gradient(g, x, j, kappa, omega, piece.weight, c5);
     }
     if (want_gradient) {
       gc_.middleRows<6>(6 * i) += gci;
@@ -654,125 +712,133 @@ int SwingProblem::constraint_count() const {
   return count;
 }
 
+bool SwingProblem::emit_row(ConstraintRows* rows, double value, int piece,
+                            const Eigen::Matrix<double, 6, 3>* dC, const Eigen::VectorXd* dT) {
+  rows->c[rows->row] = value;
+  if (rows->jacobian) {
+    gc_.setZero();
+    gT_explicit_.setZero();
+    if (dC) gc_.middleRows<6>(6 * piece) = *dC;
+    if (dT) gT_explicit_ = *dT;
+    if (!chain_to_x(rows->jacobian + static_cast<size_t>(rows->row) * dimension_)) return false;
+  }
+  ++rows->row;
+  return true;
+}
+
+bool SwingProblem::emit_sample_constraints(ConstraintRows* rows, int i, int j,
+                                           const Eigen::Matrix<double, 6, 3>& ci,
+                                           Eigen::VectorXd* dT) {
+  const int kappa = spec_.samples_per_piece;
+  const double inv_v2 = 1.0 / (spec_.limits.v_max * spec_.limits.v_max);
+  const double inv_a2 = 1.0 / (spec_.limits.a_max * spec_.limits.a_max);
+  // The clearance and workspace limits carry the penalty form's between-sample margins (see
+  // add_sampled_penalties), so that a constrained optimum holds them everywhere, not only
+  // at the samples: a_max h^2 / 8 for the path's sag, plus the chord's dip into a capsule.
+  // Without them, 13 of the 200 dataset references cut the standing leg or the workspace
+  // sphere between samples by up to 16 mm.
+  const double step = T_(i) / kappa;
+  const double step2 = step * step;
+  const double margin = spec_.limits.a_max * step2 / 8.0;
+  const double dmargin_dT = spec_.limits.a_max * step / (4.0 * kappa);
+  const SampleFreedom freedom = sample_freedom(i, j);
+  if (!freedom.any()) return true;
+  const double s = static_cast<double>(j) / kappa;
+  const Basis basis(s * T_(i));
+  const Eigen::Vector3d p = (basis.p * ci).transpose();
+  const Eigen::Vector3d v = (basis.v * ci).transpose();
+  const Eigen::Vector3d a = (basis.a * ci).transpose();
+  const Eigen::Vector3d jerk = (basis.j * ci).transpose();
+  // A constraint g(p, v, a; T_i) at t = s T_i: dg/dC through the basis, dg/dT_i along the
+  // path plus `explicit_dT` (the margins' own dependence on T_i).
+  auto sample = [&](double value, const Eigen::Vector3d& gp, const Eigen::Vector3d& gv,
+                    const Eigen::Vector3d& ga, double explicit_dT = 0.0) {
+    Eigen::Matrix<double, 6, 3> dC = basis.p.transpose() * gp.transpose() +
+                                     basis.v.transpose() * gv.transpose() +
+                                     basis.a.transpose() * ga.transpose();
+    dT->setZero();
+    (*dT)(i) = s * (gp.dot(v) + gv.dot(a) + ga.dot(jerk)) + explicit_dT;
+    return emit_row(rows, value, i, &dC, dT);
+  };
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  if (freedom.velocity && !sample(v.squaredNorm() * inv_v2 - 1.0, zero, 2.0 * inv_v2 * v, zero)) {
+    return false;
+  }
+  if (freedom.acceleration &&
+      !sample(a.squaredNorm() * inv_a2 - 1.0, zero, zero, 2.0 * inv_a2 * a)) {
+    return false;
+  }
+  {
+    // The floor under the sample's window (floor_dip): half a step either side, reaching
+    // into the next piece at a junction (p, v and a are continuous there; the duplicate
+    // sample that starts the next piece is left out). Wherever the lowest point lies at an
+    // end of the window, that end's piece's step moves it.
+    const bool junction = j == kappa && i + 1 < pieces_;
+    const double next_step = junction ? T_(i + 1) / kappa : 0.0;
+    const double lo = j == 0 ? 0.0 : -0.5 * step;
+    const double hi = j < kappa ? 0.5 * step : 0.5 * next_step;
+    const FloorDip dip = floor_dip(p.z(), v.z(), a.z(), lo, hi, j == 0 ? 0.0 : -0.5,
+                                   j < kappa || junction ? 0.5 : 0.0);
+    const double floor_value = (spec_.floor_height - dip.z) / kLengthScale;
+    const Eigen::Vector3d unit_z = Eigen::Vector3d::UnitZ() / kLengthScale;
+    const Eigen::Matrix<double, 6, 3> dC =
+        -(basis.p.transpose() + dip.t * basis.v.transpose() +
+          (0.5 * dip.t * dip.t) * basis.a.transpose()) *
+        unit_z.transpose();
+    dT->setZero();
+    (*dT)(i) = -s * (v.z() + dip.t * a.z() + 0.5 * dip.t * dip.t * jerk.z()) / kLengthScale;
+    const int moved = junction && dip.t > 0.0 ? i + 1 : i;  // whose step moves the end
+    (*dT)(moved) -= dip.dz_dh / (kappa * kLengthScale);
+    if (!emit_row(rows, std::isfinite(floor_value) ? floor_value : -1.0, i, &dC, dT)) {
+      return false;
+    }
+  }
+  if (!freedom.position) return true;
+  const double v2 = v.squaredNorm();
+  for (const BoundedCapsule& bc : capsules_) {
+    Eigen::Vector3d grad;
+    const double dist = capsule_distance(bc.capsule, p, &grad);
+    const double chord = v2 * step2 * bc.inv_8_reach;
+    if (!sample((spec_.foot_radius + margin + chord - dist) / kLengthScale, -grad / kLengthScale,
+                (2.0 * step2 * bc.inv_8_reach / kLengthScale) * v, zero,
+                (dmargin_dT + 2.0 * chord / T_(i)) / kLengthScale)) {
+      return false;
+    }
+  }
+  const Eigen::Vector3d r = p - spec_.hip_center;
+  const double rn = std::max(r.norm(), 1e-12);
+  if (!sample((rn + margin - spec_.workspace_radius) / kLengthScale, r / (rn * kLengthScale),
+              zero, zero, dmargin_dT / kLengthScale)) {
+    return false;
+  }
+  return true;
+}
+
 bool SwingProblem::evaluate_constraints(const double* x, double* c, double* jacobian) {
   if (formulation_ != Formulation::constrained) return true;
   for (int i = 0; i < dimension_; ++i) {
     if (!std::isfinite(x[i])) return false;
   }
   decode(x);
-  const int n = dimension_;
-  int row = 0;
-  // One constraint with its partials: dc/dC on piece `piece` (6 x 3, may be empty) and the
+  // One constraint a row, with its partials: dc/dC on one piece (6 x 3, may be empty) and the
   // explicit dc/dT (size M); its row of the Jacobian comes from the same adjoint as the cost.
-  auto emit = [&](double value, int piece, const Eigen::Matrix<double, 6, 3>* dC,
-                  const Eigen::VectorXd* dT) {
-    c[row] = value;
-    if (jacobian) {
-      gc_.setZero();
-      gT_explicit_.setZero();
-      if (dC) gc_.middleRows<6>(6 * piece) = *dC;
-      if (dT) gT_explicit_ = *dT;
-      if (!chain_to_x(jacobian + static_cast<size_t>(row) * n)) return false;
-    }
-    ++row;
-    return true;
-  };
-
+  ConstraintRows rows{c, jacobian, 0};
   Eigen::VectorXd dT(pieces_);
   for (int segment = 0; segment < 2; ++segment) {
     dT.setZero();
     dT.segment(segment * per_segment_, per_segment_).setConstant(1.0 / spec_.limits.t_max);
     const double duration = T_.segment(segment * per_segment_, per_segment_).sum();
-    if (!emit(duration / spec_.limits.t_max - 1.0, 0, nullptr, &dT)) return false;
+    if (!emit_row(&rows, duration / spec_.limits.t_max - 1.0, 0, nullptr, &dT)) return false;
   }
-
   const int kappa = spec_.samples_per_piece;
   const Eigen::MatrixX3d& coefficients = minco_.coefficients();
-  const double inv_v2 = 1.0 / (spec_.limits.v_max * spec_.limits.v_max);
-  const double inv_a2 = 1.0 / (spec_.limits.a_max * spec_.limits.a_max);
   for (int i = 0; i < pieces_; ++i) {
     const Eigen::Matrix<double, 6, 3> ci = coefficients.middleRows<6>(6 * i);
-    // The clearance and workspace limits carry the penalty form's between-sample margins (see
-    // add_sampled_penalties), so that a constrained optimum holds them everywhere, not only
-    // at the samples: a_max h^2 / 8 for the path's sag, plus the chord's dip into a capsule.
-    // Without them, 13 of the 200 dataset references cut the standing leg or the workspace
-    // sphere between samples by up to 16 mm.
-    const double step = T_(i) / kappa;
-    const double step2 = step * step;
-    const double margin = spec_.limits.a_max * step2 / 8.0;
-    const double dmargin_dT = spec_.limits.a_max * step / (4.0 * kappa);
     for (int j = 0; j <= kappa; ++j) {
-      const SampleFreedom freedom = sample_freedom(i, j);
-      if (!freedom.any()) continue;
-      const double s = static_cast<double>(j) / kappa;
-      const Basis basis(s * T_(i));
-      const Eigen::Vector3d p = (basis.p * ci).transpose();
-      const Eigen::Vector3d v = (basis.v * ci).transpose();
-      const Eigen::Vector3d a = (basis.a * ci).transpose();
-      const Eigen::Vector3d jerk = (basis.j * ci).transpose();
-      // A constraint g(p, v, a; T_i) at t = s T_i: dg/dC through the basis, dg/dT_i along the
-      // path plus `explicit_dT` (the margins' own dependence on T_i).
-      auto sample = [&](double value, const Eigen::Vector3d& gp, const Eigen::Vector3d& gv,
-                        const Eigen::Vector3d& ga, double explicit_dT = 0.0) {
-        Eigen::Matrix<double, 6, 3> dC = basis.p.transpose() * gp.transpose() +
-                                         basis.v.transpose() * gv.transpose() +
-                                         basis.a.transpose() * ga.transpose();
-        dT.setZero();
-        dT(i) = s * (gp.dot(v) + gv.dot(a) + ga.dot(jerk)) + explicit_dT;
-        return emit(value, i, &dC, &dT);
-      };
-      const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-      if (freedom.velocity && !sample(v.squaredNorm() * inv_v2 - 1.0, zero, 2.0 * inv_v2 * v, zero)) {
-        return false;
-      }
-      if (freedom.acceleration &&
-          !sample(a.squaredNorm() * inv_a2 - 1.0, zero, zero, 2.0 * inv_a2 * a)) {
-        return false;
-      }
-      {
-        // The floor under the sample's window (floor_dip): half a step either side, reaching
-        // into the next piece at a junction (p, v and a are continuous there; the duplicate
-        // sample that starts the next piece is left out). Wherever the lowest point lies at an
-        // end of the window, that end's piece's step moves it.
-        const bool junction = j == kappa && i + 1 < pieces_;
-        const double next_step = junction ? T_(i + 1) / kappa : 0.0;
-        const double lo = j == 0 ? 0.0 : -0.5 * step;
-        const double hi = j < kappa ? 0.5 * step : 0.5 * next_step;
-        const FloorDip dip = floor_dip(p.z(), v.z(), a.z(), lo, hi, j == 0 ? 0.0 : -0.5,
-                                       j < kappa || junction ? 0.5 : 0.0);
-        const double floor_value = (spec_.floor_height - dip.z) / kLengthScale;
-        const Eigen::Vector3d unit_z = Eigen::Vector3d::UnitZ() / kLengthScale;
-        const Eigen::Matrix<double, 6, 3> dC =
-            -(basis.p.transpose() + dip.t * basis.v.transpose() +
-              (0.5 * dip.t * dip.t) * basis.a.transpose()) *
-            unit_z.transpose();
-        dT.setZero();
-        dT(i) = -s * (v.z() + dip.t * a.z() + 0.5 * dip.t * dip.t * jerk.z()) / kLengthScale;
-        const int moved = junction && dip.t > 0.0 ? i + 1 : i;  // whose step moves the end
-        dT(moved) -= dip.dz_dh / (kappa * kLengthScale);
-        if (!emit(std::isfinite(floor_value) ? floor_value : -1.0, i, &dC, &dT)) return false;
-      }
-      if (!freedom.position) continue;
-      const double v2 = v.squaredNorm();
-      for (const BoundedCapsule& bc : capsules_) {
-        Eigen::Vector3d grad;
-        const double dist = capsule_distance(bc.capsule, p, &grad);
-        const double chord = v2 * step2 * bc.inv_8_reach;
-        if (!sample((spec_.foot_radius + margin + chord - dist) / kLengthScale, -grad / kLengthScale,
-                    (2.0 * step2 * bc.inv_8_reach / kLengthScale) * v, zero,
-                    (dmargin_dT + 2.0 * chord / T_(i)) / kLengthScale)) {
-          return false;
-        }
-      }
-      const Eigen::Vector3d r = p - spec_.hip_center;
-      const double rn = std::max(r.norm(), 1e-12);
-      if (!sample((rn + margin - spec_.workspace_radius) / kLengthScale, r / (rn * kLengthScale),
-                  zero, zero, dmargin_dT / kLengthScale)) {
-        return false;
-      }
+      if (!emit_sample_constraints(&rows, i, j, ci, &dT)) return false;
     }
   }
-  return row == constraint_count();
+  return rows.row == constraint_count();
 }
 
 }  // namespace stoft::planners

@@ -36,6 +36,10 @@
 #include "stoft/solvers/problem.h"
 
 namespace stoft::planners {
+namespace detail {
+struct SampleArrays;
+struct SampleKernels;
+}  // namespace detail
 
 // The terms of eq. (obj_func), individually selectable (gradient checks, reports).
 enum class CostTerm : std::uint8_t {
@@ -177,6 +181,35 @@ class SwingProblem final : public solvers::SmoothProblem {
   bool sample_penalties(const Sample& x, const PieceSampling& piece, const Screen& screen,
                         SampleGradient* g);
   bool on(CostTerm t) const { return enabled_[static_cast<size_t>(t)]; }
+  // The steps of add_sampled_penalties: a piece's step, margins and workspace bound for its
+  // duration T; the capsules (bit k) whose box, grown by the reach with the margins, meets the
+  // samples' box lo..hi; the reachable capsules measured at a sample point p with squared speed
+  // v2 into the screen; a sample's weighted partials added to the piece's coefficient rows.
+  PieceSampling piece_sampling(double T) const;
+  unsigned reachable_capsules(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double v2_max,
+                              const PieceSampling& piece) const;
+  void screen_capsules(const Eigen::Vector3d& p, double v2, unsigned near_capsules,
+                       const PieceSampling& piece, Screen* screen) const;
+  // The reachable capsules' per-sample screen, for all `count` samples at once.
+  void flag_capsules(unsigned near_capsules, const PieceSampling& piece,
+                     const detail::SampleKernels& kernels, const detail::SampleArrays& arrays,
+                     int count) const;
+  // A sample's share of its piece duration's explicit gradient (the trapezoid weight omega).
+  static double sample_time_gradient(const SampleGradient& g, const Sample& x, int j, int kappa,
+                                     double omega, double weight, const Eigen::RowVector3d& c5);
+  // The steps of evaluate_constraints: the rows written so far; one row (value, dc/dC on one
+  // piece, explicit dc/dT) with its Jacobian row; every constraint at sample j of piece i.
+  struct ConstraintRows {
+    double* c;
+    double* jacobian;  // may be null
+    int row;
+  };
+  bool emit_row(ConstraintRows* rows, double value, int piece, const Eigen::Matrix<double, 6, 3>* dC,
+                const Eigen::VectorXd* dT);
+  bool emit_sample_constraints(ConstraintRows* rows, int i, int j,
+                               const Eigen::Matrix<double, 6, 3>& ci, Eigen::VectorXd* dT);
+  static void add_coefficient_gradient(const SampleGradient& g, double t, double weight,
+                                       Eigen::Matrix<double, 6, 3>* gci);
 
   // A capsule of the other leg with what the screen needs precomputed.
   struct BoundedCapsule {
