@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "stoft/model/fail.h"
+
 namespace stoft::model {
 namespace {
 
@@ -14,11 +16,6 @@ constexpr const char* kJointNames[kBipedDofs] = {
 // Tolerance of the structural checks: the URDF's numbers are written with a few digits, so
 // anything a parser's rounding leaves is far below it.
 constexpr double kStructureTolerance = 1e-9;
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 bool is_identity_rotation(const Eigen::Isometry3d& t) {
   return (t.linear() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < kStructureTolerance;
@@ -77,6 +74,146 @@ void set_leg(Side side, const LegVector& leg, JointVector* q) {
   q->segment<kLegDofs>(kLegDofs * static_cast<int>(side)) = leg;
 }
 
+bool BipedKinematics::read_leg_chain(const RobotDescription& d, Side side,
+                                     const std::string& file, Leg* leg_out, std::string* why) {
+  Leg& leg = *leg_out;
+  const int sole = d.link_index(sole_link_name(side));
+  if (sole < 0) return fail(why, file + "no link '" + sole_link_name(side) + "' (the foot frame)");
+  // Walk from the sole up to the base, folding fixed joints into the next revolute
+  // joint's origin (and those below the ankle into the sole offset).
+  Eigen::Isometry3d below = Eigen::Isometry3d::Identity();
+  int found = kLegDofs;
+  for (int link = sole; d.links()[link].parent_joint >= 0;) {
+    const Joint& j = d.joints()[d.links()[link].parent_joint];
+    if (j.type == JointType::fixed) {
+      below = j.origin * below;
+    } else {
+      if (found == 0) {
+        return fail(why, file + "joint '" + j.name + "': more than 5 revolute joints above '" +
+                             sole_link_name(side) + "'");
+      }
+      --found;
+      const char* expected = joint_name(side, static_cast<LegJointId>(found));
+      if (j.name != expected) {
+        return fail(why,
+                    file + "joint '" + j.name + "': expected '" + expected + "' here in the leg");
+      }
+      if (found == kLegDofs - 1) {
+        leg.sole = below;
+      } else {
+        leg.origin[found + 1] = below * leg.origin[found + 1];
+      }
+      leg.origin[found] = j.origin;
+      leg.axis[found] = j.axis;
+      leg.ranges.lower(found) = j.limits.lower;
+      leg.ranges.upper(found) = j.limits.upper;
+      leg.ranges.effort(found) = j.limits.effort;
+      leg.ranges.velocity(found) = j.limits.velocity;
+      below = Eigen::Isometry3d::Identity();
+    }
+    link = j.parent_link;
+  }
+  if (found != 0) {
+    return fail(why, file + "fewer than 5 revolute joints between '" + std::string(kBaseLink) +
+                         "' and '" + sole_link_name(side) + "'");
+  }
+  leg.origin[0] = below * leg.origin[0];
+  return true;
+}
+
+bool BipedKinematics::check_leg_structure(Side side, const Leg& leg, const std::string& file,
+                                          std::string* why) {
+  const Eigen::Vector3d axes[kLegDofs] = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(),
+                                          Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitY(),
+                                          Eigen::Vector3d::UnitY()};
+  for (int i = 0; i < kLegDofs; ++i) {
+    const char* name = joint_name(side, static_cast<LegJointId>(i));
+    if (!near(leg.axis[i], axes[i])) {
+      return fail(why, file + "joint '" + name + "': axis must be " +
+                           (i == 0 ? "z" : (i == 1 ? "x" : "y")) + " (leg.h convention)");
+    }
+    if (!is_identity_rotation(leg.origin[i])) {
+      return fail(why, file + "joint '" + name + "': origin must not rotate (rpy 0 0 0)");
+    }
+  }
+  if (!near(leg.origin[1].translation(), Eigen::Vector3d::Zero()) ||
+      !near(leg.origin[2].translation(), Eigen::Vector3d::Zero())) {
+    return fail(why, file + "the hip yaw, roll and pitch axes of the " +
+                         (side == Side::left ? "left" : "right") + " leg must meet in one point");
+  }
+  const Eigen::Vector3d thigh = leg.origin[3].translation();
+  const Eigen::Vector3d shank = leg.origin[4].translation();
+  const Eigen::Vector3d sole_offset = leg.sole.translation();
+  if (!near(Eigen::Vector3d(thigh.x(), thigh.y(), 0.0), Eigen::Vector3d::Zero()) ||
+      thigh.z() >= 0.0 ||
+      !near(Eigen::Vector3d(shank.x(), shank.y(), 0.0), Eigen::Vector3d::Zero()) ||
+      shank.z() >= 0.0) {
+    return fail(why, file + "joints '" + joint_name(side, LegJointId::knee) + "' and '" +
+                         joint_name(side, LegJointId::ankle_pitch) +
+                         "': origins must lie straight below the previous joint");
+  }
+  if (!is_identity_rotation(leg.sole) ||
+      !near(Eigen::Vector3d(sole_offset.x(), sole_offset.y(), 0.0), Eigen::Vector3d::Zero()) ||
+      sole_offset.z() >= 0.0) {
+    return fail(why, file + "link '" + sole_link_name(side) +
+                         "': must sit straight below the ankle axis, axes of the foot");
+  }
+  return true;
+}
+
+namespace {
+
+// The radius of the link's first cylinder collision shape.
+bool first_cylinder(const RobotDescription& d, const std::string& file, const char* link_name,
+                    double* radius, std::string* why) {
+  const int link = d.link_index(link_name);
+  if (link < 0) return fail(why, file + "no link '" + link_name + "'");
+  for (const CollisionShape& s : d.links()[link].collisions) {
+    if (s.type == ShapeType::cylinder) {
+      *radius = s.size(0);
+      return true;
+    }
+  }
+  return fail(why, file + "link '" + link_name + "': needs a cylinder <collision>");
+}
+
+// The line foot: the foot link's spheres, the foremost the toe and the hindmost the heel;
+// their lowest points must lie on the sole (`sole` below the ankle: the contact line is the
+// kinematic sole line). Sets the toe and heel lengths and the foot radius.
+bool read_line_foot(const RobotDescription& d, const std::string& file, double sole,
+                    LegGeometry* g, std::string* why) {
+  const int foot = d.link_index(foot_link_name(Side::left));
+  const CollisionShape* toe = nullptr;
+  const CollisionShape* heel = nullptr;
+  if (foot >= 0) {
+    for (const CollisionShape& s : d.links()[foot].collisions) {
+      if (s.type != ShapeType::sphere) continue;
+      if (!toe || s.origin.translation().x() > toe->origin.translation().x()) toe = &s;
+      if (!heel || s.origin.translation().x() < heel->origin.translation().x()) heel = &s;
+    }
+  }
+  if (!toe || toe == heel) {
+    return fail(why, file + "link '" + foot_link_name(Side::left) +
+                         "': needs two sphere <collision>s, toe and heel (the line foot)");
+  }
+  for (const CollisionShape* s : {toe, heel}) {
+    const Eigen::Vector3d c = s->origin.translation();
+    if (std::abs(c.y()) > kStructureTolerance ||
+        std::abs(c.z() - s->size(0) + sole) > kStructureTolerance ||
+        std::abs(s->size(0) - toe->size(0)) > kStructureTolerance) {
+      return fail(why, file + "link '" + foot_link_name(Side::left) +
+                           "': toe and heel spheres (equal radii) must touch the sole line below "
+                           "the ankle");
+    }
+  }
+  g->toe_length = toe->origin.translation().x();
+  g->heel_length = -heel->origin.translation().x();
+  g->foot_radius = toe->size(0);
+  return true;
+}
+
+}  // namespace
+
 std::optional<BipedKinematics> BipedKinematics::create(const RobotDescription& d,
                                                        std::string* why) {
   const std::string file = d.source() + ": ";
@@ -85,101 +222,17 @@ std::optional<BipedKinematics> BipedKinematics::create(const RobotDescription& d
     return std::nullopt;
   }
   BipedKinematics k;
-  const Eigen::Vector3d axes[kLegDofs] = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(),
-                                          Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitY(),
-                                          Eigen::Vector3d::UnitY()};
   double lengths[2][3] = {};
   for (const Side side : {Side::left, Side::right}) {
     Leg& leg = k.legs_[index(side)];
-    const int sole = d.link_index(sole_link_name(side));
-    if (sole < 0) {
-      fail(why, file + "no link '" + sole_link_name(side) + "' (the foot frame)");
-      return std::nullopt;
-    }
-    // Walk from the sole up to the base, folding fixed joints into the next revolute
-    // joint's origin (and those below the ankle into the sole offset).
-    Eigen::Isometry3d below = Eigen::Isometry3d::Identity();
-    int found = kLegDofs;
-    for (int link = sole; d.links()[link].parent_joint >= 0;) {
-      const Joint& j = d.joints()[d.links()[link].parent_joint];
-      if (j.type == JointType::fixed) {
-        below = j.origin * below;
-      } else {
-        if (found == 0) {
-          fail(why, file + "joint '" + j.name + "': more than 5 revolute joints above '" +
-                        sole_link_name(side) + "'");
-          return std::nullopt;
-        }
-        --found;
-        const char* expected = joint_name(side, static_cast<LegJointId>(found));
-        if (j.name != expected) {
-          fail(why, file + "joint '" + j.name + "': expected '" + expected + "' here in the leg");
-          return std::nullopt;
-        }
-        if (found == kLegDofs - 1) {
-          leg.sole = below;
-        } else {
-          leg.origin[found + 1] = below * leg.origin[found + 1];
-        }
-        leg.origin[found] = j.origin;
-        leg.axis[found] = j.axis;
-        leg.ranges.lower(found) = j.limits.lower;
-        leg.ranges.upper(found) = j.limits.upper;
-        leg.ranges.effort(found) = j.limits.effort;
-        leg.ranges.velocity(found) = j.limits.velocity;
-        below = Eigen::Isometry3d::Identity();
-      }
-      link = j.parent_link;
-    }
-    if (found != 0) {
-      fail(why, file + "fewer than 5 revolute joints between '" + std::string(kBaseLink) +
-                    "' and '" + sole_link_name(side) + "'");
-      return std::nullopt;
-    }
-    leg.origin[0] = below * leg.origin[0];
-
-    // The structure the closed-form inverse kinematics needs.
-    for (int i = 0; i < kLegDofs; ++i) {
-      const char* name = joint_name(side, static_cast<LegJointId>(i));
-      if (!near(leg.axis[i], axes[i])) {
-        fail(why, file + "joint '" + name + "': axis must be " +
-                      (i == 0 ? "z" : (i == 1 ? "x" : "y")) + " (leg.h convention)");
-        return std::nullopt;
-      }
-      if (!is_identity_rotation(leg.origin[i])) {
-        fail(why, file + "joint '" + name + "': origin must not rotate (rpy 0 0 0)");
-        return std::nullopt;
-      }
-    }
-    if (!near(leg.origin[1].translation(), Eigen::Vector3d::Zero()) ||
-        !near(leg.origin[2].translation(), Eigen::Vector3d::Zero())) {
-      fail(why, file + "the hip yaw, roll and pitch axes of the " +
-                    (side == Side::left ? "left" : "right") + " leg must meet in one point");
-      return std::nullopt;
-    }
-    const Eigen::Vector3d thigh = leg.origin[3].translation();
-    const Eigen::Vector3d shank = leg.origin[4].translation();
-    const Eigen::Vector3d sole_offset = leg.sole.translation();
-    if (!near(Eigen::Vector3d(thigh.x(), thigh.y(), 0.0), Eigen::Vector3d::Zero()) ||
-        thigh.z() >= 0.0 ||
-        !near(Eigen::Vector3d(shank.x(), shank.y(), 0.0), Eigen::Vector3d::Zero()) ||
-        shank.z() >= 0.0) {
-      fail(why, file + "joints '" + joint_name(side, LegJointId::knee) + "' and '" +
-                    joint_name(side, LegJointId::ankle_pitch) +
-                    "': origins must lie straight below the previous joint");
-      return std::nullopt;
-    }
-    if (!is_identity_rotation(leg.sole) ||
-        !near(Eigen::Vector3d(sole_offset.x(), sole_offset.y(), 0.0), Eigen::Vector3d::Zero()) ||
-        sole_offset.z() >= 0.0) {
-      fail(why, file + "link '" + sole_link_name(side) +
-                    "': must sit straight below the ankle axis, axes of the foot");
+    // The chain, then the structure the closed-form inverse kinematics needs.
+    if (!read_leg_chain(d, side, file, &leg, why) || !check_leg_structure(side, leg, file, why)) {
       return std::nullopt;
     }
     leg.hip = leg.origin[0].translation();
-    lengths[index(side)][0] = -thigh.z();
-    lengths[index(side)][1] = -shank.z();
-    lengths[index(side)][2] = -sole_offset.z();
+    lengths[index(side)][0] = -leg.origin[3].translation().z();
+    lengths[index(side)][1] = -leg.origin[4].translation().z();
+    lengths[index(side)][2] = -leg.sole.translation().z();
   }
   for (int i = 0; i < 3; ++i) {
     if (std::abs(lengths[0][i] - lengths[1][i]) > kStructureTolerance) {
@@ -203,52 +256,11 @@ std::optional<BipedKinematics> BipedKinematics::create(const RobotDescription& d
   g.thigh_length = k.thigh_;
   g.shank_length = k.shank_;
   g.ankle_height = k.sole_;
-  auto first_cylinder = [&](const char* link_name, double* radius) {
-    const int link = d.link_index(link_name);
-    if (link < 0) return fail(why, file + "no link '" + link_name + "'");
-    for (const CollisionShape& s : d.links()[link].collisions) {
-      if (s.type == ShapeType::cylinder) {
-        *radius = s.size(0);
-        return true;
-      }
-    }
-    return fail(why, file + "link '" + link_name + "': needs a cylinder <collision>");
-  };
-  if (!first_cylinder("left_thigh", &g.thigh_radius) ||
-      !first_cylinder("left_shank", &g.shank_radius)) {
+  if (!first_cylinder(d, file, "left_thigh", &g.thigh_radius, why) ||
+      !first_cylinder(d, file, "left_shank", &g.shank_radius, why) ||
+      !read_line_foot(d, file, k.sole_, &g, why)) {
     return std::nullopt;
   }
-  // The line foot: the foot link's spheres, the foremost the toe and the hindmost the heel;
-  // their lowest points must lie on the sole (the contact line is the kinematic sole line).
-  const int foot = d.link_index(foot_link_name(Side::left));
-  const CollisionShape* toe = nullptr;
-  const CollisionShape* heel = nullptr;
-  if (foot >= 0) {
-    for (const CollisionShape& s : d.links()[foot].collisions) {
-      if (s.type != ShapeType::sphere) continue;
-      if (!toe || s.origin.translation().x() > toe->origin.translation().x()) toe = &s;
-      if (!heel || s.origin.translation().x() < heel->origin.translation().x()) heel = &s;
-    }
-  }
-  if (!toe || toe == heel) {
-    fail(why, file + "link '" + foot_link_name(Side::left) +
-                  "': needs two sphere <collision>s, toe and heel (the line foot)");
-    return std::nullopt;
-  }
-  for (const CollisionShape* s : {toe, heel}) {
-    const Eigen::Vector3d c = s->origin.translation();
-    if (std::abs(c.y()) > kStructureTolerance ||
-        std::abs(c.z() - s->size(0) + k.sole_) > kStructureTolerance ||
-        std::abs(s->size(0) - toe->size(0)) > kStructureTolerance) {
-      fail(why, file + "link '" + foot_link_name(Side::left) +
-                    "': toe and heel spheres (equal radii) must touch the sole line below the "
-                    "ankle");
-      return std::nullopt;
-    }
-  }
-  g.toe_length = toe->origin.translation().x();
-  g.heel_length = -heel->origin.translation().x();
-  g.foot_radius = toe->size(0);
   return k;
 }
 

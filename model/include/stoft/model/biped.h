@@ -134,6 +134,12 @@ class BipedKinematics {
     JointRanges ranges;
   };
   static constexpr int index(Side side) { return static_cast<int>(side); }
+  // The steps of create(): a leg's revolute chain from the sole up to the base (fixed joints
+  // folded in); the structure the closed-form inverse kinematics needs.
+  static bool read_leg_chain(const RobotDescription& d, Side side, const std::string& file,
+                             Leg* leg, std::string* why);
+  static bool check_leg_structure(Side side, const Leg& leg, const std::string& file,
+                                  std::string* why);
 
   std::array<Leg, 2> legs_;
   LegGeometry geometry_;
