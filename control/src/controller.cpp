@@ -4,14 +4,10 @@
 #include <cmath>
 
 #include "stoft/control/so3.h"
+#include "stoft/model/fail.h"
 
 namespace stoft::control {
 namespace {
-
-bool fail(std::string* why, const char* message) {
-  if (why) *why = message;
-  return false;
-}
 
 bool finite_positive(const Eigen::Vector3d& v) { return v.allFinite() && (v.array() > 0.0).all(); }
 
@@ -179,37 +175,23 @@ void Controller::set_wrenches(const WrenchResult& result) {
   if (result.ok) result_ = result;
 }
 
-void Controller::update(const Measurements& m, const BaseState* truth, const Command& command,
-                        JointVector* torque) {
-  const double dt = options_.control_dt;
-  report_.mpc_solved = wrenches_handed_over_;
-  wrenches_handed_over_ = false;
-  mpc_requested_ = false;
-
-  // Command, clipped to what the gait can do.
+Command Controller::clip_command(const Command& command) {
   Command c = command;
   c.vx = std::clamp(command.vx, -options_.max_vx, options_.max_vx);
   c.vy = std::clamp(command.vy, -options_.max_vy, options_.max_vy);
   c.yaw_rate = std::clamp(command.yaw_rate, -options_.max_yaw_rate, options_.max_yaw_rate);
   report_.command_clipped = c.vx != command.vx || c.vy != command.vy ||
                             c.yaw_rate != command.yaw_rate;
-  measurements_ = &m;
-  if (command.kick.requested() && command.kick.id != last_kick_id_) {
-    last_kick_id_ = command.kick.id;
-    begin_kick(command.kick);
-  }
-  step_kick(&c);
-  if (!c.walk) c.vx = c.vy = c.yaw_rate = 0.0;
-  command_ = c;
-  report_.command = c;
+  return c;
+}
 
-  // Kinematics and the state estimate at the measured joints.
+void Controller::update_feet(const Measurements& m, const BaseState* truth) {
   std::array<bool, kLegCount> contact{};
   for (int i = 0; i < kLegCount; ++i) {
     kinematics_.foot(i, leg_joints(m.q, i), &feet_[i]);
     contact[i] = gait_.contact(i);
   }
-  estimator_.update(m, feet_, contact, dt, truth);
+  estimator_.update(m, feet_, contact, options_.control_dt, truth);
   const BaseState& s = estimator_.state();
   for (int i = 0; i < kLegCount; ++i) {
     const Eigen::Vector3d r = s.rotation * feet_[i].position;
@@ -220,16 +202,10 @@ void Controller::update(const Measurements& m, const BaseState* truth, const Com
         s.velocity + s.angular_velocity.cross(r) + s.rotation * (feet_[i].jacobian.topRows<3>() * qd);
     foot_omega_world_[i] = s.angular_velocity + s.rotation * (feet_[i].jacobian.bottomRows<3>() * qd);
   }
+}
 
-  // Gait (Algorithm 1) and new swings.
-  gait_.set_walking(c.walk);
-  const unsigned changed = gait_.step(dt);
-  for (int i = 0; i < kLegCount; ++i) {
-    const bool kick_leg = kick_.phase == KickPhase::swing && i == kick_.leg;
-    if ((changed >> i & 1u) && gait_.phase(i) == LegPhase::swing && !kick_leg) start_swing(i);
-  }
-
-  // References: integrated from the command, never more than max_position_error ahead.
+void Controller::advance_references(const Command& c, const BaseState& s) {
+  const double dt = options_.control_dt;
   const double yaw = rpy_from_rotation(s.rotation).z();
   p_ref_ += rot_z(yaw) * Eigen::Vector3d(c.vx, c.vy, 0.0) * dt;
   yaw_ref_ += c.yaw_rate * dt;
@@ -240,67 +216,72 @@ void Controller::update(const Measurements& m, const BaseState* truth, const Com
   const double yaw_error = std::remainder(yaw_ref_ - yaw, 2.0 * M_PI);
   yaw_ref_ = yaw + std::clamp(yaw_error, -0.3, 0.3);
   kick_references();
+}
 
-  const bool mpc_tick = tick_ % options_.mpc_every == 0;
-  if (mpc_tick || changed != 0 || kick_lifted_) plan_wrenches();
-  kick_lifted_ = false;
+void Controller::swing_leg_torque(int i, const Measurements& m, const Eigen::Matrix3d& Rt,
+                                  bool mpc_tick, JointVector* tau) {
+  const double t = gait_.leg(i).elapsed();
+  if (mpc_tick) {
+    const double remaining = std::max(0.0, swing_[i].duration() - t);
+    swing_[i].retarget(foothold(i, remaining), foot_target_rotation(i, remaining), t);
+  }
+  const SwingReference ref = swing_[i].sample(t);
+  const SwingGains& g = options_.swing_gains;
+  const Eigen::Vector3d f = g.kp.cwiseProduct(ref.p - foot_world_[i]) +
+                            g.kd.cwiseProduct(ref.v - foot_velocity_world_[i]);
+  const Eigen::Vector3d rot_error =
+      so3_log(ref.R * foot_rotation_world_[i].transpose());
+  const Eigen::Vector3d torque_w = g.kr.cwiseProduct(rot_error) +
+                                   g.kw.cwiseProduct(ref.omega - foot_omega_world_[i]);
+  Wrench u_base;
+  u_base.head<3>() = Rt * f;
+  u_base.tail<3>() = Rt * torque_w;
+  tau->segment<kLegJoints>(kLegJoints * i) =
+      feet_[i].jacobian.transpose() * u_base -
+      options_.swing_joint_damping * m.qd.segment<kLegJoints>(kLegJoints * i);
+  report_.wrench[i].setZero();
+  report_.foot_reference[i] = ref.p;
+}
 
-  // Torques per leg.
-  JointVector tau = JointVector::Zero();
+void Controller::leg_torques(const Measurements& m, const BaseState& s, bool mpc_tick,
+                             JointVector* tau) {
   for (int i = 0; i < kLegCount; ++i) {
     const Eigen::Matrix3d Rt = s.rotation.transpose();
-    Wrench u_base;
     if (gait_.contact(i)) {
       const Wrench& u = result_.wrench[i];
+      Wrench u_base;
       u_base.head<3>() = Rt * u.head<3>();
       u_base.tail<3>() = Rt * u.tail<3>();
-      tau.segment<kLegJoints>(kLegJoints * i) = -feet_[i].jacobian.transpose() * u_base;
+      tau->segment<kLegJoints>(kLegJoints * i) = -feet_[i].jacobian.transpose() * u_base;
       report_.wrench[i] = u;
       report_.foot_reference[i] = foot_world_[i];
     } else if (kick_.phase == KickPhase::swing && i == kick_.leg) {
       LegVector leg_tau;
       kick_swing_torque(i, m, &leg_tau);
-      tau.segment<kLegJoints>(kLegJoints * i) = leg_tau;
+      tau->segment<kLegJoints>(kLegJoints * i) = leg_tau;
       report_.wrench[i].setZero();
       report_.foot_reference[i] = kick_.striker_reference;
     } else {
-      const double t = gait_.leg(i).elapsed();
-      if (mpc_tick) {
-        const double remaining = std::max(0.0, swing_[i].duration() - t);
-        swing_[i].retarget(foothold(i, remaining), foot_target_rotation(i, remaining), t);
-      }
-      const SwingReference ref = swing_[i].sample(t);
-      const SwingGains& g = options_.swing_gains;
-      const Eigen::Vector3d f = g.kp.cwiseProduct(ref.p - foot_world_[i]) +
-                                g.kd.cwiseProduct(ref.v - foot_velocity_world_[i]);
-      const Eigen::Vector3d rot_error =
-          so3_log(ref.R * foot_rotation_world_[i].transpose());
-      const Eigen::Vector3d torque_w = g.kr.cwiseProduct(rot_error) +
-                                       g.kw.cwiseProduct(ref.omega - foot_omega_world_[i]);
-      u_base.head<3>() = Rt * f;
-      u_base.tail<3>() = Rt * torque_w;
-      tau.segment<kLegJoints>(kLegJoints * i) =
-          feet_[i].jacobian.transpose() * u_base -
-          options_.swing_joint_damping * m.qd.segment<kLegJoints>(kLegJoints * i);
-      report_.wrench[i].setZero();
-      report_.foot_reference[i] = ref.p;
+      swing_leg_torque(i, m, Rt, mpc_tick, tau);
     }
   }
+}
 
-  // Actuator limits.
-  report_.torque_unclipped = tau;
+void Controller::limit_torques(JointVector* tau) {
+  report_.torque_unclipped = *tau;
   report_.clipped = false;
   for (int j = 0; j < kJoints; ++j) {
     const double limit = options_.torque_limit(j % kLegJoints);
-    if (std::abs(tau(j)) > limit) {
-      tau(j) = std::clamp(tau(j), -limit, limit);
+    if (std::abs((*tau)(j)) > limit) {
+      (*tau)(j) = std::clamp((*tau)(j), -limit, limit);
       report_.clipped = true;
     }
     // Nothing non-finite reaches a motor.
-    if (!std::isfinite(tau(j))) tau(j) = 0.0;
+    if (!std::isfinite((*tau)(j))) (*tau)(j) = 0.0;
   }
-  *torque = tau;
+}
 
+void Controller::finish_report(const Measurements& m, const BaseState& s) {
   for (int i = 0; i < kLegCount; ++i) {
     report_.phase[i] = gait_.phase(i);
     report_.foot_position[i] = foot_world_[i];
@@ -315,6 +296,52 @@ void Controller::update(const Measurements& m, const BaseState* truth, const Com
   report_.kick = kick_;
   report_.position_reference = p_ref_;
   report_.yaw_reference = yaw_ref_;
+}
+
+void Controller::update(const Measurements& m, const BaseState* truth, const Command& command,
+                        JointVector* torque) {
+  report_.mpc_solved = wrenches_handed_over_;
+  wrenches_handed_over_ = false;
+  mpc_requested_ = false;
+
+  // Command, clipped to what the gait can do.
+  Command c = clip_command(command);
+  measurements_ = &m;
+  if (command.kick.requested() && command.kick.id != last_kick_id_) {
+    last_kick_id_ = command.kick.id;
+    begin_kick(command.kick);
+  }
+  step_kick(&c);
+  if (!c.walk) c.vx = c.vy = c.yaw_rate = 0.0;
+  command_ = c;
+  report_.command = c;
+
+  // Kinematics and the state estimate at the measured joints.
+  update_feet(m, truth);
+  const BaseState& s = estimator_.state();
+
+  // Gait (Algorithm 1) and new swings.
+  gait_.set_walking(c.walk);
+  const unsigned changed = gait_.step(options_.control_dt);
+  for (int i = 0; i < kLegCount; ++i) {
+    const bool kick_leg = kick_.phase == KickPhase::swing && i == kick_.leg;
+    if ((changed >> i & 1u) && gait_.phase(i) == LegPhase::swing && !kick_leg) start_swing(i);
+  }
+
+  // References: integrated from the command, never more than max_position_error ahead.
+  advance_references(c, s);
+
+  const bool mpc_tick = tick_ % options_.mpc_every == 0;
+  if (mpc_tick || changed != 0 || kick_lifted_) plan_wrenches();
+  kick_lifted_ = false;
+
+  // Torques per leg, within the actuator limits.
+  JointVector tau = JointVector::Zero();
+  leg_torques(m, s, mpc_tick, &tau);
+  limit_torques(&tau);
+  *torque = tau;
+
+  finish_report(m, s);
   ++tick_;
   measurements_ = nullptr;
 }

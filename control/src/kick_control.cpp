@@ -9,14 +9,10 @@
 #include "stoft/control/controller.h"
 #include "stoft/control/so3.h"
 #include "stoft/model/biped.h"
+#include "stoft/model/fail.h"
 
 namespace stoft::control {
 namespace {
-
-bool fail(std::string* why, const char* message) {
-  if (why) *why = message;
-  return false;
-}
 
 bool positive(double x) { return std::isfinite(x) && x > 0.0; }
 
@@ -256,170 +252,184 @@ void Controller::begin_kick(const KickRequest& request) {
   kick_phase_since_ = tick_ * options_.control_dt;
 }
 
+void Controller::enter_kick_phase(double now, KickPhase p) {
+  kick_.phase = p;
+  kick_phase_since_ = now;
+}
+
+void Controller::step_approach(const KickStep& st, Command* c) {
+  const Eigen::Matrix3d& R = st.R;
+  const bool supported = gait_.contact(0) && gait_.contact(1);
+  if (!approach_stopping_ && st.error.norm() > options_.kick.approach_tolerance) {
+    const Eigen::Vector2d v_world = options_.kick.approach_gain * st.error;
+    Eigen::Vector2d v = (R.transpose().topLeftCorner<2, 2>() * v_world);
+    if (v.norm() > options_.kick.approach_speed) v *= options_.kick.approach_speed / v.norm();
+    c->walk = true;
+    c->vx = v.x();
+    c->vy = v.y();
+    c->yaw_rate = std::clamp(2.0 * st.yaw_error, -0.3, 0.3);
+    if (!gait_.walking()) ++approach_attempts_;
+    if (approach_attempts_ > options_.kick.max_approach_attempts) {
+      refuse_kick("approach: the stance was not reached within the attempts allowed");
+    }
+    return;
+  }
+  // Close enough: step in place for square_time (the footholds of a zero velocity are
+  // under the hips, which squares the stance the last steps left), then stop and wait for
+  // the feet to settle in double support.
+  if (gait_.walking()) {
+    if (!approach_stopping_) {
+      approach_stopping_ = true;
+      kick_phase_since_ = st.now;
+    }
+    if (st.now - kick_phase_since_ < options_.kick.square_time) {
+      c->walk = true;
+      c->yaw_rate = std::clamp(2.0 * st.yaw_error, -0.3, 0.3);
+    } else {
+      kick_phase_since_ = st.now;
+    }
+    return;
+  }
+  if (!supported || st.in_phase < 0.3) return;
+  approach_stopping_ = false;
+  if (st.error.norm() > 1.5 * options_.kick.approach_tolerance) {
+    kick_phase_since_ = st.now;  // walk again
+    return;
+  }
+  shift_from_ = p_ref_.head<2>();
+  shift_to_ = support_target(options_.kick.shift_inside);
+  // A minimum-jerk blend over d peaks at 1.875 d / T: slow enough that the CoM arrives near
+  // the foot line at rest (a line foot cannot brake a CoM that overshoots it).
+  shift_time_ = std::max(options_.kick.shift_duration,
+                         1.875 * (shift_to_ - shift_from_).norm() / options_.kick.shift_peak_speed);
+  shift_stage_ = 0;
+  enter_kick_phase(st.now, KickPhase::shift);
+}
+
+void Controller::step_shift(const KickStep& st) {
+  const BaseState& s = estimator_.state();
+  const int leg = st.leg;
+  const int other = st.other;
+  const Eigen::Matrix3d& R = st.R;
+  const double yaw = st.yaw;
+  const KickControlOptions& k = options_.kick;
+  if (shift_stage_ == 0) {
+    if (st.in_phase < shift_time_) return;
+    shift_stage_ = 1;
+  }
+  if (shift_stage_ == 1) {
+    const Eigen::Vector3d com = s.position + s.rotation * options_.com_offset;
+    const Eigen::Vector2d com_target = shift_to_ + (rot_z(yaw) * options_.com_offset).head<2>();
+    const double offset = (com.head<2>() - com_target).norm();
+    const double speed = s.velocity.head<2>().norm();
+    const bool settled = offset < k.shift_tolerance && speed < k.shift_speed;
+    if (!settled && st.in_phase < shift_time_ + k.shift_timeout) return;
+    // The swing from the foot at rest, in the kick frame fixed now; the lift push_time on.
+    kick_.frame_origin = s.position + s.rotation * options_.hip_offset[leg];
+    kick_.frame_yaw = kick_yaw_;
+    // The foot lands the hips' width beside the standing foot (whatever the approach's last
+    // steps left), landing_x ahead of where it stands under its hip.
+    {
+      const double width = options_.hip_offset[leg].y() - options_.hip_offset[other].y();
+      const Eigen::Vector3d beside = foot_world_[other] + R * Eigen::Vector3d(0.0, width, 0.0);
+      const Eigen::Vector3d under = kick_.frame_origin + R * Eigen::Vector3d(k.landing_x, 0.0, 0.0);
+      kick_landing_ = beside + R * Eigen::Vector3d((R.transpose() * (under - beside)).x(), 0.0, 0.0);
+      kick_landing_.z() = ground_z_[leg];
+    }
+    kick_plan_t0_ = 0.0;
+    if (!plan_kick(0.0, false)) {
+      kick_refused_late_ = true;
+      kick_late_reason_ = kick_.reason;
+      shift_from_ = p_ref_.head<2>();
+      shift_to_ = (0.5 * (foot_world_[0] + foot_world_[1]) - rot_z(yaw) * options_.com_offset).head<2>();
+      enter_kick_phase(st.now, KickPhase::recover);
+      return;
+    }
+    gait_.set_kick_finish_time(leg, kick_.planned_impact_time);
+    gait_.schedule_lift(leg, k.push_time, kick_.planned_swing_time);
+    shift_from_ = shift_to_;
+    shift_to_ = support_target(k.support_inside);
+    shift_stage_ = 2;
+    kick_phase_since_ = st.now;
+    return;
+  }
+  // Pushing off: the lift happens in the gait (Algorithm 1's hold ends).
+  if (gait_.contact(leg)) return;
+  start_yaw_ = yaw_of(foot_rotation_world_[leg]);
+  // The strike yaw, kept inside the hip yaw joint's range (the foot turns with hip yaw).
+  const double strike = wrap(kick_yaw_ + kick_.decision.strike_yaw);
+  const Eigen::Vector2d& range = k.hip_yaw_range[static_cast<size_t>(leg)];
+  strike_yaw_ = kick_yaw_ + std::clamp(wrap(strike - kick_yaw_), range(0) + k.yaw_margin,
+                                       range(1) - k.yaw_margin);
+  kick_.lift_off_time = st.now;
+  kick_.swing_elapsed = 0.0;
+  enter_kick_phase(st.now, KickPhase::swing);
+}
+
+void Controller::step_swing(const KickStep& st) {
+  const int leg = st.leg;
+  const int other = st.other;
+  const double yaw = st.yaw;
+  const double t = gait_.phase(leg) == LegPhase::swing ? gait_.leg(leg).elapsed() : 0.0;
+  kick_.swing_elapsed = t;
+  if (gait_.contact(leg)) {
+    // Landed (Algorithm 1's SWING -> STANCE): the CoM goes back between the feet.
+    kick_.single_support_time = st.now - kick_.lift_off_time;
+    shift_from_ = p_ref_.head<2>();
+    shift_to_ = (0.5 * (kick_landing_ + foot_world_[other]) - rot_z(yaw) * options_.com_offset)
+                    .head<2>();
+    enter_kick_phase(st.now, KickPhase::recover);
+    return;
+  }
+  // Re-plan from the measured state when the foot has drifted from its reference.
+  const KickControlOptions& k = options_.kick;
+  if (k.replan_error > 0.0 && t - kick_last_plan_ >= k.replan_period &&
+      t < kick_.planned_impact_time - k.replan_cutoff &&
+      (kick_.striker - kick_.striker_reference).norm() > k.replan_error) {
+    if (plan_kick(t, true)) {
+      gait_.set_swing_threshold(leg, kick_.planned_swing_time);
+      gait_.set_kick_finish_time(leg, kick_.planned_impact_time);
+    }
+  }
+}
+
+void Controller::step_recover(const KickStep& st) {
+  if (st.in_phase >= options_.kick.recover_duration + 0.2) {
+    if (kick_refused_late_) {
+      refuse_kick(kick_late_reason_);
+    } else {
+      enter_kick_phase(st.now, KickPhase::done);
+    }
+  }
+}
+
 void Controller::step_kick(Command* c) {
   const KickPhase phase = kick_.phase;
   if (phase == KickPhase::idle || phase == KickPhase::done || phase == KickPhase::refused) return;
-  const double now = tick_ * options_.control_dt;
-  const double in_phase = now - kick_phase_since_;
+  KickStep st;
+  st.now = tick_ * options_.control_dt;
+  st.in_phase = st.now - kick_phase_since_;
   const BaseState& s = estimator_.state();
-  const int leg = kick_.leg;
-  const int other = 1 - leg;
-  const Eigen::Matrix3d R = rot_z(kick_yaw_);
-  auto enter = [&](KickPhase p) {
-    kick_.phase = p;
-    kick_phase_since_ = now;
-  };
+  st.leg = kick_.leg;
+  st.other = 1 - st.leg;
+  st.R = rot_z(kick_yaw_);
   // The base's stance target: the kicking hip where the placement puts it.
-  const Eigen::Vector3d hip_target = kick_ball_ - R * kick_.decision.ball_in_hip;
-  Eigen::Vector3d hip_offset = options_.hip_offset[leg];
-  const Eigen::Vector3d base_target = hip_target - R * hip_offset;
-  Eigen::Vector2d error = base_target.head<2>() - s.position.head<2>();
-  const double yaw = rpy_from_rotation(s.rotation).z();
-  const double yaw_error = wrap(kick_yaw_ - yaw);
+  const Eigen::Vector3d hip_target = kick_ball_ - st.R * kick_.decision.ball_in_hip;
+  Eigen::Vector3d hip_offset = options_.hip_offset[st.leg];
+  const Eigen::Vector3d base_target = hip_target - st.R * hip_offset;
+  st.error = base_target.head<2>() - s.position.head<2>();
+  st.yaw = rpy_from_rotation(s.rotation).z();
+  st.yaw_error = wrap(kick_yaw_ - st.yaw);
 
   c->walk = false;
   c->vx = c->vy = c->yaw_rate = 0.0;
   switch (phase) {
-    case KickPhase::approach: {
-      const bool supported = gait_.contact(0) && gait_.contact(1);
-      if (!approach_stopping_ && error.norm() > options_.kick.approach_tolerance) {
-        const Eigen::Vector2d v_world = options_.kick.approach_gain * error;
-        Eigen::Vector2d v = (R.transpose().topLeftCorner<2, 2>() * v_world);
-        if (v.norm() > options_.kick.approach_speed) v *= options_.kick.approach_speed / v.norm();
-        c->walk = true;
-        c->vx = v.x();
-        c->vy = v.y();
-        c->yaw_rate = std::clamp(2.0 * yaw_error, -0.3, 0.3);
-        if (!gait_.walking()) ++approach_attempts_;
-        if (approach_attempts_ > options_.kick.max_approach_attempts) {
-          refuse_kick("approach: the stance was not reached within the attempts allowed");
-        }
-        break;
-      }
-      // Close enough: step in place for square_time (the footholds of a zero velocity are
-      // under the hips, which squares the stance the last steps left), then stop and wait for
-      // the feet to settle in double support.
-      if (gait_.walking()) {
-        if (!approach_stopping_) {
-          approach_stopping_ = true;
-          kick_phase_since_ = now;
-        }
-        if (now - kick_phase_since_ < options_.kick.square_time) {
-          c->walk = true;
-          c->yaw_rate = std::clamp(2.0 * yaw_error, -0.3, 0.3);
-        } else {
-          kick_phase_since_ = now;
-        }
-        break;
-      }
-      if (!supported || in_phase < 0.3) break;
-      approach_stopping_ = false;
-      if (error.norm() > 1.5 * options_.kick.approach_tolerance) {
-        kick_phase_since_ = now;  // walk again
-        break;
-      }
-      shift_from_ = p_ref_.head<2>();
-      shift_to_ = support_target(options_.kick.shift_inside);
-      // A minimum-jerk blend over d peaks at 1.875 d / T: slow enough that the CoM arrives near
-      // the foot line at rest (a line foot cannot brake a CoM that overshoots it).
-      shift_time_ = std::max(options_.kick.shift_duration,
-                             1.875 * (shift_to_ - shift_from_).norm() / options_.kick.shift_peak_speed);
-      shift_stage_ = 0;
-      enter(KickPhase::shift);
-      break;
-    }
-    case KickPhase::shift: {
-      const KickControlOptions& k = options_.kick;
-      if (shift_stage_ == 0) {
-        if (in_phase < shift_time_) break;
-        shift_stage_ = 1;
-      }
-      if (shift_stage_ == 1) {
-        const Eigen::Vector3d com = s.position + s.rotation * options_.com_offset;
-        const Eigen::Vector2d com_target = shift_to_ + (rot_z(yaw) * options_.com_offset).head<2>();
-        const double offset = (com.head<2>() - com_target).norm();
-        const double speed = s.velocity.head<2>().norm();
-        const bool settled = offset < k.shift_tolerance && speed < k.shift_speed;
-        if (!settled && in_phase < shift_time_ + k.shift_timeout) break;
-        // The swing from the foot at rest, in the kick frame fixed now; the lift push_time on.
-        kick_.frame_origin = s.position + s.rotation * options_.hip_offset[leg];
-        kick_.frame_yaw = kick_yaw_;
-        // The foot lands the hips' width beside the standing foot (whatever the approach's last
-        // steps left), landing_x ahead of where it stands under its hip.
-        {
-          const double width = options_.hip_offset[leg].y() - options_.hip_offset[other].y();
-          const Eigen::Vector3d beside = foot_world_[other] + R * Eigen::Vector3d(0.0, width, 0.0);
-          const Eigen::Vector3d under = kick_.frame_origin + R * Eigen::Vector3d(k.landing_x, 0.0, 0.0);
-          kick_landing_ = beside + R * Eigen::Vector3d((R.transpose() * (under - beside)).x(), 0.0, 0.0);
-          kick_landing_.z() = ground_z_[leg];
-        }
-        kick_plan_t0_ = 0.0;
-        if (!plan_kick(0.0, false)) {
-          kick_refused_late_ = true;
-          kick_late_reason_ = kick_.reason;
-          shift_from_ = p_ref_.head<2>();
-          shift_to_ = (0.5 * (foot_world_[0] + foot_world_[1]) - rot_z(yaw) * options_.com_offset).head<2>();
-          enter(KickPhase::recover);
-          break;
-        }
-        gait_.set_kick_finish_time(leg, kick_.planned_impact_time);
-        gait_.schedule_lift(leg, k.push_time, kick_.planned_swing_time);
-        shift_from_ = shift_to_;
-        shift_to_ = support_target(k.support_inside);
-        shift_stage_ = 2;
-        kick_phase_since_ = now;
-        break;
-      }
-      // Pushing off: the lift happens in the gait (Algorithm 1's hold ends).
-      if (gait_.contact(leg)) break;
-      start_yaw_ = yaw_of(foot_rotation_world_[leg]);
-      // The strike yaw, kept inside the hip yaw joint's range (the foot turns with hip yaw).
-      const double strike = wrap(kick_yaw_ + kick_.decision.strike_yaw);
-      const Eigen::Vector2d& range = k.hip_yaw_range[static_cast<size_t>(leg)];
-      strike_yaw_ = kick_yaw_ + std::clamp(wrap(strike - kick_yaw_), range(0) + k.yaw_margin,
-                                           range(1) - k.yaw_margin);
-      kick_.lift_off_time = now;
-      kick_.swing_elapsed = 0.0;
-      enter(KickPhase::swing);
-      break;
-    }
-    case KickPhase::swing: {
-      const double t = gait_.phase(leg) == LegPhase::swing ? gait_.leg(leg).elapsed() : 0.0;
-      kick_.swing_elapsed = t;
-      if (gait_.contact(leg)) {
-        // Landed (Algorithm 1's SWING -> STANCE): the CoM goes back between the feet.
-        kick_.single_support_time = now - kick_.lift_off_time;
-        shift_from_ = p_ref_.head<2>();
-        shift_to_ = (0.5 * (kick_landing_ + foot_world_[other]) - rot_z(yaw) * options_.com_offset)
-                        .head<2>();
-        enter(KickPhase::recover);
-        break;
-      }
-      // Re-plan from the measured state when the foot has drifted from its reference.
-      const KickControlOptions& k = options_.kick;
-      if (k.replan_error > 0.0 && t - kick_last_plan_ >= k.replan_period &&
-          t < kick_.planned_impact_time - k.replan_cutoff &&
-          (kick_.striker - kick_.striker_reference).norm() > k.replan_error) {
-        if (plan_kick(t, true)) {
-          gait_.set_swing_threshold(leg, kick_.planned_swing_time);
-          gait_.set_kick_finish_time(leg, kick_.planned_impact_time);
-        }
-      }
-      break;
-    }
-    case KickPhase::recover:
-      if (in_phase >= options_.kick.recover_duration + 0.2) {
-        if (kick_refused_late_) {
-          refuse_kick(kick_late_reason_);
-        } else {
-          enter(KickPhase::done);
-        }
-      }
-      break;
-    default:
-      break;
+    case KickPhase::approach: step_approach(st, c); break;
+    case KickPhase::shift: step_shift(st); break;
+    case KickPhase::swing: step_swing(st); break;
+    case KickPhase::recover: step_recover(st); break;
+    default: break;
   }
-  (void)error;
 }
 
 Eigen::Vector2d Controller::support_target(double inside) const {

@@ -128,6 +128,17 @@ class Controller {
  private:
   void plan_wrenches();
   void start_swing(int leg);
+  // The steps of update(): the command clipped to the gait's limits; the feet and the state
+  // estimate at the measured joints; the base references; the torques of each leg (a swing
+  // leg's from its reference); the actuator limits; the report's last fields.
+  Command clip_command(const Command& command);
+  void update_feet(const Measurements& m, const BaseState* truth);
+  void advance_references(const Command& c, const BaseState& s);
+  void leg_torques(const Measurements& m, const BaseState& s, bool mpc_tick, JointVector* tau);
+  void swing_leg_torque(int leg, const Measurements& m, const Eigen::Matrix3d& Rt, bool mpc_tick,
+                        JointVector* tau);
+  void limit_torques(JointVector* tau);
+  void finish_report(const Measurements& m, const BaseState& s);
   // The kick (kick_control.cpp).
   struct Striker {
     Eigen::Vector3d p, v;                          // world
@@ -139,6 +150,20 @@ class Controller {
   void begin_kick(const KickRequest& request);
   void refuse_kick(const std::string& reason);
   void step_kick(Command* c);
+  // The steps of step_kick: what every phase reads this tick (the time, the time in the
+  // phase, the base's yaw and its error, the legs, the kick frame's rotation, the base's
+  // distance from its stance target), then one step per phase.
+  struct KickStep {
+    double now = 0.0, in_phase = 0.0, yaw = 0.0, yaw_error = 0.0;
+    int leg = 0, other = 1;
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+    Eigen::Vector2d error = Eigen::Vector2d::Zero();
+  };
+  void enter_kick_phase(double now, KickPhase p);
+  void step_approach(const KickStep& st, Command* c);
+  void step_shift(const KickStep& st);
+  void step_swing(const KickStep& st);
+  void step_recover(const KickStep& st);
   void kick_references();
   Eigen::Vector2d support_target(double inside) const;  // base reference over the standing foot
   bool plan_kick(double swing_time, bool replan);
