@@ -9,17 +9,13 @@
 
 #include "field_checks.h"
 #include "rolling.h"
+#include "stoft/model/fail.h"
 
 namespace stoft::planners {
 namespace {
 
 // The lowest deceleration the fit may reach: the model divides by it (stop time speed / d).
 constexpr double kMinDeceleration = 1e-6;
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 Calibration failed(std::string message) {
   Calibration c;
@@ -70,6 +66,37 @@ double sum_of_squares(ceres::Problem& problem, const std::vector<ceres::Residual
   double sum = 0.0;
   for (double r : residuals) sum += r * r;
   return sum;
+}
+
+// The fit's solver: silent, one thread, tight tolerances. Each kick's launch couples only to
+// the shared deceleration: a sparse normal matrix where a sparse library is there.
+ceres::Solver::Options fit_options(int max_iterations) {
+  ceres::Solver::Options solver;
+  solver.logging_type = ceres::SILENT;
+  solver.minimizer_progress_to_stdout = false;
+  solver.num_threads = 1;
+  solver.max_num_iterations = max_iterations;
+  solver.function_tolerance = 1e-12;
+  solver.gradient_tolerance = 1e-12;
+  solver.parameter_tolerance = 1e-12;
+  solver.linear_solver_type = solver.sparse_linear_algebra_library_type == ceres::NO_SPARSE
+                                  ? ceres::DENSE_QR
+                                  : ceres::SPARSE_NORMAL_CHOLESKY;
+  return solver;
+}
+
+// The (unscaled) covariances of the restitution and of the deceleration at the fit; false
+// when the Jacobian there is rank deficient.
+bool parameter_covariances(ceres::Problem& problem, double* alpha, double* deceleration,
+                           double* alpha_cov, double* deceleration_cov) {
+  ceres::Covariance::Options covariance_options;
+  covariance_options.num_threads = 1;
+  ceres::Covariance covariance(covariance_options);
+  const std::vector<std::pair<const double*, const double*>> blocks = {
+      {alpha, alpha}, {deceleration, deceleration}};
+  return covariance.Compute(blocks, &problem) &&
+         covariance.GetCovarianceBlock(alpha, alpha, alpha_cov) &&
+         covariance.GetCovarianceBlock(deceleration, deceleration, deceleration_cov);
 }
 
 }  // namespace
@@ -157,18 +184,7 @@ Calibration calibrate_ball(const std::vector<KickLog>& logs, const CalibrationOp
                   " impact and " + std::to_string(rolling_dof) + " rolling degrees of freedom)");
   }
 
-  ceres::Solver::Options solver;
-  solver.logging_type = ceres::SILENT;
-  solver.minimizer_progress_to_stdout = false;
-  solver.num_threads = 1;
-  solver.max_num_iterations = options.max_iterations;
-  solver.function_tolerance = 1e-12;
-  solver.gradient_tolerance = 1e-12;
-  solver.parameter_tolerance = 1e-12;
-  // Each kick's launch couples only to the shared deceleration: a sparse normal matrix.
-  solver.linear_solver_type = solver.sparse_linear_algebra_library_type == ceres::NO_SPARSE
-                                  ? ceres::DENSE_QR
-                                  : ceres::SPARSE_NORMAL_CHOLESKY;
+  const ceres::Solver::Options solver = fit_options(options.max_iterations);
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
   if (!summary.IsSolutionUsable() || !std::isfinite(alpha) || !std::isfinite(deceleration)) {
@@ -180,15 +196,8 @@ Calibration calibrate_ball(const std::vector<KickLog>& logs, const CalibrationOp
   const double impact_variance = impact_ss / impact_dof;
   const double rolling_variance = rolling_ss / rolling_dof;
 
-  ceres::Covariance::Options covariance_options;
-  covariance_options.num_threads = 1;
-  ceres::Covariance covariance(covariance_options);
-  const std::vector<std::pair<const double*, const double*>> blocks = {
-      {&alpha, &alpha}, {&deceleration, &deceleration}};
   double alpha_cov = 0.0, deceleration_cov = 0.0;
-  if (!covariance.Compute(blocks, &problem) ||
-      !covariance.GetCovarianceBlock(&alpha, &alpha, &alpha_cov) ||
-      !covariance.GetCovarianceBlock(&deceleration, &deceleration, &deceleration_cov)) {
+  if (!parameter_covariances(problem, &alpha, &deceleration, &alpha_cov, &deceleration_cov)) {
     return failed("covariance: the Jacobian at the fit is rank deficient (degenerate kicks)");
   }
 

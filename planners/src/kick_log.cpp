@@ -10,6 +10,7 @@
 #include "field_checks.h"
 #include "rolling.h"
 #include "stoft/planners/ball.h"
+#include "stoft/model/fail.h"
 
 namespace stoft::planners {
 namespace {
@@ -22,11 +23,6 @@ constexpr std::size_t kKickId = 0, kT = 1, kFootX = 2, kInX = 5, kOutX = 8, kOut
 // The columns that describe the impact and so repeat on every row of a kick.
 constexpr std::size_t kFirstImpactColumn = kFootX;
 constexpr std::size_t kLastImpactColumn = kOutZ;
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -138,6 +134,54 @@ Eigen::Vector3d rounded(const Eigen::Vector3d& v) {
   return Eigen::Vector3d(rounded(v.x(), 1e6), rounded(v.y(), 1e6), rounded(v.z(), 1e6));
 }
 
+// The header line: every column once, in any order; `where` maps each column to its field.
+bool parse_header(const std::vector<std::string_view>& fields, std::size_t line_number,
+                  std::array<std::size_t, kColumns>* where, std::string* why) {
+  std::array<bool, kColumns> found{};
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    std::size_t c = 0;
+    while (c < kColumns && kKickLogColumns[c] != fields[i]) ++c;
+    if (c == kColumns) {
+      return fail(why, "line " + std::to_string(line_number) + ": unknown column '" +
+                           printable(fields[i]) + "' (expected " + joined_columns() + ")");
+    }
+    if (found[c]) {
+      return fail(why, "line " + std::to_string(line_number) + ": column '" +
+                           printable(fields[i]) + "' appears twice");
+    }
+    found[c] = true;
+    (*where)[c] = i;
+  }
+  for (std::size_t c = 0; c < kColumns; ++c) {
+    if (!found[c]) {
+      return fail(why, "line " + std::to_string(line_number) + ": missing column '" +
+                           std::string(kKickLogColumns[c]) + "' (expected " + joined_columns() +
+                           ")");
+    }
+  }
+  return true;
+}
+
+// A data line has exactly the header's number of fields; a short one names the column of
+// the first position it leaves empty.
+bool check_field_count(const std::vector<std::string_view>& fields,
+                       const std::array<std::size_t, kColumns>& where, std::size_t header_fields,
+                       std::size_t line_number, std::string* why) {
+  if (fields.size() < header_fields) {
+    std::size_t missing = 0;
+    while (where[missing] != fields.size()) ++missing;
+    return fail(why, at_line(line_number, kKickLogColumns[missing],
+                             "missing (" + std::to_string(fields.size()) + " of " +
+                                 std::to_string(header_fields) + " fields)"));
+  }
+  if (fields.size() > header_fields) {
+    return fail(why, "line " + std::to_string(line_number) + ": " +
+                         std::to_string(fields.size()) + " fields, the header has " +
+                         std::to_string(header_fields));
+  }
+  return true;
+}
+
 }  // namespace
 
 bool parse_kick_logs(std::string_view csv, std::vector<KickLog>* logs, std::string* why) {
@@ -160,46 +204,12 @@ bool parse_kick_logs(std::string_view csv, std::vector<KickLog>* logs, std::stri
     const std::vector<std::string_view> fields = split(line);
 
     if (!have_header) {
-      std::array<bool, kColumns> found{};
-      for (std::size_t i = 0; i < fields.size(); ++i) {
-        std::size_t c = 0;
-        while (c < kColumns && kKickLogColumns[c] != fields[i]) ++c;
-        if (c == kColumns) {
-          return fail(why, "line " + std::to_string(line_number) + ": unknown column '" +
-                               printable(fields[i]) + "' (expected " + joined_columns() + ")");
-        }
-        if (found[c]) {
-          return fail(why, "line " + std::to_string(line_number) + ": column '" +
-                               printable(fields[i]) + "' appears twice");
-        }
-        found[c] = true;
-        where[c] = i;
-      }
-      for (std::size_t c = 0; c < kColumns; ++c) {
-        if (!found[c]) {
-          return fail(why, "line " + std::to_string(line_number) + ": missing column '" +
-                               std::string(kKickLogColumns[c]) + "' (expected " + joined_columns() +
-                               ")");
-        }
-      }
+      if (!parse_header(fields, line_number, &where, why)) return false;
       have_header = true;
       header_fields = fields.size();
       continue;
     }
-
-    if (fields.size() < header_fields) {
-      // Name the column of the first position this line leaves empty.
-      std::size_t missing = 0;
-      while (where[missing] != fields.size()) ++missing;
-      return fail(why, at_line(line_number, kKickLogColumns[missing],
-                               "missing (" + std::to_string(fields.size()) + " of " +
-                                   std::to_string(header_fields) + " fields)"));
-    }
-    if (fields.size() > header_fields) {
-      return fail(why, "line " + std::to_string(line_number) + ": " +
-                           std::to_string(fields.size()) + " fields, the header has " +
-                           std::to_string(header_fields));
-    }
+    if (!check_field_count(fields, where, header_fields, line_number, why)) return false;
     Row row;
     if (!parse_row(fields, where, line_number, &row, why)) return false;
 
