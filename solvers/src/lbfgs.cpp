@@ -110,10 +110,9 @@ class LbfgsSolve {
  private:
   Vector vec(double* data) const { return Vector(data, n_); }
 
-  void iterate(const Eigen::VectorXd& x0, Summary& summary, Clock::time_point start) {
-    const bool record = options_.record_history;
-    if (record) summary.history.reserve(detail::history_capacity(options_));
-
+  // Evaluates the start point; false (with the summary's termination set) when the solve ends
+  // there, a failed evaluation or a gradient already within tolerance.
+  bool begin(const Eigen::VectorXd& x0, Summary& summary, double* g_norm_out) {
     vec(x_) = x0;
     ++evaluations_;
     const bool evaluated = problem_.evaluate(x_, &f_, g_);
@@ -125,19 +124,63 @@ class LbfgsSolve {
       summary.termination = Termination::failed;
       summary.message = evaluated ? "non-finite cost or gradient at the initial point"
                                   : "evaluate failed at the initial point";
-      return;
+      return false;
     }
     started_ = true;
     summary.initial_cost = f_;
     past_costs_[0] = f_;
-    double g_norm = vec(g_).lpNorm<Eigen::Infinity>();
+    const double g_norm = vec(g_).lpNorm<Eigen::Infinity>();
+    *g_norm_out = g_norm;
     set_result(summary, g_norm);
 
     if (detail::gradient_test_passes(vec(x_), vec(g_), options_.gradient_tolerance)) {
       summary.termination = Termination::converged;
       summary.message = "gradient tolerance reached at the initial point";
-      return;
+      return false;
     }
+    return true;
+  }
+
+  // The iteration and time limits, checked before each iteration.
+  bool limit_reached(int iteration, Summary& summary, Clock::time_point start) const {
+    if (iteration >= options_.max_iterations) {
+      summary.termination = Termination::max_iterations;
+      summary.message = "iteration limit reached";
+      return true;
+    }
+    if (options_.time_limit_s > 0.0 &&
+        std::chrono::duration<double>(Clock::now() - start).count() >= options_.time_limit_s) {
+      summary.termination = Termination::stopped;
+      summary.message = "time limit reached";
+      return true;
+    }
+    return false;
+  }
+
+  // The convergence tests after an iteration: the gradient, then the relative decrease.
+  bool converged(int iteration, Summary& summary) {
+    if (detail::gradient_test_passes(vec(x_), vec(g_), options_.gradient_tolerance)) {
+      summary.termination = Termination::converged;
+      summary.message = "gradient tolerance reached";
+      return true;
+    }
+    if (relative_decrease_test_passes(iteration)) {
+      summary.termination = Termination::converged;
+      char buffer[96];
+      std::snprintf(buffer, sizeof(buffer),
+                    "relative cost decrease below tolerance over %d iteration%s", options_.past,
+                    options_.past == 1 ? "" : "s");
+      summary.message = buffer;
+      return true;
+    }
+    return false;
+  }
+
+  void iterate(const Eigen::VectorXd& x0, Summary& summary, Clock::time_point start) {
+    const bool record = options_.record_history;
+    if (record) summary.history.reserve(detail::history_capacity(options_));
+    double g_norm = 0.0;
+    if (!begin(x0, summary, &g_norm)) return;
 
     // Steepest descent with a step of at most 1 / ||g||_inf, unless carried curvature gives a
     // quasi-Newton direction, whose natural step is 1.
@@ -151,17 +194,7 @@ class LbfgsSolve {
     int iteration = 0;
 
     for (;;) {
-      if (iteration >= options_.max_iterations) {
-        summary.termination = Termination::max_iterations;
-        summary.message = "iteration limit reached";
-        return;
-      }
-      if (options_.time_limit_s > 0.0 &&
-          std::chrono::duration<double>(Clock::now() - start).count() >= options_.time_limit_s) {
-        summary.termination = Termination::stopped;
-        summary.message = "time limit reached";
-        return;
-      }
+      if (limit_reached(iteration, summary, start)) return;
 
       double slope = vec(g_).dot(vec(d_));
       if (!(slope < 0.0)) {
@@ -195,20 +228,7 @@ class LbfgsSolve {
             IterationRecord{iteration, f_, g_norm, search.step, evaluations_});
       }
 
-      if (detail::gradient_test_passes(vec(x_), vec(g_), options_.gradient_tolerance)) {
-        summary.termination = Termination::converged;
-        summary.message = "gradient tolerance reached";
-        return;
-      }
-      if (relative_decrease_test_passes(iteration)) {
-        summary.termination = Termination::converged;
-        char buffer[96];
-        std::snprintf(buffer, sizeof(buffer),
-                      "relative cost decrease below tolerance over %d iteration%s", options_.past,
-                      options_.past == 1 ? "" : "s");
-        summary.message = buffer;
-        return;
-      }
+      if (converged(iteration, summary)) return;
       if (!accepted) {
         finish_line_search(summary, search, step, slope);
         return;

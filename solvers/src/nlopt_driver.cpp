@@ -297,22 +297,21 @@ std::string nlopt_error(nlopt_opt opt, const char* what) {
   return message;
 }
 
-// Maps what NLopt (and our own forced stops) reported onto Termination, honestly: a code is
-// only read as convergence when a convergence test actually passed.
-void set_termination(const Context& context, nlopt_result result, nlopt_opt opt, Summary& summary) {
+// Our own forced stops onto Termination; false when the objective did not stop the solve.
+bool set_forced_termination(const Context& context, Summary& summary) {
   switch (context.stop) {
     case StopReason::exception:
       summary.termination = Termination::failed;
       summary.message = std::string("exception from the problem: ") + context.error;
-      return;
+      return true;
     case StopReason::initial_point:
       summary.termination = Termination::failed;
       summary.message = context.initial_failure;
-      return;
+      return true;
     case StopReason::constraints:
       summary.termination = Termination::failed;
       summary.message = "constraint evaluation failed at a point the objective accepted";
-      return;
+      return true;
     case StopReason::gradient_test:
       summary.termination = Termination::converged;
       summary.message = context.iterations == 0 ? "gradient tolerance reached at the initial point"
@@ -320,18 +319,25 @@ void set_termination(const Context& context, nlopt_result result, nlopt_opt opt,
       if (context.m > 0 || context.lower != nullptr) {
         summary.message += " (Lagrangian gradient, least-squares multipliers)";
       }
-      return;
+      return true;
     case StopReason::iteration_limit:
       summary.termination = Termination::max_iterations;
       summary.message = "iteration limit reached";
-      return;
+      return true;
     case StopReason::evaluation_limit:
       summary.termination = Termination::max_iterations;
       summary.message = "evaluation limit reached";
-      return;
+      return true;
     case StopReason::none:
       break;
   }
+  return false;
+}
+
+// Maps what NLopt (and our own forced stops) reported onto Termination, honestly: a code is
+// only read as convergence when a convergence test actually passed.
+void set_termination(const Context& context, nlopt_result result, nlopt_opt opt, Summary& summary) {
+  if (set_forced_termination(context, summary)) return;
   switch (result) {
     case NLOPT_SUCCESS:
       // Luksan reports plain success for its own absolute gradient test (1e-8) or when it deems
@@ -410,6 +416,79 @@ void set_termination(const Context& context, nlopt_result result, nlopt_opt opt,
   }
 }
 
+// True (with the summary's termination and message set) when an NLopt setting was refused.
+bool setting_failed(nlopt_opt opt, nlopt_result result, const char* what, Summary& summary) {
+  if (result >= 0) return false;
+  summary.termination =
+      result == NLOPT_INVALID_ARGS ? Termination::invalid_input : Termination::failed;
+  summary.message = nlopt_error(opt, what);
+  return true;
+}
+
+// The objective's context: the problem, the best point so far (x), the constraint buffers,
+// the box and the history.
+void init_context(SmoothProblem& problem, const Options& options, const NloptMethod& method,
+                  nlopt_opt opt, const Eigen::VectorXd& x, const Eigen::VectorXd* lower,
+                  const Eigen::VectorXd* upper, Summary& summary, Context* context_out) {
+  Context& context = *context_out;
+  const int n = problem.dimension();
+  context.problem = &problem;
+  context.options = &options;
+  context.opt = opt;
+  context.n = n;
+  context.m = method.enforce_constraints ? problem.constraint_count() : 0;
+  context.best_x = x;
+  context.best_g.resize(n);
+  context.last_x.resize(n);
+  if (context.m > 0) {
+    context.constraint_x.resize(n);
+    context.c.resize(context.m);
+    context.jacobian.resize(static_cast<Eigen::Index>(context.m) * n);
+    context.best_c.resize(context.m);
+    context.best_jacobian.resize(context.jacobian.size());
+  }
+  context.lower = lower;
+  context.upper = upper;
+  if (options.record_history) {
+    summary.history.reserve(history_capacity(options));
+    context.history = &summary.history;
+  }
+}
+
+// The objective, tolerances, limits, memory and constraints handed to NLopt; false when NLopt
+// refused one (the summary says which).
+bool configure(nlopt_opt opt, Context& context, const Options& options, const NloptMethod& method,
+               Summary& summary) {
+  if (setting_failed(opt, nlopt_set_min_objective(opt, &objective, &context), "objective", summary) ||
+      setting_failed(opt, nlopt_set_ftol_rel(opt, options.relative_cost_tolerance),
+                     "ftol_rel (relative_cost_tolerance)", summary) ||
+      setting_failed(opt, nlopt_set_maxeval(opt, options.max_evaluations),
+                     "maxeval (max_evaluations)", summary)) {
+    return false;
+  }
+  if (method.limited_memory &&
+      setting_failed(opt, nlopt_set_vector_storage(opt, static_cast<unsigned>(options.memory)),
+                     "vector_storage (memory)", summary)) {
+    return false;
+  }
+  if (options.time_limit_s > 0.0 &&
+      setting_failed(opt, nlopt_set_maxtime(opt, options.time_limit_s), "maxtime (time_limit_s)",
+                     summary)) {
+    return false;
+  }
+  if (context.m > 0) {
+    const std::vector<double> tolerances(static_cast<std::size_t>(context.m),
+                                         options.constraint_tolerance);
+    if (setting_failed(opt,
+                       nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(context.m),
+                                                        &constraints, &context, tolerances.data()),
+                       "inequality constraints", summary)) {
+      return false;
+    }
+  }
+  return true;
+}
+
 void run(SmoothProblem& problem, const Options& options, Eigen::VectorXd& x,
          const NloptMethod& method, Summary& summary) {
   const int n = problem.dimension();
@@ -432,16 +511,11 @@ void run(SmoothProblem& problem, const Options& options, Eigen::VectorXd& x,
     return;
   }
 
-  const auto setting_failed = [&](nlopt_result result, const char* what) {
-    if (result >= 0) return false;
-    summary.termination =
-        result == NLOPT_INVALID_ARGS ? Termination::invalid_input : Termination::failed;
-    summary.message = nlopt_error(opt.get(), what);
-    return true;
-  };
   if (bounded) {
-    if (setting_failed(nlopt_set_lower_bounds(opt.get(), lower.data()), "lower bounds") ||
-        setting_failed(nlopt_set_upper_bounds(opt.get(), upper.data()), "upper bounds")) {
+    if (setting_failed(opt.get(), nlopt_set_lower_bounds(opt.get(), lower.data()), "lower bounds",
+                       summary) ||
+        setting_failed(opt.get(), nlopt_set_upper_bounds(opt.get(), upper.data()), "upper bounds",
+                       summary)) {
       return;
     }
     // NLopt refuses a start outside the box; the projection is the nearest feasible start.
@@ -449,56 +523,9 @@ void run(SmoothProblem& problem, const Options& options, Eigen::VectorXd& x,
   }
 
   Context context;
-  context.problem = &problem;
-  context.options = &options;
-  context.opt = opt.get();
-  context.n = n;
-  context.m = method.enforce_constraints ? problem.constraint_count() : 0;
-  context.best_x = x;
-  context.best_g.resize(n);
-  context.last_x.resize(n);
-  if (context.m > 0) {
-    context.constraint_x.resize(n);
-    context.c.resize(context.m);
-    context.jacobian.resize(static_cast<Eigen::Index>(context.m) * n);
-    context.best_c.resize(context.m);
-    context.best_jacobian.resize(context.jacobian.size());
-  }
-  if (bounded) {
-    context.lower = &lower;
-    context.upper = &upper;
-  }
-  if (options.record_history) {
-    summary.history.reserve(history_capacity(options));
-    context.history = &summary.history;
-  }
-
-  if (setting_failed(nlopt_set_min_objective(opt.get(), &objective, &context), "objective") ||
-      setting_failed(nlopt_set_ftol_rel(opt.get(), options.relative_cost_tolerance),
-                     "ftol_rel (relative_cost_tolerance)") ||
-      setting_failed(nlopt_set_maxeval(opt.get(), options.max_evaluations),
-                     "maxeval (max_evaluations)")) {
-    return;
-  }
-  if (method.limited_memory &&
-      setting_failed(nlopt_set_vector_storage(opt.get(), static_cast<unsigned>(options.memory)),
-                     "vector_storage (memory)")) {
-    return;
-  }
-  if (options.time_limit_s > 0.0 &&
-      setting_failed(nlopt_set_maxtime(opt.get(), options.time_limit_s),
-                     "maxtime (time_limit_s)")) {
-    return;
-  }
-  if (context.m > 0) {
-    const std::vector<double> tolerances(static_cast<std::size_t>(context.m),
-                                         options.constraint_tolerance);
-    if (setting_failed(nlopt_add_inequality_mconstraint(opt.get(), static_cast<unsigned>(context.m),
-                                                        &constraints, &context, tolerances.data()),
-                       "inequality constraints")) {
-      return;
-    }
-  }
+  init_context(problem, options, method, opt.get(), x, bounded ? &lower : nullptr,
+               bounded ? &upper : nullptr, summary, &context);
+  if (!configure(opt.get(), context, options, method, summary)) return;
 
   double reported_cost = 0.0;
   const nlopt_result result = nlopt_optimize(opt.get(), x.data(), &reported_cost);
