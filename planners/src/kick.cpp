@@ -4,16 +4,13 @@
 #include <cmath>
 #include <numbers>
 
+#include "stoft/model/fail.h"
+
 namespace stoft::planners {
 namespace {
 
 constexpr double kHalfPi = 0.5 * std::numbers::pi;
 constexpr double kSidewaysSlack = 5.0 * std::numbers::pi / 180.0;
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 bool positive(double x) { return std::isfinite(x) && x > 0.0; }
 
@@ -43,14 +40,20 @@ Eigen::Vector3d placement_ball(const KickChainOptions& o, double kick_x, const E
   return mirror(b + contact * u, mirrored);
 }
 
+// Both planners' first refusal: the ball and the target must be finite.
+bool check_positions(const KickTask& task, std::string* why) {
+  if (!task.ball.allFinite()) return fail(why, "ball: must be finite");
+  if (!task.target.allFinite()) return fail(why, "target: must be finite");
+  return true;
+}
+
 class StoftKickPlanner final : public KickPlanner {
  public:
   explicit StoftKickPlanner(const KickChainOptions& options) : KickPlanner(options) {}
   KickPlannerKind kind() const override { return KickPlannerKind::stoft; }
 
   bool decide(const KickTask& task, KickDecision* d, std::string* why) const override {
-    if (!task.ball.allFinite()) return fail(why, "ball: must be finite");
-    if (!task.target.allFinite()) return fail(why, "target: must be finite");
+    if (!check_positions(task, why)) return false;
     if (!std::isfinite(task.impact_speed) || task.impact_speed < 0.0) {
       return fail(why, "impact_speed: must be finite and >= 0");
     }
@@ -121,8 +124,7 @@ class BaselineKickPlanner final : public KickPlanner {
   KickPlannerKind kind() const override { return KickPlannerKind::baseline; }
 
   bool decide(const KickTask& task, KickDecision* d, std::string* why) const override {
-    if (!task.ball.allFinite()) return fail(why, "ball: must be finite");
-    if (!task.target.allFinite()) return fail(why, "target: must be finite");
+    if (!check_positions(task, why)) return false;
     d->choice = KickChoice{Foot::right, KickStyle::toe,
                            "baseline: a straight forward kick with the right toe (no redirection)",
                            true};
