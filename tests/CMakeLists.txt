@@ -1,4 +1,6 @@
 include(GoogleTest)
+# Shared test helpers (common/*.h).
+include_directories(${CMAKE_CURRENT_SOURCE_DIR})
 add_subdirectory(unit/model)
 add_subdirectory(unit/solvers)
 add_subdirectory(unit/planners)

@@ -18,6 +18,7 @@
 #include "problem_io.h"
 #include "stoft/planners/stoft.h"
 #include "stoft/solvers/registry.h"
+#include "common/random.h"
 
 namespace stoft::fuzz {
 namespace {
@@ -32,9 +33,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 class Draw {
  public:
   explicit Draw(std::uint64_t seed) : rng_(seed) {}
-  double uniform(double lo, double hi) {
-    return lo + (hi - lo) * (static_cast<double>(rng_() >> 11) * 0x1.0p-53);
-  }
+  double uniform(double lo, double hi) { return test::uniform(rng_, lo, hi); }
   double log_uniform(double lo, double hi) { return std::exp(uniform(std::log(lo), std::log(hi))); }
   bool chance(double p) { return uniform(0.0, 1.0) < p; }
   int integer(int lo, int hi) { return lo + static_cast<int>(rng_() % std::uint64_t(hi - lo + 1)); }

@@ -3,6 +3,7 @@
 // the kick strategy table and the kick spec a shot turns into.
 
 #include "stoft/planners/ball.h"
+#include "common/random.h"
 
 #include <gtest/gtest.h>
 
@@ -17,9 +18,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 double rad(double deg) { return deg * kPi / 180.0; }
 
-double uniform(std::mt19937_64& rng, double lo, double hi) {
-  return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1.0p-53);
-}
+using test::uniform;
 
 Eigen::Vector3d random_vector(std::mt19937_64& rng, double size) {
   return Eigen::Vector3d(uniform(rng, -size, size), uniform(rng, -size, size),

@@ -9,14 +9,13 @@
 #include <Eigen/Dense>
 
 #include "stoft/planners/minco.h"
+#include "stoft/solvers/gradient_checker.h"
+#include "common/random.h"
 
 namespace stoft::planners {
 namespace {
 
-double uniform(std::mt19937_64& rng, double lo, double hi) {
-  // Portable: built from the raw 64-bit draw, not std::uniform_real_distribution.
-  return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1.0p-53);
-}
+using test::uniform;
 
 Eigen::Vector3d random_vec(std::mt19937_64& rng, double scale) {
   return Eigen::Vector3d(uniform(rng, -scale, scale), uniform(rng, -scale, scale),

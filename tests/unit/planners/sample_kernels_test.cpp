@@ -15,13 +15,12 @@
 #include <vector>
 
 #include "sample_kernels.h"  // planners/src: an internal header
+#include "common/random.h"
 
 namespace stoft::planners::detail {
 namespace {
 
-double uniform(std::mt19937_64& rng, double lo, double hi) {
-  return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1.0p-53);
-}
+using test::uniform;
 
 // Buffers for `count` samples, laid out as SwingProblem lays them out.
 struct Buffers {

@@ -12,13 +12,12 @@
 #include "stoft/planners/penalty.h"
 #include "stoft/planners/stoft.h"
 #include "stoft/solvers/registry.h"
+#include "common/random.h"
 
 namespace stoft::planners {
 namespace {
 
-double uniform(std::mt19937_64& rng, double lo, double hi) {
-  return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1.0p-53);
-}
+using test::uniform;
 
 // Independent of check_trajectory: samples the trajectory through Trajectory::at on a grid of
 // its own and asserts the limits.

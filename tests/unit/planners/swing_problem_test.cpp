@@ -8,13 +8,12 @@
 #include "stoft/planners/penalty.h"
 #include "stoft/planners/swing_problem.h"
 #include "stoft/solvers/gradient_checker.h"
+#include "common/random.h"
 
 namespace stoft::planners {
 namespace {
 
-double uniform(std::mt19937_64& rng, double lo, double hi) {
-  return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1.0p-53);
-}
+using test::uniform;
 
 TEST(Penalty, SmoothedL1IsC2AndMatchesDerivative) {
   const Penalty p;

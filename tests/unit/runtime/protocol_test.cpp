@@ -4,6 +4,7 @@
 #include <random>
 
 #include "stoft/runtime/protocol.h"
+#include "common/random.h"
 
 namespace stoft::runtime {
 namespace {
@@ -18,9 +19,8 @@ MotorRanges ranges() {
   return r;
 }
 
-double uniform(std::mt19937_64& rng, const Range& r) {
-  return std::uniform_real_distribution<double>(r.min, r.max)(rng);
-}
+// A draw within the range, portable across standard libraries (common/random.h).
+double uniform(std::mt19937_64& rng, const Range& r) { return test::uniform(rng, r.min, r.max); }
 
 TEST(Protocol, CommandRoundTripsToHalfAQuantizationStep) {
   const MotorRanges r = ranges();
