@@ -17,15 +17,9 @@
 #include <sstream>
 #include <thread>
 
+#include "common/allocation_hook.h"
 #include "stoft/runtime/runtime.h"
 #include "stoft/sim/hil.h"
-
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-}
 
 namespace {
 thread_local bool armed = false;
@@ -35,29 +29,8 @@ void count() {
 }
 }  // namespace
 
-extern "C" {
-void* malloc(std::size_t size) {
-  count();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  count();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* pointer, std::size_t size) {
-  count();
-  return __libc_realloc(pointer, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  count();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
-  count();
-  *out = __libc_memalign(alignment, size);
-  return *out == nullptr ? 12 : 0;
-}
-}
+// Every allocation the binary makes passes here (common/allocation_hook.h).
+void stoft_test_on_allocation() { count(); }
 
 namespace stoft {
 namespace {

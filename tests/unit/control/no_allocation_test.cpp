@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "common/allocation_hook.h"
 #include "stoft/control/biped_controller.h"
 #include "stoft/control/mpc_scenarios.h"
 #include "stoft/control/srb_mpc.h"
@@ -22,50 +23,8 @@ void count() {
 }
 }  // namespace
 
-#if defined(__SANITIZE_ADDRESS__)
-// Under AddressSanitizer the allocator is ASan's: count through its allocation hook instead of
-// replacing malloc (which would hand ASan's free memory it never allocated).
-// Declared here: GCC's libasan exports it, but GCC ships no sanitizer headers.
-extern "C" int __sanitizer_install_malloc_and_free_hooks(
-    void (*on_malloc)(const volatile void*, std::size_t), void (*on_free)(const volatile void*));
-namespace {
-void on_allocation(const volatile void*, std::size_t) { count(); }
-void on_free(const volatile void*) {}
-[[maybe_unused]] const int hooks_installed =
-    __sanitizer_install_malloc_and_free_hooks(on_allocation, on_free);
-}  // namespace
-#else
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-}
-
-extern "C" {
-void* malloc(std::size_t size) {
-  count();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  count();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* pointer, std::size_t size) {
-  count();
-  return __libc_realloc(pointer, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  count();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
-  count();
-  *out = __libc_memalign(alignment, size);
-  return *out == nullptr ? 12 : 0;
-}
-}
-#endif
+// Every allocation the binary makes passes here (common/allocation_hook.h).
+void stoft_test_on_allocation() { count(); }
 
 namespace stoft::control {
 namespace {
