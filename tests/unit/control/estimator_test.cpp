@@ -3,11 +3,14 @@
 // exactly (the fake "kinematics" is the inverse of the motion).
 #include "stoft/control/estimator.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
 #include "stoft/control/so3.h"
+#include "stoft/solvers/gradient_checker.h"
 
 namespace stoft::control {
 namespace {
@@ -27,9 +30,19 @@ struct Motion {
     return {0.03 * std::sin(1.7 * t), 0.02 * std::sin(2.3 * t), 0.2 * t};
   }
   Eigen::Matrix3d R(double t) const { return so3_exp(angles(t)); }
-  Eigen::Vector3d omega(double t) const {  // world, by differentiation of R
-    const double h = 1e-6;
-    const Eigen::Matrix3d W = (R(t + h) - R(t - h)) / (2 * h) * R(t).transpose();
+  Eigen::Vector3d omega(double t) const {  // world, by differentiation of R: [omega]x = R' R^T
+    const solvers::VectorFunction rotation = [this](const Eigen::VectorXd& x, Eigen::VectorXd* y) {
+      const Eigen::Matrix3d r = R(x(0));
+      *y = Eigen::Map<const Eigen::Matrix<double, 9, 1>>(r.data());
+      return true;
+    };
+    solvers::GradientCheckOptions fd;
+    fd.relative_step = 1e-6 / std::max(1.0, std::abs(t));  // a step of 1e-6 s at any t
+    Eigen::MatrixXd d;
+    if (!solvers::numeric_jacobian(rotation, Eigen::VectorXd::Constant(1, t), fd, &d)) {
+      return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    }
+    const Eigen::Matrix3d W = Eigen::Map<const Eigen::Matrix3d>(d.data()) * R(t).transpose();
     return {W(2, 1), W(0, 2), W(1, 0)};
   }
 };

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "stoft/control/so3.h"
+#include "stoft/solvers/gradient_checker.h"
 
 namespace stoft::control {
 namespace {
@@ -36,14 +37,24 @@ TEST_P(SwingTest, VelocityAndAngularVelocityAreTheDerivatives) {
   SwingTrajectory swing(GetParam());
   swing.start(kA, rot_z(0.0), kC, rot_z(0.5) * so3_exp(Eigen::Vector3d(0.0, 0.2, 0.0)), kT,
               kHeight);
-  const double h = 1e-6;
+  // The reference's position, velocity and rotation (column-major) as functions of time.
+  const solvers::VectorFunction reference = [&](const Eigen::VectorXd& t, Eigen::VectorXd* y) {
+    const SwingReference r = swing.sample(t(0));
+    y->resize(15);
+    *y << r.p, r.v, Eigen::Map<const Eigen::Matrix<double, 9, 1>>(r.R.data());
+    return true;
+  };
+  solvers::GradientCheckOptions fd;
+  fd.relative_step = 1e-6;  // t < 1: a step of 1e-6 s
   for (double t : {0.03, 0.11, 0.17, 0.26}) {
     const SwingReference s = swing.sample(t);
-    const SwingReference sp = swing.sample(t + h), sm = swing.sample(t - h);
-    EXPECT_LT(((sp.p - sm.p) / (2 * h) - s.v).norm(), 1e-5) << t;
-    EXPECT_LT(((sp.v - sm.v) / (2 * h) - s.a).norm(), 1e-3) << t;
+    Eigen::MatrixXd d;
+    ASSERT_TRUE(solvers::numeric_jacobian(reference, Eigen::VectorXd::Constant(1, t), fd, &d));
+    EXPECT_LT((d.block<3, 1>(0, 0) - s.v).norm(), 1e-5) << t;
+    EXPECT_LT((d.block<3, 1>(3, 0) - s.a).norm(), 1e-3) << t;
     // dR/dt R^T = [omega]x in the world frame.
-    const Eigen::Matrix3d W = (sp.R - sm.R) / (2 * h) * s.R.transpose();
+    const Eigen::Matrix3d dR = Eigen::Map<const Eigen::Matrix3d>(d.col(0).data() + 6);
+    const Eigen::Matrix3d W = dR * s.R.transpose();
     EXPECT_LT((Eigen::Vector3d(W(2, 1), W(0, 2), W(1, 0)) - s.omega).norm(), 1e-6) << t;
   }
 }

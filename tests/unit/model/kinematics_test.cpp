@@ -16,6 +16,7 @@
 #include "stoft/model/biped.h"
 #include "stoft/model/description.h"
 #include "stoft/model/leg.h"
+#include "stoft/solvers/gradient_checker.h"
 
 // Counts heap allocations so a test can show a call makes none.
 namespace {
@@ -117,8 +118,9 @@ TEST_F(Kinematics, StandingPoseHasFlatFeetUnderTheHips) {
 
 TEST_F(Kinematics, FootJacobianMatchesFiniteDifferences) {
   std::mt19937 rng(5);
-  const double h = 1e-6;
-  double worst = 0.0;
+  solvers::GradientCheckOptions fd;
+  fd.relative_step = 1e-6;
+  fd.tolerance = 1e-8;  // the Jacobian's entries are below 1 m: an absolute error
   for (int trial = 0; trial < 100; ++trial) {
     for (const Side side : {Side::left, Side::right}) {
       const LegVector q = random_leg(rng, side);
@@ -127,22 +129,21 @@ TEST_F(Kinematics, FootJacobianMatchesFiniteDifferences) {
       kin.foot_pose_and_jacobian(side, q, &pose, &j);
       EXPECT_LT((pose.position - kin.foot_pose(side, q).position).norm(), 1e-15);
       EXPECT_EQ(j, kin.foot_jacobian(side, q));
-      for (int i = 0; i < kLegDofs; ++i) {
-        LegVector plus = q, minus = q;
-        plus(i) += h;
-        minus(i) -= h;
-        const FootPose a = kin.foot_pose(side, plus);
-        const FootPose b = kin.foot_pose(side, minus);
-        const Eigen::Vector3d v = (a.position - b.position) / (2.0 * h);
-        // Angular velocity: the rotation between the two poses, in the base frame.
-        const Eigen::AngleAxisd d(a.rotation * b.rotation.transpose());
-        const Eigen::Vector3d w = d.angle() * d.axis() / (2.0 * h);
-        worst = std::max(worst, (v - j.block<3, 1>(0, i)).cwiseAbs().maxCoeff());
-        worst = std::max(worst, (w - j.block<3, 1>(3, i)).cwiseAbs().maxCoeff());
-      }
+      // The foot's position and its rotation away from the pose at q (as an angle-axis vector in
+      // the base frame): their derivatives at q are the linear and angular Jacobian rows.
+      const solvers::VectorFunction foot = [&](const Eigen::VectorXd& x, Eigen::VectorXd* y) {
+        const FootPose a = kin.foot_pose(side, LegVector(x));
+        const Eigen::AngleAxisd d(a.rotation * pose.rotation.transpose());
+        y->resize(6);
+        y->head<3>() = a.position;
+        y->tail<3>() = d.angle() * d.axis();
+        return true;
+      };
+      const solvers::DerivativeCheck check =
+          solvers::check_jacobian(foot, Eigen::MatrixXd(j), Eigen::VectorXd(q), fd);
+      EXPECT_TRUE(check.passed) << check.message;
     }
   }
-  EXPECT_LT(worst, 1e-8);
 }
 
 TEST_F(Kinematics, InverseKinematicsRoundTripsReachableTargets) {

@@ -237,31 +237,40 @@ TEST(Minco, AdjointGradientMatchesFiniteDifferences) {
     Minco::Gradient g;
     minco.propagate_gradient(gc, gT, g);
 
-    // Fourth-order central differences (h = 1e-4) against the analytic gradient.
-    const double h = 1e-4;
-    auto check = [&](double analytic, auto perturb) {
-      auto at = [&](double d) {
-        Case k = c;
-        perturb(k, d);
-        return cost(k);
-      };
-      const double fd = (8.0 * (at(h) - at(-h)) - (at(2 * h) - at(-2 * h))) / (12.0 * h);
-      EXPECT_NEAR(analytic, fd, 1e-6 * std::max(1.0, std::abs(fd)));
+    // Fourth-order central differences (step 1e-4) against the analytic gradient, over every
+    // input laid out in one vector: T, then q, w, alpha (column-major), then head and tail.
+    const Eigen::Index nq = c.q.size();
+    const Eigen::Index nb = c.head.size();
+    auto unpack = [&](const Eigen::VectorXd& x) {
+      Case k = c;
+      Eigen::Index o = 0;
+      k.T = x.segment(o, pieces);
+      o += pieces;
+      for (Eigen::Matrix3Xd* m : {&k.q, &k.w, &k.alpha}) {
+        m->reshaped() = x.segment(o, nq);
+        o += nq;
+      }
+      k.head.reshaped() = x.segment(o, nb);
+      k.tail.reshaped() = x.segment(o + nb, nb);
+      return k;
     };
-    for (int i = 0; i < pieces; ++i) check(g.T(i), [&](Case& k, double d) { k.T(i) += d; });
-    for (int i = 0; i + 1 < pieces; ++i) {
-      for (int d = 0; d < 3; ++d) {
-        check(g.q(d, i), [&](Case& k, double e) { k.q(d, i) += e; });
-        check(g.w(d, i), [&](Case& k, double e) { k.w(d, i) += e; });
-        check(g.alpha(d, i), [&](Case& k, double e) { k.alpha(d, i) += e; });
-      }
-    }
-    for (int col = 0; col < 3; ++col) {
-      for (int d = 0; d < 3; ++d) {
-        check(g.head(d, col), [&](Case& k, double e) { k.head(d, col) += e; });
-        check(g.tail(d, col), [&](Case& k, double e) { k.tail(d, col) += e; });
-      }
-    }
+    Eigen::VectorXd x0(pieces + 3 * nq + 2 * nb);
+    Eigen::RowVectorXd analytic(x0.size());
+    x0 << c.T, c.q.reshaped(), c.w.reshaped(), c.alpha.reshaped(), c.head.reshaped(),
+        c.tail.reshaped();
+    analytic << g.T.transpose(), g.q.reshaped().transpose(), g.w.reshaped().transpose(),
+        g.alpha.reshaped().transpose(), g.head.reshaped().transpose(),
+        g.tail.reshaped().transpose();
+    const solvers::VectorFunction f = [&](const Eigen::VectorXd& x, Eigen::VectorXd* y) {
+      *y = Eigen::VectorXd::Constant(1, cost(unpack(x)));
+      return true;
+    };
+    solvers::GradientCheckOptions fd;
+    fd.relative_step = 1e-4;
+    fd.fourth_order = true;
+    fd.tolerance = 1e-6;
+    const solvers::DerivativeCheck check = solvers::check_jacobian(f, analytic, x0, fd);
+    EXPECT_TRUE(check.passed) << "trial " << trial << ": " << check.message;
   }
 }
 
