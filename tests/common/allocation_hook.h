@@ -6,6 +6,7 @@
 // allocation, from any thread, so it must not allocate).
 
 #include <cstddef>
+#include <cstdlib>  // the allocator's declarations come before these definitions
 
 void stoft_test_on_allocation();
 

@@ -17,10 +17,11 @@
 #include <sstream>
 #include <thread>
 
-#include "common/allocation_hook.h"
 #include "stoft/runtime/operator.h"
 #include "stoft/runtime/runtime.h"
 #include "stoft/sim/hil.h"
+// Last: its malloc and friends are defined after every header has declared them.
+#include "common/allocation_hook.h"
 
 namespace {
 thread_local bool armed = false;

@@ -10,10 +10,11 @@
 #include <cstdlib>
 #include <string>
 
-#include "common/allocation_hook.h"
 #include "stoft/control/biped_controller.h"
 #include "stoft/control/mpc_scenarios.h"
 #include "stoft/control/srb_mpc.h"
+// Last: its malloc and friends are defined after every header has declared them.
+#include "common/allocation_hook.h"
 
 namespace {
 std::atomic<bool> armed{false};
