@@ -22,7 +22,7 @@ APT_PACKAGES := build-essential cmake pkg-config \
   libmujoco-dev libqhull-dev liburdfdom-dev \
   libgtest-dev libbenchmark-dev libgoogle-glog-dev \
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev \
-  libegl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg gnuplot-nox parallel
+  libegl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg parallel
 
 SUDO := $(shell [ "$$(id -u)" = "0" ] || echo sudo)
 
