@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "stoft/config/grid.h"
 #include "stoft/reports/atomic_output.h"
 #include "stoft/reports/number_text.h"
 #include "stoft/reports/episode_records.h"
@@ -33,17 +34,6 @@ std::string fixed(double x, int decimals) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*f", decimals, x);
   return buffer;
-}
-
-std::vector<std::string> split(const std::string& text, char sep) {
-  std::vector<std::string> out;
-  std::size_t begin = 0;
-  for (;;) {
-    const std::size_t end = text.find(sep, begin);
-    out.push_back(text.substr(begin, end == std::string::npos ? std::string::npos : end - begin));
-    if (end == std::string::npos) return out;
-    begin = end + 1;
-  }
 }
 
 bool parse_number(const std::string& text, double* x) {
@@ -536,7 +526,7 @@ bool run_grid_sweep(GridTable* table, const std::optional<sim::Shard>& shard, in
         return fail(why, "episode " + std::to_string(episodes[i].index) + ": " + results[i].shot.error);
       }
       auto row = prefix(episodes[i]);
-      const auto fields = split(robot_episode_csv_row(angle_deg(episodes[i]), results[i]), ',');
+      const auto fields = config::split(robot_episode_csv_row(angle_deg(episodes[i]), results[i]), ',');
       row.insert(row.end(), fields.begin(), fields.end());
       table->rows.push_back(std::move(row));
     }
@@ -549,7 +539,7 @@ bool run_grid_sweep(GridTable* table, const std::optional<sim::Shard>& shard, in
         return fail(why, "episode " + std::to_string(episodes[i].index) + ": " + results[i].error);
       }
       auto row = prefix(episodes[i]);
-      const auto fields = split(episode_csv_row(angle_deg(episodes[i]), results[i]), ',');
+      const auto fields = config::split(episode_csv_row(angle_deg(episodes[i]), results[i]), ',');
       row.insert(row.end(), fields.begin(), fields.end());
       table->rows.push_back(std::move(row));
     }
@@ -659,7 +649,7 @@ bool merge_grid_sweeps(const std::vector<std::string>& dirs, GridTable* table, S
     int line_number = 0;
     while (std::getline(lines, line)) {
       ++line_number;
-      const auto fields = split(line, ',');
+      const auto fields = config::split(line, ',');
       if (line_number == 1) {
         if (fields != header) return fail(why, (d / "trials.csv").string() + ": unexpected header");
         continue;

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "stoft/config/grid.h"
 #include "stoft/reports/number_text.h"
 #include "stoft/reports/problem_io.h"
 
@@ -18,20 +19,9 @@ bool fail(std::string* why, const std::string& message) {
   return false;
 }
 
-std::vector<std::string> split(const std::string& text, char sep) {
-  std::vector<std::string> out;
-  std::size_t begin = 0;
-  for (;;) {
-    const std::size_t end = text.find(sep, begin);
-    out.push_back(text.substr(begin, end == std::string::npos ? std::string::npos : end - begin));
-    if (end == std::string::npos) return out;
-    begin = end + 1;
-  }
-}
-
 const json* leaf(const json& problem, const std::string& key) {
   const json* node = &problem;
-  for (const auto& part : split(key, '.')) {
+  for (const auto& part : config::split(key, '.')) {
     if (!node->is_object() || !node->contains(part)) return nullptr;
     node = &node->at(part);
   }
@@ -82,7 +72,7 @@ bool parse_plan_axis(const json& problem, const std::string& text, bool single, 
   const bool text_key = current->is_string();
   const bool integer = current->is_number_integer();
   auto number = [&](const std::string& s, double* x) { return parse_finite(s, x); };
-  const auto range = split(body, ':');
+  const auto range = config::split(body, ':');
   if (!single && range.size() == 3 && !vector && !text_key) {
     double a = 0, b = 0, step = 0;
     if (!number(range[0], &a) || !number(range[1], &b) || !number(range[2], &step) ||
@@ -97,7 +87,7 @@ bool parse_plan_axis(const json& problem, const std::string& text, bool single, 
       axis->values.push_back(integer ? json(static_cast<long long>(x)) : json(x));
     }
   } else {
-    const auto parts = single ? std::vector<std::string>{body} : split(body, vector ? ';' : ',');
+    const auto parts = single ? std::vector<std::string>{body} : config::split(body, vector ? ';' : ',');
     for (const auto& part : parts) {
       if (text_key) {
         axis->values.push_back(part);
@@ -134,7 +124,7 @@ bool parse_plan_axis(const json& problem, const std::string& text, bool single, 
 
 void set_problem_key(json* problem, const std::string& key, const json& value) {
   json* node = problem;
-  for (const auto& part : split(key, '.')) node = &(*node)[part];
+  for (const auto& part : config::split(key, '.')) node = &(*node)[part];
   *node = value;
 }
 

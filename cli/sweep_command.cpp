@@ -41,21 +41,10 @@ int refuse(const std::string& field, const std::string& reason) {
   return kExitBadInput;
 }
 
-std::vector<std::string> split(const std::string& text, char sep) {
-  std::vector<std::string> out;
-  std::size_t begin = 0;
-  for (;;) {
-    const std::size_t end = text.find(sep, begin);
-    out.push_back(text.substr(begin, end == std::string::npos ? std::string::npos : end - begin));
-    if (end == std::string::npos) return out;
-    begin = end + 1;
-  }
-}
-
 // "A:B:S" (A to B inclusive in steps of S), a comma list, or one angle; degrees in [-90, 90].
 bool parse_angles(const std::string& text, std::vector<double>* angles, std::string* why) {
   angles->clear();
-  const auto range = split(text, ':');
+  const auto range = config::split(text, ':');
   if (range.size() == 3) {
     double a = 0, b = 0, step = 0;
     if (!parse_finite(range[0], &a) || !parse_finite(range[1], &b) || !parse_finite(range[2], &step)) {
@@ -76,7 +65,7 @@ bool parse_angles(const std::string& text, std::vector<double>* angles, std::str
       angles->push_back(std::round((a + k * step) * 1e9) / 1e9);
     }
   } else if (range.size() == 1) {
-    for (const auto& part : split(text, ',')) {
+    for (const auto& part : config::split(text, ',')) {
       double a = 0;
       if (!parse_finite(part, &a)) {
         *why = "expected START:STOP:STEP or a comma list of degrees, got '" + text + "'";
@@ -279,7 +268,7 @@ int SweepCommand::run() const {
   }
   if (given("--planners") || !configured) {
     rc.sweep.planners.clear();
-    for (const auto& name : split(planners_, ',')) {
+    for (const auto& name : config::split(planners_, ',')) {
       if (!planners::kick_planner_from_string(name)) {
         return refuse("--planners", "unknown planner '" + name + "' (known: stoft, baseline)");
       }
@@ -298,7 +287,7 @@ int SweepCommand::run() const {
   }
   std::optional<sim::Shard> shard;
   if (given("--shard")) {
-    const auto parts = split(shard_, '/');
+    const auto parts = config::split(shard_, '/');
     sim::Shard s;
     if (parts.size() != 2 || !parse_int(parts[0], 1, kMaxEpisodes, &s.index) ||
         !parse_int(parts[1], 1, kMaxEpisodes, &s.count) || !s.validate(&why)) {

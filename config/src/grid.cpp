@@ -13,6 +13,15 @@ bool fail(std::string* why, const std::string& message) {
   return false;
 }
 
+bool strict_double(const std::string& text, double* x) {
+  if (text.empty()) return false;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, *x);
+  return ec == std::errc() && ptr == end && std::isfinite(*x);
+}
+
+}  // namespace
+
 std::vector<std::string> split(const std::string& text, char sep) {
   std::vector<std::string> out;
   std::size_t begin = 0;
@@ -23,15 +32,6 @@ std::vector<std::string> split(const std::string& text, char sep) {
     begin = end + 1;
   }
 }
-
-bool strict_double(const std::string& text, double* x) {
-  if (text.empty()) return false;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, *x);
-  return ec == std::errc() && ptr == end && std::isfinite(*x);
-}
-
-}  // namespace
 
 bool parse_axis(const std::string& text, GridAxis* axis, std::string* why) {
   const auto eq = text.find('=');

@@ -29,6 +29,9 @@ struct GridAxis {
 // the steps reach it within 1e-9 of a step; values rounded to 1e-9). Vector keys take
 // ';'-separated "X,Y,Z" values. The key must be sweepable(); values are checked against the
 // key's type and range, and a value listed twice is refused. *why names the key.
+// The fields of `text` between each `sep` (one empty field for empty text; no trimming).
+std::vector<std::string> split(const std::string& text, char sep);
+
 bool parse_axis(const std::string& text, GridAxis* axis, std::string* why);
 // Every axis of settings.grid, in order; a key swept twice is refused.
 bool parse_grid(const std::vector<std::string>& grid, std::vector<GridAxis>* axes, std::string* why);
