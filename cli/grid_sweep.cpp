@@ -17,6 +17,7 @@
 #include "stoft/planners/kick.h"
 #include "svg_heatmap.h"
 #include "stoft/reports/svg_plot.h"
+#include "stoft/model/fail.h"
 
 namespace stoft::cli {
 
@@ -24,11 +25,6 @@ using namespace stoft::reports;
 namespace {
 
 using config::Json;
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 std::string fixed(double x, int decimals) {
   char buffer[64];

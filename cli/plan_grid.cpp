@@ -6,6 +6,7 @@
 #include "stoft/config/grid.h"
 #include "stoft/reports/number_text.h"
 #include "stoft/reports/problem_io.h"
+#include "stoft/model/fail.h"
 
 namespace stoft::cli {
 
@@ -13,11 +14,6 @@ using namespace stoft::reports;
 namespace {
 
 using nlohmann::json;
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 const json* leaf(const json& problem, const std::string& key) {
   const json* node = &problem;

@@ -4,14 +4,10 @@
 #include <cmath>
 
 #include "stoft/sim/random.h"
+#include "stoft/model/fail.h"
 
 namespace stoft::config {
 namespace {
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 bool strict_double(const std::string& text, double* x) {
   if (text.empty()) return false;

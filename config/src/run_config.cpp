@@ -4,16 +4,9 @@
 
 #include "stoft/config/tables.h"
 #include "stoft/planners/kick.h"
+#include "stoft/model/fail.h"
 
 namespace stoft::config {
-namespace {
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
-
-}  // namespace
 
 const Table<RunConfig>& run_schema() {
   static const Table<RunConfig> t = [] {

@@ -3,14 +3,10 @@
 #include <charconv>
 #include <cstdio>
 #include <set>
+#include "stoft/model/fail.h"
 
 namespace stoft::config {
 namespace {
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 // The shortest %g form that reads back as the same double (2, not 2.0; 0.1, not 0.1000...).
 std::string number_text(double x) {

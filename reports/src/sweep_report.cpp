@@ -13,17 +13,13 @@
 #include "stoft/reports/atomic_output.h"
 #include "stoft/reports/number_text.h"
 #include "stoft/reports/episode_records.h"
+#include "stoft/model/fail.h"
 
 
 namespace stoft::reports {
 namespace {
 
 using Json = nlohmann::ordered_json;
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 std::string fixed(double x, int decimals) {
   char buffer[64];

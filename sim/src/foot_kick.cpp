@@ -8,6 +8,7 @@
 
 #include "stoft/sim/random.h"
 #include "stoft/sim/scoring.h"
+#include "stoft/model/fail.h"
 
 namespace stoft::sim {
 namespace {
@@ -17,11 +18,6 @@ constexpr double kHalfPi = 0.5 * std::numbers::pi;
 // How long after the planned swing ends the foot may still touch the ball (a ball pushed
 // away by the noise may meet the follow-through late); then the kick has missed.
 constexpr double kMissSlack = 0.5;
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 bool positive(double x) { return std::isfinite(x) && x > 0.0; }
 
@@ -258,56 +254,28 @@ bool prepare_foot_kick(const FootKickConfig& config, FootKickSetup* setup, FootK
   return scene.validate(why);
 }
 
-FootKickResult run_foot_kick(const FootKickConfig& config, MjcfCompiler& compiler,
-                             EpisodeObserver* observer) {
-  FootKickResult r;
-  r.measured_impact_speed = kNaN;
-  r.measured_impact_time = kNaN;
-  r.ball_speed_after = kNaN;
-  r.ball_direction_error = kNaN;
-  FootKickSetup setup;
-  std::string why;
-  if (!prepare_foot_kick(config, &setup, &r, &why)) {
-    r.outcome = Outcome::error;
-    r.error = why;
-    return r;
-  }
-  if (!setup.plan.ok()) {
-    r.outcome = Outcome::not_kicked;
-    return r;
-  }
+namespace {
 
-  ModelPtr model = compiler.compile(foot_kick_mjcf(setup.scene), &why);
-  if (!model) {
-    r.outcome = Outcome::error;
-    r.error = why;
-    return r;
-  }
-  DataPtr data = make_data(*model);
-  SceneIds ids;
-  if (!data || !find_ids(*model, &ids, &why)) {
-    r.outcome = Outcome::error;
-    r.error = data ? why : "cannot allocate mjData";
-    return r;
-  }
-  const mjModel& m = *model;
-  mjData& d = *data;
-  const planners::Trajectory& trajectory = setup.plan.trajectory;
-  const double swing_time = setup.plan.swing_time;
-  const planners::Goal& goal = setup.scene.goal;
+// The lab's episode once its scene is compiled: the foot driven along the plan, the ball's
+// contacts and its fate as the physics steps.
+struct LabEpisode {
+  LabEpisode(const FootKickConfig& config, const FootKickSetup& setup, const mjModel& m, mjData& d,
+             const SceneIds& ids, EpisodeObserver* observer, FootKickResult* r)
+      : config(config), setup(setup), m(m), d(d), ids(ids), observer(observer), r(*r) {}
 
   // Prescribed motion: the foot's joints take the planned state before every step (the
   // hip-frame trajectory, mirrored for the left foot), at rest once the swing is over.
-  auto drive_foot = [&](double t) {
-    const planners::TrajectoryPoint s = trajectory.at(std::clamp(t, 0.0, swing_time));
+  void drive_foot(double t) {
+    const double swing_time = setup.plan.swing_time;
+    const planners::TrajectoryPoint s = setup.plan.trajectory.at(std::clamp(t, 0.0, swing_time));
     const Eigen::Vector3d p = planners::mirror(s.p, setup.mirrored);
     const Eigen::Vector3d v = t < swing_time ? planners::mirror(s.v, setup.mirrored) : Eigen::Vector3d::Zero();
     for (int i = 0; i < 3; ++i) {
       d.qpos[ids.foot_qpos[i]] = p[i];
       d.qvel[ids.foot_dof[i]] = v[i];
     }
-  };
-  auto notify = [&](double t, bool contact) {
+  }
+  void notify(double t, bool contact) {
     if (!observer) return;
     EpisodeSample s;
     s.t = t;
@@ -317,22 +285,22 @@ FootKickResult run_foot_kick(const FootKickConfig& config, MjcfCompiler& compile
     s.ball_velocity = ball_velocity(d, ids);
     s.foot_contact = contact;
     observer->step(m, d, s);
-  };
-
-  const double dt = m.opt.timestep;
-  const long settle_steps = std::lround(config.settle_time / dt);
-  for (long k = 0; k < settle_steps; ++k) {
-    drive_foot(0.0);
-    mj_step(&m, &d);
-    notify(static_cast<double>(k + 1 - settle_steps) * dt, false);
   }
-
-  bool touched = false, released = false;
-  r.outcome = Outcome::timeout;
-  const long max_steps = std::lround(config.timeout / dt);
-  long k = 0;
-  for (; k < max_steps; ++k) {
-    const double t = static_cast<double>(k) * dt;
+  // The ball settles on the ground with the foot held at its start (times before 0).
+  void settle() {
+    const double dt = m.opt.timestep;
+    const long settle_steps = std::lround(config.settle_time / dt);
+    for (long k = 0; k < settle_steps; ++k) {
+      drive_foot(0.0);
+      mj_step(&m, &d);
+      notify(static_cast<double>(k + 1 - settle_steps) * dt, false);
+    }
+  }
+  // The step from t: the impact (first contact), the release, and whether the episode ends
+  // (the ball through the goal's plane, a miss, or the ball at rest).
+  bool step(double t) {
+    const double dt = m.opt.timestep;
+    const planners::Goal& goal = setup.scene.goal;
     drive_foot(t);
     const Eigen::Vector3d before = ball_position(d, ids);
     mj_step(&m, &d);
@@ -361,23 +329,70 @@ FootKickResult run_foot_kick(const FootKickConfig& config, MjcfCompiler& compile
       r.outcome = crossing->scored ? Outcome::scored
                   : std::abs(crossing->y) >= 0.5 * goal.width ? Outcome::wide
                                                               : Outcome::over;
-      ++k;
-      break;
+      return true;
     }
-    if (!touched && t_after > swing_time + kMissSlack) {
+    if (!touched && t_after > setup.plan.swing_time + kMissSlack) {
       r.outcome = Outcome::missed_ball;
-      ++k;
-      break;
+      return true;
     }
     if (released && v_ball.norm() < config.rest_speed) {
       r.outcome = Outcome::stopped;
-      ++k;
-      break;
+      return true;
     }
+    return false;
+  }
+
+  const FootKickConfig& config;
+  const FootKickSetup& setup;
+  const mjModel& m;
+  mjData& d;
+  const SceneIds& ids;
+  EpisodeObserver* observer;
+  FootKickResult& r;
+  bool touched = false, released = false;
+};
+
+}  // namespace
+
+FootKickResult run_foot_kick(const FootKickConfig& config, MjcfCompiler& compiler,
+                             EpisodeObserver* observer) {
+  FootKickResult r;
+  r.measured_impact_speed = kNaN;
+  r.measured_impact_time = kNaN;
+  r.ball_speed_after = kNaN;
+  r.ball_direction_error = kNaN;
+  auto error = [&r](const std::string& message) {
+    r.outcome = Outcome::error;
+    r.error = message;
+    return r;
+  };
+  FootKickSetup setup;
+  std::string why;
+  if (!prepare_foot_kick(config, &setup, &r, &why)) return error(why);
+  if (!setup.plan.ok()) {
+    r.outcome = Outcome::not_kicked;
+    return r;
+  }
+  ModelPtr model = compiler.compile(foot_kick_mjcf(setup.scene), &why);
+  if (!model) return error(why);
+  DataPtr data = make_data(*model);
+  SceneIds ids;
+  if (!data || !find_ids(*model, &ids, &why)) return error(data ? why : "cannot allocate mjData");
+
+  LabEpisode episode(config, setup, *model, *data, ids, observer, &r);
+  episode.settle();
+  r.outcome = Outcome::timeout;
+  const double dt = model->opt.timestep;
+  const long max_steps = std::lround(config.timeout / dt);
+  long k = 0;
+  while (k < max_steps) {
+    const bool done = episode.step(static_cast<double>(k) * dt);
+    ++k;
+    if (done) break;
   }
   r.sim_time = static_cast<double>(k) * dt;
-  if (observer) observer->finish(m, d);
-  for (int i = 0; i < mjNWARNING; ++i) r.warnings += d.warning[i].number;
+  if (observer) observer->finish(*model, *data);
+  for (int i = 0; i < mjNWARNING; ++i) r.warnings += data->warning[i].number;
   return r;
 }
 

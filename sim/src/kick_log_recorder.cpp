@@ -9,14 +9,10 @@
 #include <Eigen/Geometry>
 
 #include "stoft/sim/random.h"
+#include "stoft/model/fail.h"
 
 namespace stoft::sim {
 namespace {
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 bool positive(double x) { return std::isfinite(x) && x > 0.0; }
 

@@ -7,15 +7,12 @@
 #include <sstream>
 
 #include "stoft/control/so3.h"
+#include "sensing.h"
 #include "stoft/sim/random.h"
+#include "stoft/model/fail.h"
 
 namespace stoft::sim {
 namespace {
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 
 
@@ -108,6 +105,165 @@ bool LocomotionConfig::validate(std::string* why) const {
   return true;
 }
 
+namespace {
+
+// Mean swing, stance and double-support times from the gait's contact flags, each phase
+// counted from its first complete occurrence (a stance only after that leg's first lift-off).
+struct GaitTiming {
+  void update(const control::Gait& gait, double dt) {
+    for (int i = 0; i < 2; ++i) {
+      since[i] += dt;
+      const bool c = control::in_contact(gait.phase(i));
+      if (c != was_contact[i]) {
+        if (was_contact[i]) {
+          if (seen_lift[i]) { stance_sum += since[i]; ++stance_n; }
+          seen_lift[i] = true;
+        } else {
+          swing_sum += since[i];
+          ++swing_n;
+        }
+        since[i] = 0.0;
+        was_contact[i] = c;
+      }
+    }
+    const bool both = was_contact[0] && was_contact[1];
+    double_since += dt;
+    if (both != was_double) {
+      if (was_double && swing_n > 0) { double_sum += double_since; ++double_n; }
+      double_since = 0.0;
+      was_double = both;
+    }
+  }
+  void record(LocomotionResult* r) const {
+    r->swing_time = swing_n ? swing_sum / swing_n : 0.0;
+    r->stance_time = stance_n ? stance_sum / stance_n : 0.0;
+    r->double_support_time = double_n ? double_sum / double_n : 0.0;
+    r->steps = swing_n;
+  }
+
+  std::array<bool, 2> was_contact{true, true};
+  std::array<double, 2> since{0.0, 0.0};
+  bool was_double = true;
+  double double_since = 0.0;
+  double swing_sum = 0.0, stance_sum = 0.0, double_sum = 0.0;
+  int swing_n = 0, stance_n = 0, double_n = 0;
+  std::array<bool, 2> seen_lift{false, false};
+};
+
+// The torso pushes (PushSpec: the k-th from t = (k + 1) period, its direction turned by 45
+// degrees from a random start each push) and the response to the one whose window is open,
+// from its onset to the next one's: peak tilt and velocity error, and the recovery time (until
+// the tilt stays below recovery_tilt).
+struct PushResponse {
+  PushResponse(const PushSpec& push, double recovery_tilt, double dt, double angle0, LocomotionResult* r)
+      : spec(push), recovery_tilt(recovery_tilt), dt(dt), angle0(angle0), r(*r) {}
+
+  // The push at time t (zero outside a push), opening its window at its first tick.
+  Eigen::Vector2d at(double t) {
+    if (!(spec.force > 0.0 && t >= spec.period)) return Eigen::Vector2d::Zero();
+    const double phase = std::fmod(t, spec.period);
+    if (phase >= spec.duration) return Eigen::Vector2d::Zero();
+    const long k = std::lround(std::floor(t / spec.period)) - 1;
+    const double angle = angle0 + 0.25 * std::numbers::pi * static_cast<double>(k);
+    if (k != last_push) {
+      close_window(t);
+      ++r.pushes;
+      last_push = k;
+      window_start = t;
+      last_exceeded = -1.0;
+    }
+    return spec.force * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+  }
+  // The body at the end of the tick at time t, against the commanded velocity (world frame).
+  void track(double t, const control::BaseState& now, const Eigen::Vector3d& wanted, double tilt) {
+    if (window_start < 0.0) return;
+    const double error = (now.velocity - wanted).head<2>().norm();
+    r.push_peak_tilt = std::max(r.push_peak_tilt, tilt);
+    r.push_peak_velocity_error = std::max(r.push_peak_velocity_error, error);
+    if (tilt >= recovery_tilt) last_exceeded = t + dt;
+  }
+  bool open() const { return window_start >= 0.0; }
+  void close_window(double end) {
+    if (window_start < 0.0) return;
+    // last_exceeded: the end of the last tick the tilt was at or above recovery_tilt (< 0: none).
+    const bool recovered = last_exceeded < end - 0.5 * dt;
+    const double recovery = !recovered            ? end - window_start
+                            : last_exceeded < 0.0 ? 0.0
+                                                  : last_exceeded - window_start;
+    if (!recovered) ++unrecovered;
+    recovery_sum += recovery;
+    r.push_recovery_max = std::max(r.push_recovery_max, recovery);
+    window_start = -1.0;
+  }
+
+  const PushSpec& spec;
+  const double recovery_tilt, dt, angle0;
+  LocomotionResult& r;
+  long last_push = -1;
+  double window_start = -1.0, last_exceeded = -1.0;
+  double recovery_sum = 0.0;
+  int unrecovered = 0;
+};
+
+// One row of the log (write_header's columns).
+void write_row(std::ostream& out, double t, const control::BaseState& truth,
+               const control::ControllerReport& rep, const control::JointVector& tau,
+               const Eigen::Vector2d& push) {
+  const Eigen::Vector3d rpy = control::rpy_from_rotation(truth.rotation);
+  out << t;
+  const Eigen::Vector3d* columns[] = {&truth.position,         &rpy,
+                                      &truth.velocity,         &truth.angular_velocity,
+                                      &rep.estimate.position,  &rep.estimate.velocity,
+                                      &rep.position_reference};
+  for (const Eigen::Vector3d* v : columns) {
+    for (int i = 0; i < 3; ++i) out << ',' << (*v)(i);
+  }
+  out << ',' << rep.yaw_reference;
+  for (int leg = 0; leg < 2; ++leg) {
+    for (int i = 0; i < 3; ++i) out << ',' << rep.foot_position[leg](i);
+    for (int i = 0; i < 3; ++i) out << ',' << rep.foot_reference[leg](i);
+    out << ',' << (control::in_contact(rep.phase[leg]) ? 1 : 0);
+    for (int i = 0; i < 6; ++i) out << ',' << rep.wrench[leg](i);
+  }
+  for (int j = 0; j < model::kBipedDofs; ++j) out << ',' << tau(j);
+  out << ',' << push.x() << ',' << push.y() << '\n';
+}
+
+// The run's warnings: pushes not recovered, a clipped command or torques, failed MPC solves,
+// a run too short to measure the mean velocities.
+void add_warnings(const LocomotionConfig& config, const PushResponse& pushes, bool command_clipped,
+                  long ticks, LocomotionResult* r) {
+  if (pushes.unrecovered > 0) {
+    std::ostringstream w;
+    w << pushes.unrecovered << " of " << r->pushes << " pushes not recovered (tilt below "
+      << config.recovery_tilt << " rad) before the next push or the run's end";
+    r->warnings.push_back(w.str());
+  }
+  if (command_clipped) {
+    std::ostringstream w;
+    const control::ControllerOptions& o = config.options.controller;
+    w << "command clipped to the limits |vx| <= " << o.max_vx << ", |vy| <= " << o.max_vy
+      << ", |yaw_rate| <= " << o.max_yaw_rate;
+    r->warnings.push_back(w.str());
+  }
+  if (r->torque_clipped_ticks > 0) {
+    std::ostringstream w;
+    w << "joint torques clipped at the actuator limits in " << r->torque_clipped_ticks << " of "
+      << ticks << " ticks";
+    r->warnings.push_back(w.str());
+  }
+  if (r->mpc_failures > 0) {
+    std::ostringstream w;
+    w << r->mpc_failures << " MPC solves failed (the previous wrenches were held)";
+    r->warnings.push_back(w.str());
+  }
+  if (config.settle_time >= r->duration) {
+    r->warnings.push_back("the run ended before settle_time: mean velocities are not measured");
+  }
+}
+
+}  // namespace
+
 std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, std::ostream* log,
                                                std::string* why,
                                                const MpcSolveObserver& on_mpc_solve) {
@@ -130,29 +286,9 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
   control::Controller& controller = biped->controller();
   const bool kf = config.options.controller.estimator.kind == control::EstimatorKind::kf;
 
-  Rng rng(derive_seed(config.seed, {4}));
-  auto noisy = [&rng, kf](double sigma) { return kf && sigma > 0.0 ? sigma * standard_normal(rng) : 0.0; };
-  control::Measurements m;
-  auto sense = [&]() {
-    const ImuReading imu = sim.imu();
-    m.time = sim.time();
-    m.imu_orientation = imu.orientation;
-    m.imu_angular_rate = imu.angular_velocity;
-    m.imu_acceleration = imu.acceleration;
-    m.q = sim.joint_positions();
-    m.qd = sim.joint_velocities();
-    for (int i = 0; i < 3; ++i) {
-      m.imu_angular_rate(i) += noisy(config.noise.gyro);
-      m.imu_acceleration(i) += noisy(config.noise.accelerometer);
-    }
-    for (int j = 0; j < control::kJoints; ++j) {
-      m.q(j) += noisy(config.noise.encoder);
-      m.qd(j) += noisy(config.noise.encoder_rate);
-    }
-  };
-  sense();
-  // At rest the accelerometer reads gravity (the scene starts before any step).
-  m.imu_acceleration = m.imu_orientation.toRotationMatrix().transpose() * Eigen::Vector3d(0, 0, 9.81);
+  Sensors sensors(sim, config.noise, kf, config.seed);
+  const control::Measurements& m = sensors.meas;
+  sensors.sense_at_rest();
   control::BaseState truth = truth_state(sim);
   controller.reset(m, truth);
 
@@ -161,21 +297,13 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
   const double dt = config.options.controller.control_dt;
   const long ticks = std::lround(config.duration / dt);
   const double start_height = truth.position.z();
-  const double push_angle0 = uniform(rng, 0.0, 2.0 * std::numbers::pi);
-  long last_push = -1;
+  PushResponse pushes(config.push, config.recovery_tilt, dt,
+                      uniform(sensors.rng, 0.0, 2.0 * std::numbers::pi), &r);
   std::vector<double> solve_us;
   solve_us.reserve(static_cast<size_t>(ticks / config.options.controller.mpc_every + 16));
   if (log) write_header(*log);
 
-  // Gait timing from the contact flags.
-  std::array<bool, 2> was_contact{true, true};
-  std::array<double, 2> since{0.0, 0.0};
-  bool was_double = true;
-  double double_since = 0.0;
-  double swing_sum = 0.0, stance_sum = 0.0, double_sum = 0.0;
-  int swing_n = 0, stance_n = 0, double_n = 0;
-  std::array<bool, 2> seen_lift{false, false};
-
+  GaitTiming gait;
   Eigen::Vector3d velocity_sum = Eigen::Vector3d::Zero();
   long velocity_n = 0;
   // The requested command beyond the limits (the ramp reaches it later, or never in a short run).
@@ -185,23 +313,6 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
                           std::abs(config.yaw_rate) > limits.max_yaw_rate);
   control::Command command;
   command.walk = config.scenario == LocomotionScenario::walk;
-
-  // The response to the push whose window is open (from its onset to the next one's).
-  double window_start = -1.0, last_exceeded = -1.0;
-  double recovery_sum = 0.0;
-  int unrecovered = 0;
-  const auto close_window = [&](double end) {
-    if (window_start < 0.0) return;
-    // last_exceeded: the end of the last tick the tilt was at or above recovery_tilt (< 0: none).
-    const bool recovered = last_exceeded < end - 0.5 * dt;
-    const double recovery = !recovered            ? end - window_start
-                            : last_exceeded < 0.0 ? 0.0
-                                                  : last_exceeded - window_start;
-    if (!recovered) ++unrecovered;
-    recovery_sum += recovery;
-    r.push_recovery_max = std::max(r.push_recovery_max, recovery);
-    window_start = -1.0;
-  };
 
   const auto wall_start = std::chrono::steady_clock::now();
   long tick = 0;
@@ -227,74 +338,13 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
     }
     if (rep.clipped) ++r.torque_clipped_ticks;
     sim.set_joint_torques(tau);
-
-    // Pushes.
-    Eigen::Vector2d push = Eigen::Vector2d::Zero();
-    if (config.push.force > 0.0 && t >= config.push.period) {
-      const double phase = std::fmod(t, config.push.period);
-      if (phase < config.push.duration) {
-        const long k = std::lround(std::floor(t / config.push.period)) - 1;
-        const double angle = push_angle0 + 0.25 * std::numbers::pi * static_cast<double>(k);
-        push = config.push.force * Eigen::Vector2d(std::cos(angle), std::sin(angle));
-        if (k != last_push) {
-          close_window(t);
-          ++r.pushes;
-          last_push = k;
-          window_start = t;
-          last_exceeded = -1.0;
-        }
-      }
-    }
+    const Eigen::Vector2d push = pushes.at(t);
     sim.set_base_wrench(Eigen::Vector3d(push.x(), push.y(), 0.0));
-
-    if (log) {
-      std::ostream& out = *log;
-      const Eigen::Vector3d rpy = control::rpy_from_rotation(truth.rotation);
-      out << t;
-      const Eigen::Vector3d* columns[] = {&truth.position,         &rpy,
-                                          &truth.velocity,         &truth.angular_velocity,
-                                          &rep.estimate.position,  &rep.estimate.velocity,
-                                          &rep.position_reference};
-      for (const Eigen::Vector3d* v : columns) {
-        for (int i = 0; i < 3; ++i) out << ',' << (*v)(i);
-      }
-      out << ',' << rep.yaw_reference;
-      for (int leg = 0; leg < 2; ++leg) {
-        for (int i = 0; i < 3; ++i) out << ',' << rep.foot_position[leg](i);
-        for (int i = 0; i < 3; ++i) out << ',' << rep.foot_reference[leg](i);
-        out << ',' << (control::in_contact(rep.phase[leg]) ? 1 : 0);
-        for (int i = 0; i < 6; ++i) out << ',' << rep.wrench[leg](i);
-      }
-      for (int j = 0; j < model::kBipedDofs; ++j) out << ',' << tau(j);
-      out << ',' << push.x() << ',' << push.y() << '\n';
-    }
+    if (log) write_row(*log, t, truth, rep, tau, push);
 
     sim.step();
-    sense();
-
-    // Gait timing.
-    for (int i = 0; i < 2; ++i) {
-      since[i] += dt;
-      const bool c = control::in_contact(controller.gait().phase(i));
-      if (c != was_contact[i]) {
-        if (was_contact[i]) {
-          if (seen_lift[i]) { stance_sum += since[i]; ++stance_n; }
-          seen_lift[i] = true;
-        } else {
-          swing_sum += since[i];
-          ++swing_n;
-        }
-        since[i] = 0.0;
-        was_contact[i] = c;
-      }
-    }
-    const bool both = was_contact[0] && was_contact[1];
-    double_since += dt;
-    if (both != was_double) {
-      if (was_double && swing_n > 0) { double_sum += double_since; ++double_n; }
-      double_since = 0.0;
-      was_double = both;
-    }
+    sensors.sense();
+    gait.update(controller.gait(), dt);
 
     // Mean velocities after the settling time, in the heading frame.
     const control::BaseState now = truth_state(sim);
@@ -311,12 +361,8 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
     // Fall: too low or tilted past the limit (angle between trunk z and world z).
     const double tilt = std::acos(std::clamp(now.rotation(2, 2), -1.0, 1.0));
     r.max_tilt = std::max(r.max_tilt, tilt);
-    if (window_start >= 0.0) {
-      const Eigen::Vector3d wanted = control::rot_z(yaw) * Eigen::Vector3d(command.vx, command.vy, 0.0);
-      const double error = (now.velocity - wanted).head<2>().norm();
-      r.push_peak_tilt = std::max(r.push_peak_tilt, tilt);
-      r.push_peak_velocity_error = std::max(r.push_peak_velocity_error, error);
-      if (tilt >= config.recovery_tilt) last_exceeded = t + dt;
+    if (pushes.open()) {
+      pushes.track(t, now, control::rot_z(yaw) * Eigen::Vector3d(command.vx, command.vy, 0.0), tilt);
     }
     if (now.position.z() < config.fall_height_fraction * start_height || tilt > config.max_tilt ||
         !now.position.allFinite()) {
@@ -328,14 +374,8 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   r.duration = tick * dt;
-  close_window(r.duration);
-  if (r.pushes > 0) r.push_recovery_mean = recovery_sum / r.pushes;
-  if (unrecovered > 0) {
-    std::ostringstream w;
-    w << unrecovered << " of " << r.pushes << " pushes not recovered (tilt below "
-      << config.recovery_tilt << " rad) before the next push or the run's end";
-    r.warnings.push_back(w.str());
-  }
+  pushes.close_window(r.duration);
+  if (r.pushes > 0) r.push_recovery_mean = pushes.recovery_sum / r.pushes;
   r.realtime_factor = wall > 0.0 ? r.duration / wall : 0.0;
   if (velocity_n > 0) {
     const Eigen::Vector3d mean = velocity_sum / static_cast<double>(velocity_n);
@@ -348,31 +388,8 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
   r.commanded_vy = command.walk ? applied.vy : 0.0;
   r.commanded_yaw_rate = command.walk ? applied.yaw_rate : 0.0;
   r.mpc_solve_us = percentiles(std::move(solve_us));
-  r.swing_time = swing_n ? swing_sum / swing_n : 0.0;
-  r.stance_time = stance_n ? stance_sum / stance_n : 0.0;
-  r.double_support_time = double_n ? double_sum / double_n : 0.0;
-  r.steps = swing_n;
-  if (command_clipped) {
-    std::ostringstream w;
-    const control::ControllerOptions& o = config.options.controller;
-    w << "command clipped to the limits |vx| <= " << o.max_vx << ", |vy| <= " << o.max_vy
-      << ", |yaw_rate| <= " << o.max_yaw_rate;
-    r.warnings.push_back(w.str());
-  }
-  if (r.torque_clipped_ticks > 0) {
-    std::ostringstream w;
-    w << "joint torques clipped at the actuator limits in " << r.torque_clipped_ticks << " of "
-      << tick << " ticks";
-    r.warnings.push_back(w.str());
-  }
-  if (r.mpc_failures > 0) {
-    std::ostringstream w;
-    w << r.mpc_failures << " MPC solves failed (the previous wrenches were held)";
-    r.warnings.push_back(w.str());
-  }
-  if (config.settle_time >= r.duration) {
-    r.warnings.push_back("the run ended before settle_time: mean velocities are not measured");
-  }
+  gait.record(&r);
+  add_warnings(config, pushes, command_clipped, tick, &r);
   return r;
 }
 

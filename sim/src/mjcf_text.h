@@ -6,13 +6,12 @@
 
 #include <Eigen/Core>
 
+#include "stoft/model/fail.h"
+
 namespace stoft::sim::mjcf {
 
-// Writes `message` to *why (when given) and returns false, for validate() style checks.
-inline bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
+// validate() style refusals: stoft::fail (model/fail.h).
+using stoft::fail;
 
 // Shortest round-trip text of a double, so the MJCF reproduces its source bit for bit.
 inline std::string num(double x) {

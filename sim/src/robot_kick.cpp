@@ -7,11 +7,14 @@
 #include <sstream>
 #include <vector>
 
+#include "ball_goal_mjcf.h"
 #include "mjcf_text.h"
+#include "sensing.h"
 #include "stoft/control/so3.h"
 #include "stoft/model/leg_dynamics.h"
 #include "stoft/sim/random.h"
 #include "stoft/sim/scoring.h"
+#include "stoft/model/fail.h"
 
 namespace stoft::sim {
 namespace {
@@ -21,11 +24,6 @@ using mjcf::vec;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
-
 bool positive(double x) { return std::isfinite(x) && x > 0.0; }
 
 
@@ -34,54 +32,8 @@ bool positive(double x) { return std::isfinite(x) && x > 0.0; }
 // world_extras and contact_extras). `robot_geoms` are the robot's geoms the ball may touch.
 void ball_scene(const SceneSpec& s, const std::vector<std::string>& robot_geoms,
                 std::string* world, std::string* contacts) {
-  const double r = s.ball.radius;
-  const double inertia = s.ball.inertia();
-  const double k = s.contact.stiffness;
-  const std::string ball_solref = num(-k) + " " + num(-contact_damping(k, s.ball.restitution));
-  const std::string post_solref =
-      num(-k) + " " + num(-contact_damping(k, s.contact.post_restitution));
-  const double mu = s.contact.ground_sliding_friction;
-  const double roll = rolling_friction(s.ball);
-  const double goal_yaw = std::atan2(-s.goal.normal.y(), -s.goal.normal.x());
-  const double hw = 0.5 * s.goal.width;
-  const double pr = s.post_radius;
-  const double h = s.goal.height;
-  std::ostringstream w;
-  w << "    <body name=\"" << kBallBody << "\" pos=\"" << vec(s.ball_centre) << "\">\n"
-    << "      <joint name=\"ball\" type=\"free\"/>\n"
-    << "      <inertial pos=\"0 0 0\" mass=\"" << num(s.ball.mass) << "\" diaginertia=\""
-    << num(inertia) << " " << num(inertia) << " " << num(inertia) << "\"/>\n"
-    << "      <geom name=\"" << kBallGeom << "\" type=\"sphere\" size=\"" << num(r)
-    << "\" rgba=\"0.95 0.95 0.95 1\" contype=\"0\" conaffinity=\"0\"/>\n"
-    << "    </body>\n"
-    << "    <body name=\"goal\" pos=\"" << vec(s.goal.centre) << "\" euler=\"0 0 " << num(goal_yaw)
-    << "\">\n"
-    << "      <geom name=\"post_left\" type=\"cylinder\" fromto=\"0 " << num(hw + pr) << " 0 0 "
-    << num(hw + pr) << " " << num(h + 2 * pr) << "\" size=\"" << num(pr)
-    << "\" rgba=\"1 1 1 1\" contype=\"0\" conaffinity=\"0\"/>\n"
-    << "      <geom name=\"post_right\" type=\"cylinder\" fromto=\"0 " << num(-hw - pr) << " 0 0 "
-    << num(-hw - pr) << " " << num(h + 2 * pr) << "\" size=\"" << num(pr)
-    << "\" rgba=\"1 1 1 1\" contype=\"0\" conaffinity=\"0\"/>\n"
-    << "      <geom name=\"bar\" type=\"cylinder\" fromto=\"0 " << num(-hw - 2 * pr) << " "
-    << num(h + pr) << " 0 " << num(hw + 2 * pr) << " " << num(h + pr) << "\" size=\"" << num(pr)
-    << "\" rgba=\"1 1 1 1\" contype=\"0\" conaffinity=\"0\"/>\n"
-    << "    </body>\n";
-  *world = w.str();
-  std::ostringstream c;
-  c << "    <pair geom1=\"" << kBallGeom << "\" geom2=\"" << kBipedGround << "\" condim=\"6\" friction=\""
-    << num(mu) << " " << num(mu) << " " << num(s.contact.ground_torsional_friction) << " "
-    << num(roll) << " " << num(roll) << "\" solref=\"" << ball_solref << "\"/>\n";
-  for (const std::string& g : robot_geoms) {
-    c << "    <pair geom1=\"" << kBallGeom << "\" geom2=\"" << g << "\" condim=\"3\" friction=\""
-      << num(s.contact.foot_friction) << " " << num(s.contact.foot_friction)
-      << " 0.005 0.0001 0.0001\" solref=\"" << ball_solref << "\"/>\n";
-  }
-  for (const char* post : {"post_left", "post_right", "bar"}) {
-    c << "    <pair geom1=\"" << kBallGeom << "\" geom2=\"" << post
-      << "\" condim=\"3\" friction=\"0.3 0.3 0.005 0.0001 0.0001\" solref=\"" << post_solref
-      << "\"/>\n";
-  }
-  *contacts = c.str();
+  *world = mjcf::ball_body(s, "rgba=\"0.95 0.95 0.95 1\"") + mjcf::goal_body(s, false);
+  *contacts = mjcf::ball_contacts(s, kBipedGround, robot_geoms);
 }
 
 void write_log_header(std::ostream& out) {
@@ -133,9 +85,306 @@ bool RobotKickConfig::validate(std::string* why) const {
   return true;
 }
 
-RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compiler,
-                               std::ostream* log, const KickMpcObserver& on_mpc_solve,
-                               EpisodeObserver* observer) {
+namespace {
+
+// The episode's noise, in a fixed order: the lab's (ball offset, restitution, rolling, sliding
+// friction), then the stance's placement error, which it returns. The sensors draw from their
+// own stream (Sensors).
+Eigen::Vector3d draw_noise(const RobotKickConfig& config, FootKickResult* r) {
+  const FootKickConfig& kc = config.kick;
+  const planners::BallParams& nominal = kc.ball;
+  r->restitution = nominal.restitution;
+  r->rolling_deceleration = nominal.rolling_deceleration;
+  r->sliding_friction = kc.contact.ground_sliding_friction;
+  Eigen::Vector3d placement = Eigen::Vector3d::Zero();
+  Rng rng(kc.seed);
+  if (kc.noise.enabled) {
+    const NoiseParams& n = kc.noise;
+    r->ball_offset.x() = truncated_normal(rng, 0.0, n.ball_position_sigma, 3.0);
+    r->ball_offset.y() = truncated_normal(rng, 0.0, n.ball_position_sigma, 3.0);
+    r->restitution = uniform(rng, nominal.restitution - n.restitution_spread,
+                             nominal.restitution + n.restitution_spread);
+    r->rolling_deceleration = nominal.rolling_deceleration *
+                              uniform(rng, 1.0 - n.rolling_spread, 1.0 + n.rolling_spread);
+    r->sliding_friction = uniform(rng, n.sliding_friction_lo, n.sliding_friction_hi);
+    placement.x() = uniform(rng, -config.placement_spread, config.placement_spread);
+    placement.y() = uniform(rng, -config.placement_spread, config.placement_spread);
+  }
+  return placement;
+}
+
+// The robot geoms the ball may meet: the strikers, the feet and the shanks.
+std::vector<std::string> ball_contact_geoms(const model::RobotDescription& robot) {
+  std::vector<std::string> geoms;
+  for (const char* side : {"left", "right"}) {
+    geoms.push_back(std::string(side) + "_toe_striker");
+    geoms.push_back(std::string(side) + "_inside_striker");
+  }
+  for (const auto& link : robot.links()) {
+    const bool foot = link.name == model::foot_link_name(model::Side::left) ||
+                      link.name == model::foot_link_name(model::Side::right);
+    const bool shank = link.name.find("shank") != std::string::npos;
+    if (!foot && !shank) continue;
+    for (size_t i = 0; i < link.collisions.size(); ++i) {
+      geoms.push_back(link.name + "_" + std::to_string(i));
+    }
+  }
+  return geoms;
+}
+
+// The biped's scene with the true ball (the drawn restitution, rolling and friction), the goal
+// and the controller's strikers.
+BipedSceneSpec kick_scene(const RobotKickConfig& config, const FootKickResult& r,
+                          const planners::KickChainOptions& chain, const planners::Goal& goal,
+                          const Eigen::Vector3d& ball_true,
+                          const std::vector<std::string>& robot_geoms) {
+  const FootKickConfig& kc = config.kick;
+  SceneSpec ball_spec;
+  ball_spec.ball = kc.ball;
+  ball_spec.ball.restitution = r.restitution;
+  ball_spec.ball.rolling_deceleration = r.rolling_deceleration;
+  ball_spec.contact = kc.contact;
+  ball_spec.contact.ground_sliding_friction = r.sliding_friction;
+  ball_spec.ball_centre = ball_true;
+  ball_spec.goal = goal;
+  BipedSceneSpec scene = config.scene;
+  const control::KickControlOptions& ko = config.options.controller.kick;
+  scene.striker_radius = chain.swing.foot_radius;
+  scene.toe_striker = ko.toe_striker;
+  scene.inside_striker = ko.inside_striker;
+  ball_scene(ball_spec, robot_geoms, &scene.world_extras, &scene.contact_extras);
+  scene.keyframe_extras = vec(ball_true) + " 1 0 0 0";
+  return scene;
+}
+
+// The episode once the robot stands in its scene under its controller: the ball and the kicking
+// foot's contacts as the physics steps, the body's response after the impact, the log, and when
+// the episode ends.
+struct KickEpisode {
+  KickEpisode(const RobotKickConfig& config, BipedSim& sim, const planners::Goal& goal,
+              RobotKickResult* out)
+      : config(config), sim(sim), m(sim.model()), d(sim.data()), goal(goal), out(*out),
+        r(out->shot) {}
+
+  // The MuJoCo ids of the ball and of the kicking foot's geoms (`kick_leg` 0 left, 1 right);
+  // false when the scene has no ball.
+  bool find_ids(const std::vector<std::string>& robot_geoms, int kick_leg) {
+    const int ball_joint = mj_name2id(&m, mjOBJ_JOINT, kBallBody);
+    ball_geom = mj_name2id(&m, mjOBJ_GEOM, kBallGeom);
+    if (ball_joint < 0 || ball_geom < 0) return false;
+    ball_qpos = m.jnt_qposadr[ball_joint];
+    ball_dof = m.jnt_dofadr[ball_joint];
+    // The impact is the kicking foot's first contact (its strikers and collision spheres).
+    const std::string kick_side = kick_leg == 0 ? "left_" : "right_";
+    for (const std::string& g : robot_geoms) {
+      if (g.rfind(kick_side, 0) == 0 && g.find("shank") == std::string::npos) {
+        toucher_ids.push_back(mj_name2id(&m, mjOBJ_GEOM, g.c_str()));
+      }
+    }
+    return true;
+  }
+  Eigen::Vector3d ball_p() const {
+    return Eigen::Vector3d(d.qpos[ball_qpos], d.qpos[ball_qpos + 1], d.qpos[ball_qpos + 2]);
+  }
+  Eigen::Vector3d ball_v() const {
+    return Eigen::Vector3d(d.qvel[ball_dof], d.qvel[ball_dof + 1], d.qvel[ball_dof + 2]);
+  }
+  // The kicking foot's geom touching the ball (-1: none).
+  int toucher() const {
+    for (int i = 0; i < d.ncon; ++i) {
+      const mjContact& c = d.contact[i];
+      const int other = c.geom1 == ball_geom ? c.geom2 : c.geom2 == ball_geom ? c.geom1 : -1;
+      if (other < 0 || c.dist >= 0.0) continue;
+      if (std::find(toucher_ids.begin(), toucher_ids.end(), other) != toucher_ids.end()) return other;
+    }
+    return -1;
+  }
+
+  // The physics steps of one control tick: the first contact (the impact's speed, time and
+  // point), the release (the ball's speed and direction error), and the ball's end (through the
+  // goal's plane, or at rest). Sets contact_now and impact_now for the log.
+  void physics_steps(int substeps, const control::KickReport& kr, EpisodeObserver* observer) {
+    contact_now = false;
+    impact_now = false;
+    for (int s = 0; s < substeps; ++s) {
+      const Eigen::Vector3d before = ball_p();
+      sim.step();
+      const Eigen::Vector3d after = ball_p();
+      const int g = toucher();
+      contact_now = contact_now || g >= 0;
+      if (observer) {
+        EpisodeSample sample;
+        sample.t = sim.time();
+        sample.foot = kr.striker;
+        sample.foot_velocity = kr.striker_velocity;
+        sample.ball = after;
+        sample.ball_velocity = ball_v();
+        sample.foot_contact = g >= 0;
+        observer->step(m, d, sample);
+      }
+      if (g >= 0 && !touched) record_impact(g);
+      if (touched && g < 0 && !released) record_release(kr);
+      if (!ball_done) track_ball(before, after);
+    }
+  }
+  void record_impact(int g) {
+    touched = true;
+    impact_now = true;
+    impact_t = sim.time();
+    mjtNum vel[6];
+    mj_objectVelocity(&m, &d, mjOBJ_GEOM, g, vel, 0);
+    r.measured_impact_speed = Eigen::Vector3d(vel[3], vel[4], vel[5]).norm();
+    r.measured_impact_time = std::isnan(lift_t) ? kNaN : sim.time() - lift_t;
+    out.measured_impact_point =
+        Eigen::Vector3d(d.geom_xpos[3 * g], d.geom_xpos[3 * g + 1], d.geom_xpos[3 * g + 2]);
+    v_at_impact = truth_state(sim).velocity;
+  }
+  void record_release(const control::KickReport& kr) {
+    released = true;
+    const Eigen::Vector3d vb = ball_v();
+    r.ball_speed_after = vb.norm();
+    const Eigen::Vector3d& u = kr.decision.shot_direction;
+    r.ball_direction_error =
+        std::atan2(u.x() * vb.y() - u.y() * vb.x(), u.x() * vb.x() + u.y() * vb.y());
+  }
+  void track_ball(const Eigen::Vector3d& before, const Eigen::Vector3d& after) {
+    if (const auto crossing = goal_crossing(goal, before, after)) {
+      r.crossing_y = crossing->y;
+      r.crossing_z = crossing->z;
+      r.scored = crossing->scored;
+      r.outcome = crossing->scored                              ? Outcome::scored
+                  : std::abs(crossing->y) >= 0.5 * goal.width ? Outcome::wide
+                                                                : Outcome::over;
+      ball_done = true;
+    } else if (released && ball_v().norm() < config.kick.rest_speed) {
+      r.outcome = Outcome::stopped;
+      ball_done = true;
+    }
+  }
+
+  // The body after the tick: heading change, and from the impact on the tilt, the velocity
+  // disturbance and the settling time (tilt and speed calm for 0.3 s out of the swing).
+  void track_body(const control::BaseState& now, const Eigen::Vector3d& rpy, double tilt,
+                  const control::KickReport& kr) {
+    out.max_heading_change = std::max(out.max_heading_change,
+                                      std::abs(std::remainder(rpy.z() - start_yaw, 2.0 * M_PI)));
+    if (!touched) return;
+    out.peak_tilt_after = std::max(out.peak_tilt_after, tilt);
+    out.velocity_disturbance =
+        std::max(out.velocity_disturbance, (now.velocity - v_at_impact).head<2>().norm());
+    const bool calm = tilt < 0.035 && now.velocity.head<2>().norm() < 0.05 &&
+                      kr.phase != control::KickPhase::swing;
+    if (calm && std::isnan(calm_since)) calm_since = sim.time();
+    if (!calm) calm_since = kNaN;
+    if (!std::isnan(calm_since) && sim.time() - calm_since > 0.3 && std::isnan(out.settle_time)) {
+      out.settle_time = calm_since - impact_t;
+    }
+  }
+
+  // One row of the tick's log (write_log_header's columns), the foot in the kick's frame.
+  void log_row(std::ostream& o, const control::ControllerReport& rep, const control::BaseState& now,
+               const Eigen::Vector3d& rpy) const {
+    const control::KickReport& kr = rep.kick;
+    const Eigen::Matrix3d Rk = control::rot_z(kr.frame_yaw);
+    const Eigen::Vector3d fp = Rk.transpose() * (kr.striker - kr.frame_origin);
+    const Eigen::Vector3d fr = Rk.transpose() * (kr.striker_reference - kr.frame_origin);
+    const Eigen::Vector3d fv = Rk.transpose() * kr.striker_velocity;
+    const Eigen::Vector3d fvr = Rk.transpose() * kr.striker_reference_velocity;
+    Eigen::Vector3d foot_rpy = Eigen::Vector3d::Zero();
+    if (kr.leg >= 0) {
+      const model::FootPose pose = sim.foot_pose_world(static_cast<model::Side>(kr.leg));
+      foot_rpy = control::rpy_from_rotation(Rk.transpose() * pose.rotation);
+    }
+    const Eigen::Vector3d bp = ball_p();
+    o << sim.time() << ',' << control::to_string(kr.phase) << ','
+      << (control::in_contact(rep.phase[0]) ? 1 : 0) << ','
+      << (control::in_contact(rep.phase[1]) ? 1 : 0);
+    const Eigen::Vector3d* columns[] = {&fp, &fr, &fv, &fvr, &foot_rpy, &now.velocity, &rpy, &bp};
+    for (const Eigen::Vector3d* v : columns) {
+      for (int i = 0; i < 3; ++i) o << ',' << (*v)(i);
+    }
+    o << ',' << (contact_now ? 1 : 0) << ',' << (impact_now ? 1 : 0) << '\n';
+  }
+
+  // Whether the episode ends after the tick at time t: a fall, a refusal stood through for a
+  // second, or the kick done with the ball's fate known and stand_after seconds stood.
+  bool finished(double t, const control::BaseState& now, double tilt,
+                const control::KickReport& kr) {
+    if (now.position.z() < config.fall_height_fraction * start_height || tilt > config.max_tilt ||
+        !now.position.allFinite()) {
+      out.fell = true;
+      out.fall_time = sim.time();
+      return true;
+    }
+    if (kr.phase == control::KickPhase::done && std::isnan(done_t)) done_t = t;
+    if (kr.phase == control::KickPhase::refused && std::isnan(refused_t)) refused_t = t;
+    if (!std::isnan(refused_t) && t - refused_t >= 1.0) {
+      out.stood_after = true;
+      return true;
+    }
+    if (std::isnan(done_t)) return false;
+    if (!touched && !ball_done) {
+      r.outcome = Outcome::missed_ball;
+      ball_done = true;
+    }
+    if (t - done_t >= config.stand_after) out.stood_after = true;
+    return out.stood_after && ball_done;
+  }
+
+  const RobotKickConfig& config;
+  BipedSim& sim;
+  const mjModel& m;
+  mjData& d;
+  const planners::Goal goal;
+  RobotKickResult& out;
+  FootKickResult& r;
+  int ball_geom = -1, ball_qpos = 0, ball_dof = 0;
+  std::vector<int> toucher_ids;
+  double start_height = 0.0, start_yaw = 0.0;
+  bool touched = false, released = false, ball_done = false;
+  bool contact_now = false, impact_now = false;
+  double impact_t = kNaN, done_t = kNaN, refused_t = kNaN, calm_since = kNaN, lift_t = kNaN;
+  Eigen::Vector3d v_at_impact = Eigen::Vector3d::Zero();
+};
+
+// The result's fields from the controller's last kick report.
+void record_kick_report(const control::KickReport& kr, bool touched, RobotKickResult* out) {
+  FootKickResult& r = out->shot;
+  out->kick_phase = std::string(control::to_string(kr.phase));
+  r.foot = kr.decision.choice.foot;
+  r.style = kr.decision.choice.style;
+  r.strategy_reason = kr.decision.choice.reason;
+  r.plan_status = kr.plan_status;
+  r.plan_reason = kr.reason;
+  if (kr.phase == control::KickPhase::refused) {
+    out->refusal = kr.reason;
+    if (r.outcome == Outcome::timeout) r.outcome = Outcome::not_kicked;
+  }
+  r.planned_impact_speed = kr.planned_impact_speed;
+  r.planned_impact_time = kr.planned_impact_time;
+  r.swing_time = kr.planned_swing_time;
+  out->planned_swing_time = kr.planned_swing_time;
+  out->swing_duration = kr.single_support_time;
+  out->single_support = kr.single_support_time;
+  out->planned_impact_point = kr.planned_impact_point;
+  if (touched) {
+    out->impact_point_error = (out->measured_impact_point - kr.planned_impact_point).norm();
+    out->impact_speed_error = kr.planned_impact_speed > 0.0
+                                  ? std::abs(r.measured_impact_speed - kr.planned_impact_speed) /
+                                        kr.planned_impact_speed
+                                  : kNaN;
+  } else {
+    out->impact_point_error = out->impact_speed_error = kNaN;
+  }
+  r.predicted_ball_speed = kr.decision.ball_velocity.norm();
+  out->plans = kr.plans;
+  out->rejected_replans = kr.rejected_replans;
+  out->max_plan_us = kr.max_plan_us;
+  out->last_plan_us = kr.last_plan_us;
+}
+
+// The result before the episode runs: the shot's settings, the measured figures NaN until met.
+RobotKickResult initial_result(const RobotKickConfig& config) {
   RobotKickResult out;
   FootKickResult& r = out.shot;
   r.measured_impact_speed = kNaN;
@@ -143,14 +392,24 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
   r.ball_speed_after = kNaN;
   r.ball_direction_error = kNaN;
   out.settle_time = kNaN;
-  RobotKickConfig config = input;
   out.approach = config.approach;
   out.estimator = config.estimator;
+  r.angle = config.kick.angle;
+  r.distance = config.kick.distance;
+  r.planner = config.kick.planner;
+  r.seed = config.kick.seed;
+  return out;
+}
+
+}  // namespace
+
+RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compiler,
+                               std::ostream* log, const KickMpcObserver& on_mpc_solve,
+                               EpisodeObserver* observer) {
+  RobotKickConfig config = input;
+  RobotKickResult out = initial_result(config);
+  FootKickResult& r = out.shot;
   const FootKickConfig& kc = config.kick;
-  r.angle = kc.angle;
-  r.distance = kc.distance;
-  r.planner = kc.planner;
-  r.seed = kc.seed;
   std::string why;
   auto error = [&](const std::string& message) {
     r.outcome = Outcome::error;
@@ -158,34 +417,14 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
     return out;
   };
   if (!config.validate(&why)) return error(why);
-
-  // Noise, in a fixed order: the lab's, then the placement, then the sensors (their own stream).
-  const planners::BallParams& nominal = kc.ball;
-  r.restitution = nominal.restitution;
-  r.rolling_deceleration = nominal.rolling_deceleration;
-  r.sliding_friction = kc.contact.ground_sliding_friction;
-  Eigen::Vector3d placement = Eigen::Vector3d::Zero();
-  {
-    Rng rng(kc.seed);
-    if (kc.noise.enabled) {
-      const NoiseParams& n = kc.noise;
-      r.ball_offset.x() = truncated_normal(rng, 0.0, n.ball_position_sigma, 3.0);
-      r.ball_offset.y() = truncated_normal(rng, 0.0, n.ball_position_sigma, 3.0);
-      r.restitution = uniform(rng, nominal.restitution - n.restitution_spread,
-                              nominal.restitution + n.restitution_spread);
-      r.rolling_deceleration = nominal.rolling_deceleration *
-                               uniform(rng, 1.0 - n.rolling_spread, 1.0 + n.rolling_spread);
-      r.sliding_friction = uniform(rng, n.sliding_friction_lo, n.sliding_friction_hi);
-      placement.x() = uniform(rng, -config.placement_spread, config.placement_spread);
-      placement.y() = uniform(rng, -config.placement_spread, config.placement_spread);
-    }
-  }
+  const Eigen::Vector3d placement = draw_noise(config, &r);
 
   // The kick chain the controller plans with.
   planners::KickChainOptions chain = config.chain.apply(kc.chain_options());
   const auto planner = planners::make_kick_planner(kc.planner, chain, &why);
   if (!planner) return error(why);
 
+  const planners::BallParams& nominal = kc.ball;
   const planners::Goal goal = planners::goal_at(kc.distance, kc.angle);
   const Eigen::Vector3d ball_nominal(0.0, 0.0, nominal.radius);
   const Eigen::Vector3d ball_told = ball_nominal + placement;  // what the robot is told
@@ -210,42 +449,11 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
   if (!robot) return error(why);
   const auto dynamics = model::LegDynamics::create(*robot, &why);
   if (!dynamics) return error(why);
-
-  SceneSpec ball_spec;
-  ball_spec.ball = nominal;
-  ball_spec.ball.restitution = r.restitution;
-  ball_spec.ball.rolling_deceleration = r.rolling_deceleration;
-  ball_spec.contact = kc.contact;
-  ball_spec.contact.ground_sliding_friction = r.sliding_friction;
-  ball_spec.ball_centre = ball_true;
-  ball_spec.goal = goal;
-  // The ball may meet the strikers, the feet and the shanks.
-  std::vector<std::string> robot_geoms;
-  for (const char* side : {"left", "right"}) {
-    robot_geoms.push_back(std::string(side) + "_toe_striker");
-    robot_geoms.push_back(std::string(side) + "_inside_striker");
-  }
-  for (const auto& link : robot->links()) {
-    const bool foot = link.name == model::foot_link_name(model::Side::left) ||
-                      link.name == model::foot_link_name(model::Side::right);
-    const bool shank = link.name.find("shank") != std::string::npos;
-    if (!foot && !shank) continue;
-    for (size_t i = 0; i < link.collisions.size(); ++i) {
-      robot_geoms.push_back(link.name + "_" + std::to_string(i));
-    }
-  }
-  BipedSceneSpec scene = config.scene;
-  control::KickControlOptions& ko = config.options.controller.kick;
-  scene.striker_radius = chain.swing.foot_radius;
-  scene.toe_striker = ko.toe_striker;
-  scene.inside_striker = ko.inside_striker;
-  ball_scene(ball_spec, robot_geoms, &scene.world_extras, &scene.contact_extras);
-  scene.keyframe_extras = vec(ball_true) + " 1 0 0 0";
+  const std::vector<std::string> robot_geoms = ball_contact_geoms(*robot);
+  const BipedSceneSpec scene = kick_scene(config, r, chain, goal, ball_true, robot_geoms);
   auto created = BipedSim::create(*robot, scene, &why, &compiler);
   if (!created) return error(why);
   BipedSim& sim = *created;
-  const mjModel& m = sim.model();
-  mjData& d = sim.data();
 
   // The robot's start: its kicking hip where the placement puts it (walk: further back).
   const int kick_leg = decision.choice.foot == planners::Foot::left ? 0 : 1;
@@ -261,6 +469,7 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
                                     &config.options, &com_offset, &why)) {
     return error(why);
   }
+  control::KickControlOptions& ko = config.options.controller.kick;
   ko.planner = kc.planner;
   ko.chain = chain;
   auto biped = control::BipedController::create(sim.kinematics(), config.options, com_offset,
@@ -269,64 +478,20 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
   control::Controller& controller = biped->controller();
   const bool kf = config.estimator == control::EstimatorKind::kf;
 
-  Rng sensor_rng(derive_seed(kc.seed, {4}));
-  auto noisy = [&](double sigma) { return kf && sigma > 0.0 ? sigma * standard_normal(sensor_rng) : 0.0; };
-  control::Measurements meas;
-  auto sense = [&]() {
-    const ImuReading imu = sim.imu();
-    meas.time = sim.time();
-    meas.imu_orientation = imu.orientation;
-    meas.imu_angular_rate = imu.angular_velocity;
-    meas.imu_acceleration = imu.acceleration;
-    meas.q = sim.joint_positions();
-    meas.qd = sim.joint_velocities();
-    for (int i = 0; i < 3; ++i) {
-      meas.imu_angular_rate(i) += noisy(config.sensor_noise.gyro);
-      meas.imu_acceleration(i) += noisy(config.sensor_noise.accelerometer);
-    }
-    for (int j = 0; j < control::kJoints; ++j) {
-      meas.q(j) += noisy(config.sensor_noise.encoder);
-      meas.qd(j) += noisy(config.sensor_noise.encoder_rate);
-    }
-  };
-  sense();
-  meas.imu_acceleration =
-      meas.imu_orientation.toRotationMatrix().transpose() * Eigen::Vector3d(0, 0, 9.81);
+  Sensors sensors(sim, config.sensor_noise, kf, kc.seed);
+  const control::Measurements& meas = sensors.meas;
+  sensors.sense_at_rest();
   control::BaseState truth = truth_state(sim);
   controller.reset(meas, truth);
 
-  // MuJoCo ids.
-  const int ball_joint = mj_name2id(&m, mjOBJ_JOINT, kBallBody);
-  const int ball_geom = mj_name2id(&m, mjOBJ_GEOM, kBallGeom);
-  if (ball_joint < 0 || ball_geom < 0) return error("scene: no ball");
-  const int ball_qpos = m.jnt_qposadr[ball_joint];
-  const int ball_dof = m.jnt_dofadr[ball_joint];
-  // The impact is the kicking foot's first contact (its strikers and collision spheres).
-  const std::string kick_side = kick_leg == 0 ? "left_" : "right_";
-  std::vector<int> toucher_ids;
-  for (const std::string& g : robot_geoms) {
-    if (g.rfind(kick_side, 0) == 0 && g.find("shank") == std::string::npos) {
-      toucher_ids.push_back(mj_name2id(&m, mjOBJ_GEOM, g.c_str()));
-    }
-  }
-  auto ball_p = [&]() { return Eigen::Vector3d(d.qpos[ball_qpos], d.qpos[ball_qpos + 1], d.qpos[ball_qpos + 2]); };
-  auto ball_v = [&]() { return Eigen::Vector3d(d.qvel[ball_dof], d.qvel[ball_dof + 1], d.qvel[ball_dof + 2]); };
-  // The robot geom touching the ball (-1: none).
-  auto toucher = [&]() {
-    for (int i = 0; i < d.ncon; ++i) {
-      const mjContact& c = d.contact[i];
-      const int other = c.geom1 == ball_geom ? c.geom2 : c.geom2 == ball_geom ? c.geom1 : -1;
-      if (other < 0 || c.dist >= 0.0) continue;
-      if (std::find(toucher_ids.begin(), toucher_ids.end(), other) != toucher_ids.end()) return other;
-    }
-    return -1;
-  };
+  KickEpisode episode(config, sim, goal, &out);
+  if (!episode.find_ids(robot_geoms, kick_leg)) return error("scene: no ball");
 
   const double dt = config.options.controller.control_dt;
   const int substeps = static_cast<int>(std::lround(dt / scene.timestep));
   const long ticks = std::lround(config.timeout / dt);
-  const double start_height = truth.position.z();
-  const double start_yaw = control::rpy_from_rotation(truth.rotation).z();
+  episode.start_height = truth.position.z();
+  episode.start_yaw = control::rpy_from_rotation(truth.rotation).z();
   control::Command command;
   if (config.approach == KickApproach::walk) {
     command.walk = true;
@@ -342,11 +507,6 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
   if (log) write_log_header(*log);
 
   std::vector<double> solve_us;
-  bool touched = false, released = false, ball_done = false;
-  double impact_t = kNaN, done_t = kNaN, refused_t = kNaN;
-  Eigen::Vector3d v_at_impact = Eigen::Vector3d::Zero();
-  double calm_since = kNaN;
-  double lift_t = kNaN;
   r.outcome = Outcome::timeout;
   const auto wall_start = std::chrono::steady_clock::now();
   long tick = 0;
@@ -359,170 +519,35 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
     const control::ControllerReport& rep = controller.report();
     if (rep.mpc_solved) {
       solve_us.push_back(rep.mpc_solve_us);
-      if (on_mpc_solve) on_mpc_solve(biped->planner(), t, rep.kick.phase, touched ? t - impact_t : kNaN);
+      if (on_mpc_solve) {
+        on_mpc_solve(biped->planner(), t, rep.kick.phase,
+                     episode.touched ? t - episode.impact_t : kNaN);
+      }
     }
     sim.set_joint_torques(tau);
     const control::KickReport& kr = rep.kick;
-    if (kr.phase == control::KickPhase::swing && std::isnan(lift_t)) lift_t = t;
-
-    bool contact_now = false;
-    bool impact_now = false;
-    for (int s = 0; s < substeps; ++s) {
-      const Eigen::Vector3d before = ball_p();
-      sim.step();
-      const Eigen::Vector3d after = ball_p();
-      const int g = toucher();
-      contact_now = contact_now || g >= 0;
-      if (observer) {
-        EpisodeSample sample;
-        sample.t = sim.time();
-        sample.foot = kr.striker;
-        sample.foot_velocity = kr.striker_velocity;
-        sample.ball = after;
-        sample.ball_velocity = ball_v();
-        sample.foot_contact = g >= 0;
-        observer->step(m, d, sample);
-      }
-      if (g >= 0 && !touched) {
-        touched = true;
-        impact_now = true;
-        impact_t = sim.time();
-        mjtNum vel[6];
-        mj_objectVelocity(&m, &d, mjOBJ_GEOM, g, vel, 0);
-        r.measured_impact_speed = Eigen::Vector3d(vel[3], vel[4], vel[5]).norm();
-        r.measured_impact_time = std::isnan(lift_t) ? kNaN : sim.time() - lift_t;
-        out.measured_impact_point = Eigen::Vector3d(d.geom_xpos[3 * g], d.geom_xpos[3 * g + 1], d.geom_xpos[3 * g + 2]);
-        v_at_impact = truth_state(sim).velocity;
-      }
-      if (touched && g < 0 && !released) {
-        released = true;
-        const Eigen::Vector3d vb = ball_v();
-        r.ball_speed_after = vb.norm();
-        const Eigen::Vector3d& u = kr.decision.shot_direction;
-        r.ball_direction_error =
-            std::atan2(u.x() * vb.y() - u.y() * vb.x(), u.x() * vb.x() + u.y() * vb.y());
-      }
-      if (!ball_done) {
-        if (const auto crossing = goal_crossing(goal, before, after)) {
-          r.crossing_y = crossing->y;
-          r.crossing_z = crossing->z;
-          r.scored = crossing->scored;
-          r.outcome = crossing->scored ? Outcome::scored
-                      : std::abs(crossing->y) >= 0.5 * goal.width ? Outcome::wide
-                                                                  : Outcome::over;
-          ball_done = true;
-        } else if (released && ball_v().norm() < kc.rest_speed) {
-          r.outcome = Outcome::stopped;
-          ball_done = true;
-        }
-      }
-    }
-    sense();
+    if (kr.phase == control::KickPhase::swing && std::isnan(episode.lift_t)) episode.lift_t = t;
+    episode.physics_steps(substeps, kr, observer);
+    sensors.sense();
 
     const control::BaseState now = truth_state(sim);
     const Eigen::Vector3d rpy = control::rpy_from_rotation(now.rotation);
     const double tilt = std::acos(std::clamp(now.rotation(2, 2), -1.0, 1.0));
-    out.max_heading_change = std::max(out.max_heading_change, std::abs(std::remainder(rpy.z() - start_yaw, 2.0 * M_PI)));
-    if (touched) {
-      out.peak_tilt_after = std::max(out.peak_tilt_after, tilt);
-      out.velocity_disturbance = std::max(out.velocity_disturbance, (now.velocity - v_at_impact).head<2>().norm());
-      const bool calm = tilt < 0.035 && now.velocity.head<2>().norm() < 0.05 &&
-                        kr.phase != control::KickPhase::swing;
-      if (calm && std::isnan(calm_since)) calm_since = sim.time();
-      if (!calm) calm_since = kNaN;
-      if (!std::isnan(calm_since) && sim.time() - calm_since > 0.3 && std::isnan(out.settle_time)) {
-        out.settle_time = calm_since - impact_t;
-      }
-    }
-    if (log) {
-      std::ostream& o = *log;
-      const Eigen::Matrix3d Rk = control::rot_z(kr.frame_yaw);
-      const Eigen::Vector3d fp = Rk.transpose() * (kr.striker - kr.frame_origin);
-      const Eigen::Vector3d fr = Rk.transpose() * (kr.striker_reference - kr.frame_origin);
-      const Eigen::Vector3d fv = Rk.transpose() * kr.striker_velocity;
-      const Eigen::Vector3d fvr = Rk.transpose() * kr.striker_reference_velocity;
-      Eigen::Vector3d foot_rpy = Eigen::Vector3d::Zero();
-      if (kr.leg >= 0) {
-        const model::FootPose pose = sim.foot_pose_world(static_cast<model::Side>(kr.leg));
-        foot_rpy = control::rpy_from_rotation(Rk.transpose() * pose.rotation);
-      }
-      const Eigen::Vector3d bp = ball_p();
-      o << sim.time() << ',' << control::to_string(kr.phase) << ','
-        << (control::in_contact(rep.phase[0]) ? 1 : 0) << ',' << (control::in_contact(rep.phase[1]) ? 1 : 0);
-      const Eigen::Vector3d* columns[] = {&fp, &fr, &fv, &fvr, &foot_rpy, &now.velocity, &rpy, &bp};
-      for (const Eigen::Vector3d* v : columns) {
-        for (int i = 0; i < 3; ++i) o << ',' << (*v)(i);
-      }
-      o << ',' << (contact_now ? 1 : 0) << ',' << (impact_now ? 1 : 0) << '\n';
-    }
-
-    if (now.position.z() < config.fall_height_fraction * start_height || tilt > config.max_tilt ||
-        !now.position.allFinite()) {
-      out.fell = true;
-      out.fall_time = sim.time();
+    episode.track_body(now, rpy, tilt, kr);
+    if (log) episode.log_row(*log, rep, now, rpy);
+    if (episode.finished(t, now, tilt, kr)) {
       ++tick;
       break;
-    }
-    if (kr.phase == control::KickPhase::done && std::isnan(done_t)) done_t = t;
-    if (kr.phase == control::KickPhase::refused && std::isnan(refused_t)) refused_t = t;
-    if (!std::isnan(refused_t) && t - refused_t >= 1.0) {
-      out.stood_after = true;
-      ++tick;
-      break;
-    }
-    if (!std::isnan(done_t)) {
-      if (!touched && !ball_done) {
-        r.outcome = Outcome::missed_ball;
-        ball_done = true;
-      }
-      if (t - done_t >= config.stand_after) out.stood_after = true;
-      if (out.stood_after && ball_done) {
-        ++tick;
-        break;
-      }
     }
   }
-  if (observer) observer->finish(m, d);
+  if (observer) observer->finish(sim.model(), sim.data());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   out.sim_time = tick * dt;
   out.realtime_factor = wall > 0.0 ? out.sim_time / wall : 0.0;
   r.sim_time = out.sim_time;
-  for (int i = 0; i < mjNWARNING; ++i) r.warnings += d.warning[i].number;
+  for (int i = 0; i < mjNWARNING; ++i) r.warnings += sim.data().warning[i].number;
   out.mpc_solve_us = percentiles(std::move(solve_us));
-
-  const control::KickReport& kr = controller.report().kick;
-  out.kick_phase = std::string(control::to_string(kr.phase));
-  r.foot = kr.decision.choice.foot;
-  r.style = kr.decision.choice.style;
-  r.strategy_reason = kr.decision.choice.reason;
-  r.plan_status = kr.plan_status;
-  r.plan_reason = kr.reason;
-  if (kr.phase == control::KickPhase::refused) {
-    out.refusal = kr.reason;
-    if (r.outcome == Outcome::timeout) r.outcome = Outcome::not_kicked;
-  }
-  r.planned_impact_speed = kr.planned_impact_speed;
-  r.planned_impact_time = kr.planned_impact_time;
-  r.swing_time = kr.planned_swing_time;
-  out.planned_swing_time = kr.planned_swing_time;
-  out.swing_duration = kr.single_support_time;
-  out.single_support = kr.single_support_time;
-  out.planned_impact_point = kr.planned_impact_point;
-  if (touched) {
-    out.impact_point_error = (out.measured_impact_point - kr.planned_impact_point).norm();
-    out.impact_speed_error = kr.planned_impact_speed > 0.0
-                                 ? std::abs(r.measured_impact_speed - kr.planned_impact_speed) /
-                                       kr.planned_impact_speed
-                                 : kNaN;
-  } else {
-    out.impact_point_error = out.impact_speed_error = kNaN;
-  }
-  r.predicted_ball_speed = kr.decision.ball_velocity.norm();
-  out.plans = kr.plans;
-  out.rejected_replans = kr.rejected_replans;
-  out.max_plan_us = kr.max_plan_us;
-  out.last_plan_us = kr.last_plan_us;
-  if (r.outcome == Outcome::timeout && !touched && std::isnan(done_t)) r.outcome = Outcome::timeout;
+  record_kick_report(controller.report().kick, episode.touched, &out);
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "ball_goal_mjcf.h"
 #include "mjcf_text.h"
 
 namespace stoft::sim {
@@ -106,31 +107,90 @@ bool SceneSpec::validate(std::string* why) const {
   return true;
 }
 
-std::string foot_kick_mjcf(const SceneSpec& s) {
-  const double r = s.ball.radius;
-  const double inertia = s.ball.inertia();
-  const double k = s.contact.stiffness;
-  const std::string ball_solref =
-      num(-k) + " " + num(-contact_damping(k, s.ball.restitution));
-  const std::string post_solref =
-      num(-k) + " " + num(-contact_damping(k, s.contact.post_restitution));
-  const double mu = s.contact.ground_sliding_friction;
-  const double roll = rolling_friction(s.ball);
+namespace mjcf {
 
-  // The goal's own frame: x into the goal (away from the field), y along the goal line.
+std::string ball_body(const SceneSpec& s, const std::string& look) {
+  const double inertia = s.ball.inertia();
+  std::ostringstream x;
+  x << "    <body name=\"" << kBallBody << "\" pos=\"" << vec(s.ball_centre) << "\">\n"
+    << "      <joint name=\"ball\" type=\"free\"/>\n"
+    << "      <inertial pos=\"0 0 0\" mass=\"" << num(s.ball.mass) << "\" diaginertia=\""
+    << num(inertia) << " " << num(inertia) << " " << num(inertia) << "\"/>\n"
+    << "      <geom name=\"" << kBallGeom << "\" type=\"sphere\" size=\"" << num(s.ball.radius)
+    << "\" " << look << " contype=\"0\" conaffinity=\"0\"/>\n"
+    << "    </body>\n";
+  return x.str();
+}
+
+std::string goal_body(const SceneSpec& s, bool net) {
   const double goal_yaw = std::atan2(-s.goal.normal.y(), -s.goal.normal.x());
   const double hw = 0.5 * s.goal.width;
   const double pr = s.post_radius;
   const double h = s.goal.height;
   const double depth = s.goal.depth;
+  std::ostringstream x;
+  x << "    <body name=\"goal\" pos=\"" << vec(s.goal.centre) << "\" euler=\"0 0 "
+    << num(goal_yaw) << "\">\n"
+    << "      <geom name=\"post_left\" type=\"cylinder\" fromto=\"0 " << num(hw + pr) << " 0 0 "
+    << num(hw + pr) << " " << num(h + 2 * pr) << "\" size=\"" << num(pr)
+    << "\" rgba=\"1 1 1 1\" contype=\"0\" conaffinity=\"0\"/>\n"
+    << "      <geom name=\"post_right\" type=\"cylinder\" fromto=\"0 " << num(-hw - pr)
+    << " 0 0 " << num(-hw - pr) << " " << num(h + 2 * pr) << "\" size=\"" << num(pr)
+    << "\" rgba=\"1 1 1 1\" contype=\"0\" conaffinity=\"0\"/>\n"
+    << "      <geom name=\"bar\" type=\"cylinder\" fromto=\"0 " << num(-hw - 2 * pr) << " "
+    << num(h + pr) << " 0 " << num(hw + 2 * pr) << " " << num(h + pr) << "\" size=\""
+    << num(pr) << "\" rgba=\"1 1 1 1\" contype=\"0\" conaffinity=\"0\"/>\n";
+  if (net) {
+    const struct {
+      Eigen::Vector3d pos, half;
+    } boxes[] = {
+        {{depth, 0.0, 0.5 * h}, {0.004, hw, 0.5 * h}},
+        {{0.5 * depth, hw, 0.5 * h}, {0.5 * depth, 0.004, 0.5 * h}},
+        {{0.5 * depth, -hw, 0.5 * h}, {0.5 * depth, 0.004, 0.5 * h}},
+        {{0.5 * depth, 0.0, h}, {0.5 * depth, hw, 0.004}},
+    };
+    for (const auto& n : boxes) {
+      x << "      <geom type=\"box\" pos=\"" << vec(n.pos) << "\" size=\"" << vec(n.half)
+        << "\" rgba=\"0.9 0.9 0.9 0.35\" contype=\"0\" conaffinity=\"0\"/>\n";
+    }
+  }
+  x << "    </body>\n";
+  return x.str();
+}
 
-  const double c = std::cos(s.foot_yaw), sn = std::sin(s.foot_yaw);
-  const Eigen::Vector3d local = sole_offset(s);
-  const Eigen::Vector3d sole_pos(c * local.x() - sn * local.y(), sn * local.x() + c * local.y(),
-                                 local.z());
-  const Eigen::Vector3d sole_half(0.5 * (s.leg.toe_length + s.leg.heel_length),
-                                  0.5 * s.sole_width, 0.5 * s.sole_thickness);
+std::string ball_contacts(const SceneSpec& s, const std::string& ground,
+                          const std::vector<std::string>& strikers) {
+  const double k = s.contact.stiffness;
+  const std::string ball_solref = num(-k) + " " + num(-contact_damping(k, s.ball.restitution));
+  const std::string post_solref =
+      num(-k) + " " + num(-contact_damping(k, s.contact.post_restitution));
+  const double mu = s.contact.ground_sliding_friction;
+  const double roll = rolling_friction(s.ball);
+  std::ostringstream x;
+  x << "    <pair geom1=\"" << kBallGeom << "\" geom2=\"" << ground
+    << "\" condim=\"6\" friction=\"" << num(mu) << " " << num(mu) << " "
+    << num(s.contact.ground_torsional_friction) << " " << num(roll) << " " << num(roll)
+    << "\" solref=\"" << ball_solref << "\"/>\n";
+  for (const std::string& striker : strikers) {
+    x << "    <pair geom1=\"" << kBallGeom << "\" geom2=\"" << striker << "\" condim=\"3\" friction=\""
+      << num(s.contact.foot_friction) << " " << num(s.contact.foot_friction)
+      << " 0.005 0.0001 0.0001\" solref=\"" << ball_solref << "\"/>\n";
+  }
+  for (const char* post : {"post_left", "post_right", "bar"}) {
+    x << "    <pair geom1=\"" << kBallGeom << "\" geom2=\"" << post
+      << "\" condim=\"3\" friction=\"0.3 0.3 0.005 0.0001 0.0001\" solref=\"" << post_solref
+      << "\"/>\n";
+  }
+  return x.str();
+}
 
+}  // namespace mjcf
+
+namespace {
+
+// The compiler, the physics options, the offscreen buffer and the materials (textured for
+// rendering, flat colours otherwise).
+std::string lab_head(const SceneSpec& s) {
   std::ostringstream x;
   x << "<mujoco model=\"stoft foot-kick\">\n"
     << "  <compiler angle=\"radian\" autolimits=\"true\"/>\n"
@@ -158,44 +218,19 @@ std::string foot_kick_mjcf(const SceneSpec& s) {
       << "    <material name=\"ball\" rgba=\"0.95 0.95 0.95 1\"/>\n"
       << "  </asset>\n";
   }
-  x << "  <worldbody>\n"
-    << "    <light directional=\"true\" pos=\"0 0 5\" dir=\"0.3 0.2 -1\" castshadow=\"true\"/>\n"
-    // Every geom has contype = conaffinity = 0: the contacts are exactly the <pair>s below.
-    << "    <geom name=\"" << kGroundGeom << "\" type=\"plane\" size=\"12 12 0.1\" "
-       "material=\"grass\" contype=\"0\" conaffinity=\"0\"/>\n"
-    << "    <body name=\"" << kBallBody << "\" pos=\"" << vec(s.ball_centre) << "\">\n"
-    << "      <joint name=\"ball\" type=\"free\"/>\n"
-    << "      <inertial pos=\"0 0 0\" mass=\"" << num(s.ball.mass) << "\" diaginertia=\""
-    << num(inertia) << " " << num(inertia) << " " << num(inertia) << "\"/>\n"
-    << "      <geom name=\"" << kBallGeom << "\" type=\"sphere\" size=\"" << num(r)
-    << "\" material=\"ball\" contype=\"0\" conaffinity=\"0\"/>\n"
-    << "    </body>\n"
-    << "    <body name=\"goal\" pos=\"" << vec(s.goal.centre) << "\" euler=\"0 0 "
-    << num(goal_yaw) << "\">\n"
-    << "      <geom name=\"post_left\" type=\"cylinder\" fromto=\"0 " << num(hw + pr) << " 0 0 "
-    << num(hw + pr) << " " << num(h + 2 * pr) << "\" size=\"" << num(pr)
-    << "\" rgba=\"1 1 1 1\" contype=\"0\" conaffinity=\"0\"/>\n"
-    << "      <geom name=\"post_right\" type=\"cylinder\" fromto=\"0 " << num(-hw - pr)
-    << " 0 0 " << num(-hw - pr) << " " << num(h + 2 * pr) << "\" size=\"" << num(pr)
-    << "\" rgba=\"1 1 1 1\" contype=\"0\" conaffinity=\"0\"/>\n"
-    << "      <geom name=\"bar\" type=\"cylinder\" fromto=\"0 " << num(-hw - 2 * pr) << " "
-    << num(h + pr) << " 0 " << num(hw + 2 * pr) << " " << num(h + pr) << "\" size=\""
-    << num(pr) << "\" rgba=\"1 1 1 1\" contype=\"0\" conaffinity=\"0\"/>\n";
-  // The net: drawn, not simulated (the episode ends when the ball crosses the goal line).
-  const struct {
-    Eigen::Vector3d pos, half;
-  } net[] = {
-      {{depth, 0.0, 0.5 * h}, {0.004, hw, 0.5 * h}},
-      {{0.5 * depth, hw, 0.5 * h}, {0.5 * depth, 0.004, 0.5 * h}},
-      {{0.5 * depth, -hw, 0.5 * h}, {0.5 * depth, 0.004, 0.5 * h}},
-      {{0.5 * depth, 0.0, h}, {0.5 * depth, hw, 0.004}},
-  };
-  for (const auto& n : net) {
-    x << "      <geom type=\"box\" pos=\"" << vec(n.pos) << "\" size=\"" << vec(n.half)
-      << "\" rgba=\"0.9 0.9 0.9 0.35\" contype=\"0\" conaffinity=\"0\"/>\n";
-  }
-  x << "    </body>\n"
-    << "    <body name=\"" << kFootBody << "\" pos=\"" << vec(s.hip) << "\">\n"
+  return x.str();
+}
+
+// The floating foot: three slide joints at the hip, the strike sphere and the sole box.
+std::string foot_body(const SceneSpec& s) {
+  const double c = std::cos(s.foot_yaw), sn = std::sin(s.foot_yaw);
+  const Eigen::Vector3d local = sole_offset(s);
+  const Eigen::Vector3d sole_pos(c * local.x() - sn * local.y(), sn * local.x() + c * local.y(),
+                                 local.z());
+  const Eigen::Vector3d sole_half(0.5 * (s.leg.toe_length + s.leg.heel_length),
+                                  0.5 * s.sole_width, 0.5 * s.sole_thickness);
+  std::ostringstream x;
+  x << "    <body name=\"" << kFootBody << "\" pos=\"" << vec(s.hip) << "\">\n"
     << "      <joint name=\"" << kFootJoints[0] << "\" type=\"slide\" axis=\"1 0 0\"/>\n"
     << "      <joint name=\"" << kFootJoints[1] << "\" type=\"slide\" axis=\"0 1 0\"/>\n"
     << "      <joint name=\"" << kFootJoints[2] << "\" type=\"slide\" axis=\"0 0 1\"/>\n"
@@ -205,26 +240,25 @@ std::string foot_kick_mjcf(const SceneSpec& s) {
     << "      <geom name=\"" << kSoleGeom << "\" type=\"box\" pos=\"" << vec(sole_pos)
     << "\" euler=\"0 0 " << num(s.foot_yaw) << "\" size=\"" << vec(sole_half)
     << "\" rgba=\"0.2 0.2 0.25 1\" contype=\"0\" conaffinity=\"0\"/>\n"
-    << "    </body>\n"
+    << "    </body>\n";
+  return x.str();
+}
+
+}  // namespace
+
+std::string foot_kick_mjcf(const SceneSpec& s) {
+  std::ostringstream x;
+  x << lab_head(s)
+    << "  <worldbody>\n"
+    << "    <light directional=\"true\" pos=\"0 0 5\" dir=\"0.3 0.2 -1\" castshadow=\"true\"/>\n"
+    // Every geom has contype = conaffinity = 0: the contacts are exactly the <pair>s below.
+    << "    <geom name=\"" << kGroundGeom << "\" type=\"plane\" size=\"12 12 0.1\" "
+       "material=\"grass\" contype=\"0\" conaffinity=\"0\"/>\n"
+    << mjcf::ball_body(s, "material=\"ball\"") << mjcf::goal_body(s, true) << foot_body(s)
     << "  </worldbody>\n"
     << "  <contact>\n"
-    // Ball on grass: sliding, torsional and rolling friction (condim 6; NOTES.md: condim 3
-    // never slows a rolling ball) and the ball's restitution.
-    << "    <pair geom1=\"" << kBallGeom << "\" geom2=\"" << kGroundGeom
-    << "\" condim=\"6\" friction=\"" << num(mu) << " " << num(mu) << " "
-    << num(s.contact.ground_torsional_friction) << " " << num(roll) << " " << num(roll)
-    << "\" solref=\"" << ball_solref << "\"/>\n";
-  for (const char* foot : {kToeGeom, kSoleGeom}) {
-    x << "    <pair geom1=\"" << kBallGeom << "\" geom2=\"" << foot << "\" condim=\"3\" friction=\""
-      << num(s.contact.foot_friction) << " " << num(s.contact.foot_friction)
-      << " 0.005 0.0001 0.0001\" solref=\"" << ball_solref << "\"/>\n";
-  }
-  for (const char* post : {"post_left", "post_right", "bar"}) {
-    x << "    <pair geom1=\"" << kBallGeom << "\" geom2=\"" << post
-      << "\" condim=\"3\" friction=\"0.3 0.3 0.005 0.0001 0.0001\" solref=\"" << post_solref
-      << "\"/>\n";
-  }
-  x << "  </contact>\n"
+    << mjcf::ball_contacts(s, kGroundGeom, {kToeGeom, kSoleGeom})
+    << "  </contact>\n"
     << "</mujoco>\n";
   return x.str();
 }

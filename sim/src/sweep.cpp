@@ -8,14 +8,10 @@
 #include <thread>
 
 #include "stoft/sim/random.h"
+#include "stoft/model/fail.h"
 
 namespace stoft::sim {
 namespace {
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 std::uint64_t planner_index(KickPlannerKind planner) {
   std::uint64_t i = 0;
