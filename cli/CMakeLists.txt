@@ -8,8 +8,8 @@ target_sources(stoft PRIVATE calibrate_command.cpp command_support.cpp)
 target_sources(stoft PRIVATE compare_command.cpp)
 # `stoft sim`, `stoft sweep`, `stoft merge`: the MuJoCo kick lab and the accuracy study.
 target_sources(stoft PRIVATE sim_command.cpp hil_command.cpp sweep_command.cpp robot_kick_command.cpp)
-# `stoft config`, --config/--set and `stoft sweep --grid` (config/: the tree and the grids).
-target_sources(stoft PRIVATE config_command.cpp grid_sweep.cpp svg_heatmap.cpp)
+# `stoft config` and --config/--set (config/: the tree; the grid sweep's files: reports/).
+target_sources(stoft PRIVATE config_command.cpp)
 # `stoft plan --grid/--set` over a problem's keys.
 target_sources(stoft PRIVATE plan_grid.cpp)
 # `stoft report kicks` and `stoft report paper`: their flags.

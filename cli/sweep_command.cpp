@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <optional>
 #include <thread>
@@ -13,7 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include "stoft/reports/number_text.h"
-#include "grid_sweep.h"
+#include "stoft/reports/grid_sweep.h"
 #include "stoft/config/grid.h"
 #include "stoft/reports/problem_io.h"
 #include "sim_command.h"
@@ -191,15 +192,9 @@ bool recorded_by_angle_sweep(const std::string& key) {
 
 }  // namespace
 
-int SweepCommand::run() const {
-  const bool configured = config_.given() || !grid_.empty();
-  config::RunConfig rc;
-  std::string why;
-  if (config_.given() && !load_config(config_, &rc, &why)) {
-    std::cerr << "stoft: " << why << '\n';
-    return kExitBadInput;
-  }
-  auto given = [this](const char* flag) { return command_->count(flag) > 0; };
+bool SweepCommand::given(const char* flag) const { return command_->count(flag) > 0; }
+
+int SweepCommand::apply_scenario_flags(bool configured, config::RunConfig* rc) const {
   if (given("--scenario") || !configured) {
     const auto& scenarios = scenario_names();
     if (std::find(scenarios.begin(), scenarios.end(), scenario_) == scenarios.end()) {
@@ -207,118 +202,111 @@ int SweepCommand::run() const {
       for (const auto& s : scenarios) list += (list.empty() ? "" : ", ") + s;
       return refuse("--scenario", "unknown scenario '" + scenario_ + "' (valid: " + list + ")");
     }
-    rc.scenario = scenario_;
+    rc->scenario = scenario_;
   }
-  const bool robot = rc.scenario == "kick";
-  if (!robot) {
+  if (rc->scenario != "kick") {
     for (const char* flag : {"--approach", "--estimator"}) {
       if (given(flag)) return refuse(flag, "only for --scenario kick");
     }
-  } else {
-    if (given("--approach") || !configured) {
-      const auto approach = sim::kick_approach_from_string(approach_);
-      if (!approach) return refuse("--approach", "expected stand or walk, got '" + approach_ + "'");
-      rc.robot.approach = *approach;
-    }
-    if (given("--estimator") || !configured) {
-      const auto estimator = control::estimator_from_string(estimator_);
-      if (!estimator) return refuse("--estimator", "expected truth or kf, got '" + estimator_ + "'");
-      rc.robot.estimator = *estimator;
-    }
+    return 0;
   }
+  if (given("--approach") || !configured) {
+    const auto approach = sim::kick_approach_from_string(approach_);
+    if (!approach) return refuse("--approach", "expected stand or walk, got '" + approach_ + "'");
+    rc->robot.approach = *approach;
+  }
+  if (given("--estimator") || !configured) {
+    const auto estimator = control::estimator_from_string(estimator_);
+    if (!estimator) return refuse("--estimator", "expected truth or kf, got '" + estimator_ + "'");
+    rc->robot.estimator = *estimator;
+  }
+  return 0;
+}
+
+int SweepCommand::apply_axis_flags(bool configured, config::RunConfig* rc) const {
+  std::string why;
   if (given("--angles") || !configured) {
     std::vector<double> angles;
     if (!parse_angles(angles_, &angles, &why)) return refuse("--angles", why);
     std::string text = "angle=";
     for (std::size_t i = 0; i < angles.size(); ++i) text += (i ? "," : "") + config::value_text(config::Json(angles[i]));
-    for (auto& g : rc.sweep.grid) {
+    for (auto& g : rc->sweep.grid) {
       if (grid_key(g) == "angle") g = text;
     }
-    if (std::none_of(rc.sweep.grid.begin(), rc.sweep.grid.end(),
+    if (std::none_of(rc->sweep.grid.begin(), rc->sweep.grid.end(),
                      [](const std::string& g) { return grid_key(g) == "angle"; })) {
-      rc.sweep.grid.insert(rc.sweep.grid.begin(), text);
+      rc->sweep.grid.insert(rc->sweep.grid.begin(), text);
     }
   }
   // --grid flags replace the configuration's axes of the same keys and add the others.
   for (const auto& g : grid_) {
     const std::string key = grid_key(g);
     if (key == "angle" && given("--angles")) return refuse("--grid", "angle: give --angles or --grid angle=..., not both");
-    auto same = std::find_if(rc.sweep.grid.begin(), rc.sweep.grid.end(),
+    auto same = std::find_if(rc->sweep.grid.begin(), rc->sweep.grid.end(),
                              [&key](const std::string& e) { return grid_key(e) == key; });
     for (const auto* h = grid_.data(); h != &g; ++h) {
       if (grid_key(*h) == key) return refuse("--grid " + key, "swept twice");
     }
-    if (same != rc.sweep.grid.end()) {
+    if (same != rc->sweep.grid.end()) {
       *same = g;
     } else {
-      rc.sweep.grid.push_back(g);
+      rc->sweep.grid.push_back(g);
     }
   }
+  return 0;
+}
+
+int SweepCommand::apply_study_flags(bool configured, config::RunConfig* rc) const {
   if (given("--trials") || !configured) {
-    if (!parse_int(trials_, 1, kMaxTrials, &rc.sweep.trials)) {
+    if (!parse_int(trials_, 1, kMaxTrials, &rc->sweep.trials)) {
       return refuse("--trials", "expected an integer in [1, " + std::to_string(kMaxTrials) +
                                     "], got '" + trials_ + "'");
     }
   }
   if (given("--distance") || !configured) {
-    if (!parse_finite(distance_, &rc.robot.kick.distance) || rc.robot.kick.distance <= 0.0 ||
-        rc.robot.kick.distance > 50.0) {
+    if (!parse_finite(distance_, &rc->robot.kick.distance) || rc->robot.kick.distance <= 0.0 ||
+        rc->robot.kick.distance > 50.0) {
       return refuse("--distance", "expected a number of metres in (0, 50], got '" + distance_ + "'");
     }
   }
   if (given("--planners") || !configured) {
-    rc.sweep.planners.clear();
+    rc->sweep.planners.clear();
     for (const auto& name : config::split(planners_, ',')) {
       if (!planners::kick_planner_from_string(name)) {
         return refuse("--planners", "unknown planner '" + name + "' (known: stoft, baseline)");
       }
-      if (std::find(rc.sweep.planners.begin(), rc.sweep.planners.end(), name) != rc.sweep.planners.end()) {
+      if (std::find(rc->sweep.planners.begin(), rc->sweep.planners.end(), name) != rc->sweep.planners.end()) {
         return refuse("--planners", "planner '" + name + "' listed twice");
       }
-      rc.sweep.planners.push_back(name);
+      rc->sweep.planners.push_back(name);
     }
   }
-  if ((given("--seed") || !configured) && !parse_seed(seed_, &rc.sweep.seed)) {
+  if ((given("--seed") || !configured) && !parse_seed(seed_, &rc->sweep.seed)) {
     return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
   }
-  int jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
-  if (!jobs_.empty() && !parse_int(jobs_, 1, 256, &jobs)) {
+  return 0;
+}
+
+int SweepCommand::parse_execution(int* jobs, std::optional<sim::Shard>* shard) const {
+  *jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  if (!jobs_.empty() && !parse_int(jobs_, 1, 256, jobs)) {
     return refuse("--jobs", "expected an integer in [1, 256], got '" + jobs_ + "'");
   }
-  std::optional<sim::Shard> shard;
   if (given("--shard")) {
     const auto parts = config::split(shard_, '/');
     sim::Shard s;
+    std::string why;
     if (parts.size() != 2 || !parse_int(parts[0], 1, kMaxEpisodes, &s.index) ||
         !parse_int(parts[1], 1, kMaxEpisodes, &s.count) || !s.validate(&why)) {
       return refuse("--shard", "expected I/N with 1 <= I <= N, got '" + shard_ + "'");
     }
-    shard = s;
+    *shard = s;
   }
-  if (!config::run_schema().validate(rc, &why)) {
-    std::cerr << "stoft: " << why << '\n';
-    return kExitBadInput;
-  }
-  std::vector<config::GridAxis> axes;
-  if (!config::parse_grid(rc.sweep.grid, &axes, &why)) {
-    std::cerr << "stoft: " << why << '\n';
-    return kExitBadInput;
-  }
-  const bool angle_only = axes.size() == 1 && axes.front().key == "angle";
-  const double cells = config::cell_count(axes);
-  const double episodes_total =
-      cells * rc.sweep.trials * static_cast<double>(rc.sweep.planners.size());
-  if (episodes_total > kMaxEpisodes || cells == 0) {
-    return refuse("--trials", (angle_only ? std::to_string(axes.front().values.size()) + " angles x "
-                                          : format_number(cells) + " grid cells x ") +
-                                  std::to_string(rc.sweep.trials) + " trials x " +
-                                  std::to_string(rc.sweep.planners.size()) + " planners is " +
-                                  format_number(episodes_total) + " episodes, more than the " +
-                                  std::to_string(kMaxEpisodes) +
-                                  " a sweep may run (run several sweeps with their own --seed)");
-  }
+  return 0;
+}
 
-  // The command as given (the angle-only defaults keep today's spelling of every flag).
+std::string SweepCommand::command_line(bool configured, bool robot, int jobs, bool sharded) const {
+  // The angle-only defaults keep today's spelling of every flag.
   std::string command;
   if (!configured) {
     command = "stoft sweep --angles " + angles_ + " --trials " + trials_ + " --distance " +
@@ -339,78 +327,122 @@ int SweepCommand::run() const {
     }
     command += " --jobs " + std::to_string(jobs);
   }
-  if (shard) command += " --shard " + shard_;
-  command += " --out " + out_;
+  if (sharded) command += " --shard " + shard_;
+  return command + " --out " + out_;
+}
+
+namespace {
+
+// The episode count a sweep's axes, trials and planners make: 0 when within kMaxEpisodes,
+// otherwise the refusal's exit code (printed).
+int check_size(const config::RunConfig& rc, const std::vector<config::GridAxis>& axes) {
+  const bool angle_only = axes.size() == 1 && axes.front().key == "angle";
+  const double cells = config::cell_count(axes);
+  const double episodes_total =
+      cells * rc.sweep.trials * static_cast<double>(rc.sweep.planners.size());
+  if (episodes_total <= kMaxEpisodes && cells != 0) return 0;
+  return refuse("--trials", (angle_only ? std::to_string(axes.front().values.size()) + " angles x "
+                                        : format_number(cells) + " grid cells x ") +
+                                std::to_string(rc.sweep.trials) + " trials x " +
+                                std::to_string(rc.sweep.planners.size()) + " planners is " +
+                                format_number(episodes_total) + " episodes, more than the " +
+                                std::to_string(kMaxEpisodes) +
+                                " a sweep may run (run several sweeps with their own --seed)");
+}
+
+// Settings from --config/--set that an angle-only sweep's record does not hold.
+nlohmann::ordered_json unrecorded_settings(const config::RunConfig& rc) {
+  const auto now = config::run_schema().to_values(rc);
+  const auto defaults = config::run_schema().to_values(config::RunConfig{});
+  nlohmann::ordered_json settings = nlohmann::ordered_json::object();
+  for (std::size_t i = 0; i < now.size(); ++i) {
+    if (!recorded_by_angle_sweep(now[i].first) && now[i].second != defaults[i].second) {
+      settings[now[i].first] = now[i].second;
+    }
+  }
+  return settings;
+}
+
+// The angle-only study (today's files): the episodes of the angle axis (this shard's), run and
+// written into `out`. 0, or the refusal's exit code (printed); *ran the episodes run.
+int run_angle_sweep(const config::RunConfig& rc, const config::GridAxis& angles,
+                    const std::optional<sim::Shard>& shard, int jobs,
+                    const std::function<void(int, int)>& progress,
+                    const std::chrono::steady_clock::time_point& start, const std::string& out,
+                    SweepRun* run, std::size_t* ran) {
+  sim::SweepSpec spec;
+  for (const auto& v : angles.values) spec.angles_deg.push_back(v.get<double>());
+  spec.trials = rc.sweep.trials;
+  spec.seed = rc.sweep.seed;
+  spec.planners.clear();
+  for (const auto& name : rc.sweep.planners) spec.planners.push_back(*planners::kick_planner_from_string(name));
+  spec.base = rc.robot.kick;
+  spec.base.angle = 0.0;
+  std::string why;
+  if (!spec.validate(&why)) return refuse("sweep", why);
+  std::vector<sim::SweepEpisode> episodes;
+  for (const auto& e : sim::sweep_episodes(spec)) {
+    if (!shard || shard->contains(e.index)) episodes.push_back(e);
+  }
+  SweepTable table;
+  if (!run_sweep_table(spec, rc.scenario, rc.robot, episodes, jobs, progress, &table, &why)) {
+    return refuse("sweep", why);
+  }
+  if (const auto settings = unrecorded_settings(rc); !settings.empty()) {
+    table.config["settings"] = settings;
+  }
+  run->wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!write_sweep(out, table, shard, *run, &why)) return refuse("--out", why);
+  *ran = episodes.size();
+  return 0;
+}
+
+}  // namespace
+
+int SweepCommand::run() const {
+  const bool configured = config_.given() || !grid_.empty();
+  config::RunConfig rc;
+  std::string why;
+  if (config_.given() && !load_config(config_, &rc, &why)) {
+    std::cerr << "stoft: " << why << '\n';
+    return kExitBadInput;
+  }
+  if (const int code = apply_scenario_flags(configured, &rc)) return code;
+  if (const int code = apply_axis_flags(configured, &rc)) return code;
+  if (const int code = apply_study_flags(configured, &rc)) return code;
+  int jobs = 1;
+  std::optional<sim::Shard> shard;
+  if (const int code = parse_execution(&jobs, &shard)) return code;
+  if (!config::run_schema().validate(rc, &why)) {
+    std::cerr << "stoft: " << why << '\n';
+    return kExitBadInput;
+  }
+  std::vector<config::GridAxis> axes;
+  if (!config::parse_grid(rc.sweep.grid, &axes, &why)) {
+    std::cerr << "stoft: " << why << '\n';
+    return kExitBadInput;
+  }
+  if (const int code = check_size(rc, axes)) return code;
+  const bool angle_only = axes.size() == 1 && axes.front().key == "angle";
 
   const auto start = std::chrono::steady_clock::now();
   const ProgressBar bar(::isatty(STDERR_FILENO) != 0);
   const auto progress = [&bar](int done, int total) { bar.update(done, total); };
   SweepRun run;
-  run.commands = {command};
+  run.commands = {command_line(configured, rc.scenario == "kick", jobs, shard.has_value())};
   run.jobs = jobs;
   run.config = config::run_schema().to_tree(rc);
   std::size_t ran = 0;
-  if (!angle_only) {
+  if (angle_only) {
+    if (const int code = run_angle_sweep(rc, axes.front(), shard, jobs, progress, start, out_, &run, &ran)) {
+      return code;
+    }
+  } else {
     GridTable table{rc, axes, {}};
     if (!run_grid_sweep(&table, shard, jobs, progress, &why)) return refuse("sweep", why);
     run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!write_grid_sweep(out_, table, shard, run, &why)) return refuse("--out", why);
     ran = table.rows.size();
-  } else {
-    sim::SweepSpec spec;
-    for (const auto& v : axes.front().values) spec.angles_deg.push_back(v.get<double>());
-    spec.trials = rc.sweep.trials;
-    spec.seed = rc.sweep.seed;
-    spec.planners.clear();
-    for (const auto& name : rc.sweep.planners) spec.planners.push_back(*planners::kick_planner_from_string(name));
-    spec.base = rc.robot.kick;
-    spec.base.angle = 0.0;
-    if (!spec.validate(&why)) return refuse("sweep", why);
-    std::vector<sim::SweepEpisode> episodes;
-    for (const auto& e : sim::sweep_episodes(spec)) {
-      if (!shard || shard->contains(e.index)) episodes.push_back(e);
-    }
-    SweepTable table;
-    table.config = sweep_config_json(spec, rc.scenario);
-    sim::RobotKickConfig robot_config = rc.robot;
-    if (robot) {
-      table.config["approach"] = std::string(sim::to_string(robot_config.approach));
-      table.config["estimator"] = std::string(control::to_string(robot_config.estimator));
-      table.config["placement_spread"] = robot_config.placement_spread;
-      table.config["rho"] = robot_config.chain.rho;
-    }
-    // Settings from --config/--set that the record above does not hold.
-    const auto now = config::run_schema().to_values(rc);
-    const auto defaults = config::run_schema().to_values(config::RunConfig{});
-    nlohmann::ordered_json settings = nlohmann::ordered_json::object();
-    for (std::size_t i = 0; i < now.size(); ++i) {
-      if (!recorded_by_angle_sweep(now[i].first) && now[i].second != defaults[i].second) {
-        settings[now[i].first] = now[i].second;
-      }
-    }
-    if (!settings.empty()) table.config["settings"] = settings;
-    if (robot) {
-      robot_config.kick = spec.base;
-      const auto results = sim::run_robot_sweep(spec, robot_config, episodes, jobs, progress);
-      for (std::size_t i = 0; i < episodes.size(); ++i) {
-        if (results[i].shot.outcome == sim::Outcome::error) {
-          return refuse("sweep", "episode " + std::to_string(episodes[i].index) + ": " +
-                                     results[i].shot.error);
-        }
-        table.rows.push_back(trial_row(episodes[i], results[i]));
-      }
-    } else {
-      const auto results = sim::run_sweep(spec, episodes, jobs, progress);
-      for (std::size_t i = 0; i < episodes.size(); ++i) {
-        if (results[i].outcome == sim::Outcome::error) {
-          return refuse("sweep", "episode " + std::to_string(episodes[i].index) + ": " + results[i].error);
-        }
-        table.rows.push_back(trial_row(episodes[i], results[i]));
-      }
-    }
-    run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (!write_sweep(out_, table, shard, run, &why)) return refuse("--out", why);
-    ran = episodes.size();
   }
   std::cout << "sweep: " << ran << " episodes in " << std::lround(run.wall_time_s) << " s; report "
             << out_ << "/report.md\n";

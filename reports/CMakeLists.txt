@@ -19,9 +19,12 @@ stoft_layer(reports
     src/comparison_report.cpp
     src/episode_records.cpp
     src/sweep_report.cpp
+    src/sweep_files.cpp
+    src/grid_sweep.cpp
+    src/svg_heatmap.cpp
     src/kick_report.cpp
     src/paper_report.cpp
     src/paper_experiments.cpp
     src/paper_robot.cpp
-  DEPS stoft::sim stoft::control stoft::planners stoft::solvers nlohmann_json::nlohmann_json
+  DEPS stoft::config stoft::sim stoft::control stoft::planners stoft::solvers nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp)

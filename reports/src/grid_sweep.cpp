@@ -1,4 +1,4 @@
-#include "grid_sweep.h"
+#include "stoft/reports/grid_sweep.h"
 
 #include <algorithm>
 #include <charconv>
@@ -15,29 +15,21 @@
 #include "stoft/reports/number_text.h"
 #include "stoft/reports/episode_records.h"
 #include "stoft/planners/kick.h"
-#include "svg_heatmap.h"
+#include "stoft/reports/svg_heatmap.h"
 #include "stoft/reports/svg_plot.h"
 #include "stoft/model/fail.h"
+#include "sweep_files.h"
 
-namespace stoft::cli {
+namespace stoft::reports {
 
-using namespace stoft::reports;
 namespace {
 
 using config::Json;
-
-std::string fixed(double x, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, x);
-  return buffer;
-}
-
-bool parse_number(const std::string& text, double* x) {
-  if (text.empty()) return false;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, *x);
-  return ec == std::errc() && ptr == end;
-}
+using sweep_files::planner_label;
+using sweep_files::read_text;
+using sweep_files::spread;
+using sweep_files::spread_json;
+using sweep_files::Spread;
 
 bool robot(const GridTable& t) { return t.config.scenario == "kick"; }
 
@@ -60,36 +52,7 @@ std::vector<int> planner_ids(const config::SweepSettings& s) {
   return ids;
 }
 
-std::string planner_label(const std::string& planner) {
-  return planner == "stoft" ? "STOFT" : planner == "baseline" ? "baseline (straight kick)" : planner;
-}
-
 // --- figures from the rows ---------------------------------------------------------------
-
-struct Spread {
-  int n = 0;
-  double median = std::nan("");
-  double max = std::nan("");
-};
-
-Spread spread(std::vector<double> values) {
-  Spread s;
-  s.n = static_cast<int>(values.size());
-  if (values.empty()) return s;
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  s.median = n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-  s.max = values.back();
-  return s;
-}
-
-Json spread_json(const Spread& s) {
-  Json j;
-  j["n"] = s.n;
-  j["median"] = std::isfinite(s.median) ? Json(s.median) : Json(nullptr);
-  j["max"] = std::isfinite(s.max) ? Json(s.max) : Json(nullptr);
-  return j;
-}
 
 // What a group of episodes (one planner, a set of cells) scored and how well it hit.
 struct Group {
@@ -337,10 +300,9 @@ std::string percent_cell(const Group& g) {
          std::to_string(g.episodes) + ")";
 }
 
-std::string report_md(const GridTable& t, const std::optional<sim::Shard>& shard) {
-  const Figures f(t);
+// The title, the shard, the grid's keys and values, and the settings beyond the defaults.
+void report_intro(std::ostream& m, const GridTable& t, const std::optional<sim::Shard>& shard) {
   const auto& s = t.config.sweep;
-  std::ostringstream m;
   m << "# Grid sweep: " << t.config.scenario << "\n\n";
   if (shard) {
     m << "**Shard " << shard->index << " of " << shard->count << "**: these rows are every "
@@ -374,6 +336,12 @@ std::string report_md(const GridTable& t, const std::optional<sim::Shard>& shard
   }
   m << "\nSettings that differ from the defaults: " << (changed.empty() ? "none.\n" : "\n\n" + changed);
 
+}
+
+// Success rate tables per pair of swept keys and planner (over every other key), with the
+// pair's heatmaps.
+void report_pairs(std::ostream& m, const GridTable& t, const Figures& f) {
+  const auto& s = t.config.sweep;
   m << "\n## Success rate\n\nA goal: the ball's centre crosses the goal line between the posts "
        "and under the bar (0.9 m x 0.6 m). Each entry: rate (goals / episodes), over every "
        "other swept key.\n";
@@ -403,6 +371,11 @@ std::string report_md(const GridTable& t, const std::optional<sim::Shard>& shard
         << ".svg)\n";
     }
   }
+}
+
+// Success rate per value of each swept key and planner, with its line plot.
+void report_keys(std::ostream& m, const GridTable& t, const Figures& f) {
+  const auto& s = t.config.sweep;
   for (std::size_t k = 0; k < t.axes.size(); ++k) {
     m << "\n### " << t.axes[k].key << "\n\n| " << t.axes[k].key;
     for (const auto& p : s.planners) m << " | " << planner_label(p);
@@ -422,6 +395,11 @@ std::string report_md(const GridTable& t, const std::optional<sim::Shard>& shard
       << ".svg)\n";
   }
 
+}
+
+// The impact figures and outcomes per planner over the whole grid.
+void report_impact(std::ostream& m, const GridTable& t, const Figures& f) {
+  const auto& s = t.config.sweep;
   m << "\n## Impact figures and outcomes\n\nPer planner over the whole grid, median / max over the "
        "kicked episodes: the foot's speed at the first foot-ball contact against the plan's "
        "|v_B|, the ball's speed after the contact against the impact law, the launch direction "
@@ -444,6 +422,15 @@ std::string report_md(const GridTable& t, const std::optional<sim::Shard>& shard
       << (d.n ? fixed(d.median, 2) + " / " + fixed(d.max, 2) : std::string("-")) << " | "
       << outcomes << " |\n";
   }
+}
+
+std::string report_md(const GridTable& t, const std::optional<sim::Shard>& shard) {
+  const Figures f(t);
+  std::ostringstream m;
+  report_intro(m, t, shard);
+  report_pairs(m, t, f);
+  report_keys(m, t, f);
+  report_impact(m, t, f);
   m << "\n## Configuration\n\nThe full effective configuration (`stoft config show` with the "
        "same --config and --set prints it; `stoft sweep --config run.json --out DIR` reruns "
        "this sweep from its run.json, which holds the same tree). How the files were made "
@@ -451,15 +438,6 @@ std::string report_md(const GridTable& t, const std::optional<sim::Shard>& shard
        "sweep was split.\n\n```json\n"
     << config::run_schema().to_tree(t.config).dump(2) << "\n```\n";
   return m.str();
-}
-
-bool read_text(const std::filesystem::path& path, std::string* text, std::string* why) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return fail(why, "cannot read '" + path.string() + "'");
-  std::ostringstream s;
-  s << in.rdbuf();
-  *text = s.str();
-  return true;
 }
 
 }  // namespace
@@ -586,88 +564,26 @@ bool is_grid_sweep(const std::string& dir) {
 
 bool merge_grid_sweeps(const std::vector<std::string>& dirs, GridTable* table, SweepRun* run,
                        std::string* why) {
-  if (dirs.empty()) return fail(why, "no sweep directories to merge");
-  std::optional<Json> tree;
-  std::optional<int> shard_count;
-  std::set<int> shards_seen;
-  std::map<int, std::vector<std::string>> rows;
-  run->commands.clear();
-  run->wall_time_s = 0.0;
-  run->jobs = 1;
+  sweep_files::ShardFormat format;
+  format.check = [](const Json& summary, std::string* reason) {
+    if (summary.contains("config") && summary.contains("cells")) return true;
+    *reason = "not a grid sweep's summary";
+    return false;
+  };
   std::vector<std::string> header;
-  for (const auto& dir : dirs) {
-    const std::filesystem::path d(dir);
-    std::string text;
-    if (!read_text(d / "summary.json", &text, why)) return false;
-    Json summary;
-    try {
-      summary = Json::parse(text);
-    } catch (const nlohmann::json::exception& e) {
-      return fail(why, (d / "summary.json").string() + ": " + e.what());
+  format.header = [table, &header](const Json& tree, std::vector<std::string>* expected,
+                                   std::string* reason) {
+    table->config = config::RunConfig{};
+    if (!config::load(tree, {}, &table->config, reason) ||
+        !config::parse_grid(table->config.sweep.grid, &table->axes, reason)) {
+      return false;
     }
-    if (!summary.contains("config") || !summary.contains("cells")) {
-      return fail(why, (d / "summary.json").string() + ": not a grid sweep's summary");
-    }
-    if (!tree) {
-      tree = summary.at("config");
-      table->config = config::RunConfig{};
-      if (!config::load(*tree, {}, &table->config, why) ||
-          !config::parse_grid(table->config.sweep.grid, &table->axes, why)) {
-        return fail(why, (d / "summary.json").string() + ": config: " + *why);
-      }
-      header = grid_columns(*table);
-    } else if (*tree != summary.at("config")) {
-      return fail(why, dir + ": its sweep configuration differs from " + dirs.front() + "'s");
-    }
-    const int count = summary.contains("shard") ? summary["shard"].value("count", 1) : 1;
-    const int index = summary.contains("shard") ? summary["shard"].value("index", 1) : 1;
-    if (shard_count && *shard_count != count) {
-      return fail(why, dir + ": shard of " + std::to_string(count) + ", the others of " +
-                           std::to_string(*shard_count));
-    }
-    shard_count = count;
-    if (!shards_seen.insert(index).second) {
-      return fail(why, dir + ": shard " + std::to_string(index) + " given twice");
-    }
-    if (read_text(d / "run.json", &text, nullptr)) {
-      try {
-        const Json r = Json::parse(text);
-        for (const auto& command : r.at("commands")) run->commands.push_back(command.get<std::string>());
-        run->wall_time_s += r.at("wall_time_s").get<double>();
-        run->jobs = std::max(run->jobs, r.at("jobs").get<int>());
-      } catch (const nlohmann::json::exception&) {
-        // run.json only records how the shards were made.
-      }
-    }
-    if (!read_text(d / "trials.csv", &text, why)) return false;
-    std::istringstream lines(text);
-    std::string line;
-    int line_number = 0;
-    while (std::getline(lines, line)) {
-      ++line_number;
-      const auto fields = config::split(line, ',');
-      if (line_number == 1) {
-        if (fields != header) return fail(why, (d / "trials.csv").string() + ": unexpected header");
-        continue;
-      }
-      if (line.empty()) continue;
-      double index_value = 0;
-      if (fields.size() != header.size() || !parse_number(fields[0], &index_value)) {
-        return fail(why, (d / "trials.csv").string() + ":" + std::to_string(line_number) + ": malformed row");
-      }
-      if (!rows.emplace(static_cast<int>(index_value), fields).second) {
-        return fail(why, (d / "trials.csv").string() + ":" + std::to_string(line_number) +
-                             ": episode " + fields[0] + " appears twice");
-      }
-    }
-  }
-  if (static_cast<int>(shards_seen.size()) != *shard_count) {
-    std::string missing;
-    for (int i = 1; i <= *shard_count; ++i) {
-      if (!shards_seen.count(i)) missing += (missing.empty() ? "" : ", ") + std::to_string(i);
-    }
-    return fail(why, "shards missing: " + missing + " of " + std::to_string(*shard_count));
-  }
+    header = *expected = grid_columns(*table);
+    return true;
+  };
+  sweep_files::Shards shards;
+  if (!sweep_files::read_shards(dirs, format, &shards, run, why)) return false;
+  const auto& rows = shards.rows;
   const auto& s = table->config.sweep;
   const auto episodes = config::grid_episodes(table->axes, s.trials, planner_ids(s), s.seed);
   if (rows.size() != episodes.size()) {
@@ -693,4 +609,4 @@ bool merge_grid_sweeps(const std::vector<std::string>& dirs, GridTable* table, S
   return true;
 }
 
-}  // namespace stoft::cli
+}  // namespace stoft::reports

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <charconv>
+#include <cstdio>
 
 namespace stoft::reports {
 
@@ -18,6 +19,19 @@ bool parse_seed(const std::string& text, std::uint64_t* value) {
   if (text.empty() || ec != std::errc() || ptr != end) return false;
   *value = x;
   return true;
+}
+
+std::string fixed(double x, int decimals) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, x);
+  return buffer;
+}
+
+bool parse_number(const std::string& text, double* x) {
+  if (text.empty()) return false;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, *x);
+  return ec == std::errc() && ptr == end;
 }
 
 }  // namespace stoft::reports

@@ -1,18 +1,14 @@
-#include "svg_heatmap.h"
+#include "stoft/reports/svg_heatmap.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
+#include "stoft/reports/number_text.h"
+
 namespace stoft::reports::svg {
 namespace {
-
-std::string fixed(double x, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, x);
-  return buffer;
-}
 
 std::string escaped(const std::string& text) {
   std::string out;

@@ -13,26 +13,20 @@
 #include "stoft/reports/atomic_output.h"
 #include "stoft/reports/number_text.h"
 #include "stoft/reports/episode_records.h"
+#include "stoft/config/grid.h"
 #include "stoft/model/fail.h"
+#include "sweep_files.h"
 
 
 namespace stoft::reports {
 namespace {
 
 using Json = nlohmann::ordered_json;
-
-std::string fixed(double x, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, x);
-  return buffer;
-}
-
-bool parse_number(const std::string& text, double* x) {
-  if (text.empty()) return false;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, *x);
-  return ec == std::errc() && ptr == end;
-}
+using sweep_files::planner_label;
+using sweep_files::read_text;
+using sweep_files::spread;
+using sweep_files::spread_json;
+using sweep_files::Spread;
 
 // Column access by name on trials.csv rows.
 class Rows {
@@ -56,31 +50,6 @@ class Rows {
   const SweepTable& table_;
   std::map<std::string, std::size_t> index_;
 };
-
-struct Spread {
-  int n = 0;
-  double median = std::nan("");
-  double max = std::nan("");
-};
-
-Spread spread(std::vector<double> values) {
-  Spread s;
-  s.n = static_cast<int>(values.size());
-  if (values.empty()) return s;
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  s.median = n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-  s.max = values.back();
-  return s;
-}
-
-Json spread_json(const Spread& s) {
-  Json j;
-  j["n"] = s.n;
-  j["median"] = std::isfinite(s.median) ? Json(s.median) : Json(nullptr);
-  j["max"] = std::isfinite(s.max) ? Json(s.max) : Json(nullptr);
-  return j;
-}
 
 std::vector<std::string> config_planners(const SweepTable& t) {
   return t.config.at("planners").get<std::vector<std::string>>();
@@ -259,10 +228,6 @@ const char* planner_colour(std::size_t i) {
   return colours[i % 4];
 }
 
-std::string planner_label(const std::string& planner) {
-  return planner == "stoft" ? "STOFT" : planner == "baseline" ? "baseline (straight kick)" : planner;
-}
-
 std::string success_svg(const SweepTable& table) {
   const Tally t = tally(table);
   const auto angles = config_angles(table);
@@ -333,13 +298,9 @@ std::string spread_text(const Spread& s) {
   return percent(s.median) + " / " + percent(s.max);
 }
 
-std::string report_md(const SweepTable& table, const std::optional<sim::Shard>& shard,
-                      const SweepRun& run) {
+// The title, the shard, the settings beyond the defaults and what was simulated.
+void report_intro(std::ostream& m, const SweepTable& table, const std::optional<sim::Shard>& shard) {
   const Json& c = table.config;
-  const Tally t = tally(table);
-  const auto angles = config_angles(table);
-  const auto planners = config_planners(table);
-  std::ostringstream m;
   m << "# Accuracy sweep: " << c.at("scenario").get<std::string>() << "\n\n";
   if (shard) {
     m << "**Shard " << shard->index << " of " << shard->count
@@ -377,6 +338,13 @@ std::string report_md(const SweepTable& table, const std::optional<sim::Shard>& 
     << c.at("trials").get<int>() << " trials per angle and planner, seed "
     << c.at("seed").get<std::uint64_t>() << ", " << table.rows.size() << " episodes.\n\n";
 
+}
+
+// Success rate per angle and planner, the lowest per planner, and the figure.
+void report_success(std::ostream& m, const SweepTable& table) {
+  const Tally t = tally(table);
+  const auto angles = config_angles(table);
+  const auto planners = config_planners(table);
   m << "## Success rate\n\n| angle (deg) |";
   for (const auto& p : planners) m << ' ' << planner_label(p) << " |";
   m << "\n|---:|";
@@ -403,6 +371,11 @@ std::string report_md(const SweepTable& table, const std::optional<sim::Shard>& 
   for (const auto& p : planners) m << ' ' << (lowest.count(p) ? percent(lowest[p]) : "-") << " |";
   m << "\n\n![success rate per angle](success-rate.svg)\n\n";
 
+}
+
+// The planned impact against the measured one, per planner.
+void report_impact(std::ostream& m, const SweepTable& table) {
+  const auto planners = config_planners(table);
   m << (is_robot(table) ? "## The planned impact on the robot\n\n" : "## The planned impact in the lab\n\n")
     << "Relative errors over the episodes whose foot touched the ball, median / max: the foot's "
        "speed at the first foot-ball contact against the plan's |v_B|; the ball's speed when "
@@ -419,28 +392,36 @@ std::string report_md(const SweepTable& table, const std::optional<sim::Shard>& 
                               : "-")
       << " |\n";
   }
-  if (is_robot(table)) {
-    m << "\n## The robot\n\nFalls, standing for the run's time after the kick, and median / max "
-         "over the episodes: the striking point's distance from the planned impact point at the "
-         "first foot-ball contact, the kick's single support, the base's tilt from the impact "
-         "on, the time from the impact until tilt < 2 deg and speed < 5 cm/s, and the largest "
-         "heading change.\n\n"
-         "| planner | fell | stood after | impact point (mm) | single support (s) | peak tilt "
-         "(deg) | settle (s) | heading (deg) |\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
-    auto mm = [](const Spread& s) {
-      return s.n ? fixed(1000.0 * s.median, 1) + " / " + fixed(1000.0 * s.max, 1) : std::string("-");
-    };
-    auto plain = [](const Spread& s) {
-      return s.n ? fixed(s.median, 2) + " / " + fixed(s.max, 2) : std::string("-");
-    };
-    for (const auto& p : planners) {
-      const RobotFigures f = robot_figures(table, p);
-      m << "| " << planner_label(p) << " | " << f.fell << "/" << f.episodes << " | "
-        << f.stood_after << "/" << f.episodes << " | " << mm(f.impact_point_error) << " | "
-        << plain(f.single_support) << " | " << plain(f.peak_tilt) << " | "
-        << plain(f.settle_time) << " | " << plain(f.heading_change) << " |\n";
-    }
+}
+
+// The whole robot's figures (falls, standing after, impact point, support, tilt, settling).
+void report_robot(std::ostream& m, const SweepTable& table) {
+  const auto planners = config_planners(table);
+  m << "\n## The robot\n\nFalls, standing for the run's time after the kick, and median / max "
+       "over the episodes: the striking point's distance from the planned impact point at the "
+       "first foot-ball contact, the kick's single support, the base's tilt from the impact "
+       "on, the time from the impact until tilt < 2 deg and speed < 5 cm/s, and the largest "
+       "heading change.\n\n"
+       "| planner | fell | stood after | impact point (mm) | single support (s) | peak tilt "
+       "(deg) | settle (s) | heading (deg) |\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  auto mm = [](const Spread& s) {
+    return s.n ? fixed(1000.0 * s.median, 1) + " / " + fixed(1000.0 * s.max, 1) : std::string("-");
+  };
+  auto plain = [](const Spread& s) {
+    return s.n ? fixed(s.median, 2) + " / " + fixed(s.max, 2) : std::string("-");
+  };
+  for (const auto& p : planners) {
+    const RobotFigures f = robot_figures(table, p);
+    m << "| " << planner_label(p) << " | " << f.fell << "/" << f.episodes << " | "
+      << f.stood_after << "/" << f.episodes << " | " << mm(f.impact_point_error) << " | "
+      << plain(f.single_support) << " | " << plain(f.peak_tilt) << " | "
+      << plain(f.settle_time) << " | " << plain(f.heading_change) << " |\n";
   }
+}
+
+// Outcomes and plan statuses per planner.
+void report_outcomes(std::ostream& m, const SweepTable& table) {
+  const auto planners = config_planners(table);
   m << "\n## Outcomes\n\n| planner | outcomes | plan status |\n|---|---|---|\n";
   for (const auto& p : planners) {
     const ImpactFigures f = impact_figures(table, p);
@@ -454,6 +435,11 @@ std::string report_md(const SweepTable& table, const std::optional<sim::Shard>& 
     m << "| " << planner_label(p) << " | " << outcomes << " | " << status << " |\n";
   }
 
+}
+
+// The noise model and the planners compared.
+void report_noise_and_planners(std::ostream& m, const SweepTable& table) {
+  const Json& c = table.config;
   const Json& n = c.at("noise");
   const Json& b = c.at("ball");
   m << "\n## Noise (each episode draws its own from its seed)\n\n";
@@ -485,33 +471,30 @@ std::string report_md(const SweepTable& table, const std::optional<sim::Shard>& 
     << format_number(c.at("baseline_kick_speed").get<double>())
     << " m/s with a fixed Bezier swing. Plans that break a limit are not executed.\n";
 
+}
+
+// How the files were made (run.json's commands, time and threads).
+void report_run(std::ostream& m, const SweepTable& table, const SweepRun& run) {
+  const Json& c = table.config;
   m << "\n## Run\n\n";
   for (const auto& command : run.commands) m << "    " << command << '\n';
   m << "\nWall time " << fixed(run.wall_time_s, 1) << " s";
   if (run.commands.size() > 1) m << " (summed over " << run.commands.size() << " processes)";
   m << ", " << run.jobs << " thread(s) per process; physics timestep "
     << format_number(1000.0 * c.at("timestep").get<double>()) << " ms.\n";
+}
+
+std::string report_md(const SweepTable& table, const std::optional<sim::Shard>& shard,
+                      const SweepRun& run) {
+  std::ostringstream m;
+  report_intro(m, table, shard);
+  report_success(m, table);
+  report_impact(m, table);
+  if (is_robot(table)) report_robot(m, table);
+  report_outcomes(m, table);
+  report_noise_and_planners(m, table);
+  report_run(m, table, run);
   return m.str();
-}
-
-bool read_text(const std::filesystem::path& path, std::string* text, std::string* why) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return fail(why, "cannot read '" + path.string() + "'");
-  std::ostringstream s;
-  s << in.rdbuf();
-  *text = s.str();
-  return true;
-}
-
-std::vector<std::string> split(const std::string& line, char sep) {
-  std::vector<std::string> out;
-  std::size_t begin = 0;
-  for (;;) {
-    const std::size_t end = line.find(sep, begin);
-    out.push_back(line.substr(begin, end == std::string::npos ? std::string::npos : end - begin));
-    if (end == std::string::npos) return out;
-    begin = end + 1;
-  }
 }
 
 // A SweepSpec with what sweep_episodes needs, from a config record.
@@ -584,7 +567,7 @@ const std::vector<std::string>& trial_columns(const std::string& scenario) {
 std::vector<std::string> trial_row(const sim::SweepEpisode& e, const sim::RobotKickResult& r) {
   std::vector<std::string> row = {std::to_string(e.index), std::to_string(e.angle_index),
                                   std::to_string(e.trial)};
-  const auto fields = split(robot_episode_csv_row(e.angle_deg, r), ',');
+  const auto fields = config::split(robot_episode_csv_row(e.angle_deg, r), ',');
   row.insert(row.end(), fields.begin(), fields.end());
   return row;
 }
@@ -592,7 +575,7 @@ std::vector<std::string> trial_row(const sim::SweepEpisode& e, const sim::RobotK
 std::vector<std::string> trial_row(const sim::SweepEpisode& e, const sim::FootKickResult& r) {
   std::vector<std::string> row = {std::to_string(e.index), std::to_string(e.angle_index),
                                   std::to_string(e.trial)};
-  const auto fields = split(episode_csv_row(e.angle_deg, r), ',');
+  const auto fields = config::split(episode_csv_row(e.angle_deg, r), ',');
   row.insert(row.end(), fields.begin(), fields.end());
   return row;
 }
@@ -621,84 +604,21 @@ bool write_sweep(const std::string& dir, const SweepTable& table, const std::opt
 
 bool merge_sweeps(const std::vector<std::string>& dirs, SweepTable* table, SweepRun* run,
                   std::string* why) {
-  if (dirs.empty()) return fail(why, "no sweep directories to merge");
-  std::optional<Json> config;
-  std::optional<int> shard_count;
-  std::set<int> shards_seen;
-  std::map<int, std::vector<std::string>> rows;
-  run->commands.clear();
-  run->wall_time_s = 0.0;
-  run->jobs = 1;
-  for (const auto& dir : dirs) {
-    const std::filesystem::path d(dir);
-    std::string text;
-    if (!read_text(d / "summary.json", &text, why)) return false;
-    Json summary;
-    try {
-      summary = Json::parse(text);
-    } catch (const nlohmann::json::exception& e) {
-      return fail(why, (d / "summary.json").string() + ": " + e.what());
-    }
-    if (!summary.contains("config")) return fail(why, (d / "summary.json").string() + ": no config");
-    if (!config) {
-      config = summary.at("config");
-    } else if (*config != summary.at("config")) {
-      return fail(why, dir + ": its sweep configuration differs from " + dirs.front() + "'s");
-    }
-    const int count = summary.contains("shard") ? summary["shard"].value("count", 1) : 1;
-    const int index = summary.contains("shard") ? summary["shard"].value("index", 1) : 1;
-    if (shard_count && *shard_count != count) {
-      return fail(why, dir + ": shard of " + std::to_string(count) + ", the others of " +
-                           std::to_string(*shard_count));
-    }
-    shard_count = count;
-    if (!shards_seen.insert(index).second) {
-      return fail(why, dir + ": shard " + std::to_string(index) + " given twice");
-    }
-    if (read_text(d / "run.json", &text, nullptr)) {
-      try {
-        const Json r = Json::parse(text);
-        for (const auto& command : r.at("commands")) run->commands.push_back(command.get<std::string>());
-        run->wall_time_s += r.at("wall_time_s").get<double>();
-        run->jobs = std::max(run->jobs, r.at("jobs").get<int>());
-        if (run->config.is_null() && r.contains("config")) run->config = r.at("config");
-      } catch (const nlohmann::json::exception&) {
-        // run.json only feeds the report's "Run" section.
-      }
-    }
-    if (!read_text(d / "trials.csv", &text, why)) return false;
-    std::istringstream lines(text);
-    std::string line;
-    int line_number = 0;
-    while (std::getline(lines, line)) {
-      ++line_number;
-      const auto fields = split(line, ',');
-      if (line_number == 1) {
-        if (fields != trial_columns(config->value("scenario", std::string("foot-kick")))) {
-          return fail(why, (d / "trials.csv").string() + ": unexpected header");
-        }
-        continue;
-      }
-      if (line.empty()) continue;
-      double index_value = 0;
-      if (fields.size() != trial_columns(config->value("scenario", std::string("foot-kick"))).size() ||
-          !parse_number(fields[0], &index_value)) {
-        return fail(why, (d / "trials.csv").string() + ":" + std::to_string(line_number) +
-                             ": malformed row");
-      }
-      if (!rows.emplace(static_cast<int>(index_value), fields).second) {
-        return fail(why, (d / "trials.csv").string() + ":" + std::to_string(line_number) +
-                             ": episode " + fields[0] + " appears twice");
-      }
-    }
-  }
-  if (static_cast<int>(shards_seen.size()) != *shard_count) {
-    std::string missing;
-    for (int i = 1; i <= *shard_count; ++i) {
-      if (!shards_seen.count(i)) missing += (missing.empty() ? "" : ", ") + std::to_string(i);
-    }
-    return fail(why, "shards missing: " + missing + " of " + std::to_string(*shard_count));
-  }
+  sweep_files::ShardFormat format;
+  format.check = [](const Json& summary, std::string* reason) {
+    if (summary.contains("config")) return true;
+    *reason = "no config";
+    return false;
+  };
+  format.header = [](const Json& config, std::vector<std::string>* header, std::string*) {
+    *header = trial_columns(config.value("scenario", std::string("foot-kick")));
+    return true;
+  };
+  format.keep_run_config = true;
+  sweep_files::Shards shards;
+  if (!sweep_files::read_shards(dirs, format, &shards, run, why)) return false;
+  const Json* config = &shards.config;
+  const auto& rows = shards.rows;
   sim::SweepSpec spec;
   if (!spec_from_config(*config, &spec, why)) return false;
   const auto episodes = sim::sweep_episodes(spec);

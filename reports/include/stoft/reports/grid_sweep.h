@@ -24,7 +24,7 @@
 #include "stoft/sim/sweep.h"
 #include "stoft/reports/sweep_report.h"
 
-namespace stoft::cli {
+namespace stoft::reports {
 
 struct GridTable {
   config::RunConfig config;              // the sweep's configuration (cells' values apart)
@@ -43,13 +43,13 @@ bool run_grid_sweep(GridTable* table, const std::optional<sim::Shard>& shard, in
 
 // Writes the files into `dir` (all of them or none).
 bool write_grid_sweep(const std::string& dir, const GridTable& table,
-                      const std::optional<sim::Shard>& shard, const reports::SweepRun& run, std::string* why);
+                      const std::optional<sim::Shard>& shard, const SweepRun& run, std::string* why);
 
 // The directory holds a grid sweep's summary.json (rather than an angle-only sweep's).
 bool is_grid_sweep(const std::string& dir);
 // Merges the shards' directories of one grid sweep (configurations equal, every episode once,
 // each row's cell, trial, planner and seed the sweep's own).
-bool merge_grid_sweeps(const std::vector<std::string>& dirs, GridTable* table, reports::SweepRun* run,
+bool merge_grid_sweeps(const std::vector<std::string>& dirs, GridTable* table, SweepRun* run,
                        std::string* why);
 
-}  // namespace stoft::cli
+}  // namespace stoft::reports
