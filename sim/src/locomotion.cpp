@@ -205,6 +205,63 @@ struct PushResponse {
   int unrecovered = 0;
 };
 
+// The body after each step: the mean velocities after settle_time (heading frame), the
+// estimate's error (kf), the tilt and the push response, and whether it fell (too low, or tilted
+// past the limit: the angle between trunk z and world z).
+struct BodyTracker {
+  BodyTracker(const LocomotionConfig& config, double start_height, bool kf, LocomotionResult* r)
+      : config(config), start_height(start_height), kf(kf), r(*r) {}
+
+  bool fell_after(double t, const control::BaseState& now, const control::Controller& controller,
+                  const control::Command& command, PushResponse* pushes) {
+    const double yaw = control::rpy_from_rotation(now.rotation).z();
+    if (t >= config.settle_time) {
+      const Eigen::Vector3d v = control::rot_z(yaw).transpose() * now.velocity;
+      velocity_sum += Eigen::Vector3d(v.x(), v.y(), now.angular_velocity.z());
+      ++velocity_n;
+    }
+    if (kf) {
+      r.max_estimate_error = std::max(r.max_estimate_error,
+                                      (controller.estimator().state().position - now.position).norm());
+    }
+    const double tilt = std::acos(std::clamp(now.rotation(2, 2), -1.0, 1.0));
+    r.max_tilt = std::max(r.max_tilt, tilt);
+    if (pushes->open()) {
+      pushes->track(t, now, control::rot_z(yaw) * Eigen::Vector3d(command.vx, command.vy, 0.0), tilt);
+    }
+    if (now.position.z() < config.fall_height_fraction * start_height || tilt > config.max_tilt ||
+        !now.position.allFinite()) {
+      r.fell = true;
+      return true;
+    }
+    return false;
+  }
+  void record_mean_velocity() {
+    if (velocity_n == 0) return;
+    const Eigen::Vector3d mean = velocity_sum / static_cast<double>(velocity_n);
+    r.mean_vx = mean.x();
+    r.mean_vy = mean.y();
+    r.mean_yaw_rate = mean.z();
+  }
+
+  const LocomotionConfig& config;
+  const double start_height;
+  const bool kf;
+  LocomotionResult& r;
+  Eigen::Vector3d velocity_sum = Eigen::Vector3d::Zero();
+  long velocity_n = 0;
+};
+
+// The command at time t: it ramps in at 0.5 m/s^2 (and 1 rad/s^2) so that a fast command is a
+// start, not a jolt.
+void ramp_command(const LocomotionConfig& config, double t, control::Command* command) {
+  const double ramp_v = std::min(1.0, 0.5 * t / std::max({std::abs(config.vx), std::abs(config.vy), 0.05}));
+  const double ramp_w = std::min(1.0, t / std::max(std::abs(config.yaw_rate), 0.05));
+  command->vx = config.vx * ramp_v;
+  command->vy = config.vy * ramp_v;
+  command->yaw_rate = config.yaw_rate * ramp_w;
+}
+
 // One row of the log (write_header's columns).
 void write_row(std::ostream& out, double t, const control::BaseState& truth,
                const control::ControllerReport& rep, const control::JointVector& tau,
@@ -304,8 +361,7 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
   if (log) write_header(*log);
 
   GaitTiming gait;
-  Eigen::Vector3d velocity_sum = Eigen::Vector3d::Zero();
-  long velocity_n = 0;
+  BodyTracker body{config, start_height, kf, &r};
   // The requested command beyond the limits (the ramp reaches it later, or never in a short run).
   const control::ControllerOptions& limits = config.options.controller;
   bool command_clipped = config.scenario == LocomotionScenario::walk &&
@@ -318,13 +374,7 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
   long tick = 0;
   for (; tick < ticks; ++tick) {
     const double t = tick * dt;
-    // The command ramps in at 0.5 m/s^2 (and 1 rad/s^2) so that a fast command is a start,
-    // not a jolt.
-    const double ramp_v = std::min(1.0, 0.5 * t / std::max({std::abs(config.vx), std::abs(config.vy), 0.05}));
-    const double ramp_w = std::min(1.0, t / std::max(std::abs(config.yaw_rate), 0.05));
-    command.vx = config.vx * ramp_v;
-    command.vy = config.vy * ramp_v;
-    command.yaw_rate = config.yaw_rate * ramp_w;
+    ramp_command(config, t, &command);
 
     truth = truth_state(sim);
     control::JointVector tau;
@@ -346,27 +396,7 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
     sensors.sense();
     gait.update(controller.gait(), dt);
 
-    // Mean velocities after the settling time, in the heading frame.
-    const control::BaseState now = truth_state(sim);
-    const double yaw = control::rpy_from_rotation(now.rotation).z();
-    if (t >= config.settle_time) {
-      const Eigen::Vector3d v = control::rot_z(yaw).transpose() * now.velocity;
-      velocity_sum += Eigen::Vector3d(v.x(), v.y(), now.angular_velocity.z());
-      ++velocity_n;
-    }
-    if (kf) {
-      r.max_estimate_error = std::max(r.max_estimate_error,
-                                      (controller.estimator().state().position - now.position).norm());
-    }
-    // Fall: too low or tilted past the limit (angle between trunk z and world z).
-    const double tilt = std::acos(std::clamp(now.rotation(2, 2), -1.0, 1.0));
-    r.max_tilt = std::max(r.max_tilt, tilt);
-    if (pushes.open()) {
-      pushes.track(t, now, control::rot_z(yaw) * Eigen::Vector3d(command.vx, command.vy, 0.0), tilt);
-    }
-    if (now.position.z() < config.fall_height_fraction * start_height || tilt > config.max_tilt ||
-        !now.position.allFinite()) {
-      r.fell = true;
+    if (body.fell_after(t, truth_state(sim), controller, command, &pushes)) {
       r.fall_time = sim.time();
       ++tick;
       break;
@@ -377,12 +407,7 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
   pushes.close_window(r.duration);
   if (r.pushes > 0) r.push_recovery_mean = pushes.recovery_sum / r.pushes;
   r.realtime_factor = wall > 0.0 ? r.duration / wall : 0.0;
-  if (velocity_n > 0) {
-    const Eigen::Vector3d mean = velocity_sum / static_cast<double>(velocity_n);
-    r.mean_vx = mean.x();
-    r.mean_vy = mean.y();
-    r.mean_yaw_rate = mean.z();
-  }
+  body.record_mean_velocity();
   const control::Command& applied = controller.report().command;
   r.commanded_vx = command.walk ? applied.vx : 0.0;
   r.commanded_vy = command.walk ? applied.vy : 0.0;

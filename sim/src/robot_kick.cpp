@@ -331,6 +331,51 @@ struct KickEpisode {
     return out.stood_after && ball_done;
   }
 
+  // The control ticks until the episode ends or times out (the kick requested after
+  // settle_time, at once when walking up); returns the ticks run. Each MPC solve's time goes to
+  // *solve_us.
+  long run(control::BipedController& biped, Sensors& sensors, const control::KickRequest& request,
+           std::ostream* log, const KickMpcObserver& on_mpc_solve, EpisodeObserver* observer,
+           std::vector<double>* solve_us) {
+    control::Controller& controller = biped.controller();
+    const double dt = config.options.controller.control_dt;
+    const int substeps = static_cast<int>(std::lround(dt / config.scene.timestep));
+    const long ticks = std::lround(config.timeout / dt);
+    const bool walk = config.approach == KickApproach::walk;
+    control::Command command;
+    if (walk) {
+      command.walk = true;
+      command.vx = config.approach_speed;
+    }
+    const double request_time = walk ? 0.0 : config.settle_time;
+    long tick = 0;
+    for (; tick < ticks; ++tick) {
+      const double t = tick * dt;
+      command.kick = t >= request_time ? request : control::KickRequest{};
+      const control::BaseState truth = truth_state(sim);
+      control::JointVector tau;
+      controller.update(sensors.meas, sensors.kf ? nullptr : &truth, command, &tau);
+      const control::ControllerReport& rep = controller.report();
+      if (rep.mpc_solved) {
+        solve_us->push_back(rep.mpc_solve_us);
+        if (on_mpc_solve) on_mpc_solve(biped.planner(), t, rep.kick.phase, touched ? t - impact_t : kNaN);
+      }
+      sim.set_joint_torques(tau);
+      const control::KickReport& kr = rep.kick;
+      if (kr.phase == control::KickPhase::swing && std::isnan(lift_t)) lift_t = t;
+      physics_steps(substeps, kr, observer);
+      sensors.sense();
+
+      const control::BaseState now = truth_state(sim);
+      const Eigen::Vector3d rpy = control::rpy_from_rotation(now.rotation);
+      const double tilt = std::acos(std::clamp(now.rotation(2, 2), -1.0, 1.0));
+      track_body(now, rpy, tilt, kr);
+      if (log) log_row(*log, rep, now, rpy);
+      if (finished(t, now, tilt, kr)) return tick + 1;
+    }
+    return tick;
+  }
+
   const RobotKickConfig& config;
   BipedSim& sim;
   const mjModel& m;
@@ -346,6 +391,34 @@ struct KickEpisode {
   double impact_t = kNaN, done_t = kNaN, refused_t = kNaN, calm_since = kNaN, lift_t = kNaN;
   Eigen::Vector3d v_at_impact = Eigen::Vector3d::Zero();
 };
+
+// The robot at its start under its controller: the kicking hip (*kick_leg 0 left, 1 right) where
+// the stance puts it for the ball it is told of (walk: approach_distance further back), the
+// options completed from the robot (configure_for_biped) and the kick chain. Null with *why.
+std::unique_ptr<control::BipedController> start_robot(
+    const model::RobotDescription& robot, const model::LegDynamics& dynamics,
+    const planners::KickDecision& decision, const planners::KickChainOptions& chain,
+    const Eigen::Vector3d& ball_told, RobotKickConfig* config, BipedSim* sim, int* kick_leg,
+    std::string* why) {
+  *kick_leg = decision.choice.foot == planners::Foot::left ? 0 : 1;
+  const Eigen::Vector3d hip_offset = sim->kinematics().hip_position(static_cast<model::Side>(*kick_leg));
+  Eigen::Vector3d base_start = ball_told - decision.ball_in_hip - hip_offset;
+  if (config->approach == KickApproach::walk) base_start.x() -= config->approach_distance;
+  base_start.head<2>() += config->start_offset;
+  sim->set_standing_pose(config->scene.stand_hip_height, base_start.x(), base_start.y(), 0.0);
+
+  Eigen::Vector3d com_offset;
+  config->options.controller.estimator.kind = config->estimator;
+  if (!control::configure_for_biped(robot, sim->kinematics(), sim->joint_positions(),
+                                    &config->options, &com_offset, why)) {
+    return nullptr;
+  }
+  control::KickControlOptions& ko = config->options.controller.kick;
+  ko.planner = config->kick.planner;
+  ko.chain = chain;
+  return control::BipedController::create(sim->kinematics(), config->options, com_offset, why,
+                                          &dynamics);
+}
 
 // The result's fields from the controller's last kick report.
 void record_kick_report(const control::KickReport& kr, bool touched, RobotKickResult* out) {
@@ -455,91 +528,32 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
   if (!created) return error(why);
   BipedSim& sim = *created;
 
-  // The robot's start: its kicking hip where the placement puts it (walk: further back).
-  const int kick_leg = decision.choice.foot == planners::Foot::left ? 0 : 1;
-  const Eigen::Vector3d hip_offset = sim.kinematics().hip_position(static_cast<model::Side>(kick_leg));
-  Eigen::Vector3d base_start = ball_told - decision.ball_in_hip - hip_offset;
-  if (config.approach == KickApproach::walk) base_start.x() -= config.approach_distance;
-  base_start.head<2>() += config.start_offset;
-  sim.set_standing_pose(scene.stand_hip_height, base_start.x(), base_start.y(), 0.0);
-
-  Eigen::Vector3d com_offset;
-  config.options.controller.estimator.kind = config.estimator;
-  if (!control::configure_for_biped(*robot, sim.kinematics(), sim.joint_positions(),
-                                    &config.options, &com_offset, &why)) {
-    return error(why);
-  }
-  control::KickControlOptions& ko = config.options.controller.kick;
-  ko.planner = kc.planner;
-  ko.chain = chain;
-  auto biped = control::BipedController::create(sim.kinematics(), config.options, com_offset,
-                                                &why, &*dynamics);
+  int kick_leg = 0;
+  auto biped = start_robot(*robot, *dynamics, decision, chain, ball_told, &config, &sim, &kick_leg, &why);
   if (!biped) return error(why);
-  control::Controller& controller = biped->controller();
   const bool kf = config.estimator == control::EstimatorKind::kf;
-
   Sensors sensors(sim, config.sensor_noise, kf, kc.seed);
-  const control::Measurements& meas = sensors.meas;
   sensors.sense_at_rest();
-  control::BaseState truth = truth_state(sim);
-  controller.reset(meas, truth);
+  const control::BaseState truth = truth_state(sim);
+  biped->controller().reset(sensors.meas, truth);
 
   KickEpisode episode(config, sim, goal, &out);
   if (!episode.find_ids(robot_geoms, kick_leg)) return error("scene: no ball");
-
-  const double dt = config.options.controller.control_dt;
-  const int substeps = static_cast<int>(std::lround(dt / scene.timestep));
-  const long ticks = std::lround(config.timeout / dt);
   episode.start_height = truth.position.z();
   episode.start_yaw = control::rpy_from_rotation(truth.rotation).z();
-  control::Command command;
-  if (config.approach == KickApproach::walk) {
-    command.walk = true;
-    command.vx = config.approach_speed;
-  }
   control::KickRequest request;
   request.id = 1;
   request.ball = ball_told;
   request.target = aim;
   request.impact_speed = config.impact_speed;
   request.style = config.style;
-  const double request_time = config.approach == KickApproach::walk ? 0.0 : config.settle_time;
   if (log) write_log_header(*log);
 
   std::vector<double> solve_us;
   r.outcome = Outcome::timeout;
   const auto wall_start = std::chrono::steady_clock::now();
-  long tick = 0;
-  for (; tick < ticks; ++tick) {
-    const double t = tick * dt;
-    command.kick = t >= request_time ? request : control::KickRequest{};
-    truth = truth_state(sim);
-    control::JointVector tau;
-    controller.update(meas, kf ? nullptr : &truth, command, &tau);
-    const control::ControllerReport& rep = controller.report();
-    if (rep.mpc_solved) {
-      solve_us.push_back(rep.mpc_solve_us);
-      if (on_mpc_solve) {
-        on_mpc_solve(biped->planner(), t, rep.kick.phase,
-                     episode.touched ? t - episode.impact_t : kNaN);
-      }
-    }
-    sim.set_joint_torques(tau);
-    const control::KickReport& kr = rep.kick;
-    if (kr.phase == control::KickPhase::swing && std::isnan(episode.lift_t)) episode.lift_t = t;
-    episode.physics_steps(substeps, kr, observer);
-    sensors.sense();
-
-    const control::BaseState now = truth_state(sim);
-    const Eigen::Vector3d rpy = control::rpy_from_rotation(now.rotation);
-    const double tilt = std::acos(std::clamp(now.rotation(2, 2), -1.0, 1.0));
-    episode.track_body(now, rpy, tilt, kr);
-    if (log) episode.log_row(*log, rep, now, rpy);
-    if (episode.finished(t, now, tilt, kr)) {
-      ++tick;
-      break;
-    }
-  }
+  const long tick = episode.run(*biped, sensors, request, log, on_mpc_solve, observer, &solve_us);
+  const double dt = config.options.controller.control_dt;
   if (observer) observer->finish(sim.model(), sim.data());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   out.sim_time = tick * dt;
@@ -547,7 +561,7 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
   r.sim_time = out.sim_time;
   for (int i = 0; i < mjNWARNING; ++i) r.warnings += sim.data().warning[i].number;
   out.mpc_solve_us = percentiles(std::move(solve_us));
-  record_kick_report(controller.report().kick, episode.touched, &out);
+  record_kick_report(biped->controller().report().kick, episode.touched, &out);
   return out;
 }
 
