@@ -39,6 +39,45 @@ double number(const std::string& key, const std::string& text) {
   return v;
 }
 
+// The KEY=VALUE overrides (the keys of the comment above) onto the solver options and every
+// problem's spec; a spec they make invalid ends the run.
+void apply_overrides(std::map<std::string, double>& kv, solvers::Options* options,
+                     std::vector<reports::NamedProblem>* problems) {
+  solvers::Options& o = *options;
+  std::string why;
+  if (kv.count("grad")) o.gradient_tolerance = kv["grad"];
+  if (kv.count("rel")) o.relative_cost_tolerance = kv["rel"];
+  if (kv.count("past")) o.past = int(kv["past"]);
+  if (kv.count("iters")) o.max_iterations = int(kv["iters"]);
+  if (kv.count("mem")) o.memory = int(kv["mem"]);
+  for (auto& p : *problems) {
+    if (kv.count("mu")) p.spec.penalty_smoothing = kv["mu"];
+    if (kv.count("rounds")) p.spec.penalty_rounds = int(kv["rounds"]);
+    if (kv.count("growth")) p.spec.penalty_growth = kv["growth"];
+    if (kv.count("kappa")) p.spec.samples_per_piece = int(kv["kappa"]);
+    if (kv.count("maxextra")) p.spec.max_extra_waypoints = int(kv["maxextra"]);
+    planners::RefinementPolicy& r = p.spec.refinement;
+    if (kv.count("oneround")) r.one_round_rate_excess = kv["oneround"];
+    if (kv.count("depth")) r.refine_clearance_depth = kv["depth"];
+    if (kv.count("stall")) r.stalled_excess_ratio = kv["stall"];
+    if (kv.count("early")) r.early_refine_iteration = int(kv["early"]);
+    if (kv.count("reffactor")) r.refined_tolerance_factor = kv["reffactor"];
+    if (kv.count("refcap")) r.refined_tolerance_cap = kv["refcap"];
+    if (kv.count("wlen")) {  // multiplies the length terms' weights (clearance, workspace, floor)
+      auto& w = p.spec.weights;
+      const double s = kv["wlen"];
+      w.collision *= s; w.workspace *= s; w.floor *= s;
+    }
+    if (kv.count("wscale")) {
+      auto& w = p.spec.weights;
+      const double s = kv["wscale"];
+      w.velocity *= s; w.acceleration *= s; w.collision *= s; w.workspace *= s; w.floor *= s;
+      w.time_bound *= s;
+    }
+    if (!p.spec.validate(&why)) usage("problem " + p.id + ": " + why);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -74,37 +113,7 @@ int main(int argc, char** argv) {
   reports::ReferenceSet ref;
   if (!reports::load_reference_set(reference_file, &ref, &why)) usage(why);
   if (ref.entries.size() != problems.size()) usage("--reference: not the reference of --problems");
-  if (kv.count("grad")) o.gradient_tolerance = kv["grad"];
-  if (kv.count("rel")) o.relative_cost_tolerance = kv["rel"];
-  if (kv.count("past")) o.past = int(kv["past"]);
-  if (kv.count("iters")) o.max_iterations = int(kv["iters"]);
-  if (kv.count("mem")) o.memory = int(kv["mem"]);
-  for (auto& p : problems) {
-    if (kv.count("mu")) p.spec.penalty_smoothing = kv["mu"];
-    if (kv.count("rounds")) p.spec.penalty_rounds = int(kv["rounds"]);
-    if (kv.count("growth")) p.spec.penalty_growth = kv["growth"];
-    if (kv.count("kappa")) p.spec.samples_per_piece = int(kv["kappa"]);
-    if (kv.count("maxextra")) p.spec.max_extra_waypoints = int(kv["maxextra"]);
-    planners::RefinementPolicy& r = p.spec.refinement;
-    if (kv.count("oneround")) r.one_round_rate_excess = kv["oneround"];
-    if (kv.count("depth")) r.refine_clearance_depth = kv["depth"];
-    if (kv.count("stall")) r.stalled_excess_ratio = kv["stall"];
-    if (kv.count("early")) r.early_refine_iteration = int(kv["early"]);
-    if (kv.count("reffactor")) r.refined_tolerance_factor = kv["reffactor"];
-    if (kv.count("refcap")) r.refined_tolerance_cap = kv["refcap"];
-    if (kv.count("wlen")) {  // multiplies the length terms' weights (clearance, workspace, floor)
-      auto& w = p.spec.weights;
-      const double s = kv["wlen"];
-      w.collision *= s; w.workspace *= s; w.floor *= s;
-    }
-    if (kv.count("wscale")) {
-      auto& w = p.spec.weights;
-      const double s = kv["wscale"];
-      w.velocity *= s; w.acceleration *= s; w.collision *= s; w.workspace *= s; w.floor *= s;
-      w.time_bound *= s;
-    }
-    if (!p.spec.validate(&why)) usage("problem " + p.id + ": " + why);
-  }
+  apply_overrides(kv, &o, &problems);
   std::vector<double> times, times_plain, times_refined, gaps, solver_times;
   double iters = 0, evals = 0;
   int ok = 0, refined = 0, within = 0, compared = 0;

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "command_support.h"
+#include "stoft/reports/command_config.h"
 #include "stoft/reports/problem_io.h"
 #include "stoft/planners/calibration.h"
 #include "stoft/planners/kick_log.h"
@@ -66,18 +67,26 @@ CalibrateCommand::CalibrateCommand(CLI::App& app) {
       "With --generate: measurement noise, standard deviation in m/s and m (default 0.02)");
   add(kicks_, "--kicks", "K", "With --generate: number of kicks (default 40, at most 100000)");
   data_.option->excludes(generate_.option);
+  add_config_flags(command_, &config_);
 }
 
 bool CalibrateCommand::parsed() const { return command_->parsed(); }
 
 int CalibrateCommand::run(std::ostream& out, std::ostream& err) const {
   try {
-    if (!given(data_.option) && !given(generate_.option)) {
+    reports::CalibrateConfig settings;
+    std::string config_why;
+    if (config_.given() &&
+        !load_config(config_, reports::calibrate_schema(), &settings, &config_why)) {
+      throw Refusal{config_why};
+    }
+    const bool data = given(data_.option) || (!settings.calibrate.data.empty() && !given(generate_.option));
+    if (!data && !given(generate_.option)) {
       throw Refusal{"calibrate: give --data FILE (fit) or --generate FILE (synthetic logs)"};
     }
     if (given(generate_.option)) {
       if (given(out_.option)) throw Refusal{"--out: only with --data"};
-      planners::SyntheticKickOptions o;
+      planners::SyntheticKickOptions& o = settings.calibrate.synthetic;
       if (given(seed_.option)) o.seed = integer<std::uint64_t>(seed_.option, seed_.value);
       if (given(alpha_.option)) o.restitution = number(alpha_.option, alpha_.value, 0.0, 1.0);
       if (given(rolling_.option)) {
@@ -101,13 +110,15 @@ int CalibrateCommand::run(std::ostream& out, std::ostream& err) const {
     for (const Flag* f : {&seed_, &alpha_, &rolling_, &noise_, &kicks_}) {
       if (given(f->option)) throw Refusal{f->option->get_name() + ": only with --generate"};
     }
-    const std::string text = read_text(data_.option, data_.value);
+    const std::string path = given(data_.option) ? data_.value : settings.calibrate.data;
+    settings.calibrate.data = path;
+    const std::string text = read_text(data_.option, path);
     std::vector<planners::KickLog> logs;
     std::string why;
     if (!planners::parse_kick_logs(text, &logs, &why)) {
-      throw Refusal{"--data '" + data_.value + "': " + why};
+      throw Refusal{"--data '" + path + "': " + why};
     }
-    if (logs.empty()) throw Refusal{"--data '" + data_.value + "': holds no kicks"};
+    if (logs.empty()) throw Refusal{"--data '" + path + "': holds no kicks"};
 
     const planners::Calibration fit = planners::calibrate_ball(logs);
     if (!fit.ok) {
@@ -128,8 +139,9 @@ int CalibrateCommand::run(std::ostream& out, std::ostream& err) const {
     report["rolling_rms"] = fit.rolling_rms;
     report["final_cost"] = fit.final_cost;
     report["iterations"] = fit.iterations;
-    report["data"] = data_.value;
+    report["data"] = path;
     report["units"] = "alpha 1; rolling m/s^2; impact_rms m/s; rolling_rms m; stds 1 sigma";
+    if (config_.given()) report["config"] = reports::calibrate_schema().to_tree(settings);
     const std::string json = report.dump(2) + "\n";
     if (given(out_.option)) write_text(out_.option, out_.value, json);
     out << json;

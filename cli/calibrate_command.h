@@ -13,6 +13,8 @@
 #include <iosfwd>
 #include <string>
 
+#include "config_command.h"
+
 namespace CLI {
 class App;
 class Option;
@@ -39,6 +41,7 @@ class CalibrateCommand {
   };
   CLI::App* command_ = nullptr;
   Flag data_, out_, generate_, seed_, alpha_, rolling_, noise_, kicks_;
+  ConfigFlags config_;  // calibrate.* (stoft/reports/command_config.h)
 };
 
 }  // namespace stoft::cli

@@ -11,6 +11,7 @@
 
 #include "stoft/reports/atomic_output.h"
 #include "command_support.h"
+#include "stoft/reports/command_config.h"
 #include "stoft/reports/comparison_report.h"
 #include "stoft/reports/problem_io.h"
 #include "stoft/reports/solver_comparison.h"
@@ -120,6 +121,8 @@ CompareCommand::CompareCommand(CLI::App& app, CLI::App& dataset) {
       "A backend that handles constraints (default ipopt-hard)");
   add(reference_, reference_out_, "--out", "FILE", "Output file (JSON)");
   reference_out_.option->required();
+  add_config_flags(compare_, &compare_config_);
+  add_config_flags(reference_, &reference_config_);
 }
 
 bool CompareCommand::parsed() const { return compare_->parsed() || reference_->parsed(); }
@@ -139,12 +142,19 @@ int CompareCommand::run() const {
 }
 
 int CompareCommand::run_compare() const {
-  std::vector<std::string> names = solvers::backend_names();
+  reports::CompareConfig settings;
+  settings.compare.repeats = kDefaultRepeats;
+  if (std::string why; compare_config_.given() &&
+                       !load_config(compare_config_, reports::compare_schema(), &settings, &why)) {
+    throw Refusal{why};
+  }
+  CompareSettings& s = settings.compare;
+  std::vector<std::string> names = s.solvers.empty() ? solvers::backend_names() : s.solvers;
   if (given(solvers_.option)) names = solver_names(solvers_.option, solvers_.value);
   const int repeats =
-      given(repeats_.option) ? bounded_integer(repeats_.option, repeats_.value, 1, 100'000) : kDefaultRepeats;
-  const std::string problems_path =
-      given(problems_.option) ? problems_.value : dataset_file("kicks-200.json");
+      given(repeats_.option) ? bounded_integer(repeats_.option, repeats_.value, 1, 100'000) : s.repeats;
+  std::string problems_path = s.problems.empty() ? dataset_file("kicks-200.json") : s.problems;
+  if (given(problems_.option)) problems_path = problems_.value;
   const std::vector<NamedProblem> problems = problem_set(problems_.option, problems_path);
   const double solves = static_cast<double>(problems.size()) * static_cast<double>(names.size()) * repeats;
   if (solves > kMaxSolves) {
@@ -158,6 +168,8 @@ int CompareCommand::run_compare() const {
   std::string reference_path;
   if (given(reference_file_.option)) {
     reference_path = reference_file_.value;
+  } else if (!s.reference.empty()) {
+    reference_path = s.reference;
   } else {
     std::error_code ec;
     const std::string fallback = dataset_file("kicks-200-reference.json");
@@ -170,8 +182,7 @@ int CompareCommand::run_compare() const {
     }
   }
 
-  const std::filesystem::path out_dir =
-      given(out_dir_.option) ? out_dir_.value : "reports/solver-comparison";
+  const std::filesystem::path out_dir = given(out_dir_.option) ? out_dir_.value : s.out;
   OutputFolder folder;
   {
     std::string why;
@@ -201,27 +212,38 @@ int CompareCommand::run_compare() const {
   context.load_end = load_average();
 
   const std::vector<SolverSummary> summaries = summarize(comparison);
-  // The four files or none (cli/atomic_output.h).
-  write_texts(out_dir_.option,
-              {{(out_dir / "solver-comparison.csv").string(), comparison_csv(comparison)},
-               {(out_dir / kSolveTimeFigure).string(), solve_time_svg(comparison)},
-               {(out_dir / kCostGapFigure).string(), cost_gap_svg(comparison)},
-               {(out_dir / "solver-comparison.md").string(),
-                comparison_markdown(comparison, summaries, context)}});
+  // The four files or none (cli/atomic_output.h); with --config/--set a fifth, config.json,
+  // the effective tree that reruns the comparison.
+  std::vector<std::pair<std::string, std::string>> files = {
+      {(out_dir / "solver-comparison.csv").string(), comparison_csv(comparison)},
+      {(out_dir / kSolveTimeFigure).string(), solve_time_svg(comparison)},
+      {(out_dir / kCostGapFigure).string(), cost_gap_svg(comparison)},
+      {(out_dir / "solver-comparison.md").string(),
+       comparison_markdown(comparison, summaries, context)}};
+  if (compare_config_.given()) {
+    s = {problems_path, names, reference_path, repeats, out_dir.string()};
+    files.emplace_back((out_dir / "config.json").string(),
+                       reports::compare_schema().to_tree(settings).dump(2) + "\n");
+  }
+  write_texts(out_dir_.option, files);
   folder.keep();
   return 0;
 }
 
 int CompareCommand::run_reference() const {
-  ReferenceSettings settings;
-  if (given(reference_solver_.option)) settings.solver = reference_solver_.value;
+  reports::ReferenceConfig tree;
   std::string why;
+  if (reference_config_.given() &&
+      !load_config(reference_config_, reports::reference_schema(), &tree, &why)) {
+    throw Refusal{why};
+  }
+  ReferenceSettings& settings = tree.reference;
+  if (given(reference_solver_.option)) settings.solver = reference_solver_.value;
   if (!settings.validate(&why)) {
     throw Refusal{reference_solver_.option->get_name() + ": " + why.substr(why.find(':') + 2)};
   }
-  const std::string problems_path = given(reference_problems_.option)
-                                        ? reference_problems_.value
-                                        : dataset_file("kicks-200.json");
+  std::string problems_path = tree.problems.empty() ? dataset_file("kicks-200.json") : tree.problems;
+  if (given(reference_problems_.option)) problems_path = reference_problems_.value;
   const std::vector<NamedProblem> problems = problem_set(reference_problems_.option, problems_path);
 
   const auto progress = progress_display("dataset reference");

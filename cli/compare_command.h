@@ -12,6 +12,8 @@
 
 #include <string>
 
+#include "config_command.h"
+
 namespace CLI {
 class App;
 class Option;
@@ -43,6 +45,7 @@ class CompareCommand {
   CLI::App* reference_ = nullptr;
   Flag problems_, solvers_, reference_file_, repeats_, out_dir_;
   Flag reference_problems_, reference_solver_, reference_out_;
+  ConfigFlags compare_config_, reference_config_;  // compare.*, reference.* (reports/command_config.h)
 };
 
 }  // namespace stoft::cli

@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "stoft/reports/command_config.h"
 #include "stoft/reports/problem_io.h"
 #include "stoft/config/schema.h"
 
@@ -45,7 +46,7 @@ void add_config_flags(CLI::App* app, ConfigFlags* flags) {
                           ->allow_extra_args(false);
 }
 
-bool load_config(const ConfigFlags& flags, config::RunConfig* out, std::string* why) {
+bool config_document(const ConfigFlags& flags, config::Json* out, std::string* why) {
   nlohmann::json document;
   if (flags.file_option != nullptr && flags.file_option->count() > 0) {
     std::string reason;
@@ -54,22 +55,21 @@ bool load_config(const ConfigFlags& flags, config::RunConfig* out, std::string* 
       return false;
     }
   }
-  config::Json ordered = document.is_null() ? config::Json() : config::Json::parse(document.dump());
-  std::string reason;
-  if (!config::load(ordered, flags.sets, out, &reason)) {
-    // A --set's message names its flag already; the rest came from the file.
-    const bool file = flags.file_option != nullptr && flags.file_option->count() > 0;
-    if (reason.rfind("--set", 0) == 0) {
-      *why = reason;
-    } else if (!file) {
-      *why = "--set " + reason;
-    } else {
-      // From the file, or a --set value the checks refused after both were applied.
-      *why = (flags.sets.empty() ? "--config '" + flags.file + "': " : std::string()) + reason;
-    }
-    return false;
-  }
+  *out = document.is_null() ? config::Json() : config::Json::parse(document.dump());
   return true;
+}
+
+std::string config_refusal(const ConfigFlags& flags, const std::string& reason) {
+  // A --set's message names its flag already; the rest came from the file.
+  const bool file = flags.file_option != nullptr && flags.file_option->count() > 0;
+  if (reason.rfind("--set", 0) == 0) return reason;
+  if (!file) return "--set " + reason;
+  // From the file, or a --set value the checks refused after both were applied.
+  return (flags.sets.empty() ? "--config '" + flags.file + "': " : std::string()) + reason;
+}
+
+bool load_config(const ConfigFlags& flags, config::RunConfig* out, std::string* why) {
+  return load_config(flags, config::run_schema(), out, why);
 }
 
 ConfigCommand::ConfigCommand(CLI::App& app) {
@@ -81,6 +81,11 @@ ConfigCommand::ConfigCommand(CLI::App& app) {
   schema_ = c->add_subcommand(
       "schema", "Print every key: name, type, unit, default, range and a one-line description");
   schema_->add_option("--format", format_, "text (aligned columns, default), md (a Markdown table) or tsv");
+  std::string names;
+  for (const auto& n : command_config_names()) names += (names.empty() ? "" : ", ") + n;
+  schema_->add_option("--command", command_,
+                      "The tree of another command's --config/--set instead of sim's and sweep's: " +
+                          names);
 }
 
 bool ConfigCommand::parsed() const { return show_->parsed() || schema_->parsed(); }
@@ -98,6 +103,11 @@ int ConfigCommand::run() const {
   }
   const std::vector<std::string> header = {"key", "type", "unit", "default", "range", "description"};
   auto rows = config::describe(config::run_schema(), config::RunConfig{});
+  if (schema_->count("--command") > 0 && !describe_command(command_, &rows)) {
+    std::string names;
+    for (const auto& n : command_config_names()) names += (names.empty() ? "" : ", ") + n;
+    return refuse("--command: unknown command '" + command_ + "' (valid: " + names + ")");
+  }
   if (format_ == "tsv" || format_ == "md") {
     const std::string sep = format_ == "tsv" ? "\t" : " | ";
     const std::string open = format_ == "md" ? "| " : "", close = format_ == "md" ? " |" : "";

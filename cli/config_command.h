@@ -30,6 +30,22 @@ void add_config_flags(CLI::App* app, ConfigFlags* flags);
 // False with one line in *why naming the flag and the dotted key.
 bool load_config(const ConfigFlags& flags, config::RunConfig* config, std::string* why);
 
+// The --config file's document (null without one); false with "--config: ..." in *why.
+bool config_document(const ConfigFlags& flags, config::Json* document, std::string* why);
+// The one line of a refused load: a --set's message as it is, the file's with its name.
+std::string config_refusal(const ConfigFlags& flags, const std::string& reason);
+
+// load_config over any table (the commands' own trees, stoft/reports/command_config.h).
+template <class T>
+bool load_config(const ConfigFlags& flags, const config::Table<T>& table, T* out, std::string* why) {
+  config::Json document;
+  if (!config_document(flags, &document, why)) return false;
+  std::string reason;
+  if (config::load_tree(table, document, flags.sets, out, &reason)) return true;
+  *why = config_refusal(flags, reason);
+  return false;
+}
+
 class ConfigCommand {
  public:
   explicit ConfigCommand(CLI::App& app);
@@ -42,6 +58,7 @@ class ConfigCommand {
   CLI::App* schema_ = nullptr;
   ConfigFlags flags_;
   std::string format_ = "text";
+  std::string command_;  // schema --command NAME: that command's tree
 };
 
 }  // namespace stoft::cli

@@ -1,13 +1,32 @@
 #include "kick_report_command.h"
 
 #include <cstdint>
+#include <filesystem>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 
+#include "stoft/reports/atomic_output.h"
+#include "stoft/reports/command_config.h"
 #include "stoft/reports/number_text.h"
 
 namespace stoft::cli {
+namespace {
+
+// With --config/--set: the effective tree as DIR/config.json beside the report (it reruns the
+// report with --config). 0, or 2 with the refusal printed.
+int record_config(const ConfigFlags& flags, const std::string& dir, const config::Json& tree) {
+  if (!flags.given()) return 0;
+  std::string why;
+  if (!reports::write_file_atomically((std::filesystem::path(dir) / "config.json").string(),
+                                      tree.dump(2) + "\n", &why)) {
+    std::cerr << "stoft: --out: " << why << '\n';
+    return 2;
+  }
+  return 0;
+}
+
+}  // namespace
 
 KickReportCommand::KickReportCommand(CLI::App& report) {
   command_ = report.add_subcommand(
@@ -17,15 +36,26 @@ KickReportCommand::KickReportCommand(CLI::App& report) {
       "report.md in --out");
   command_->add_option("--out", options_.out, "Output folder (default reports/robot-kicks)");
   command_->add_option("--only", options_.only, "Comma-separated experiment names (toe, inside, hardware)");
+  add_config_flags(command_, &config_);
 }
 
 bool KickReportCommand::parsed() const { return command_->parsed(); }
 
 int KickReportCommand::run() const {
+  reports::KickReportConfig tree;
   std::string why;
-  const int code = reports::write_kick_report(options_, std::cout, &why);
-  if (code != 0) std::cerr << "stoft: " << why << '\n';
-  return code;
+  if (config_.given() && !load_config(config_, reports::kick_report_schema(), &tree, &why)) {
+    std::cerr << "stoft: " << why << '\n';
+    return 2;
+  }
+  if (command_->count("--out") > 0) tree.report.out = options_.out;
+  if (command_->count("--only") > 0) tree.report.only = options_.only;
+  const int code = reports::write_kick_report(tree.report, std::cout, &why);
+  if (code != 0) {
+    std::cerr << "stoft: " << why << '\n';
+    return code;
+  }
+  return record_config(config_, tree.report.out, reports::kick_report_schema().to_tree(tree));
 }
 
 PaperReportCommand::PaperReportCommand(CLI::App& report) {
@@ -40,13 +70,22 @@ PaperReportCommand::PaperReportCommand(CLI::App& report) {
   command_->add_flag("--quick", options_.quick,
                      "The reduced study for CI (fewer angles, trials, problems and repeats; a few "
                      "minutes)");
-  command_->add_option("--jobs", jobs_, "Threads for the sweeps (default: the number of cores)");
+  command_->add_option("--jobs", jobs_, "Threads for the sweeps (default 2)");
+  add_config_flags(command_, &config_);
 }
 
 bool PaperReportCommand::parsed() const { return command_->parsed(); }
 
 int PaperReportCommand::run() const {
-  reports::PaperReportOptions options = options_;
+  reports::PaperReportConfig tree;
+  std::string why;
+  if (config_.given() && !load_config(config_, reports::paper_report_schema(), &tree, &why)) {
+    std::cerr << "stoft: " << why << '\n';
+    return 2;
+  }
+  reports::PaperReportOptions& options = tree.report;
+  if (command_->count("--out") > 0) options.out = options_.out;
+  if (command_->count("--quick") > 0) options.quick = options_.quick;
   if (!jobs_.empty()) {
     std::uint64_t jobs = 0;
     if (!reports::parse_seed(jobs_, &jobs) || jobs < 1 || jobs > 256) {
@@ -55,14 +94,16 @@ int PaperReportCommand::run() const {
     }
     options.jobs = static_cast<int>(jobs);
   }
-  std::string why;
   if (!options.validate(&why)) {
     std::cerr << "stoft: " << why << '\n';
     return 2;
   }
   const int code = reports::write_paper_report(options, std::cout, &why);
-  if (code != 0) std::cerr << "stoft: " << why << '\n';
-  return code;
+  if (code != 0) {
+    std::cerr << "stoft: " << why << '\n';
+    return code;
+  }
+  return record_config(config_, options.out, reports::paper_report_schema().to_tree(tree));
 }
 
 }  // namespace stoft::cli

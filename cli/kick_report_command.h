@@ -13,6 +13,8 @@
 #include "stoft/reports/kick_report.h"
 #include "stoft/reports/paper_report.h"
 
+#include "config_command.h"
+
 namespace CLI {
 class App;
 }  // namespace CLI
@@ -32,6 +34,7 @@ class KickReportCommand {
  private:
   CLI::App* command_ = nullptr;
   reports::KickReportOptions options_;
+  ConfigFlags config_;  // report.* (stoft/reports/command_config.h)
 };
 
 class PaperReportCommand {
@@ -48,6 +51,7 @@ class PaperReportCommand {
   CLI::App* command_ = nullptr;
   reports::PaperReportOptions options_;
   std::string jobs_;
+  ConfigFlags config_;  // report.* (stoft/reports/command_config.h)
 };
 
 }  // namespace stoft::cli

@@ -26,6 +26,7 @@
 
 #include "stoft/reports/atomic_output.h"
 #include "stoft/reports/bench.h"
+#include "stoft/reports/command_config.h"
 #include "calibrate_command.h"
 #include "compare_command.h"
 #include "config_command.h"
@@ -179,7 +180,7 @@ constexpr double kDefaultPlanTimeLimit = 10.0;
 constexpr double kMaxPlanTimeLimit = 3600.0;
 
 struct PlanArgs {
-  Flag kick_pos, kick_vel, start_pos, foothold, solver, samples, problem;
+  Flag kick_pos, kick_vel, start_pos, foothold, solver, samples, problem, config;
   Flag v_max, a_max, t_max, rho, extra_waypoints, mode, time_limit, out;
   std::vector<std::string> grid, sets;  // cli/plan_grid.h
 };
@@ -197,6 +198,9 @@ void add_plan_options(CLI::App* app, PlanArgs& a) {
            "Add N trajectory states evenly spaced over the swing, both ends included (N >= 2)");
   add_flag(app, a.problem, "--problem", "FILE",
            "Problem file (YAML or JSON; keys as in the output's \"problem\"); flags override it");
+  add_flag(app, a.config, "--config", "FILE",
+           "The same as --problem (the problem's keys are plan's configuration; a plan's own "
+           "JSON output reruns it): --set and the flags override it");
   add_flag(app, a.v_max, "--v-max", "M/S", "Foot speed limit (m/s)");
   add_flag(app, a.a_max, "--a-max", "M/S^2", "Foot acceleration limit (m/s^2)");
   add_flag(app, a.t_max, "--t-max", "S", "Bound on each segment duration (s)");
@@ -226,6 +230,80 @@ void add_plan_options(CLI::App* app, PlanArgs& a) {
            "0.2 m forward step, 0.08 m apex)");
 }
 
+
+// The problem: --problem or --config (the same keys; a plan's own output too) onto the default
+// of `mode` (the file's own mode when none is given), or the default alone.
+SwingSpec problem_file(const PlanArgs& a, const std::optional<SwingMode>& mode) {
+  SwingSpec spec = stoft::reports::default_spec(mode.value_or(SwingMode::kick));
+  if (a.problem.given() && a.config.given()) {
+    refuse("--config", "give --problem or --config, not both (they read the same keys)");
+  }
+  if (const Flag& file = a.config.given() ? a.config : a.problem; file.given()) {
+    nlohmann::json document;
+    std::string why;
+    if (!stoft::reports::read_document(file.value, &document, &why)) refuse(file.name(), why);
+    // A plan's own output holds its effective problem under "problem".
+    if (a.config.given() && document.is_object() && document.contains("problem") &&
+        document["problem"].is_object()) {
+      document = nlohmann::json(document["problem"]);
+    }
+    if (mode) {
+      spec = stoft::reports::default_spec(*mode);
+      if (!stoft::reports::problem_from_json(document, &spec, &why)) {
+        refuse("problem file '" + file.value + "'", why);
+      }
+    } else if (!stoft::reports::spec_from_document(document, &spec, &why)) {
+      refuse("problem file '" + file.value + "'", why);
+    }
+  }
+  return spec;
+}
+
+// --set KEY=VALUE over the problem's keys (each key once), as the problem file spells them.
+void apply_problem_sets(const std::vector<std::string>& sets, SwingSpec* out) {
+  SwingSpec& spec = *out;
+  if (!sets.empty()) {
+    nlohmann::json document = stoft::reports::problem_to_json(spec);
+    std::vector<std::string> seen;
+    for (const auto& text : sets) {
+      stoft::cli::PlanAxis value;
+      std::string why;
+      if (!stoft::cli::parse_plan_axis(document, text, true, &value, &why)) throw BadInput{why};
+      if (std::find(seen.begin(), seen.end(), value.key) != seen.end()) {
+        refuse("--set " + value.key, "given twice");
+      }
+      seen.push_back(value.key);
+      stoft::cli::set_problem_key(&document, value.key, value.values.front());
+    }
+    std::string why;
+    if (!stoft::reports::spec_from_document(document, &spec, &why)) refuse("--set", why);
+  }
+}
+
+// `stoft plan --grid`: every cell of the problem keys' product planned, one CSV row each.
+int plan_grid_command(const PlanArgs& a, const SwingSpec& spec, const stoft::solvers::Options& options) {
+  std::string why;
+  if (!a.out.given()) refuse("--grid", "needs --out FILE.csv");
+  if (a.samples.given()) refuse("--samples", "not with --grid");
+  const nlohmann::json document = stoft::reports::problem_to_json(spec);
+  std::vector<stoft::cli::PlanAxis> axes;
+  double cells = 1.0;
+  for (const auto& text : a.grid) {
+    stoft::cli::PlanAxis axis;
+    if (!stoft::cli::parse_plan_axis(document, text, false, &axis, &why)) throw BadInput{why};
+    for (const auto& other : axes) {
+      if (other.key == axis.key) refuse("--grid " + axis.key, "swept twice");
+    }
+    cells *= static_cast<double>(axis.values.size());
+    axes.push_back(std::move(axis));
+  }
+  // A million plans is minutes with the penalty backends; more is several runs.
+  if (cells > 1e6) refuse("--grid", "more than 1000000 cells");
+  const std::string csv = stoft::cli::run_plan_grid(spec, options, axes);
+  if (!stoft::reports::write_file_atomically(a.out.value, csv, &why)) refuse(a.out.name(), why);
+  std::cout << "plan: " << static_cast<long long>(cells) << " cells; " << a.out.value << '\n';
+  return 0;
+}
 
 int run_plan(const PlanArgs& a) {
   // Flags first: they are cheap to check and an error there should not depend on the file.
@@ -274,38 +352,8 @@ int run_plan(const PlanArgs& a) {
         int(integer_flag(a.extra_waypoints, 0, stoft::planners::kMaxExtraWaypoints));
   }
 
-  SwingSpec spec = stoft::reports::default_spec(mode.value_or(SwingMode::kick));
-  if (a.problem.given()) {
-    nlohmann::json document;
-    std::string why;
-    if (!stoft::reports::read_document(a.problem.value, &document, &why)) {
-      refuse(a.problem.name(), why);
-    }
-    if (mode) {
-      spec = stoft::reports::default_spec(*mode);
-      if (!stoft::reports::problem_from_json(document, &spec, &why)) {
-        refuse("problem file '" + a.problem.value + "'", why);
-      }
-    } else if (!stoft::reports::spec_from_document(document, &spec, &why)) {
-      refuse("problem file '" + a.problem.value + "'", why);
-    }
-  }
-  if (!a.sets.empty()) {
-    nlohmann::json document = stoft::reports::problem_to_json(spec);
-    std::vector<std::string> seen;
-    for (const auto& text : a.sets) {
-      stoft::cli::PlanAxis value;
-      std::string why;
-      if (!stoft::cli::parse_plan_axis(document, text, true, &value, &why)) throw BadInput{why};
-      if (std::find(seen.begin(), seen.end(), value.key) != seen.end()) {
-        refuse("--set " + value.key, "given twice");
-      }
-      seen.push_back(value.key);
-      stoft::cli::set_problem_key(&document, value.key, value.values.front());
-    }
-    std::string why;
-    if (!stoft::reports::spec_from_document(document, &spec, &why)) refuse("--set", why);
-  }
+  SwingSpec spec = problem_file(a, mode);
+  apply_problem_sets(a.sets, &spec);
   if (mode) spec.mode = *mode;
   if (kick_pos) spec.via = *kick_pos;
   if (kick_vel) spec.via_velocity = *kick_vel;
@@ -319,28 +367,7 @@ int run_plan(const PlanArgs& a) {
   spec.vector_unit = g_vector_unit;
 
   std::string why;
-  if (!a.grid.empty()) {
-    if (!a.out.given()) refuse("--grid", "needs --out FILE.csv");
-    if (a.samples.given()) refuse("--samples", "not with --grid");
-    const nlohmann::json document = stoft::reports::problem_to_json(spec);
-    std::vector<stoft::cli::PlanAxis> axes;
-    double cells = 1.0;
-    for (const auto& text : a.grid) {
-      stoft::cli::PlanAxis axis;
-      if (!stoft::cli::parse_plan_axis(document, text, false, &axis, &why)) throw BadInput{why};
-      for (const auto& other : axes) {
-        if (other.key == axis.key) refuse("--grid " + axis.key, "swept twice");
-      }
-      cells *= static_cast<double>(axis.values.size());
-      axes.push_back(std::move(axis));
-    }
-    // A million plans is minutes with the penalty backends; more is several runs.
-    if (cells > 1e6) refuse("--grid", "more than 1000000 cells");
-    const std::string csv = stoft::cli::run_plan_grid(spec, options, axes);
-    if (!stoft::reports::write_file_atomically(a.out.value, csv, &why)) refuse(a.out.name(), why);
-    std::cout << "plan: " << static_cast<long long>(cells) << " cells; " << a.out.value << '\n';
-    return 0;
-  }
+  if (!a.grid.empty()) return plan_grid_command(a, spec, options);
   if (a.out.given()) refuse(a.out.name(), "only with --grid");
   if (!spec.validate(&why)) throw BadInput{"invalid problem: " + in_user_terms(why)};
 
@@ -357,19 +384,27 @@ int run_plan(const PlanArgs& a) {
 
 struct BenchArgs {
   Flag solver, problems, repeats;
+  stoft::cli::ConfigFlags config;  // bench.* (stoft/reports/command_config.h)
 };
 
 std::string default_problem_set() { return stoft::model::asset_path("datasets/kicks-200.json"); }
 
 int run_bench_plan(const BenchArgs& a) {
-  std::vector<std::string> solvers = {"lbfgs"};
+  stoft::reports::BenchPlanConfig settings;
+  std::string why;
+  if (a.config.given() &&
+      !stoft::cli::load_config(a.config, stoft::reports::bench_plan_schema(), &settings, &why)) {
+    throw BadInput{why};
+  }
+  std::vector<std::string> solvers = settings.bench.solvers;
   if (a.solver.given()) solvers = solver_list(a.solver);
-  const std::string path = a.problems.given() ? a.problems.value : default_problem_set();
-  long long repeats = 0;
+  std::string path = settings.bench.problems.empty() ? default_problem_set() : settings.bench.problems;
+  if (a.problems.given()) path = a.problems.value;
+  long long repeats = settings.bench.repeats;
   if (a.repeats.given()) repeats = integer_flag(a.repeats, 1, 100'000);
+  settings.bench = {path, solvers, static_cast<int>(repeats)};
 
   std::vector<stoft::reports::NamedProblem> problems;
-  std::string why;
   if (!stoft::reports::load_problem_set(path, &problems, &why)) refuse("--problems", why);
   if (problems.empty()) refuse("--problems", "'" + path + "' holds no problems");
   if (repeats == 0) {
@@ -415,6 +450,7 @@ int run_bench_plan(const BenchArgs& a) {
   // The sampled penalties' vector kernels on this machine (the plans are the same with either).
   out["sample_kernels"] = std::string(stoft::planners::to_string(stoft::planners::resolve(g_vector_unit)));
   out["timing"] = "wall time of one plan_swing call; percentiles nearest-rank over all solves";
+  if (a.config.given()) out["config"] = stoft::reports::bench_plan_schema().to_tree(settings);
   std::cout << out.dump(2, ' ', false, kReplaceInvalidUtf8) << '\n';
   return 0;
 }
@@ -509,12 +545,19 @@ int run_bench_mpc(const BenchMpcArgs& a) {
 
 struct DatasetArgs {
   Flag count, seed, out;
+  stoft::cli::ConfigFlags config;  // dataset.* (stoft/reports/command_config.h)
 };
 
 int run_dataset_kicks(const DatasetArgs& a) {
+  stoft::reports::KickDatasetConfig settings;
+  std::string why;
+  if (a.config.given() &&
+      !stoft::cli::load_config(a.config, stoft::reports::kick_dataset_schema(), &settings, &why)) {
+    throw BadInput{why};
+  }
   // At most 100000 problems: about 100 MB of JSON, within what the problem readers accept.
-  const int count = a.count.given() ? int(integer_flag(a.count, 1, 100'000)) : 200;
-  std::uint64_t seed = 1;
+  const int count = a.count.given() ? int(integer_flag(a.count, 1, 100'000)) : settings.dataset.count;
+  std::uint64_t seed = settings.dataset.seed;
   if (a.seed.given()) {
     const char* end = a.seed.value.data() + a.seed.value.size();
     auto [ptr, ec] = std::from_chars(a.seed.value.data(), end, seed);
@@ -523,8 +566,12 @@ int run_dataset_kicks(const DatasetArgs& a) {
     }
   }
   nlohmann::json dataset;
-  std::string why;
   if (!stoft::reports::generate_kick_dataset(count, seed, &dataset, &why)) refuse("dataset kicks", why);
+  if (a.config.given()) {
+    settings.dataset = {count, seed};
+    dataset["config"] = nlohmann::json::parse(
+        stoft::reports::kick_dataset_schema().to_tree(settings).dump());
+  }
   const std::string text = stoft::reports::kick_dataset_text(dataset);
   if (!stoft::reports::write_file_atomically(a.out.value, text, &why)) refuse(a.out.name(), why);
   return 0;
@@ -574,6 +621,7 @@ int run(int argc, char** argv) {
   add_flag(bench_plan, bench_args.repeats, "--repeats", "N",
            "Solves per problem and solver (default: enough for 2000 solves per solver; at most "
            "1000000 solves in all)");
+  stoft::cli::add_config_flags(bench_plan, &bench_args.config);
 
   BenchMpcArgs bench_mpc_args;
   CLI::App* bench_mpc = bench->add_subcommand(
@@ -604,6 +652,7 @@ int run(int argc, char** argv) {
   add_flag(kicks, dataset_args.count, "--count", "N", "Number of problems (default 200, at most 100000)");
   add_flag(kicks, dataset_args.seed, "--seed", "SEED", "Seed of std::mt19937_64 (default 1)");
   add_flag(kicks, dataset_args.out, "--out", "FILE", "Output file (JSON)").option->required();
+  stoft::cli::add_config_flags(kicks, &dataset_args.config);
 
   stoft::cli::CalibrateCommand calibrate(app);  // cli/calibrate_command.h
   stoft::cli::CompareCommand compare(app, *dataset);  // cli/compare_command.h

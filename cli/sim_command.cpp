@@ -69,6 +69,47 @@ bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
+// `stoft sim --scenario stand|walk`'s JSON: the run's figures and the settings it ran with.
+nlohmann::ordered_json locomotion_json(const sim::LocomotionResult& r, const sim::LocomotionConfig& config) {
+  const control::ControllerOptions& c = config.options.controller;
+  nlohmann::ordered_json j;
+  j["scenario"] = std::string(sim::to_string(r.scenario));
+  j["duration"] = r.duration;
+  j["fell"] = r.fell;
+  j["fall_time"] = r.fell ? nlohmann::ordered_json(r.fall_time) : nlohmann::ordered_json(nullptr);
+  j["command"] = {{"vx", r.commanded_vx}, {"vy", r.commanded_vy}, {"yaw_rate", r.commanded_yaw_rate}};
+  j["mean_vx"] = number_or_null(r.mean_vx);
+  j["mean_vy"] = number_or_null(r.mean_vy);
+  j["mean_yaw_rate"] = number_or_null(r.mean_yaw_rate);
+  j["mpc_solve_us"] = {{"median", r.mpc_solve_us.median},
+                       {"p99", r.mpc_solve_us.p99},
+                       {"max", r.mpc_solve_us.max},
+                       {"solves", r.mpc_solve_us.count}};
+  j["realtime_factor"] = r.realtime_factor;
+  j["gait"] = {{"swing_time", r.swing_time},
+               {"stance_time", r.stance_time},
+               {"double_support_time", r.double_support_time},
+               {"steps", r.steps}};
+  j["pushes"] = r.pushes;
+  if (r.pushes > 0) {
+    j["push_response"] = {{"peak_tilt_deg", r.push_peak_tilt / kDegree},
+                          {"mean_recovery_time", number_or_null(r.push_recovery_mean)},
+                          {"max_recovery_time", number_or_null(r.push_recovery_max)},
+                          {"peak_velocity_error", r.push_peak_velocity_error}};
+  }
+  j["max_tilt_deg"] = r.max_tilt / kDegree;
+  j["mpc_rate_hz"] = 1.0 / (c.control_dt * c.mpc_every);
+  j["estimator"] = std::string(control::to_string(c.estimator.kind));
+  if (c.estimator.kind == control::EstimatorKind::kf) j["max_position_estimate_error"] = r.max_estimate_error;
+  j["qp"] = config.options.mpc.qp.backend;
+  j["swing"] = std::string(control::to_string(c.swing_planner));
+  j["seed"] = config.seed;
+  j["torque_clipped_ticks"] = r.torque_clipped_ticks;
+  j["mpc_failures"] = r.mpc_failures;
+  j["warnings"] = r.warnings;
+  return j;
+}
+
 }  // namespace
 
 const std::vector<std::string>& scenario_names() {
@@ -210,29 +251,7 @@ int SimCommand::run() const {
   if (int code = 0; configured() && !run_config(&tree, &code)) return code;
   sim::FootKickConfig config = tree.robot.kick;
   double angle_deg = config::run_schema().find("angle")->get(tree).get<double>();
-  if (command_->count("--angle") > 0) {
-    if (!parse_finite(angle_, &angle_deg)) {
-      return refuse("--angle", "expected a finite number of degrees, got '" + angle_ + "'");
-    }
-    if (std::abs(angle_deg) > 90.0) {
-      return refuse("--angle", "must be within [-90, 90] degrees, got " + angle_);
-    }
-    config.angle = angle_deg * kDegree;
-  }
-  if (!distance_.empty() || command_->count("--distance") > 0) {
-    if (!parse_finite(distance_, &config.distance) || config.distance <= 0.0 ||
-        config.distance > 50.0) {
-      return refuse("--distance", "expected a number of metres in (0, 50], got '" + distance_ + "'");
-    }
-  }
-  if (command_->count("--planner") > 0) {
-    const auto planner = planners::kick_planner_from_string(planner_);
-    if (!planner) return refuse("--planner", "expected stoft or baseline, got '" + planner_ + "'");
-    config.planner = *planner;
-  }
-  if (command_->count("--seed") > 0 && !parse_seed(seed_, &config.seed)) {
-    return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
-  }
+  if (const int code = apply_shot_flags(&config, &angle_deg)) return code;
   std::string why;
   const bool want_log = command_->count("--log") > 0;
   if (want_log && !can_create(log_, &why)) return refuse("--log", why);
@@ -283,6 +302,71 @@ int SimCommand::run() const {
   return result.outcome == sim::Outcome::not_kicked ? kExitRefused : 0;
 }
 
+int SimCommand::apply_shot_flags(sim::FootKickConfig* config, double* angle_deg) const {
+  if (command_->count("--angle") > 0) {
+    if (!parse_finite(angle_, angle_deg)) {
+      return refuse("--angle", "expected a finite number of degrees, got '" + angle_ + "'");
+    }
+    if (std::abs(*angle_deg) > 90.0) {
+      return refuse("--angle", "must be within [-90, 90] degrees, got " + angle_);
+    }
+    config->angle = *angle_deg * kDegree;
+  }
+  if (!distance_.empty() || command_->count("--distance") > 0) {
+    if (!parse_finite(distance_, &config->distance) || config->distance <= 0.0 ||
+        config->distance > 50.0) {
+      return refuse("--distance", "expected a number of metres in (0, 50], got '" + distance_ + "'");
+    }
+  }
+  if (command_->count("--planner") > 0) {
+    const auto planner = planners::kick_planner_from_string(planner_);
+    if (!planner) return refuse("--planner", "expected stoft or baseline, got '" + planner_ + "'");
+    config->planner = *planner;
+  }
+  if (command_->count("--seed") > 0 && !parse_seed(seed_, &config->seed)) {
+    return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
+  }
+  return 0;
+}
+
+int SimCommand::apply_motion_flags(sim::LocomotionConfig* config) const {
+  const bool walk = config->scenario == sim::LocomotionScenario::walk;
+  struct NumberFlag {
+    const char* name;
+    const std::string* text;
+    double* value;
+  };
+  for (const NumberFlag& f : {NumberFlag{"--vx", &vx_, &config->vx},
+                              NumberFlag{"--vy", &vy_, &config->vy},
+                              NumberFlag{"--yaw-rate", &yaw_rate_, &config->yaw_rate}}) {
+    if (command_->count(f.name) == 0) continue;
+    if (!walk) return refuse(f.name, "only for --scenario walk");
+    if (!parse_finite(*f.text, f.value)) {
+      return refuse(f.name, "expected a finite number, got '" + *f.text + "'");
+    }
+  }
+  if (command_->count("--duration") > 0 &&
+      (!parse_finite(duration_, &config->duration) || config->duration <= 0.0 ||
+       config->duration > 3600.0)) {
+    return refuse("--duration", "expected seconds in (0, 3600], got '" + duration_ + "'");
+  }
+  if (command_->count("--seed") > 0 && !parse_seed(seed_, &config->seed)) {
+    return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
+  }
+  if (command_->count("--push") > 0) {
+    Eigen::Vector3d p;
+    if (!parse_vector3(push_, &p)) {
+      return refuse("--push", "expected FORCE,DURATION,PERIOD (three numbers), got '" + push_ + "'");
+    }
+    config->push.force = p.x();
+    config->push.duration = p.y();
+    config->push.period = p.z();
+    std::string why;
+    if (!config->push.validate(&why)) return refuse("--push", why);
+  }
+  return 0;
+}
+
 int SimCommand::check_render(bool* video) const {
   *video = false;
   if (command_->count("--render") == 0) return 0;
@@ -302,44 +386,11 @@ int SimCommand::check_render(bool* video) const {
 int SimCommand::run_locomotion() const {
   sim::LocomotionConfig config;
   config.scenario = *sim::locomotion_scenario_from_string(scenario_);
-  const bool walk = config.scenario == sim::LocomotionScenario::walk;
   for (const char* flag : {"--angle", "--distance", "--planner", "--render", "--approach",
                            "--impact-speed", "--style", "--ball-ahead", "--a-max", "--rho"}) {
     if (command_->count(flag) > 0) return refuse(flag, "only for --scenario foot-kick or kick");
   }
-  struct NumberFlag {
-    const char* name;
-    const std::string* text;
-    double* value;
-  };
-  for (const NumberFlag& f : {NumberFlag{"--vx", &vx_, &config.vx},
-                              NumberFlag{"--vy", &vy_, &config.vy},
-                              NumberFlag{"--yaw-rate", &yaw_rate_, &config.yaw_rate}}) {
-    if (command_->count(f.name) == 0) continue;
-    if (!walk) return refuse(f.name, "only for --scenario walk");
-    if (!parse_finite(*f.text, f.value)) {
-      return refuse(f.name, "expected a finite number, got '" + *f.text + "'");
-    }
-  }
-  if (command_->count("--duration") > 0 &&
-      (!parse_finite(duration_, &config.duration) || config.duration <= 0.0 ||
-       config.duration > 3600.0)) {
-    return refuse("--duration", "expected seconds in (0, 3600], got '" + duration_ + "'");
-  }
-  if (command_->count("--seed") > 0 && !parse_seed(seed_, &config.seed)) {
-    return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
-  }
-  if (command_->count("--push") > 0) {
-    Eigen::Vector3d p;
-    if (!parse_vector3(push_, &p)) {
-      return refuse("--push", "expected FORCE,DURATION,PERIOD (three numbers), got '" + push_ + "'");
-    }
-    config.push.force = p.x();
-    config.push.duration = p.y();
-    config.push.period = p.z();
-    std::string why;
-    if (!config.push.validate(&why)) return refuse("--push", why);
-  }
+  if (const int code = apply_motion_flags(&config)) return code;
   control::ControllerOptions& c = config.options.controller;
   if (command_->count("--estimator") > 0) {
     const auto kind = control::estimator_from_string(estimator_);
@@ -398,43 +449,7 @@ int SimCommand::run_locomotion() const {
   const auto result = sim::run_locomotion(config, log, &why);
   if (!result) return refuse("sim", why);
   if (!outputs.commit(&why)) return refuse("--log", why);
-  const sim::LocomotionResult& r = *result;
-  nlohmann::ordered_json j;
-  j["scenario"] = std::string(sim::to_string(r.scenario));
-  j["duration"] = r.duration;
-  j["fell"] = r.fell;
-  j["fall_time"] = r.fell ? nlohmann::ordered_json(r.fall_time) : nlohmann::ordered_json(nullptr);
-  j["command"] = {{"vx", r.commanded_vx}, {"vy", r.commanded_vy}, {"yaw_rate", r.commanded_yaw_rate}};
-  j["mean_vx"] = number_or_null(r.mean_vx);
-  j["mean_vy"] = number_or_null(r.mean_vy);
-  j["mean_yaw_rate"] = number_or_null(r.mean_yaw_rate);
-  j["mpc_solve_us"] = {{"median", r.mpc_solve_us.median},
-                       {"p99", r.mpc_solve_us.p99},
-                       {"max", r.mpc_solve_us.max},
-                       {"solves", r.mpc_solve_us.count}};
-  j["realtime_factor"] = r.realtime_factor;
-  j["gait"] = {{"swing_time", r.swing_time},
-               {"stance_time", r.stance_time},
-               {"double_support_time", r.double_support_time},
-               {"steps", r.steps}};
-  j["pushes"] = r.pushes;
-  if (r.pushes > 0) {
-    j["push_response"] = {{"peak_tilt_deg", r.push_peak_tilt / kDegree},
-                          {"mean_recovery_time", number_or_null(r.push_recovery_mean)},
-                          {"max_recovery_time", number_or_null(r.push_recovery_max)},
-                          {"peak_velocity_error", r.push_peak_velocity_error}};
-  }
-  j["max_tilt_deg"] = r.max_tilt / kDegree;
-  j["mpc_rate_hz"] = 1.0 / (c.control_dt * c.mpc_every);
-  j["estimator"] = std::string(control::to_string(c.estimator.kind));
-  if (c.estimator.kind == control::EstimatorKind::kf) j["max_position_estimate_error"] = r.max_estimate_error;
-  j["qp"] = config.options.mpc.qp.backend;
-  j["swing"] = std::string(control::to_string(c.swing_planner));
-  j["seed"] = config.seed;
-  j["torque_clipped_ticks"] = r.torque_clipped_ticks;
-  j["mpc_failures"] = r.mpc_failures;
-  j["warnings"] = r.warnings;
-  std::cout << j.dump(2) << '\n';
+  std::cout << locomotion_json(*result, config).dump(2) << '\n';
   return 0;
 }
 

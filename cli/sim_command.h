@@ -13,6 +13,7 @@
 
 #include "hil_command.h"
 #include "stoft/sim/foot_kick.h"
+#include "stoft/sim/locomotion.h"
 
 namespace CLI {
 class App;
@@ -41,6 +42,11 @@ class SimCommand {
   // --render: FILE.png, or FILE.mp4 with ffmpeg on PATH, at a creatable path. 0 (and *video)
   // when usable or not given; otherwise the exit code of the refusal it printed.
   int check_render(bool* video) const;
+  // The flags over the configuration (foot-kick: --angle, --distance, --planner, --seed; stand
+  // and walk: the command, --duration, --seed, --push): 0, or the exit code of the refusal
+  // printed.
+  int apply_shot_flags(sim::FootKickConfig* config, double* angle_deg) const;
+  int apply_motion_flags(sim::LocomotionConfig* config) const;
   std::string scenario_, angle_, distance_, planner_, seed_, log_, render_, approach_,
       impact_speed_, style_, ball_ahead_, a_max_, rho_;
   // stand | walk

@@ -26,5 +26,6 @@ stoft_layer(reports
     src/paper_report.cpp
     src/paper_experiments.cpp
     src/paper_robot.cpp
+    src/command_config.cpp
   DEPS stoft::config stoft::sim stoft::control stoft::planners stoft::solvers nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp)

@@ -1,7 +1,5 @@
 #include "stoft/config/run_config.h"
 
-#include <map>
-
 #include "stoft/config/tables.h"
 #include "stoft/planners/kick.h"
 #include "stoft/model/fail.h"
@@ -48,50 +46,7 @@ bool sweepable(const std::string& key) {
 
 bool load(const Json& document, const std::vector<std::string>& sets, RunConfig* config,
           std::string* why) {
-  const Table<RunConfig>& schema = run_schema();
-  Values merged;
-  std::map<std::string, std::size_t> position;
-  auto put = [&](const std::string& key, const Json& value) {
-    const auto found = position.find(key);
-    if (found != position.end()) {
-      merged[found->second].second = value;
-    } else {
-      position[key] = merged.size();
-      merged.emplace_back(key, value);
-    }
-  };
-  if (!document.is_null()) {
-    // A sweep's run.json records its configuration under "config".
-    const bool record = document.is_object() && document.contains("config") &&
-                        document.contains("commands");
-    Values values;
-    if (!flatten(record ? document.at("config") : document, &values, why)) return false;
-    for (const auto& [key, value] : values) put(key, value);
-  }
-  std::map<std::string, bool> set_once;
-  for (const auto& text : sets) {
-    const auto eq = text.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      return fail(why, "--set: expected KEY=VALUE, got '" + text + "'");
-    }
-    const std::string key = text.substr(0, eq);
-    const Key<RunConfig>* k = schema.find(key);
-    if (k == nullptr) {
-      std::string reason;
-      RunConfig probe = *config;
-      schema.apply({{key, Json()}}, &probe, &reason);  // the unknown-key message with its hint
-      return fail(why, "--set " + reason);
-    }
-    if (set_once[key]) return fail(why, "--set " + key + ": given twice");
-    set_once[key] = true;
-    Json value;
-    std::string reason;
-    if (!parse_text(k->info, text.substr(eq + 1), &value, &reason)) {
-      return fail(why, "--set " + key + ": " + reason);
-    }
-    put(key, value);
-  }
-  return schema.apply(merged, config, why);
+  return load_tree(run_schema(), document, sets, config, why);
 }
 
 }  // namespace stoft::config

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cstdio>
 #include <set>
+#include "stoft/config/grid.h"
 #include "stoft/model/fail.h"
 
 namespace stoft::config {
@@ -26,17 +27,6 @@ bool parse_double(const std::string& text, double* x) {
   const char* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(text.data(), end, *x);
   return ec == std::errc() && ptr == end && std::isfinite(*x);
-}
-
-std::vector<std::string> split(const std::string& text, char sep) {
-  std::vector<std::string> out;
-  std::size_t begin = 0;
-  for (;;) {
-    const std::size_t end = text.find(sep, begin);
-    out.push_back(text.substr(begin, end == std::string::npos ? std::string::npos : end - begin));
-    if (end == std::string::npos) return out;
-    begin = end + 1;
-  }
 }
 
 bool flatten_into(const Json& tree, const std::string& prefix, Values* values,
@@ -65,6 +55,7 @@ std::string_view to_string(Kind kind) {
     case Kind::choice: return "choice";
     case Kind::vector3: return "vector3";
     case Kind::list: return "list";
+    case Kind::text: return "text";
   }
   return "?";
 }
@@ -134,12 +125,15 @@ bool KeyInfo::check(const Json& value, std::string* why) const {
       }
       return true;
     }
+    case Kind::text:
+      if (!value.is_string()) return fail(why, "expected a string, got " + value.dump());
+      return true;
   }
   return fail(why, "unknown kind");
 }
 
 std::string KeyInfo::range_text() const {
-  if (kind == Kind::boolean) return "";
+  if (kind == Kind::boolean || kind == Kind::text) return "";
   if (kind == Kind::choice || kind == Kind::list) {
     std::string out;
     for (const auto& c : choices) out += (out.empty() ? "" : "|") + c;
@@ -200,8 +194,21 @@ bool parse_text(const KeyInfo& key, const std::string& text, Json* value, std::s
       *value = v;
       return true;
     }
+    case Kind::text:
+      *value = text;
+      return true;
   }
   return fail(why, "unknown kind");
+}
+
+void put_value(Values* values, const std::string& key, const Json& value) {
+  for (auto& [name, old] : *values) {
+    if (name == key) {
+      old = value;
+      return;
+    }
+  }
+  values->emplace_back(key, value);
 }
 
 std::string value_text(const Json& value) {

@@ -190,6 +190,8 @@ std::string kick_dataset_text(const nlohmann::json& dataset) {
   for (const char* key : {"generator", "seed", "count"}) {
     text += "  \"" + std::string(key) + "\": " + dataset.at(key).dump() + ",\n";
   }
+  // The effective configuration when --config/--set made it (reports/command_config.h).
+  if (dataset.contains("config")) text += "  \"config\": " + dataset.at("config").dump() + ",\n";
   text += "  \"problems\": [\n";
   const auto& problems = dataset.at("problems");
   for (std::size_t i = 0; i < problems.size(); ++i) {

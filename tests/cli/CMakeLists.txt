@@ -10,7 +10,8 @@ add_executable(stoft_cli_tests
   compare_command_test.cpp
   hostile_input_test.cpp
   kick_report_test.cpp
-  plan_grid_test.cpp)
+  plan_grid_test.cpp
+  command_config_test.cpp)
 target_link_libraries(stoft_cli_tests PRIVATE stoft::reports stoft::config GTest::gtest_main)
 target_compile_definitions(stoft_cli_tests PRIVATE
   STOFT_EXE="$<TARGET_FILE:stoft>"

@@ -48,6 +48,7 @@ Json other_value(const stoft::config::Key<RunConfig>& key, const Json& current) 
     case Kind::list:
       if (!k.choices.empty()) return Json::array({k.choices.back()});
       return Json::array({"angle=0"});
+    case Kind::text: return Json(current.get<std::string>() + "-other");
   }
   return current;
 }

@@ -33,6 +33,7 @@ enum class Kind {
   choice,   // one of KeyInfo::choices
   vector3,  // three finite numbers ([x, y, z]; text "x,y,z")
   list,     // a list of strings (text: ';'-separated)
+  text,     // a string (a path, a name)
 };
 std::string_view to_string(Kind kind);
 
@@ -67,6 +68,10 @@ std::string value_text(const Json& value);
 
 // Dotted keys and their values, in the order given.
 using Values = std::vector<std::pair<std::string, Json>>;
+
+// Appends `value` under `key`, replacing an earlier value of the same key in place (a later
+// source wins, the order stays the first one's).
+void put_value(Values* values, const std::string& key, const Json& value);
 
 // Nested objects into dotted keys ({"limits": {"v_max": 4}} and {"limits.v_max": 4} alike);
 // arrays and scalars are leaves. A key named twice (nested and dotted) is refused by name.
@@ -105,6 +110,12 @@ class Table {
               std::move(description)};
     return add(std::move(k), [field](const T& t) { return Json(t.*field); },
                [field](T& t, const Json& v) { t.*field = v.get<int>(); });
+  }
+  Table& text(std::string name, std::string T::*field, std::string description) {
+    KeyInfo k{std::move(name), Kind::text, "", -kUnbounded, kUnbounded, false, false, {},
+              std::move(description)};
+    return add(std::move(k), [field](const T& t) { return Json(t.*field); },
+               [field](T& t, const Json& v) { t.*field = v.get<std::string>(); });
   }
   Table& boolean(std::string name, bool T::*field, std::string description) {
     KeyInfo k{std::move(name), Kind::boolean, "", -kUnbounded, kUnbounded, false, false, {},
@@ -260,6 +271,53 @@ class Table {
   std::vector<Key<T>> keys_;
   std::vector<CheckEntry> checks_;
 };
+
+// Applies a configuration document (a mapping, nested or dotted; an output whose "config" member
+// holds it, as run.json; null for none) and then the --set KEY=VALUE texts onto *target (later
+// sources win; a key set twice by --set is refused), then runs the table's checks. False with
+// the dotted key in *why ("--set KEY: ..." for a --set); *target is then unchanged.
+template <class T>
+bool load_tree(const Table<T>& table, const Json& document, const std::vector<std::string>& sets,
+               T* target, std::string* why) {
+  auto refuse = [why](const std::string& message) {
+    if (why) *why = message;
+    return false;
+  };
+  Values merged;
+  if (!document.is_null()) {
+    // An output that records its configuration (a sweep's run.json, a command's JSON) holds
+    // it under "config"; no tree has a key of that name.
+    const bool record = document.is_object() && document.contains("config") &&
+                        document.at("config").is_object();
+    Values values;
+    if (!flatten(record ? document.at("config") : document, &values, why)) return false;
+    for (const auto& [key, value] : values) put_value(&merged, key, value);
+  }
+  std::vector<std::string> set_once;
+  for (const auto& text : sets) {
+    const auto eq = text.find('=');
+    if (eq == std::string::npos || eq == 0) return refuse("--set: expected KEY=VALUE, got '" + text + "'");
+    const std::string key = text.substr(0, eq);
+    const Key<T>* k = table.find(key);
+    if (k == nullptr) {
+      std::string reason;
+      T probe = *target;
+      table.apply({{key, Json()}}, &probe, &reason);  // the unknown-key message with its hint
+      return refuse("--set " + reason);
+    }
+    for (const auto& seen : set_once) {
+      if (seen == key) return refuse("--set " + key + ": given twice");
+    }
+    set_once.push_back(key);
+    Json value;
+    std::string reason;
+    if (!parse_text(k->info, text.substr(eq + 1), &value, &reason)) {
+      return refuse("--set " + key + ": " + reason);
+    }
+    put_value(&merged, key, value);
+  }
+  return table.apply(merged, target, why);
+}
 
 // `stoft config schema`'s rows of a table: name, type, unit, default, range, description.
 template <class T>

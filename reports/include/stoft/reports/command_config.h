@@ -1,0 +1,92 @@
+#pragma once
+// The configuration trees of the offline commands beside `stoft sim` and `stoft sweep`
+// (config/run_config.h): each command's settings and the Options structs it uses, as dotted
+// keys under the command's name, through the same schema and loader (config::load_tree), so
+// that `--config FILE` and `--set KEY=VALUE` mean the same everywhere. Precedence, lowest first:
+// the defaults here, --config, --set, the command's flags. When either was given, the command's
+// outputs record the effective tree under "config" (a directory report: config.json), which
+// reruns it with --config.
+//
+//   compare.*           stoft compare              (CompareSettings)
+//   reference.*         stoft dataset reference    (ReferenceSettings, its gradient_tolerances
+//                                                   ladder apart: a list of numbers)
+//   bench.*             stoft bench plan           (BenchPlanSettings)
+//   dataset.*           stoft dataset kicks        (KickDatasetSettings)
+//   calibrate.*         stoft calibrate            (CalibrateSettings; synthetic logs under
+//                                                   calibrate.synthetic.*: SyntheticKickOptions)
+//   report.*            stoft report kicks / paper (KickReportOptions, PaperReportOptions)
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "stoft/config/schema.h"
+#include "stoft/planners/kick_log.h"
+#include "stoft/reports/kick_report.h"
+#include "stoft/reports/paper_report.h"
+#include "stoft/reports/solver_comparison.h"
+
+namespace stoft::reports {
+
+struct CompareSettings {
+  std::string problems;              // problem set; "": datasets/kicks-200.json (asset root)
+  std::vector<std::string> solvers;  // backends compared; empty: every registered one
+  std::string reference;             // reference optima; "": kicks-200's when present
+  int repeats = 3;                   // timed solves per problem and solver (median reported)
+  std::string out = "reports/solver-comparison";
+};
+struct CompareConfig {
+  CompareSettings compare;
+};
+
+struct ReferenceConfig {
+  std::string problems;  // "": datasets/kicks-200.json (asset root)
+  ReferenceSettings reference;
+};
+
+struct BenchPlanSettings {
+  std::string problems;                         // "": datasets/kicks-200.json (asset root)
+  std::vector<std::string> solvers = {"lbfgs"};  // interleaved per problem
+  int repeats = 0;                              // per problem and solver; 0: 2000 solves each
+};
+struct BenchPlanConfig {
+  BenchPlanSettings bench;
+};
+
+struct KickDatasetSettings {
+  int count = 200;         // problems
+  std::uint64_t seed = 1;  // of std::mt19937_64
+};
+struct KickDatasetConfig {
+  KickDatasetSettings dataset;
+};
+
+struct CalibrateSettings {
+  std::string data;                        // kick logs to fit ("": give --data or --generate)
+  planners::SyntheticKickOptions synthetic;  // what --generate draws
+};
+struct CalibrateConfig {
+  CalibrateSettings calibrate;
+};
+
+struct KickReportConfig {
+  KickReportOptions report;
+};
+struct PaperReportConfig {
+  PaperReportOptions report;
+};
+
+const config::Table<CompareConfig>& compare_schema();
+const config::Table<ReferenceConfig>& reference_schema();
+const config::Table<BenchPlanConfig>& bench_plan_schema();
+const config::Table<KickDatasetConfig>& kick_dataset_schema();
+const config::Table<CalibrateConfig>& calibrate_schema();
+const config::Table<KickReportConfig>& kick_report_schema();
+const config::Table<PaperReportConfig>& paper_report_schema();
+
+// Every command's tree by name (`stoft config schema --command NAME`): its rows as
+// config::describe gives them; false for an unknown name. command_config_names() lists them.
+const std::vector<std::string>& command_config_names();
+bool describe_command(const std::string& name, std::vector<std::vector<std::string>>* rows);
+
+}  // namespace stoft::reports

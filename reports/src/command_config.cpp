@@ -1,0 +1,211 @@
+#include "stoft/reports/command_config.h"
+
+#include <functional>
+#include <map>
+
+#include "stoft/config/grid.h"
+#include "stoft/model/fail.h"
+#include "stoft/solvers/registry.h"
+
+namespace stoft::reports {
+namespace {
+
+using config::Json;
+using config::Kind;
+using config::KeyInfo;
+using config::kUnbounded;
+using config::Table;
+
+KeyInfo list_key(std::string name, std::vector<std::string> choices, std::string description) {
+  return KeyInfo{std::move(name), Kind::list, "", -kUnbounded, kUnbounded, false, false,
+                 std::move(choices), std::move(description)};
+}
+
+KeyInfo seed_key(std::string name, std::string description) {
+  return KeyInfo{std::move(name), Kind::integer, "", 0, 9007199254740992.0, false, false, {},
+                 std::move(description)};
+}
+
+// Backends listed by a list key, with the check that at least one is given.
+template <class T>
+void add_solvers(Table<T>* t, const std::string& name, std::vector<std::string> T::*field,
+                 const std::string& description) {
+  t->add(list_key(name, solvers::backend_names(), description),
+         [field](const T& s) { return Json(s.*field); },
+         [field](T& s, const Json& v) { s.*field = v.get<std::vector<std::string>>(); });
+}
+
+const Table<planners::SyntheticKickOptions>& synthetic_table() {
+  static const Table<planners::SyntheticKickOptions> t = [] {
+    using S = planners::SyntheticKickOptions;
+    Table<S> t;
+    t.add(seed_key("seed", "seed of the synthetic kicks (std::mt19937_64)"),
+          [](const S& s) { return Json(s.seed); },
+          [](S& s, const Json& v) { s.seed = v.get<std::uint64_t>(); });
+    t.integer("kicks", &S::kicks, "", 1, 100'000, "number of kicks");
+    t.number("restitution", &S::restitution, "", 0.0, 1.0, "true restitution alpha");
+    t.number("rolling_deceleration", &S::rolling_deceleration, "m/s^2", 0.0, 100.0,
+             "true rolling deceleration");
+    t.number("noise", &S::noise, "m/s, m", 0.0, 10.0, "measurement noise, standard deviation");
+    t.number("foot_speed_min", &S::foot_speed_min, "m/s", 0.0, 20.0, "slowest foot at impact", true);
+    t.number("foot_speed_max", &S::foot_speed_max, "m/s", 0.0, 20.0, "fastest foot at impact", true);
+    t.number("foot_yaw_max", &S::foot_yaw_max, "rad", 0.0, 3.14159265358979, "foot yaw either side of +x");
+    t.number("ball_speed_in_max", &S::ball_speed_in_max, "m/s", 0.0, 20.0, "incoming ball speed, any direction");
+    t.number("sample_period", &S::sample_period, "s", 0.0, 10.0, "ball tracker period", true);
+    t.number("track_duration", &S::track_duration, "s", 0.0, 60.0, "tracked after the impact", true);
+    t.check([](const S& s, std::string* why) { return s.validate(why); });
+    return t;
+  }();
+  return t;
+}
+
+}  // namespace
+
+const Table<CompareConfig>& compare_schema() {
+  static const Table<CompareConfig> t = [] {
+    Table<CompareSettings> s;
+    s.text("problems", &CompareSettings::problems, "problem set (\"\": datasets/kicks-200.json under the asset root)");
+    add_solvers(&s, "solvers", &CompareSettings::solvers, "backends compared (empty: every registered one)");
+    s.text("reference", &CompareSettings::reference,
+           "reference optima of `stoft dataset reference` (\"\": kicks-200's when present)");
+    s.integer("repeats", &CompareSettings::repeats, "", 1, 100'000, "timed solves per problem and solver");
+    s.text("out", &CompareSettings::out, "report folder");
+    s.check([](const CompareSettings& c, std::string* why) {
+      return c.out.empty() ? fail(why, "out: must name a folder") : true;
+    });
+    Table<CompareConfig> t;
+    t.mount("compare", &CompareConfig::compare, s);
+    return t;
+  }();
+  return t;
+}
+
+const Table<ReferenceConfig>& reference_schema() {
+  static const Table<ReferenceConfig> t = [] {
+    Table<ReferenceSettings> s;
+    std::vector<std::string> constrained;
+    for (const solvers::Backend* b : solvers::backends()) {
+      if (b->handles_constraints()) constrained.emplace_back(b->name());
+    }
+    s.add(KeyInfo{"solver", Kind::choice, "", -kUnbounded, kUnbounded, false, false, constrained,
+                  "a backend that handles constraints"},
+          [](const ReferenceSettings& r) { return Json(r.solver); },
+          [](ReferenceSettings& r, const Json& v) { r.solver = v.get<std::string>(); });
+    s.number("constraint_tolerance", &ReferenceSettings::constraint_tolerance, "", 0.0, 1.0,
+             "constraint tolerance (normalized constraints)", true);
+    s.number("relative_cost_tolerance", &ReferenceSettings::relative_cost_tolerance, "", 0.0, 1.0,
+             "relative cost decrease that stops the solve", true);
+    s.integer("max_iterations", &ReferenceSettings::max_iterations, "", 1, 1'000'000, "iterations per solve");
+    s.integer("max_evaluations", &ReferenceSettings::max_evaluations, "", 1, 10'000'000, "evaluations per solve");
+    s.check([](const ReferenceSettings& r, std::string* why) { return r.validate(why); });
+    Table<ReferenceConfig> t;
+    t.add(KeyInfo{"reference.problems", Kind::text, "", -kUnbounded, kUnbounded, false, false, {},
+                  "problem set (\"\": datasets/kicks-200.json under the asset root)"},
+          [](const ReferenceConfig& c) { return Json(c.problems); },
+          [](ReferenceConfig& c, const Json& v) { c.problems = v.get<std::string>(); });
+    t.mount("reference", &ReferenceConfig::reference, s);
+    return t;
+  }();
+  return t;
+}
+
+const Table<BenchPlanConfig>& bench_plan_schema() {
+  static const Table<BenchPlanConfig> t = [] {
+    Table<BenchPlanSettings> s;
+    s.text("problems", &BenchPlanSettings::problems, "problem set (\"\": datasets/kicks-200.json under the asset root)");
+    add_solvers(&s, "solvers", &BenchPlanSettings::solvers, "backends timed, interleaved per problem");
+    s.integer("repeats", &BenchPlanSettings::repeats, "", 0, 100'000,
+              "solves per problem and solver (0: enough for 2000 per solver)");
+    s.check([](const BenchPlanSettings& b, std::string* why) {
+      return b.solvers.empty() ? fail(why, "solvers: at least one backend") : true;
+    });
+    Table<BenchPlanConfig> t;
+    t.mount("bench", &BenchPlanConfig::bench, s);
+    return t;
+  }();
+  return t;
+}
+
+const Table<KickDatasetConfig>& kick_dataset_schema() {
+  static const Table<KickDatasetConfig> t = [] {
+    Table<KickDatasetSettings> s;
+    s.integer("count", &KickDatasetSettings::count, "", 1, 100'000, "number of problems");
+    s.add(seed_key("seed", "seed of std::mt19937_64"),
+          [](const KickDatasetSettings& d) { return Json(d.seed); },
+          [](KickDatasetSettings& d, const Json& v) { d.seed = v.get<std::uint64_t>(); });
+    Table<KickDatasetConfig> t;
+    t.mount("dataset", &KickDatasetConfig::dataset, s);
+    return t;
+  }();
+  return t;
+}
+
+const Table<CalibrateConfig>& calibrate_schema() {
+  static const Table<CalibrateConfig> t = [] {
+    Table<CalibrateSettings> s;
+    s.text("data", &CalibrateSettings::data, "kick logs (CSV) to fit");
+    s.mount("synthetic", &CalibrateSettings::synthetic, synthetic_table());
+    Table<CalibrateConfig> t;
+    t.mount("calibrate", &CalibrateConfig::calibrate, s);
+    return t;
+  }();
+  return t;
+}
+
+const Table<KickReportConfig>& kick_report_schema() {
+  static const Table<KickReportConfig> t = [] {
+    Table<KickReportOptions> s;
+    s.text("out", &KickReportOptions::out, "report folder");
+    // KickReportOptions::only is the --only text (comma-separated); the tree holds the list.
+    s.add(list_key("only", {"toe", "inside", "hardware"}, "experiments to run (empty: all)"),
+          [](const KickReportOptions& o) {
+            return o.only.empty() ? Json::array() : Json(config::split(o.only, ','));
+          },
+          [](KickReportOptions& o, const Json& v) {
+            o.only.clear();
+            for (const auto& name : v) o.only += (o.only.empty() ? "" : ",") + name.get<std::string>();
+          });
+    s.check([](const KickReportOptions& o, std::string* why) {
+      return o.out.empty() ? fail(why, "out: must name a folder") : true;
+    });
+    Table<KickReportConfig> t;
+    t.mount("report", &KickReportConfig::report, s);
+    return t;
+  }();
+  return t;
+}
+
+const Table<PaperReportConfig>& paper_report_schema() {
+  static const Table<PaperReportConfig> t = [] {
+    Table<PaperReportOptions> s;
+    s.text("out", &PaperReportOptions::out, "report folder");
+    s.boolean("quick", &PaperReportOptions::quick, "the reduced study (fewer angles, trials, problems, repeats)");
+    s.integer("jobs", &PaperReportOptions::jobs, "", 1, 256, "threads for the sweeps and the comparison");
+    s.check([](const PaperReportOptions& o, std::string* why) { return o.validate(why); },
+            {{"--out", "out"}, {"--jobs", "jobs"}});
+    Table<PaperReportConfig> t;
+    t.mount("report", &PaperReportConfig::report, s);
+    return t;
+  }();
+  return t;
+}
+
+const std::vector<std::string>& command_config_names() {
+  static const std::vector<std::string> names = {"compare", "reference", "bench", "dataset",
+                                                 "calibrate", "report-kicks", "report-paper"};
+  return names;
+}
+
+bool describe_command(const std::string& name, std::vector<std::vector<std::string>>* rows) {
+  if (name == "compare") *rows = config::describe(compare_schema(), CompareConfig{});
+  else if (name == "reference") *rows = config::describe(reference_schema(), ReferenceConfig{});
+  else if (name == "bench") *rows = config::describe(bench_plan_schema(), BenchPlanConfig{});
+  else if (name == "dataset") *rows = config::describe(kick_dataset_schema(), KickDatasetConfig{});
+  else if (name == "calibrate") *rows = config::describe(calibrate_schema(), CalibrateConfig{});
+  else if (name == "report-kicks") *rows = config::describe(kick_report_schema(), KickReportConfig{});
+  else if (name == "report-paper") *rows = config::describe(paper_report_schema(), PaperReportConfig{});
+  else return false;
+  return true;
+}
+
+}  // namespace stoft::reports
