@@ -62,11 +62,9 @@ struct Group {
   double rate() const { return episodes > 0 ? static_cast<double>(scored) / episodes : std::nan(""); }
 };
 
-class Figures {
+class Figures : sweep_files::Columns {
  public:
-  explicit Figures(const GridTable& t) : t_(t) {
-    const auto columns = grid_columns(t);
-    for (std::size_t i = 0; i < columns.size(); ++i) index_[columns[i]] = i;
+  explicit Figures(const GridTable& t) : Columns(grid_columns(t)), t_(t) {
     const auto episodes = config::grid_episodes(t.axes, t.config.sweep.trials,
                                                 planner_ids(t.config.sweep), t.config.sweep.seed);
     cells_.reserve(t.rows.size());
@@ -100,16 +98,7 @@ class Figures {
   }
 
  private:
-  const std::string& text(const std::vector<std::string>& row, const std::string& column) const {
-    return row[index_.at(column)];
-  }
-  double number(const std::vector<std::string>& row, const std::string& column) const {
-    double x = std::nan("");
-    if (!parse_number(text(row, column), &x)) return std::nan("");
-    return x;
-  }
   const GridTable& t_;
-  std::map<std::string, std::size_t> index_;
   std::vector<int> cells_, planners_;
 };
 
@@ -160,17 +149,7 @@ Json summary_json(const GridTable& t, const std::optional<sim::Shard>& shard) {
   return j;
 }
 
-std::string trials_csv(const GridTable& t) {
-  std::string out;
-  for (const auto& c : grid_columns(t)) out += (out.empty() ? "" : ",") + c;
-  out += '\n';
-  for (const auto& row : t.rows) {
-    std::string line;
-    for (std::size_t i = 0; i < row.size(); ++i) line += (i ? "," : "") + row[i];
-    out += line + '\n';
-  }
-  return out;
-}
+std::string trials_csv(const GridTable& t) { return sweep_files::csv_text(grid_columns(t), t.rows); }
 
 // --- figures -------------------------------------------------------------------------------
 

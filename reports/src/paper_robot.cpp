@@ -141,19 +141,41 @@ std::string percent_off(double ours, double paper) {
   return fixed(100.0 * (ours - paper) / paper, 1) + " % from the paper's";
 }
 
-Experiment toe_kick(const nlohmann::json& j, const Log& log) {
+// A kick experiment of `stoft report kicks --only NAME` with its first row: the foot's speed at
+// the hit against the paper's (`line` cites it), within 5 %.
+Experiment kick_experiment(const std::string& id, const std::string& title, const std::string& paper,
+                           const std::string& text, const std::string& only, const nlohmann::json& j,
+                           double paper_speed, const std::string& line) {
   Experiment e;
-  e.id = "toe-kick";
-  e.title = "Toe kick (ball 0.3 m ahead, 3.5 m/s)";
-  e.paper = "Section IV-B (l. 557-558) and the figure exp:simKicking (l. 359-397, first row).";
-  e.text = "The robot kicks from standing, on the truth estimator, seed 1 (stoft report kicks). The "
-           "figures show the striking point in the kick frame at the kicking hip.";
-  e.commands = {"stoft report kicks --only toe --out robot-kicks"};
+  e.id = id;
+  e.title = title;
+  e.paper = paper;
+  e.text = text;
+  e.commands = {"stoft report kicks --only " + only + " --out robot-kicks"};
   const double speed = number(j, "measured_impact_speed");
-  e.rows.push_back(row("foot speed at the hit", "3.5 m/s (l. 558)", speed, "m/s", fixed(speed, 3) + " m/s",
-                       near(speed, 3.5, 0.05), percent_off(speed, 3.5) + " (criterion: within 5 %)"));
+  e.rows.push_back(row("foot speed at the hit", fixed(paper_speed, 1) + " m/s (" + line + ")", speed, "m/s",
+                       fixed(speed, 3) + " m/s", near(speed, paper_speed, 0.05),
+                       percent_off(speed, paper_speed) + " (criterion: within 5 %)"));
+  e.figures = kick_figures(only, title.substr(0, title.find(" (")));
+  return e;
+}
+
+// The log row of the first foot-ball contact and its time (NaN when the foot never hit).
+std::size_t hit_row(const Log& log, double* t_hit) {
   const std::size_t hit = impact_row(log);
-  const double t_hit = hit < log.rows() ? log.at("t")[hit] : std::nan("");
+  *t_hit = hit < log.rows() ? log.at("t")[hit] : std::nan("");
+  return hit;
+}
+
+Experiment toe_kick(const nlohmann::json& j, const Log& log) {
+  Experiment e = kick_experiment(
+      "toe-kick", "Toe kick (ball 0.3 m ahead, 3.5 m/s)",
+      "Section IV-B (l. 557-558) and the figure exp:simKicking (l. 359-397, first row).",
+      "The robot kicks from standing, on the truth estimator, seed 1 (stoft report kicks). The "
+      "figures show the striking point in the kick frame at the kicking hip.",
+      "toe", j, 3.5, "l. 558");
+  double t_hit = 0.0;
+  const std::size_t hit = hit_row(log, &t_hit);
   const double at_hit = hit < log.rows() ? vec(log, "foot_v", hit).norm() : std::nan("");
   const std::size_t later = row_at(log, t_hit + 0.03);
   const double after = hit < log.rows() ? vec(log, "foot_v", later).norm() : std::nan("");
@@ -173,23 +195,18 @@ Experiment toe_kick(const nlohmann::json& j, const Log& log) {
                                  fixed(number(j, "predicted_ball_speed"), 2) + "), " +
                                  j.value("outcome", std::string("?")),
                              "the goal 3 m straight ahead"));
-  e.figures = kick_figures("toe", "Toe kick");
   return e;
 }
 
 Experiment inside_kick(const nlohmann::json& j, const Log& log) {
-  Experiment e;
-  e.id = "inside-kick";
-  e.title = "Inside-foot kick (front-left, 2.4 m/s)";
-  e.paper = "Section IV-C (l. 560-561) and the figure exp:simKicking (l. 359-397, second row).";
-  e.text = "The robot kicks a ball to its front-left with the inside of the foot, from standing, on "
-           "the truth estimator, seed 1.";
-  e.commands = {"stoft report kicks --only inside --out robot-kicks"};
-  const double speed = number(j, "measured_impact_speed");
-  e.rows.push_back(row("foot speed at the hit", "2.4 m/s (l. 561)", speed, "m/s", fixed(speed, 3) + " m/s",
-                       near(speed, 2.4, 0.05), percent_off(speed, 2.4) + " (criterion: within 5 %)"));
-  const std::size_t hit = impact_row(log);
-  const double t_hit = hit < log.rows() ? log.at("t")[hit] : std::nan("");
+  Experiment e = kick_experiment(
+      "inside-kick", "Inside-foot kick (front-left, 2.4 m/s)",
+      "Section IV-C (l. 560-561) and the figure exp:simKicking (l. 359-397, second row).",
+      "The robot kicks a ball to its front-left with the inside of the foot, from standing, on "
+      "the truth estimator, seed 1.",
+      "inside", j, 2.4, "l. 561");
+  double t_hit = 0.0;
+  const std::size_t hit = hit_row(log, &t_hit);
   // The error after the hit: its peak, and when it is back under 0.5 cm for the rest of the swing.
   std::size_t down = hit;
   while (down < log.rows() && log.phase[down] == "swing") ++down;
@@ -210,7 +227,6 @@ Experiment inside_kick(const nlohmann::json& j, const Log& log) {
   e.rows.push_back(row("the inside kick scores", "100 % success for side goals (l. 569)", scored ? 100.0 : 0.0,
                        "%", j.value("outcome", std::string("?")) + (j.value("fell", true) ? ", fell" : ", stood"),
                        scored, "one kick; the sweep below has the rates"));
-  e.figures = kick_figures("inside", "Inside-foot kick");
   return e;
 }
 

@@ -83,6 +83,33 @@ std::string planner_label(const std::string& planner) {
   return planner == "stoft" ? "STOFT" : planner == "baseline" ? "baseline (straight kick)" : planner;
 }
 
+std::string csv_text(const std::vector<std::string>& header,
+                     const std::vector<std::vector<std::string>>& rows) {
+  std::string out;
+  for (const auto& c : header) out += (out.empty() ? "" : ",") + c;
+  out += '\n';
+  for (const auto& row : rows) {
+    std::string line;
+    for (std::size_t i = 0; i < row.size(); ++i) line += (i ? "," : "") + row[i];
+    out += line + '\n';
+  }
+  return out;
+}
+
+Columns::Columns(const std::vector<std::string>& header) {
+  for (std::size_t i = 0; i < header.size(); ++i) index_[header[i]] = i;
+}
+
+const std::string& Columns::text(const std::vector<std::string>& row, const std::string& column) const {
+  return row[index_.at(column)];
+}
+
+double Columns::number(const std::vector<std::string>& row, const std::string& column) const {
+  double x = std::nan("");
+  if (!parse_number(text(row, column), &x)) return std::nan("");
+  return x;
+}
+
 bool read_text(const std::filesystem::path& path, std::string* text, std::string* why) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return fail(why, "cannot read '" + path.string() + "'");

@@ -30,6 +30,22 @@ Json spread_json(const Spread& s);
 // The report's name of a planner.
 std::string planner_label(const std::string& planner);
 
+// trials.csv's text: the header, then one line per row (fields joined by commas).
+std::string csv_text(const std::vector<std::string>& header,
+                     const std::vector<std::vector<std::string>>& rows);
+
+// Column access by name on trials.csv rows.
+class Columns {
+ public:
+  explicit Columns(const std::vector<std::string>& header);
+  const std::string& text(const std::vector<std::string>& row, const std::string& column) const;
+  // NaN when the field is empty (or not a number).
+  double number(const std::vector<std::string>& row, const std::string& column) const;
+
+ private:
+  std::map<std::string, std::size_t> index_;
+};
+
 // The whole file; false with "cannot read '<path>'" in *why (when given).
 bool read_text(const std::filesystem::path& path, std::string* text, std::string* why);
 

@@ -29,26 +29,14 @@ using sweep_files::spread_json;
 using sweep_files::Spread;
 
 // Column access by name on trials.csv rows.
-class Rows {
+class Rows : public sweep_files::Columns {
  public:
-  explicit Rows(const SweepTable& table) : table_(table) {
-    const auto& columns = trial_columns(table.config.value("scenario", std::string("foot-kick")));
-    for (std::size_t i = 0; i < columns.size(); ++i) index_[columns[i]] = i;
-  }
-  const std::string& text(const std::vector<std::string>& row, const std::string& column) const {
-    return row[index_.at(column)];
-  }
-  // NaN when the field is empty.
-  double number(const std::vector<std::string>& row, const std::string& column) const {
-    double x = std::nan("");
-    if (!parse_number(text(row, column), &x)) return std::nan("");
-    return x;
-  }
+  explicit Rows(const SweepTable& table)
+      : Columns(trial_columns(table.config.value("scenario", std::string("foot-kick")))), table_(table) {}
   const std::vector<std::vector<std::string>>& all() const { return table_.rows; }
 
  private:
   const SweepTable& table_;
-  std::map<std::string, std::size_t> index_;
 };
 
 std::vector<std::string> config_planners(const SweepTable& t) {
@@ -208,17 +196,8 @@ Json summary_json(const SweepTable& table, const std::optional<sim::Shard>& shar
 }
 
 std::string trials_csv(const SweepTable& table) {
-  std::string out;
-  for (const auto& c : trial_columns(table.config.value("scenario", std::string("foot-kick")))) {
-    out += (out.empty() ? "" : ",") + c;
-  }
-  out += '\n';
-  for (const auto& row : table.rows) {
-    std::string line;
-    for (std::size_t i = 0; i < row.size(); ++i) line += (i ? "," : "") + row[i];
-    out += line + '\n';
-  }
-  return out;
+  return sweep_files::csv_text(trial_columns(table.config.value("scenario", std::string("foot-kick"))),
+                               table.rows);
 }
 
 // --- the figure --------------------------------------------------------------------------
