@@ -505,10 +505,7 @@ bool write_grid_sweep(const std::string& dir, const GridTable& table,
   OutputFolder folder;
   if (!folder.create(dir, why)) return false;
   const std::filesystem::path d(dir);
-  Json run_json;
-  run_json["commands"] = run.commands;
-  run_json["wall_time_s"] = run.wall_time_s;
-  run_json["jobs"] = run.jobs;
+  Json run_json = sweep_files::run_record(run);
   run_json["config"] = config::run_schema().to_tree(table.config);
   const Figures f(table);
   AtomicFiles files;

@@ -83,6 +83,14 @@ std::string planner_label(const std::string& planner) {
   return planner == "stoft" ? "STOFT" : planner == "baseline" ? "baseline (straight kick)" : planner;
 }
 
+Json run_record(const SweepRun& run) {
+  Json j;
+  j["commands"] = run.commands;
+  j["wall_time_s"] = run.wall_time_s;
+  j["jobs"] = run.jobs;
+  return j;
+}
+
 std::string csv_text(const std::vector<std::string>& header,
                      const std::vector<std::vector<std::string>>& rows) {
   std::string out;

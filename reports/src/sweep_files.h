@@ -30,6 +30,9 @@ Json spread_json(const Spread& s);
 // The report's name of a planner.
 std::string planner_label(const std::string& planner);
 
+// run.json's record of how the files were made: commands, wall time and threads.
+Json run_record(const SweepRun& run);
+
 // trials.csv's text: the header, then one line per row (fields joined by commas).
 std::string csv_text(const std::vector<std::string>& header,
                      const std::vector<std::vector<std::string>>& rows);

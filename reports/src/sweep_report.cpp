@@ -564,10 +564,7 @@ bool write_sweep(const std::string& dir, const SweepTable& table, const std::opt
   OutputFolder folder;
   if (!folder.create(dir, why)) return false;
   const std::filesystem::path d(dir);
-  Json run_json;
-  run_json["commands"] = run.commands;
-  run_json["wall_time_s"] = run.wall_time_s;
-  run_json["jobs"] = run.jobs;
+  Json run_json = sweep_files::run_record(run);
   if (!run.config.is_null()) run_json["config"] = run.config;
   // All five files or none (stoft/reports/atomic_output.h).
   AtomicFiles files;

@@ -323,12 +323,7 @@ struct LabEpisode {
                                           u.x() * v_ball.x() + u.y() * v_ball.y());
     }
     if (const auto crossing = goal_crossing(goal, before, after)) {
-      r.crossing_y = crossing->y;
-      r.crossing_z = crossing->z;
-      r.scored = crossing->scored;
-      r.outcome = crossing->scored ? Outcome::scored
-                  : std::abs(crossing->y) >= 0.5 * goal.width ? Outcome::wide
-                                                              : Outcome::over;
+      record_crossing(*crossing, goal, &r);
       return true;
     }
     if (!touched && t_after > setup.plan.swing_time + kMissSlack) {
@@ -353,6 +348,15 @@ struct LabEpisode {
 };
 
 }  // namespace
+
+void record_crossing(const GoalCrossing& crossing, const planners::Goal& goal, FootKickResult* r) {
+  r->crossing_y = crossing.y;
+  r->crossing_z = crossing.z;
+  r->scored = crossing.scored;
+  r->outcome = crossing.scored                            ? Outcome::scored
+               : std::abs(crossing.y) >= 0.5 * goal.width ? Outcome::wide
+                                                          : Outcome::over;
+}
 
 FootKickResult run_foot_kick(const FootKickConfig& config, MjcfCompiler& compiler,
                              EpisodeObserver* observer) {

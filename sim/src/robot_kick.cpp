@@ -249,12 +249,7 @@ struct KickEpisode {
   }
   void track_ball(const Eigen::Vector3d& before, const Eigen::Vector3d& after) {
     if (const auto crossing = goal_crossing(goal, before, after)) {
-      r.crossing_y = crossing->y;
-      r.crossing_z = crossing->z;
-      r.scored = crossing->scored;
-      r.outcome = crossing->scored                              ? Outcome::scored
-                  : std::abs(crossing->y) >= 0.5 * goal.width ? Outcome::wide
-                                                                : Outcome::over;
+      record_crossing(*crossing, goal, &r);
       ball_done = true;
     } else if (released && ball_v().norm() < config.kick.rest_speed) {
       r.outcome = Outcome::stopped;

@@ -28,6 +28,7 @@
 #include "stoft/planners/stoft.h"
 #include "stoft/sim/mujoco.h"
 #include "stoft/sim/scene.h"
+#include "stoft/sim/scoring.h"
 
 namespace stoft::sim {
 
@@ -136,6 +137,10 @@ struct FootKickResult {
   double sim_time = 0.0;  // simulated seconds after the swing started
   int warnings = 0;       // MuJoCo warnings raised (should be 0)
 };
+
+// The shot's fields from the ball's crossing of the goal's plane: where it crossed, whether it
+// scored, and the outcome (scored, wide of the posts, or over the bar).
+void record_crossing(const GoalCrossing& crossing, const planners::Goal& goal, FootKickResult* result);
 
 // One simulated step, for logs and rendering (world frame).
 struct EpisodeSample {
