@@ -494,7 +494,9 @@ int run_bench_mpc(const BenchMpcArgs& a) {
   out["timing"] =
       "one QpSolver::solve per sample, wall and thread CPU time; generated QPs cold (reset "
       "first), closed-loop sequences in order warm-started and replayed `repeats` times; "
-      "in-tree backends interleaved per QP; percentiles nearest-rank; previous_over_new = "
+      "in-tree backends interleaved per QP; each QP copied into a workspace (untimed) just "
+      "before its solve, as the MPC hands over the QP it has just built; percentiles "
+      "nearest-rank; previous_over_new = "
       "inhouse_dense / inhouse";
   std::cerr << stoft::reports::mpc_bench_table(results);
   std::cout << out.dump(2, ' ', false, kReplaceInvalidUtf8) << '\n';

@@ -12,6 +12,7 @@ stoft_layer(solvers
     src/qp.cpp
     src/qp_inhouse.cpp
     src/qp_range_space.cpp
+    src/qp_constraints.cpp
     src/dense_kernels.cpp
     src/qp_ipopt.cpp
     src/gradient_checker.cpp

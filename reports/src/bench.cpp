@@ -213,8 +213,13 @@ std::vector<MpcSetResult> run_mpc_bench(const std::vector<MpcBenchSet>& sets,
     // Every backend's first-repeat solution of every QP, for the comparison with Ipopt.
     std::vector<std::vector<Eigen::VectorXd>> solution(count,
                                                        std::vector<Eigen::VectorXd>(set.qps.size()));
+    // Each QP is copied into one workspace before its timed solve, as the MPC hands over the
+    // QP it has just built (in cache), instead of from a set of megabytes that the solve
+    // would be the first to read.
+    solvers::QpData work;
     const auto timed_solve = [&](std::size_t s, std::size_t p, bool keep) {
-      const solvers::QpProblem problem = set.qps[p].qp.view();
+      work = set.qps[p].qp;
+      const solvers::QpProblem problem = work.view();
       Eigen::VectorXd x = Eigen::VectorXd::Zero(problem.variables());
       const double cpu_begin = thread_cpu_us();
       const auto begin = Clock::now();

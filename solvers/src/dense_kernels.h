@@ -19,7 +19,8 @@ struct DenseKernels {
   void (*forward)(const double* l, int ld, int n, int first, double* v);
   // v <- L^-T v.
   void (*backward)(const double* l, int ld, int n, double* v);
-  // |H_ij - H_ji| <= tolerance max(1, |H_ij|, |H_ji|) for all i, j (H n x n, read whole).
+  // Every entry finite and |H_ij - H_ji| <= tolerance max(1, |H_ij|, |H_ji|) for all i, j
+  // (H n x n, read whole): one pass for both of QpProblem::validate's tests on H.
   bool (*symmetric)(const double* h, int ld, int n, double tolerance);
   // Every entry of the rows x cols matrix finite.
   bool (*all_finite)(const double* a, int ld, int rows, int cols);

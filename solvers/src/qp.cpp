@@ -95,7 +95,11 @@ bool QpProblem::validate(std::string* why) const {
       if (!std::isfinite(gradient[j])) return refuse_entry(why, "gradient", j, "is not finite", gradient[j]);
     }
   }
-  if (!all_finite(hessian)) {
+  // One pass tests H finite and symmetric (dense_kernels.h); the entry is located only on
+  // failure, a non-finite one first, an asymmetric one after the constraints' tests.
+  const bool hessian_ok = detail::dense_kernels().symmetric(
+      hessian.data(), static_cast<int>(hessian.outerStride()), static_cast<int>(n), kSymmetry);
+  if (!hessian_ok) {
     for (long k = 0; k < n * n; ++k) {
       const double v = hessian(k % n, k / n);
       if (!std::isfinite(v)) return refuse_entry(why, "hessian", k, "is not finite (column-major)", v);
@@ -125,8 +129,7 @@ bool QpProblem::validate(std::string* why) const {
       }
     }
   }
-  if (!detail::dense_kernels().symmetric(hessian.data(), static_cast<int>(hessian.outerStride()),
-                                          static_cast<int>(n), kSymmetry)) {
+  if (!hessian_ok) {
     for (long j = 0; j < n; ++j) {
       for (long i = 0; i < j; ++i) {
         const double a = hessian(i, j);

@@ -101,7 +101,9 @@ namespace stoft::reports {
 // biped (solved in order, each in-tree solver warm-started from its own previous solve, as in
 // the controller). Per QP and repeat the in-tree backends alternate, their order rotating, so
 // load on the shared machine hits them alike; a sequence is replayed `repeats` times from a
-// reset. Ipopt solves every `ipopt_every`-th QP once: the accuracy reference.
+// reset. Ipopt solves every `ipopt_every`-th QP once: the accuracy reference. Every timed solve
+// reads its QP from a workspace it was just copied into, as the MPC's solve reads the QP it has
+// just built.
 struct MpcBenchSet {
   std::string phase;   // "standing", "walking", ...
   std::string source;  // "generated" (cold) or "closed-loop" (in order, warm)
