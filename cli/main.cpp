@@ -26,6 +26,7 @@
 
 #include "stoft/reports/atomic_output.h"
 #include "stoft/reports/bench.h"
+#include "stoft/reports/comparison_report.h"
 #include "calibrate_command.h"
 #include "compare_command.h"
 #include "config_command.h"
@@ -422,7 +423,7 @@ int run_bench_plan(const BenchArgs& a) {
 // --- stoft bench mpc -------------------------------------------------------------------------
 
 struct BenchMpcArgs {
-  Flag count, seed, repeats, ipopt_every, sim_seconds, qp;
+  Flag count, seed, repeats, ipopt_every, sim_seconds, qp, out;
 };
 
 // The 1, 5 and 15 minute load averages: the machine is shared, so timings travel with them.
@@ -469,8 +470,11 @@ int run_bench_mpc(const BenchMpcArgs& a) {
       begin = comma + 1;
     }
   }
-  nlohmann::json out{{"load_average_before", load_average()}};
+  // The report folder is made (and checked writable) before the minutes of measuring.
+  stoft::reports::OutputFolder folder;
   std::string why;
+  if (a.out.given() && !folder.create(a.out.value, &why)) refuse(a.out.name(), why);
+  nlohmann::json out{{"load_average_before", load_average()}};
   const auto sets = stoft::cli::make_mpc_bench_sets(int(count), std::uint64_t(seed), sim_seconds,
                                                     &why);
   if (!sets) {
@@ -499,7 +503,26 @@ int run_bench_mpc(const BenchMpcArgs& a) {
       "nearest-rank; previous_over_new = "
       "inhouse_dense / inhouse";
   std::cerr << stoft::reports::mpc_bench_table(results);
-  std::cout << out.dump(2, ' ', false, kReplaceInvalidUtf8) << '\n';
+  const std::string json = out.dump(2, ' ', false, kReplaceInvalidUtf8);
+  std::cout << json << '\n';
+  if (a.out.given()) {
+    // The command as given (every flag that was), so the report says how to make it again.
+    std::string command = "stoft bench mpc";
+    for (const Flag* f : {&a.count, &a.seed, &a.repeats, &a.ipopt_every, &a.sim_seconds, &a.qp, &a.out}) {
+      if (f->given()) command += " " + f->name() + " " + f->value;
+    }
+    const auto machine = stoft::reports::machine_info();
+    const std::string md = stoft::reports::mpc_bench_markdown(
+        out, command, machine.cpu_model + " (" + std::to_string(machine.cores) + " cores)",
+        stoft::reports::utc_now());
+    stoft::reports::AtomicFiles files;
+    const std::string dir = a.out.value + "/";
+    if (!files.stage(dir + "report.md", md, &why) || !files.stage(dir + "results.json", json + "\n", &why) ||
+        !files.commit(&why)) {
+      refuse(a.out.name(), why);
+    }
+    folder.keep();
+  }
   // 1 when the first (timed) backend failed on any QP.
   for (const auto& r : results) {
     if (!r.backends.empty() && r.backends.front().failures > 0) return kExitInfeasible;
@@ -597,6 +620,9 @@ int run(int argc, char** argv) {
   add_flag(bench_mpc, bench_mpc_args.qp, "--qp", "NAME[,NAME...]",
            "QP backends, the first timed against inhouse_dense (default "
            "inhouse,inhouse_dense,ipopt)");
+  add_flag(bench_mpc, bench_mpc_args.out, "--out", "DIR",
+           "Also write DIR/report.md (per-phase verdicts against the bounds) and DIR/results.json "
+           "(the committed one: reports/mpc-bench)");
 
   DatasetArgs dataset_args;
   CLI::App* dataset = app.add_subcommand("dataset", "Generate problem sets");

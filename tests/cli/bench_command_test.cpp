@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -168,6 +171,43 @@ TEST(BenchCommand, MpcRefusesBadCounts) {
   const RunResult seconds = run_stoft({"bench", "mpc", "--sim-seconds", "-1"});
   EXPECT_EQ(seconds.exit_code, 2);
   EXPECT_NE(seconds.err.find("--sim-seconds"), std::string::npos) << seconds.err;
+}
+
+// --out writes the report the repository commits (reports/mpc-bench): results.json is the JSON
+// printed on stdout, report.md gives each set's verdict against the bounds, recomputed here
+// from that JSON, and the command that made it.
+TEST(BenchCommand, MpcOutWritesTheReportWithVerdicts) {
+  const std::string dir = ::testing::TempDir() + "bench-mpc-out";
+  std::filesystem::remove_all(dir);
+  const RunResult r = run_stoft({"bench", "mpc", "--count", "1", "--repeats", "2", "--sim-seconds",
+                                 "0", "--qp", "inhouse,ipopt", "--out", dir});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json printed = json::parse(r.out);
+  std::ifstream results(dir + "/results.json");
+  ASSERT_TRUE(results.good());
+  EXPECT_EQ(json::parse(results), printed);
+  std::ifstream in(dir + "/report.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(md.find("`stoft bench mpc --count 1 --repeats 2 --sim-seconds 0 --qp inhouse,ipopt --out"),
+            std::string::npos);
+  int sets = 0, met = 0;
+  for (const json& set : printed["sets"]) {
+    const json& b = set["backends"][0];
+    ++sets;
+    met += b["cpu_median_us"].get<double>() <= 60.0 && b["cpu_p99_us"].get<double>() <= 200.0 &&
+           b["max_difference_to_ipopt"].get<double>() <= 1e-6 && b["failures"] == 0;
+  }
+  EXPECT_NE(md.find(std::to_string(met) + " of " + std::to_string(sets) + " in CPU time"),
+            std::string::npos)
+      << md;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(BenchCommand, MpcOutRefusesAFolderItCannotMake) {
+  const RunResult r = run_stoft({"bench", "mpc", "--count", "1", "--sim-seconds", "0", "--out",
+                                 "/proc/no/such/folder"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.rfind("stoft: --out:", 0), 0u) << r.err;
 }
 
 }  // namespace

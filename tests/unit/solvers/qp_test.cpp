@@ -330,6 +330,41 @@ TEST_P(QpBackends, RowPatternGivesTheDenseAnswer) {
 INSTANTIATE_TEST_SUITE_P(Backends, QpBackends,
                          ::testing::Values("inhouse", "inhouse_dense", "ipopt"));
 
+// validate tests H's finiteness and symmetry in one vectorized pass (4 x 4 tiles, then the
+// columns past the last whole tile): an infinite or NaN entry anywhere, the diagonal of the
+// untiled columns included, is refused naming its column-major index, an infinite pair that
+// is "symmetric" too, and an asymmetric entry names the entry above the diagonal.
+TEST(QpProblem, RefusesNonFiniteOrAsymmetricHessianEntriesByIndex) {
+  for (const int n : {4, 6, 7, 9}) {
+    const QpData qp = random_qp(n, 1, 3);
+    std::string why;
+    ASSERT_TRUE(qp.view().validate(&why)) << why;
+    const double values[] = {kInf, -kInf, std::numeric_limits<double>::quiet_NaN()};
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j <= i; ++j) {
+        for (const double value : values) {
+          QpData bad = qp;
+          bad.hessian(i, j) = value;
+          bad.hessian(j, i) = value;
+          why.clear();
+          EXPECT_FALSE(bad.view().validate(&why)) << n << ' ' << i << ' ' << j;
+          const std::string expected = "hessian: entry " + std::to_string(std::min(i + n * j, j + n * i)) + " is not finite";
+          EXPECT_EQ(why.rfind(expected, 0), 0u) << why << " (expected " << expected << ")";
+        }
+      }
+    }
+    QpData bad = qp;
+    bad.hessian(n - 1, 1) += 1e-3;  // below the diagonal, in the untiled rows when n % 4 != 0
+    why.clear();
+    EXPECT_FALSE(bad.view().validate(&why));
+    const std::string expected = "hessian: entry " + std::to_string(1 + n * (n - 1)) + " is not symmetric";
+    EXPECT_EQ(why.rfind(expected, 0), 0u) << why;
+    bad = qp;
+    bad.hessian(n - 1, 1) += 1e-12 * std::abs(bad.hessian(n - 1, 1));  // within 1e-9 relative
+    EXPECT_TRUE(bad.view().validate(&why)) << why;
+  }
+}
+
 TEST(QpOptions, RefusesBadOptionsNamingTheField) {
   std::string why;
   QpOptions options;

@@ -152,4 +152,18 @@ nlohmann::json mpc_bench_to_json(const std::vector<MpcSetResult>& results);
 // One line per set and backend: phase, source, median / p99 wall and CPU, difference, ratio.
 std::string mpc_bench_table(const std::vector<MpcSetResult>& results);
 
+// The acceptance bounds `stoft bench mpc` is judged by (issue 15), per phase and source, on the
+// first (timed) backend.
+inline constexpr double kMpcMedianBoundUs = 60.0;
+inline constexpr double kMpcP99BoundUs = 200.0;
+inline constexpr double kMpcIpoptBound = 1e-6;
+
+// reports/mpc-bench/report.md from the JSON `stoft bench mpc` prints (`run`, with its
+// load averages and settings), the command that made it, the machine and the date: a table per
+// set with wall and CPU percentiles of every backend, the difference to Ipopt, the ratio to the
+// previous solver, and each set's verdict against the bounds above (wall and CPU apart, since
+// on a shared machine the wall-time tail is preemption).
+std::string mpc_bench_markdown(const nlohmann::json& run, const std::string& command,
+                               const std::string& machine, const std::string& date_utc);
+
 }  // namespace stoft::reports
