@@ -5,15 +5,16 @@
 // with constraint normals v = L^-1 n. The active set's transformed normals V = L^-1 N are kept
 // as a thin QR factor V = Q R (Q: n x q orthonormal columns, R: q x q upper triangular), which
 // is all the dual method needs:
-//   primal step  z = L^-T (v - Q Q' v)   (the part of v outside the active span, mapped back),
+//   primal step  y += t (v - Q Q' v)     (the part of v outside the active span; x = L^-T y),
 //   dual step    r = R^-1 Q' v,
-//   full step    t = -slack / |v - Q Q' v|^2.
+//   full step    t = -slack / |v - Q Q' v|^2,  with slack = v'y - b (n'x = v'y).
 // This is the dense method's J = L^-T [Q Q2] without ever forming J or Q2: a solve with no
 // violated constraint costs the Cholesky factor, two triangular solves for the unconstrained
 // minimum x = -L^-T L^-1 g and one pass over the rows; each added constraint costs one forward
 // solve started at its first non-zero column (a bound e_j starts at j), one Gram-Schmidt step
 // against the q active columns (repeated once, which keeps Q orthonormal to roundoff) and one
-// backward solve; each dropped constraint costs Givens rotations on q columns. The dense method
+// backward solve for x before the rows are checked again (partial steps and warm-start re-adds
+// need none); each dropped constraint costs Givens rotations on q columns. The dense method
 // spends n^3/3 on J and O(n^2) per rotation sweep on every change instead.
 //
 // The iteration, the active set's R and the warm start are qp_dual_active_set.h's, shared with
