@@ -95,10 +95,16 @@ TEST(NoAllocation, InTreeQpSolves) {
 // The whole 1 kHz tick: estimator (Kalman filter), gait, swing re-planning, MPC, torques, on
 // the biped's real kinematics, walking (the robot does not move: the loop's code paths are what
 // is counted). Armed after one full gait cycle, when every buffer has had its first use.
-// mpc_every 10 (the default, 100 Hz) and 1 (the MPC every tick, `stoft sim --mpc-rate 1000`).
-class NoAllocationAtMpcRate : public ::testing::TestWithParam<int> {};
+// mpc_every 10 (the default, 100 Hz) and 1 (the MPC every tick, `stoft sim --mpc-rate 1000`),
+// walking and standing (double support: the MPC's largest QP, 100 variables), counting the
+// ticks the MPC solved on.
+struct TickCase {
+  int mpc_every;
+  bool walk;
+};
+class NoAllocationAtMpcRate : public ::testing::TestWithParam<TickCase> {};
 
-TEST_P(NoAllocationAtMpcRate, ControllerUpdateWhileWalking) {
+TEST_P(NoAllocationAtMpcRate, ControllerUpdate) {
   std::string why;
   const auto robot = model::RobotDescription::load_file(model::default_urdf_path(), &why);
   ASSERT_TRUE(robot) << why;
@@ -107,7 +113,7 @@ TEST_P(NoAllocationAtMpcRate, ControllerUpdateWhileWalking) {
   const model::JointVector q = model::standing_pose(kinematics->geometry(), 0.74);
   BipedControllerOptions options;
   options.controller.estimator.kind = EstimatorKind::kf;
-  options.controller.mpc_every = GetParam();
+  options.controller.mpc_every = GetParam().mpc_every;
   Eigen::Vector3d com;
   ASSERT_TRUE(configure_for_biped(*robot, *kinematics, q, &options, &com, &why)) << why;
   auto biped = BipedController::create(*kinematics, options, com, &why);
@@ -119,19 +125,35 @@ TEST_P(NoAllocationAtMpcRate, ControllerUpdateWhileWalking) {
   Controller& controller = biped->controller();
   controller.reset(m, base);
   Command command;
-  command.walk = true;
-  command.vx = 0.3;
+  command.walk = GetParam().walk;
+  command.vx = GetParam().walk ? 0.3 : 0.0;
   JointVector tau;
   for (int k = 0; k < 1500; ++k) controller.update(m, &base, command, &tau);
+  constexpr int kTicks = 2000;
+  int solves = 0;
   allocations = 0;
   armed = true;
-  for (int k = 0; k < 2000; ++k) controller.update(m, &base, command, &tau);
+  for (int k = 0; k < kTicks; ++k) {
+    controller.update(m, &base, command, &tau);
+    solves += controller.report().mpc_solved ? 1 : 0;
+  }
   armed = false;
   EXPECT_EQ(allocations.load(), 0);
   EXPECT_TRUE(tau.allFinite());
+  // At least the scheduled solves (contact changes add some while walking).
+  EXPECT_GE(solves, kTicks / GetParam().mpc_every);
+  if (GetParam().mpc_every == 1) {
+    EXPECT_EQ(solves, kTicks);
+  }
 }
 
-INSTANTIATE_TEST_SUITE_P(MpcEvery, NoAllocationAtMpcRate, ::testing::Values(10, 1));
+INSTANTIATE_TEST_SUITE_P(MpcEvery, NoAllocationAtMpcRate,
+                         ::testing::Values(TickCase{10, true}, TickCase{1, true},
+                                           TickCase{10, false}, TickCase{1, false}),
+                         [](const ::testing::TestParamInfo<TickCase>& info) {
+                           return std::string(info.param.walk ? "Walking" : "Standing") + "Every" +
+                                  std::to_string(info.param.mpc_every);
+                         });
 
 }  // namespace
 }  // namespace stoft::control
