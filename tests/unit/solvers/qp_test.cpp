@@ -388,6 +388,32 @@ TEST(QpOptions, RefusesBadOptionsNamingTheField) {
 // The in-tree solvers: the one the MPC uses and the dense one it replaced.
 class InTreeQp : public ::testing::TestWithParam<std::string> {};
 
+// A row with no non-zeros (0'x, in the pattern or not): harmless when its bounds hold 0, and an
+// infeasible QP when they exclude it, with or without the caller's row pattern.
+TEST_P(InTreeQp, EmptyRowsAreHarmlessOrInfeasible) {
+  QpData qp = random_qp(5, 2, 4);
+  qp.constraints.row(1).setZero();
+  qp.lower[0] = 0.5;  // row 0 an equality, so the solve does add a constraint
+  qp.upper[0] = 0.5;
+  qp.lower[1] = -1.0;
+  qp.upper[1] = 1.0;
+  QpData patterned = qp;
+  patterned.row_start = {0, 5, 5};
+  patterned.row_columns = {0, 1, 2, 3, 4};
+  for (const QpData* data : {&qp, &patterned}) {
+    auto solver = solver_for(GetParam(), 5, 2);
+    Eigen::VectorXd x(5);
+    Summary summary = solver->solve(data->view(), x);
+    ASSERT_EQ(summary.termination, Termination::converged) << summary.message;
+    EXPECT_NEAR(qp.constraints.row(0).dot(x), 0.5, 1e-9);
+    expect_kkt(qp, *solver, x, 1e-8);
+    QpData infeasible = *data;
+    infeasible.lower[1] = 0.25;  // 0'x >= 0.25
+    summary = solver->solve(infeasible.view(), x);
+    EXPECT_EQ(summary.termination, Termination::infeasible) << summary.message;
+  }
+}
+
 TEST_P(InTreeQp, NotPositiveDefiniteFails) {
   QpData qp = random_qp(3, 0, 4);
   qp.hessian = Eigen::Vector3d(1.0, -1.0, 2.0).asDiagonal();
