@@ -392,7 +392,7 @@ std::string mpc_bench_markdown(const nlohmann::json& run, const std::string& com
               ". The machine is shared: CPU time (the solving thread's) stands beside wall "
               "time, whose tail on a loaded machine is mostly preemption.\n\n"});
   append(md, {"Timing: ", run.value("timing", std::string()), ".\n\n"});
-  append(md, {"Bounds (issue 15, on the first backend): median <= ", fixed(kMpcMedianBoundUs, 0),
+  append(md, {"Bounds (the 1 kHz MPC budget, on the first backend): median <= ", fixed(kMpcMedianBoundUs, 0),
               " us and p99 <= ", fixed(kMpcP99BoundUs, 0),
               " us in every phase, the solution within ", scientific(kMpcIpoptBound),
               " of Ipopt's (relative, infinity norm).\n\n"});

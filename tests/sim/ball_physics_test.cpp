@@ -1,5 +1,5 @@
 // The ball of the lab's MJCF against planners' ball model (ball.h): the restitution of a drop
-// and of a kick, and rolling (the "rolling prediction against MuJoCo").
+// and of a kick, and rolling (rolling predicted against MuJoCo).
 
 #include <gtest/gtest.h>
 

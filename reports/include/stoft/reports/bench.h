@@ -152,7 +152,7 @@ nlohmann::json mpc_bench_to_json(const std::vector<MpcSetResult>& results);
 // One line per set and backend: phase, source, median / p99 wall and CPU, difference, ratio.
 std::string mpc_bench_table(const std::vector<MpcSetResult>& results);
 
-// The acceptance bounds `stoft bench mpc` is judged by (issue 15), per phase and source, on the
+// The acceptance bounds `stoft bench mpc` is judged by (the budget of a 1 kHz MPC), per phase and source, on the
 // first (timed) backend.
 inline constexpr double kMpcMedianBoundUs = 60.0;
 inline constexpr double kMpcP99BoundUs = 200.0;
