@@ -101,7 +101,9 @@ namespace stoft::reports {
 // biped (solved in order, each in-tree solver warm-started from its own previous solve, as in
 // the controller). Per QP and repeat the in-tree backends alternate, their order rotating, so
 // load on the shared machine hits them alike; a sequence is replayed `repeats` times from a
-// reset. Ipopt solves every `ipopt_every`-th QP once: the accuracy reference.
+// reset. Ipopt solves every `ipopt_every`-th QP once: the accuracy reference. Every timed solve
+// reads its QP from a workspace it was just copied into, as the MPC's solve reads the QP it has
+// just built.
 struct MpcBenchSet {
   std::string phase;   // "standing", "walking", ...
   std::string source;  // "generated" (cold) or "closed-loop" (in order, warm)
@@ -149,5 +151,19 @@ std::vector<MpcSetResult> run_mpc_bench(const std::vector<MpcBenchSet>& sets,
 nlohmann::json mpc_bench_to_json(const std::vector<MpcSetResult>& results);
 // One line per set and backend: phase, source, median / p99 wall and CPU, difference, ratio.
 std::string mpc_bench_table(const std::vector<MpcSetResult>& results);
+
+// The acceptance bounds `stoft bench mpc` is judged by (the budget of a 1 kHz MPC), per phase and source, on the
+// first (timed) backend.
+inline constexpr double kMpcMedianBoundUs = 60.0;
+inline constexpr double kMpcP99BoundUs = 200.0;
+inline constexpr double kMpcIpoptBound = 1e-6;
+
+// reports/mpc-bench/report.md from the JSON `stoft bench mpc` prints (`run`, with its
+// load averages and settings), the command that made it, the machine and the date: a table per
+// set with wall and CPU percentiles of every backend, the difference to Ipopt, the ratio to the
+// previous solver, and each set's verdict against the bounds above (wall and CPU apart, since
+// on a shared machine the wall-time tail is preemption).
+std::string mpc_bench_markdown(const nlohmann::json& run, const std::string& command,
+                               const std::string& machine, const std::string& date_utc);
 
 }  // namespace stoft::reports
