@@ -13,40 +13,15 @@
 #include "stoft/reports/episode_records.h"
 #include "stoft/sim/robot_kick_experiments.h"
 #include "stoft/reports/svg_plot.h"
+#include "kick_log_table.h"
 
 namespace stoft::reports {
 namespace {
 
 // The log of one episode, column by column (the numeric ones; kick_phase as text).
-struct Log {
-  std::map<std::string, std::vector<double>> column;
-  std::vector<std::string> phase;
-  size_t rows() const { return phase.size(); }
-};
+using Log = KickLogTable;
 
-Log parse_log(const std::string& text) {
-  Log log;
-  std::istringstream in(text);
-  std::string line;
-  std::vector<std::string> names;
-  if (std::getline(in, line)) {
-    std::stringstream header(line);
-    for (std::string name; std::getline(header, name, ',');) names.push_back(name);
-  }
-  while (std::getline(in, line)) {
-    std::stringstream row(line);
-    std::string cell;
-    for (size_t i = 0; i < names.size() && std::getline(row, cell, ','); ++i) {
-      if (names[i] == "kick_phase") {
-        log.phase.push_back(cell);
-      } else {
-        log.column[names[i]].push_back(cell.empty() ? std::numeric_limits<double>::quiet_NaN()
-                                                    : std::strtod(cell.c_str(), nullptr));
-      }
-    }
-  }
-  return log;
-}
+Log parse_log(const std::string& text) { return parse_kick_log_table(text); }
 
 struct Window {
   size_t begin = 0, end = 0;    // rows shown

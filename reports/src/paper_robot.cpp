@@ -17,6 +17,7 @@
 #include "stoft/reports/number_text.h"
 #include "stoft/reports/svg_plot.h"
 #include "stoft/reports/sweep_report.h"
+#include "kick_log_table.h"
 
 namespace stoft::reports::paper {
 namespace {
@@ -45,38 +46,12 @@ bool read_json(const std::string& path, nlohmann::json* j, std::string* why) {
 }
 
 // A kick log (the `stoft sim --scenario kick --log` columns), numeric columns by name.
-struct Log {
-  std::map<std::string, std::vector<double>> column;
-  std::vector<std::string> phase;
-  std::size_t rows() const { return phase.size(); }
-  const std::vector<double>& at(const std::string& name) const {
-    static const std::vector<double> none;
-    const auto it = column.find(name);
-    return it == column.end() ? none : it->second;
-  }
-};
+using Log = KickLogTable;
 
 bool read_log(const std::string& path, Log* log, std::string* why) {
   std::string text;
   if (!read_text(path, &text, why)) return false;
-  std::istringstream in(text);
-  std::string line;
-  std::vector<std::string> names;
-  if (std::getline(in, line)) {
-    std::stringstream header(line);
-    for (std::string name; std::getline(header, name, ',');) names.push_back(name);
-  }
-  while (std::getline(in, line)) {
-    std::stringstream row(line);
-    std::string cell;
-    for (std::size_t i = 0; i < names.size() && std::getline(row, cell, ','); ++i) {
-      if (names[i] == "kick_phase") {
-        log->phase.push_back(cell);
-      } else {
-        log->column[names[i]].push_back(cell.empty() ? std::nan("") : std::strtod(cell.c_str(), nullptr));
-      }
-    }
-  }
+  *log = parse_kick_log_table(text);
   for (const char* name : {"t", "impact", "foot_x", "foot_ref_x", "left_contact", "right_contact"}) {
     if (log->at(name).size() != log->rows() || log->rows() == 0) {
       *why = "'" + path + "': missing column " + name;
