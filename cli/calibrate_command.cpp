@@ -54,7 +54,7 @@ CalibrateCommand::CalibrateCommand(CLI::App& app) {
       "print one JSON object (estimates, standard deviations, residuals); or, with --generate, "
       "write synthetic kick logs from known parameters. Log format: datasets/README.md.");
   auto add = [this](Flag& flag, const char* name, const char* type, const char* help) {
-    flag.option = command_->add_option(name, flag.value, help)->type_name(type);
+    add_flag(command_, flag, name, type, help);
   };
   add(data_, "--data", "FILE", "Kick-log CSV to fit");
   add(out_, "--out", "FILE", "Also write the fit's JSON to this file (with --data)");

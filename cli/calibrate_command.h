@@ -14,6 +14,7 @@
 #include <string>
 
 #include "config_command.h"
+#include "command_support.h"
 
 namespace CLI {
 class App;
@@ -35,10 +36,6 @@ class CalibrateCommand {
   int run(std::ostream& out, std::ostream& err) const;
 
  private:
-  struct Flag {
-    std::string value;
-    CLI::Option* option = nullptr;
-  };
   CLI::App* command_ = nullptr;
   Flag data_, out_, generate_, seed_, alpha_, rolling_, noise_, kicks_;
   ConfigFlags config_;  // calibrate.* (stoft/reports/command_config.h)

@@ -16,6 +16,16 @@ using namespace stoft::reports;
 
 bool given(const CLI::Option* option) { return option != nullptr && option->count() > 0; }
 
+bool Flag::given() const { return cli::given(option); }
+
+std::string Flag::name() const { return option->get_name(); }
+
+Flag& add_flag(CLI::App* app, Flag& flag, const std::string& name, const std::string& type,
+               const std::string& help) {
+  flag.option = app->add_option(name, flag.value, help)->type_name(type);
+  return flag;
+}
+
 int bounded_integer(const CLI::Option* option, const std::string& text, int lo, int hi) {
   int x = 0;
   const char* end = text.data() + text.size();

@@ -8,6 +8,7 @@
 #include <vector>
 
 namespace CLI {
+class App;
 class Option;
 }  // namespace CLI
 
@@ -20,6 +21,19 @@ struct Refusal {
 
 // The flag was given on the command line.
 bool given(const CLI::Option* option);
+
+// A string-valued flag: numbers are parsed by the command rather than by CLI11, so that every
+// refusal names the flag in the same words and NaN/inf never slip through.
+struct Flag {
+  std::string value;
+  CLI::Option* option = nullptr;
+  bool given() const;
+  std::string name() const;
+};
+
+// Registers `flag` on `app` as `name` with the type shown in --help; returns it.
+Flag& add_flag(CLI::App* app, Flag& flag, const std::string& name, const std::string& type,
+               const std::string& help);
 
 // The whole text as an integer in [lo, hi]; otherwise throws
 // Refusal{"<flag>: expected an integer in [lo, hi], got '<text>'"}.

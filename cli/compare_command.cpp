@@ -88,10 +88,6 @@ std::function<void(int, int)> progress_display(const char* what) {
 }  // namespace
 
 CompareCommand::CompareCommand(CLI::App& app, CLI::App& dataset) {
-  auto add = [](CLI::App* command, Flag& flag, const char* name, const char* type,
-                const std::string& help) {
-    flag.option = command->add_option(name, flag.value, help)->type_name(type);
-  };
   compare_ = app.add_subcommand(
       "compare",
       "Plan every problem of a set with every solver backend (interleaved, repeated for timing) "
@@ -99,16 +95,16 @@ CompareCommand::CompareCommand(CLI::App& app, CLI::App& dataset) {
       "solver-comparison.csv (one row per problem and solver) and the figures solve-time.svg and "
       "cost-gap.svg. Cost gaps are against the hard-constrained reference optimum.");
   const std::string problems_help = "Problem set (default: datasets/kicks-200.json under the asset root, see --assets)";
-  add(compare_, problems_, "--problems", "FILE", problems_help);
-  add(compare_, solvers_, "--solvers", "NAME[,NAME...]",
+  add_flag(compare_, problems_, "--problems", "FILE", problems_help);
+  add_flag(compare_, solvers_, "--solvers", "NAME[,NAME...]",
       "Solvers to compare (default: every registered backend, see `stoft solvers`)");
-  add(compare_, reference_file_, "--reference", "FILE",
+  add_flag(compare_, reference_file_, "--reference", "FILE",
       "Reference optima from `stoft dataset reference` (default: "
       "datasets/kicks-200-reference.json under the asset root, when present)");
-  add(compare_, repeats_, "--repeats", "N",
+  add_flag(compare_, repeats_, "--repeats", "N",
       "Timed solves per problem and solver; the report uses their median (default " +
           std::to_string(kDefaultRepeats) + "; at most 200000 solves in all)");
-  add(compare_, out_dir_, "--out", "DIR",
+  add_flag(compare_, out_dir_, "--out", "DIR",
       "Directory for the report, created if needed (default: reports/solver-comparison)");
 
   reference_ = dataset.add_subcommand(
@@ -116,10 +112,10 @@ CompareCommand::CompareCommand(CLI::App& app, CLI::App& dataset) {
       "Solve every problem of a set to its hard-constrained optimum (tight tolerances, the "
       "tightest that converges per problem) and write the per-problem objective, durations and "
       "status as JSON: the reference `stoft compare` measures cost gaps against");
-  add(reference_, reference_problems_, "--problems", "FILE", problems_help);
-  add(reference_, reference_solver_, "--solver", "NAME",
+  add_flag(reference_, reference_problems_, "--problems", "FILE", problems_help);
+  add_flag(reference_, reference_solver_, "--solver", "NAME",
       "A backend that handles constraints (default ipopt-hard)");
-  add(reference_, reference_out_, "--out", "FILE", "Output file (JSON)");
+  add_flag(reference_, reference_out_, "--out", "FILE", "Output file (JSON)");
   reference_out_.option->required();
   add_config_flags(compare_, &compare_config_);
   add_config_flags(reference_, &reference_config_);

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "config_command.h"
+#include "command_support.h"
 
 namespace CLI {
 class App;
@@ -34,10 +35,6 @@ class CompareCommand {
   int run() const;
 
  private:
-  struct Flag {
-    std::string value;
-    CLI::Option* option = nullptr;
-  };
   int run_compare() const;
   int run_reference() const;
 

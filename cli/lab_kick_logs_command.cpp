@@ -33,7 +33,7 @@ LabKickLogsCommand::LabKickLogsCommand(CLI::App& dataset) {
       "(restitution 0.65, rolling deceleration 0.25 m/s^2, no physics noise): the generator of "
       "datasets/kick-logs-lab.csv. Writes the CSV, prints a JSON summary.");
   auto add = [this](Flag& flag, const char* name, const char* type, const char* help) {
-    flag.option = command_->add_option(name, flag.value, help)->type_name(type);
+    add_flag(command_, flag, name, type, help);
   };
   add(count_, "--count", "N", "Number of kicks (default 40)");
   add(seed_, "--seed", "SEED", "Seed of every draw (default 1)");

@@ -13,6 +13,8 @@
 
 #include <string>
 
+#include "command_support.h"
+
 namespace CLI {
 class App;
 class Option;
@@ -31,10 +33,6 @@ class LabKickLogsCommand {
   int run() const;
 
  private:
-  struct Flag {
-    std::string value;
-    CLI::Option* option = nullptr;
-  };
   CLI::App* command_ = nullptr;
   Flag count_, seed_, jobs_, out_;
 };

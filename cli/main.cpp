@@ -28,6 +28,7 @@
 #include "stoft/reports/bench.h"
 #include "stoft/reports/command_config.h"
 #include "stoft/reports/comparison_report.h"
+#include "command_support.h"
 #include "calibrate_command.h"
 #include "compare_command.h"
 #include "config_command.h"
@@ -80,20 +81,8 @@ std::string one_line(std::string text) {
   return text;
 }
 
-// A string-valued flag: numbers are parsed here rather than by CLI11 so that every refusal
-// names the flag in the same words, and NaN/inf never slip through.
-struct Flag {
-  std::string value;
-  CLI::Option* option = nullptr;
-  bool given() const { return option != nullptr && option->count() > 0; }
-  std::string name() const { return option->get_name(); }
-};
-
-Flag& add_flag(CLI::App* app, Flag& flag, const std::string& name, const std::string& type,
-               const std::string& help) {
-  flag.option = app->add_option(name, flag.value, help)->type_name(type);
-  return flag;
-}
+using stoft::cli::add_flag;
+using stoft::cli::Flag;
 
 Eigen::Vector3d vector_flag(const Flag& f) {
   Eigen::Vector3d v;
