@@ -178,10 +178,17 @@ double thread_cpu_us() {
 }
 }  // namespace
 
-std::vector<MpcSetResult> run_mpc_bench(const std::vector<MpcBenchSet>& sets,
-                                        const std::vector<std::string>& names, int repeats,
-                                        int ipopt_every, std::string* why) {
-  using Clock = std::chrono::steady_clock;
+namespace {
+
+// The backends by name, sized for the largest QP of every set; empty (and `why` set) when one
+// cannot be made.
+struct MpcBackends {
+  std::vector<std::unique_ptr<solvers::QpSolver>> qp;
+  std::size_t ipopt = 0, previous = 0;  // indices, qp.size() when absent
+};
+
+bool make_mpc_backends(const std::vector<MpcBenchSet>& sets, const std::vector<std::string>& names,
+                       MpcBackends* b, std::string* why) {
   int n_max = 1, m_max = 0;
   for (const MpcBenchSet& set : sets) {
     for (const control::RecordedQp& r : set.qps) {
@@ -190,83 +197,77 @@ std::vector<MpcSetResult> run_mpc_bench(const std::vector<MpcBenchSet>& sets,
     }
   }
   const std::size_t count = names.size();
-  std::vector<std::unique_ptr<solvers::QpSolver>> qp(count);
-  std::size_t ipopt = count, previous = count;
+  b->qp.resize(count);
+  b->ipopt = b->previous = count;
   for (std::size_t s = 0; s < count; ++s) {
     solvers::QpOptions o;
     o.backend = names[s];
-    qp[s] = solvers::make_qp_solver(o, n_max, m_max, why);
-    if (qp[s] == nullptr) return {};
-    if (names[s] == "ipopt") ipopt = s;
-    if (names[s] == "inhouse_dense") previous = s;
+    b->qp[s] = solvers::make_qp_solver(o, n_max, m_max, why);
+    if (b->qp[s] == nullptr) return false;
+    if (names[s] == "ipopt") b->ipopt = s;
+    if (names[s] == "inhouse_dense") b->previous = s;
+  }
+  return true;
+}
+
+// One set's measurements, every backend: timed solves, then the comparison with Ipopt.
+class MpcSetBench {
+ public:
+  MpcSetBench(const MpcBenchSet& set, MpcBackends& b)
+      : set_(set), b_(b), count_(b.qp.size()), wall_(count_), cpu_(count_),
+        iterations_(count_, 0.0), failures_(count_, 0), difference_(count_, 0.0), worst_(count_),
+        solution_(count_, std::vector<Eigen::VectorXd>(set.qps.size())) {}
+
+  // One untimed pass takes first-touch page faults out of the figures.
+  void warm_up() {
+    for (std::size_t s = 0; s < count_; ++s) {
+      if (s == b_.ipopt || set_.qps.empty()) continue;
+      Eigen::VectorXd x(set_.qps[0].qp.gradient.size());
+      b_.qp[s]->reset();
+      (void)b_.qp[s]->solve(set_.qps[0].qp.view(), x);
+    }
   }
 
-  std::vector<MpcSetResult> results;
-  for (const MpcBenchSet& set : sets) {
-    MpcSetResult result;
-    result.phase = set.phase;
-    result.source = set.source;
-    result.qps = static_cast<int>(set.qps.size());
-    std::vector<std::vector<double>> wall(count), cpu(count);
-    std::vector<double> iterations(count, 0.0);
-    std::vector<int> failures(count, 0);
-    std::vector<double> difference(count, 0.0);
-    std::vector<std::string> worst(count);
-    // Every backend's first-repeat solution of every QP, for the comparison with Ipopt.
-    std::vector<std::vector<Eigen::VectorXd>> solution(count,
-                                                       std::vector<Eigen::VectorXd>(set.qps.size()));
-    // Each QP is copied into one workspace before its timed solve, as the MPC hands over the
-    // QP it has just built (in cache), instead of from a set of megabytes that the solve
-    // would be the first to read.
-    solvers::QpData work;
-    const auto timed_solve = [&](std::size_t s, std::size_t p, bool keep) {
-      work = set.qps[p].qp;
-      const solvers::QpProblem problem = work.view();
-      Eigen::VectorXd x = Eigen::VectorXd::Zero(problem.variables());
-      const double cpu_begin = thread_cpu_us();
-      const auto begin = Clock::now();
-      const solvers::Summary summary = qp[s]->solve(problem, x);
-      const auto end = Clock::now();
-      cpu[s].push_back(thread_cpu_us() - cpu_begin);
-      wall[s].push_back(std::chrono::duration<double, std::micro>(end - begin).count());
-      iterations[s] += summary.iterations;
-      if (summary.termination != solvers::Termination::converged) ++failures[s];
-      if (keep) solution[s][p] = std::move(x);
-    };
-    // One untimed pass takes first-touch page faults out of the figures.
-    for (std::size_t s = 0; s < count; ++s) {
-      if (s == ipopt || set.qps.empty()) continue;
-      Eigen::VectorXd x(set.qps[0].qp.gradient.size());
-      qp[s]->reset();
-      (void)qp[s]->solve(set.qps[0].qp.view(), x);
-    }
+  // Every in-tree backend on every QP, `repeats` times, the backends' order rotated per QP
+  // and repeat; a set that is not sequential resets the warm start before each solve.
+  void time_in_tree(int repeats) {
     for (int r = 0; r < repeats; ++r) {
-      for (std::size_t s = 0; s < count; ++s) qp[s]->reset();
-      for (std::size_t p = 0; p < set.qps.size(); ++p) {
-        for (std::size_t k = 0; k < count; ++k) {
-          const std::size_t s = (k + p + static_cast<std::size_t>(r)) % count;
-          if (s == ipopt) continue;
-          if (!set.sequential) qp[s]->reset();
+      for (std::size_t s = 0; s < count_; ++s) b_.qp[s]->reset();
+      for (std::size_t p = 0; p < set_.qps.size(); ++p) {
+        for (std::size_t k = 0; k < count_; ++k) {
+          const std::size_t s = (k + p + static_cast<std::size_t>(r)) % count_;
+          if (s == b_.ipopt) continue;
+          if (!set_.sequential) b_.qp[s]->reset();
           timed_solve(s, p, r == 0);
         }
       }
     }
-    if (ipopt < count) {
-      for (std::size_t p = 0; p < set.qps.size(); p += static_cast<std::size_t>(ipopt_every)) {
-        timed_solve(ipopt, p, true);
-        const Eigen::VectorXd& reference = solution[ipopt][p];
-        const double scale = std::max(1.0, reference.lpNorm<Eigen::Infinity>());
-        for (std::size_t s = 0; s < count; ++s) {
-          if (s == ipopt || solution[s][p].size() != reference.size()) continue;
-          const double d = (solution[s][p] - reference).lpNorm<Eigen::Infinity>() / scale;
-          if (d >= difference[s]) {
-            difference[s] = d;
-            worst[s] = set.qps[p].name;
-          }
+  }
+
+  // Ipopt on every ipopt_every-th QP, and each backend's largest relative difference to it.
+  void compare_with_ipopt(int ipopt_every) {
+    if (b_.ipopt >= count_) return;
+    for (std::size_t p = 0; p < set_.qps.size(); p += static_cast<std::size_t>(ipopt_every)) {
+      timed_solve(b_.ipopt, p, true);
+      const Eigen::VectorXd& reference = solution_[b_.ipopt][p];
+      const double scale = std::max(1.0, reference.lpNorm<Eigen::Infinity>());
+      for (std::size_t s = 0; s < count_; ++s) {
+        if (s == b_.ipopt || solution_[s][p].size() != reference.size()) continue;
+        const double d = (solution_[s][p] - reference).lpNorm<Eigen::Infinity>() / scale;
+        if (d >= difference_[s]) {
+          difference_[s] = d;
+          worst_[s] = set_.qps[p].name;
         }
       }
     }
-    for (const control::RecordedQp& r : set.qps) {
+  }
+
+  MpcSetResult result(const std::vector<std::string>& names) const {
+    MpcSetResult result;
+    result.phase = set_.phase;
+    result.source = set_.source;
+    result.qps = static_cast<int>(set_.qps.size());
+    for (const control::RecordedQp& r : set_.qps) {
       result.mean_variables += static_cast<double>(r.qp.gradient.size());
       result.mean_rows += static_cast<double>(r.qp.lower.size());
     }
@@ -274,23 +275,9 @@ std::vector<MpcSetResult> run_mpc_bench(const std::vector<MpcBenchSet>& sets,
       result.mean_variables /= result.qps;
       result.mean_rows /= result.qps;
     }
-    for (std::size_t s = 0; s < count; ++s) {
-      QpBackendTiming t;
-      t.backend = names[s];
-      t.solves = static_cast<int>(wall[s].size());
-      t.failures = failures[s];
-      t.median_us = percentile(wall[s], 50);
-      t.p90_us = percentile(wall[s], 90);
-      t.p99_us = percentile(wall[s], 99);
-      t.max_us = percentile(wall[s], 100);
-      t.cpu_median_us = percentile(cpu[s], 50);
-      t.cpu_p99_us = percentile(cpu[s], 99);
-      t.mean_iterations = iterations[s] / std::max(1, t.solves);
-      t.max_difference_to_ipopt = difference[s];
-      t.worst_qp = worst[s];
-      result.backends.push_back(std::move(t));
-    }
-    if (previous < count && previous != 0 && result.backends[0].median_us > 0.0) {
+    for (std::size_t s = 0; s < count_; ++s) result.backends.push_back(timing(s, names[s]));
+    const std::size_t previous = b_.previous;
+    if (previous < count_ && previous != 0 && result.backends[0].median_us > 0.0) {
       const QpBackendTiming& a = result.backends[previous];
       const QpBackendTiming& b = result.backends[0];
       result.ratio_median = a.median_us / b.median_us;
@@ -298,7 +285,72 @@ std::vector<MpcSetResult> run_mpc_bench(const std::vector<MpcBenchSet>& sets,
       result.ratio_cpu_median = a.cpu_median_us / b.cpu_median_us;
       result.ratio_cpu_p99 = a.cpu_p99_us / b.cpu_p99_us;
     }
-    results.push_back(std::move(result));
+    return result;
+  }
+
+ private:
+  // Each QP is copied into one workspace before its timed solve, as the MPC hands over the QP
+  // it has just built (in cache), instead of from a set of megabytes that the solve would be
+  // the first to read. `keep`: the solution is kept for the comparison with Ipopt.
+  void timed_solve(std::size_t s, std::size_t p, bool keep) {
+    using Clock = std::chrono::steady_clock;
+    work_ = set_.qps[p].qp;
+    const solvers::QpProblem problem = work_.view();
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(problem.variables());
+    const double cpu_begin = thread_cpu_us();
+    const auto begin = Clock::now();
+    const solvers::Summary summary = b_.qp[s]->solve(problem, x);
+    const auto end = Clock::now();
+    cpu_[s].push_back(thread_cpu_us() - cpu_begin);
+    wall_[s].push_back(std::chrono::duration<double, std::micro>(end - begin).count());
+    iterations_[s] += summary.iterations;
+    if (summary.termination != solvers::Termination::converged) ++failures_[s];
+    if (keep) solution_[s][p] = std::move(x);
+  }
+
+  QpBackendTiming timing(std::size_t s, const std::string& name) const {
+    QpBackendTiming t;
+    t.backend = name;
+    t.solves = static_cast<int>(wall_[s].size());
+    t.failures = failures_[s];
+    t.median_us = percentile(wall_[s], 50);
+    t.p90_us = percentile(wall_[s], 90);
+    t.p99_us = percentile(wall_[s], 99);
+    t.max_us = percentile(wall_[s], 100);
+    t.cpu_median_us = percentile(cpu_[s], 50);
+    t.cpu_p99_us = percentile(cpu_[s], 99);
+    t.mean_iterations = iterations_[s] / std::max(1, t.solves);
+    t.max_difference_to_ipopt = difference_[s];
+    t.worst_qp = worst_[s];
+    return t;
+  }
+
+  const MpcBenchSet& set_;
+  MpcBackends& b_;
+  std::size_t count_;
+  std::vector<std::vector<double>> wall_, cpu_;
+  std::vector<double> iterations_;
+  std::vector<int> failures_;
+  std::vector<double> difference_;
+  std::vector<std::string> worst_;
+  std::vector<std::vector<Eigen::VectorXd>> solution_;  // first-repeat solutions, per backend
+  solvers::QpData work_;
+};
+
+}  // namespace
+
+std::vector<MpcSetResult> run_mpc_bench(const std::vector<MpcBenchSet>& sets,
+                                        const std::vector<std::string>& names, int repeats,
+                                        int ipopt_every, std::string* why) {
+  MpcBackends backends;
+  if (!make_mpc_backends(sets, names, &backends, why)) return {};
+  std::vector<MpcSetResult> results;
+  for (const MpcBenchSet& set : sets) {
+    MpcSetBench bench(set, backends);
+    bench.warm_up();
+    bench.time_in_tree(repeats);
+    bench.compare_with_ipopt(ipopt_every);
+    results.push_back(bench.result(names));
   }
   return results;
 }
