@@ -22,6 +22,7 @@ add_subdirectory(model)
 add_subdirectory(solvers)
 add_subdirectory(planners)
 add_subdirectory(control)
+add_subdirectory(perception)
 add_subdirectory(sim)
 add_subdirectory(cli)
 

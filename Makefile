@@ -17,7 +17,8 @@ APT_PACKAGES := build-essential cmake pkg-config \
   libmujoco-dev libqhull-dev liburdfdom-dev \
   libgtest-dev libgmock-dev libbenchmark-dev \
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev libfmt-dev \
-  libegl-dev libegl-mesa0 libgl1-mesa-dri gnuplot-nox can-utils
+  libegl-dev libegl-mesa0 libgl1-mesa-dri gnuplot-nox can-utils \
+  libopencv-dev
 
 SUDO := $(shell [ "$$(id -u)" = "0" ] || echo sudo)
 

@@ -23,6 +23,8 @@ target_sources(stoft PRIVATE compare_command.cpp)
 target_sources(stoft PRIVATE sim_command.cpp sweep_command.cpp sweep_report.cpp cli_number.cpp)
 # `stoft dataset lab-kick-logs`: kick logs recorded in the lab (datasets/kick-logs-lab.csv).
 target_sources(stoft PRIVATE lab_kick_logs_command.cpp)
+# `stoft frames` (the head camera's frame set and its figures) and `stoft perceive`.
+target_sources(stoft PRIVATE frames_command.cpp frame_io.cpp perceive_command.cpp)
 target_link_libraries(stoft PRIVATE stoft::cli stoft::sim CLI11::CLI11)
 # Lets `stoft bench plan` find datasets/ of the source tree from any working directory.
 target_compile_definitions(stoft PRIVATE STOFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

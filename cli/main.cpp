@@ -25,8 +25,10 @@
 #include "bench.h"
 #include "calibrate_command.h"
 #include "compare_command.h"
+#include "frames_command.h"
 #include "kick_dataset.h"
 #include "lab_kick_logs_command.h"
+#include "perceive_command.h"
 #include "problem_io.h"
 #include "sim_command.h"
 #include "sweep_command.h"
@@ -453,6 +455,8 @@ int run(int argc, char** argv) {
   stoft::cli::SimCommand sim(app);              // cli/sim_command.h
   stoft::cli::SweepCommand sweep(app);          // cli/sweep_command.h
   stoft::cli::MergeCommand merge(app);          // cli/sweep_command.h
+  stoft::cli::FramesCommand frames(app);        // cli/frames_command.h
+  stoft::cli::PerceiveCommand perceive(app);    // cli/perceive_command.h
 
   try {
     app.parse(argc, argv);
@@ -476,6 +480,8 @@ int run(int argc, char** argv) {
   if (sim.parsed()) return sim.run();
   if (sweep.parsed()) return sweep.run();
   if (merge.parsed()) return merge.run();
+  if (frames.parsed()) return frames.run();
+  if (perceive.parsed()) return perceive.run();
   return kExitBadInput;
 }
 

@@ -204,6 +204,9 @@ SimCommand::SimCommand(CLI::App& app) {
   command_->add_option("--planner", planner_, "stoft (default) or baseline");
   command_->add_option("--seed", seed_, "Noise seed (default 1)");
   command_->add_option("--log", log_, "Write every simulation step to this CSV file");
+  command_->add_option("--perception", perception_,
+                       "foot-kick: truth (default: the planner is given the nominal ball and "
+                       "goal) or camera (planned from the head camera's detected ball and goal)");
   command_->add_option("--render", render_,
                        "Render headless (EGL): FILE.png (the frame of the first foot-ball "
                        "contact) or FILE.mp4 (the episode at 30 fps; needs ffmpeg)");
@@ -247,6 +250,11 @@ int SimCommand::run() const {
   }
   if (command_->count("--seed") > 0 && !parse_seed(seed_, &config.seed)) {
     return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
+  }
+  if (command_->count("--perception") > 0) {
+    const auto perception = sim::perception_from_string(perception_);
+    if (!perception) return refuse("--perception", "expected truth or camera, got '" + perception_ + "'");
+    config.perception.mode = *perception;
   }
   std::string why;
   const bool want_log = command_->count("--log") > 0;
@@ -301,7 +309,7 @@ int SimCommand::run_locomotion() const {
   sim::LocomotionConfig config;
   config.scenario = *sim::locomotion_scenario_from_string(scenario_);
   const bool walk = config.scenario == sim::LocomotionScenario::walk;
-  for (const char* flag : {"--angle", "--distance", "--planner", "--render"}) {
+  for (const char* flag : {"--angle", "--distance", "--planner", "--render", "--perception"}) {
     if (command_->count(flag) > 0) return refuse(flag, "only for --scenario foot-kick");
   }
   struct NumberFlag {

@@ -42,7 +42,7 @@ class SimCommand {
  private:
   CLI::App* command_ = nullptr;
   int run_locomotion() const;
-  std::string scenario_, angle_, distance_, planner_, seed_, log_, render_;
+  std::string scenario_, angle_, distance_, planner_, seed_, log_, render_, perception_;
   // stand | walk
   std::string vx_, vy_, yaw_rate_, duration_, push_, estimator_, qp_, swing_, gait_, swing_height_;
 };

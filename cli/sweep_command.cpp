@@ -145,6 +145,9 @@ SweepCommand::SweepCommand(CLI::App& app) {
                 "Run only shard I of N (I in 1..N): episodes i with i mod N = I - 1; join the "
                 "shards' directories with `stoft merge`");
   c->add_option("--out", out_, "Output directory")->required();
+  c->add_option("--perception", perception_,
+                "truth (default: the planner is given the nominal ball and goal) or camera (the "
+                "kick is planned from the head camera's rendered frame: detected ball and goal)");
 }
 
 bool SweepCommand::parsed() const { return command_->parsed(); }
@@ -198,6 +201,9 @@ int SweepCommand::run() const {
   if (episodes_total > kMaxEpisodes) {
     return refuse("--trials", "the sweep would run more than " + std::to_string(kMaxEpisodes) + " episodes");
   }
+  const auto perception = sim::perception_from_string(perception_);
+  if (!perception) return refuse("--perception", "expected truth or camera, got '" + perception_ + "'");
+  spec.base.perception.mode = *perception;
   if (!spec.validate(&why)) return refuse("sweep", why);
 
   std::vector<sim::SweepEpisode> episodes;
@@ -221,7 +227,8 @@ int SweepCommand::run() const {
   SweepRun run;
   std::string command = "stoft sweep --angles " + angles_ + " --trials " + trials_ +
                         " --distance " + distance_ + " --planners " + planners_ + " --scenario " +
-                        scenario_ + " --jobs " + std::to_string(jobs) + " --seed " + seed_;
+                        scenario_ + " --jobs " + std::to_string(jobs) + " --seed " + seed_ +
+                        " --perception " + perception_;
   if (shard) command += " --shard " + shard_;
   run.commands = {command + " --out " + out_};
   run.wall_time_s = wall;

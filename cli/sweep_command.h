@@ -21,7 +21,7 @@ class SweepCommand {
  private:
   CLI::App* command_ = nullptr;
   std::string angles_ = "-90:90:10", trials_ = "10", distance_ = "3", planners_ = "stoft,baseline",
-              scenario_ = "foot-kick", jobs_, seed_ = "1", shard_, out_;
+              scenario_ = "foot-kick", jobs_, seed_ = "1", shard_, out_, perception_ = "truth";
 };
 
 class MergeCommand {

@@ -21,6 +21,13 @@ stoft_require_package(urdfdom liburdfdom-dev)
 # MuJoCo's config names /usr/include/libqhull_r/ in its imported target: without libqhull-dev
 # find_package(mujoco) fails (NOTES.md).
 stoft_require_package(mujoco "libmujoco-dev libqhull-dev")
+# Ball and goal detection in perception/ (core, imgproc, imgcodecs of Debian's OpenCV 4).
+find_package(OpenCV 4 QUIET COMPONENTS core imgproc imgcodecs)
+if(NOT OpenCV_FOUND)
+  message(FATAL_ERROR "stoft: OpenCV not found. Install the Debian package 'libopencv-dev' "
+    "(or run `make deps`).")
+endif()
+set(STOFT_OPENCV_LIBS opencv_core opencv_imgproc opencv_imgcodecs)
 # Headless rendering in sim/ (EGL with no surface, Mesa's llvmpipe on the CPU).
 find_package(OpenGL QUIET COMPONENTS EGL)
 if(NOT TARGET OpenGL::EGL)

@@ -5,6 +5,7 @@ stoft_layer(model
     src/leg.cpp
     src/description.cpp
     src/biped.cpp
+    src/camera.cpp
   DEPS Eigen3::Eigen
   PRIVATE_DEPS urdfdom::urdfdom_model)
 # default_urdf_path(): the assets of the source tree, found from any working directory.

@@ -13,5 +13,7 @@ stoft_layer(sim
     src/sweep.cpp
     src/kick_log_recorder.cpp
     src/locomotion.cpp
-  DEPS stoft::control stoft::planners stoft::model mujoco::mujoco Eigen3::Eigen
+    src/lab_camera.cpp
+    src/frame_set.cpp
+  DEPS stoft::control stoft::perception stoft::planners stoft::model mujoco::mujoco Eigen3::Eigen
   PRIVATE_DEPS OpenGL::EGL Threads::Threads)

@@ -46,6 +46,18 @@
     </collision>
   </link>
 
+  <!-- Head camera at the front of the head sphere, pitched 45 deg down (rpy pitch about y:
+       positive tilts x towards -z), so a ball 0.3 m ahead of the feet and a goal 3 m away
+       are in one 80 deg (vertical) view. The link's axes are the body convention (x along
+       the optical axis, y left, z up in the image); its intrinsics live in
+       model/include/stoft/model/camera.h. -->
+  <link name="head_camera"/>
+  <joint name="head_camera_joint" type="fixed">
+    <parent link="trunk"/>
+    <child link="head_camera"/>
+    <origin xyz="0.09 0 0.66" rpy="0 0.785398163397 0"/>
+  </joint>
+
   <!-- IMU on the pelvis at the base frame's origin, with its axes: its accelerometer then
        reads the base origin's acceleration with no lever-arm terms, which is what the
        controller's estimator assumes. -->

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "mjcf_text.h"
+#include "stoft/model/camera.h"
 
 namespace stoft::sim {
 namespace {
@@ -91,6 +92,14 @@ void write_body(const RobotDescription& robot, const model::LegGeometry& g, int 
       // A massless frame (IMU, sole): a site, which is all MuJoCo needs to read its pose.
       x << indent << "<site name=\"" << child.name << "\" " << pose_attributes(joint.origin)
         << " size=\"0.01\"/>\n";
+      for (const model::CameraConfig& camera : model::robot_cameras()) {
+        if (camera.link != child.name) continue;
+        // MuJoCo's camera looks along its -z with y up: x = -link y, y = link z.
+        const Eigen::Matrix3d r = joint.origin.linear();
+        x << indent << "<camera name=\"" << camera.name << "\" pos=\""
+          << vec(joint.origin.translation()) << "\" xyaxes=\"" << vec(-r.col(1)) << " "
+          << vec(r.col(2)) << "\" fovy=\"" << num(camera.intrinsics.fovy_deg) << "\"/>\n";
+      }
       continue;
     }
     x << indent << "<body name=\"" << child.name << "\" " << pose_attributes(joint.origin)

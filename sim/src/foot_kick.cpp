@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "stoft/sim/lab_camera.h"
 #include "stoft/sim/random.h"
 #include "stoft/sim/scoring.h"
 
@@ -153,6 +154,7 @@ bool FootKickConfig::validate(std::string* why) const {
   }
   if (!strategy.validate(&sub)) return fail(why, "strategy." + sub);
   if (!noise.validate(why) || !placement.validate(why)) return false;
+  if (!perception.validate(&sub)) return fail(why, "perception." + sub);
   if (noise.enabled && (ball.restitution - noise.restitution_spread <= 0.0 ||
                         ball.restitution + noise.restitution_spread >= 1.0)) {
     return fail(why, "noise.restitution_spread: takes the restitution out of (0, 1)");
@@ -196,7 +198,12 @@ bool prepare_foot_kick(const FootKickConfig& config, FootKickSetup* setup, FootK
   }
 
   const model::LegGeometry leg;
-  const planners::Goal goal = planners::goal_at(config.distance, config.angle);
+  planners::Goal goal = planners::goal_at(config.distance, config.angle);
+  planners::Goal true_goal = goal;
+  if (config.perception.mode == Perception::camera &&
+      !perceive_ball_and_goal(config, &r.ball_offset, &goal, &true_goal, why)) {
+    return false;
+  }
   const Eigen::Vector3d ball_centre(0.0, 0.0, nominal.radius);
   const planners::SwingSpec base = planners::default_kick_spec();
   const double contact_distance = nominal.radius + base.foot_radius;
@@ -269,7 +276,7 @@ bool prepare_foot_kick(const FootKickConfig& config, FootKickSetup* setup, FootK
   scene.contact = config.contact;
   scene.contact.ground_sliding_friction = r.sliding_friction;
   scene.ball_centre = ball_centre + r.ball_offset;
-  scene.goal = goal;
+  scene.goal = true_goal;
   scene.leg = leg;
   scene.foot_radius = base.foot_radius;
   scene.hip = ball_centre - mirror(ball_in_hip, setup->mirrored);

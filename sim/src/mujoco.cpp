@@ -19,6 +19,10 @@ constexpr const char* kFileName = "scene.xml";
 }  // namespace
 
 ModelPtr compile_mjcf(const std::string& xml, std::string* why) {
+  // MuJoCo's loader keeps process-wide state (see mujoco.h): one compile at a time, whoever
+  // calls (the camera perception compiles its own scenes inside episodes).
+  static std::mutex loader_mutex;
+  const std::lock_guard<std::mutex> lock(loader_mutex);
   auto fail = [why](const std::string& message) {
     if (why) *why = message;
     return ModelPtr();

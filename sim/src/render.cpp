@@ -241,11 +241,6 @@ std::unique_ptr<OffscreenRenderer> OffscreenRenderer::create(const mjModel& mode
 
 bool OffscreenRenderer::render(const mjModel& model, const mjData& data, const CameraView& view,
                                Image* image, std::string* why) {
-  State& s = *state_;
-  if (eglMakeCurrent(s.display, EGL_NO_SURFACE, EGL_NO_SURFACE, s.context) != EGL_TRUE) {
-    if (why) *why = egl_error("eglMakeCurrent");
-    return false;
-  }
   mjvCamera camera;
   mjv_defaultCamera(&camera);
   camera.type = mjCAMERA_FREE;
@@ -253,6 +248,29 @@ bool OffscreenRenderer::render(const mjModel& model, const mjData& data, const C
   camera.distance = view.distance;
   camera.azimuth = view.azimuth;
   camera.elevation = view.elevation;
+  return render_with(model, data, camera, image, why);
+}
+
+bool OffscreenRenderer::render_camera(const mjModel& model, const mjData& data, int camera_id,
+                                      Image* image, std::string* why) {
+  if (camera_id < 0 || camera_id >= model.ncam) {
+    if (why) *why = "camera: no camera " + std::to_string(camera_id) + " in the model";
+    return false;
+  }
+  mjvCamera camera;
+  mjv_defaultCamera(&camera);
+  camera.type = mjCAMERA_FIXED;
+  camera.fixedcamid = camera_id;
+  return render_with(model, data, camera, image, why);
+}
+
+bool OffscreenRenderer::render_with(const mjModel& model, const mjData& data, mjvCamera& camera,
+                                    Image* image, std::string* why) {
+  State& s = *state_;
+  if (eglMakeCurrent(s.display, EGL_NO_SURFACE, EGL_NO_SURFACE, s.context) != EGL_TRUE) {
+    if (why) *why = egl_error("eglMakeCurrent");
+    return false;
+  }
   // mjv_updateScene takes mjData* in MuJoCo 2.2 but only reads it.
   mjv_updateScene(&model, const_cast<mjData*>(&data), &s.option, nullptr, &camera, mjCAT_ALL, &s.scene);
   const mjrRect viewport = {0, 0, s.render_context.offWidth, s.render_context.offHeight};

@@ -100,6 +100,16 @@ bool SceneSpec::validate(std::string* why) const {
     return fail(why, "goal.normal: must be a horizontal unit vector");
   }
   if (timestep > 0.002) return fail(why, "timestep: must be <= 0.002 s (the impact needs it)");
+  for (const SceneCamera& c : cameras) {
+    if (c.name.empty() || !c.pose.matrix().allFinite() || !(c.fovy_deg > 1.0 && c.fovy_deg < 160.0)) {
+      return fail(why, "cameras: need a name, a finite pose and fovy_deg in (1, 160)");
+    }
+  }
+  if (!(lighting.sun_diffuse >= 0.0) || !(lighting.headlight_ambient >= 0.0) ||
+      !(lighting.headlight_diffuse >= 0.0) || !lighting.sun_direction.allFinite() ||
+      !(lighting.sun_direction.z() < 0.0)) {
+    return fail(why, "lighting: intensities must be >= 0 and the sun must point down");
+  }
   if (image_width < 16 || image_height < 16 || image_width > 8192 || image_height > 8192) {
     return fail(why, "image_width, image_height: must be in [16, 8192]");
   }
@@ -140,6 +150,8 @@ std::string foot_kick_mjcf(const SceneSpec& s) {
     << "    <global offwidth=\"" << s.image_width << "\" offheight=\"" << s.image_height
     << "\"/>\n"
     << "    <quality shadowsize=\"2048\"/>\n"
+    << "    <headlight ambient=\"" << vec(Eigen::Vector3d::Constant(s.lighting.headlight_ambient))
+    << "\" diffuse=\"" << vec(Eigen::Vector3d::Constant(s.lighting.headlight_diffuse)) << "\"/>\n"
     << "  </visual>\n";
   if (s.textured) {
     x << "  <asset>\n"
@@ -148,8 +160,9 @@ std::string foot_kick_mjcf(const SceneSpec& s) {
       << "    <texture name=\"grass\" type=\"2d\" builtin=\"checker\" rgb1=\"0.2 0.45 0.2\" "
          "rgb2=\"0.17 0.4 0.17\" width=\"256\" height=\"256\"/>\n"
       << "    <material name=\"grass\" texture=\"grass\" texrepeat=\"8 8\"/>\n"
-      << "    <texture name=\"ball\" type=\"cube\" builtin=\"checker\" rgb1=\"0.95 0.95 0.95\" "
-         "rgb2=\"0.1 0.1 0.1\" width=\"64\" height=\"64\"/>\n"
+      // A white ball with dark seams (the edges of the cube map's faces).
+      << "    <texture name=\"ball\" type=\"cube\" builtin=\"flat\" mark=\"edge\" "
+         "rgb1=\"0.95 0.95 0.95\" rgb2=\"0.95 0.95 0.95\" markrgb=\"0.1 0.1 0.1\" width=\"256\" height=\"256\"/>\n"
       << "    <material name=\"ball\" texture=\"ball\"/>\n"
       << "  </asset>\n";
   } else {
@@ -159,7 +172,17 @@ std::string foot_kick_mjcf(const SceneSpec& s) {
       << "  </asset>\n";
   }
   x << "  <worldbody>\n"
-    << "    <light directional=\"true\" pos=\"0 0 5\" dir=\"0.3 0.2 -1\" castshadow=\"true\"/>\n"
+    << "    <light directional=\"true\" pos=\"0 0 5\" dir=\"" << vec(s.lighting.sun_direction)
+    << "\" diffuse=\"" << vec(Eigen::Vector3d::Constant(s.lighting.sun_diffuse))
+    << "\" castshadow=\"true\"/>\n";
+  for (const SceneCamera& c : s.cameras) {
+    // MuJoCo's camera looks along its -z with y up: x = -body y, y = body z.
+    const Eigen::Matrix3d R = c.pose.linear();
+    const Eigen::Vector3d right = -R.col(1), up = R.col(2);
+    x << "    <camera name=\"" << c.name << "\" pos=\"" << vec(c.pose.translation()) << "\" xyaxes=\""
+      << vec(right) << " " << vec(up) << "\" fovy=\"" << num(c.fovy_deg) << "\"/>\n";
+  }
+  x
     // Every geom has contype = conaffinity = 0: the contacts are exactly the <pair>s below.
     << "    <geom name=\"" << kGroundGeom << "\" type=\"plane\" size=\"12 12 0.1\" "
        "material=\"grass\" contype=\"0\" conaffinity=\"0\"/>\n"
@@ -206,6 +229,7 @@ std::string foot_kick_mjcf(const SceneSpec& s) {
     << "\" euler=\"0 0 " << num(s.foot_yaw) << "\" size=\"" << vec(sole_half)
     << "\" rgba=\"0.2 0.2 0.25 1\" contype=\"0\" conaffinity=\"0\"/>\n"
     << "    </body>\n"
+    << s.extra_worldbody
     << "  </worldbody>\n"
     << "  <contact>\n"
     // Ball on grass: sliding, torsional and rolling friction (condim 6; NOTES.md: condim 3

@@ -26,6 +26,7 @@
 #include "stoft/planners/bezier.h"
 #include "stoft/planners/stoft.h"
 #include "stoft/sim/mujoco.h"
+#include "stoft/sim/perception_config.h"
 #include "stoft/sim/scene.h"
 
 namespace stoft::sim {
@@ -95,6 +96,9 @@ struct FootKickConfig {
   double baseline_kick_speed = 3.0;
   planners::BezierKickOptions baseline;
 
+  // Where the planner's ball and goal come from (truth: the nominal ones; camera: the head
+  // camera's, sim/lab_camera.h).
+  PerceptionConfig perception;
   bool textured = false;     // SceneSpec::textured: for rendering
   double timestep = 0.0005;  // s: 2 kHz keeps the drop-test restitution within 0.02
   double settle_time = 0.2;  // s the ball rests on the grass before the swing starts

@@ -22,9 +22,9 @@ using DataPtr = std::unique_ptr<mjData, DataDeleter>;
 // Compiles an MJCF document held in a string (through a heap-allocated virtual file system:
 // mjVFS is about 2 MB). Returns null and the compiler's message in *why on failure.
 //
-// Treat as not safe to call from two threads at once: MuJoCo 2.2's XML loader keeps the last
-// parsed model process-wide (for mj_saveLastXML). Callers that compile in parallel serialize
-// the calls (the sweep runner of sim/sweep.h does).
+// MuJoCo 2.2's XML loader keeps the last parsed model process-wide (for mj_saveLastXML), so
+// calls are serialized by a process-wide mutex inside; MjcfCompiler remains for the callers
+// that hold one.
 ModelPtr compile_mjcf(const std::string& xml, std::string* why);
 
 // compile_mjcf behind a mutex: one per group of threads that compile (a sweep owns one).

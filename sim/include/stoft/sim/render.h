@@ -52,8 +52,13 @@ class OffscreenRenderer {
 
   bool render(const mjModel& model, const mjData& data, const CameraView& view, Image* image,
               std::string* why);
+  // From the model's camera `camera_id` (a <camera> of the scene: its pose and fovy).
+  bool render_camera(const mjModel& model, const mjData& data, int camera_id, Image* image,
+                     std::string* why);
 
  private:
+  bool render_with(const mjModel& model, const mjData& data, mjvCamera& camera, Image* image,
+                   std::string* why);
   struct State;
   explicit OffscreenRenderer(std::unique_ptr<State> state);
   std::unique_ptr<State> state_;

@@ -8,8 +8,10 @@
 // ground at z = 0. Everything but the foot is static except the ball.
 
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "stoft/model/leg.h"
 #include "stoft/planners/ball.h"
@@ -35,6 +37,22 @@ struct ContactParams {
   double ground_torsional_friction = 0.005;
   double foot_friction = 0.5;            // shoe on ball
   double post_restitution = 0.5;         // ball off a goal post or the bar
+};
+
+// A camera fixed in the world (MuJoCo <camera>): the pose of its body frame (model/camera.h:
+// x along the optical axis, y left, z up in the image) and its vertical field of view.
+struct SceneCamera {
+  std::string name;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  double fovy_deg = 45.0;
+};
+
+// Lighting of a rendered scene (the frame sets vary it).
+struct SceneLighting {
+  double sun_diffuse = 0.7;  // the directional light
+  Eigen::Vector3d sun_direction = Eigen::Vector3d(0.3, 0.2, -1.0);
+  double headlight_ambient = 0.1;  // MuJoCo's headlight (lights what a camera sees)
+  double headlight_diffuse = 0.4;
 };
 
 struct SceneSpec {
@@ -63,6 +81,10 @@ struct SceneSpec {
   bool textured = false;
   int image_width = 640;    // offscreen buffer for rendering
   int image_height = 480;
+  std::vector<SceneCamera> cameras;  // rendered views (the head camera)
+  SceneLighting lighting;
+  // Extra bodies appended to the worldbody (MJCF text; occluders of the frame sets).
+  std::string extra_worldbody;
 
   bool validate(std::string* why) const;
 };

@@ -1,0 +1,329 @@
+#include "frames_command.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "cli_number.h"
+#include "frame_io.h"
+#include "stoft/model/camera.h"
+#include "stoft/perception/annotate.h"
+#include "stoft/perception/ball_detector.h"
+#include "stoft/perception/camera.h"
+#include "stoft/perception/goal_detector.h"
+#include "stoft/perception/image.h"
+
+namespace stoft::cli {
+namespace {
+
+constexpr int kExitFailed = 1;
+constexpr int kExitBadInput = 2;
+
+int refuse(const std::string& field, const std::string& reason) {
+  std::cerr << "stoft: " << field << ": " << reason << '\n';
+  return kExitBadInput;
+}
+
+bool parse_count(const std::string& text, int lo, int hi, int* value) {
+  std::uint64_t v = 0;
+  if (!parse_seed(text, &v) || v < static_cast<std::uint64_t>(lo) || v > static_cast<std::uint64_t>(hi)) return false;
+  *value = static_cast<int>(v);
+  return true;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double k = p * static_cast<double>(v.size() - 1);
+  const auto i = static_cast<std::size_t>(std::floor(k));
+  const std::size_t j = std::min(v.size() - 1, i + 1);
+  return v[i] + (k - static_cast<double>(i)) * (v[j] - v[i]);
+}
+
+// A frame as the camera delivered it: the stored render with its effects applied.
+bool load_frame(const std::string& dir, const FrameRow& row, perception::RgbImage* image, std::string* why) {
+  if (!perception::read_png((std::filesystem::path(dir) / row.file).string(), image, why)) return false;
+  if (row.truth.effects.any()) perception::apply_effects(row.truth.effects, row.truth.effects_seed, image);
+  return true;
+}
+
+perception::PinholeCamera frame_camera(const FrameRow& row) {
+  return perception::PinholeCamera(model::find_camera("head")->intrinsics, row.truth.camera);
+}
+
+// A detection counts as the ball when it lies within this of the truth (horizontal).
+double match_radius(double distance) { return std::max(0.15, 0.1 * distance); }
+
+}  // namespace
+
+FramesCommand::FramesCommand(CLI::App& app) {
+  CLI::App* frames = app.add_subcommand(
+      "frames", "The head camera's frame set: generate it, measure perception on it");
+  frames->require_subcommand(1);
+  generate_ = frames->add_subcommand(
+      "generate",
+      "Render --count frames of the lab's head camera (640x480, EGL) with their truth: "
+      "DIR/frame-NNNN.png (clean renders) and DIR/frames.csv (ball, visibility, camera pose, "
+      "goal, occluder, lighting and the blur/noise applied when the frame is read)");
+  generate_->add_option("--out", out_, "Output directory")->required();
+  generate_->add_option("--count", count_, "Number of frames (default 400)");
+  generate_->add_option("--seed", seed_, "Seed (default 1)");
+  evaluate_ = frames->add_subcommand(
+      "evaluate",
+      "Detection recall (frames with at least half the ball visible), false detections "
+      "(frames without a ball), localization error by distance, goal detection");
+  evaluate_->add_option("--dir", dir_, "A frame set's directory (with frames.csv)")->required();
+  evaluate_->add_option("--json", json_, "Also write the figures to this JSON file");
+  evaluate_->add_option("--annotate", annotate_,
+                        "Also write every frame with its detections drawn (and the candidate "
+                        "mask beside it) into this directory");
+  bench_ = frames->add_subcommand(
+      "bench",
+      "Time detection + localization (ball and goal) per frame on one thread: median and p99 "
+      "over every frame x --repeats, and the ratio against a reference pass (one RGB->HSV "
+      "conversion of the frame) timed in the same run");
+  bench_->add_option("--dir", dir_, "A frame set's directory (with frames.csv)")->required();
+  bench_->add_option("--repeats", repeats_, "Passes over the set (default 5)");
+}
+
+bool FramesCommand::parsed() const { return generate_->parsed() || evaluate_->parsed() || bench_->parsed(); }
+
+int FramesCommand::run() const {
+  if (generate_->parsed()) return generate();
+  if (evaluate_->parsed()) return evaluate();
+  return bench();
+}
+
+int FramesCommand::generate() const {
+  int count = 0;
+  if (!parse_count(count_, 1, 100000, &count)) {
+    return refuse("--count", "expected an integer in [1, 100000], got '" + count_ + "'");
+  }
+  sim::FrameSetOptions options;
+  if (!parse_seed(seed_, &options.seed)) return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
+  std::error_code ec;
+  std::filesystem::create_directories(out_, ec);
+  if (ec || !std::filesystem::is_directory(out_)) return refuse("--out", "cannot create directory '" + out_ + "'");
+  std::string csv = frame_csv_header() + "\n";
+  std::string why;
+  for (int i = 0; i < count; ++i) {
+    FrameRow row;
+    char name[32];
+    std::snprintf(name, sizeof name, "frame-%04d.png", i);
+    row.file = name;
+    perception::RgbImage image;
+    if (!sim::render_frame(options, i, &image, &row.truth, &why)) {
+      std::cerr << "stoft: frames generate: frame " << i << ": " << why << '\n';
+      return kExitFailed;
+    }
+    if (!perception::write_png((std::filesystem::path(out_) / name).string(), image.view(), &why)) {
+      return refuse("--out", why);
+    }
+    csv += frame_csv_row(row) + "\n";
+    if ((i + 1) % 50 == 0) std::cerr << "frames: " << i + 1 << "/" << count << '\n';
+  }
+  std::ofstream file(std::filesystem::path(out_) / "frames.csv");
+  file << csv;
+  if (!file) return refuse("--out", "cannot write frames.csv");
+  std::cout << "frames: " << count << " frames in " << out_ << " (stoft frames generate --count "
+            << count << " --seed " << seed_ << ")\n";
+  return 0;
+}
+
+int FramesCommand::evaluate() const {
+  std::vector<FrameRow> rows;
+  std::string why;
+  if (!read_frame_csv((std::filesystem::path(dir_) / "frames.csv").string(), &rows, &why)) {
+    return refuse("--dir", why);
+  }
+  perception::BallDetector detector;
+  const perception::GoalDetectorOptions goal_options;
+  int half_visible = 0, recalled = 0, empty = 0, false_on_empty = 0, wrong = 0, partly = 0, partly_found = 0;
+  int goals = 0, goals_found = 0;
+  std::vector<double> goal_errors;
+  // Localization errors (horizontal, m) in 0.5 m bins of camera distance, and around 1 m and
+  // 3 m (+-0.25 m and +-0.5 m).
+  std::vector<std::vector<double>> bins(8);
+  std::vector<double> at1, at3;
+  std::vector<std::string> misses;
+  for (const FrameRow& row : rows) {
+    perception::RgbImage image;
+    if (!load_frame(dir_, row, &image, &why)) return refuse("--dir", why);
+    const perception::PinholeCamera camera = frame_camera(row);
+    perception::BallDetection ball;
+    if (!detector.detect(image.view(), camera, &ball, &why)) return refuse("--dir", row.file + ": " + why);
+    const sim::FrameTruth& t = row.truth;
+    if (!annotate_.empty()) {
+      std::filesystem::create_directories(annotate_);
+      perception::RgbImage out = image;
+      perception::GoalDetection goal;
+      perception::detect_goal(detector.last_white_mask(), camera, ball, goal_options, &goal);
+      perception::draw_ball(ball, &out);
+      perception::draw_goal(goal, camera, &out);
+      perception::draw_marker(t.ball, camera, {0, 255, 255}, &out);
+      perception::draw_text("conf " + format_number(std::round(ball.confidence * 100) / 100) + " cands " +
+                                std::to_string(ball.candidates),
+                            8, 18, {255, 255, 255}, &out);
+      // The candidate mask in the lower half's red channel, for debugging the thresholds.
+      const auto& mask = detector.last_mask();
+      for (std::size_t p = 0; p < mask.size(); ++p) {
+        if (mask[p]) out.rgb[3 * p] = 255;
+      }
+      perception::write_png((std::filesystem::path(annotate_) / row.file).string(), out.view(), &why);
+    }
+    const bool has_ball = t.ball_in_view && t.visible_fraction > 0.0;
+    if (!has_ball) {
+      ++empty;
+      if (ball.found) {
+        ++false_on_empty;
+        misses.push_back(row.file + ": false detection");
+      }
+    } else {
+      const double error = (ball.position - t.ball).head<2>().norm();
+      const bool match = ball.found && error < match_radius(t.distance);
+      if (ball.found && !match) ++wrong;
+      if (t.visible_fraction >= 0.5) {
+        ++half_visible;
+        if (match) {
+          ++recalled;
+        } else {
+          misses.push_back(row.file + (ball.found ? ": wrong place" : ": missed") + " (visible " +
+                           format_number(std::round(t.visible_fraction * 100.0) / 100.0) + ", " + t.occluder + ")");
+        }
+      } else {
+        ++partly;
+        partly_found += match;
+      }
+      // Localization figures over unoccluded balls.
+      if (match && t.visible_fraction >= 0.9) {
+        bins[std::min<std::size_t>(7, static_cast<std::size_t>(t.distance / 0.5))].push_back(error);
+        if (std::abs(t.distance - 1.0) <= 0.25) at1.push_back(error);
+        if (std::abs(t.distance - 3.0) <= 0.5) at3.push_back(error);
+      }
+    }
+    // The goal, when both posts' feet are in view and unhidden by the ball.
+    if (t.goal_in_scene) {
+      const Eigen::Vector3d along(-t.goal.normal.y(), t.goal.normal.x(), 0.0);
+      const double half = 0.5 * goal_options.expected_width + goal_options.post_radius;
+      bool in_view = true;
+      for (const double s : {-1.0, 1.0}) {
+        const auto px = camera.project(t.goal.centre + s * half * along);
+        in_view = in_view && px && camera.in_image(*px, 3.0);
+      }
+      if (in_view && t.occluder != "goal") {
+        ++goals;
+        perception::GoalDetection goal;
+        if (!perception::detect_goal(detector.last_white_mask(), camera, ball, goal_options, &goal, &why)) {
+          return refuse("--dir", why);
+        }
+        if (goal.found && (goal.centre - t.goal.centre).head<2>().norm() < 0.3) {
+          ++goals_found;
+          goal_errors.push_back((goal.centre - t.goal.centre).head<2>().norm());
+        }
+      }
+    }
+  }
+  nlohmann::ordered_json j;
+  j["frames"] = rows.size();
+  j["half_visible_frames"] = half_visible;
+  j["recall_half_visible"] = half_visible ? static_cast<double>(recalled) / half_visible : 0.0;
+  j["partly_visible_frames"] = partly;
+  j["partly_visible_found"] = partly_found;
+  j["frames_without_ball"] = empty;
+  j["false_detections_without_ball"] = false_on_empty;
+  j["wrong_place_detections"] = wrong;
+  j["localization_median_m_at_1m"] = percentile(at1, 0.5);
+  j["localization_frames_at_1m"] = at1.size();
+  j["localization_median_m_at_3m"] = percentile(at3, 0.5);
+  j["localization_frames_at_3m"] = at3.size();
+  nlohmann::ordered_json b = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < bins.size(); ++i) {
+    if (bins[i].empty()) continue;
+    b.push_back({{"distance_m", format_number(0.5 * i) + "-" + format_number(0.5 * (i + 1))},
+                 {"frames", bins[i].size()},
+                 {"median_m", percentile(bins[i], 0.5)},
+                 {"p90_m", percentile(bins[i], 0.9)}});
+  }
+  j["localization_by_distance"] = b;
+  j["goal_frames"] = goals;
+  j["goal_found"] = goals_found;
+  j["goal_centre_median_m"] = percentile(goal_errors, 0.5);
+  j["misses"] = misses;
+  std::cout << "frames: " << rows.size() << " (" << half_visible << " with >= half the ball visible, "
+            << empty << " without a ball)\n"
+            << "recall (>= half visible): " << recalled << "/" << half_visible << "\n"
+            << "false detections without a ball: " << false_on_empty << "/" << empty << "\n"
+            << "detections in the wrong place (ball frames): " << wrong << "\n"
+            << "localization median at 1 m: " << format_number(percentile(at1, 0.5)) << " m over "
+            << at1.size() << " frames; at 3 m: " << format_number(percentile(at3, 0.5)) << " m over "
+            << at3.size() << "\n"
+            << "goal found: " << goals_found << "/" << goals << ", centre error median "
+            << format_number(percentile(goal_errors, 0.5)) << " m\n";
+  for (const auto& m : misses) std::cout << "  " << m << '\n';
+  if (!json_.empty()) {
+    std::ofstream out(json_);
+    out << j.dump(2) << '\n';
+    if (!out) return refuse("--json", "cannot write '" + json_ + "'");
+  }
+  return 0;
+}
+
+int FramesCommand::bench() const {
+  int repeats = 0;
+  if (!parse_count(repeats_, 1, 1000, &repeats)) {
+    return refuse("--repeats", "expected an integer in [1, 1000], got '" + repeats_ + "'");
+  }
+  std::vector<FrameRow> rows;
+  std::string why;
+  if (!read_frame_csv((std::filesystem::path(dir_) / "frames.csv").string(), &rows, &why)) {
+    return refuse("--dir", why);
+  }
+  std::vector<perception::RgbImage> images(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (!load_frame(dir_, rows[i], &images[i], &why)) return refuse("--dir", why);
+  }
+  perception::BallDetector detector;
+  const perception::GoalDetectorOptions goal_options;
+  std::vector<double> times, reference;
+  using Clock = std::chrono::steady_clock;
+  int found = 0;
+  std::vector<std::uint8_t> hsv;
+  for (int r = 0; r < repeats; ++r) {
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const perception::PinholeCamera camera = frame_camera(rows[i]);
+      // The reference: one full-frame colour conversion (what any detector pays at least).
+      const auto t0 = Clock::now();
+      perception::rgb_to_hsv(images[i].view(), &hsv);
+      const auto t1 = Clock::now();
+      perception::BallDetection ball;
+      perception::GoalDetection goal;
+      detector.detect(images[i].view(), camera, &ball);
+      perception::detect_goal(detector.last_white_mask(), camera, ball, goal_options, &goal);
+      const auto t2 = Clock::now();
+      found += ball.found;
+      reference.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+      times.push_back(std::chrono::duration<double, std::micro>(t2 - t1).count());
+    }
+  }
+  const double median = percentile(times, 0.5), p99 = percentile(times, 0.99);
+  const double ref = percentile(reference, 0.5);
+  std::cout << "perception bench: " << rows.size() << " frames x " << repeats << " repeats, one thread\n"
+            << "detection + localization (ball and goal) per frame: median "
+            << format_number(std::round(median) / 1000.0) << " ms, p99 "
+            << format_number(std::round(p99) / 1000.0) << " ms, max "
+            << format_number(std::round(percentile(times, 1.0)) / 1000.0) << " ms -> "
+            << format_number(std::round(1e6 / p99)) << " frames/s at the p99\n"
+            << "reference (RGB->HSV of the frame): median " << format_number(std::round(ref) / 1000.0)
+            << " ms; ratio " << format_number(std::round(median / ref * 100.0) / 100.0) << "x\n"
+            << "(balls found in " << found << " of " << times.size() << " frame runs)\n";
+  return 0;
+}
+
+}  // namespace stoft::cli

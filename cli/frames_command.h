@@ -1,0 +1,33 @@
+#pragma once
+// `stoft frames generate|evaluate|bench`: the head camera's frame set (sim/frame_set.h) and
+// the perception figures measured on it: detection recall where at least half the ball is
+// visible, false detections on frames without a ball, localization error by distance, goal
+// detection, and the time per frame of detection + localization.
+
+#include <string>
+#include <vector>
+
+namespace CLI {
+class App;
+}  // namespace CLI
+
+namespace stoft::cli {
+
+class FramesCommand {
+ public:
+  explicit FramesCommand(CLI::App& app);
+  bool parsed() const;
+  // 0 done, 1 a figure could not be measured (rendering unavailable), 2 bad input.
+  int run() const;
+
+ private:
+  int generate() const;
+  int evaluate() const;
+  int bench() const;
+  CLI::App* generate_ = nullptr;
+  CLI::App* evaluate_ = nullptr;
+  CLI::App* bench_ = nullptr;
+  std::string out_, count_ = "400", seed_ = "1", dir_, json_, annotate_, repeats_ = "5";
+};
+
+}  // namespace stoft::cli

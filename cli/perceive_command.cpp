@@ -1,0 +1,303 @@
+#include "perceive_command.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <numbers>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "cli_number.h"
+#include "problem_io.h"
+#include "stoft/model/camera.h"
+#include "stoft/perception/annotate.h"
+#include "stoft/perception/ball_filter.h"
+#include "stoft/sim/lab_camera.h"
+#include "stoft/sim/render.h"
+#include "stoft/sim/random.h"
+
+namespace stoft::cli {
+namespace {
+
+constexpr int kExitNoPlan = 1;
+constexpr int kExitBadInput = 2;
+constexpr double kDegree = std::numbers::pi / 180.0;
+
+int refuse(const std::string& field, const std::string& reason) {
+  std::cerr << "stoft: " << field << ": " << reason << '\n';
+  return kExitBadInput;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+Eigen::Vector3d mirror(const Eigen::Vector3d& v, bool mirrored) {
+  return mirrored ? Eigen::Vector3d(v.x(), -v.y(), v.z()) : v;
+}
+
+// Renders the episode's head camera at its frame rate from a model of its own (the episode's
+// scene plus the camera), copying the ball's and the foot's state across, and runs
+// perception and the filter on every frame.
+class CameraWatcher : public sim::EpisodeObserver {
+ public:
+  CameraWatcher(const sim::FootKickSetup& setup, const sim::PerceptionConfig& config,
+                const model::CameraConfig& camera, std::uint64_t seed, std::string out)
+      : setup_(setup), config_(config), camera_(camera), seed_(seed), out_(std::move(out)),
+        detector_(config.ball) {
+    perception::BallFilterOptions filter;
+    filter.ball = sim::nominal_ball();
+    filter_ = perception::BallFilter(filter);
+  }
+  bool ok(std::string* why) const {
+    if (!error_.empty()) *why = error_;
+    return error_.empty();
+  }
+  const std::string& csv() const { return csv_; }
+  int frames = 0, detected = 0;
+  std::vector<double> errors, filter_errors, speed_errors;
+  std::vector<std::string> pngs;
+
+  void step(const mjModel& m, const mjData& d, const sim::EpisodeSample& s) override {
+    if (!error_.empty() || s.t + 1e-9 < next_) return;
+    next_ += 1.0 / camera_.intrinsics.rate_hz;
+    if (!model_ && !build()) return;
+    copy_state(m, d);
+    frame(s);
+  }
+  void finish(const mjModel&, const mjData&) override {}
+
+ private:
+  bool build() {
+    const double pan = sim::lab_head_pan(setup_, camera_);
+    const auto pose = sim::lab_camera_pose(setup_, camera_, pan, &error_);
+    if (!pose) return false;
+    pose_ = *pose;
+    const sim::SceneSpec scene = sim::lab_scene_with_camera(setup_, camera_, pose_);
+    model_ = sim::compile_mjcf(sim::foot_kick_mjcf(scene), &error_);
+    if (!model_) return false;
+    data_ = sim::make_data(*model_);
+    renderer_ = sim::OffscreenRenderer::create(*model_, &error_);
+    camera_id_ = mj_name2id(model_.get(), mjOBJ_CAMERA, camera_.name.c_str());
+    csv_ = "t,found,u,v,radius_px,confidence,est_x,est_y,est_z,true_x,true_y,true_z,error,"
+           "filter_x,filter_y,filter_vx,filter_vy,true_vx,true_vy,filter_sigma_x,filter_sigma_y\n";
+    return renderer_ != nullptr && data_ != nullptr;
+  }
+  void copy_state(const mjModel& m, const mjData& d) {
+    // Same scene text but the camera, so the joints (ball, foot) line up one to one.
+    for (int j = 0; j < m.njnt; ++j) {
+      const int qa = m.jnt_qposadr[j], qb = model_->jnt_qposadr[j];
+      const int n = m.jnt_type[j] == mjJNT_FREE ? 7 : 1;
+      for (int k = 0; k < n; ++k) data_->qpos[qb + k] = d.qpos[qa + k];
+    }
+    mj_forward(model_.get(), data_.get());
+  }
+  void frame(const sim::EpisodeSample& s) {
+    sim::Image raw;
+    if (!renderer_->render_camera(*model_, *data_, camera_id_, &raw, &error_)) return;
+    perception::RgbImage image{raw.width, raw.height, std::move(raw.rgb)};
+    if (config_.effects.any()) {
+      perception::apply_effects(config_.effects, sim::derive_seed(seed_, {static_cast<std::uint64_t>(frames)}), &image);
+    }
+    const perception::PinholeCamera camera(camera_.intrinsics, pose_);
+    perception::BallDetection ball;
+    detector_.detect(image.view(), camera, &ball);
+    perception::GoalDetection goal;
+    perception::detect_goal(detector_.last_white_mask(), camera, ball, config_.goal, &goal);
+    const double error = ball.found ? (ball.position - s.ball).head<2>().norm() : std::nan("");
+    if (ball.found) {
+      filter_.update(s.t, ball.position, ball.covariance);
+      ++detected;
+      errors.push_back(error);
+    } else {
+      filter_.predict_to(s.t);
+    }
+    const auto& x = filter_.state();
+    const auto& P = filter_.covariance();
+    if (filter_.initialized()) {
+      filter_errors.push_back(Eigen::Vector2d(x(0) - s.ball.x(), x(1) - s.ball.y()).norm());
+      speed_errors.push_back(Eigen::Vector2d(x(2) - s.ball_velocity.x(), x(3) - s.ball_velocity.y()).norm());
+    }
+    auto n = [](double v) { return std::isfinite(v) ? format_number(v) : std::string(); };
+    csv_ += n(s.t) + "," + (ball.found ? "1" : "0") + "," + n(ball.centre.x()) + "," + n(ball.centre.y()) + "," +
+            n(ball.radius_px) + "," + n(ball.confidence) + "," + n(ball.position.x()) + "," +
+            n(ball.position.y()) + "," + n(ball.position.z()) + "," + n(s.ball.x()) + "," + n(s.ball.y()) +
+            "," + n(s.ball.z()) + "," + n(error) + "," + n(x(0)) + "," + n(x(1)) + "," + n(x(2)) + "," +
+            n(x(3)) + "," + n(s.ball_velocity.x()) + "," + n(s.ball_velocity.y()) + "," +
+            n(std::sqrt(P(0, 0))) + "," + n(std::sqrt(P(1, 1))) + "\n";
+    // A few annotated frames: every 15th.
+    if (frames % 15 == 0 && pngs.size() < 8) {
+      perception::draw_ball(ball, &image);
+      perception::draw_goal(goal, camera, &image);
+      if (filter_.initialized()) {
+        perception::draw_path(filter_.predicted_path(1.5, 0.05), camera, {0, 200, 255}, 2, &image);
+      }
+      perception::draw_text("t " + format_number(std::round(s.t * 100) / 100) + " s  err " +
+                                (ball.found ? format_number(std::round(error * 1000)) + " mm" : "-"),
+                            8, 18, {255, 255, 255}, &image);
+      char name[32];
+      std::snprintf(name, sizeof name, "frame-%03d.png", frames);
+      if (perception::write_png((std::filesystem::path(out_) / name).string(), image.view(), &error_)) {
+        pngs.push_back(name);
+      }
+    }
+    ++frames;
+  }
+
+  const sim::FootKickSetup& setup_;
+  const sim::PerceptionConfig& config_;
+  model::CameraConfig camera_;
+  std::uint64_t seed_;
+  std::string out_;
+  perception::BallDetector detector_;
+  perception::BallFilter filter_;
+  Eigen::Isometry3d pose_ = Eigen::Isometry3d::Identity();
+  sim::ModelPtr model_;
+  sim::DataPtr data_;
+  std::unique_ptr<sim::OffscreenRenderer> renderer_;
+  int camera_id_ = -1;
+  double next_ = 0.0;
+  std::string csv_, error_;
+};
+
+}  // namespace
+
+PerceiveCommand::PerceiveCommand(CLI::App& app) {
+  command_ = app.add_subcommand(
+      "perceive",
+      "One kick episode seen through the robot's camera: the kick is planned from the "
+      "detected ball and goal (visual aiming), then every camera frame is detected, localized "
+      "and filtered against the simulator's truth. Writes DIR/frames.csv, DIR/aim.png, a few "
+      "annotated DIR/frame-*.png, DIR/kick_request.json, DIR/summary.json. Exit code 0 done, "
+      "1 nothing to plan from (no ball or goal seen), 2 bad input.");
+  command_->add_option("--scenario", scenario_, "foot-kick (the floating-foot lab) or kick (the whole robot)")
+      ->required();
+  command_->add_option("--angle", angle_, "Goal direction from the heading in DEGREES, in [-90, 90]")->required();
+  command_->add_option("--camera", camera_, "Camera by its name in the model (default head)");
+  command_->add_option("--seed", seed_, "Seed of the episode's noise and the image noise (default 1)");
+  command_->add_option("--distance", distance_, "Ball to goal centre (m; default 3)");
+  command_->add_option("--out", out_, "Output directory (default ./perceive)");
+}
+
+bool PerceiveCommand::parsed() const { return command_->parsed(); }
+
+int PerceiveCommand::run() const {
+  if (scenario_ == "kick") {
+    return refuse("--scenario", "'kick' (the whole robot kick) is not on this branch yet; use foot-kick");
+  }
+  if (scenario_ != "foot-kick") return refuse("--scenario", "expected foot-kick or kick, got '" + scenario_ + "'");
+  double angle_deg = 0.0;
+  if (!parse_finite(angle_, &angle_deg) || std::abs(angle_deg) > 90.0) {
+    return refuse("--angle", "expected degrees in [-90, 90], got '" + angle_ + "'");
+  }
+  const auto camera = model::find_camera(camera_);
+  if (!camera) return refuse("--camera", "no camera '" + camera_ + "' on the robot (known: " + model::camera_names() + ")");
+  sim::FootKickConfig config;
+  config.angle = angle_deg * kDegree;
+  if (!parse_finite(distance_, &config.distance) || config.distance <= 0.0 || config.distance > 50.0) {
+    return refuse("--distance", "expected metres in (0, 50], got '" + distance_ + "'");
+  }
+  if (!parse_seed(seed_, &config.seed)) return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
+  config.perception.mode = sim::Perception::camera;
+  config.perception.camera = camera_;
+  config.textured = true;
+  std::error_code ec;
+  std::filesystem::create_directories(out_, ec);
+  if (ec || !std::filesystem::is_directory(out_)) return refuse("--out", "cannot create directory '" + out_ + "'");
+  const std::filesystem::path dir(out_);
+
+  // Visual aiming: the plan made from the camera, drawn over the frame it was made from.
+  sim::FootKickSetup setup;
+  sim::FootKickResult planned;
+  std::string why;
+  nlohmann::ordered_json summary;
+  summary["command"] = "stoft perceive --scenario foot-kick --angle " + angle_ + " --camera " + camera_ +
+                       " --seed " + seed_ + " --distance " + distance_ + " --out " + out_;
+  if (!sim::prepare_foot_kick(config, &setup, &planned, &why)) {
+    if (why.rfind("perception: ", 0) != 0) return refuse("perceive", why);
+    summary["error"] = why;
+    std::cout << summary.dump(2) << '\n';
+    return kExitNoPlan;
+  }
+  sim::LabView view;
+  if (!sim::look_in_lab(setup, config.perception, sim::derive_seed(config.seed, {0x61696d}), &view, &why)) {
+    return refuse("perceive", why);
+  }
+  const planners::BallParams& ball = config.ball;
+  const Eigen::Vector3d ball_belief(0.0, 0.0, ball.radius);
+  const Eigen::Vector3d target = planners::aim_point(ball, setup.scene.goal, planners::ShotType::ground);
+  {
+    perception::RgbImage image = view.image;
+    perception::draw_ball(view.ball, &image);
+    perception::draw_goal(view.goal, view.camera, &image);
+    perception::draw_marker(target, view.camera, {255, 60, 60}, &image);
+    // The predicted ball path from the planned launch, and the planned foot path.
+    std::vector<Eigen::Vector3d> ball_path, foot_path;
+    planners::BallState launch{ball_belief, setup.planned_ball_velocity};
+    planners::BallParams rolling = ball;
+    for (double t = 0.0; t <= 3.0; t += 0.05) ball_path.push_back(planners::predict(rolling, launch, t).p);
+    if (setup.plan.ok()) {
+      for (double t = 0.0; t <= setup.plan.swing_time; t += 0.01) {
+        foot_path.push_back(setup.scene.hip + mirror(setup.plan.trajectory.at(t).p, setup.mirrored));
+      }
+    }
+    perception::draw_path(ball_path, view.camera, {0, 200, 255}, 2, &image);
+    perception::draw_path(foot_path, view.camera, {255, 80, 0}, 2, &image);
+    perception::draw_text("predicted ball path (cyan), planned foot path (orange), target (red)", 8, 18,
+                          {255, 255, 255}, &image);
+    if (!perception::write_png((dir / "aim.png").string(), image.view(), &why)) return refuse("--out", why);
+  }
+  nlohmann::ordered_json request;
+  request["ball"] = {ball_belief.x(), ball_belief.y(), ball_belief.z()};
+  request["target"] = {target.x(), target.y(), target.z()};
+  request["foot"] = std::string(planners::to_string(setup.choice.foot));
+  request["style"] = std::string(planners::to_string(setup.choice.style));
+  request["impact_speed"] = planned.planned_impact_speed;
+  request["ball_velocity"] = {setup.planned_ball_velocity.x(), setup.planned_ball_velocity.y(),
+                              setup.planned_ball_velocity.z()};
+  request["frame"] = "world of the lab: the perceived ball at its nominal centre";
+  {
+    std::ofstream f(dir / "kick_request.json");
+    f << request.dump(2) << '\n';
+    if (!f) return refuse("--out", "cannot write kick_request.json");
+  }
+
+  CameraWatcher watcher(setup, config.perception, *camera, config.seed, out_);
+  sim::MjcfCompiler compiler;
+  const sim::FootKickResult result = sim::run_foot_kick(config, compiler, &watcher);
+  if (result.outcome == sim::Outcome::error) return refuse("perceive", result.error);
+  if (!watcher.ok(&why)) return refuse("perceive", why);
+  {
+    std::ofstream f(dir / "frames.csv");
+    f << watcher.csv();
+    if (!f) return refuse("--out", "cannot write frames.csv");
+  }
+  summary["outcome"] = std::string(sim::to_string(result.outcome));
+  summary["scored"] = result.scored;
+  summary["kick_request"] = request;
+  summary["aim_ball_error_m"] = result.ball_offset.head<2>().norm();
+  summary["aim_ball_detection"] = {{"centre_px", {view.ball.centre.x(), view.ball.centre.y()}},
+                                   {"radius_px", view.ball.radius_px},
+                                   {"confidence", view.ball.confidence}};
+  summary["aim_goal_found"] = view.goal.found;
+  summary["frames"] = watcher.frames;
+  summary["frames_detected"] = watcher.detected;
+  summary["detection_error_median_m"] = median(watcher.errors);
+  summary["filter_error_median_m"] = median(watcher.filter_errors);
+  summary["filter_speed_error_median_mps"] = median(watcher.speed_errors);
+  summary["annotated_frames"] = watcher.pngs;
+  {
+    std::ofstream f(dir / "summary.json");
+    f << summary.dump(2) << '\n';
+  }
+  std::cout << summary.dump(2) << '\n';
+  return 0;
+}
+
+}  // namespace stoft::cli

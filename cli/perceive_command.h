@@ -1,0 +1,29 @@
+#pragma once
+// `stoft perceive`: one kick episode with the head camera on. The kick is planned from what
+// the camera sees (the detected ball and goal); then every frame at the camera's rate is
+// rendered, detected, localized and filtered, and written against the simulator's truth:
+// DIR/frames.csv, DIR/aim.png (visual aiming: the detected ball and goal, the target on the
+// goal mouth, the predicted ball path and the planned foot path over the first frame),
+// DIR/frame-*.png (a few annotated frames), DIR/kick_request.json and DIR/summary.json.
+
+#include <string>
+
+namespace CLI {
+class App;
+}  // namespace CLI
+
+namespace stoft::cli {
+
+class PerceiveCommand {
+ public:
+  explicit PerceiveCommand(CLI::App& app);
+  bool parsed() const;
+  // 0 done, 1 the camera saw no ball or goal to plan from (summary still printed), 2 bad input.
+  int run() const;
+
+ private:
+  CLI::App* command_ = nullptr;
+  std::string scenario_, angle_, camera_ = "head", seed_ = "1", out_ = "perceive", distance_ = "3";
+};
+
+}  // namespace stoft::cli

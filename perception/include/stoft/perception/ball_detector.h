@@ -1,0 +1,104 @@
+#pragma once
+// A classical ball detector and the ball's localization from one frame.
+//
+// Detection: the ball is white (thin dark seams) on green grass. Pixels of low saturation
+// and enough brightness form candidate regions (closed over the seams); each region's outer
+// boundary is back-projected into rays and a cone tangent to a sphere is fitted to them by
+// RANSAC: every boundary ray r_i of a sphere seen from the camera makes the same angle alpha
+// with the ray a to its centre, i.e. r_i . w = 1 with w = a / cos(alpha), linear in w. Points
+// of the boundary that belong to an occluder (the foot, a post, the image border) are the
+// outliers. Fitting rays, not pixels, keeps the perspective ellipse of an off-axis ball exact.
+//
+// Localization has two cues: the ground-plane ray (the centre ray a meets the plane
+// z = radius) and the circle's size (the centre lies radius / sin(alpha) along a). They are
+// fused along the viewing direction by their variances; the size cue alone is used when the
+// two disagree (a ball in the air).
+//
+// detect() allocates only on its first calls (the scratch images are reused); it is meant to
+// run at frame rate, not in the 1 kHz loop.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "stoft/perception/camera.h"
+#include "stoft/perception/image.h"
+
+namespace stoft::perception {
+
+struct BallDetectorOptions {
+  double ball_radius = 0.1125;  // m (planners::BallParams' default)
+  // Candidate pixels: saturation (max - min) / max at most this and value (max channel,
+  // 0-255) at least min_value. Grass has saturation ~0.55, the shaded ball side ~0.05.
+  double max_saturation = 0.22;
+  int min_value = 80;
+  int close_px = 3;           // morphological closing (square, pixels) over the seams
+  double min_radius_px = 3.0;  // apparent radius range accepted
+  double max_radius_px = 260.0;
+  int ransac_iterations = 64;
+  double inlier_px = 1.25;     // boundary point to fitted cone (pixels)
+  // A candidate is accepted at confidence >= min_confidence. Confidence multiplies: the
+  // fraction of the fitted circle's boundary seen (inlier arc coverage, full at >= 60 %),
+  // the inliers' share of the region's boundary, the region's fill of its disc, and the
+  // agreement of the two range cues for a ball on the ground.
+  double min_confidence = 0.35;
+  // The size cue's range may differ from the ground cue's by this fraction before the ball
+  // is taken as airborne (the ground cue then dropped).
+  double range_agreement = 0.3;
+  // 1-sigma angular noise of the fitted centre ray and of the half angle (pixels), for the
+  // covariance of the localization.
+  double centre_sigma_px = 0.3;
+  double size_sigma_px = 0.35;
+  bool validate(std::string* why) const;
+};
+
+struct BallDetection {
+  bool found = false;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // pixel of the ball centre's ray
+  double radius_px = 0.0;         // apparent radius (f tan(alpha))
+  double confidence = 0.0;        // in [0, 1]
+  double coverage = 0.0;          // fraction of the boundary circle seen (inliers)
+  int inliers = 0;
+  // Localization (world frame).
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d ground_cue = Eigen::Vector3d::Zero();  // NaN when the ray misses the plane
+  Eigen::Vector3d size_cue = Eigen::Vector3d::Zero();
+  bool airborne = false;          // the cues disagreed; position is the size cue
+  int candidates = 0;             // regions examined
+};
+
+class BallDetector {
+ public:
+  explicit BallDetector(BallDetectorOptions options = {});
+  ~BallDetector();
+  BallDetector(BallDetector&&) noexcept;
+  BallDetector& operator=(BallDetector&&) noexcept;
+  const BallDetectorOptions& options() const { return options_; }
+
+  // The best ball in `image` seen by `camera` (its size must match the image's). False with
+  // *why for bad input (no pixels, sizes that disagree); true otherwise, with found = false
+  // when there is no ball.
+  bool detect(const ImageView& image, const PinholeCamera& camera, BallDetection* out,
+              std::string* why = nullptr);
+
+  // The candidate mask of the last detect() (0/255, one byte per pixel), for the goal
+  // detector and for debugging.
+  const std::vector<std::uint8_t>& last_mask() const;
+  // The stricter white mask of the last detect() (opaque white: posts, lines, the ball's
+  // lit side), for the goal detector.
+  const std::vector<std::uint8_t>& last_white_mask() const;
+
+ private:
+  struct Scratch;
+  BallDetectorOptions options_;
+  std::unique_ptr<Scratch> scratch_;
+};
+
+// Localization of a fitted cone: the centre ray `axis` (unit, world) and half angle alpha.
+void localize_ball(const PinholeCamera& camera, const BallDetectorOptions& options,
+                   const Eigen::Vector3d& axis, double alpha, BallDetection* out);
+
+}  // namespace stoft::perception

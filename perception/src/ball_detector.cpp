@@ -1,0 +1,359 @@
+#include "stoft/perception/ball_detector.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include <Eigen/Dense>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace stoft::perception {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+bool fail(std::string* why, const std::string& message) {
+  if (why) *why = message;
+  return false;
+}
+
+// A cone fitted to boundary rays: unit axis a and cos(alpha) with r . a = cos(alpha).
+struct Cone {
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  double cos_alpha = 1.0;
+  bool ok = false;
+};
+
+Cone cone_from_w(const Eigen::Vector3d& w) {
+  Cone c;
+  const double n = w.norm();
+  if (!(n > 1.0) || !std::isfinite(n)) return c;
+  c.axis = w / n;
+  c.cos_alpha = 1.0 / n;
+  c.ok = c.axis.z() > 0.0;  // in front of the camera (optical frame)
+  return c;
+}
+
+// Least squares r_i . w = 1 over the selected rays.
+Cone fit_cone(const std::vector<Eigen::Vector3d>& rays, const std::vector<char>& use) {
+  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    if (!use[i]) continue;
+    ata.noalias() += rays[i] * rays[i].transpose();
+    atb += rays[i];
+    ++n;
+  }
+  if (n < 3) return Cone{};
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(ata);
+  if (ldlt.info() != Eigen::Success) return Cone{};
+  return cone_from_w(ldlt.solve(atb));
+}
+
+// Boundary point residual (radians) to a cone.
+double residual(const Eigen::Vector3d& r, const Cone& c) {
+  return std::acos(std::clamp(r.dot(c.axis), -1.0, 1.0)) - std::acos(c.cos_alpha);
+}
+
+}  // namespace
+
+bool BallDetectorOptions::validate(std::string* why) const {
+  if (!std::isfinite(ball_radius) || ball_radius <= 0.0) return fail(why, "ball_radius: must be > 0");
+  if (!(max_saturation > 0.0 && max_saturation < 1.0)) return fail(why, "max_saturation: must be in (0, 1)");
+  if (min_value < 0 || min_value > 255) return fail(why, "min_value: must be in [0, 255]");
+  if (close_px < 1 || close_px > 31) return fail(why, "close_px: must be in [1, 31]");
+  if (!(min_radius_px >= 1.0) || !(max_radius_px > min_radius_px) || !std::isfinite(max_radius_px)) {
+    return fail(why, "min_radius_px, max_radius_px: need 1 <= min < max");
+  }
+  if (ransac_iterations < 1 || ransac_iterations > 10000) {
+    return fail(why, "ransac_iterations: must be in [1, 10000]");
+  }
+  if (!(inlier_px > 0.0) || !std::isfinite(inlier_px)) return fail(why, "inlier_px: must be > 0");
+  if (!(min_confidence >= 0.0 && min_confidence <= 1.0)) return fail(why, "min_confidence: must be in [0, 1]");
+  if (!(range_agreement > 0.0) || !std::isfinite(range_agreement)) {
+    return fail(why, "range_agreement: must be > 0");
+  }
+  if (!(centre_sigma_px > 0.0) || !(size_sigma_px > 0.0) || !std::isfinite(centre_sigma_px) ||
+      !std::isfinite(size_sigma_px)) {
+    return fail(why, "centre_sigma_px, size_sigma_px: must be > 0");
+  }
+  return true;
+}
+
+struct BallDetector::Scratch {
+  cv::Mat mask, closed, white;
+  cv::Mat kernel;
+  std::vector<std::vector<cv::Point>> contours;
+  std::vector<Eigen::Vector3d> rays;
+  std::vector<Eigen::Vector2d> pixels;
+  std::vector<char> use;
+  std::vector<std::uint8_t> mask_bytes, white_bytes;
+};
+
+BallDetector::BallDetector(BallDetectorOptions options)
+    : options_(options), scratch_(std::make_unique<Scratch>()) {}
+BallDetector::~BallDetector() = default;
+BallDetector::BallDetector(BallDetector&&) noexcept = default;
+BallDetector& BallDetector::operator=(BallDetector&&) noexcept = default;
+
+const std::vector<std::uint8_t>& BallDetector::last_mask() const { return scratch_->mask_bytes; }
+const std::vector<std::uint8_t>& BallDetector::last_white_mask() const { return scratch_->white_bytes; }
+
+void localize_ball(const PinholeCamera& camera, const BallDetectorOptions& o,
+                   const Eigen::Vector3d& axis, double alpha, BallDetection* out) {
+  const Eigen::Vector3d origin = camera.position();
+  const double R = o.ball_radius;
+  const double f = camera.focal();
+  const double sigma_theta = o.centre_sigma_px / f;
+  const double sigma_alpha = o.size_sigma_px / f;
+  // Size cue: the centre at R / sin(alpha) along the axis; dD/dalpha = -D / tan(alpha).
+  const double D = R / std::sin(alpha);
+  const double sigma_D = D * sigma_alpha / std::tan(alpha);
+  out->size_cue = origin + D * axis;
+  out->ground_cue = Eigen::Vector3d::Constant(kNaN);
+  out->airborne = true;
+  const double h = origin.z() - R;  // camera above the centre plane
+  const Eigen::Vector3d horizontal(axis.x(), axis.y(), 0.0);
+  const double cos_delta = horizontal.norm();
+  const double sin_delta = -axis.z();  // depression of the ray
+  if (h > 0.0 && sin_delta > 1e-3 && cos_delta > 1e-6) {
+    const Eigen::Vector3d u = horizontal / cos_delta;
+    const double rho_g = h * cos_delta / sin_delta;       // ground cue, horizontal range
+    const double sigma_g = h * sigma_theta / (sin_delta * sin_delta);
+    const double rho_s = D * cos_delta;                   // size cue, horizontal range
+    const double sigma_s = sigma_D * cos_delta;
+    out->ground_cue = origin + (h / sin_delta) * axis;
+    if (std::abs(rho_s / rho_g - 1.0) <= o.range_agreement) {
+      out->airborne = false;
+      const double wg = 1.0 / (sigma_g * sigma_g), ws = 1.0 / (sigma_s * sigma_s);
+      const double rho = (wg * rho_g + ws * rho_s) / (wg + ws);
+      const double sigma_rho = 1.0 / std::sqrt(wg + ws);
+      const Eigen::Vector3d lateral(-u.y(), u.x(), 0.0);
+      const double slant = std::hypot(rho, h);
+      const double sigma_lat = slant * sigma_theta;
+      out->position = Eigen::Vector3d(origin.x(), origin.y(), R) + rho * u;
+      out->covariance = sigma_rho * sigma_rho * u * u.transpose() +
+                        sigma_lat * sigma_lat * lateral * lateral.transpose() +
+                        Eigen::Vector3d(0, 0, 1e-6).asDiagonal().toDenseMatrix();
+      return;
+    }
+  }
+  out->position = out->size_cue;
+  const double sigma_lat = D * sigma_theta;
+  out->covariance = sigma_D * sigma_D * axis * axis.transpose() +
+                    sigma_lat * sigma_lat * (Eigen::Matrix3d::Identity() - axis * axis.transpose());
+}
+
+bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, BallDetection* out,
+                          std::string* why) {
+  *out = BallDetection{};
+  if (!check_image(image, why)) return false;
+  if (image.width != camera.width() || image.height != camera.height()) {
+    return fail(why, "image: " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                         " does not match the camera's " + std::to_string(camera.width()) + "x" +
+                         std::to_string(camera.height()));
+  }
+  Scratch& s = *scratch_;
+  const BallDetectorOptions& o = options_;
+  const int W = image.width, H = image.height;
+  s.mask.create(H, W, CV_8U);
+  s.white.create(H, W, CV_8U);
+  // Low saturation, bright enough: white ball panels (and posts, lines), not grass. The
+  // stricter white mask (half the saturation, brighter) keeps the opaque posts and drops the
+  // translucent net, for the goal detector.
+  const int sat_num = static_cast<int>(std::lround(o.max_saturation * 1024.0));
+  const int white_value = std::min(255, o.min_value + 40);
+  for (int y = 0; y < H; ++y) {
+    const std::uint8_t* p = image.rgb + static_cast<std::size_t>(y) * W * 3;
+    std::uint8_t* m = s.mask.ptr<std::uint8_t>(y);
+    std::uint8_t* w = s.white.ptr<std::uint8_t>(y);
+    for (int x = 0; x < W; ++x, p += 3) {
+      const int hi = std::max({p[0], p[1], p[2]});
+      const int lo = std::min({p[0], p[1], p[2]});
+      m[x] = (hi >= o.min_value && (hi - lo) * 1024 <= sat_num * hi) ? 255 : 0;
+      w[x] = (hi >= white_value && (hi - lo) * 2048 <= sat_num * hi) ? 255 : 0;
+    }
+  }
+  s.white_bytes.assign(s.white.data, s.white.data + static_cast<std::size_t>(W) * H);
+  if (s.kernel.empty() || s.kernel.rows != o.close_px) {
+    s.kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(o.close_px, o.close_px));
+  }
+  cv::morphologyEx(s.mask, s.closed, cv::MORPH_CLOSE, s.kernel);
+  s.mask_bytes.assign(s.closed.data, s.closed.data + static_cast<std::size_t>(W) * H);
+  s.contours.clear();
+  cv::findContours(s.closed, s.contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+
+  const double f = camera.focal();
+  const Eigen::Matrix3d world_from_optical = camera.world_from_optical();
+  const double min_area = 0.3 * std::numbers::pi * o.min_radius_px * o.min_radius_px;
+  const double tol = o.inlier_px / f;
+  std::uint64_t lcg = 0x2545f4914f6cdd1dULL;
+  auto next = [&lcg](std::size_t n) {
+    lcg = lcg * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<std::size_t>((lcg >> 33) % n);
+  };
+
+  for (const std::vector<cv::Point>& contour : s.contours) {
+    if (contour.size() < 8) continue;
+    const double area = cv::contourArea(contour);
+    if (area < min_area) continue;
+    cv::Point2f enc_centre;
+    float enc_radius = 0.0F;
+    cv::minEnclosingCircle(contour, enc_centre, enc_radius);
+    if (enc_radius < o.min_radius_px * 0.8 || enc_radius > o.max_radius_px * 1.5) continue;
+    ++out->candidates;
+    // Boundary rays, half a pixel outwards (contour points are the inner boundary pixels);
+    // points on the image border belong to the frame, not the ball.
+    s.rays.clear();
+    s.pixels.clear();
+    for (const cv::Point& q : contour) {
+      if (q.x <= 0 || q.y <= 0 || q.x >= W - 1 || q.y >= H - 1) continue;
+      Eigen::Vector2d d(q.x - enc_centre.x, q.y - enc_centre.y);
+      const double n = d.norm();
+      const Eigen::Vector2d px = n > 1e-9 ? Eigen::Vector2d(q.x + 0.5 * d.x() / n, q.y + 0.5 * d.y() / n)
+                                          : Eigen::Vector2d(q.x, q.y);
+      s.pixels.push_back(px);
+      s.rays.push_back(camera.optical_ray(px.x(), px.y()).normalized());
+    }
+    const std::size_t n = s.rays.size();
+    if (n < 8) continue;
+    // RANSAC over three boundary rays: spread around the contour, or close together (a ball
+    // merged with a line or a post is a short arc of a long contour). A hypothesis scores by
+    // the sectors of its circle its inliers cover (a big circle fitted to a straight edge
+    // covers few), then by its inlier count.
+    Cone best;
+    std::size_t best_count = 0;
+    int best_sectors = 0;
+    std::array<char, 36> hit{};
+    for (int it = 0; it < o.ransac_iterations; ++it) {
+      const std::size_t i0 = next(n);
+      std::size_t step = 0;
+      if (it % 2 == 0) {
+        step = n / 4 + next(std::max<std::size_t>(1, n / 8));
+      } else {
+        step = 3 + next(std::max<std::size_t>(1, std::min<std::size_t>(n / 6, 60)));
+      }
+      const std::size_t i1 = (i0 + step) % n;
+      const std::size_t i2 = (i1 + step) % n;
+      Eigen::Matrix3d A;
+      A.row(0) = s.rays[i0].transpose();
+      A.row(1) = s.rays[i1].transpose();
+      A.row(2) = s.rays[i2].transpose();
+      const Eigen::FullPivLU<Eigen::Matrix3d> lu(A);
+      if (!lu.isInvertible()) continue;
+      const Cone c = cone_from_w(lu.solve(Eigen::Vector3d::Ones()));
+      if (!c.ok) continue;
+      const double r_px = f * std::tan(std::acos(c.cos_alpha));
+      if (r_px < o.min_radius_px || r_px > o.max_radius_px) continue;
+      const Eigen::Vector2d cc(camera.principal_point().x() + f * c.axis.x() / c.axis.z(),
+                               camera.principal_point().y() + f * c.axis.y() / c.axis.z());
+      hit.fill(0);
+      std::size_t count = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (std::abs(residual(s.rays[i], c)) >= tol) continue;
+        ++count;
+        const Eigen::Vector2d d = s.pixels[i] - cc;
+        const double a = std::atan2(d.y(), d.x()) + std::numbers::pi;
+        hit[std::min<std::size_t>(35, static_cast<std::size_t>(a / (2.0 * std::numbers::pi) * 36.0))] = 1;
+      }
+      int sectors = 0;
+      for (const char h : hit) sectors += h;
+      if (sectors > best_sectors || (sectors == best_sectors && count > best_count)) {
+        best_sectors = sectors;
+        best_count = count;
+        best = c;
+      }
+    }
+    if (!best.ok || best_count < 6) continue;
+    s.use.assign(n, 0);
+    Cone cone = best;
+    for (int refine = 0; refine < 3; ++refine) {
+      for (std::size_t i = 0; i < n; ++i) s.use[i] = std::abs(residual(s.rays[i], cone)) < tol;
+      const Cone fitted = fit_cone(s.rays, s.use);
+      if (!fitted.ok) break;
+      cone = fitted;
+    }
+    int inliers = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      s.use[i] = std::abs(residual(s.rays[i], cone)) < tol;
+      inliers += s.use[i];
+    }
+    const double alpha = std::acos(cone.cos_alpha);
+    const double r_px = f * std::tan(alpha);
+    if (r_px < o.min_radius_px || r_px > o.max_radius_px || inliers < 6) continue;
+    const Eigen::Vector2d centre(camera.principal_point().x() + f * cone.axis.x() / cone.axis.z(),
+                                 camera.principal_point().y() + f * cone.axis.y() / cone.axis.z());
+    // Coverage: the share of 36 sectors around the centre holding an inlier.
+    std::array<char, 36> sectors{};
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!s.use[i]) continue;
+      const Eigen::Vector2d d = s.pixels[i] - centre;
+      const double a = std::atan2(d.y(), d.x()) + std::numbers::pi;
+      sectors[std::min<std::size_t>(35, static_cast<std::size_t>(a / (2.0 * std::numbers::pi) * 36.0))] = 1;
+    }
+    double coverage = 0.0;
+    for (const char c : sectors) coverage += c;
+    coverage /= 36.0;
+    // Fill: candidate pixels inside the fitted circle (an ellipse off-axis: the circle of the
+    // local radius is close enough for a ratio).
+    const int x0 = std::max(0, static_cast<int>(centre.x() - r_px)), x1 = std::min(W - 1, static_cast<int>(centre.x() + r_px));
+    const int y0 = std::max(0, static_cast<int>(centre.y() - r_px)), y1 = std::min(H - 1, static_cast<int>(centre.y() + r_px));
+    int inside = 0, filled = 0;
+    const double r2 = r_px * r_px;
+    for (int y = y0; y <= y1; ++y) {
+      const std::uint8_t* m = s.closed.ptr<std::uint8_t>(y);
+      for (int x = x0; x <= x1; ++x) {
+        const double dx = x - centre.x(), dy = y - centre.y();
+        if (dx * dx + dy * dy > r2) continue;
+        ++inside;
+        filled += m[x] != 0;
+      }
+    }
+    const double fill = inside > 0 ? static_cast<double>(filled) / inside : 0.0;
+    // Ring: candidate pixels just outside the circle (1.2 to 1.5 radii, at least 2 px out).
+    // A ball has background there; a patch of a larger white region (the net, a post's
+    // side) does not.
+    const double r_in = std::max(r_px * 1.2, r_px + 2.0), r_out = std::max(r_px * 1.5, r_px + 4.0);
+    int ring = 0, ring_filled = 0;
+    {
+      const int rx0 = std::max(0, static_cast<int>(centre.x() - r_out)), rx1 = std::min(W - 1, static_cast<int>(centre.x() + r_out));
+      const int ry0 = std::max(0, static_cast<int>(centre.y() - r_out)), ry1 = std::min(H - 1, static_cast<int>(centre.y() + r_out));
+      // Every other pixel suffices for a ratio.
+      for (int y = ry0; y <= ry1; y += 2) {
+        const std::uint8_t* m = s.closed.ptr<std::uint8_t>(y);
+        for (int x = rx0; x <= rx1; x += 2) {
+          const double dx = x - centre.x(), dy = y - centre.y(), q = dx * dx + dy * dy;
+          if (q < r_in * r_in || q > r_out * r_out) continue;
+          ++ring;
+          ring_filled += m[x] != 0;
+        }
+      }
+    }
+    const double ring_fill = ring > 0 ? static_cast<double>(ring_filled) / ring : 1.0;
+    const double share = std::clamp((0.6 - ring_fill) / 0.4, 0.0, 1.0);
+    BallDetection d;
+    d.found = true;
+    d.centre = centre;
+    d.radius_px = r_px;
+    d.coverage = coverage;
+    d.inliers = inliers;
+    localize_ball(camera, o, world_from_optical * cone.axis, alpha, &d);
+    if (!d.position.allFinite() || d.position.z() < -o.ball_radius || d.position.z() > 5.0) continue;
+    const double agree = d.airborne ? 0.6 : 1.0;
+    d.confidence = std::min(1.0, coverage / 0.6) * share * std::min(1.0, fill / 0.45) * agree;
+    if (d.confidence < o.min_confidence) continue;
+    if (!out->found || d.confidence > out->confidence ||
+        (d.confidence == out->confidence && d.radius_px > out->radius_px)) {
+      const int candidates = out->candidates;
+      *out = d;
+      out->candidates = candidates;
+    }
+  }
+  return true;
+}
+
+}  // namespace stoft::perception
