@@ -219,6 +219,22 @@ int PerceiveCommand::run() const {
   nlohmann::ordered_json summary;
   summary["command"] = "stoft perceive --scenario foot-kick --angle " + angle_ + " --camera " + camera_ +
                        " --seed " + seed_ + " --distance " + distance_ + " --out " + out_;
+  {
+    // The first look, before any plan: what the camera sees from where the robot stands.
+    sim::FootKickConfig truth = config;
+    truth.perception.mode = sim::Perception::truth;
+    sim::FootKickSetup before;
+    sim::FootKickResult ignored;
+    sim::LabView look;
+    if (!sim::prepare_foot_kick(truth, &before, &ignored, &why)) return refuse("perceive", why);
+    if (!sim::look_in_lab(before, config.perception, sim::derive_seed(config.seed, {0x63616d}), &look, &why)) {
+      return refuse("perceive", why);
+    }
+    perception::draw_ball(look.ball, &look.image);
+    perception::draw_goal(look.goal, look.camera, &look.image);
+    perception::draw_marker(before.scene.ball_centre, look.camera, {0, 255, 255}, &look.image);
+    if (!perception::write_png((dir / "first_look.png").string(), look.image.view(), &why)) return refuse("--out", why);
+  }
   if (!sim::prepare_foot_kick(config, &setup, &planned, &why)) {
     if (why.rfind("perception: ", 0) != 0) return refuse("perceive", why);
     summary["error"] = why;
@@ -231,7 +247,11 @@ int PerceiveCommand::run() const {
   }
   const planners::BallParams& ball = config.ball;
   const Eigen::Vector3d ball_belief(0.0, 0.0, ball.radius);
-  const Eigen::Vector3d target = planners::aim_point(ball, setup.scene.goal, planners::ShotType::ground);
+  // The target the plan aimed at: on the perceived goal's mouth.
+  Eigen::Vector3d offset;
+  planners::Goal goal_seen, goal_true;
+  if (!sim::perceive_ball_and_goal(config, &offset, &goal_seen, &goal_true, &why)) return refuse("perceive", why);
+  const Eigen::Vector3d target = planners::aim_point(ball, goal_seen, planners::ShotType::ground);
   {
     perception::RgbImage image = view.image;
     perception::draw_ball(view.ball, &image);
@@ -286,6 +306,9 @@ int PerceiveCommand::run() const {
                                    {"radius_px", view.ball.radius_px},
                                    {"confidence", view.ball.confidence}};
   summary["aim_goal_found"] = view.goal.found;
+  summary["aim_goal_centre_error_m"] = (goal_seen.centre - goal_true.centre).head<2>().norm();
+  summary["aim_goal_heading_error_deg"] =
+      std::acos(std::clamp(goal_seen.normal.dot(goal_true.normal), -1.0, 1.0)) / kDegree;
   summary["frames"] = watcher.frames;
   summary["frames_detected"] = watcher.detected;
   summary["detection_error_median_m"] = median(watcher.errors);

@@ -59,6 +59,20 @@ double residual(const Eigen::Vector3d& r, const Cone& c) {
   return std::acos(std::clamp(r.dot(c.axis), -1.0, 1.0)) - std::acos(c.cos_alpha);
 }
 
+// |residual| < tol to first order: |r . a - cos(alpha)| < tol sin(alpha) (no acos).
+struct Band {
+  double lo, hi;
+  Band(const Cone& c, double tol) {
+    const double s = std::sqrt(std::max(0.0, 1.0 - c.cos_alpha * c.cos_alpha));
+    lo = c.cos_alpha - tol * s;
+    hi = c.cos_alpha + tol * s;
+  }
+  bool inside(const Eigen::Vector3d& r, const Eigen::Vector3d& axis) const {
+    const double d = r.dot(axis);
+    return d > lo && d < hi;
+  }
+};
+
 }  // namespace
 
 bool BallDetectorOptions::validate(std::string* why) const {
@@ -66,6 +80,7 @@ bool BallDetectorOptions::validate(std::string* why) const {
   if (!(max_saturation > 0.0 && max_saturation < 1.0)) return fail(why, "max_saturation: must be in (0, 1)");
   if (min_value < 0 || min_value > 255) return fail(why, "min_value: must be in [0, 255]");
   if (close_px < 1 || close_px > 31) return fail(why, "close_px: must be in [1, 31]");
+  if (open_px < 0 || open_px > 31) return fail(why, "open_px: must be in [0, 31]");
   if (!(min_radius_px >= 1.0) || !(max_radius_px > min_radius_px) || !std::isfinite(max_radius_px)) {
     return fail(why, "min_radius_px, max_radius_px: need 1 <= min < max");
   }
@@ -85,8 +100,8 @@ bool BallDetectorOptions::validate(std::string* why) const {
 }
 
 struct BallDetector::Scratch {
-  cv::Mat mask, closed, white;
-  cv::Mat kernel;
+  cv::Mat mask, closed, opened, white;
+  cv::Mat kernel, open_kernel;
   std::vector<std::vector<cv::Point>> contours;
   std::vector<Eigen::Vector3d> rays;
   std::vector<Eigen::Vector2d> pixels;
@@ -166,7 +181,7 @@ bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, B
   // stricter white mask (half the saturation, brighter) keeps the opaque posts and drops the
   // translucent net, for the goal detector.
   const int sat_num = static_cast<int>(std::lround(o.max_saturation * 1024.0));
-  const int white_value = std::min(255, o.min_value + 40);
+  const int white_value = std::min(255, o.min_value + 40);  // and half the saturation
   for (int y = 0; y < H; ++y) {
     const std::uint8_t* p = image.rgb + static_cast<std::size_t>(y) * W * 3;
     std::uint8_t* m = s.mask.ptr<std::uint8_t>(y);
@@ -184,8 +199,16 @@ bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, B
   }
   cv::morphologyEx(s.mask, s.closed, cv::MORPH_CLOSE, s.kernel);
   s.mask_bytes.assign(s.closed.data, s.closed.data + static_cast<std::size_t>(W) * H);
+  if (o.open_px > 1) {
+    if (s.open_kernel.empty() || s.open_kernel.rows != o.open_px) {
+      s.open_kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(o.open_px, o.open_px));
+    }
+    cv::morphologyEx(s.closed, s.opened, cv::MORPH_OPEN, s.open_kernel);
+  } else {
+    s.closed.copyTo(s.opened);
+  }
   s.contours.clear();
-  cv::findContours(s.closed, s.contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  cv::findContours(s.opened, s.contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
 
   const double f = camera.focal();
   const Eigen::Matrix3d world_from_optical = camera.world_from_optical();
@@ -229,13 +252,15 @@ bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, B
     std::size_t best_count = 0;
     int best_sectors = 0;
     std::array<char, 36> hit{};
-    for (int it = 0; it < o.ransac_iterations; ++it) {
+    // Long contours (a ball merged with something) get more draws: their arc of ball is short.
+    const int iterations = std::max(o.ransac_iterations, std::min<int>(400, static_cast<int>(n / 3)));
+    for (int it = 0; it < iterations; ++it) {
       const std::size_t i0 = next(n);
       std::size_t step = 0;
       if (it % 2 == 0) {
         step = n / 4 + next(std::max<std::size_t>(1, n / 8));
       } else {
-        step = 3 + next(std::max<std::size_t>(1, std::min<std::size_t>(n / 6, 60)));
+        step = 3 + next(std::max<std::size_t>(1, std::min<std::size_t>(n / 6, 24)));
       }
       const std::size_t i1 = (i0 + step) % n;
       const std::size_t i2 = (i1 + step) % n;
@@ -253,8 +278,9 @@ bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, B
                                camera.principal_point().y() + f * c.axis.y() / c.axis.z());
       hit.fill(0);
       std::size_t count = 0;
+      const Band band(c, tol);
       for (std::size_t i = 0; i < n; ++i) {
-        if (std::abs(residual(s.rays[i], c)) >= tol) continue;
+        if (!band.inside(s.rays[i], c.axis)) continue;
         ++count;
         const Eigen::Vector2d d = s.pixels[i] - cc;
         const double a = std::atan2(d.y(), d.x()) + std::numbers::pi;
@@ -343,7 +369,7 @@ bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, B
     d.inliers = inliers;
     localize_ball(camera, o, world_from_optical * cone.axis, alpha, &d);
     if (!d.position.allFinite() || d.position.z() < -o.ball_radius || d.position.z() > 5.0) continue;
-    const double agree = d.airborne ? 0.6 : 1.0;
+    const double agree = d.airborne ? 0.4 : 1.0;
     d.confidence = std::min(1.0, coverage / 0.6) * share * std::min(1.0, fill / 0.45) * agree;
     if (d.confidence < o.min_confidence) continue;
     if (!out->found || d.confidence > out->confidence ||

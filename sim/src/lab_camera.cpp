@@ -76,11 +76,20 @@ double lab_head_pan(const FootKickSetup& setup, const model::CameraConfig&) {
 std::optional<Eigen::Isometry3d> lab_camera_pose(const FootKickSetup& setup,
                                                  const model::CameraConfig& camera, double pan,
                                                  std::string* why) {
+  return lab_camera_pose(setup, camera, pan, kLabHeadTilt, why);
+}
+
+std::optional<Eigen::Isometry3d> lab_camera_pose(const FootKickSetup& setup,
+                                                 const model::CameraConfig& camera, double pan,
+                                                 double tilt, std::string* why) {
   const model::RobotDescription* r = robot(why);
   if (!r) return std::nullopt;
   const std::optional<Eigen::Isometry3d> mount = model::camera_mount(*r, camera, why);
   if (!mount) return std::nullopt;
-  return lab_trunk_pose(setup) * Eigen::AngleAxisd(pan, Eigen::Vector3d::UnitZ()) * *mount;
+  // The neck pans about the trunk's z and tilts the head down (kLabHeadTilt) to keep the ball
+  // at the feet in view with the goal's posts.
+  return lab_trunk_pose(setup) * Eigen::AngleAxisd(pan, Eigen::Vector3d::UnitZ()) * *mount *
+         Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitY());
 }
 
 SceneSpec lab_scene_with_camera(const FootKickSetup& setup, const model::CameraConfig& camera,
@@ -93,19 +102,17 @@ SceneSpec lab_scene_with_camera(const FootKickSetup& setup, const model::CameraC
   return scene;
 }
 
-bool look_in_lab(const FootKickSetup& setup, const PerceptionConfig& config, std::uint64_t seed,
-                 LabView* view, std::string* why) {
-  if (!config.validate(why)) return false;
-  const model::CameraConfig camera = *model::find_camera(config.camera);
-  const auto pose = lab_camera_pose(setup, camera, lab_head_pan(setup, camera), why);
-  if (!pose) return false;
-  const SceneSpec scene = lab_scene_with_camera(setup, camera, *pose);
+namespace {
+
+// Renders the lab scene of `setup` from `pose` (the foot where the swing starts).
+bool render_lab(const FootKickSetup& setup, const model::CameraConfig& camera,
+                const Eigen::Isometry3d& pose, perception::RgbImage* image, std::string* why) {
+  const SceneSpec scene = lab_scene_with_camera(setup, camera, pose);
   if (!scene.validate(why)) return false;
   ModelPtr model = compile_mjcf(foot_kick_mjcf(scene), why);
   if (!model) return false;
   DataPtr data = make_data(*model);
   if (!data) return fail(why, "cannot allocate mjData");
-  // The foot where the swing starts (its slide joints start at the hip).
   for (int i = 0; i < 3; ++i) {
     const int j = mj_name2id(model.get(), mjOBJ_JOINT, kFootJoints[i]);
     if (j >= 0) data->qpos[model->jnt_qposadr[j]] = scene.foot_start[i];
@@ -122,15 +129,39 @@ bool look_in_lab(const FootKickSetup& setup, const PerceptionConfig& config, std
     renderer.reset();
     return false;
   }
-  view->image.width = frame.width;
-  view->image.height = frame.height;
-  view->image.rgb = std::move(frame.rgb);
+  image->width = frame.width;
+  image->height = frame.height;
+  image->rgb = std::move(frame.rgb);
+  return true;
+}
+
+}  // namespace
+
+bool look_in_lab(const FootKickSetup& setup, const PerceptionConfig& config, std::uint64_t seed,
+                 LabView* view, std::string* why) {
+  if (!config.validate(why)) return false;
+  const model::CameraConfig camera = *model::find_camera(config.camera);
+  // Two looks: down at the ball at the feet, then up along the command at the goal.
+  const auto ball_pose = lab_camera_pose(setup, camera, lab_head_pan(setup, camera), why);
+  if (!ball_pose) return false;
+  const Eigen::Vector3d trunk = lab_trunk_pose(setup).translation();
+  const Eigen::Vector3d to_goal = setup.scene.goal.centre - trunk;
+  const auto goal_pose = lab_camera_pose(setup, camera, std::atan2(to_goal.y(), to_goal.x()),
+                                         kLabGoalTilt, why);
+  if (!goal_pose) return false;
+  if (!render_lab(setup, camera, *ball_pose, &view->image, why)) return false;
   if (config.effects.any()) perception::apply_effects(config.effects, seed, &view->image);
-  view->camera = perception::PinholeCamera(camera.intrinsics, *pose);
+  view->camera = perception::PinholeCamera(camera.intrinsics, *ball_pose);
   perception::BallDetector detector(config.ball);
   if (!detector.detect(view->image.view(), view->camera, &view->ball, why)) return false;
-  return perception::detect_goal(detector.last_white_mask(), view->camera, view->ball, config.goal,
-                                 &view->goal, why);
+  perception::RgbImage goal_image;
+  if (!render_lab(setup, camera, *goal_pose, &goal_image, why)) return false;
+  if (config.effects.any()) perception::apply_effects(config.effects, seed + 1, &goal_image);
+  const perception::PinholeCamera goal_camera(camera.intrinsics, *goal_pose);
+  perception::BallDetection ball_in_goal_view;
+  if (!detector.detect(goal_image.view(), goal_camera, &ball_in_goal_view, why)) return false;
+  return perception::detect_goal(detector.last_white_mask(), goal_camera, ball_in_goal_view,
+                                 config.goal, &view->goal, why);
 }
 
 bool perceive_ball_and_goal(const FootKickConfig& config, Eigen::Vector3d* ball_offset,

@@ -18,6 +18,16 @@ add_dependencies(sim_tests stoft)
 stoft_target_defaults(sim_tests)
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60)
 
+# The head camera against MuJoCo's camera and a rendered frame, the detector on the committed
+# frames (datasets/frames-small), the camera perception's refusals.
+add_executable(camera_sim_tests camera_test.cpp ${PROJECT_SOURCE_DIR}/cli/frame_io.cpp
+  ${PROJECT_SOURCE_DIR}/cli/cli_number.cpp)
+target_include_directories(camera_sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli ${PROJECT_SOURCE_DIR}/cli)
+target_link_libraries(camera_sim_tests PRIVATE stoft::sim stoft::cli GTest::gtest_main)
+target_compile_definitions(camera_sim_tests PRIVATE STOFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+stoft_target_defaults(camera_sim_tests)
+gtest_discover_tests(camera_sim_tests DISCOVERY_TIMEOUT 60)
+
 # The biped scene against model/'s description (FK, inertias, Jacobians) and a standing check.
 add_executable(biped_sim_tests biped_test.cpp)
 target_link_libraries(biped_sim_tests PRIVATE stoft::sim GTest::gtest_main)

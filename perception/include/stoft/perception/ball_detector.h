@@ -31,10 +31,14 @@ namespace stoft::perception {
 struct BallDetectorOptions {
   double ball_radius = 0.1125;  // m (planners::BallParams' default)
   // Candidate pixels: saturation (max - min) / max at most this and value (max channel,
-  // 0-255) at least min_value. Grass has saturation ~0.55, the shaded ball side ~0.05.
-  double max_saturation = 0.22;
-  int min_value = 80;
+  // 0-255) at least min_value. Grass has saturation ~0.55 (lit or shaded), the goal's
+  // translucent net over grass ~0.21, the white ball ~0 plus the sensor noise.
+  double max_saturation = 0.12;
+  int min_value = 70;
   int close_px = 3;           // morphological closing (square, pixels) over the seams
+  // Morphological opening after the closing (square, pixels; 0 = none): cuts thin white
+  // lines off a ball they touch.
+  int open_px = 5;
   double min_radius_px = 3.0;  // apparent radius range accepted
   double max_radius_px = 260.0;
   int ransac_iterations = 64;
@@ -43,7 +47,7 @@ struct BallDetectorOptions {
   // fraction of the fitted circle's boundary seen (inlier arc coverage, full at >= 60 %),
   // the inliers' share of the region's boundary, the region's fill of its disc, and the
   // agreement of the two range cues for a ball on the ground.
-  double min_confidence = 0.35;
+  double min_confidence = 0.5;
   // The size cue's range may differ from the ground cue's by this fraction before the ball
   // is taken as airborne (the ground cue then dropped).
   double range_agreement = 0.3;

@@ -22,6 +22,14 @@
 
 namespace stoft::sim {
 
+// The head's extra tilt down (rad) while it looks at a ball at its feet: the mount's 45 deg
+// plus this puts a ball 0.2 m ahead of the camera and the posts' feet 3 m away in one view.
+inline constexpr double kLabHeadTilt = 12.0 * 3.14159265358979323846 / 180.0;
+
+// The head's tilt (rad, negative up) while it looks at the goal: the posts' feet near the
+// image's middle rows for goals 2-5 m away.
+inline constexpr double kLabGoalTilt = -12.0 * 3.14159265358979323846 / 180.0;
+
 // The trunk frame of the lab's robot (world).
 Eigen::Isometry3d lab_trunk_pose(const FootKickSetup& setup);
 // The head pan (rad, about the trunk's z) that centres the ball and the goal the planner
@@ -32,11 +40,16 @@ double lab_head_pan(const FootKickSetup& setup, const model::CameraConfig& camer
 std::optional<Eigen::Isometry3d> lab_camera_pose(const FootKickSetup& setup,
                                                  const model::CameraConfig& camera, double pan,
                                                  std::string* why);
+// The same with the head tilted by `tilt` (rad, positive down) instead of kLabHeadTilt.
+std::optional<Eigen::Isometry3d> lab_camera_pose(const FootKickSetup& setup,
+                                                 const model::CameraConfig& camera, double pan,
+                                                 double tilt, std::string* why);
 // setup.scene with the camera added (name camera.name), textured for rendering.
 SceneSpec lab_scene_with_camera(const FootKickSetup& setup, const model::CameraConfig& camera,
                                 const Eigen::Isometry3d& pose);
 
-// One frame of the lab from the camera and what perception made of it.
+// One look of the lab's camera and what perception made of it: the image and camera of the
+// look down at the ball, and the goal from a second look along the commanded direction.
 struct LabView {
   perception::PinholeCamera camera;
   perception::RgbImage image;
