@@ -234,6 +234,8 @@ int PerceiveCommand::run() const {
     perception::draw_goal(look.goal, look.camera, &look.image);
     perception::draw_marker(before.scene.ball_centre, look.camera, {0, 255, 255}, &look.image);
     if (!perception::write_png((dir / "first_look.png").string(), look.image.view(), &why)) return refuse("--out", why);
+    perception::draw_goal(look.goal, look.goal_camera, &look.goal_image);
+    if (!perception::write_png((dir / "goal_look.png").string(), look.goal_image.view(), &why)) return refuse("--out", why);
   }
   if (!sim::prepare_foot_kick(config, &setup, &planned, &why)) {
     if (why.rfind("perception: ", 0) != 0) return refuse("perceive", why);

@@ -142,9 +142,13 @@ void localize_ball(const PinholeCamera& camera, const BallDetectorOptions& o,
     const double rho_s = D * cos_delta;                   // size cue, horizontal range
     const double sigma_s = sigma_D * cos_delta;
     out->ground_cue = origin + (h / sin_delta) * axis;
-    if (std::abs(rho_s / rho_g - 1.0) <= o.range_agreement) {
+    const double disagreement = std::abs(rho_s / rho_g - 1.0);
+    out->size_mismatch = disagreement > o.range_agreement;
+    if (disagreement <= 2.0 * o.range_agreement) {
+      // On the ground: both cues fused, or the ground cue alone when the size is off (a
+      // boundary eaten by shade or blur) but not so far off as a ball in the air.
       out->airborne = false;
-      const double wg = 1.0 / (sigma_g * sigma_g), ws = 1.0 / (sigma_s * sigma_s);
+      const double wg = 1.0 / (sigma_g * sigma_g), ws = out->size_mismatch ? 0.0 : 1.0 / (sigma_s * sigma_s);
       const double rho = (wg * rho_g + ws * rho_s) / (wg + ws);
       const double sigma_rho = 1.0 / std::sqrt(wg + ws);
       const Eigen::Vector3d lateral(-u.y(), u.x(), 0.0);
@@ -178,10 +182,10 @@ bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, B
   s.mask.create(H, W, CV_8U);
   s.white.create(H, W, CV_8U);
   // Low saturation, bright enough: white ball panels (and posts, lines), not grass. The
-  // stricter white mask (half the saturation, brighter) keeps the opaque posts and drops the
-  // translucent net, for the goal detector.
+  // stricter white mask (three quarters of the saturation) keeps the opaque posts, shaded
+  // ones too, and drops the translucent net, for the goal detector.
   const int sat_num = static_cast<int>(std::lround(o.max_saturation * 1024.0));
-  const int white_value = std::min(255, o.min_value + 40);  // and half the saturation
+  const int white_value = o.min_value;  // and three quarters of the saturation
   for (int y = 0; y < H; ++y) {
     const std::uint8_t* p = image.rgb + static_cast<std::size_t>(y) * W * 3;
     std::uint8_t* m = s.mask.ptr<std::uint8_t>(y);
@@ -190,7 +194,7 @@ bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, B
       const int hi = std::max({p[0], p[1], p[2]});
       const int lo = std::min({p[0], p[1], p[2]});
       m[x] = (hi >= o.min_value && (hi - lo) * 1024 <= sat_num * hi) ? 255 : 0;
-      w[x] = (hi >= white_value && (hi - lo) * 2048 <= sat_num * hi) ? 255 : 0;
+      w[x] = (hi >= white_value && (hi - lo) * 4096 <= 3 * sat_num * hi) ? 255 : 0;
     }
   }
   s.white_bytes.assign(s.white.data, s.white.data + static_cast<std::size_t>(W) * H);
@@ -369,7 +373,7 @@ bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, B
     d.inliers = inliers;
     localize_ball(camera, o, world_from_optical * cone.axis, alpha, &d);
     if (!d.position.allFinite() || d.position.z() < -o.ball_radius || d.position.z() > 5.0) continue;
-    const double agree = d.airborne ? 0.4 : 1.0;
+    const double agree = d.airborne ? 0.4 : d.size_mismatch ? 0.8 : 1.0;
     d.confidence = std::min(1.0, coverage / 0.6) * share * std::min(1.0, fill / 0.45) * agree;
     if (d.confidence < o.min_confidence) continue;
     if (!out->found || d.confidence > out->confidence ||

@@ -213,7 +213,7 @@ bool render_frame(const FrameSetOptions& o, int index, perception::RgbImage* ima
   t.effects.noise_sigma = uniform(rng, 0.0, 4.0);
   t.effects.blur_sigma = uniform(rng, 0.0, 1.0);
   if (uniform01(rng) < 0.3) {
-    t.effects.motion_blur_px = uniform(rng, 2.0, 8.0);
+    t.effects.motion_blur_px = uniform(rng, 1.0, 5.0);
     t.effects.motion_blur_angle = uniform(rng, 0.0, kPi);
   }
   t.effects_seed = derive_seed(o.seed, {static_cast<std::uint64_t>(index), 0x6678});

@@ -154,10 +154,11 @@ bool look_in_lab(const FootKickSetup& setup, const PerceptionConfig& config, std
   view->camera = perception::PinholeCamera(camera.intrinsics, *ball_pose);
   perception::BallDetector detector(config.ball);
   if (!detector.detect(view->image.view(), view->camera, &view->ball, why)) return false;
-  perception::RgbImage goal_image;
+  perception::RgbImage& goal_image = view->goal_image;
   if (!render_lab(setup, camera, *goal_pose, &goal_image, why)) return false;
   if (config.effects.any()) perception::apply_effects(config.effects, seed + 1, &goal_image);
-  const perception::PinholeCamera goal_camera(camera.intrinsics, *goal_pose);
+  view->goal_camera = perception::PinholeCamera(camera.intrinsics, *goal_pose);
+  const perception::PinholeCamera& goal_camera = view->goal_camera;
   perception::BallDetection ball_in_goal_view;
   if (!detector.detect(goal_image.view(), goal_camera, &ball_in_goal_view, why)) return false;
   return perception::detect_goal(detector.last_white_mask(), goal_camera, ball_in_goal_view,

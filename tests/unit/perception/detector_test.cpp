@@ -196,7 +196,7 @@ TEST(Localization, TwoCuesAgreeOnAGroundBallAndTheSizeCueTakesAnAirborneOne) {
   const PinholeCamera camera = head_camera();
   BallDetectorOptions o;
   // An exact cone: the axis to the centre and alpha = asin(R / D).
-  const Eigen::Vector3d ground(1.5, 0.2, kR), air(1.5, 0.2, 0.6);
+  const Eigen::Vector3d ground(1.5, 0.2, kR), air(1.5, 0.2, 1.0);
   BallDetection d;
   for (const Eigen::Vector3d& c : {ground, air}) {
     const Eigen::Vector3d v = c - camera.position();

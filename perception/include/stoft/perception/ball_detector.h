@@ -48,8 +48,9 @@ struct BallDetectorOptions {
   // the inliers' share of the region's boundary, the region's fill of its disc, and the
   // agreement of the two range cues for a ball on the ground.
   double min_confidence = 0.5;
-  // The size cue's range may differ from the ground cue's by this fraction before the ball
-  // is taken as airborne (the ground cue then dropped).
+  // The size cue's range may differ from the ground cue's by this fraction and still be
+  // fused with it; up to twice this the ground cue is used alone; beyond, the ball is taken
+  // as airborne (the size cue alone).
   double range_agreement = 0.3;
   // 1-sigma angular noise of the fitted centre ray and of the half angle (pixels), for the
   // covariance of the localization.
@@ -70,7 +71,10 @@ struct BallDetection {
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();
   Eigen::Vector3d ground_cue = Eigen::Vector3d::Zero();  // NaN when the ray misses the plane
   Eigen::Vector3d size_cue = Eigen::Vector3d::Zero();
-  bool airborne = false;          // the cues disagreed; position is the size cue
+  bool airborne = false;          // the cues disagreed by more than twice range_agreement:
+                                  // position is the size cue
+  bool size_mismatch = false;     // they disagreed by more than range_agreement: the ground
+                                  // cue alone (when not airborne)
   int candidates = 0;             // regions examined
 };
 

@@ -55,6 +55,8 @@ struct LabView {
   perception::RgbImage image;
   perception::BallDetection ball;
   perception::GoalDetection goal;
+  perception::PinholeCamera goal_camera;  // the second look's
+  perception::RgbImage goal_image;
 };
 // Renders setup's scene at rest (the ball where the episode starts it) and detects the ball
 // and the goal. `seed` draws the image noise.
