@@ -237,7 +237,11 @@ bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, B
     // points on the image border belong to the frame, not the ball.
     s.rays.clear();
     s.pixels.clear();
-    for (const cv::Point& q : contour) {
+    // At most ~400 boundary points per region (a stride along long contours) bounds the
+    // RANSAC's cost; a ball's arc keeps enough of them.
+    const std::size_t stride = (contour.size() + 399) / 400;
+    for (std::size_t k = 0; k < contour.size(); k += stride) {
+      const cv::Point& q = contour[k];
       if (q.x <= 0 || q.y <= 0 || q.x >= W - 1 || q.y >= H - 1) continue;
       Eigen::Vector2d d(q.x - enc_centre.x, q.y - enc_centre.y);
       const double n = d.norm();

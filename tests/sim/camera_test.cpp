@@ -69,7 +69,7 @@ TEST(HeadCamera, ProjectionMatchesMujocosCamera) {
   ASSERT_TRUE(lab.model);
   const int cam = mj_name2id(lab.model.get(), mjOBJ_CAMERA, "head");
   ASSERT_GE(cam, 0);
-  for (const Eigen::Vector3d p : {Eigen::Vector3d(1.3, 0.4, 0.1), Eigen::Vector3d(0.5, -0.3, 0.0),
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(1.3, 0.4, 0.1), Eigen::Vector3d(0.5, -0.3, 0.0),
                                   Eigen::Vector3d(3.0, 1.5, 0.6), Eigen::Vector3d(0.8, 0.9, 0.1125)}) {
     const auto ours = lab.camera.project(p);
     ASSERT_TRUE(ours);

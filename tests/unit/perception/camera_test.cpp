@@ -30,7 +30,7 @@ TEST(PinholeCamera, FocalFromTheVerticalFieldOfView) {
 TEST(PinholeCamera, RayAndProjectionAreInverse) {
   const PinholeCamera camera(model::CameraIntrinsics{},
                              look_pose(Eigen::Vector3d(0.1, -0.2, 1.4), 0.6, 0.8));
-  for (const Eigen::Vector2d px : {Eigen::Vector2d(0, 0), Eigen::Vector2d(639, 479), Eigen::Vector2d(100.25, 300.75)}) {
+  for (const Eigen::Vector2d& px : {Eigen::Vector2d(0, 0), Eigen::Vector2d(639, 479), Eigen::Vector2d(100.25, 300.75)}) {
     const Eigen::Vector3d p = camera.position() + 2.7 * camera.ray(px);
     const auto back = camera.project(p);
     ASSERT_TRUE(back);

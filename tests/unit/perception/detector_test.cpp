@@ -1,6 +1,7 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "stoft/perception/ball_detector.h"
@@ -106,7 +107,7 @@ PinholeCamera head_camera() {
 TEST(BallDetector, FindsAndLocalizesARayTracedBall) {
   const PinholeCamera camera = head_camera();
   BallDetector detector;
-  for (const Eigen::Vector3d ball : {Eigen::Vector3d(0.45, 0.1, kR), Eigen::Vector3d(1.0, -0.3, kR),
+  for (const Eigen::Vector3d& ball : {Eigen::Vector3d(0.45, 0.1, kR), Eigen::Vector3d(1.0, -0.3, kR),
                                      Eigen::Vector3d(2.0, 0.6, kR), Eigen::Vector3d(3.0, -0.4, kR)}) {
     Scene s;
     s.ball = ball;

@@ -34,11 +34,11 @@ struct BallDetectorOptions {
   // 0-255) at least min_value. Grass has saturation ~0.55 (lit or shaded), the goal's
   // translucent net over grass ~0.21, the white ball ~0 plus the sensor noise.
   double max_saturation = 0.12;
-  int min_value = 70;
+  int min_value = 55;
   int close_px = 3;           // morphological closing (square, pixels) over the seams
   // Morphological opening after the closing (square, pixels; 0 = none): cuts thin white
   // lines off a ball they touch.
-  int open_px = 5;
+  int open_px = 3;
   double min_radius_px = 3.0;  // apparent radius range accepted
   double max_radius_px = 260.0;
   int ransac_iterations = 64;
