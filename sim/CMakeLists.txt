@@ -15,5 +15,6 @@ stoft_layer(sim
     src/locomotion.cpp
     src/lab_camera.cpp
     src/frame_set.cpp
+    src/robot_kick.cpp
   DEPS stoft::control stoft::perception stoft::planners stoft::model mujoco::mujoco Eigen3::Eigen
   PRIVATE_DEPS OpenGL::EGL Threads::Threads)
