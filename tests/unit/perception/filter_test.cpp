@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/LU>
 #include <gtest/gtest.h>
 
 namespace stoft::perception {
@@ -10,7 +11,7 @@ namespace {
 
 // A rolling ball from planners::predict (the truth), measured at 30 Hz with Gaussian noise of
 // a known covariance.
-struct Run {
+struct FilterRun {
   double mean_nees = 0.0;  // normalized estimation error squared of the position (2 dof)
   double final_position_error = 0.0;
   double final_speed_error = 0.0;
@@ -18,7 +19,7 @@ struct Run {
   double estimate_rms = 0.0;
 };
 
-Run run(std::uint64_t seed, double sigma) {
+FilterRun run_filter(std::uint64_t seed, double sigma) {
   BallFilterOptions options;
   BallFilter filter(options);
   planners::BallParams ball = options.ball;
@@ -27,7 +28,7 @@ Run run(std::uint64_t seed, double sigma) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> n(0.0, sigma);
   const Eigen::Matrix3d R = sigma * sigma * Eigen::Matrix3d::Identity();
-  Run r;
+  FilterRun r;
   int counted = 0;
   double meas2 = 0.0, est2 = 0.0;
   for (int k = 0; k <= 60; ++k) {
@@ -54,7 +55,7 @@ Run run(std::uint64_t seed, double sigma) {
 TEST(BallFilter, TracksARollingBallBetterThanItsMeasurements) {
   double nees = 0.0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-    const Run r = run(seed, 0.02);
+    const FilterRun r = run_filter(seed, 0.02);
     EXPECT_LT(r.estimate_rms, r.measurement_rms) << "seed " << seed;
     EXPECT_LT(r.final_speed_error, 0.25) << "seed " << seed;
     nees += r.mean_nees / 20.0;
