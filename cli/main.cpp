@@ -20,14 +20,17 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <glog/logging.h>
 #include <nlohmann/json.hpp>
 
+#include "atomic_output.h"
 #include "bench.h"
 #include "calibrate_command.h"
 #include "compare_command.h"
 #include "frames_command.h"
 #include "kick_dataset.h"
 #include "lab_kick_logs_command.h"
+#include "mpc_phases.h"
 #include "perceive_command.h"
 #include "problem_io.h"
 #include "sim_command.h"
@@ -162,9 +165,17 @@ std::string in_user_terms(const std::string& why) {
 
 // --- stoft plan ------------------------------------------------------------------------------
 
+// The most trajectory states `plan --samples` prints: every 0.1 ms of a 2 s swing, about 4 MB
+// of JSON (a million took 85 s and 1.25 GB).
+constexpr long long kMaxSamples = 20'000;
+// A plan takes well under a millisecond with the penalty backends and seconds at worst with the
+// hard-constrained ones; the budget bounds what a pathological spec can cost.
+constexpr double kDefaultPlanTimeLimit = 10.0;
+constexpr double kMaxPlanTimeLimit = 3600.0;
+
 struct PlanArgs {
   Flag kick_pos, kick_vel, start_pos, foothold, solver, samples, problem;
-  Flag v_max, a_max, t_max, rho, extra_waypoints, mode;
+  Flag v_max, a_max, t_max, rho, extra_waypoints, mode, time_limit;
 };
 
 void add_plan_options(CLI::App* app, PlanArgs& a) {
@@ -186,12 +197,16 @@ void add_plan_options(CLI::App* app, PlanArgs& a) {
   add_flag(app, a.rho, "--rho", "RHO", "Time weight rho of the cost (per second of swing)");
   add_flag(app, a.extra_waypoints, "--extra-waypoints", "N",
            "Free waypoints inserted inside each of the two segments");
+  add_flag(app, a.time_limit, "--time-limit", "S",
+           "Wall-time budget of the whole plan, all solves together (s, in (0, " +
+               std::to_string(int(kMaxPlanTimeLimit)) + "]; default " +
+               std::to_string(int(kDefaultPlanTimeLimit)) +
+               "): when it runs out the plan so far is returned and checked");
   add_flag(app, a.mode, "--mode", "kick|walk",
            "kick (default: the paper's 3.5 m/s toe kick, ball 0.3 m ahead) or walk (default: a "
            "0.2 m forward step, 0.08 m apex)");
 }
 
-constexpr long long kMaxSamples = 1'000'000;
 
 int run_plan(const PlanArgs& a) {
   // Flags first: they are cheap to check and an error there should not depend on the file.
@@ -212,6 +227,14 @@ int run_plan(const PlanArgs& a) {
     options.backend = names.front();
   }
   const int samples = a.samples.given() ? int(integer_flag(a.samples, 2, kMaxSamples)) : 0;
+  options.time_limit_s = kDefaultPlanTimeLimit;
+  if (a.time_limit.given()) {
+    options.time_limit_s = positive_flag(a.time_limit);
+    if (options.time_limit_s > kMaxPlanTimeLimit) {
+      refuse(a.time_limit.name(), "must be in (0, " + std::to_string(int(kMaxPlanTimeLimit)) +
+                                      "] s, got " + a.time_limit.value);
+    }
+  }
 
   std::optional<Eigen::Vector3d> kick_pos, kick_vel, start_pos, foothold;
   if (a.kick_pos.given()) kick_pos = vector_flag(a.kick_pos);
@@ -228,7 +251,8 @@ int run_plan(const PlanArgs& a) {
   }
   std::optional<int> extra_waypoints;
   if (a.extra_waypoints.given()) {
-    extra_waypoints = int(integer_flag(a.extra_waypoints, 0, 1000));
+    extra_waypoints =
+        int(integer_flag(a.extra_waypoints, 0, stoft::planners::kMaxExtraWaypoints));
   }
 
   SwingSpec spec = stoft::cli::default_spec(mode.value_or(SwingMode::kick));
@@ -335,7 +359,7 @@ int run_bench_plan(const BenchArgs& a) {
 // --- stoft bench mpc -------------------------------------------------------------------------
 
 struct BenchMpcArgs {
-  Flag count, seed, repeats, ipopt_repeats;
+  Flag count, seed, repeats, ipopt_every, sim_seconds, qp;
 };
 
 // The 1, 5 and 15 minute load averages: the machine is shared, so timings travel with them.
@@ -350,22 +374,67 @@ int run_bench_mpc(const BenchMpcArgs& a) {
   const long long count = a.count.given() ? integer_flag(a.count, 1, 10'000) : 20;
   const long long seed = a.seed.given() ? integer_flag(a.seed, 0, 1LL << 62) : 1;
   const long long repeats = a.repeats.given() ? integer_flag(a.repeats, 1, 100'000) : 20;
-  const long long ipopt_repeats =
-      a.ipopt_repeats.given() ? integer_flag(a.ipopt_repeats, 1, 100'000) : 2;
+  const long long ipopt_every = a.ipopt_every.given() ? integer_flag(a.ipopt_every, 1, 100'000) : 1;
+  double sim_seconds = 3.0;
+  if (a.sim_seconds.given()) {
+    sim_seconds = number_flag(a.sim_seconds);
+    if (!(sim_seconds >= 0.0 && sim_seconds <= 60.0)) {
+      refuse(a.sim_seconds.name(), "must be in [0, 60] s, got " + a.sim_seconds.value);
+    }
+  }
+  std::vector<std::string> backends{"inhouse", "inhouse_dense", "ipopt"};
+  if (a.qp.given()) {
+    backends.clear();
+    const auto known = stoft::solvers::qp_backend_names();
+    std::size_t begin = 0;
+    for (;;) {
+      const std::size_t comma = a.qp.value.find(',', begin);
+      const std::string b = a.qp.value.substr(begin, comma == std::string::npos ? comma : comma - begin);
+      if (std::find(known.begin(), known.end(), b) == known.end()) {
+        refuse(a.qp.name(), "unknown QP backend '" + b + "' (valid: " + joined(known) + ")");
+      }
+      if (std::find(backends.begin(), backends.end(), b) != backends.end()) {
+        refuse(a.qp.name(), "QP backend '" + b + "' listed twice");
+      }
+      backends.push_back(b);
+      if (comma == std::string::npos) break;
+      begin = comma + 1;
+    }
+  }
   nlohmann::json out{{"load_average_before", load_average()}};
-  const auto result = stoft::cli::run_mpc_bench(int(count), std::uint64_t(seed), int(repeats),
-                                                int(ipopt_repeats));
-  out.update(stoft::cli::mpc_bench_to_json(result));
+  std::string why;
+  const auto sets = stoft::cli::make_mpc_bench_sets(int(count), std::uint64_t(seed), sim_seconds,
+                                                    &why);
+  if (!sets) {
+    std::cerr << "stoft: " << why << '\n';
+    return 1;
+  }
+  const auto results =
+      stoft::cli::run_mpc_bench(*sets, backends, int(repeats), int(ipopt_every), &why);
+  if (results.empty() && !sets->empty()) {
+    std::cerr << "stoft: " << why << '\n';
+    return 1;
+  }
+  out["sets"] = stoft::cli::mpc_bench_to_json(results);
   out["load_average_after"] = load_average();
+  out["backends"] = backends;
   out["per_scenario"] = count;
   out["seed"] = seed;
   out["repeats"] = repeats;
-  out["ipopt_repeats"] = ipopt_repeats;
+  out["ipopt_every"] = ipopt_every;
+  out["sim_seconds"] = sim_seconds;
   out["timing"] =
-      "wall time of one QpSolver::solve on the recorded MPC QPs (inhouse reset first: cold); "
-      "backends interleaved per problem; percentiles nearest-rank";
+      "one QpSolver::solve per sample, wall and thread CPU time; generated QPs cold (reset "
+      "first), closed-loop sequences in order warm-started and replayed `repeats` times; "
+      "in-tree backends interleaved per QP; percentiles nearest-rank; previous_over_new = "
+      "inhouse_dense / inhouse";
+  std::cerr << stoft::cli::mpc_bench_table(results);
   std::cout << out.dump(2, ' ', false, kReplaceInvalidUtf8) << '\n';
-  return result.backends.empty() || result.backends.front().failures > 0 ? kExitInfeasible : 0;
+  // 1 when the first (timed) backend failed on any QP.
+  for (const auto& r : results) {
+    if (!r.backends.empty() && r.backends.front().failures > 0) return kExitInfeasible;
+  }
+  return 0;
 }
 
 // --- stoft dataset kicks ---------------------------------------------------------------------
@@ -375,7 +444,8 @@ struct DatasetArgs {
 };
 
 int run_dataset_kicks(const DatasetArgs& a) {
-  const int count = a.count.given() ? int(integer_flag(a.count, 1, 1'000'000)) : 200;
+  // At most 100000 problems: about 100 MB of JSON, within what the problem readers accept.
+  const int count = a.count.given() ? int(integer_flag(a.count, 1, 100'000)) : 200;
   std::uint64_t seed = 1;
   if (a.seed.given()) {
     const char* end = a.seed.value.data() + a.seed.value.size();
@@ -388,11 +458,7 @@ int run_dataset_kicks(const DatasetArgs& a) {
   std::string why;
   if (!stoft::cli::generate_kick_dataset(count, seed, &dataset, &why)) refuse("dataset kicks", why);
   const std::string text = stoft::cli::kick_dataset_text(dataset);
-  std::ofstream out(a.out.value, std::ios::binary | std::ios::trunc);
-  if (!out) refuse(a.out.name(), "cannot write '" + a.out.value + "': " + std::strerror(errno));
-  out << text;
-  out.close();
-  if (!out) refuse(a.out.name(), "cannot write '" + a.out.value + "'");
+  if (!stoft::cli::write_file_atomically(a.out.value, text, &why)) refuse(a.out.name(), why);
   return 0;
 }
 
@@ -429,23 +495,30 @@ int run(int argc, char** argv) {
   BenchMpcArgs bench_mpc_args;
   CLI::App* bench_mpc = bench->add_subcommand(
       "mpc",
-      "Solve the recorded SRB MPC QPs (seeded generator, control/mpc_scenarios.h) with the "
-      "in-tree QP and Ipopt in one run; print timing percentiles, their ratio and the largest "
-      "solution difference as JSON");
+      "Solve the SRB MPC's QPs of every phase (standing, walking, turning, pushed: the seeded "
+      "generator of control/mpc_scenarios.h and closed-loop sequences recorded in the "
+      "simulator) with every QP backend in one run; print per phase wall and CPU-time "
+      "percentiles, the difference to Ipopt and the ratio to the previous in-tree solver as "
+      "JSON (a table on stderr)");
   add_flag(bench_mpc, bench_mpc_args.count, "--count", "N",
            "MPC states per scenario (stand, single-left/right, walk, walk-turn, push); default 20");
   add_flag(bench_mpc, bench_mpc_args.seed, "--seed", "SEED", "Generator seed (default 1)");
   add_flag(bench_mpc, bench_mpc_args.repeats, "--repeats", "N",
            "Timed in-tree solves per QP (default 20)");
-  add_flag(bench_mpc, bench_mpc_args.ipopt_repeats, "--ipopt-repeats", "N",
-           "Timed Ipopt solves per QP (default 2)");
+  add_flag(bench_mpc, bench_mpc_args.ipopt_every, "--ipopt-every", "K",
+           "Ipopt (the accuracy reference) solves every K-th QP of each set once (default 1)");
+  add_flag(bench_mpc, bench_mpc_args.sim_seconds, "--sim-seconds", "S",
+           "Simulated seconds of each closed-loop phase (default 3; 0: generated QPs only)");
+  add_flag(bench_mpc, bench_mpc_args.qp, "--qp", "NAME[,NAME...]",
+           "QP backends, the first timed against inhouse_dense (default "
+           "inhouse,inhouse_dense,ipopt)");
 
   DatasetArgs dataset_args;
   CLI::App* dataset = app.add_subcommand("dataset", "Generate problem sets");
   dataset->require_subcommand(1);
   CLI::App* kicks = dataset->add_subcommand(
       "kicks", "Seeded set of varied kick problems (the generator of datasets/kicks-200.json)");
-  add_flag(kicks, dataset_args.count, "--count", "N", "Number of problems (default 200)");
+  add_flag(kicks, dataset_args.count, "--count", "N", "Number of problems (default 200, at most 100000)");
   add_flag(kicks, dataset_args.seed, "--seed", "SEED", "Seed of std::mt19937_64 (default 1)");
   add_flag(kicks, dataset_args.out, "--out", "FILE", "Output file (JSON)").option->required();
 
@@ -487,9 +560,22 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
+// A report that did not reach stdout (a full disk, a closed pipe) is a failed run.
+int finish(int code) {
+  std::cout.flush();
+  if (!std::cout || std::ferror(stdout) != 0 || std::fflush(stdout) != 0) {
+    std::cerr << "stoft: cannot write to stdout: " << std::strerror(errno) << '\n';
+    return code == 0 ? kExitInfeasible : code;
+  }
+  return code;
+}
+
 int main(int argc, char** argv) {
+  // The Ceres fit behind `calibrate` reports through glog; stoft says what went wrong in one
+  // line of its own, so glog keeps quiet short of a fatal error.
+  FLAGS_minloglevel = google::GLOG_FATAL;
   try {
-    return run(argc, argv);
+    return finish(run(argc, argv));
   } catch (const BadInput& e) {
     std::cerr << "stoft: " << one_line(e.message) << '\n';
     return kExitBadInput;

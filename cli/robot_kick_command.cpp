@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "atomic_output.h"
 #include "cli_number.h"
 #include "problem_io.h"
 #include "sim_command.h"
@@ -149,6 +150,10 @@ int SimCommand::run_robot_kick() const {
     if (!kind) return refuse_flag("--estimator", "expected truth or kf, got '" + estimator_ + "'");
     config.estimator = *kind;
   }
+  if (command_->count("--impact-speed") > 0 &&
+      (!parse_finite(impact_speed_, &config.impact_speed) || config.impact_speed <= 0.0)) {
+    return refuse_flag("--impact-speed", "expected a speed > 0 m/s, got '" + impact_speed_ + "'");
+  }
   if (command_->count("--seed") > 0 && !parse_seed(seed_, &config.kick.seed)) {
     return refuse_flag("--seed", "expected a non-negative integer, got '" + seed_ + "'");
   }
@@ -159,10 +164,8 @@ int SimCommand::run_robot_kick() const {
   const sim::RobotKickResult r = sim::run_robot_kick(config, compiler, want_log ? &log : nullptr);
   if (r.shot.outcome == sim::Outcome::error) return refuse_flag("sim", r.shot.error);
   if (want_log) {
-    std::ofstream out(log_, std::ios::binary | std::ios::trunc);
-    out << log.str();
-    out.close();
-    if (!out) return refuse_flag("--log", "cannot write '" + log_ + "': " + std::strerror(errno));
+    std::string why;  // written beside its name and renamed when complete (atomic_output.h)
+    if (!write_file_atomically(log_, log.str(), &why)) return refuse_flag("--log", why);
   }
   std::cout << robot_episode_json(angle_deg, r).dump(2) << '\n';
   return r.shot.outcome == sim::Outcome::not_kicked ? 1 : 0;

@@ -14,7 +14,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include "atomic_output.h"
 #include "cli_number.h"
+#include "hil_command.h"
 #include "problem_io.h"
 #include "stoft/sim/locomotion.h"
 #include "stoft/sim/render.h"
@@ -61,26 +63,6 @@ struct StepLog {
     text << ',' << (s.foot_contact ? 1 : 0) << '\n';
   }
 };
-
-bool can_write(const std::string& path, std::string* why) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) {
-    *why = "cannot write '" + path + "': " + std::strerror(errno);
-    return false;
-  }
-  return true;
-}
-
-bool write_text(const std::string& path, const std::string& text, std::string* why) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out) {
-    *why = "cannot write '" + path + "'";
-    return false;
-  }
-  return true;
-}
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -182,7 +164,9 @@ SimCommand::SimCommand(CLI::App& app) {
       "kick: the whole biped kicks the ball towards the goal (stepping to its stance, weight "
       "shift, the kicking leg's planned swing, balance by the MPC) and stands after. "
       "Exit code 0 the episode ran, 1 the plan was refused (JSON still printed), 2 bad input.");
-  command_->add_option("--scenario", scenario_, "Scenario: foot-kick, kick, stand or walk")->required();
+  command_->add_option("--scenario", scenario_,
+                       "Scenario: foot-kick, kick, stand, walk or hil (the emulated robot for stoft-runtime)")
+      ->required();
   command_->add_option("--angle", angle_,
                        "foot-kick (required): goal direction from the robot's heading in "
                        "DEGREES, positive to the left, in [-90, 90]");
@@ -196,7 +180,10 @@ SimCommand::SimCommand(CLI::App& app) {
   command_->add_option("--estimator", estimator_,
                        "stand, walk: truth (default: the simulator's state) or kf (IMU + "
                        "encoders through the Kalman filter)");
-  command_->add_option("--qp", qp_, "stand, walk: MPC QP backend, inhouse (default) or ipopt");
+  command_->add_option("--qp", qp_, "stand, walk: MPC QP backend, inhouse (default), inhouse_dense or ipopt");
+  command_->add_option("--mpc-rate", mpc_rate_,
+                       "stand, walk: MPC solves per second (Hz; a divisor of the 1 kHz control "
+                       "rate, default 100; it also runs at every contact change)");
   command_->add_option("--swing", swing_, "walk: swing planner, stoft (default) or bezier");
   command_->add_option("--gait", gait_,
                        "walk: SWING,STANCE,HOLD thresholds of the gait state machine (s; "
@@ -205,6 +192,8 @@ SimCommand::SimCommand(CLI::App& app) {
   command_->add_option("--distance", distance_, "Ball to goal centre (m; default 3)");
   command_->add_option("--planner", planner_, "stoft (default) or baseline");
   command_->add_option("--seed", seed_, "Noise seed (default 1)");
+  command_->add_option("--impact-speed", impact_speed_,
+                       "kick: the foot's speed at impact (m/s) instead of the one the shot asks for");
   command_->add_option("--approach", approach_,
                        "kick: stand (default: starts standing at its stance) or walk (starts "
                        "walking towards the ball from 0.8 m behind)");
@@ -215,23 +204,46 @@ SimCommand::SimCommand(CLI::App& app) {
   command_->add_option("--render", render_,
                        "Render headless (EGL): FILE.png (the frame of the first foot-ball "
                        "contact) or FILE.mp4 (the episode at 30 fps; needs ffmpeg)");
+  // hil: the emulated robot for stoft-runtime (cli/hil_command.h).
+  command_->add_option("--transport", hil_.transport, "hil: udp (the only one here)");
+  command_->add_option("--faults", hil_.faults,
+                       "hil: e.g. loss=0.05,delay_ms=2,jitter_ms=1,malformed=0.01,"
+                       "silent=right_knee@5,busoff@8 (times in s after the physics start)");
+  command_->add_option("--config", hil_.config, "hil: the robot's YAML (default runtime/config/pearl.yaml)");
+  command_->add_option("--measure", hil_.measure, "hil: FROM,TO window of the mean velocities (s)");
 }
 
 bool SimCommand::parsed() const { return command_->parsed(); }
 
 int SimCommand::run() const {
+  if (scenario_ == "hil") {
+    for (const char* flag : {"--angle", "--distance", "--planner", "--render", "--vx", "--vy", "--yaw-rate",
+                             "--push", "--estimator", "--qp", "--swing", "--gait", "--swing-height", "--log",
+                             "--approach"}) {
+      if (command_->count(flag) > 0) return refuse(flag, "not for --scenario hil");
+    }
+    HilArgs args = hil_;
+    args.duration = duration_;
+    args.seed = seed_;
+    return run_hil_scenario(args);
+  }
+  for (const char* flag : {"--transport", "--faults", "--config", "--measure"}) {
+    if (command_->count(flag) > 0) return refuse(flag, "only for --scenario hil");
+  }
   if (sim::locomotion_scenario_from_string(scenario_)) return run_locomotion();
   if (scenario_ == "kick") return run_robot_kick();
-  if (command_->count("--approach") > 0) return refuse("--approach", "only for --scenario kick");
+  for (const char* flag : {"--approach", "--impact-speed"}) {
+    if (command_->count(flag) > 0) return refuse(flag, "only for --scenario kick");
+  }
   const auto& scenarios = scenario_names();
   if (std::find(scenarios.begin(), scenarios.end(), scenario_) == scenarios.end()) {
     std::string list;
     for (const auto& s : scenarios) list += (list.empty() ? "" : ", ") + s;
     return refuse("--scenario",
-                  "unknown scenario '" + scenario_ + "' (valid: " + list + ", stand, walk)");
+                  "unknown scenario '" + scenario_ + "' (valid: " + list + ", stand, walk, hil)");
   }
   for (const char* flag : {"--vx", "--vy", "--yaw-rate", "--duration", "--push", "--estimator",
-                           "--qp", "--swing", "--gait", "--swing-height"}) {
+                           "--qp", "--mpc-rate", "--swing", "--gait", "--swing-height"}) {
     if (command_->count(flag) > 0) return refuse(flag, "only for --scenario stand or walk");
   }
   if (command_->count("--angle") == 0) return refuse("--angle", "required for foot-kick");
@@ -265,7 +277,7 @@ int SimCommand::run() const {
   }
   std::string why;
   const bool want_log = command_->count("--log") > 0;
-  if (want_log && !can_write(log_, &why)) return refuse("--log", why);
+  if (want_log && !can_create(log_, &why)) return refuse("--log", why);
   const bool want_render = command_->count("--render") > 0;
   const bool video = want_render && ends_with(render_, ".mp4");
   if (want_render) {
@@ -276,7 +288,7 @@ int SimCommand::run() const {
       return refuse("--render", "writing .mp4 needs ffmpeg on PATH (Debian: apt-get install "
                                 "ffmpeg); a .png snapshot works without it");
     }
-    if (!can_write(render_, &why)) return refuse("--render", why);
+    if (!can_create(render_, &why)) return refuse("--render", why);
   }
 
   // Logging and rendering ride along the episode as one observer.
@@ -293,9 +305,10 @@ int SimCommand::run() const {
   };
   config.textured = want_render;
   StepLog log;
+  AtomicFiles outputs;  // the log and the render appear together, after the run, or not at all
   sim::EpisodeRecorder recorder(
       video ? sim::EpisodeRecorder::Mode::video : sim::EpisodeRecorder::Mode::first_contact,
-      render_);
+      want_render ? outputs.reserve(render_) : render_);
   Watchers watchers;
   if (want_log) watchers.log = &log;
   if (want_render) watchers.recorder = &recorder;
@@ -304,10 +317,11 @@ int SimCommand::run() const {
   const sim::FootKickResult result =
       sim::run_foot_kick(config, compiler, want_log || want_render ? &watchers : nullptr);
   if (result.outcome == sim::Outcome::error) return refuse("sim", result.error);
-  if (want_log && !write_text(log_, log.text.str(), &why)) return refuse("--log", why);
+  if (want_log && !outputs.stage(log_, log.text.str(), &why)) return refuse("--log", why);
   if (want_render && result.outcome != sim::Outcome::not_kicked && !recorder.ok(&why)) {
     return refuse("--render", why);
   }
+  if (!outputs.commit(&why)) return refuse(want_log ? "--log" : "--render", why);
   std::cout << episode_json(angle_deg, result).dump(2) << '\n';
   return result.outcome == sim::Outcome::not_kicked ? kExitRefused : 0;
 }
@@ -316,7 +330,8 @@ int SimCommand::run_locomotion() const {
   sim::LocomotionConfig config;
   config.scenario = *sim::locomotion_scenario_from_string(scenario_);
   const bool walk = config.scenario == sim::LocomotionScenario::walk;
-  for (const char* flag : {"--angle", "--distance", "--planner", "--render", "--approach", "--perception"}) {
+  for (const char* flag : {"--angle", "--distance", "--planner", "--render", "--approach",
+                           "--impact-speed", "--perception"}) {
     if (command_->count(flag) > 0) return refuse(flag, "only for --scenario foot-kick or kick");
   }
   struct NumberFlag {
@@ -361,9 +376,22 @@ int SimCommand::run_locomotion() const {
   if (command_->count("--qp") > 0) {
     const auto names = solvers::qp_backend_names();
     if (std::find(names.begin(), names.end(), qp_) == names.end()) {
-      return refuse("--qp", "expected inhouse or ipopt, got '" + qp_ + "'");
+      return refuse("--qp", "expected inhouse, inhouse_dense or ipopt, got '" + qp_ + "'");
     }
     config.options.mpc.qp.backend = qp_;
+  }
+  if (command_->count("--mpc-rate") > 0) {
+    const int ticks_per_second = static_cast<int>(std::lround(1.0 / c.control_dt));
+    double hz = 0.0;
+    const bool number = parse_finite(mpc_rate_, &hz);
+    const long every = number && hz > 0.0 ? std::lround(ticks_per_second / hz) : 0;
+    if (!number || every < 1 || every > 100 || std::abs(every * hz - ticks_per_second) > 1e-6 * hz) {
+      return refuse("--mpc-rate", "expected a divisor of " + std::to_string(ticks_per_second) +
+                                      " Hz between " + std::to_string(ticks_per_second / 100) +
+                                      " and " + std::to_string(ticks_per_second) + ", got '" +
+                                      mpc_rate_ + "'");
+    }
+    c.mpc_every = static_cast<int>(every);
   }
   if (command_->count("--swing") > 0) {
     const auto planner = control::swing_planner_from_string(swing_);
@@ -389,18 +417,14 @@ int SimCommand::run_locomotion() const {
   }
   std::string why;
   const bool want_log = command_->count("--log") > 0;
-  if (want_log && !can_write(log_, &why)) return refuse("--log", why);
-  std::ofstream log;
-  if (want_log) {
-    log.open(log_, std::ios::binary | std::ios::trunc);
-    log.precision(9);
-  }
-  const auto result = sim::run_locomotion(config, want_log ? &log : nullptr, &why);
+  if (want_log && !can_create(log_, &why)) return refuse("--log", why);
+  AtomicFiles outputs;
+  std::ostream* log = want_log ? outputs.open(log_, &why) : nullptr;
+  if (want_log && log == nullptr) return refuse("--log", why);
+  if (log != nullptr) log->precision(9);
+  const auto result = sim::run_locomotion(config, log, &why);
   if (!result) return refuse("sim", why);
-  if (want_log) {
-    log.close();
-    if (!log) return refuse("--log", "cannot write '" + log_ + "'");
-  }
+  if (!outputs.commit(&why)) return refuse("--log", why);
   const sim::LocomotionResult& r = *result;
   nlohmann::ordered_json j;
   j["scenario"] = std::string(sim::to_string(r.scenario));
@@ -421,6 +445,14 @@ int SimCommand::run_locomotion() const {
                {"double_support_time", r.double_support_time},
                {"steps", r.steps}};
   j["pushes"] = r.pushes;
+  if (r.pushes > 0) {
+    j["push_response"] = {{"peak_tilt_deg", r.push_peak_tilt / kDegree},
+                          {"mean_recovery_time", number_or_null(r.push_recovery_mean)},
+                          {"max_recovery_time", number_or_null(r.push_recovery_max)},
+                          {"peak_velocity_error", r.push_peak_velocity_error}};
+  }
+  j["max_tilt_deg"] = r.max_tilt / kDegree;
+  j["mpc_rate_hz"] = 1.0 / (c.control_dt * c.mpc_every);
   j["estimator"] = std::string(control::to_string(c.estimator.kind));
   if (c.estimator.kind == control::EstimatorKind::kf) j["max_position_estimate_error"] = r.max_estimate_error;
   j["qp"] = config.options.mpc.qp.backend;

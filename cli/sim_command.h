@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hil_command.h"
 #include "stoft/sim/foot_kick.h"
 
 namespace CLI {
@@ -43,9 +44,12 @@ class SimCommand {
   CLI::App* command_ = nullptr;
   int run_locomotion() const;
   int run_robot_kick() const;  // robot_kick_command.cpp
-  std::string scenario_, angle_, distance_, planner_, seed_, log_, render_, approach_, perception_;
+  std::string scenario_, angle_, distance_, planner_, seed_, log_, render_, approach_,
+      impact_speed_, perception_;
   // stand | walk
   std::string vx_, vy_, yaw_rate_, duration_, push_, estimator_, qp_, swing_, gait_, swing_height_;
+  HilArgs hil_;  // hil
+  std::string mpc_rate_;
 };
 
 }  // namespace stoft::cli

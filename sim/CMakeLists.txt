@@ -16,5 +16,6 @@ stoft_layer(sim
     src/lab_camera.cpp
     src/frame_set.cpp
     src/robot_kick.cpp
-  DEPS stoft::control stoft::perception stoft::planners stoft::model mujoco::mujoco Eigen3::Eigen
+    src/hil.cpp
+  DEPS stoft::runtime stoft::control stoft::perception stoft::planners stoft::model mujoco::mujoco Eigen3::Eigen
   PRIVATE_DEPS OpenGL::EGL Threads::Threads)

@@ -17,6 +17,24 @@ bool fail(std::string* why, const std::string& message) {
   return false;
 }
 
+
+
+void write_header(std::ostream& out) {
+  out << "t,x,y,z,roll,pitch,yaw,vx,vy,vz,wx,wy,wz,est_x,est_y,est_z,est_vx,est_vy,est_vz,"
+         "ref_x,ref_y,ref_z,ref_yaw";
+  for (const char* leg : {"l", "r"}) {
+    for (const char* k : {"foot_x", "foot_y", "foot_z", "foot_ref_x", "foot_ref_y", "foot_ref_z"}) {
+      out << ',' << leg << '_' << k;
+    }
+    out << ',' << leg << "_contact";
+    for (const char* k : {"fx", "fy", "fz", "mx", "my", "mz"}) out << ',' << leg << '_' << k;
+  }
+  for (int j = 0; j < model::kBipedDofs; ++j) out << ",tau_" << model::joint_name(j);
+  out << ",push_x,push_y\n";
+}
+
+}  // namespace
+
 Percentiles percentiles(std::vector<double> samples) {
   Percentiles p;
   p.count = static_cast<int>(samples.size());
@@ -41,22 +59,6 @@ control::BaseState truth_state(const BipedSim& sim) {
   s.angular_velocity = s.rotation * b.angular_velocity;
   return s;
 }
-
-void write_header(std::ostream& out) {
-  out << "t,x,y,z,roll,pitch,yaw,vx,vy,vz,wx,wy,wz,est_x,est_y,est_z,est_vx,est_vy,est_vz,"
-         "ref_x,ref_y,ref_z,ref_yaw";
-  for (const char* leg : {"l", "r"}) {
-    for (const char* k : {"foot_x", "foot_y", "foot_z", "foot_ref_x", "foot_ref_y", "foot_ref_z"}) {
-      out << ',' << leg << '_' << k;
-    }
-    out << ',' << leg << "_contact";
-    for (const char* k : {"fx", "fy", "fz", "mx", "my", "mz"}) out << ',' << leg << '_' << k;
-  }
-  for (int j = 0; j < model::kBipedDofs; ++j) out << ",tau_" << model::joint_name(j);
-  out << ",push_x,push_y\n";
-}
-
-}  // namespace
 
 std::string_view to_string(LocomotionScenario scenario) {
   return scenario == LocomotionScenario::stand ? "stand" : "walk";
@@ -100,11 +102,15 @@ bool LocomotionConfig::validate(std::string* why) const {
     return fail(why, "scene.timestep: must equal the controller's control_dt");
   }
   if (!std::isfinite(settle_time) || settle_time < 0.0) return fail(why, "settle_time: must be >= 0");
+  if (!std::isfinite(recovery_tilt) || recovery_tilt <= 0.0) {
+    return fail(why, "recovery_tilt: must be > 0");
+  }
   return true;
 }
 
 std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, std::ostream* log,
-                                               std::string* why) {
+                                               std::string* why,
+                                               const MpcSolveObserver& on_mpc_solve) {
   LocomotionConfig config = input;
   if (!config.validate(why)) return std::nullopt;
   const auto robot = model::RobotDescription::load_file(config.scene.urdf_path, why);
@@ -180,6 +186,23 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
   control::Command command;
   command.walk = config.scenario == LocomotionScenario::walk;
 
+  // The response to the push whose window is open (from its onset to the next one's).
+  double window_start = -1.0, last_exceeded = -1.0;
+  double recovery_sum = 0.0;
+  int unrecovered = 0;
+  const auto close_window = [&](double end) {
+    if (window_start < 0.0) return;
+    // last_exceeded: the end of the last tick the tilt was at or above recovery_tilt (< 0: none).
+    const bool recovered = last_exceeded < end - 0.5 * dt;
+    const double recovery = !recovered            ? end - window_start
+                            : last_exceeded < 0.0 ? 0.0
+                                                  : last_exceeded - window_start;
+    if (!recovered) ++unrecovered;
+    recovery_sum += recovery;
+    r.push_recovery_max = std::max(r.push_recovery_max, recovery);
+    window_start = -1.0;
+  };
+
   const auto wall_start = std::chrono::steady_clock::now();
   long tick = 0;
   for (; tick < ticks; ++tick) {
@@ -200,6 +223,7 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
     if (rep.mpc_solved) {
       solve_us.push_back(rep.mpc_solve_us);
       if (!rep.mpc_ok) ++r.mpc_failures;
+      if (on_mpc_solve) on_mpc_solve(biped->planner(), t);
     }
     if (rep.clipped) ++r.torque_clipped_ticks;
     sim.set_joint_torques(tau);
@@ -213,8 +237,11 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
         const double angle = push_angle0 + 0.25 * std::numbers::pi * static_cast<double>(k);
         push = config.push.force * Eigen::Vector2d(std::cos(angle), std::sin(angle));
         if (k != last_push) {
+          close_window(t);
           ++r.pushes;
           last_push = k;
+          window_start = t;
+          last_exceeded = -1.0;
         }
       }
     }
@@ -283,6 +310,14 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
     }
     // Fall: too low or tilted past the limit (angle between trunk z and world z).
     const double tilt = std::acos(std::clamp(now.rotation(2, 2), -1.0, 1.0));
+    r.max_tilt = std::max(r.max_tilt, tilt);
+    if (window_start >= 0.0) {
+      const Eigen::Vector3d wanted = control::rot_z(yaw) * Eigen::Vector3d(command.vx, command.vy, 0.0);
+      const double error = (now.velocity - wanted).head<2>().norm();
+      r.push_peak_tilt = std::max(r.push_peak_tilt, tilt);
+      r.push_peak_velocity_error = std::max(r.push_peak_velocity_error, error);
+      if (tilt >= config.recovery_tilt) last_exceeded = t + dt;
+    }
     if (now.position.z() < config.fall_height_fraction * start_height || tilt > config.max_tilt ||
         !now.position.allFinite()) {
       r.fell = true;
@@ -293,6 +328,14 @@ std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& input, st
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   r.duration = tick * dt;
+  close_window(r.duration);
+  if (r.pushes > 0) r.push_recovery_mean = recovery_sum / r.pushes;
+  if (unrecovered > 0) {
+    std::ostringstream w;
+    w << unrecovered << " of " << r.pushes << " pushes not recovered (tilt below "
+      << config.recovery_tilt << " rad) before the next push or the run's end";
+    r.warnings.push_back(w.str());
+  }
   r.realtime_factor = wall > 0.0 ? r.duration / wall : 0.0;
   if (velocity_n > 0) {
     const Eigen::Vector3d mean = velocity_sum / static_cast<double>(velocity_n);

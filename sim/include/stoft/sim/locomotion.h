@@ -8,6 +8,7 @@
 // pushes' starting direction) from the run's seed.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -57,6 +58,10 @@ struct LocomotionConfig {
   // Fell: base lower than this fraction of its starting height, or tilted past max_tilt.
   double fall_height_fraction = 0.6;
   double max_tilt = 0.7853981633974483;  // 45 degrees
+  // A push is recovered once the trunk's tilt stays below this until the next push (rad; the
+  // walking gait's own sway tilts it by up to ~0.45 degrees, its horizontal velocity by up to
+  // ~0.24 m/s, so the velocity would not tell a push from a step).
+  double recovery_tilt = 0.01;
   bool validate(std::string* why) const;
 };
 
@@ -64,6 +69,10 @@ struct Percentiles {
   double median = 0.0, p99 = 0.0, max = 0.0;
   int count = 0;
 };
+// Median, p99 and max of `samples` (nearest rank below; zeros when empty).
+Percentiles percentiles(std::vector<double> samples);
+// The simulator's base state in the controller's terms (angular velocity in the world frame).
+control::BaseState truth_state(const BipedSim& sim);
 
 struct LocomotionResult {
   LocomotionScenario scenario = LocomotionScenario::stand;
@@ -79,15 +88,30 @@ struct LocomotionResult {
   double swing_time = 0.0, stance_time = 0.0, double_support_time = 0.0;
   int steps = 0;
   int pushes = 0;
+  // The trunk's largest tilt (angle between its z axis and the world's, rad) over the run, and
+  // over the windows from each push's onset to the next one's; the largest horizontal velocity
+  // error in those windows (m/s); the time from a push's onset until the tilt stays below
+  // recovery_tilt (s; mean and max over the pushes; a push not recovered within its window
+  // counts as the whole window and adds a warning).
+  double max_tilt = 0.0;
+  double push_peak_tilt = 0.0;
+  double push_peak_velocity_error = 0.0;
+  double push_recovery_mean = 0.0, push_recovery_max = 0.0;
   long torque_clipped_ticks = 0;  // ticks with a joint torque at its limit
   long mpc_failures = 0;
   double max_estimate_error = 0.0;  // kf: largest |p_est - p| (m)
   std::vector<std::string> warnings;
 };
 
+// Called after every control tick in which the MPC was solved, with the planner that solved it
+// (its mpc().last_qp() is that tick's QP) and the simulated time: how `stoft bench mpc` records
+// closed-loop QP sequences.
+using MpcSolveObserver = std::function<void(const control::SrbMpcPlanner& planner, double time)>;
+
 // Writes one CSV row per control tick when `log` is given. Nothing (and why) for a bad config
 // or scene.
 std::optional<LocomotionResult> run_locomotion(const LocomotionConfig& config, std::ostream* log,
-                                               std::string* why);
+                                               std::string* why,
+                                               const MpcSolveObserver& on_mpc_solve = {});
 
 }  // namespace stoft::sim
