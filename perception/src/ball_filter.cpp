@@ -42,18 +42,31 @@ BallFilter::State BallFilter::propagate(const State& x, double dt) const {
   return out;
 }
 
+Eigen::Matrix4d BallFilter::transition_jacobian(const State& x, double dt) const {
+  // Constant velocity, F = [I dt I; 0 I], corrected for the deceleration along u = v / s
+  // while the ball rolls through dt: p' = p + u (s dt - d dt^2 / 2), v' = u (s - d dt), and
+  // du/dv = (I - u u^T) / s. Near rest (the ball stops within dt) the rolling model's own
+  // Jacobian vanishes (a ball at rest stays at rest, whatever small velocity it is given),
+  // so a filter linearized there would never learn a velocity from position fixes; the
+  // constant-velocity Jacobian is used instead.
+  Eigen::Matrix4d F = Eigen::Matrix4d::Identity();
+  F.topRightCorner<2, 2>() = dt * Eigen::Matrix2d::Identity();
+  const Eigen::Vector2d v = x.tail<2>();
+  const double speed = v.norm();
+  const double d = options_.ball.rolling_deceleration;
+  if (d > 0.0 && speed > d * dt) {
+    const Eigen::Vector2d u = v / speed;
+    const Eigen::Matrix2d turn = (Eigen::Matrix2d::Identity() - u * u.transpose()) / speed;
+    F.topRightCorner<2, 2>() -= 0.5 * d * dt * dt * turn;
+    F.bottomRightCorner<2, 2>() -= d * dt * turn;
+  }
+  return F;
+}
+
 void BallFilter::predict_to(double t) {
   if (!initialized_ || !(t > time_)) return;
   const double dt = t - time_;
-  // Jacobian of the rolling model by central differences (it is smooth away from rest).
-  Eigen::Matrix4d F;
-  for (int j = 0; j < 4; ++j) {
-    const double h = j < 2 ? 1e-4 : 1e-4;
-    State a = x_, b = x_;
-    a(j) += h;
-    b(j) -= h;
-    F.col(j) = (propagate(a, dt) - propagate(b, dt)) / (2.0 * h);
-  }
+  const Eigen::Matrix4d F = transition_jacobian(x_, dt);
   // White acceleration noise per axis: [dt^3/3, dt^2/2; dt^2/2, dt] q.
   const double q = options_.acceleration_sigma * options_.acceleration_sigma;
   Eigen::Matrix4d Q = Eigen::Matrix4d::Zero();

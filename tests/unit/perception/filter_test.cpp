@@ -15,6 +15,7 @@ struct FilterRun {
   double mean_nees = 0.0;  // normalized estimation error squared of the position (2 dof)
   double final_position_error = 0.0;
   double final_speed_error = 0.0;
+  double final_speed_sigma = 0.0;  // the filter's own: sqrt(trace P_vv)
   double measurement_rms = 0.0;
   double estimate_rms = 0.0;
 };
@@ -45,6 +46,7 @@ FilterRun run_filter(std::uint64_t seed, double sigma) {
     }
     r.final_position_error = (filter.state().head<2>() - truth.p.head<2>()).norm();
     r.final_speed_error = (filter.state().tail<2>() - truth.v.head<2>()).norm();
+    r.final_speed_sigma = std::sqrt(filter.covariance().bottomRightCorner<2, 2>().trace());
   }
   r.mean_nees /= counted;
   r.measurement_rms = std::sqrt(meas2 / counted);
@@ -53,13 +55,20 @@ FilterRun run_filter(std::uint64_t seed, double sigma) {
 }
 
 TEST(BallFilter, TracksARollingBallBetterThanItsMeasurements) {
-  double nees = 0.0;
+  double nees = 0.0, speed2 = 0.0, speed_sigma2 = 0.0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     const FilterRun r = run_filter(seed, 0.02);
     EXPECT_LT(r.estimate_rms, r.measurement_rms) << "seed " << seed;
-    EXPECT_LT(r.final_speed_error, 0.25) << "seed " << seed;
+    // The filter starts at rest and must learn the 2.6 m/s within its own uncertainty.
+    EXPECT_LT(r.final_speed_error, 3.0 * r.final_speed_sigma) << "seed " << seed;
     nees += r.mean_nees / 20.0;
+    speed2 += r.final_speed_error * r.final_speed_error / 20.0;
+    speed_sigma2 += r.final_speed_sigma * r.final_speed_sigma / 20.0;
   }
+  // The speed error over the seeds is no larger than the filter claims, and well below the
+  // ball's speed (a filter that never learns the velocity errs by 2.6 m/s).
+  EXPECT_LT(std::sqrt(speed2), std::sqrt(speed_sigma2));
+  EXPECT_LT(std::sqrt(speed2), 0.5);
   // Consistent covariance: the position NEES averages near its 2 degrees of freedom (the
   // process noise covers model error the truth does not have, so it may sit below).
   EXPECT_GT(nees, 0.3);
@@ -81,6 +90,55 @@ TEST(BallFilter, PredictionFollowsTheRollingModel) {
   EXPECT_NEAR(path.back().x(), later.p.x(), 2e-3);
   // The ball stops at v^2 / (2 a) from the start: 1 / 0.5 = 2 m.
   EXPECT_NEAR(filter.predicted_path(10.0, 1.0).back().x(), 2.0, 2e-3);
+}
+
+// The rolling model's Jacobian against central differences of the propagation itself, for
+// a ball that rolls through the step (where the model is smooth).
+TEST(BallFilter, TransitionJacobianMatchesFiniteDifferencesWhileRolling) {
+  BallFilterOptions options;
+  BallFilter filter(options);
+  planners::BallParams ball = options.ball;
+  ball.skid_friction = 0.0;
+  const double dt = 0.1;
+  for (const Eigen::Vector2d& v : {Eigen::Vector2d(2.0, 0.5), Eigen::Vector2d(-0.3, 0.2)}) {
+    BallFilter::State x;
+    x << 0.4, -0.1, v.x(), v.y();
+    const Eigen::Matrix4d F = filter.transition_jacobian(x, dt);
+    auto step = [&](const BallFilter::State& s) {
+      const planners::BallState n = planners::predict(
+          ball, planners::BallState{Eigen::Vector3d(s(0), s(1), ball.radius), Eigen::Vector3d(s(2), s(3), 0.0)}, dt);
+      BallFilter::State out;
+      out << n.p.x(), n.p.y(), n.v.x(), n.v.y();
+      return out;
+    };
+    for (int j = 0; j < 4; ++j) {
+      BallFilter::State a = x, b = x;
+      a(j) += 1e-6;
+      b(j) -= 1e-6;
+      const BallFilter::State column = (step(a) - step(b)) / 2e-6;
+      for (int i = 0; i < 4; ++i) EXPECT_NEAR(F(i, j), column(i), 1e-6) << "F(" << i << ", " << j << ")";
+    }
+  }
+}
+
+// A ball first seen at rest: the position must stay coupled to the velocity (dp'/dv = dt),
+// or position fixes could never teach the filter that the ball started rolling.
+TEST(BallFilter, AtRestPositionFixesStillInformTheVelocity) {
+  BallFilterOptions options;
+  BallFilter filter(options);
+  const Eigen::Matrix4d F = filter.transition_jacobian(BallFilter::State::Zero(), 1.0 / 30.0);
+  EXPECT_NEAR(F(0, 2), 1.0 / 30.0, 1e-12);
+  EXPECT_NEAR(F(1, 3), 1.0 / 30.0, 1e-12);
+  const Eigen::Matrix3d R = 1e-4 * Eigen::Matrix3d::Identity();
+  filter.update(0.0, Eigen::Vector3d(1.0, 0.0, 0.11), R);
+  filter.predict_to(1.0 / 30.0);
+  // P_pv = dt sigma_v^2 + q dt^2 / 2 after one step from the initial covariance.
+  const double sv2 = options.initial_speed_sigma * options.initial_speed_sigma;
+  const double q = options.acceleration_sigma * options.acceleration_sigma;
+  EXPECT_NEAR(filter.covariance()(0, 2), sv2 / 30.0 + q / (2.0 * 900.0), 1e-9);
+  // Fixes of a ball that starts rolling at 1 m/s along x: the velocity estimate follows.
+  for (int k = 1; k <= 30; ++k) filter.update(k / 30.0, Eigen::Vector3d(1.0 + k / 30.0, 0.0, 0.11), R);
+  EXPECT_NEAR(filter.state()(2), 1.0, 0.15);
 }
 
 TEST(BallFilter, OutliersAreGatedAndNonFiniteFixesIgnored) {

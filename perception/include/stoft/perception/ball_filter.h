@@ -2,8 +2,8 @@
 // A filter over frames on the ball's ground position and velocity (state x = [p_x, p_y,
 // v_x, v_y], world frame), with its covariance. The mean is propagated by the project's
 // rolling model (planners::predict with the skid left out: a ball seen rolling already
-// rolls), the covariance by that model's Jacobian (central differences) plus white
-// acceleration noise; measurements are the localized ball positions with their covariances,
+// rolls), the covariance by that model's Jacobian (analytic; constant velocity near rest)
+// plus white acceleration noise; measurements are the localized ball positions with their covariances,
 // gated by their Mahalanobis distance (a gated-out run of frames re-initializes the filter).
 
 #include <string>
@@ -45,6 +45,10 @@ class BallFilter {
   // The predicted ball path from the current estimate: positions every dt for `horizon` s.
   std::vector<Eigen::Vector3d> predicted_path(double horizon, double dt) const;
   void reset() { initialized_ = false; rejected_ = 0; }
+  // d(propagated state)/d(state) over dt at x, as predict_to uses it: the rolling model's
+  // Jacobian while the ball rolls through dt, constant velocity's when it would stop within
+  // dt (at rest the model's own Jacobian has no velocity column).
+  Eigen::Matrix4d transition_jacobian(const State& x, double dt) const;
 
  private:
   State propagate(const State& x, double dt) const;
