@@ -20,7 +20,7 @@ struct Scene {
   bool has_ball = true;
   bool goal = false;
   Eigen::Vector3d goal_centre = Eigen::Vector3d(3.0, 0.0, 0.0);
-  double occluder_y = 1e9;  // a dark vertical slab at x = ball.x - 0.15 for y < occluder_y
+  double occluder_y = -1e9;  // a dark vertical slab at x = ball.x - 0.15 for y < occluder_y (none by default)
   double noise = 0.0;
 };
 
