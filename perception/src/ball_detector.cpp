@@ -73,6 +73,53 @@ struct Band {
   }
 };
 
+// Candidate pixels within alpha of a cone's axis (the ball's image) and between alpha_in and
+// alpha_out (the ring around it), over the image box bounding the outer cone.
+struct RegionCounts {
+  int inside = 0, inside_filled = 0, ring = 0, ring_filled = 0;
+};
+
+RegionCounts count_region(const cv::Mat& mask, const PinholeCamera& camera, const Eigen::Vector3d& axis,
+                          double alpha, double alpha_in, double alpha_out) {
+  RegionCounts c;
+  const double f = camera.focal();
+  const Eigen::Vector2d pp = camera.principal_point();
+  const Eigen::Vector2d centre(pp.x() + f * axis.x() / axis.z(), pp.y() + f * axis.y() / axis.z());
+  // The outer cone's image lies within f tan(alpha_out) / cos^2(theta) of the centre ray's
+  // pixel, theta the axis' angle off the optical axis (cos theta = axis.z).
+  const double reach = f * std::tan(alpha_out) / (axis.z() * axis.z()) + 1.0;
+  const int W = mask.cols, H = mask.rows;
+  const int x0 = std::max(0, static_cast<int>(std::floor(centre.x() - reach)));
+  const int x1 = std::min(W - 1, static_cast<int>(std::ceil(centre.x() + reach)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(centre.y() - reach)));
+  const int y1 = std::min(H - 1, static_cast<int>(std::ceil(centre.y() + reach)));
+  // r . a >= cos(angle) |r| for a ray r = ((u - cx) / f, (v - cy) / f, 1), compared squared.
+  const double c_ball = std::cos(alpha), c_in = std::cos(alpha_in), c_out = std::cos(alpha_out);
+  const double cb2 = c_ball * c_ball, ci2 = c_in * c_in, co2 = c_out * c_out;
+  // Big regions are sampled every other pixel in both directions (ratios are what count).
+  const int step = reach > 24.0 ? 2 : 1;
+  for (int y = y0; y <= y1; y += step) {
+    const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
+    const double ry = (y - pp.y()) / f;
+    const double base = axis.y() * ry + axis.z();
+    const double ryy = ry * ry + 1.0;
+    for (int x = x0; x <= x1; x += step) {
+      const double rx = (x - pp.x()) / f;
+      const double dot = axis.x() * rx + base;
+      if (dot <= 0.0) continue;
+      const double d2 = dot * dot, n2 = rx * rx + ryy;
+      if (d2 >= cb2 * n2) {
+        ++c.inside;
+        c.inside_filled += m[x] != 0;
+      } else if (d2 <= ci2 * n2 && d2 >= co2 * n2) {
+        ++c.ring;
+        c.ring_filled += m[x] != 0;
+      }
+    }
+  }
+  return c;
+}
+
 }  // namespace
 
 bool BallDetectorOptions::validate(std::string* why) const {
@@ -332,42 +379,17 @@ bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, B
     double coverage = 0.0;
     for (const char c : sectors) coverage += c;
     coverage /= 36.0;
-    // Fill: candidate pixels inside the fitted circle (an ellipse off-axis: the circle of the
-    // local radius is close enough for a ratio).
-    const int x0 = std::max(0, static_cast<int>(centre.x() - r_px)), x1 = std::min(W - 1, static_cast<int>(centre.x() + r_px));
-    const int y0 = std::max(0, static_cast<int>(centre.y() - r_px)), y1 = std::min(H - 1, static_cast<int>(centre.y() + r_px));
-    int inside = 0, filled = 0;
-    const double r2 = r_px * r_px;
-    for (int y = y0; y <= y1; ++y) {
-      const std::uint8_t* m = s.closed.ptr<std::uint8_t>(y);
-      for (int x = x0; x <= x1; ++x) {
-        const double dx = x - centre.x(), dy = y - centre.y();
-        if (dx * dx + dy * dy > r2) continue;
-        ++inside;
-        filled += m[x] != 0;
-      }
-    }
-    const double fill = inside > 0 ? static_cast<double>(filled) / inside : 0.0;
-    // Ring: candidate pixels just outside the circle (1.2 to 1.5 radii, at least 2 px out).
-    // A ball has background there; a patch of a larger white region (the net, a post's
-    // side) does not.
-    const double r_in = std::max(r_px * 1.2, r_px + 2.0), r_out = std::max(r_px * 1.5, r_px + 4.0);
-    int ring = 0, ring_filled = 0;
-    {
-      const int rx0 = std::max(0, static_cast<int>(centre.x() - r_out)), rx1 = std::min(W - 1, static_cast<int>(centre.x() + r_out));
-      const int ry0 = std::max(0, static_cast<int>(centre.y() - r_out)), ry1 = std::min(H - 1, static_cast<int>(centre.y() + r_out));
-      // Every other pixel suffices for a ratio.
-      for (int y = ry0; y <= ry1; y += 2) {
-        const std::uint8_t* m = s.closed.ptr<std::uint8_t>(y);
-        for (int x = rx0; x <= rx1; x += 2) {
-          const double dx = x - centre.x(), dy = y - centre.y(), q = dx * dx + dy * dy;
-          if (q < r_in * r_in || q > r_out * r_out) continue;
-          ++ring;
-          ring_filled += m[x] != 0;
-        }
-      }
-    }
-    const double ring_fill = ring > 0 ? static_cast<double>(ring_filled) / ring : 1.0;
+    // Fill and ring, tested in ray space: a pixel is on the ball when its ray lies within
+    // alpha of the axis (the exact perspective ellipse; an off-axis ball's image is
+    // stretched by up to 1 / cos^2 of its angle off the optical axis, which an image-space
+    // circle of radius f tan(alpha) would cut). Fill: candidate pixels on the ball. Ring:
+    // candidate pixels between 1.2 and 1.5 alpha (at least 2 and 4 pixels out): a ball has
+    // background there; a patch of a larger white region (the net, a post's side) does not.
+    const double alpha_in = std::max(1.2 * alpha, alpha + 2.0 / f);
+    const double alpha_out = std::max(1.5 * alpha, alpha + 4.0 / f);
+    const RegionCounts counts = count_region(s.closed, camera, cone.axis, alpha, alpha_in, alpha_out);
+    const double fill = counts.inside > 0 ? static_cast<double>(counts.inside_filled) / counts.inside : 0.0;
+    const double ring_fill = counts.ring > 0 ? static_cast<double>(counts.ring_filled) / counts.ring : 1.0;
     const double share = std::clamp((0.6 - ring_fill) / 0.4, 0.0, 1.0);
     BallDetection d;
     d.found = true;
