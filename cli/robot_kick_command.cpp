@@ -157,6 +157,11 @@ int SimCommand::run_robot_kick() const {
   if (command_->count("--seed") > 0 && !parse_seed(seed_, &config.kick.seed)) {
     return refuse_flag("--seed", "expected a non-negative integer, got '" + seed_ + "'");
   }
+  if (command_->count("--perception") > 0) {
+    const auto perception = sim::perception_from_string(perception_);
+    if (!perception) return refuse_flag("--perception", "expected truth or camera, got '" + perception_ + "'");
+    config.kick.perception.mode = *perception;
+  }
   const bool want_log = command_->count("--log") > 0;
   std::ostringstream log;
   log.precision(9);

@@ -199,8 +199,8 @@ SimCommand::SimCommand(CLI::App& app) {
                        "walking towards the ball from 0.8 m behind)");
   command_->add_option("--log", log_, "Write every simulation step to this CSV file");
   command_->add_option("--perception", perception_,
-                       "foot-kick: truth (default: the planner is given the nominal ball and "
-                       "goal) or camera (planned from the head camera's detected ball and goal)");
+                       "foot-kick, kick: truth (default: the planner is given the nominal ball "
+                       "and goal) or camera (planned from the head camera's detected ball and goal)");
   command_->add_option("--render", render_,
                        "Render headless (EGL): FILE.png (the frame of the first foot-ball "
                        "contact) or FILE.mp4 (the episode at 30 fps; needs ffmpeg)");

@@ -226,9 +226,6 @@ int SweepCommand::run() const {
   }
   const auto perception = sim::perception_from_string(perception_);
   if (!perception) return refuse("--perception", "expected truth or camera, got '" + perception_ + "'");
-  if (robot && *perception == sim::Perception::camera) {
-    return refuse("--perception", "camera is wired to --scenario foot-kick only so far (the robot kick plans from the truth)");
-  }
   spec.base.perception.mode = *perception;
   if (!spec.validate(&why)) return refuse("sweep", why);
 

@@ -15,6 +15,7 @@ stoft_layer(sim
     src/locomotion.cpp
     src/lab_camera.cpp
     src/frame_set.cpp
+    src/robot_perception.cpp
     src/robot_kick.cpp
     src/hil.cpp
   DEPS stoft::runtime stoft::control stoft::perception stoft::planners stoft::model mujoco::mujoco Eigen3::Eigen

@@ -11,6 +11,7 @@
 #include "stoft/control/so3.h"
 #include "stoft/model/leg_dynamics.h"
 #include "stoft/sim/random.h"
+#include "stoft/sim/robot_perception.h"
 #include "stoft/sim/scoring.h"
 
 namespace stoft::sim {
@@ -359,8 +360,28 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
   r.outcome = Outcome::timeout;
   const auto wall_start = std::chrono::steady_clock::now();
   long tick = 0;
+  bool looked = kc.perception.mode != Perception::camera;
   for (; tick < ticks; ++tick) {
     const double t = tick * dt;
+    if (!looked && t >= request_time) {
+      // Perception::camera: the request carries the ball and the aim point the head camera
+      // saw (robot_perception.h); ball_offset becomes the perceived ball's error.
+      looked = true;
+      RobotView view;
+      if (!look_from_robot(m, d, ball_spec, kc.angle, kc.perception, derive_seed(kc.seed, {0x63616d}), &view,
+                           &why)) {
+        return error("perception: " + why);
+      }
+      if (!view.ball.found) return error("perception: the head camera sees no ball");
+      if (!view.goal.found) return error("perception: the head camera sees no goal");
+      request.ball = Eigen::Vector3d(view.ball.position.x(), view.ball.position.y(), nominal.radius);
+      planners::Goal seen_goal = goal;
+      seen_goal.centre = Eigen::Vector3d(view.goal.centre.x(), view.goal.centre.y(), 0.0);
+      seen_goal.normal = view.goal.normal;
+      request.target = planners::aim_point(nominal, seen_goal, planners::ShotType::ground);
+      r.ball_offset = ball_true - request.ball;
+      r.ball_offset.z() = 0.0;
+    }
     command.kick = t >= request_time ? request : control::KickRequest{};
     truth = truth_state(sim);
     control::JointVector tau;

@@ -1,0 +1,97 @@
+#include "stoft/sim/robot_perception.h"
+
+#include <cmath>
+#include <memory>
+
+#include "stoft/model/camera.h"
+#include "stoft/sim/lab_camera.h"
+#include "stoft/sim/render.h"
+
+namespace stoft::sim {
+namespace {
+
+bool fail(std::string* why, const std::string& message) {
+  if (why) *why = message;
+  return false;
+}
+
+void to_rgb(Image&& frame, perception::RgbImage* image) {
+  image->width = frame.width;
+  image->height = frame.height;
+  image->rgb = std::move(frame.rgb);
+}
+
+}  // namespace
+
+Eigen::Isometry3d camera_body_pose(const mjData& data, int camera_id) {
+  const mjtNum* x = data.cam_xmat + 9 * camera_id;
+  // Columns of cam_xmat (row-major) are the camera's x (right), y (up), z (backwards) axes.
+  const Eigen::Vector3d right(x[0], x[3], x[6]), up(x[1], x[4], x[7]), back(x[2], x[5], x[8]);
+  Eigen::Matrix3d r;
+  r.col(0) = -back;
+  r.col(1) = -right;
+  r.col(2) = up;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = r;
+  pose.translation() = Eigen::Vector3d(data.cam_xpos[3 * camera_id], data.cam_xpos[3 * camera_id + 1],
+                                       data.cam_xpos[3 * camera_id + 2]);
+  return pose;
+}
+
+bool look_from_robot(const mjModel& model, const mjData& data, const SceneSpec& world, double heading,
+                     const PerceptionConfig& config, std::uint64_t seed, RobotView* view,
+                     std::string* why) {
+  if (!config.validate(why)) return false;
+  const model::CameraConfig camera = *model::find_camera(config.camera);
+  const int id = mj_name2id(&model, mjOBJ_CAMERA, camera.name.c_str());
+  if (id < 0) return fail(why, "perception.camera: the robot's model has no camera '" + camera.name + "'");
+  // The ball look: the biped scene from its own head camera.
+  {
+    auto renderer = OffscreenRenderer::create(model, why);
+    if (!renderer) return false;
+    Image frame;
+    if (!renderer->render_camera(model, data, id, &frame, why)) return false;
+    to_rgb(std::move(frame), &view->image);
+  }
+  if (config.effects.any()) perception::apply_effects(config.effects, seed, &view->image);
+  view->camera = perception::PinholeCamera(camera.intrinsics, camera_body_pose(data, id));
+  perception::BallDetector detector(config.ball);
+  if (!detector.detect(view->image.view(), view->camera, &view->ball, why)) return false;
+
+  // The goal look: the world without the robot, from the head turned towards `heading`.
+  const Eigen::Vector3d eye = view->camera.position();
+  const Eigen::Vector3d forward = view->camera.pose().linear().col(0);
+  const double mount_pitch = std::asin(std::clamp(-forward.z(), -1.0, 1.0));
+  const Eigen::Isometry3d goal_pose = perception::look_pose(eye, heading, mount_pitch + kLabGoalTilt);
+  SceneSpec scene = world;
+  scene.textured = true;
+  scene.image_width = camera.intrinsics.width;
+  scene.image_height = camera.intrinsics.height;
+  scene.cameras = {SceneCamera{camera.name, goal_pose, camera.intrinsics.fovy_deg}};
+  // The lab's floating foot is not the robot's: out of sight behind the camera.
+  scene.hip = eye - 3.0 * Eigen::Vector3d(std::cos(heading), std::sin(heading), 0.0);
+  scene.hip.z() = 0.74;
+  scene.foot_start.setZero();
+  if (!scene.validate(why)) return false;
+  ModelPtr lab = compile_mjcf(foot_kick_mjcf(scene), why);
+  if (!lab) return false;
+  DataPtr lab_data = make_data(*lab);
+  if (!lab_data) return fail(why, "cannot allocate mjData");
+  mj_forward(lab.get(), lab_data.get());
+  {
+    auto renderer = OffscreenRenderer::create(*lab, why);
+    if (!renderer) return false;
+    Image frame;
+    const int goal_id = mj_name2id(lab.get(), mjOBJ_CAMERA, camera.name.c_str());
+    if (!renderer->render_camera(*lab, *lab_data, goal_id, &frame, why)) return false;
+    to_rgb(std::move(frame), &view->goal_image);
+  }
+  if (config.effects.any()) perception::apply_effects(config.effects, seed + 1, &view->goal_image);
+  view->goal_camera = perception::PinholeCamera(camera.intrinsics, goal_pose);
+  perception::BallDetection ball_in_goal_view;
+  if (!detector.detect(view->goal_image.view(), view->goal_camera, &ball_in_goal_view, why)) return false;
+  return perception::detect_goal(detector.last_white_mask(), view->goal_camera, ball_in_goal_view,
+                                 config.goal, &view->goal, why);
+}
+
+}  // namespace stoft::sim
