@@ -275,9 +275,11 @@ bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, B
     if (contour.size() < 8) continue;
     const double area = cv::contourArea(contour);
     if (area < min_area) continue;
-    cv::Point2f enc_centre;
-    float enc_radius = 0.0F;
-    cv::minEnclosingCircle(contour, enc_centre, enc_radius);
+    // The bounding box's centre and half its longer side stand in for the enclosing circle
+    // (cv::minEnclosingCircle takes hundreds of milliseconds on a long line's contour).
+    const cv::Rect box = cv::boundingRect(contour);
+    const cv::Point2f enc_centre(box.x + 0.5F * (box.width - 1), box.y + 0.5F * (box.height - 1));
+    const float enc_radius = 0.5F * static_cast<float>(std::max(box.width, box.height));
     if (enc_radius < o.min_radius_px * 0.8 || enc_radius > o.max_radius_px * 1.5) continue;
     ++out->candidates;
     // Boundary rays, half a pixel outwards (contour points are the inner boundary pixels);
