@@ -131,6 +131,7 @@ bool BallDetectorOptions::validate(std::string* why) const {
   if (!(min_radius_px >= 1.0) || !(max_radius_px > min_radius_px) || !std::isfinite(max_radius_px)) {
     return fail(why, "min_radius_px, max_radius_px: need 1 <= min < max");
   }
+  if (!(max_range > 0.0) || !std::isfinite(max_range)) return fail(why, "max_range: must be > 0");
   if (ransac_iterations < 1 || ransac_iterations > 10000) {
     return fail(why, "ransac_iterations: must be in [1, 10000]");
   }
@@ -401,6 +402,7 @@ bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, B
     d.inliers = inliers;
     localize_ball(camera, o, world_from_optical * cone.axis, alpha, &d);
     if (!d.position.allFinite() || d.position.z() < -o.ball_radius || d.position.z() > 5.0) continue;
+    if ((d.position - camera.position()).head<2>().norm() > o.max_range) continue;
     const double agree = d.airborne ? 0.4 : d.size_mismatch ? 0.8 : 1.0;
     d.confidence = std::min(1.0, coverage / 0.6) * share * std::min(1.0, fill / 0.45) * agree;
     if (d.confidence < o.min_confidence) continue;

@@ -129,6 +129,25 @@ TEST(BallDetector, FindsAndLocalizesARayTracedBall) {
   }
 }
 
+// Beyond max_range a ball is not reported (a few pixels of white that far cannot be told
+// from clutter); within it, the same frame gives the ball.
+TEST(BallDetector, BallsBeyondMaxRangeAreIgnored) {
+  const PinholeCamera camera(model::CameraIntrinsics{}, look_pose(Eigen::Vector3d(0.09, 0.0, 1.40), 0.0, 0.2));
+  Scene s;
+  s.ball = Eigen::Vector3d(7.0, 0.3, kR);
+  const RgbImage img = render(camera, s);
+  BallDetection d;
+  BallDetector near_only;
+  ASSERT_TRUE(near_only.detect(img.view(), camera, &d));
+  EXPECT_FALSE(d.found);
+  BallDetectorOptions far;
+  far.max_range = 10.0;
+  BallDetector detector(far);
+  ASSERT_TRUE(detector.detect(img.view(), camera, &d));
+  ASSERT_TRUE(d.found);
+  EXPECT_LT((d.position - s.ball).head<2>().norm(), 0.3);
+}
+
 TEST(BallDetector, HalfHiddenBallIsStillFoundWhereItIs) {
   const PinholeCamera camera = head_camera();
   Scene s;

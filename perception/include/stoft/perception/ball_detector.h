@@ -41,6 +41,9 @@ struct BallDetectorOptions {
   int open_px = 3;
   double min_radius_px = 3.0;  // apparent radius range accepted
   double max_radius_px = 260.0;
+  // Farthest ball accepted (m, horizontal from the camera): a ball the robot can act on. A few
+  // pixels of white beyond it (a far post's corner, a line's end) cannot be told from a ball.
+  double max_range = 6.0;
   int ransac_iterations = 64;
   double inlier_px = 1.25;     // boundary point to fitted cone (pixels)
   // A candidate is accepted at confidence >= min_confidence. Confidence multiplies: the
