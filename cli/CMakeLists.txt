@@ -23,6 +23,8 @@ target_sources(stoft PRIVATE compare_command.cpp)
 # `stoft sim`, `stoft sweep`, `stoft merge`: the MuJoCo kick lab and the accuracy study.
 target_sources(stoft PRIVATE sim_command.cpp hil_command.cpp sweep_command.cpp sweep_report.cpp
   cli_number.cpp robot_kick_command.cpp)
+# `stoft report kicks`: the paper's kick experiments on the robot, their logs and figures.
+target_sources(stoft PRIVATE kick_report_command.cpp)
 # `stoft dataset lab-kick-logs`: kick logs recorded in the lab (datasets/kick-logs-lab.csv).
 target_sources(stoft PRIVATE lab_kick_logs_command.cpp)
 # `stoft frames` (the head camera's frame set and its figures) and `stoft perceive`.
@@ -38,3 +40,4 @@ stoft_target_defaults(stoft)
 add_executable(stoft-runtime runtime_main.cpp)
 target_link_libraries(stoft-runtime PRIVATE stoft::runtime CLI11::CLI11 nlohmann_json::nlohmann_json)
 stoft_target_defaults(stoft-runtime)
+target_sources(stoft PRIVATE runtime_report_command.cpp)

@@ -29,10 +29,12 @@
 #include "compare_command.h"
 #include "frames_command.h"
 #include "kick_dataset.h"
+#include "kick_report_command.h"
 #include "lab_kick_logs_command.h"
 #include "mpc_phases.h"
 #include "perceive_command.h"
 #include "problem_io.h"
+#include "runtime_report_command.h"
 #include "sim_command.h"
 #include "sweep_command.h"
 #include "stoft/planners/sample_kernels.h"
@@ -530,6 +532,10 @@ int run(int argc, char** argv) {
   stoft::cli::MergeCommand merge(app);          // cli/sweep_command.h
   stoft::cli::FramesCommand frames(app);        // cli/frames_command.h
   stoft::cli::PerceiveCommand perceive(app);    // cli/perceive_command.h
+  CLI::App* report = app.add_subcommand("report", "Generated reports");
+  report->require_subcommand(1);
+  stoft::cli::KickReportCommand report_kicks(*report);      // cli/kick_report_command.h
+  stoft::cli::RuntimeReportCommand runtime_report(*report);  // cli/runtime_report_command.h
 
   try {
     app.parse(argc, argv);
@@ -555,6 +561,8 @@ int run(int argc, char** argv) {
   if (merge.parsed()) return merge.run();
   if (frames.parsed()) return frames.run();
   if (perceive.parsed()) return perceive.run();
+  if (report_kicks.parsed()) return report_kicks.run();
+  if (runtime_report.parsed()) return runtime_report.run(argv[0]);
   return kExitBadInput;
 }
 

@@ -400,8 +400,8 @@ std::string report_md(const SweepTable& table, const std::optional<sim::Shard>& 
   for (const auto& p : planners) m << ' ' << (lowest.count(p) ? percent(lowest[p]) : "-") << " |";
   m << "\n\n![success rate per angle](success-rate.svg)\n\n";
 
-  m << "## The planned impact in the lab\n\n"
-       "Relative errors over the episodes whose foot touched the ball, median / max: the foot's "
+  m << (is_robot(table) ? "## The planned impact on the robot\n\n" : "## The planned impact in the lab\n\n")
+    << "Relative errors over the episodes whose foot touched the ball, median / max: the foot's "
        "speed at the first foot-ball contact against the plan's |v_B|; the ball's speed when "
        "the contact ends against the impact law (1 + alpha) |v_foot| with the planner's nominal "
        "alpha; the launch direction against the shot direction.\n\n"

@@ -17,6 +17,7 @@ stoft_layer(sim
     src/frame_set.cpp
     src/robot_perception.cpp
     src/robot_kick.cpp
+    src/robot_kick_experiments.cpp
     src/hil.cpp
   DEPS stoft::runtime stoft::control stoft::perception stoft::planners stoft::model mujoco::mujoco Eigen3::Eigen
   PRIVATE_DEPS OpenGL::EGL Threads::Threads)

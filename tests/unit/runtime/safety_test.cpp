@@ -19,11 +19,14 @@ SafetyLimits limits() {
   return l;
 }
 
-// Replies from every motor at `t`, then a check at `t` with everything nominal.
+// Replies from every motor at `t`, a check at `t` with everything nominal, then the tick's
+// commands.
 Mode healthy_tick(SafetyMonitor& s, double t) {
   for (int j = 0; j < model::kBipedDofs; ++j) s.reply(j, t);
   s.imu_sample(t);
-  return s.check(t, Vector::Zero(), Vector::Zero(), Vector::Zero(), 0.0);
+  const Mode m = s.check(t, Vector::Zero(), Vector::Zero(), Vector::Zero(), 0.0);
+  for (int j = 0; j < model::kBipedDofs; ++j) s.asked(j, t);
+  return m;
 }
 
 TEST(Safety, StatesInOrder) {
@@ -52,7 +55,9 @@ TEST(Safety, WatchdogTripsJustPastItsTimeoutOnTheSilentMotor) {
     }
     s.imu_sample(t);
     s.check(t, Vector::Zero(), Vector::Zero(), Vector::Zero(), 0.0);
-    // Last reply at 10 ms: still running at 15 ms (5 ms old), damping at 16 ms.
+    for (int j = 0; j < model::kBipedDofs; ++j) s.asked(j, t);
+    // Last reply at 10 ms, the first unanswered command right after it: still running at
+    // 15 ms (5 ms unanswered), damping at 16 ms.
     if (t <= 0.0150001) {
       EXPECT_EQ(s.mode(), Mode::running) << t;
     } else {
@@ -62,6 +67,56 @@ TEST(Safety, WatchdogTripsJustPastItsTimeoutOnTheSilentMotor) {
   EXPECT_EQ(s.fault(), Fault::watchdog);
   EXPECT_EQ(s.fault_joint(), silent);
   EXPECT_NEAR(s.fault_time(), 0.016, 1e-9);
+}
+
+// A loop that stalls asks nothing: the replies it did not ask for are not missing. The command
+// before a 4.7 ms stall was lost: the watchdog waits for five unanswered commands (the lost one
+// and four after the stall) as well as 5 ms; a reply to any of them keeps it running, a motor
+// that stays silent trips at the fifth.
+TEST(Safety, WatchdogCountsOnlyCommandsTheLoopSent) {
+  for (const bool answers_after_stall : {true, false}) {
+    SafetyMonitor s(limits());
+    s.begin(0.0);
+    s.stood_up();
+    for (int k = 1; k <= 10; ++k) healthy_tick(s, 0.001 * k);  // last command at 10 ms (lost)
+    const int motor = 4;
+    auto tick = [&](double t, bool replies) {
+      for (int j = 0; j < model::kBipedDofs; ++j) {
+        if (j != motor || replies) s.reply(j, t);
+      }
+      s.imu_sample(t);
+      const Mode m = s.check(t, Vector::Zero(), Vector::Zero(), Vector::Zero(), 0.0);
+      for (int j = 0; j < model::kBipedDofs; ++j) s.asked(j, t);
+      return m;
+    };
+    // Woke 4.7 ms late; then 5.7, 6.7, 7.7 ms since the lost command, but 2, 3, 4 commands.
+    for (const double t : {0.0147, 0.0157, 0.0167, 0.0177}) EXPECT_EQ(tick(t, false), Mode::running) << t;
+    EXPECT_EQ(tick(0.0187, answers_after_stall), answers_after_stall ? Mode::running : Mode::damping);
+    if (!answers_after_stall) {
+      EXPECT_EQ(s.fault(), Fault::watchdog);
+      EXPECT_EQ(s.fault_joint(), motor);
+    }
+  }
+}
+
+// The IMU alike: a stall of the loop is not a silent IMU; five checks without a sample and 5 ms
+// are.
+TEST(Safety, ImuWatchdogCountsChecksAndTime) {
+  SafetyMonitor s(limits());
+  s.begin(0.0);
+  s.stood_up();
+  for (int k = 1; k <= 10; ++k) healthy_tick(s, 0.001 * k);  // last sample at 10 ms
+  auto tick = [&](double t) {
+    for (int j = 0; j < model::kBipedDofs; ++j) s.reply(j, t);
+    const Mode m = s.check(t, Vector::Zero(), Vector::Zero(), Vector::Zero(), 0.0);
+    for (int j = 0; j < model::kBipedDofs; ++j) s.asked(j, t);
+    return m;
+  };
+  EXPECT_EQ(tick(0.0190), Mode::running);  // 9 ms after a stall: one check without a sample
+  s.imu_sample(0.0195);                    // the IMU's stream resumes
+  for (int k = 20; k <= 24; ++k) EXPECT_EQ(tick(0.001 * k), Mode::running) << k;  // 5 ms old at 24.5
+  EXPECT_EQ(tick(0.025), Mode::damping);  // fifth check without one, 5.5 ms
+  EXPECT_EQ(s.fault(), Fault::imu_timeout);
 }
 
 TEST(Safety, DampingIsLatchedAndKeepsTheFirstFault) {
@@ -107,12 +162,7 @@ TEST(Safety, EachLimitTrips) {
     EXPECT_EQ(s.check(0.001, c.q, c.qd, c.tau, c.tilt), Mode::damping);
     EXPECT_EQ(s.fault(), c.fault) << to_string(c.fault);
   }
-  // The IMU has its own watchdog; bus-off and signals trip through trip().
-  SafetyMonitor s(limits());
-  s.begin(0.0);
-  for (int j = 0; j < model::kBipedDofs; ++j) s.reply(j, 0.006);
-  EXPECT_EQ(s.check(0.006, Vector::Zero(), Vector::Zero(), Vector::Zero(), 0.0), Mode::damping);
-  EXPECT_EQ(s.fault(), Fault::imu_timeout);
+  // Bus-off and signals trip through trip() (the IMU's watchdog has its own test).
   SafetyMonitor b(limits());
   b.begin(0.0);
   b.trip(Fault::bus_off, -1, 0.001);

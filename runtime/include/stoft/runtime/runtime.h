@@ -29,6 +29,7 @@
 #include "stoft/runtime/config.h"
 #include "stoft/runtime/imu.h"
 #include "stoft/runtime/loop_stats.h"
+#include "stoft/runtime/mpc_worker.h"
 #include "stoft/runtime/operator.h"
 #include "stoft/runtime/safety.h"
 #include "stoft/runtime/transport.h"
@@ -46,6 +47,10 @@ struct RuntimeOptions {
   bool operator_port = true;      // listen for UDP JSON commands
   std::vector<OperatorCommand> script;
   bool keep_log = false;          // per-tick records for write_log()
+  // The MPC solves on its own thread (mpc_worker.h); false solves it inside the tick, as the
+  // simulator does (for comparison).
+  bool mpc_thread = true;
+  void (*mpc_thread_init)() = nullptr;  // runs first on the MPC thread (tests count allocations)
   bool validate(std::string* why) const;
 };
 
@@ -65,11 +70,17 @@ struct RuntimeReport {
   TimingSummary period_us, compute_us;
   long overruns = 0, missed_deadlines = 0;
   long commands_sent = 0, commands_clamped = 0, send_failures = 0;
+  long commands_repeated = 0;  // sent twice: the motor's last reply was overdue
   FrameCounts replies;
   long error_frames = 0, bus_off = 0, malformed_datagrams = 0;
   long imu_samples = 0, imu_refused = 0;
   long operator_commands = 0, operator_refused = 0, script_commands = 0;
   double mean_vx_estimate = 0.0;  // while walking, from the estimator
+  bool mpc_thread = false;
+  MpcWorkerStats mpc;             // mpc_thread only
+  TimingSummary mpc_age_us;       // request to the tick that applies its wrenches
+  std::string kick_phase, kick_reason;  // the controller's kick at the end
+  int kick_plans = 0;
   std::vector<std::string> warnings;
 };
 
@@ -101,7 +112,8 @@ class Runtime {
 
   struct LogRecord {
     float t, period_us, compute_us, vx_command, est_x, est_y, est_z, est_vx, imu_ax, imu_az, imu_pitch_rate;
-    std::uint8_t mode;
+    std::uint8_t mode, kick_phase;
+    std::uint8_t nonfinite_torques;  // joints whose controller torque was not finite (sent as 0)
     std::array<float, model::kBipedDofs> q, tau, tau_measured;
   };
 
@@ -113,6 +125,8 @@ class Runtime {
   std::optional<model::BipedKinematics> kinematics_;
   std::optional<model::LegDynamics> dynamics_;
   std::unique_ptr<control::BipedController> biped_;
+  std::unique_ptr<MpcWorker> mpc_;  // options.mpc_thread
+  Histogram mpc_age_us_;
   SafetyMonitor safety_;
   LoopStats stats_;
   std::vector<std::vector<int>> motor_slot_;  // [bus][motor id] -> joint slot or -1
@@ -125,6 +139,7 @@ class Runtime {
   model::JointVector gravity_tau_ = model::JointVector::Zero();  // half the weight on each foot
   double mass_ = 0.0;
   std::array<bool, model::kBipedDofs> replied_{};
+  std::array<double, model::kBipedDofs> reply_time_{};  // tick time of each motor's last reply
   ImuSample imu_;
   bool imu_seen_ = false;
   double t0_wall_ = 0.0;  // CLOCK_MONOTONIC at start()
