@@ -37,13 +37,11 @@
 #include "runtime_report_command.h"
 #include "sim_command.h"
 #include "sweep_command.h"
+#include "stoft/model/assets.h"
 #include "stoft/planners/sample_kernels.h"
 #include "stoft/planners/stoft.h"
 #include "stoft/solvers/registry.h"
 
-#ifndef STOFT_SOURCE_DIR
-#define STOFT_SOURCE_DIR "."
-#endif
 
 namespace {
 
@@ -302,13 +300,7 @@ struct BenchArgs {
   Flag solver, problems, repeats;
 };
 
-std::string default_problem_set() {
-  const std::filesystem::path source = std::filesystem::path(STOFT_SOURCE_DIR) / "datasets";
-  const std::string name = "kicks-200.json";
-  std::error_code ec;
-  if (std::filesystem::exists(source / name, ec)) return (source / name).string();
-  return (std::filesystem::path("datasets") / name).string();
-}
+std::string default_problem_set() { return stoft::model::asset_path("datasets/kicks-200.json"); }
 
 int run_bench_plan(const BenchArgs& a) {
   std::vector<std::string> solvers = {"lbfgs"};
@@ -326,6 +318,15 @@ int run_bench_plan(const BenchArgs& a) {
     constexpr long long kMinSolves = 2000;
     const auto n = static_cast<long long>(problems.size());
     repeats = std::max(3LL, (kMinSolves + n - 1) / n);
+  }
+  // At most a million timed solves (a few minutes of L-BFGS on kicks-200).
+  constexpr double kMaxBenchSolves = 1e6;
+  if (static_cast<double>(problems.size()) * static_cast<double>(solvers.size()) *
+          static_cast<double>(repeats) > kMaxBenchSolves) {
+    refuse(a.repeats.name(), std::to_string(problems.size()) + " problems x " +
+                                 std::to_string(solvers.size()) + " solvers x " +
+                                 std::to_string(repeats) +
+                                 " repeats is more than the 1000000 solves a bench may run");
   }
 
   const bool show_progress = ::isatty(STDERR_FILENO) != 0;
@@ -377,6 +378,11 @@ int run_bench_mpc(const BenchMpcArgs& a) {
   const long long seed = a.seed.given() ? integer_flag(a.seed, 0, 1LL << 62) : 1;
   const long long repeats = a.repeats.given() ? integer_flag(a.repeats, 1, 100'000) : 20;
   const long long ipopt_every = a.ipopt_every.given() ? integer_flag(a.ipopt_every, 1, 100'000) : 1;
+  // Every phase's QPs are solved `repeats` times: at most a million timed solves per phase.
+  if (static_cast<double>(count) * static_cast<double>(repeats) > 1e6) {
+    refuse(a.repeats.name(), "--count " + std::to_string(count) + " x --repeats " +
+                                 std::to_string(repeats) + " is more than 1000000 solves per phase");
+  }
   double sim_seconds = 3.0;
   if (a.sim_seconds.given()) {
     sim_seconds = number_flag(a.sim_seconds);
@@ -471,6 +477,12 @@ int run(int argc, char** argv) {
   }
   CLI::App app{"stoft: STOFT swing-foot planning (kicks and walking swings) for a 5-DoF biped"};
   app.require_subcommand(1);
+  std::string asset_root;
+  app.add_option("--assets", asset_root,
+                 "Folder of the run-time assets, laid out as the source tree (model/assets/, "
+                 "datasets/, runtime/config/); default: share/stoft beside the executable's bin/. "
+                 "Give it before the subcommand")
+      ->type_name("DIR");
 
   PlanArgs plan_args;
   CLI::App* plan = app.add_subcommand(
@@ -490,9 +502,10 @@ int run(int argc, char** argv) {
   add_flag(bench_plan, bench_args.solver, "--solver", "NAME[,NAME...]",
            "Solver, or a comma list (e.g. lbfgs,nlopt) interleaved per problem; default lbfgs");
   add_flag(bench_plan, bench_args.problems, "--problems", "FILE",
-           "Problem set (default: datasets/kicks-200.json of the source tree)");
+           "Problem set (default: datasets/kicks-200.json under the asset root, see --assets)");
   add_flag(bench_plan, bench_args.repeats, "--repeats", "N",
-           "Solves per problem and solver (default: enough for 2000 solves per solver)");
+           "Solves per problem and solver (default: enough for 2000 solves per solver; at most "
+           "1000000 solves in all)");
 
   BenchMpcArgs bench_mpc_args;
   CLI::App* bench_mpc = bench->add_subcommand(
@@ -506,7 +519,7 @@ int run(int argc, char** argv) {
            "MPC states per scenario (stand, single-left/right, walk, walk-turn, push); default 20");
   add_flag(bench_mpc, bench_mpc_args.seed, "--seed", "SEED", "Generator seed (default 1)");
   add_flag(bench_mpc, bench_mpc_args.repeats, "--repeats", "N",
-           "Timed in-tree solves per QP (default 20)");
+           "Timed in-tree solves per QP (default 20; --count x --repeats at most 1000000)");
   add_flag(bench_mpc, bench_mpc_args.ipopt_every, "--ipopt-every", "K",
            "Ipopt (the accuracy reference) solves every K-th QP of each set once (default 1)");
   add_flag(bench_mpc, bench_mpc_args.sim_seconds, "--sim-seconds", "S",
@@ -543,6 +556,13 @@ int run(int argc, char** argv) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help: usage on stdout, exit 0
     std::cerr << "stoft: " << one_line(e.what()) << " (see --help)\n";
     return kExitBadInput;
+  }
+  if (!asset_root.empty()) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(asset_root, ec)) {
+      throw BadInput{"--assets: '" + asset_root + "' is not a folder"};
+    }
+    stoft::model::set_asset_root(asset_root);
   }
 
   if (plan->parsed()) return run_plan(plan_args);

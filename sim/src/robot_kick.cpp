@@ -110,6 +110,9 @@ bool RobotKickConfig::validate(std::string* why) const {
   if (!std::isfinite(placement_spread) || placement_spread < 0.0 || placement_spread > 0.1) {
     return fail(why, "placement_spread: must be in [0, 0.1] m");
   }
+  if (!start_offset.allFinite() || start_offset.norm() > 1.0) {
+    return fail(why, "start_offset: must be finite, at most 1 m");
+  }
   if (!std::isfinite(approach_distance) || approach_distance < 0.0 || approach_distance > 5.0) {
     return fail(why, "approach_distance: must be in [0, 5] m");
   }
@@ -141,7 +144,8 @@ bool RobotKickConfig::validate(std::string* why) const {
 }
 
 RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compiler,
-                               std::ostream* log, const KickMpcObserver& on_mpc_solve) {
+                               std::ostream* log, const KickMpcObserver& on_mpc_solve,
+                               EpisodeObserver* observer) {
   RobotKickResult out;
   FootKickResult& r = out.shot;
   r.measured_impact_speed = kNaN;
@@ -273,6 +277,7 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
   const Eigen::Vector3d hip_offset = sim.kinematics().hip_position(static_cast<model::Side>(kick_leg));
   Eigen::Vector3d base_start = ball_told - decision.ball_in_hip - hip_offset;
   if (config.approach == KickApproach::walk) base_start.x() -= config.approach_distance;
+  base_start.head<2>() += config.start_offset;
   sim.set_standing_pose(scene.stand_hip_height, base_start.x(), base_start.y(), 0.0);
 
   Eigen::Vector3d com_offset;
@@ -413,6 +418,16 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
       const Eigen::Vector3d after = ball_p();
       const int g = toucher();
       contact_now = contact_now || g >= 0;
+      if (observer) {
+        EpisodeSample sample;
+        sample.t = sim.time();
+        sample.foot = kr.striker;
+        sample.foot_velocity = kr.striker_velocity;
+        sample.ball = after;
+        sample.ball_velocity = ball_v();
+        sample.foot_contact = g >= 0;
+        observer->step(m, d, sample);
+      }
       if (g >= 0 && !touched) {
         touched = true;
         impact_now = true;
@@ -512,6 +527,7 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
       }
     }
   }
+  if (observer) observer->finish(m, d);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   out.sim_time = tick * dt;
   out.realtime_factor = wall > 0.0 ? out.sim_time / wall : 0.0;

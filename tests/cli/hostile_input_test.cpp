@@ -88,6 +88,8 @@ const Refusal kCases[] = {
     {"t_max_subnormal", {"plan", "--t-max=4.9e-324"}, "limits.t_max"},
     {"a_max_huge", {"plan", "--a-max", "1.7976931348623157e308"}, "limits.a_max"},
     {"v_max_huge", {"plan", "--v-max", "1e300"}, "limits.v_max"},
+    {"a_max_tiny", {"plan", "--a-max", "1e-300"}, "limits.a_max"},
+    {"v_max_tiny", {"plan", "--v-max", "1e-300"}, "limits.v_max"},
     {"rho_huge", {"plan", "--rho", "1e300"}, "rho"},
     // Crashes and bad error format in the readers.
     {"yaml_alias_recursion", kPlanFile, "x", "p.yaml", "x: &x [*x]\n"},
@@ -126,9 +128,23 @@ const Refusal kCases[] = {
      "--kicks"},
     {"dataset_million", {"dataset", "kicks", "--count", "1000000", "--out", "{dir}/k.json"},
      "--count"},
+    {"sweep_million_trials", {"sweep", "--trials", "1000000", "--out", "{dir}/out"}, "--trials"},
+    // 181 angles x 1000 trials x 2 planners: each flag within its range, the product not.
+    {"sweep_too_many_episodes",
+     {"sweep", "--angles", "-90:90:1", "--trials", "1000", "--out", "{dir}/out"}, "--trials"},
+    // 200 problems x 1 solver x 100000 repeats: within --repeats' range, over the total.
+    {"compare_too_many_solves",
+     {"compare", "--solvers", "lbfgs", "--repeats", "100000", "--out", "{dir}/out"}, "--repeats"},
+    {"bench_plan_too_many_solves", {"bench", "plan", "--repeats", "100000"}, "--repeats"},
+    {"bench_mpc_too_many_solves", {"bench", "mpc", "--count", "10000", "--repeats", "1000"},
+     "--repeats"},
+    {"assets_not_a_folder", {"--assets", "{dir}/none", "plan"}, "--assets"},
     // Outputs: a refusal after the output flags were read leaves no file.
     {"sim_log_then_bad_render",
      {"sim", "--scenario", "foot-kick", "--angle", "0", "--log", "{dir}/log.csv", "--render", "{dir}/frame.gif"},
+     "--render"},
+    {"robot_kick_log_then_bad_render",
+     {"sim", "--scenario", "kick", "--angle", "0", "--log", "{dir}/log.csv", "--render", "{dir}/frame.gif"},
      "--render"},
     {"sim_log_into_missing_folder",
      {"sim", "--scenario", "foot-kick", "--angle", "0", "--log", "{dir}/missing/log.csv"}, "--log"},
