@@ -2,11 +2,11 @@
 # headers in P/include/stoft, `stoft` and `stoft-runtime` in P/bin, the run-time assets in
 # P/share/stoft (laid out as in the source tree, stoft/model/assets.h) and the CMake package in
 # P/lib/cmake/stoft: find_package(stoft) gives stoft::model, solvers, planners, control,
-# runtime and sim.
+# runtime, perception and sim.
 
 include(CMakePackageConfigHelpers)
 
-set(STOFT_EXPORTED_LAYERS model solvers planners control runtime sim)
+set(STOFT_EXPORTED_LAYERS model solvers planners control runtime perception sim)
 set(STOFT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/stoft)
 
 foreach(layer IN LISTS STOFT_EXPORTED_LAYERS)
