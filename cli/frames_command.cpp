@@ -58,6 +58,72 @@ perception::PinholeCamera frame_camera(const FrameRow& row) {
   return perception::PinholeCamera(model::find_camera("head")->intrinsics, row.truth.camera);
 }
 
+// A 4x nearest-neighbour zoom of the 80x60 crop of `src` (3 bytes per pixel, or 1 when
+// `grey`) around `centre`, pasted into `dst` at (x0, y0).
+void paste_zoom(const std::uint8_t* src, bool grey, int W, int H, const Eigen::Vector2d& centre,
+                perception::RgbImage* dst, int x0, int y0) {
+  constexpr int kScale = 4, kW = 80, kH = 60;
+  const int cx = std::clamp(static_cast<int>(std::lround(centre.x())) - kW / 2, 0, W - kW);
+  const int cy = std::clamp(static_cast<int>(std::lround(centre.y())) - kH / 2, 0, H - kH);
+  for (int y = 0; y < kH * kScale; ++y) {
+    for (int x = 0; x < kW * kScale; ++x) {
+      const std::size_t p = static_cast<std::size_t>(cy + y / kScale) * W + (cx + x / kScale);
+      std::uint8_t* q = &dst->rgb[(static_cast<std::size_t>(y0 + y) * dst->width + (x0 + x)) * 3];
+      for (int c = 0; c < 3; ++c) q[c] = grey ? src[p] : src[3 * p + c];
+    }
+  }
+}
+
+// The panel of a miss or a false detection: the frame (truth, candidates) and two zooms.
+perception::RgbImage miss_panel(const perception::RgbImage& image, const perception::PinholeCamera& camera,
+                                const perception::BallDetector& detector, const perception::BallDetection& ball,
+                                const sim::FrameTruth& t, const std::string& label) {
+  perception::RgbImage frame = image;
+  for (const perception::BallCandidate& c : detector.last_candidates()) {
+    if (c.radius_px <= 0.0) continue;
+    perception::BallDetection circle;
+    circle.found = true;
+    circle.centre = c.centre;
+    circle.radius_px = c.radius_px;
+    perception::draw_ball(circle, &frame);
+  }
+  perception::draw_ball(ball, &frame);
+  if (t.ball_in_view) perception::draw_marker(t.ball, camera, {0, 255, 255}, &frame);
+  perception::draw_text(label, 8, 18, {255, 255, 255}, &frame);
+  int line = 36;
+  for (const perception::BallCandidate& c : detector.last_candidates()) {
+    if (line > 470) break;
+    const std::string text = "s" + std::to_string(c.source) + " (" + std::to_string(static_cast<int>(c.centre.x())) + "," +
+                             std::to_string(static_cast<int>(c.centre.y())) + ") r " +
+                             format_number(std::round(c.radius_px * 10) / 10) + " cov " +
+                             format_number(std::round(c.coverage * 100) / 100) + " ring " +
+                             format_number(std::round(c.share * 100) / 100) + " fill " +
+                             format_number(std::round(c.fill * 100) / 100) + " agr " +
+                             format_number(c.agree) + " conf " +
+                             format_number(std::round(c.confidence * 100) / 100) +
+                             (c.rejected.empty() ? "" : " : " + c.rejected);
+    perception::draw_text(text, 8, line, {255, 255, 160}, &frame);
+    line += 16;
+  }
+  Eigen::Vector2d focus(image.width / 2.0, image.height / 2.0);
+  if (t.ball_in_view) {
+    if (const auto px = camera.project(t.ball)) focus = *px;
+  } else if (ball.found) {
+    focus = ball.centre;
+  }
+  perception::RgbImage panel;
+  panel.width = image.width + 320;
+  panel.height = std::max(image.height, 480);
+  panel.rgb.assign(static_cast<std::size_t>(panel.width) * panel.height * 3, 0);
+  for (int y = 0; y < image.height; ++y) {
+    std::copy_n(&frame.rgb[static_cast<std::size_t>(y) * image.width * 3], image.width * 3,
+                &panel.rgb[static_cast<std::size_t>(y) * panel.width * 3]);
+  }
+  paste_zoom(image.rgb.data(), false, image.width, image.height, focus, &panel, image.width, 0);
+  paste_zoom(detector.last_mask().data(), true, image.width, image.height, focus, &panel, image.width, 240);
+  return panel;
+}
+
 // A detection counts as the ball when it lies within this of the truth (horizontal).
 double match_radius(double distance) { return std::max(0.15, 0.1 * distance); }
 
@@ -84,6 +150,13 @@ FramesCommand::FramesCommand(CLI::App& app) {
   evaluate_->add_option("--annotate", annotate_,
                         "Also write every frame with its detections drawn (and the candidate "
                         "mask beside it) into this directory");
+  evaluate_->add_option("--misses", misses_,
+                        "Also write each miss, wrong place and false detection into this "
+                        "directory: the frame with the truth (cyan) and every candidate region's "
+                        "fitted circle and confidence factors, beside a 4x zoom of the frame and "
+                        "of the candidate mask around the ball (or the false detection)");
+  evaluate_->add_option("--files", files_,
+                        "Only these frames (comma-separated file names from frames.csv)");
   bench_ = frames->add_subcommand(
       "bench",
       "Time detection + localization (ball and goal) per frame on one thread: median and p99 "
@@ -143,7 +216,22 @@ int FramesCommand::evaluate() const {
   if (!read_frame_csv((std::filesystem::path(dir_) / "frames.csv").string(), &rows, &why)) {
     return refuse("--dir", why);
   }
+  if (!files_.empty()) {
+    std::vector<FrameRow> picked;
+    const std::string list = "," + files_ + ",";
+    for (const FrameRow& row : rows) {
+      if (list.find("," + row.file + ",") != std::string::npos) picked.push_back(row);
+    }
+    if (picked.empty()) return refuse("--files", "none of '" + files_ + "' is in " + dir_ + "/frames.csv");
+    rows = std::move(picked);
+  }
+  if (!misses_.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(misses_, ec);
+    if (ec || !std::filesystem::is_directory(misses_)) return refuse("--misses", "cannot create directory '" + misses_ + "'");
+  }
   perception::BallDetector detector;
+  detector.keep_candidates(!misses_.empty());
   const perception::GoalDetectorOptions goal_options;
   int half_visible = 0, recalled = 0, empty = 0, false_on_empty = 0, wrong = 0, partly = 0, partly_found = 0;
   int goals = 0, goals_found = 0;
@@ -179,6 +267,7 @@ int FramesCommand::evaluate() const {
       perception::write_png((std::filesystem::path(annotate_) / row.file).string(), out.view(), &why);
     }
     const bool has_ball = t.ball_in_view && t.visible_fraction > 0.0;
+    const std::size_t misses_before = misses.size();
     if (!has_ball) {
       ++empty;
       if (ball.found) {
@@ -206,6 +295,12 @@ int FramesCommand::evaluate() const {
         bins[std::min<std::size_t>(7, static_cast<std::size_t>(t.distance / 0.5))].push_back(error);
         if (std::abs(t.distance - 1.0) <= 0.25) at1.push_back(error);
         if (std::abs(t.distance - 3.0) <= 0.5) at3.push_back(error);
+      }
+    }
+    if (!misses_.empty() && misses.size() > misses_before) {
+      const perception::RgbImage panel = miss_panel(image, camera, detector, ball, t, misses.back());
+      if (!perception::write_png((std::filesystem::path(misses_) / row.file).string(), panel.view(), &why)) {
+        return refuse("--misses", why);
       }
     }
     // The goal, when both posts' feet are in view and unhidden by the ball.

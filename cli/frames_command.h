@@ -27,7 +27,7 @@ class FramesCommand {
   CLI::App* generate_ = nullptr;
   CLI::App* evaluate_ = nullptr;
   CLI::App* bench_ = nullptr;
-  std::string out_, count_ = "400", seed_ = "1", dir_, json_, annotate_, repeats_ = "5";
+  std::string out_, count_ = "400", seed_ = "1", dir_, json_, annotate_, misses_, files_, repeats_ = "5";
 };
 
 }  // namespace stoft::cli

@@ -126,6 +126,9 @@ bool BallDetectorOptions::validate(std::string* why) const {
   if (!std::isfinite(ball_radius) || ball_radius <= 0.0) return fail(why, "ball_radius: must be > 0");
   if (!(max_saturation > 0.0 && max_saturation < 1.0)) return fail(why, "max_saturation: must be in (0, 1)");
   if (min_value < 0 || min_value > 255) return fail(why, "min_value: must be in [0, 255]");
+  if (!(strict_saturation > 0.0 && strict_saturation <= max_saturation)) {
+    return fail(why, "strict_saturation: must be in (0, max_saturation]");
+  }
   if (close_px < 1 || close_px > 31) return fail(why, "close_px: must be in [1, 31]");
   if (open_px < 0 || open_px > 31) return fail(why, "open_px: must be in [0, 31]");
   if (!(min_radius_px >= 1.0) || !(max_radius_px > min_radius_px) || !std::isfinite(max_radius_px)) {
@@ -137,6 +140,9 @@ bool BallDetectorOptions::validate(std::string* why) const {
   }
   if (!(inlier_px > 0.0) || !std::isfinite(inlier_px)) return fail(why, "inlier_px: must be > 0");
   if (!(min_confidence >= 0.0 && min_confidence <= 1.0)) return fail(why, "min_confidence: must be in [0, 1]");
+  if (!(min_part_confidence >= 0.0 && min_part_confidence <= 1.0)) {
+    return fail(why, "min_part_confidence: must be in [0, 1]");
+  }
   if (!(range_agreement > 0.0) || !std::isfinite(range_agreement)) {
     return fail(why, "range_agreement: must be > 0");
   }
@@ -155,6 +161,12 @@ struct BallDetector::Scratch {
   std::vector<Eigen::Vector2d> pixels;
   std::vector<char> use;
   std::vector<std::uint8_t> mask_bytes, white_bytes;
+  bool keep = false;
+  std::vector<BallCandidate> kept;
+  // Region opening (examine_region) and the strict pass through the net.
+  cv::Mat region, dist, dist2, core, strict, strict_closed, smooth;
+  std::vector<std::vector<cv::Point>> sub, strict_contours;
+  std::vector<cv::Rect> failed;
 };
 
 BallDetector::BallDetector(BallDetectorOptions options)
@@ -165,6 +177,8 @@ BallDetector& BallDetector::operator=(BallDetector&&) noexcept = default;
 
 const std::vector<std::uint8_t>& BallDetector::last_mask() const { return scratch_->mask_bytes; }
 const std::vector<std::uint8_t>& BallDetector::last_white_mask() const { return scratch_->white_bytes; }
+const std::vector<BallCandidate>& BallDetector::last_candidates() const { return scratch_->kept; }
+void BallDetector::keep_candidates(bool keep) { scratch_->keep = keep; }
 
 void localize_ball(const PinholeCamera& camera, const BallDetectorOptions& o,
                    const Eigen::Vector3d& axis, double alpha, BallDetection* out) {
@@ -193,8 +207,8 @@ void localize_ball(const PinholeCamera& camera, const BallDetectorOptions& o,
     const double disagreement = std::abs(rho_s / rho_g - 1.0);
     out->size_mismatch = disagreement > o.range_agreement;
     if (disagreement <= 2.0 * o.range_agreement) {
-      // On the ground: both cues fused, or the ground cue alone when the size is off (a
-      // boundary eaten by shade or blur) but not so far off as a ball in the air.
+      // On the ground: both cues fused, or the ground cue alone when the size is off but
+      // not so far off as a ball in the air.
       out->airborne = false;
       const double wg = 1.0 / (sigma_g * sigma_g), ws = out->size_mismatch ? 0.0 : 1.0 / (sigma_s * sigma_s);
       const double rho = (wg * rho_g + ws * rho_s) / (wg + ws);
@@ -260,6 +274,8 @@ bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, B
     s.closed.copyTo(s.opened);
   }
   s.contours.clear();
+  s.kept.clear();
+  s.failed.clear();
   cv::findContours(s.opened, s.contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
 
   const double f = camera.focal();
@@ -272,17 +288,28 @@ bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, B
     return static_cast<std::size_t>((lcg >> 33) % n);
   };
 
-  for (const std::vector<cv::Point>& contour : s.contours) {
-    if (contour.size() < 8) continue;
+  // One region's boundary `contour`: the cone fit and its checks against `check` (the
+  // mask the region came from, closed). True when it made an accepted candidate.
+  auto examine = [&](const std::vector<cv::Point>& contour, const cv::Mat& check, int source) -> bool {
+    if (contour.size() < 8) return false;
     const double area = cv::contourArea(contour);
-    if (area < min_area) continue;
+    if (area < min_area) return false;
     // The bounding box's centre and half its longer side stand in for the enclosing circle
     // (cv::minEnclosingCircle takes hundreds of milliseconds on a long line's contour).
     const cv::Rect box = cv::boundingRect(contour);
     const cv::Point2f enc_centre(box.x + 0.5F * (box.width - 1), box.y + 0.5F * (box.height - 1));
     const float enc_radius = 0.5F * static_cast<float>(std::max(box.width, box.height));
-    if (enc_radius < o.min_radius_px * 0.8 || enc_radius > o.max_radius_px * 1.5) continue;
+    if (enc_radius < o.min_radius_px * 0.8 || enc_radius > o.max_radius_px * 1.5) return false;
     ++out->candidates;
+    BallCandidate cand;
+    cand.source = source;
+    cand.box_min = Eigen::Vector2d(box.x, box.y);
+    cand.box_max = Eigen::Vector2d(box.x + box.width - 1, box.y + box.height - 1);
+    auto drop = [&](const char* reason) {
+      if (!s.keep) return;
+      cand.rejected = reason;
+      s.kept.push_back(cand);
+    };
     // Boundary rays, half a pixel outwards (contour points are the inner boundary pixels);
     // points on the image border belong to the frame, not the ball.
     s.rays.clear();
@@ -292,7 +319,7 @@ bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, B
     const std::size_t stride = (contour.size() + 399) / 400;
     for (std::size_t k = 0; k < contour.size(); k += stride) {
       const cv::Point& q = contour[k];
-      if (q.x <= 0 || q.y <= 0 || q.x >= W - 1 || q.y >= H - 1) continue;
+      if (q.x <= 0 || q.y <= 0 || q.x >= W - 1 || q.y >= H - 1) return false;
       Eigen::Vector2d d(q.x - enc_centre.x, q.y - enc_centre.y);
       const double n = d.norm();
       const Eigen::Vector2d px = n > 1e-9 ? Eigen::Vector2d(q.x + 0.5 * d.x() / n, q.y + 0.5 * d.y() / n)
@@ -301,7 +328,10 @@ bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, B
       s.rays.push_back(camera.optical_ray(px.x(), px.y()).normalized());
     }
     const std::size_t n = s.rays.size();
-    if (n < 8) continue;
+    if (n < 8) {
+      drop("fewer than 8 boundary points off the border");
+      return false;
+    }
     // RANSAC over three boundary rays: spread around the contour, or close together (a ball
     // merged with a line or a post is a short arc of a long contour). A hypothesis scores by
     // the sectors of its circle its inliers cover (a big circle fitted to a straight edge
@@ -352,7 +382,10 @@ bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, B
         best = c;
       }
     }
-    if (!best.ok || best_count < 6) continue;
+    if (!best.ok || best_count < 6) {
+      drop("no circle hypothesis with 6 inliers");
+      return false;
+    }
     s.use.assign(n, 0);
     Cone cone = best;
     for (int refine = 0; refine < 3; ++refine) {
@@ -368,7 +401,11 @@ bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, B
     }
     const double alpha = std::acos(cone.cos_alpha);
     const double r_px = f * std::tan(alpha);
-    if (r_px < o.min_radius_px || r_px > o.max_radius_px || inliers < 6) continue;
+    cand.radius_px = r_px;
+    if (r_px < o.min_radius_px || r_px > o.max_radius_px || inliers < 6) {
+      drop("refined circle out of the radius range or under 6 inliers");
+      return false;
+    }
     const Eigen::Vector2d centre(camera.principal_point().x() + f * cone.axis.x() / cone.axis.z(),
                                  camera.principal_point().y() + f * cone.axis.y() / cone.axis.z());
     // Coverage: the share of 36 sectors around the centre holding an inlier.
@@ -390,10 +427,14 @@ bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, B
     // background there; a patch of a larger white region (the net, a post's side) does not.
     const double alpha_in = std::max(1.2 * alpha, alpha + 2.0 / f);
     const double alpha_out = std::max(1.5 * alpha, alpha + 4.0 / f);
-    const RegionCounts counts = count_region(s.closed, camera, cone.axis, alpha, alpha_in, alpha_out);
+    const RegionCounts counts = count_region(check, camera, cone.axis, alpha, alpha_in, alpha_out);
     const double fill = counts.inside > 0 ? static_cast<double>(counts.inside_filled) / counts.inside : 0.0;
     const double ring_fill = counts.ring > 0 ? static_cast<double>(counts.ring_filled) / counts.ring : 1.0;
     const double share = std::clamp((0.6 - ring_fill) / 0.4, 0.0, 1.0);
+    cand.centre = centre;
+    cand.coverage = coverage;
+    cand.fill = fill;
+    cand.share = share;
     BallDetection d;
     d.found = true;
     d.centre = centre;
@@ -401,19 +442,118 @@ bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, B
     d.coverage = coverage;
     d.inliers = inliers;
     localize_ball(camera, o, world_from_optical * cone.axis, alpha, &d);
-    if (!d.position.allFinite() || d.position.z() < -o.ball_radius || d.position.z() > 5.0) continue;
-    if ((d.position - camera.position()).head<2>().norm() > o.max_range) continue;
+    if (!d.position.allFinite() || d.position.z() < -o.ball_radius || d.position.z() > 5.0) {
+      drop("localized below the ground or above 5 m");
+      return false;
+    }
+    if ((d.position - camera.position()).head<2>().norm() > o.max_range) {
+      drop("beyond max_range");
+      return false;
+    }
     const double agree = d.airborne ? 0.4 : d.size_mismatch ? 0.8 : 1.0;
     d.confidence = std::min(1.0, coverage / 0.6) * share * std::min(1.0, fill / 0.45) * agree;
-    if (d.confidence < o.min_confidence) continue;
+    cand.agree = agree;
+    cand.confidence = d.confidence;
+    // Parts left by the opening and regions of the strict pass are pieces of something
+    // larger (a goal's corner, a line's end can pass for a ball): they need more.
+    if (d.confidence < (source == 0 ? o.min_confidence : o.min_part_confidence)) {
+      drop("confidence under min_confidence");
+      return false;
+    }
+    drop("");
     if (!out->found || d.confidence > out->confidence ||
         (d.confidence == out->confidence && d.radius_px > out->radius_px)) {
       const int candidates = out->candidates;
       *out = d;
       out->candidates = candidates;
     }
+    return true;
+  };
+
+  // A region whose thickest part is much thicker than the rest (a ball with a field line
+  // through it, a ball against a post) is opened by a disc of a bit over half its inscribed
+  // radius: a disc survives an opening by a smaller disc unchanged, the thin parts do not.
+  // The opened parts replace the region when they lose more than a tenth of its area.
+  auto examine_region = [&](const std::vector<std::vector<cv::Point>>& contours, std::size_t i,
+                            const cv::Mat& check, int source) -> bool {
+    const std::vector<cv::Point>& contour = contours[i];
+    if (contour.size() < 8) return false;
+    const cv::Rect box = cv::boundingRect(contour);
+    const double enc = 0.5 * std::max(box.width, box.height);
+    const double area = cv::contourArea(contour);
+    if (enc < o.min_radius_px * 0.8 || area < min_area || area > 0.75 * std::numbers::pi * enc * enc) {
+      return examine(contour, check, source);
+    }
+    const cv::Point pad(2, 2);
+    s.region.create(box.height + 4, box.width + 4, CV_8U);
+    s.region.setTo(0);
+    cv::drawContours(s.region, contours, static_cast<int>(i), cv::Scalar(255), cv::FILLED, cv::LINE_8,
+                     cv::noArray(), 0, pad - box.tl());
+    cv::distanceTransform(s.region, s.dist, cv::DIST_L2, cv::DIST_MASK_5);
+    double dmax = 0.0;
+    cv::minMaxLoc(s.dist, nullptr, &dmax);
+    const double t = 0.55 * dmax;
+    if (t < 1.5) return examine(contour, check, source);
+    // Erosion: the pixels deeper than t; dilation: within t of one of them (and in the region).
+    cv::compare(s.dist, t, s.core, cv::CMP_LE);  // 0 on the eroded set, for its distance map
+    cv::distanceTransform(s.core, s.dist2, cv::DIST_L2, cv::DIST_MASK_5);
+    cv::compare(s.dist2, t + 0.5, s.core, cv::CMP_LE);
+    cv::bitwise_and(s.core, s.region, s.core);
+    const int kept_area = cv::countNonZero(s.core);
+    if (kept_area >= 0.9 * cv::countNonZero(s.region)) return examine(contour, check, source);
+    s.sub.clear();
+    cv::findContours(s.core, s.sub, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, box.tl() - pad);
+    bool any = false;
+    for (const std::vector<cv::Point>& part : s.sub) any = examine(part, check, source + 1) || any;
+    return any;
+  };
+
+  for (std::size_t i = 0; i < s.contours.size(); ++i) {
+    if (examine_region(s.contours, i, s.closed, 0)) continue;
+    // A region with no ball in it may hold one seen through the goal's translucent net (the
+    // net over the grass passes max_saturation): the region again at the strict saturation
+    // of a noise-smoothed image, which keeps the ball and drops the net.
+    const cv::Rect box = cv::boundingRect(s.contours[i]);
+    if (std::max(box.width, box.height) < 4.0 * o.min_radius_px) continue;
+    s.failed.push_back(box);
+  }
+  if (!s.failed.empty()) {
+    s.strict.create(H, W, CV_8U);
+    s.strict.setTo(0);
+    s.strict_closed.create(H, W, CV_8U);
+    s.strict_closed.setTo(0);
+    const cv::Mat rgb(H, W, CV_8UC3, const_cast<std::uint8_t*>(image.rgb));
+    const int strict_num = static_cast<int>(std::lround(o.strict_saturation * 1024.0));
+    for (const cv::Rect& box : s.failed) {
+      const cv::Rect roi = cv::Rect(box.x - 3, box.y - 3, box.width + 6, box.height + 6) & cv::Rect(0, 0, W, H);
+      cv::blur(rgb(roi), s.smooth, cv::Size(3, 3));
+      cv::Mat strict = s.strict(roi);
+      for (int y = 0; y < roi.height; ++y) {
+        const std::uint8_t* p = s.smooth.ptr<std::uint8_t>(y);
+        const std::uint8_t* m = s.closed.ptr<std::uint8_t>(roi.y + y) + roi.x;
+        std::uint8_t* q = strict.ptr<std::uint8_t>(y);
+        for (int x = 0; x < roi.width; ++x, p += 3) {
+          const int hi = std::max({p[0], p[1], p[2]});
+          const int lo = std::min({p[0], p[1], p[2]});
+          q[x] = (m[x] && hi >= o.min_value && (hi - lo) * 1024 <= strict_num * hi) ? 255 : 0;
+        }
+      }
+      cv::Mat closed = s.strict_closed(roi);
+      cv::morphologyEx(strict, closed, cv::MORPH_CLOSE, s.kernel);
+    }
+    if (o.open_px > 1) {
+      cv::morphologyEx(s.strict_closed, s.strict, cv::MORPH_OPEN, s.open_kernel);
+    } else {
+      s.strict_closed.copyTo(s.strict);
+    }
+    s.strict_contours.clear();
+    cv::findContours(s.strict, s.strict_contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    for (std::size_t i = 0; i < s.strict_contours.size(); ++i) {
+      examine_region(s.strict_contours, i, s.strict_closed, 2);
+    }
   }
   return true;
 }
+
 
 }  // namespace stoft::perception

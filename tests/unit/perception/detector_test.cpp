@@ -22,6 +22,9 @@ struct Scene {
   Eigen::Vector3d goal_centre = Eigen::Vector3d(3.0, 0.0, 0.0);
   double occluder_y = -1e9;  // a dark vertical slab at x = ball.x - 0.15 for y < occluder_y (none by default)
   double noise = 0.0;
+  // A white field line on the grass through the ball's foot, across the view (along y), of
+  // this half width (m; 0 = none).
+  double line_half_width = 0.0;
 };
 
 bool hit_sphere(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& c, double r, double* t) {
@@ -62,6 +65,7 @@ RgbImage render(const PinholeCamera& camera, const Scene& s) {
           best = -o.z() / d.z();
           const Eigen::Vector3d g = o + best * d;
           c = std::fmod(std::abs(g.x()), 1.0) < 0.5 ? Eigen::Vector3d(0.2, 0.45, 0.2) : Eigen::Vector3d(0.17, 0.4, 0.17);
+          if (std::abs(g.x() - s.ball.x()) < s.line_half_width) c = Eigen::Vector3d::Constant(0.92);
         }
         if (s.has_ball && hit_sphere(o, d, s.ball, kR, &t) && t < best) {
           best = t;
@@ -160,6 +164,30 @@ TEST(BallDetector, HalfHiddenBallIsStillFoundWhereItIs) {
   ASSERT_TRUE(d.found);
   EXPECT_LT((d.position - s.ball).head<2>().norm(), 0.03);
   EXPECT_LT(d.coverage, 0.8);
+}
+
+// A ball standing on a field line (datasets/frames-small frame-0008): the line's white joins
+// the ball's region, and a circle fitted to that region's outline takes the line's edges in;
+// the ball is found from its own outline, as far off as without the line.
+TEST(BallDetector, BallOnAFieldLineIsLocalizedFromItsOwnOutline) {
+  const PinholeCamera camera = head_camera();
+  BallDetector detector;
+  for (const Eigen::Vector3d& ball : {Eigen::Vector3d(1.5, -0.1, kR), Eigen::Vector3d(0.8, 0.2, kR)}) {
+    for (const double half_width : {0.02, 0.04}) {
+      Scene s;
+      s.ball = ball;
+      s.noise = 2.0;
+      s.line_half_width = half_width;
+      const RgbImage img = render(camera, s);
+      BallDetection d;
+      ASSERT_TRUE(detector.detect(img.view(), camera, &d));
+      ASSERT_TRUE(d.found) << ball.transpose() << " line " << half_width;
+      EXPECT_LT((d.position - ball).head<2>().norm(), 0.01) << ball.transpose() << " line " << half_width
+                                                             << " -> " << d.position.transpose();
+      const double D = (ball - camera.position()).norm();
+      EXPECT_NEAR(d.radius_px, camera.focal() * std::tan(std::asin(kR / D)), 0.6);
+    }
+  }
 }
 
 TEST(BallDetector, NoBallNoDetectionEvenWithGoalPosts) {

@@ -35,6 +35,9 @@ struct BallDetectorOptions {
   // translucent net over grass ~0.21, the white ball ~0 plus the sensor noise.
   double max_saturation = 0.12;
   int min_value = 55;
+  // A region with no ball is searched again at this saturation of the image smoothed over
+  // 3x3 pixels: a ball behind the goal's net stays (~0.01), the net over grass goes (>= 0.06).
+  double strict_saturation = 0.04;
   int close_px = 3;           // morphological closing (square, pixels) over the seams
   // Morphological opening after the closing (square, pixels; 0 = none): cuts thin white
   // lines off a ball they touch.
@@ -51,6 +54,9 @@ struct BallDetectorOptions {
   // the inliers' share of the region's boundary, the region's fill of its disc, and the
   // agreement of the two range cues for a ball on the ground.
   double min_confidence = 0.5;
+  // The same for a part of a region left by opening its thin parts away and for a region of
+  // the strict pass (pieces of larger white things: a goal's corner, a line's end).
+  double min_part_confidence = 0.85;
   // The size cue's range may differ from the ground cue's by this fraction and still be
   // fused with it; up to twice this the ground cue is used alone; beyond, the ball is taken
   // as airborne (the size cue alone).
@@ -81,6 +87,19 @@ struct BallDetection {
   int candidates = 0;             // regions examined
 };
 
+// One region the last detect() examined, for diagnostics: its fitted circle (if any), the
+// factors of its confidence, and why it was not taken (empty when accepted).
+struct BallCandidate {
+  Eigen::Vector2d box_min = Eigen::Vector2d::Zero(), box_max = Eigen::Vector2d::Zero();  // pixels
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double radius_px = 0.0;
+  double coverage = 0.0, share = 0.0, fill = 0.0, agree = 0.0, confidence = 0.0;
+  // 0 a region of the candidate mask, 1 a part of one left by the opening of its thin parts,
+  // 2 and 3 the same in the strict pass (a region searched again at strict_saturation).
+  int source = 0;
+  std::string rejected;
+};
+
 class BallDetector {
  public:
   explicit BallDetector(BallDetectorOptions options = {});
@@ -101,6 +120,9 @@ class BallDetector {
   // The stricter white mask of the last detect() (opaque white: posts, lines, the ball's
   // lit side), for the goal detector.
   const std::vector<std::uint8_t>& last_white_mask() const;
+  // The regions of the last detect() (kept only while keep_candidates is set: it allocates).
+  const std::vector<BallCandidate>& last_candidates() const;
+  void keep_candidates(bool keep);
 
  private:
   struct Scratch;
