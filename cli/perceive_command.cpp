@@ -16,6 +16,8 @@
 #include "stoft/perception/annotate.h"
 #include "stoft/perception/ball_filter.h"
 #include "stoft/sim/lab_camera.h"
+#include "stoft/sim/robot_kick.h"
+#include "stoft/sim/robot_perception.h"
 #include "stoft/sim/render.h"
 #include "stoft/sim/random.h"
 
@@ -166,6 +168,115 @@ class CameraWatcher : public sim::EpisodeObserver {
   std::string csv_, error_;
 };
 
+
+// The robot kick's head camera over the episode: the biped scene rendered from the model's own
+// camera at the camera's rate (the robot's legs and feet in the picture), every frame detected,
+// localized and filtered against the truth; at the request time the two looks the kick is
+// planned from (sim::look_from_robot), kept for the aim image.
+class RobotCameraWatcher : public sim::EpisodeObserver {
+ public:
+  RobotCameraWatcher(const sim::RobotKickConfig& config, const model::CameraConfig& camera, std::string out)
+      : config_(config), camera_(camera), out_(std::move(out)), detector_(config.kick.perception.ball) {
+    perception::BallFilterOptions filter;
+    filter.ball = sim::nominal_ball();
+    filter_ = perception::BallFilter(filter);
+    csv_ = "t,found,u,v,radius_px,confidence,est_x,est_y,est_z,true_x,true_y,true_z,error,"
+           "filter_x,filter_y,filter_vx,filter_vy,true_vx,true_vy\n";
+  }
+  bool ok(std::string* why) const {
+    if (!error_.empty()) *why = error_;
+    return error_.empty();
+  }
+  const std::string& csv() const { return csv_; }
+  const std::optional<sim::RobotView>& look() const { return look_; }
+  int frames = 0, detected = 0;
+  std::vector<double> errors, filter_errors;
+  std::vector<std::string> pngs;
+
+  void step(const mjModel& m, const mjData& d, const sim::EpisodeSample& s) override {
+    if (!error_.empty()) return;
+    if (!look_ && s.t + 1e-9 >= config_.settle_time) {
+      // What the kick is planned from (the episode makes the same look at the same time).
+      sim::SceneSpec world;
+      world.ball = sim::nominal_ball();
+      world.contact = config_.kick.contact;
+      world.ball_centre = s.ball;
+      world.goal = planners::goal_at(config_.kick.distance, config_.kick.angle);
+      sim::RobotView view;
+      if (!sim::look_from_robot(m, d, world, config_.kick.angle, config_.kick.perception,
+                                sim::derive_seed(config_.kick.seed, {0x63616d}), &view, &error_)) {
+        return;
+      }
+      look_ = std::move(view);
+    }
+    if (s.t + 1e-9 < next_) return;
+    next_ += 1.0 / camera_.intrinsics.rate_hz;
+    if (!renderer_) {
+      renderer_ = sim::OffscreenRenderer::create(m, &error_);
+      camera_id_ = mj_name2id(&m, mjOBJ_CAMERA, camera_.name.c_str());
+      if (!renderer_) return;
+      if (camera_id_ < 0) {
+        error_ = "--camera: the robot's model has no camera '" + camera_.name + "'";
+        return;
+      }
+    }
+    sim::Image raw;
+    if (!renderer_->render_camera(m, d, camera_id_, &raw, &error_)) return;
+    perception::RgbImage image{raw.width, raw.height, std::move(raw.rgb)};
+    const auto& effects = config_.kick.perception.effects;
+    if (effects.any()) {
+      perception::apply_effects(effects, sim::derive_seed(config_.kick.seed, {static_cast<std::uint64_t>(frames)}), &image);
+    }
+    const perception::PinholeCamera camera(camera_.intrinsics, sim::camera_body_pose(d, camera_id_));
+    perception::BallDetection ball;
+    detector_.detect(image.view(), camera, &ball);
+    const double error = ball.found ? (ball.position - s.ball).head<2>().norm() : std::nan("");
+    if (ball.found) {
+      filter_.update(s.t, ball.position, ball.covariance);
+      ++detected;
+      errors.push_back(error);
+    } else {
+      filter_.predict_to(s.t);
+    }
+    const auto& x = filter_.state();
+    if (filter_.initialized()) filter_errors.push_back(Eigen::Vector2d(x(0) - s.ball.x(), x(1) - s.ball.y()).norm());
+    auto n = [](double v) { return std::isfinite(v) ? format_number(v) : std::string(); };
+    csv_ += n(s.t) + "," + (ball.found ? "1" : "0") + "," + n(ball.centre.x()) + "," + n(ball.centre.y()) + "," +
+            n(ball.radius_px) + "," + n(ball.confidence) + "," + n(ball.position.x()) + "," +
+            n(ball.position.y()) + "," + n(ball.position.z()) + "," + n(s.ball.x()) + "," + n(s.ball.y()) +
+            "," + n(s.ball.z()) + "," + n(error) + "," + n(x(0)) + "," + n(x(1)) + "," + n(x(2)) + "," +
+            n(x(3)) + "," + n(s.ball_velocity.x()) + "," + n(s.ball_velocity.y()) + "\n";
+    if (frames % 15 == 0 && pngs.size() < 8) {
+      perception::draw_ball(ball, &image);
+      if (filter_.initialized()) {
+        perception::draw_path(filter_.predicted_path(1.5, 0.05), camera, {0, 200, 255}, 2, &image);
+      }
+      perception::draw_text("t " + format_number(std::round(s.t * 100) / 100) + " s  err " +
+                                (ball.found ? format_number(std::round(error * 1000)) + " mm" : "-"),
+                            8, 18, {255, 255, 255}, &image);
+      char name[32];
+      std::snprintf(name, sizeof name, "frame-%03d.png", frames);
+      if (perception::write_png((std::filesystem::path(out_) / name).string(), image.view(), &error_)) {
+        pngs.push_back(name);
+      }
+    }
+    ++frames;
+  }
+  void finish(const mjModel&, const mjData&) override {}
+
+ private:
+  const sim::RobotKickConfig& config_;
+  model::CameraConfig camera_;
+  std::string out_;
+  perception::BallDetector detector_;
+  perception::BallFilter filter_;
+  std::unique_ptr<sim::OffscreenRenderer> renderer_;
+  int camera_id_ = -1;
+  double next_ = 0.0;
+  std::optional<sim::RobotView> look_;
+  std::string csv_, error_;
+};
+
 }  // namespace
 
 PerceiveCommand::PerceiveCommand(CLI::App& app) {
@@ -188,16 +299,16 @@ PerceiveCommand::PerceiveCommand(CLI::App& app) {
 bool PerceiveCommand::parsed() const { return command_->parsed(); }
 
 int PerceiveCommand::run() const {
-  if (scenario_ == "kick") {
-    return refuse("--scenario", "'kick' (the whole robot kick) is not on this branch yet; use foot-kick");
+  if (scenario_ != "foot-kick" && scenario_ != "kick") {
+    return refuse("--scenario", "expected foot-kick or kick, got '" + scenario_ + "'");
   }
-  if (scenario_ != "foot-kick") return refuse("--scenario", "expected foot-kick or kick, got '" + scenario_ + "'");
   double angle_deg = 0.0;
   if (!parse_finite(angle_, &angle_deg) || std::abs(angle_deg) > 90.0) {
     return refuse("--angle", "expected degrees in [-90, 90], got '" + angle_ + "'");
   }
   const auto camera = model::find_camera(camera_);
   if (!camera) return refuse("--camera", "no camera '" + camera_ + "' on the robot (known: " + model::camera_names() + ")");
+  if (scenario_ == "kick") return run_kick(angle_deg, *camera);
   sim::FootKickConfig config;
   config.angle = angle_deg * kDegree;
   if (!parse_finite(distance_, &config.distance) || config.distance <= 0.0 || config.distance > 50.0) {
@@ -323,6 +434,90 @@ int PerceiveCommand::run() const {
   }
   std::cout << summary.dump(2) << '\n';
   return 0;
+}
+
+// --scenario kick: the whole robot, its own head camera (the biped's `head`).
+int PerceiveCommand::run_kick(double angle_deg, const model::CameraConfig& camera) const {
+  sim::RobotKickConfig config;
+  config.kick.angle = angle_deg * kDegree;
+  if (!parse_finite(distance_, &config.kick.distance) || config.kick.distance <= 0.0 || config.kick.distance > 50.0) {
+    return refuse("--distance", "expected metres in (0, 50], got '" + distance_ + "'");
+  }
+  if (!parse_seed(seed_, &config.kick.seed)) return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
+  config.kick.perception.mode = sim::Perception::camera;
+  config.kick.perception.camera = camera.name;
+  config.kick.textured = true;
+  std::string why;
+  if (!config.validate(&why)) return refuse("perceive", why);
+  std::error_code ec;
+  std::filesystem::create_directories(out_, ec);
+  if (ec || !std::filesystem::is_directory(out_)) return refuse("--out", "cannot create directory '" + out_ + "'");
+  const std::filesystem::path dir(out_);
+  nlohmann::ordered_json summary;
+  summary["command"] = "stoft perceive --scenario kick --angle " + angle_ + " --camera " + camera_ + " --seed " +
+                       seed_ + " --distance " + distance_ + " --out " + out_;
+  RobotCameraWatcher watcher(config, camera, out_);
+  sim::MjcfCompiler compiler;
+  const sim::RobotKickResult result = sim::run_robot_kick(config, compiler, nullptr, {}, &watcher);
+  if (!watcher.ok(&why)) return refuse("perceive", why);
+  if (result.shot.outcome == sim::Outcome::error && result.shot.error.rfind("perception: ", 0) != 0) {
+    return refuse("perceive", result.shot.error);
+  }
+  {
+    std::ofstream f(dir / "frames.csv");
+    f << watcher.csv();
+    if (!f) return refuse("--out", "cannot write frames.csv");
+  }
+  const planners::Goal goal_true = planners::goal_at(config.kick.distance, config.kick.angle);
+  if (const auto& look = watcher.look()) {
+    sim::RobotView view = *look;
+    perception::draw_ball(view.ball, &view.image);
+    if (view.ball.found) {
+      // The predicted ball path towards the aim point the request carries, and the goal look.
+      planners::Goal seen = goal_true;
+      if (view.goal.found) {
+        seen.centre = Eigen::Vector3d(view.goal.centre.x(), view.goal.centre.y(), 0.0);
+        seen.normal = view.goal.normal;
+      }
+      const Eigen::Vector3d target = planners::aim_point(sim::nominal_ball(), seen, planners::ShotType::ground);
+      const Eigen::Vector3d ball(view.ball.position.x(), view.ball.position.y(), sim::nominal_ball().radius);
+      perception::draw_path({ball, target}, view.camera, {0, 200, 255}, 2, &view.image);
+      perception::draw_marker(target, view.goal_camera, {255, 60, 60}, &view.goal_image);
+      summary["kick_request"] = {{"ball", {ball.x(), ball.y(), ball.z()}},
+                                 {"target", {target.x(), target.y(), target.z()}},
+                                 {"frame", "world: the robot's start, x forward"}};
+      summary["aim_goal_centre_error_m"] =
+          view.goal.found ? (seen.centre - goal_true.centre).head<2>().norm() : std::nan("");
+      summary["aim_goal_heading_error_deg"] =
+          view.goal.found ? std::acos(std::clamp(seen.normal.dot(goal_true.normal), -1.0, 1.0)) / kDegree
+                          : std::nan("");
+    }
+    perception::draw_goal(view.goal, view.goal_camera, &view.goal_image);
+    perception::draw_text("the head camera at the request: detected ball, path to the aim point (cyan)", 8, 18,
+                          {255, 255, 255}, &view.image);
+    if (!perception::write_png((dir / "aim.png").string(), view.image.view(), &why)) return refuse("--out", why);
+    if (!perception::write_png((dir / "goal_look.png").string(), view.goal_image.view(), &why)) {
+      return refuse("--out", why);
+    }
+    summary["aim_ball_found"] = view.ball.found;
+    summary["aim_goal_found"] = view.goal.found;
+  }
+  summary["outcome"] = std::string(sim::to_string(result.shot.outcome));
+  if (!result.shot.error.empty()) summary["error"] = result.shot.error;
+  summary["scored"] = result.shot.scored;
+  summary["fell"] = result.fell;
+  summary["aim_ball_error_m"] = result.shot.ball_offset.head<2>().norm();
+  summary["frames"] = watcher.frames;
+  summary["frames_detected"] = watcher.detected;
+  summary["detection_error_median_m"] = median(watcher.errors);
+  summary["filter_error_median_m"] = median(watcher.filter_errors);
+  summary["annotated_frames"] = watcher.pngs;
+  {
+    std::ofstream f(dir / "summary.json");
+    f << summary.dump(2) << '\n';
+  }
+  std::cout << summary.dump(2) << '\n';
+  return result.shot.outcome == sim::Outcome::error ? kExitNoPlan : 0;
 }
 
 }  // namespace stoft::cli

@@ -5,8 +5,12 @@
 // DIR/frames.csv, DIR/aim.png (visual aiming: the detected ball and goal, the target on the
 // goal mouth, the predicted ball path and the planned foot path over the first frame),
 // DIR/frame-*.png (a few annotated frames), DIR/kick_request.json and DIR/summary.json.
+// --scenario kick: the whole robot with its own head camera (DIR/aim.png and goal_look.png are
+// the two looks its kick request is made from; the request is in summary.json).
 
 #include <string>
+
+#include "stoft/model/camera.h"
 
 namespace CLI {
 class App;
@@ -22,6 +26,7 @@ class PerceiveCommand {
   int run() const;
 
  private:
+  int run_kick(double angle_deg, const model::CameraConfig& camera) const;
   CLI::App* command_ = nullptr;
   std::string scenario_, angle_, camera_ = "head", seed_ = "1", out_ = "perceive", distance_ = "3";
 };
