@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <sstream>
 
 #include "frame_io.h"
 #include "run_stoft.h"
@@ -16,6 +17,7 @@
 #include "stoft/perception/ball_detector.h"
 #include "stoft/perception/camera.h"
 #include "stoft/sim/biped.h"
+#include "stoft/sim/frame_set.h"
 #include "stoft/sim/lab_camera.h"
 #include "stoft/sim/render.h"
 #include "stoft/sim/scene.h"
@@ -157,6 +159,72 @@ TEST(HeadCamera, DetectorOnCommittedFrames) {
   }
   EXPECT_GE(with_ball, 4);
   EXPECT_GE(without, 1);
+}
+
+// The committed frame set is what `stoft frames generate` renders: a few frames rendered again
+// here have the committed truth (to rounding: the camera's quaternion goes through a matrix)
+// and (almost) the committed pixels (the renderer is Mesa's llvmpipe; another Mesa may differ
+// in a few edge pixels). The frames are rendered in a fresh process, as the command does: the
+// generator's renderer is made for the first frame a thread renders.
+TEST(HeadCamera, CommittedFrameSetIsWhatTheGeneratorRenders) {
+  const std::string dir = std::string(STOFT_SOURCE_DIR) + "/datasets/frames-400";
+  std::vector<cli::FrameRow> rows;
+  std::string why;
+  ASSERT_TRUE(cli::read_frame_csv(dir + "/frames.csv", &rows, &why)) << why;
+  ASSERT_EQ(rows.size(), 400U);
+  auto fields = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::string field;
+    std::istringstream in(line);
+    while (std::getline(in, field, ',')) out.push_back(field);
+    return out;
+  };
+  for (const int i : {0, 8, 257}) {
+    FrameSetOptions options;
+    options.seed = 1;
+    cli::FrameRow row;
+    row.file = rows[i].file;
+    perception::RgbImage rendered, committed;
+    ASSERT_TRUE(render_frame(options, i, &rendered, &row.truth, &why)) << why;
+    const auto a = fields(cli::frame_csv_row(row)), b = fields(cli::frame_csv_row(rows[i]));
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      char* end_a = nullptr;
+      char* end_b = nullptr;
+      const double x = std::strtod(a[k].c_str(), &end_a), y = std::strtod(b[k].c_str(), &end_b);
+      if (*end_a == '\0' && *end_b == '\0' && !a[k].empty() && k + 1 < a.size()) {
+        EXPECT_NEAR(x, y, 1e-12 * (1.0 + std::abs(x))) << row.file << " field " << k;
+      } else {
+        EXPECT_EQ(a[k], b[k]) << row.file << " field " << k;
+      }
+    }
+    ASSERT_TRUE(perception::read_png(dir + "/" + row.file, &committed, &why)) << why;
+    ASSERT_EQ(rendered.rgb.size(), committed.rgb.size());
+    std::size_t off = 0;
+    for (std::size_t k = 0; k < rendered.rgb.size(); ++k) off += std::abs(rendered.rgb[k] - committed.rgb[k]) > 2;
+    EXPECT_LT(static_cast<double>(off) / rendered.rgb.size(), 1e-3) << row.file;
+  }
+}
+
+// `stoft perceive` refuses bad input for both scenarios with exit code 2 and one line naming
+// the flag, before any episode runs.
+TEST(HeadCamera, PerceiveRefusesBadInputNamingTheFlag) {
+  struct Case {
+    std::vector<std::string> args;
+    std::string field;
+  };
+  const std::string out = stoft::testing::test_dir();
+  for (const Case& c : {Case{{"--scenario", "kick", "--angle", "120"}, "--angle"},
+                        Case{{"--scenario", "kick", "--angle", "30", "--camera", "tail"}, "--camera"},
+                        Case{{"--scenario", "walk", "--angle", "0"}, "--scenario"},
+                        Case{{"--scenario", "foot-kick", "--angle", "0", "--distance", "-1"}, "--distance"}}) {
+    std::vector<std::string> args = {"perceive", "--out", out};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const stoft::testing::RunResult r = stoft::testing::run_stoft(args);
+    EXPECT_EQ(r.exit_code, 2) << c.field << ": " << r.err;
+    EXPECT_EQ(r.err_lines(), 1) << r.err;
+    EXPECT_NE(r.err.find(c.field), std::string::npos) << r.err;
+  }
 }
 
 TEST(HeadCamera, CameraPerceptionRefusesAnUnknownCamera) {
