@@ -211,23 +211,23 @@ class RobotCameraWatcher : public sim::EpisodeObserver {
     }
     if (s.t + 1e-9 < next_) return;
     next_ += 1.0 / camera_.intrinsics.rate_hz;
-    if (!renderer_) {
-      renderer_ = sim::OffscreenRenderer::create(m, &error_);
-      camera_id_ = mj_name2id(&m, mjOBJ_CAMERA, camera_.name.c_str());
-      if (!renderer_) return;
-      if (camera_id_ < 0) {
-        error_ = "--camera: the robot's model has no camera '" + camera_.name + "'";
-        return;
-      }
+    // A renderer per frame: the looks (ours above, the episode's own at the request time)
+    // make and release the EGL display, which takes any other renderer's context with it.
+    auto renderer = sim::OffscreenRenderer::create(m, &error_);
+    if (!renderer) return;
+    const int camera_id = mj_name2id(&m, mjOBJ_CAMERA, camera_.name.c_str());
+    if (camera_id < 0) {
+      error_ = "--camera: the robot's model has no camera '" + camera_.name + "'";
+      return;
     }
     sim::Image raw;
-    if (!renderer_->render_camera(m, d, camera_id_, &raw, &error_)) return;
+    if (!renderer->render_camera(m, d, camera_id, &raw, &error_)) return;
     perception::RgbImage image{raw.width, raw.height, std::move(raw.rgb)};
     const auto& effects = config_.kick.perception.effects;
     if (effects.any()) {
       perception::apply_effects(effects, sim::derive_seed(config_.kick.seed, {static_cast<std::uint64_t>(frames)}), &image);
     }
-    const perception::PinholeCamera camera(camera_.intrinsics, sim::camera_body_pose(d, camera_id_));
+    const perception::PinholeCamera camera(camera_.intrinsics, sim::camera_body_pose(d, camera_id));
     perception::BallDetection ball;
     detector_.detect(image.view(), camera, &ball);
     const double error = ball.found ? (ball.position - s.ball).head<2>().norm() : std::nan("");
@@ -270,8 +270,6 @@ class RobotCameraWatcher : public sim::EpisodeObserver {
   std::string out_;
   perception::BallDetector detector_;
   perception::BallFilter filter_;
-  std::unique_ptr<sim::OffscreenRenderer> renderer_;
-  int camera_id_ = -1;
   double next_ = 0.0;
   std::optional<sim::RobotView> look_;
   std::string csv_, error_;
