@@ -11,8 +11,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "cli_number.h"
-#include "frame_io.h"
+#include "stoft/reports/number_text.h"
+#include "stoft/reports/frame_io.h"
 #include "stoft/model/camera.h"
 #include "stoft/perception/annotate.h"
 #include "stoft/perception/ball_detector.h"
@@ -21,6 +21,8 @@
 #include "stoft/perception/image.h"
 
 namespace stoft::cli {
+
+using namespace stoft::reports;
 namespace {
 
 constexpr int kExitFailed = 1;

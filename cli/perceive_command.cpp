@@ -10,8 +10,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "cli_number.h"
-#include "problem_io.h"
+#include "stoft/reports/number_text.h"
+#include "stoft/reports/problem_io.h"
 #include "stoft/model/camera.h"
 #include "stoft/perception/annotate.h"
 #include "stoft/perception/ball_filter.h"
@@ -22,6 +22,8 @@
 #include "stoft/sim/random.h"
 
 namespace stoft::cli {
+
+using namespace stoft::reports;
 namespace {
 
 constexpr int kExitNoPlan = 1;

@@ -14,14 +14,19 @@
 
 #include <CLI/CLI.hpp>
 
-#include "atomic_output.h"
-#include "cli_number.h"
+#include "stoft/reports/atomic_output.h"
+#include "stoft/reports/number_text.h"
+#include "config_command.h"
 #include "hil_command.h"
-#include "problem_io.h"
+#include "stoft/reports/episode_records.h"
+#include "stoft/reports/problem_io.h"
 #include "stoft/sim/locomotion.h"
 #include "stoft/sim/render.h"
 
 namespace stoft::cli {
+
+// The libraries this command calls (stoft/reports/...).
+using namespace stoft::reports;
 namespace {
 
 constexpr int kExitRefused = 1;
@@ -42,10 +47,6 @@ int refuse(const std::string& field, const std::string& reason) {
 
 nlohmann::ordered_json number_or_null(double x) {
   return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
-}
-
-nlohmann::ordered_json optional_number(const std::optional<double>& x) {
-  return x ? number_or_null(*x) : nlohmann::ordered_json(nullptr);
 }
 
 // A per-step log of the episode (world frame, SI units).
@@ -73,84 +74,6 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 const std::vector<std::string>& scenario_names() {
   static const std::vector<std::string> names = {"foot-kick", "kick"};
   return names;
-}
-
-nlohmann::ordered_json episode_json(double angle_deg, const sim::FootKickResult& r) {
-  nlohmann::ordered_json j;
-  j["angle"] = angle_deg;
-  j["distance"] = r.distance;
-  j["planner"] = std::string(planners::to_string(r.planner));
-  j["foot"] = std::string(planners::to_string(r.foot));
-  j["strategy"] = std::string(planners::to_string(r.style));
-  j["plan_status"] = std::string(planners::to_string(r.plan_status));
-  j["planned_impact_speed"] = number_or_null(r.planned_impact_speed);
-  j["measured_impact_speed"] = number_or_null(r.measured_impact_speed);
-  j["ball_speed_after"] = number_or_null(r.ball_speed_after);
-  j["predicted_ball_speed"] = number_or_null(r.predicted_ball_speed);
-  j["crossing_y"] = optional_number(r.crossing_y);
-  j["crossing_z"] = optional_number(r.crossing_z);
-  j["scored"] = r.scored;
-  j["seed"] = r.seed;
-  j["outcome"] = std::string(sim::to_string(r.outcome));
-  j["planned_impact_time"] = number_or_null(r.planned_impact_time);
-  j["measured_impact_time"] = number_or_null(r.measured_impact_time);
-  j["ball_direction_error_deg"] = number_or_null(r.ball_direction_error / kDegree);
-  j["noise"] = {
-      {"ball_offset_x", r.ball_offset.x()},
-      {"ball_offset_y", r.ball_offset.y()},
-      {"restitution", r.restitution},
-      {"rolling_deceleration", r.rolling_deceleration},
-      {"sliding_friction", r.sliding_friction},
-  };
-  j["strategy_reason"] = r.strategy_reason;
-  j["plan_reason"] = r.plan_reason;
-  j["sim_time"] = r.sim_time;
-  j["mujoco_warnings"] = r.warnings;
-  return j;
-}
-
-const std::vector<std::string>& episode_csv_columns() {
-  static const std::vector<std::string> columns = {
-      "angle", "distance", "planner", "foot", "strategy", "plan_status",
-      "planned_impact_speed", "measured_impact_speed", "ball_speed_after",
-      "predicted_ball_speed", "crossing_y", "crossing_z", "scored", "seed", "outcome",
-      "planned_impact_time", "measured_impact_time", "ball_direction_error_deg",
-      "ball_offset_x", "ball_offset_y", "restitution", "rolling_deceleration",
-      "sliding_friction"};
-  return columns;
-}
-
-std::string episode_csv_row(double angle_deg, const sim::FootKickResult& r) {
-  auto num = [](double x) { return std::isfinite(x) ? format_number(x) : std::string(); };
-  auto opt = [&num](const std::optional<double>& x) { return x ? num(*x) : std::string(); };
-  const std::string fields[] = {
-      num(angle_deg),
-      num(r.distance),
-      std::string(planners::to_string(r.planner)),
-      std::string(planners::to_string(r.foot)),
-      std::string(planners::to_string(r.style)),
-      std::string(planners::to_string(r.plan_status)),
-      num(r.planned_impact_speed),
-      num(r.measured_impact_speed),
-      num(r.ball_speed_after),
-      num(r.predicted_ball_speed),
-      opt(r.crossing_y),
-      opt(r.crossing_z),
-      r.scored ? "1" : "0",
-      std::to_string(r.seed),
-      std::string(sim::to_string(r.outcome)),
-      num(r.planned_impact_time),
-      num(r.measured_impact_time),
-      num(r.ball_direction_error / kDegree),
-      num(r.ball_offset.x()),
-      num(r.ball_offset.y()),
-      num(r.restitution),
-      num(r.rolling_deceleration),
-      num(r.sliding_friction),
-  };
-  std::string row;
-  for (const auto& f : fields) row += (row.empty() ? "" : ",") + f;
-  return row;
 }
 
 SimCommand::SimCommand(CLI::App& app) {
@@ -215,11 +138,38 @@ SimCommand::SimCommand(CLI::App& app) {
   command_->add_option("--faults", hil_.faults,
                        "hil: e.g. loss=0.05,delay_ms=2,jitter_ms=1,malformed=0.01,"
                        "silent=right_knee@5,busoff@8 (times in s after the physics start)");
-  command_->add_option("--config", hil_.config, "hil: the robot's YAML (default runtime/config/pearl.yaml)");
+  command_->add_option("--config", hil_.config,
+                       "foot-kick, kick: a configuration file (keys of `stoft config schema`; the "
+                       "flags override it); hil: the robot's YAML (default "
+                       "runtime/config/pearl.yaml)");
+  command_->add_option("--set", sets_,
+                       "foot-kick, kick: KEY=VALUE over the configuration (repeatable; the flags "
+                       "override it)")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
   command_->add_option("--measure", hil_.measure, "hil: FROM,TO window of the mean velocities (s)");
 }
 
 bool SimCommand::parsed() const { return command_->parsed(); }
+
+bool SimCommand::configured() const {
+  return command_->count("--config") > 0 || command_->count("--set") > 0;
+}
+
+bool SimCommand::run_config(config::RunConfig* config, int* code) const {
+  ConfigFlags flags;
+  flags.file = hil_.config;
+  flags.sets = sets_;
+  flags.file_option = command_->get_option("--config");
+  flags.set_option = command_->get_option("--set");
+  std::string why;
+  if (!load_config(flags, config, &why)) {
+    std::cerr << "stoft: " << why << '\n';
+    *code = kExitBadInput;
+    return false;
+  }
+  return true;
+}
 
 int SimCommand::run() const {
   if (scenario_ == "hil") {
@@ -233,10 +183,16 @@ int SimCommand::run() const {
     args.seed = seed_;
     return run_hil_scenario(args);
   }
-  for (const char* flag : {"--transport", "--faults", "--config", "--measure"}) {
+  if (scenario_ == "hil" && command_->count("--set") > 0) return refuse("--set", "not for --scenario hil");
+  for (const char* flag : {"--transport", "--faults", "--measure"}) {
     if (command_->count(flag) > 0) return refuse(flag, "only for --scenario hil");
   }
-  if (sim::locomotion_scenario_from_string(scenario_)) return run_locomotion();
+  if (sim::locomotion_scenario_from_string(scenario_)) {
+    for (const char* flag : {"--config", "--set"}) {
+      if (command_->count(flag) > 0) return refuse(flag, "only for --scenario foot-kick, kick or hil");
+    }
+    return run_locomotion();
+  }
   if (scenario_ == "kick") return run_robot_kick();
   for (const char* flag : {"--approach", "--impact-speed", "--style", "--ball-ahead", "--a-max", "--rho"}) {
     if (command_->count(flag) > 0) return refuse(flag, "only for --scenario kick");
@@ -252,16 +208,20 @@ int SimCommand::run() const {
                            "--qp", "--mpc-rate", "--swing", "--gait", "--swing-height"}) {
     if (command_->count(flag) > 0) return refuse(flag, "only for --scenario stand or walk");
   }
-  if (command_->count("--angle") == 0) return refuse("--angle", "required for foot-kick");
-  sim::FootKickConfig config;
-  double angle_deg = 0.0;
-  if (!parse_finite(angle_, &angle_deg)) {
-    return refuse("--angle", "expected a finite number of degrees, got '" + angle_ + "'");
+  if (command_->count("--angle") == 0 && !configured()) return refuse("--angle", "required for foot-kick");
+  config::RunConfig tree;
+  if (int code = 0; configured() && !run_config(&tree, &code)) return code;
+  sim::FootKickConfig config = tree.robot.kick;
+  double angle_deg = config::run_schema().find("angle")->get(tree).get<double>();
+  if (command_->count("--angle") > 0) {
+    if (!parse_finite(angle_, &angle_deg)) {
+      return refuse("--angle", "expected a finite number of degrees, got '" + angle_ + "'");
+    }
+    if (std::abs(angle_deg) > 90.0) {
+      return refuse("--angle", "must be within [-90, 90] degrees, got " + angle_);
+    }
+    config.angle = angle_deg * kDegree;
   }
-  if (std::abs(angle_deg) > 90.0) {
-    return refuse("--angle", "must be within [-90, 90] degrees, got " + angle_);
-  }
-  config.angle = angle_deg * kDegree;
   if (!distance_.empty() || command_->count("--distance") > 0) {
     if (!parse_finite(distance_, &config.distance) || config.distance <= 0.0 ||
         config.distance > 50.0) {
@@ -319,7 +279,15 @@ int SimCommand::run() const {
     return refuse("--render", why);
   }
   if (!outputs.commit(&why)) return refuse(want_log ? "--log" : "--render", why);
-  std::cout << episode_json(angle_deg, result).dump(2) << '\n';
+  auto out = episode_json(angle_deg, result);
+  if (configured()) {
+    // The effective configuration, flags applied: what reruns this episode with --config.
+    tree.robot.kick = config;
+    tree.robot.kick.textured = false;
+    tree.scenario = "foot-kick";
+    out["config"] = config::run_schema().to_tree(tree);
+  }
+  std::cout << out.dump(2) << '\n';
   return result.outcome == sim::Outcome::not_kicked ? kExitRefused : 0;
 }
 

@@ -1,9 +1,12 @@
 #pragma once
-// `stoft sim`: one episode of a simulated scenario, printed as one JSON object. Also the
-// episode's fields shared with `stoft sweep` (its trials.csv rows).
+// `stoft sim`: one episode of a simulated scenario, printed as one JSON object (its fields:
+// stoft/reports/episode_records.h).
 
 #include <cstdint>
 #include <string>
+#include <vector>
+
+#include "stoft/config/run_config.h"
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -20,15 +23,6 @@ namespace stoft::cli {
 
 // The scenarios `stoft sim` and `stoft sweep` know.
 const std::vector<std::string>& scenario_names();
-
-// One episode as the JSON object `stoft sim` prints; `angle_deg` is the angle as the user
-// gave it (the result holds radians).
-nlohmann::ordered_json episode_json(double angle_deg, const sim::FootKickResult& r);
-
-// The columns of a trials.csv row and the row itself (the JSON fields of episode_json without
-// the free-text reasons, numbers in shortest round-trip form, empty for none).
-const std::vector<std::string>& episode_csv_columns();
-std::string episode_csv_row(double angle_deg, const sim::FootKickResult& r);
 
 class SimCommand {
  public:
@@ -53,6 +47,12 @@ class SimCommand {
   std::string vx_, vy_, yaw_rate_, duration_, push_, estimator_, qp_, swing_, gait_, swing_height_;
   HilArgs hil_;  // hil
   std::string mpc_rate_;
+  // --set KEY=VALUE, and --config FILE outside hil (hil's --config is the robot's YAML): the
+  // configuration tree of config/run_config.h for foot-kick and kick.
+  std::vector<std::string> sets_;
+  bool configured() const;
+  // Defaults, --config, --set; false with the refusal printed (*code its exit code).
+  bool run_config(config::RunConfig* config, int* code) const;
 };
 
 }  // namespace stoft::cli

@@ -15,9 +15,10 @@
 #include <nlohmann/json.hpp>
 
 #include "fuzz.h"
-#include "problem_io.h"
+#include "stoft/reports/problem_io.h"
 #include "stoft/planners/stoft.h"
 #include "stoft/solvers/registry.h"
+#include "common/random.h"
 
 namespace stoft::fuzz {
 namespace {
@@ -32,9 +33,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 class Draw {
  public:
   explicit Draw(std::uint64_t seed) : rng_(seed) {}
-  double uniform(double lo, double hi) {
-    return lo + (hi - lo) * (static_cast<double>(rng_() >> 11) * 0x1.0p-53);
-  }
+  double uniform(double lo, double hi) { return test::uniform(rng_, lo, hi); }
   double log_uniform(double lo, double hi) { return std::exp(uniform(std::log(lo), std::log(hi))); }
   bool chance(double p) { return uniform(0.0, 1.0) < p; }
   int integer(int lo, int hi) { return lo + static_cast<int>(rng_() % std::uint64_t(hi - lo + 1)); }
@@ -215,7 +214,7 @@ PlannerFuzzCounts fuzz_planner(const PlannerFuzzOptions& options) {
   auto note = [&](const std::string& what, const SwingSpec& spec, const std::string& solver) {
     if (static_cast<int>(counts.examples.size()) >= options.keep_examples) return;
     counts.examples.push_back(what + " (solver " + solver + "): " +
-                              cli::problem_to_json(spec).dump());
+                              reports::problem_to_json(spec).dump());
   };
   for (long k = 0; k < options.count; ++k) {
     const SwingSpec spec = random_spec(d);

@@ -7,12 +7,13 @@ add_executable(sim_tests
   episode_test.cpp
   render_test.cpp
   sweep_test.cpp
+  grid_sweep_test.cpp
   lab_kick_logs_test.cpp
   locomotion_test.cpp
   robot_kick_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/cli/run_stoft.cpp)
 target_include_directories(sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
-target_link_libraries(sim_tests PRIVATE stoft::sim GTest::gtest_main)
+target_link_libraries(sim_tests PRIVATE stoft::sim nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(sim_tests PRIVATE STOFT_EXE="$<TARGET_FILE:stoft>"
   STOFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(sim_tests stoft)
@@ -21,11 +22,12 @@ gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60)
 
 # The head camera against MuJoCo's camera and a rendered frame, the detector on the committed
 # frames (datasets/frames-small), the camera perception's refusals.
-add_executable(camera_sim_tests camera_test.cpp ${PROJECT_SOURCE_DIR}/cli/frame_io.cpp
-  ${PROJECT_SOURCE_DIR}/cli/cli_number.cpp)
-target_include_directories(camera_sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli ${PROJECT_SOURCE_DIR}/cli)
-target_link_libraries(camera_sim_tests PRIVATE stoft::sim stoft::cli GTest::gtest_main)
-target_compile_definitions(camera_sim_tests PRIVATE STOFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(camera_sim_tests camera_test.cpp ${PROJECT_SOURCE_DIR}/tests/cli/run_stoft.cpp)
+target_include_directories(camera_sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
+target_link_libraries(camera_sim_tests PRIVATE stoft::sim stoft::reports GTest::gtest_main)
+target_compile_definitions(camera_sim_tests PRIVATE STOFT_EXE="$<TARGET_FILE:stoft>"
+  STOFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(camera_sim_tests stoft)
 stoft_target_defaults(camera_sim_tests)
 gtest_discover_tests(camera_sim_tests DISCOVERY_TIMEOUT 60)
 

@@ -11,7 +11,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "frame_io.h"
+#include "stoft/reports/frame_io.h"
 #include "run_stoft.h"
 #include "stoft/model/camera.h"
 #include "stoft/perception/ball_detector.h"
@@ -132,13 +132,13 @@ TEST(HeadCamera, BipedSceneCarriesTheHeadCameraOnItsMount) {
 
 TEST(HeadCamera, DetectorOnCommittedFrames) {
   const std::string dir = std::string(STOFT_SOURCE_DIR) + "/datasets/frames-small";
-  std::vector<cli::FrameRow> rows;
+  std::vector<reports::FrameRow> rows;
   std::string why;
-  ASSERT_TRUE(cli::read_frame_csv(dir + "/frames.csv", &rows, &why)) << why;
+  ASSERT_TRUE(reports::read_frame_csv(dir + "/frames.csv", &rows, &why)) << why;
   ASSERT_GE(rows.size(), 6U);
   perception::BallDetector detector;
   int with_ball = 0, without = 0;
-  for (const cli::FrameRow& row : rows) {
+  for (const reports::FrameRow& row : rows) {
     perception::RgbImage image;
     ASSERT_TRUE(perception::read_png(dir + "/" + row.file, &image, &why)) << why;
     perception::apply_effects(row.truth.effects, row.truth.effects_seed, &image);
@@ -168,9 +168,9 @@ TEST(HeadCamera, DetectorOnCommittedFrames) {
 // generator's renderer is made for the first frame a thread renders.
 TEST(HeadCamera, CommittedFrameSetIsWhatTheGeneratorRenders) {
   const std::string dir = std::string(STOFT_SOURCE_DIR) + "/datasets/frames-400";
-  std::vector<cli::FrameRow> rows;
+  std::vector<reports::FrameRow> rows;
   std::string why;
-  ASSERT_TRUE(cli::read_frame_csv(dir + "/frames.csv", &rows, &why)) << why;
+  ASSERT_TRUE(reports::read_frame_csv(dir + "/frames.csv", &rows, &why)) << why;
   ASSERT_EQ(rows.size(), 400U);
   auto fields = [](const std::string& line) {
     std::vector<std::string> out;
@@ -182,11 +182,11 @@ TEST(HeadCamera, CommittedFrameSetIsWhatTheGeneratorRenders) {
   for (const int i : {0, 8, 257}) {
     FrameSetOptions options;
     options.seed = 1;
-    cli::FrameRow row;
+    reports::FrameRow row;
     row.file = rows[i].file;
     perception::RgbImage rendered, committed;
     ASSERT_TRUE(render_frame(options, i, &rendered, &row.truth, &why)) << why;
-    const auto a = fields(cli::frame_csv_row(row)), b = fields(cli::frame_csv_row(rows[i]));
+    const auto a = fields(reports::frame_csv_row(row)), b = fields(reports::frame_csv_row(rows[i]));
     ASSERT_EQ(a.size(), b.size());
     for (std::size_t k = 0; k < a.size(); ++k) {
       char* end_a = nullptr;

@@ -17,15 +17,11 @@
 #include <sstream>
 #include <thread>
 
+#include "stoft/runtime/operator.h"
 #include "stoft/runtime/runtime.h"
 #include "stoft/sim/hil.h"
-
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-}
+// Last: its malloc and friends are defined after every header has declared them.
+#include "common/allocation_hook.h"
 
 namespace {
 thread_local bool armed = false;
@@ -35,29 +31,8 @@ void count() {
 }
 }  // namespace
 
-extern "C" {
-void* malloc(std::size_t size) {
-  count();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  count();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* pointer, std::size_t size) {
-  count();
-  return __libc_realloc(pointer, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  count();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
-  count();
-  *out = __libc_memalign(alignment, size);
-  return *out == nullptr ? 12 : 0;
-}
-}
+// Every allocation the binary makes passes here (common/allocation_hook.h).
+void stoft_test_on_allocation() { count(); }
 
 namespace stoft {
 namespace {
@@ -141,6 +116,48 @@ TEST(Hil, RuntimeStandsTheEmulatedRobotOverUdp) {
   EXPECT_TRUE(!e.fell || (e.all_damped_time >= 0.0 && e.fall_time >= e.all_damped_time))
       << "fell at " << e.fall_time;
   EXPECT_LT(std::abs(e.distance_x), 0.1);
+}
+
+// The kick through the runtime (runtime/config/kick.txt, sooner): the robot steps to its stance,
+// shifts its weight, swings and stands again, with no soft limit, tilt or torque tripped on
+// the way, and no fall while the controller holds it. The emulator has no ball.
+TEST(Hil, RuntimeKicksAndStandsAgainOverUdp) {
+  const runtime::RuntimeConfig robot = test_config();
+  sim::HilConfig hil;
+  hil.robot = robot;
+  hil.duration = 30.0;  // ends earlier: when the runtime leaves motor mode
+  hil.realtime = false;
+  std::optional<sim::HilResult> emulated;
+  std::string hil_why;
+  std::atomic<bool> stop{false};
+  std::thread emulator([&] { emulated = sim::run_hil(hil, &stop, &hil_why); });
+
+  runtime::RuntimeOptions options;
+  options.duration = 8.0;
+  options.realtime = false;
+  options.operator_port = false;
+  std::string why;
+  const auto kick = runtime::load_script(std::string(STOFT_SOURCE_DIR) + "/runtime/config/kick.txt", &why);
+  ASSERT_TRUE(kick) << why;
+  options.script = *kick;
+  for (runtime::OperatorCommand& c : options.script) {
+    if (c.action == runtime::OperatorAction::kick) c.time = 0.5;  // not 2 s: a shorter test
+  }
+  auto rt = runtime::Runtime::create(robot, options, &why);
+  ASSERT_TRUE(rt) << why;
+  const bool started = rt->start(&why);
+  if (started) rt->run(nullptr);
+  emulator.join();
+  ASSERT_TRUE(started) << why;
+  ASSERT_TRUE(emulated) << hil_why;
+
+  const runtime::RuntimeReport r = rt->report();
+  EXPECT_EQ(r.fault, runtime::Fault::none) << runtime::to_string(r.fault) << " " << r.fault_joint;
+  EXPECT_EQ(r.kick_phase, "done") << r.kick_reason;
+  const sim::HilResult& e = *emulated;
+  EXPECT_EQ(e.commands_out_of_range, 0);
+  EXPECT_TRUE(!e.fell || (e.all_damped_time >= 0.0 && e.fall_time >= e.all_damped_time))
+      << "fell at " << e.fall_time;
 }
 
 TEST(Hil, RuntimeRefusesToStartWithAJointOutsideItsLimits) {

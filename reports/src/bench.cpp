@@ -1,0 +1,355 @@
+#include "stoft/reports/bench.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <memory>
+
+namespace stoft::reports {
+
+double percentile(std::vector<double> samples, double p) {
+  if (samples.empty()) return 0.0;
+  std::sort(samples.begin(), samples.end());
+  const auto n = static_cast<double>(samples.size());
+  auto rank = static_cast<std::size_t>(std::ceil(p / 100.0 * n));
+  rank = std::clamp<std::size_t>(rank, 1, samples.size());
+  return samples[rank - 1];
+}
+
+void run_interleaved_plans(const std::vector<NamedProblem>& problems,
+                           const std::vector<std::string>& solvers, int repeats,
+                           const std::function<void(const TimedPlan&)>& on_plan,
+                           const std::function<void(int, int)>& progress) {
+  const std::size_t backend_count = solvers.size();
+  std::vector<solvers::Options> options(backend_count);
+  for (std::size_t s = 0; s < backend_count; ++s) options[s].backend = solvers[s];
+
+  // One untimed pass on the first problem takes first-touch page faults and lazy
+  // initialization out of the figures.
+  if (!problems.empty()) {
+    for (const auto& o : options) (void)planners::plan_swing(problems.front().spec, o);
+  }
+
+  using Clock = std::chrono::steady_clock;
+  for (std::size_t i = 0; i < problems.size(); ++i) {
+    for (int r = 0; r < repeats; ++r) {
+      for (std::size_t k = 0; k < backend_count; ++k) {
+        const std::size_t s = (k + static_cast<std::size_t>(r)) % backend_count;
+        const auto begin = Clock::now();
+        const planners::SwingPlan plan = planners::plan_swing(problems[i].spec, options[s]);
+        const auto end = Clock::now();
+        const double wall_us = std::chrono::duration<double, std::micro>(end - begin).count();
+        on_plan(TimedPlan{i, s, r, wall_us, &plan});
+      }
+    }
+    if (progress) progress(static_cast<int>(i + 1), static_cast<int>(problems.size()));
+  }
+}
+
+std::vector<BenchResult> run_plan_bench(const std::vector<NamedProblem>& problems,
+                                        const std::vector<std::string>& solvers, int repeats,
+                                        const std::function<void(int, int)>& progress) {
+  struct Accumulator {
+    std::vector<double> wall_us;
+    std::vector<double> solver_us;
+    std::vector<double> two_piece_us;
+    std::vector<double> refined_us;
+    int refined = 0;
+    double iterations = 0.0;
+    double evaluations = 0.0;
+    int successes = 0;
+    std::vector<BenchFailure> failures;
+    bool ok = true;  // every repeat of the current problem so far gave plan.ok()
+    std::vector<double> problem_us;  // the current problem's repeats
+    std::vector<BenchResult::SlowProblem> per_problem;
+  };
+  const std::size_t backend_count = solvers.size();
+  std::vector<Accumulator> acc(backend_count);
+  for (auto& a : acc) {
+    a.wall_us.reserve(problems.size() * static_cast<std::size_t>(repeats));
+    a.solver_us.reserve(a.wall_us.capacity());
+  }
+
+  auto on_plan = [&](const TimedPlan& t) {
+    Accumulator& a = acc[t.solver];
+    if (t.repeat == 0) a.ok = true;
+    const planners::SwingPlan& plan = *t.plan;
+    a.wall_us.push_back(t.wall_us);
+    a.solver_us.push_back(plan.summary.wall_time_s * 1e6);
+    (plan.extra_waypoints > 0 ? a.refined_us : a.two_piece_us).push_back(t.wall_us);
+    if (t.repeat + 1 == repeats && plan.extra_waypoints > 0) ++a.refined;
+    a.iterations += plan.summary.iterations;
+    a.evaluations += plan.summary.evaluations;
+    if (!plan.ok() && a.ok) {
+      a.ok = false;
+      a.failures.push_back(
+          {problems[t.problem].id, std::string(planners::to_string(plan.status)), plan.reason});
+    }
+    if (t.repeat + 1 == repeats && a.ok) ++a.successes;
+    if (t.repeat == 0) a.problem_us.clear();
+    a.problem_us.push_back(t.wall_us);
+    if (t.repeat + 1 == repeats) {
+      a.per_problem.push_back({problems[t.problem].id, percentile(a.problem_us, 50),
+                               plan.extra_waypoints, plan.summary.evaluations});
+    }
+  };
+  run_interleaved_plans(problems, solvers, repeats, on_plan, progress);
+
+  std::vector<BenchResult> results;
+  for (std::size_t s = 0; s < backend_count; ++s) {
+    Accumulator& a = acc[s];
+    BenchResult r;
+    r.solver = solvers[s];
+    r.problems = static_cast<int>(problems.size());
+    r.solves = static_cast<int>(a.wall_us.size());
+    const double solves = std::max(1, r.solves);
+    r.success_rate = problems.empty() ? 0.0 : double(a.successes) / double(problems.size());
+    r.median_us = percentile(a.wall_us, 50);
+    r.p90_us = percentile(a.wall_us, 90);
+    r.p99_us = percentile(a.wall_us, 99);
+    r.max_us = percentile(a.wall_us, 100);
+    r.solver_median_us = percentile(a.solver_us, 50);
+    r.mean_iterations = a.iterations / solves;
+    r.mean_evaluations = a.evaluations / solves;
+    r.refined_problems = a.refined;
+    r.two_piece_median_us = percentile(a.two_piece_us, 50);
+    r.two_piece_p99_us = percentile(a.two_piece_us, 99);
+    r.refined_median_us = percentile(a.refined_us, 50);
+    std::stable_sort(a.per_problem.begin(), a.per_problem.end(),
+                     [](const auto& x, const auto& y) { return x.median_us > y.median_us; });
+    a.per_problem.resize(std::min(a.per_problem.size(), BenchResult::kSlowestProblems));
+    r.slowest = std::move(a.per_problem);
+    r.failures = std::move(a.failures);
+    results.push_back(std::move(r));
+  }
+  return results;
+}
+
+nlohmann::json bench_result_to_json(const BenchResult& r, const BenchResult* reference) {
+  nlohmann::json failures = nlohmann::json::array();
+  for (const auto& f : r.failures) {
+    failures.push_back({{"id", f.id}, {"status", f.status}, {"reason", f.reason}});
+  }
+  nlohmann::json slowest = nlohmann::json::array();
+  for (const auto& p : r.slowest) {
+    slowest.push_back({{"id", p.id},
+                       {"median_us", p.median_us},
+                       {"extra_waypoints", p.extra_waypoints},
+                       {"evaluations", p.evaluations}});
+  }
+  nlohmann::json out{
+      {"solver", r.solver},
+      {"problems", r.problems},
+      {"solves", r.solves},
+      {"success_rate", r.success_rate},
+      {"median_us", r.median_us},
+      {"p90_us", r.p90_us},
+      {"p99_us", r.p99_us},
+      {"max_us", r.max_us},
+      {"solver_median_us", r.solver_median_us},
+      {"mean_iterations", r.mean_iterations},
+      {"mean_evaluations", r.mean_evaluations},
+      {"refined_problems", r.refined_problems},
+      {"two_piece_median_us", r.two_piece_median_us},
+      {"two_piece_p99_us", r.two_piece_p99_us},
+      {"refined_median_us", r.refined_median_us},
+      {"slowest", std::move(slowest)},
+      {"failures", std::move(failures)},
+  };
+  if (reference != nullptr && reference->median_us > 0.0) {
+    out["ratio_to_lbfgs"] = r.median_us / reference->median_us;
+  }
+  return out;
+}
+
+}  // namespace stoft::reports
+
+namespace stoft::reports {
+
+namespace {
+double thread_cpu_us() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e6 * static_cast<double>(t.tv_sec) + 1e-3 * static_cast<double>(t.tv_nsec);
+}
+}  // namespace
+
+std::vector<MpcSetResult> run_mpc_bench(const std::vector<MpcBenchSet>& sets,
+                                        const std::vector<std::string>& names, int repeats,
+                                        int ipopt_every, std::string* why) {
+  using Clock = std::chrono::steady_clock;
+  int n_max = 1, m_max = 0;
+  for (const MpcBenchSet& set : sets) {
+    for (const control::RecordedQp& r : set.qps) {
+      n_max = std::max(n_max, static_cast<int>(r.qp.gradient.size()));
+      m_max = std::max(m_max, static_cast<int>(r.qp.lower.size()));
+    }
+  }
+  const std::size_t count = names.size();
+  std::vector<std::unique_ptr<solvers::QpSolver>> qp(count);
+  std::size_t ipopt = count, previous = count;
+  for (std::size_t s = 0; s < count; ++s) {
+    solvers::QpOptions o;
+    o.backend = names[s];
+    qp[s] = solvers::make_qp_solver(o, n_max, m_max, why);
+    if (qp[s] == nullptr) return {};
+    if (names[s] == "ipopt") ipopt = s;
+    if (names[s] == "inhouse_dense") previous = s;
+  }
+
+  std::vector<MpcSetResult> results;
+  for (const MpcBenchSet& set : sets) {
+    MpcSetResult result;
+    result.phase = set.phase;
+    result.source = set.source;
+    result.qps = static_cast<int>(set.qps.size());
+    std::vector<std::vector<double>> wall(count), cpu(count);
+    std::vector<double> iterations(count, 0.0);
+    std::vector<int> failures(count, 0);
+    std::vector<double> difference(count, 0.0);
+    std::vector<std::string> worst(count);
+    // Every backend's first-repeat solution of every QP, for the comparison with Ipopt.
+    std::vector<std::vector<Eigen::VectorXd>> solution(count,
+                                                       std::vector<Eigen::VectorXd>(set.qps.size()));
+    const auto timed_solve = [&](std::size_t s, std::size_t p, bool keep) {
+      const solvers::QpProblem problem = set.qps[p].qp.view();
+      Eigen::VectorXd x = Eigen::VectorXd::Zero(problem.variables());
+      const double cpu_begin = thread_cpu_us();
+      const auto begin = Clock::now();
+      const solvers::Summary summary = qp[s]->solve(problem, x);
+      const auto end = Clock::now();
+      cpu[s].push_back(thread_cpu_us() - cpu_begin);
+      wall[s].push_back(std::chrono::duration<double, std::micro>(end - begin).count());
+      iterations[s] += summary.iterations;
+      if (summary.termination != solvers::Termination::converged) ++failures[s];
+      if (keep) solution[s][p] = std::move(x);
+    };
+    // One untimed pass takes first-touch page faults out of the figures.
+    for (std::size_t s = 0; s < count; ++s) {
+      if (s == ipopt || set.qps.empty()) continue;
+      Eigen::VectorXd x(set.qps[0].qp.gradient.size());
+      qp[s]->reset();
+      (void)qp[s]->solve(set.qps[0].qp.view(), x);
+    }
+    for (int r = 0; r < repeats; ++r) {
+      for (std::size_t s = 0; s < count; ++s) qp[s]->reset();
+      for (std::size_t p = 0; p < set.qps.size(); ++p) {
+        for (std::size_t k = 0; k < count; ++k) {
+          const std::size_t s = (k + p + static_cast<std::size_t>(r)) % count;
+          if (s == ipopt) continue;
+          if (!set.sequential) qp[s]->reset();
+          timed_solve(s, p, r == 0);
+        }
+      }
+    }
+    if (ipopt < count) {
+      for (std::size_t p = 0; p < set.qps.size(); p += static_cast<std::size_t>(ipopt_every)) {
+        timed_solve(ipopt, p, true);
+        const Eigen::VectorXd& reference = solution[ipopt][p];
+        const double scale = std::max(1.0, reference.lpNorm<Eigen::Infinity>());
+        for (std::size_t s = 0; s < count; ++s) {
+          if (s == ipopt || solution[s][p].size() != reference.size()) continue;
+          const double d = (solution[s][p] - reference).lpNorm<Eigen::Infinity>() / scale;
+          if (d >= difference[s]) {
+            difference[s] = d;
+            worst[s] = set.qps[p].name;
+          }
+        }
+      }
+    }
+    for (const control::RecordedQp& r : set.qps) {
+      result.mean_variables += static_cast<double>(r.qp.gradient.size());
+      result.mean_rows += static_cast<double>(r.qp.lower.size());
+    }
+    if (result.qps > 0) {
+      result.mean_variables /= result.qps;
+      result.mean_rows /= result.qps;
+    }
+    for (std::size_t s = 0; s < count; ++s) {
+      QpBackendTiming t;
+      t.backend = names[s];
+      t.solves = static_cast<int>(wall[s].size());
+      t.failures = failures[s];
+      t.median_us = percentile(wall[s], 50);
+      t.p90_us = percentile(wall[s], 90);
+      t.p99_us = percentile(wall[s], 99);
+      t.max_us = percentile(wall[s], 100);
+      t.cpu_median_us = percentile(cpu[s], 50);
+      t.cpu_p99_us = percentile(cpu[s], 99);
+      t.mean_iterations = iterations[s] / std::max(1, t.solves);
+      t.max_difference_to_ipopt = difference[s];
+      t.worst_qp = worst[s];
+      result.backends.push_back(std::move(t));
+    }
+    if (previous < count && previous != 0 && result.backends[0].median_us > 0.0) {
+      const QpBackendTiming& a = result.backends[previous];
+      const QpBackendTiming& b = result.backends[0];
+      result.ratio_median = a.median_us / b.median_us;
+      result.ratio_p99 = a.p99_us / b.p99_us;
+      result.ratio_cpu_median = a.cpu_median_us / b.cpu_median_us;
+      result.ratio_cpu_p99 = a.cpu_p99_us / b.cpu_p99_us;
+    }
+    results.push_back(std::move(result));
+  }
+  return results;
+}
+
+nlohmann::json mpc_bench_to_json(const std::vector<MpcSetResult>& results) {
+  nlohmann::json sets = nlohmann::json::array();
+  for (const MpcSetResult& r : results) {
+    nlohmann::json backends = nlohmann::json::array();
+    for (const auto& t : r.backends) {
+      backends.push_back({{"backend", t.backend},
+                          {"solves", t.solves},
+                          {"failures", t.failures},
+                          {"median_us", t.median_us},
+                          {"p90_us", t.p90_us},
+                          {"p99_us", t.p99_us},
+                          {"max_us", t.max_us},
+                          {"cpu_median_us", t.cpu_median_us},
+                          {"cpu_p99_us", t.cpu_p99_us},
+                          {"mean_iterations", t.mean_iterations},
+                          {"max_difference_to_ipopt", t.max_difference_to_ipopt},
+                          {"worst_qp", t.worst_qp}});
+    }
+    sets.push_back({{"phase", r.phase},
+                    {"source", r.source},
+                    {"qps", r.qps},
+                    {"mean_variables", r.mean_variables},
+                    {"mean_rows", r.mean_rows},
+                    {"backends", std::move(backends)},
+                    {"previous_over_new",
+                     {{"median", r.ratio_median},
+                      {"p99", r.ratio_p99},
+                      {"cpu_median", r.ratio_cpu_median},
+                      {"cpu_p99", r.ratio_cpu_p99}}}});
+  }
+  return sets;
+}
+
+std::string mpc_bench_table(const std::vector<MpcSetResult>& results) {
+  std::string out;
+  char line[320];
+  std::snprintf(line, sizeof(line), "%-10s %-11s %4s %-13s %8s %8s %8s %8s %9s %9s\n", "phase",
+                "source", "qps", "backend", "med_us", "p99_us", "cpu_med", "cpu_p99",
+                "vs_ipopt", "prev/new");
+  out += line;
+  for (const MpcSetResult& r : results) {
+    for (std::size_t s = 0; s < r.backends.size(); ++s) {
+      const QpBackendTiming& t = r.backends[s];
+      char ratio[64] = "";
+      if (s == 0 && r.ratio_median > 0.0) {
+        std::snprintf(ratio, sizeof(ratio), "%.2fx", r.ratio_cpu_median);
+      }
+      std::snprintf(line, sizeof(line), "%-10s %-11s %4d %-13s %8.1f %8.1f %8.1f %8.1f %9.1e %9s\n",
+                    r.phase.c_str(), r.source.c_str(), r.qps, t.backend.c_str(), t.median_us,
+                    t.p99_us, t.cpu_median_us, t.cpu_p99_us, t.max_difference_to_ipopt, ratio);
+      out += line;
+    }
+  }
+  return out;
+}
+
+}  // namespace stoft::reports
