@@ -213,23 +213,15 @@ class RobotCameraWatcher : public sim::EpisodeObserver {
     }
     if (s.t + 1e-9 < next_) return;
     next_ += 1.0 / camera_.intrinsics.rate_hz;
-    // A renderer per frame: the looks (ours above, the episode's own at the request time)
+    // The ball look of the request (sim::render_ball_look), a renderer per frame: the looks
     // make and release the EGL display, which takes any other renderer's context with it.
-    auto renderer = sim::OffscreenRenderer::create(m, &error_);
-    if (!renderer) return;
-    const int camera_id = mj_name2id(&m, mjOBJ_CAMERA, camera_.name.c_str());
-    if (camera_id < 0) {
-      error_ = "--camera: the robot's model has no camera '" + camera_.name + "'";
-      return;
-    }
-    sim::Image raw;
-    if (!renderer->render_camera(m, d, camera_id, &raw, &error_)) return;
-    perception::RgbImage image{raw.width, raw.height, std::move(raw.rgb)};
+    perception::RgbImage image;
+    perception::PinholeCamera camera;
+    if (!sim::render_ball_look(m, d, camera_, &image, &camera, &error_)) return;
     const auto& effects = config_.kick.perception.effects;
     if (effects.any()) {
       perception::apply_effects(effects, sim::derive_seed(config_.kick.seed, {static_cast<std::uint64_t>(frames)}), &image);
     }
-    const perception::PinholeCamera camera(camera_.intrinsics, sim::camera_body_pose(d, camera_id));
     perception::BallDetection ball;
     detector_.detect(image.view(), camera, &ball);
     const double error = ball.found ? (ball.position - s.ball).head<2>().norm() : std::nan("");

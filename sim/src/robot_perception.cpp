@@ -38,6 +38,33 @@ Eigen::Isometry3d camera_body_pose(const mjData& data, int camera_id) {
   return pose;
 }
 
+bool render_ball_look(const mjModel& model, const mjData& data, const model::CameraConfig& camera,
+                      perception::RgbImage* image, perception::PinholeCamera* pinhole, std::string* why) {
+  const int id = mj_name2id(&model, mjOBJ_CAMERA, camera.name.c_str());
+  if (id < 0) return fail(why, "perception.camera: the robot's model has no camera '" + camera.name + "'");
+  // The tilt is a copy of the model with the camera's mount turned about its x (right) axis,
+  // the robot's pose copied: nothing of `model`/`data` changes.
+  ModelPtr tilted(mj_copyModel(nullptr, &model));
+  if (!tilted) return fail(why, "cannot copy the robot's model");
+  mjtNum turn[4], quat[4];
+  const mjtNum right[3] = {1.0, 0.0, 0.0};
+  mju_axisAngle2Quat(turn, right, -kLabHeadTilt);  // MuJoCo's camera looks along -z, y up
+  mju_mulQuat(quat, tilted->cam_quat + 4 * id, turn);
+  mju_copy(tilted->cam_quat + 4 * id, quat, 4);
+  DataPtr tilted_data = make_data(*tilted);
+  if (!tilted_data) return fail(why, "cannot allocate mjData");
+  mju_copy(tilted_data->qpos, data.qpos, model.nq);
+  mj_kinematics(tilted.get(), tilted_data.get());
+  mj_camlight(tilted.get(), tilted_data.get());
+  auto renderer = OffscreenRenderer::create(*tilted, why);
+  if (!renderer) return false;
+  Image frame;
+  if (!renderer->render_camera(*tilted, *tilted_data, id, &frame, why)) return false;
+  to_rgb(std::move(frame), image);
+  *pinhole = perception::PinholeCamera(camera.intrinsics, camera_body_pose(*tilted_data, id));
+  return true;
+}
+
 bool look_from_robot(const mjModel& model, const mjData& data, const SceneSpec& world, double heading,
                      const PerceptionConfig& config, std::uint64_t seed, RobotView* view,
                      std::string* why) {
@@ -45,22 +72,14 @@ bool look_from_robot(const mjModel& model, const mjData& data, const SceneSpec& 
   const model::CameraConfig camera = *model::find_camera(config.camera);
   const int id = mj_name2id(&model, mjOBJ_CAMERA, camera.name.c_str());
   if (id < 0) return fail(why, "perception.camera: the robot's model has no camera '" + camera.name + "'");
-  // The ball look: the biped scene from its own head camera.
-  {
-    auto renderer = OffscreenRenderer::create(model, why);
-    if (!renderer) return false;
-    Image frame;
-    if (!renderer->render_camera(model, data, id, &frame, why)) return false;
-    to_rgb(std::move(frame), &view->image);
-  }
+  if (!render_ball_look(model, data, camera, &view->image, &view->camera, why)) return false;
   if (config.effects.any()) perception::apply_effects(config.effects, seed, &view->image);
-  view->camera = perception::PinholeCamera(camera.intrinsics, camera_body_pose(data, id));
   perception::BallDetector detector(config.ball);
   if (!detector.detect(view->image.view(), view->camera, &view->ball, why)) return false;
 
   // The goal look: the world without the robot, from the head turned towards `heading`.
   const Eigen::Vector3d eye = view->camera.position();
-  const Eigen::Vector3d forward = view->camera.pose().linear().col(0);
+  const Eigen::Vector3d forward = camera_body_pose(data, id).linear().col(0);
   const double mount_pitch = std::asin(std::clamp(-forward.z(), -1.0, 1.0));
   const Eigen::Isometry3d goal_pose = perception::look_pose(eye, heading, mount_pitch + kLabGoalTilt);
   SceneSpec scene = world;

@@ -5,7 +5,8 @@
 //
 // Two looks, as in the lab (sim/lab_camera.h): the ball look renders the biped scene itself
 // from its `head` camera (the camera the URDF mounts on the head link, its pose MuJoCo's for
-// the robot as it stands: the robot's own feet and legs are in the picture); the goal look,
+// the robot as it stands, the head tilted down by kLabHeadTilt as the lab's: the robot's own
+// feet and legs are in the picture); the goal look,
 // which the head's fixed mount cannot make (the goal may lie 90 deg to the side), renders the
 // same world without the robot's body from the head camera's position turned towards the
 // commanded direction and tilted up by kLabGoalTilt (a head pan the model does not have).
@@ -19,6 +20,7 @@
 #include "stoft/perception/camera.h"
 #include "stoft/perception/goal_detector.h"
 #include "stoft/perception/image.h"
+#include "stoft/model/camera.h"
 #include "stoft/sim/perception_config.h"
 #include "stoft/sim/scene.h"
 
@@ -36,6 +38,13 @@ struct RobotView {
 // The camera body frame (x along the optical axis, y left, z up) of the model's camera
 // `camera_id` as `data` places it (MuJoCo's camera looks along its -z with y up).
 Eigen::Isometry3d camera_body_pose(const mjData& data, int camera_id);
+
+// The ball look alone: the biped scene in `model`/`data` rendered from `camera` with the head
+// tilted down by kLabHeadTilt (the bare 45 deg mount puts a ball at the kick point in the
+// image's lowest rows, where the placement spread and the feet cut it off), and the pinhole
+// camera it was rendered from. False with *why when the camera is missing or rendering fails.
+bool render_ball_look(const mjModel& model, const mjData& data, const model::CameraConfig& camera,
+                      perception::RgbImage* image, perception::PinholeCamera* pinhole, std::string* why);
 
 // Both looks of the robot in `model`/`data` (the biped scene) at the world `world` (its ball,
 // goal and contact settings, the lab's scene description: only rendered, never stepped).
