@@ -13,6 +13,7 @@
 
 #include "stoft/reports/number_text.h"
 #include "stoft/reports/frame_io.h"
+#include "config_command.h"
 #include "stoft/model/camera.h"
 #include "stoft/perception/annotate.h"
 #include "stoft/perception/ball_detector.h"
@@ -101,7 +102,8 @@ perception::RgbImage miss_panel(const perception::RgbImage& image, const percept
                              format_number(std::round(c.coverage * 100) / 100) + " ring " +
                              format_number(std::round(c.share * 100) / 100) + " fill " +
                              format_number(std::round(c.fill * 100) / 100) + " agr " +
-                             format_number(c.agree) + " conf " +
+                             format_number(c.agree) + " thk " +
+                             format_number(std::round(c.thickness * 100) / 100) + " conf " +
                              format_number(std::round(c.confidence * 100) / 100) +
                              (c.rejected.empty() ? "" : " : " + c.rejected);
     perception::draw_text(text, 8, line, {255, 255, 160}, &frame);
@@ -166,6 +168,8 @@ FramesCommand::FramesCommand(CLI::App& app) {
       "conversion of the frame) timed in the same run");
   bench_->add_option("--dir", dir_, "A frame set's directory (with frames.csv)")->required();
   bench_->add_option("--repeats", repeats_, "Passes over the set (default 5)");
+  add_config_flags(evaluate_, &config_);
+  add_config_flags(bench_, &bench_config_);
 }
 
 bool FramesCommand::parsed() const { return generate_->parsed() || evaluate_->parsed() || bench_->parsed(); }
@@ -232,9 +236,11 @@ int FramesCommand::evaluate() const {
     std::filesystem::create_directories(misses_, ec);
     if (ec || !std::filesystem::is_directory(misses_)) return refuse("--misses", "cannot create directory '" + misses_ + "'");
   }
-  perception::BallDetector detector;
+  config::RunConfig rc;
+  if (config_.given() && !load_config(config_, &rc, &why)) return refuse("--set", why);
+  perception::BallDetector detector(rc.robot.kick.perception.ball);
   detector.keep_candidates(!misses_.empty());
-  const perception::GoalDetectorOptions goal_options;
+  const perception::GoalDetectorOptions goal_options = rc.robot.kick.perception.goal;
   int half_visible = 0, recalled = 0, empty = 0, false_on_empty = 0, wrong = 0, partly = 0, partly_found = 0;
   int goals = 0, goals_found = 0;
   std::vector<double> goal_errors;
@@ -386,8 +392,10 @@ int FramesCommand::bench() const {
   for (std::size_t i = 0; i < rows.size(); ++i) {
     if (!load_frame(dir_, rows[i], &images[i], &why)) return refuse("--dir", why);
   }
-  perception::BallDetector detector;
-  const perception::GoalDetectorOptions goal_options;
+  config::RunConfig rc;
+  if (bench_config_.given() && !load_config(bench_config_, &rc, &why)) return refuse("--set", why);
+  perception::BallDetector detector(rc.robot.kick.perception.ball);
+  const perception::GoalDetectorOptions goal_options = rc.robot.kick.perception.goal;
   std::vector<double> times, reference;
   using Clock = std::chrono::steady_clock;
   int found = 0;

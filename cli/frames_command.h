@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "config_command.h"
+
 namespace CLI {
 class App;
 }  // namespace CLI
@@ -27,6 +29,8 @@ class FramesCommand {
   CLI::App* generate_ = nullptr;
   CLI::App* evaluate_ = nullptr;
   CLI::App* bench_ = nullptr;
+  // evaluate, bench: --config/--set, whose perception.* keys set the detectors' options.
+  ConfigFlags config_, bench_config_;
   std::string out_, count_ = "400", seed_ = "1", dir_, json_, annotate_, misses_, files_, repeats_ = "5";
 };
 

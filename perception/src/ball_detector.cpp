@@ -143,6 +143,7 @@ bool BallDetectorOptions::validate(std::string* why) const {
   if (!(min_part_confidence >= 0.0 && min_part_confidence <= 1.0)) {
     return fail(why, "min_part_confidence: must be in [0, 1]");
   }
+  if (!(min_thickness >= 0.0 && min_thickness <= 1.0)) return fail(why, "min_thickness: must be in [0, 1]");
   if (!(range_agreement > 0.0) || !std::isfinite(range_agreement)) {
     return fail(why, "range_agreement: must be > 0");
   }
@@ -167,6 +168,7 @@ struct BallDetector::Scratch {
   cv::Mat region, dist, dist2, core, strict, strict_closed, smooth;
   std::vector<std::vector<cv::Point>> sub, strict_contours;
   std::vector<cv::Rect> failed;
+  cv::Mat thick, thick_dist;  // the thickness check
 };
 
 BallDetector::BallDetector(BallDetectorOptions options)
@@ -449,6 +451,37 @@ bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, B
     if ((d.position - camera.position()).head<2>().norm() > o.max_range) {
       drop("beyond max_range");
       return false;
+    }
+    // Thickness: a ball's pixels hold a disc of about its radius (half of it when a leg hides
+    // half the ball); a piece of the goal's frame (a post-bar corner, a post's foot) that
+    // passes the other checks is only a post's width thick. The deepest pixel within the
+    // radius of the centre, by its distance to the mask's nearest empty pixel.
+    {
+      const int reach = static_cast<int>(std::ceil(r_px)) + 2;
+      const cv::Rect roi = cv::Rect(static_cast<int>(std::lround(centre.x())) - reach,
+                                    static_cast<int>(std::lround(centre.y())) - reach, 2 * reach + 1,
+                                    2 * reach + 1) &
+                           cv::Rect(0, 0, W, H);
+      // The opaque-white mask (no net) for the regions of the first pass; the strict pass's
+      // own mask (the net dropped already) for its regions.
+      const cv::Mat& solid = source >= 2 ? check : s.white;
+      cv::copyMakeBorder(solid(roi), s.thick, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+      cv::distanceTransform(s.thick, s.thick_dist, cv::DIST_L2, cv::DIST_MASK_5);
+      double deepest = 0.0;
+      const double r2 = r_px * r_px + 1.0;
+      for (int y = 0; y < s.thick_dist.rows; ++y) {
+        const float* dy = s.thick_dist.ptr<float>(y);
+        const double py = roi.y + y - 1 - centre.y();
+        for (int x = 0; x < s.thick_dist.cols; ++x) {
+          const double px = roi.x + x - 1 - centre.x();
+          if (px * px + py * py <= r2) deepest = std::max(deepest, static_cast<double>(dy[x]));
+        }
+      }
+      cand.thickness = deepest / r_px;
+      if (cand.thickness < o.min_thickness) {
+        drop("thinner than min_thickness (a piece of a post or bar)");
+        return false;
+      }
     }
     const double agree = d.airborne ? 0.4 : d.size_mismatch ? 0.8 : 1.0;
     d.confidence = std::min(1.0, coverage / 0.6) * share * std::min(1.0, fill / 0.45) * agree;

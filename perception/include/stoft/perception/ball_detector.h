@@ -57,6 +57,10 @@ struct BallDetectorOptions {
   // The same for a part of a region left by opening its thin parts away and for a region of
   // the strict pass (pieces of larger white things: a goal's corner, a line's end).
   double min_part_confidence = 0.85;
+  // The candidate's opaque-white pixels must hold a disc of at least this fraction of its
+  // radius within the radius of the centre (a ball half hidden by a leg holds about half; a
+  // piece of the goal's frame only the post's width).
+  double min_thickness = 0.5;
   // The size cue's range may differ from the ground cue's by this fraction and still be
   // fused with it; up to twice this the ground cue is used alone; beyond, the ball is taken
   // as airborne (the size cue alone).
@@ -94,6 +98,7 @@ struct BallCandidate {
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   double radius_px = 0.0;
   double coverage = 0.0, share = 0.0, fill = 0.0, agree = 0.0, confidence = 0.0;
+  double thickness = 0.0;  // the deepest mask pixel near the centre over the radius
   // 0 a region of the candidate mask, 1 a part of one left by the opening of its thin parts,
   // 2 and 3 the same in the strict pass (a region searched again at strict_saturation).
   int source = 0;
