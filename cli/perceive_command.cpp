@@ -65,11 +65,12 @@ class CameraWatcher : public sim::EpisodeObserver {
   }
   const std::string& csv() const { return csv_; }
   int frames = 0, detected = 0;
+  int max_frames = 0;  // frames watched at most (0: the whole episode)
   std::vector<double> errors, filter_errors, speed_errors;
   std::vector<std::string> pngs;
 
   void step(const mjModel& m, const mjData& d, const sim::EpisodeSample& s) override {
-    if (!error_.empty() || s.t + 1e-9 < next_) return;
+    if (!error_.empty() || s.t + 1e-9 < next_ || (max_frames > 0 && frames >= max_frames)) return;
     next_ += 1.0 / camera_.intrinsics.rate_hz;
     if (!model_ && !build()) return;
     copy_state(m, d);
@@ -192,6 +193,7 @@ class RobotCameraWatcher : public sim::EpisodeObserver {
   const std::string& csv() const { return csv_; }
   const std::optional<sim::RobotView>& look() const { return look_; }
   int frames = 0, detected = 0;
+  int max_frames = 0;  // frames watched at most (0: the whole episode)
   std::vector<double> errors, filter_errors;
   std::vector<std::string> pngs;
 
@@ -211,7 +213,7 @@ class RobotCameraWatcher : public sim::EpisodeObserver {
       }
       look_ = std::move(view);
     }
-    if (s.t + 1e-9 < next_) return;
+    if (s.t + 1e-9 < next_ || (max_frames > 0 && frames >= max_frames)) return;
     next_ += 1.0 / camera_.intrinsics.rate_hz;
     // The ball look of the request (sim::render_ball_look), a renderer per frame: the looks
     // make and release the EGL display, which takes any other renderer's context with it.
@@ -286,6 +288,9 @@ PerceiveCommand::PerceiveCommand(CLI::App& app) {
   command_->add_option("--seed", seed_, "Seed of the episode's noise and the image noise (default 1)");
   command_->add_option("--distance", distance_, "Ball to goal centre (m; default 3)");
   command_->add_option("--out", out_, "Output directory (default ./perceive)");
+  command_->add_option("--frames", frames_,
+                       "Watch at most this many frames of the episode (default: all of it; the kick "
+                       "request's looks are made either way)");
 }
 
 bool PerceiveCommand::parsed() const { return command_->parsed(); }
@@ -298,9 +303,14 @@ int PerceiveCommand::run() const {
   if (!parse_finite(angle_, &angle_deg) || std::abs(angle_deg) > 90.0) {
     return refuse("--angle", "expected degrees in [-90, 90], got '" + angle_ + "'");
   }
+  std::uint64_t frames = 0;
+  if (!frames_.empty() && (!parse_seed(frames_, &frames) || frames > 100000)) {
+    return refuse("--frames", "expected an integer in [0, 100000], got '" + frames_ + "'");
+  }
+  const int max_frames = static_cast<int>(frames);
   const auto camera = model::find_camera(camera_);
   if (!camera) return refuse("--camera", "no camera '" + camera_ + "' on the robot (known: " + model::camera_names() + ")");
-  if (scenario_ == "kick") return run_kick(angle_deg, *camera);
+  if (scenario_ == "kick") return run_kick(angle_deg, *camera, max_frames);
   sim::FootKickConfig config;
   config.angle = angle_deg * kDegree;
   if (!parse_finite(distance_, &config.distance) || config.distance <= 0.0 || config.distance > 50.0) {
@@ -321,7 +331,7 @@ int PerceiveCommand::run() const {
   std::string why;
   nlohmann::ordered_json summary;
   summary["command"] = "stoft perceive --scenario foot-kick --angle " + angle_ + " --camera " + camera_ +
-                       " --seed " + seed_ + " --distance " + distance_ + " --out " + out_;
+                       " --seed " + seed_ + " --distance " + distance_ + (frames_.empty() ? "" : " --frames " + frames_) + " --out " + out_;
   {
     // The first look, before any plan: what the camera sees from where the robot stands.
     sim::FootKickConfig truth = config;
@@ -394,6 +404,7 @@ int PerceiveCommand::run() const {
   }
 
   CameraWatcher watcher(setup, config.perception, *camera, config.seed, out_);
+  watcher.max_frames = max_frames;
   sim::MjcfCompiler compiler;
   const sim::FootKickResult result = sim::run_foot_kick(config, compiler, &watcher);
   if (result.outcome == sim::Outcome::error) return refuse("perceive", result.error);
@@ -429,7 +440,7 @@ int PerceiveCommand::run() const {
 }
 
 // --scenario kick: the whole robot, its own head camera (the biped's `head`).
-int PerceiveCommand::run_kick(double angle_deg, const model::CameraConfig& camera) const {
+int PerceiveCommand::run_kick(double angle_deg, const model::CameraConfig& camera, int max_frames) const {
   sim::RobotKickConfig config;
   config.kick.angle = angle_deg * kDegree;
   if (!parse_finite(distance_, &config.kick.distance) || config.kick.distance <= 0.0 || config.kick.distance > 50.0) {
@@ -447,8 +458,9 @@ int PerceiveCommand::run_kick(double angle_deg, const model::CameraConfig& camer
   const std::filesystem::path dir(out_);
   nlohmann::ordered_json summary;
   summary["command"] = "stoft perceive --scenario kick --angle " + angle_ + " --camera " + camera_ + " --seed " +
-                       seed_ + " --distance " + distance_ + " --out " + out_;
+                       seed_ + " --distance " + distance_ + (frames_.empty() ? "" : " --frames " + frames_) + " --out " + out_;
   RobotCameraWatcher watcher(config, camera, out_);
+  watcher.max_frames = max_frames;
   sim::MjcfCompiler compiler;
   const sim::RobotKickResult result = sim::run_robot_kick(config, compiler, nullptr, {}, &watcher);
   if (!watcher.ok(&why)) return refuse("perceive", why);

@@ -26,8 +26,9 @@ class PerceiveCommand {
   int run() const;
 
  private:
-  int run_kick(double angle_deg, const model::CameraConfig& camera) const;
+  int run_kick(double angle_deg, const model::CameraConfig& camera, int max_frames) const;
   CLI::App* command_ = nullptr;
+  std::string frames_;
   std::string scenario_, angle_, camera_ = "head", seed_ = "1", out_ = "perceive", distance_ = "3";
 };
 

@@ -8,8 +8,11 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "stoft/reports/frame_io.h"
 #include "run_stoft.h"
@@ -217,13 +220,38 @@ TEST(HeadCamera, PerceiveRefusesBadInputNamingTheFlag) {
   for (const Case& c : {Case{{"--scenario", "kick", "--angle", "120"}, "--angle"},
                         Case{{"--scenario", "kick", "--angle", "30", "--camera", "tail"}, "--camera"},
                         Case{{"--scenario", "walk", "--angle", "0"}, "--scenario"},
-                        Case{{"--scenario", "foot-kick", "--angle", "0", "--distance", "-1"}, "--distance"}}) {
+                        Case{{"--scenario", "foot-kick", "--angle", "0", "--distance", "-1"}, "--distance"},
+                        Case{{"--scenario", "foot-kick", "--angle", "0", "--frames", "many"}, "--frames"}}) {
     std::vector<std::string> args = {"perceive", "--out", out};
     args.insert(args.end(), c.args.begin(), c.args.end());
     const stoft::testing::RunResult r = stoft::testing::run_stoft(args);
     EXPECT_EQ(r.exit_code, 2) << c.field << ": " << r.err;
     EXPECT_EQ(r.err_lines(), 1) << r.err;
     EXPECT_NE(r.err.find(c.field), std::string::npos) << r.err;
+  }
+}
+
+// `stoft perceive` runs both scenarios end to end (a few frames watched): the kick request's
+// looks see the ball within 1 cm and the goal, the kick scores, and the files are written.
+TEST(HeadCamera, PerceiveRunsBothScenarios) {
+  for (const std::string scenario : {"foot-kick", "kick"}) {
+    const std::string out = stoft::testing::test_dir() + "/" + scenario;
+    const stoft::testing::RunResult r = stoft::testing::run_stoft(
+        {"perceive", "--scenario", scenario, "--angle", "30", "--frames", "3", "--out", out});
+    if (r.exit_code != 0 && r.err.find("EGL") != std::string::npos) GTEST_SKIP() << "no EGL here: " << r.err;
+    ASSERT_EQ(r.exit_code, 0) << scenario << ": " << r.err;
+    std::ifstream in(out + "/summary.json");
+    ASSERT_TRUE(in) << scenario;
+    const nlohmann::json summary = nlohmann::json::parse(in);
+    EXPECT_TRUE(summary.at("aim_goal_found").get<bool>()) << scenario;
+    EXPECT_LT(summary.at("aim_ball_error_m").get<double>(), 0.01) << scenario;
+    EXPECT_LT(summary.at("aim_goal_centre_error_m").get<double>(), 0.1) << scenario;
+    EXPECT_EQ(summary.at("outcome").get<std::string>(), "scored") << scenario;
+    EXPECT_EQ(summary.at("frames").get<int>(), 3) << scenario;
+    EXPECT_EQ(summary.at("frames_detected").get<int>(), 3) << scenario;
+    for (const char* file : {"aim.png", "goal_look.png", "frames.csv", "frame-000.png"}) {
+      EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << scenario << ": " << file;
+    }
   }
 }
 
