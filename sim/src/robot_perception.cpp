@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <memory>
+#include <mutex>
 
 #include "stoft/model/camera.h"
 #include "stoft/sim/lab_camera.h"
@@ -13,6 +14,15 @@ namespace {
 bool fail(std::string* why, const std::string& message) {
   if (why) *why = message;
   return false;
+}
+
+// The looks make and release an EGL display of their own, which is the process's one display:
+// two threads rendering at once released it under each other (a robot sweep on --jobs 2 crashed).
+// One look at a time; recursive, as look_from_robot renders the ball look through
+// render_ball_look.
+std::recursive_mutex& look_mutex() {
+  static std::recursive_mutex m;
+  return m;
 }
 
 void to_rgb(Image&& frame, perception::RgbImage* image) {
@@ -40,6 +50,7 @@ Eigen::Isometry3d camera_body_pose(const mjData& data, int camera_id) {
 
 bool render_ball_look(const mjModel& model, const mjData& data, const model::CameraConfig& camera,
                       perception::RgbImage* image, perception::PinholeCamera* pinhole, std::string* why) {
+  const std::lock_guard<std::recursive_mutex> lock(look_mutex());
   const int id = mj_name2id(&model, mjOBJ_CAMERA, camera.name.c_str());
   if (id < 0) return fail(why, "perception.camera: the robot's model has no camera '" + camera.name + "'");
   // The tilt is a copy of the model with the camera's mount turned about its x (right) axis,
@@ -68,6 +79,7 @@ bool render_ball_look(const mjModel& model, const mjData& data, const model::Cam
 bool look_from_robot(const mjModel& model, const mjData& data, const SceneSpec& world, double heading,
                      const PerceptionConfig& config, std::uint64_t seed, RobotView* view,
                      std::string* why) {
+  const std::lock_guard<std::recursive_mutex> lock(look_mutex());
   if (!config.validate(why)) return false;
   const model::CameraConfig camera = *model::find_camera(config.camera);
   const int id = mj_name2id(&model, mjOBJ_CAMERA, camera.name.c_str());

@@ -7,8 +7,12 @@
 #include <gtest/gtest.h>
 
 #include <optional>
+#include <thread>
+#include <vector>
 
+#include "stoft/model/description.h"
 #include "stoft/model/camera.h"
+#include "stoft/sim/biped.h"
 #include "stoft/planners/kick.h"
 #include "stoft/sim/render.h"
 #include "stoft/sim/robot_kick.h"
@@ -82,6 +86,48 @@ TEST(RobotCamera, SeesTheBallOfTheSweepsFailedEpisode) {
 }
 
 TEST(RobotCamera, SeesTheBallForAKickToTheLeft) { expect_ball_seen(45.0, derive_seed(1, {3, 0, 0})); }
+
+// The looks make and release the process's EGL display: two threads looking at once (a robot
+// sweep on --jobs 2) released it under each other and crashed (without the looks' lock this
+// test crashed in 1 of 3 runs). They now take turns.
+TEST(RobotCamera, LooksFromTwoThreadsAtOnce) {
+  std::string why;
+  {
+    ModelPtr probe = compile_mjcf(
+        "<mujoco><visual><global offwidth=\"64\" offheight=\"48\"/></visual><worldbody/></mujoco>", &why);
+    ASSERT_TRUE(probe) << why;
+    if (!OffscreenRenderer::create(*probe, &why)) GTEST_SKIP() << "no EGL here: " << why;
+  }
+  const auto robot = model::RobotDescription::load_file(model::default_urdf_path(), &why);
+  ASSERT_TRUE(robot) << why;
+  auto sim = BipedSim::create(*robot, BipedSceneSpec{}, &why);
+  ASSERT_TRUE(sim) << why;
+  sim->set_standing_pose(BipedSceneSpec{}.stand_hip_height);
+  mj_forward(&sim->mutable_model(), &sim->data());
+  SceneSpec world;
+  world.ball = nominal_ball();
+  world.goal = planners::goal_at(3.0, 0.0);
+  PerceptionConfig config;
+  config.mode = Perception::camera;
+  std::vector<int> looked(2, 0);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 2; ++t) {
+    threads.emplace_back([&, t] {
+      for (int k = 0; k < 3; ++k) {
+        RobotView view;
+        std::string error;
+        if (look_from_robot(sim->model(), sim->data(), world, 0.0, config, 7, &view, &error) &&
+            view.image.rgb.size() == static_cast<std::size_t>(3 * view.image.width * view.image.height) &&
+            !view.goal_image.rgb.empty()) {
+          ++looked[static_cast<std::size_t>(t)];
+        }
+      }
+    });
+  }
+  for (auto& th : threads) th.join();
+  EXPECT_EQ(looked[0], 3);
+  EXPECT_EQ(looked[1], 3);
+}
 
 }  // namespace
 }  // namespace stoft::sim
