@@ -45,6 +45,8 @@ const Table<perception::BallDetectorOptions>& ball_detector_table() {
              "a candidate opened out of a region or found by the strict pass needs this");
     t.number("min_thickness", &B::min_thickness, "", 0.0, 1.0,
              "a candidate's opaque-white disc over its radius (pieces of a post or bar are thinner)");
+    t.number("min_part_thickness", &B::min_part_thickness, "", 0.0, 1.0,
+             "the same for parts opened out of a region and regions of the strict pass");
     t.number("range_agreement", &B::range_agreement, "", 0.0, 10.0,
              "relative disagreement of the ground and size cues still fused", true);
     t.check([](const B& b, std::string* why) { return b.validate(why); });

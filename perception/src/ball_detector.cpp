@@ -144,6 +144,9 @@ bool BallDetectorOptions::validate(std::string* why) const {
     return fail(why, "min_part_confidence: must be in [0, 1]");
   }
   if (!(min_thickness >= 0.0 && min_thickness <= 1.0)) return fail(why, "min_thickness: must be in [0, 1]");
+  if (!(min_part_thickness >= 0.0 && min_part_thickness <= 1.0)) {
+    return fail(why, "min_part_thickness: must be in [0, 1]");
+  }
   if (!(range_agreement > 0.0) || !std::isfinite(range_agreement)) {
     return fail(why, "range_agreement: must be > 0");
   }
@@ -478,7 +481,7 @@ bool BallDetector::detect(const ImageView& image, const PinholeCamera& camera, B
         }
       }
       cand.thickness = deepest / r_px;
-      if (cand.thickness < o.min_thickness) {
+      if (cand.thickness < (source == 0 ? o.min_thickness : o.min_part_thickness)) {
         drop("thinner than min_thickness (a piece of a post or bar)");
         return false;
       }

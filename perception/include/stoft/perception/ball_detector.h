@@ -61,6 +61,9 @@ struct BallDetectorOptions {
   // radius within the radius of the centre (a ball half hidden by a leg holds about half; a
   // piece of the goal's frame only the post's width).
   double min_thickness = 0.5;
+  // The same for parts opened out of a region and regions of the strict pass (pieces of the
+  // goal's frame come from there).
+  double min_part_thickness = 0.7;
   // The size cue's range may differ from the ground cue's by this fraction and still be
   // fused with it; up to twice this the ground cue is used alone; beyond, the ball is taken
   // as airborne (the size cue alone).
