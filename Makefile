@@ -22,7 +22,8 @@ APT_PACKAGES := build-essential cmake pkg-config \
   libmujoco-dev libqhull-dev liburdfdom-dev \
   libgtest-dev libbenchmark-dev libgoogle-glog-dev \
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev \
-  libegl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg parallel
+  libegl-dev libegl-mesa0 libgl1-mesa-dri ffmpeg parallel \
+  libopencv-dev
 
 SUDO := $(shell [ "$$(id -u)" = "0" ] || echo sudo)
 

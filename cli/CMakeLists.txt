@@ -16,6 +16,8 @@ target_sources(stoft PRIVATE plan_grid.cpp)
 target_sources(stoft PRIVATE kick_report_command.cpp)
 # `stoft dataset lab-kick-logs`: kick logs recorded in the lab (datasets/kick-logs-lab.csv).
 target_sources(stoft PRIVATE lab_kick_logs_command.cpp)
+# `stoft frames` (the head camera's frame set and its figures) and `stoft perceive`.
+target_sources(stoft PRIVATE frames_command.cpp perceive_command.cpp)
 # `stoft bench mpc`: its phases and the closed-loop QP sequences recorded in the simulator.
 target_sources(stoft PRIVATE mpc_phases.cpp)
 target_link_libraries(stoft PRIVATE stoft::reports stoft::sim stoft::config CLI11::CLI11 glog::glog)

@@ -32,10 +32,12 @@
 #include "calibrate_command.h"
 #include "compare_command.h"
 #include "config_command.h"
+#include "frames_command.h"
 #include "stoft/reports/kick_dataset.h"
 #include "kick_report_command.h"
 #include "lab_kick_logs_command.h"
 #include "mpc_phases.h"
+#include "perceive_command.h"
 #include "plan_grid.h"
 #include "stoft/reports/problem_io.h"
 #include "runtime_report_command.h"
@@ -677,6 +679,8 @@ int run(int argc, char** argv) {
   stoft::cli::SimCommand sim(app);              // cli/sim_command.h
   stoft::cli::SweepCommand sweep(app);          // cli/sweep_command.h
   stoft::cli::MergeCommand merge(app);          // cli/sweep_command.h
+  stoft::cli::FramesCommand frames(app);        // cli/frames_command.h
+  stoft::cli::PerceiveCommand perceive(app);    // cli/perceive_command.h
   stoft::cli::ConfigCommand config(app);        // cli/config_command.h
   CLI::App* report = app.add_subcommand("report", "Generated reports");
   report->require_subcommand(1);
@@ -713,6 +717,8 @@ int run(int argc, char** argv) {
   if (sim.parsed()) return sim.run();
   if (sweep.parsed()) return sweep.run();
   if (merge.parsed()) return merge.run();
+  if (frames.parsed()) return frames.run();
+  if (perceive.parsed()) return perceive.run();
   if (config.parsed()) return config.run();
   if (report_kicks.parsed()) return report_kicks.run();
   if (report_paper.parsed()) return report_paper.run();

@@ -168,6 +168,9 @@ SimCommand::SimCommand(CLI::App& app) {
                        "kick: stand (default: starts standing at its stance) or walk (starts "
                        "walking towards the ball from 0.8 m behind)");
   command_->add_option("--log", log_, "Write every simulation step to this CSV file");
+  command_->add_option("--perception", perception_,
+                       "foot-kick, kick: truth (default: the planner is given the nominal ball "
+                       "and goal) or camera (planned from the head camera's detected ball and goal)");
   command_->add_option("--render", render_,
                        "Render headless (EGL): FILE.png (the frame of the first foot-ball "
                        "contact) or FILE.mp4 (the episode at 30 fps; needs ffmpeg)");
@@ -326,6 +329,11 @@ int SimCommand::apply_shot_flags(sim::FootKickConfig* config, double* angle_deg)
   if (command_->count("--seed") > 0 && !parse_seed(seed_, &config->seed)) {
     return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
   }
+  if (command_->count("--perception") > 0) {
+    const auto perception = sim::perception_from_string(perception_);
+    if (!perception) return refuse("--perception", "expected truth or camera, got '" + perception_ + "'");
+    config->perception.mode = *perception;
+  }
   return 0;
 }
 
@@ -387,7 +395,8 @@ int SimCommand::run_locomotion() const {
   sim::LocomotionConfig config;
   config.scenario = *sim::locomotion_scenario_from_string(scenario_);
   for (const char* flag : {"--angle", "--distance", "--planner", "--render", "--approach",
-                           "--impact-speed", "--style", "--ball-ahead", "--a-max", "--rho"}) {
+                           "--impact-speed", "--style", "--ball-ahead", "--a-max", "--rho",
+                           "--perception"}) {
     if (command_->count(flag) > 0) return refuse(flag, "only for --scenario foot-kick or kick");
   }
   if (const int code = apply_motion_flags(&config)) return code;

@@ -48,7 +48,7 @@ class SimCommand {
   int apply_shot_flags(sim::FootKickConfig* config, double* angle_deg) const;
   int apply_motion_flags(sim::LocomotionConfig* config) const;
   std::string scenario_, angle_, distance_, planner_, seed_, log_, render_, approach_,
-      impact_speed_, style_, ball_ahead_, a_max_, rho_;
+      impact_speed_, style_, ball_ahead_, a_max_, rho_, perception_;
   // stand | walk
   std::string vx_, vy_, yaw_rate_, duration_, push_, estimator_, qp_, swing_, gait_, swing_height_;
   HilArgs hil_;  // hil

@@ -165,6 +165,9 @@ SweepCommand::SweepCommand(CLI::App& app) {
       ->allow_extra_args(false);
   add_config_flags(c, &config_);
   c->add_option("--out", out_, "Output directory")->required();
+  c->add_option("--perception", perception_,
+                "truth (default: the planner is given the nominal ball and goal) or camera (the "
+                "kick is planned from the head camera's rendered frame: detected ball and goal)");
 }
 
 bool SweepCommand::parsed() const { return command_->parsed(); }
@@ -203,6 +206,11 @@ int SweepCommand::apply_scenario_flags(bool configured, config::RunConfig* rc) c
       return refuse("--scenario", "unknown scenario '" + scenario_ + "' (valid: " + list + ")");
     }
     rc->scenario = scenario_;
+  }
+  if (given("--perception") || !configured) {
+    const auto perception = sim::perception_from_string(perception_);
+    if (!perception) return refuse("--perception", "expected truth or camera, got '" + perception_ + "'");
+    rc->robot.kick.perception.mode = *perception;
   }
   if (rc->scenario != "kick") {
     for (const char* flag : {"--approach", "--estimator"}) {
@@ -313,6 +321,7 @@ std::string SweepCommand::command_line(bool configured, bool robot, int jobs, bo
               distance_ + " --planners " + planners_ + " --scenario " + scenario_ + " --jobs " +
               std::to_string(jobs) + " --seed " + seed_;
     if (robot) command += " --approach " + approach_ + " --estimator " + estimator_;
+    if (given("--perception")) command += " --perception " + perception_;
   } else {
     command = "stoft sweep";
     if (given("--config")) command += " --config " + config_.file;
@@ -322,7 +331,8 @@ std::string SweepCommand::command_line(bool configured, bool robot, int jobs, bo
          {std::pair{"--angles", &angles_}, std::pair{"--trials", &trials_},
           std::pair{"--distance", &distance_}, std::pair{"--planners", &planners_},
           std::pair{"--scenario", &scenario_}, std::pair{"--seed", &seed_},
-          std::pair{"--approach", &approach_}, std::pair{"--estimator", &estimator_}}) {
+          std::pair{"--approach", &approach_}, std::pair{"--estimator", &estimator_},
+          std::pair{"--perception", &perception_}}) {
       if (given(flag)) command += std::string(" ") + flag + " " + *value;
     }
     command += " --jobs " + std::to_string(jobs);

@@ -9,6 +9,7 @@ stoft_layer(config
     src/solvers_tables.cpp
     src/control_tables.cpp
     src/sim_tables.cpp
+    src/perception_tables.cpp
     src/run_config.cpp
     src/grid.cpp
   DEPS stoft::sim nlohmann_json::nlohmann_json)

@@ -5,6 +5,7 @@ stoft_layer(model
     src/leg.cpp
     src/description.cpp
     src/biped.cpp
+    src/camera.cpp
     src/leg_dynamics.cpp
     src/assets.cpp
   DEPS Eigen3::Eigen

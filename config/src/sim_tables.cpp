@@ -4,6 +4,7 @@
 //   planner.*, limits.*          the swing (SwingSpec), solver.* its solve
 //   ball.*, noise.*, contact.*   the ball the planner assumes, its noise, the sim's contact
 //   strategy.*, placement.*, baseline.*
+//   perception.*                 where the kick takes the ball and goal from (the camera's)
 //   robot.*, controller.*, mpc.* the whole robot (scenario kick)
 
 #include <cmath>
@@ -89,6 +90,7 @@ const Table<FootKickConfig>& foot_kick_table() {
     t.mount("strategy", &FootKickConfig::strategy, strategy_table());
     t.mount("placement", &FootKickConfig::placement, placement_table());
     t.mount("baseline", &FootKickConfig::baseline, baseline_table());
+    t.mount("perception", &FootKickConfig::perception, perception_table());
     t.check([](const FootKickConfig& c, std::string* why) { return c.validate(why); },
             {{"distance", "scenario.distance"},
              {"arrival_speed", "scenario.arrival_speed"},

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -13,6 +14,7 @@
 #include "stoft/control/so3.h"
 #include "stoft/model/leg_dynamics.h"
 #include "stoft/sim/random.h"
+#include "stoft/sim/robot_perception.h"
 #include "stoft/sim/scoring.h"
 #include "stoft/model/fail.h"
 
@@ -133,13 +135,14 @@ std::vector<std::string> ball_contact_geoms(const model::RobotDescription& robot
 }
 
 // The biped's scene with the true ball (the drawn restitution, rolling and friction), the goal
-// and the controller's strikers.
+// and the controller's strikers; *ball_spec_out the ball's and goal's part (the camera's look
+// renders it).
 BipedSceneSpec kick_scene(const RobotKickConfig& config, const FootKickResult& r,
                           const planners::KickChainOptions& chain, const planners::Goal& goal,
                           const Eigen::Vector3d& ball_true,
-                          const std::vector<std::string>& robot_geoms) {
+                          const std::vector<std::string>& robot_geoms, SceneSpec* ball_spec_out) {
   const FootKickConfig& kc = config.kick;
-  SceneSpec ball_spec;
+  SceneSpec& ball_spec = *ball_spec_out;
   ball_spec.ball = kc.ball;
   ball_spec.ball.restitution = r.restitution;
   ball_spec.ball.rolling_deceleration = r.rolling_deceleration;
@@ -329,9 +332,13 @@ struct KickEpisode {
   // The control ticks until the episode ends or times out (the kick requested after
   // settle_time, at once when walking up); returns the ticks run. Each MPC solve's time goes to
   // *solve_us.
-  long run(control::BipedController& biped, Sensors& sensors, const control::KickRequest& request,
-           std::ostream* log, const KickMpcObserver& on_mpc_solve, EpisodeObserver* observer,
-           std::vector<double>* solve_us) {
+  // Called once at the request time to replace the request's ball and target with what the
+  // robot perceives; false (with the reason) ends the episode as an error.
+  using Look = std::function<bool(control::KickRequest*, std::string*)>;
+
+  long run(control::BipedController& biped, Sensors& sensors, control::KickRequest request,
+           const Look& look, std::ostream* log, const KickMpcObserver& on_mpc_solve,
+           EpisodeObserver* observer, std::vector<double>* solve_us) {
     control::Controller& controller = biped.controller();
     const double dt = config.options.controller.control_dt;
     const int substeps = static_cast<int>(std::lround(dt / config.scene.timestep));
@@ -343,9 +350,14 @@ struct KickEpisode {
       command.vx = config.approach_speed;
     }
     const double request_time = walk ? 0.0 : config.settle_time;
+    bool looked = !look;
     long tick = 0;
     for (; tick < ticks; ++tick) {
       const double t = tick * dt;
+      if (!looked && t >= request_time) {
+        looked = true;
+        if (!look(&request, &look_error)) return tick;
+      }
       command.kick = t >= request_time ? request : control::KickRequest{};
       const control::BaseState truth = truth_state(sim);
       control::JointVector tau;
@@ -370,6 +382,8 @@ struct KickEpisode {
     }
     return tick;
   }
+
+  std::string look_error;  // why the look failed (empty: it did not)
 
   const RobotKickConfig& config;
   BipedSim& sim;
@@ -518,7 +532,8 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
   const auto dynamics = model::LegDynamics::create(*robot, &why);
   if (!dynamics) return error(why);
   const std::vector<std::string> robot_geoms = ball_contact_geoms(*robot);
-  const BipedSceneSpec scene = kick_scene(config, r, chain, goal, ball_true, robot_geoms);
+  SceneSpec ball_spec;
+  const BipedSceneSpec scene = kick_scene(config, r, chain, goal, ball_true, robot_geoms, &ball_spec);
   auto created = BipedSim::create(*robot, scene, &why, &compiler);
   if (!created) return error(why);
   BipedSim& sim = *created;
@@ -547,7 +562,30 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
   std::vector<double> solve_us;
   r.outcome = Outcome::timeout;
   const auto wall_start = std::chrono::steady_clock::now();
-  const long tick = episode.run(*biped, sensors, request, log, on_mpc_solve, observer, &solve_us);
+  KickEpisode::Look look;
+  if (kc.perception.mode == Perception::camera) {
+    // The request carries the ball and the aim point the head camera saw (robot_perception.h);
+    // ball_offset becomes the perceived ball's error.
+    look = [&](control::KickRequest* req, std::string* why_not) {
+      RobotView view;
+      if (!look_from_robot(sim.model(), sim.data(), ball_spec, kc.angle, kc.perception,
+                           derive_seed(kc.seed, {0x63616d}), &view, why_not)) {
+        return false;
+      }
+      if (!view.ball.found) return fail(why_not, "the head camera sees no ball");
+      if (!view.goal.found) return fail(why_not, "the head camera sees no goal");
+      req->ball = Eigen::Vector3d(view.ball.position.x(), view.ball.position.y(), nominal.radius);
+      planners::Goal seen_goal = goal;
+      seen_goal.centre = Eigen::Vector3d(view.goal.centre.x(), view.goal.centre.y(), 0.0);
+      seen_goal.normal = view.goal.normal;
+      req->target = planners::aim_point(nominal, seen_goal, planners::ShotType::ground);
+      r.ball_offset = ball_true - req->ball;
+      r.ball_offset.z() = 0.0;
+      return true;
+    };
+  }
+  const long tick = episode.run(*biped, sensors, request, look, log, on_mpc_solve, observer, &solve_us);
+  if (!episode.look_error.empty()) return error("perception: " + episode.look_error);
   const double dt = config.options.controller.control_dt;
   if (observer) observer->finish(sim.model(), sim.data());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

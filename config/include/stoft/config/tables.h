@@ -36,6 +36,13 @@ const Table<control::FootholdOptions>& foothold_table();
 const Table<control::ControllerOptions>& controller_table();
 const Table<control::SrbMpcOptions>& mpc_table();
 
+// perception/ (through sim::PerceptionConfig, config/src/perception_tables.cpp)
+const Table<perception::ImageEffects>& image_effects_table();
+const Table<perception::BallDetectorOptions>& ball_detector_table();
+const Table<perception::GoalDetectorOptions>& goal_detector_table();
+// The kick scenarios' perception: mode, camera, effects.*, ball_detector.*, goal_detector.*.
+const Table<sim::PerceptionConfig>& perception_table();
+
 // sim/
 const Table<sim::NoiseParams>& noise_table();
 const Table<sim::ContactParams>& contact_table();

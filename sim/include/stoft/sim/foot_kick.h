@@ -27,6 +27,7 @@
 #include "stoft/planners/kick.h"
 #include "stoft/planners/stoft.h"
 #include "stoft/sim/mujoco.h"
+#include "stoft/sim/perception_config.h"
 #include "stoft/sim/scene.h"
 #include "stoft/sim/scoring.h"
 
@@ -80,6 +81,9 @@ struct FootKickConfig {
   double baseline_kick_speed = 3.0;
   planners::BezierKickOptions baseline;
 
+  // Where the planner's ball and goal come from (truth: the nominal ones; camera: the head
+  // camera's, sim/lab_camera.h).
+  PerceptionConfig perception;
   // The kick chain's options these fields make (the lab plans with default_kick_spec()'s leg).
   planners::KickChainOptions chain_options() const;
 
