@@ -10,13 +10,10 @@
 #include <set>
 #include <sstream>
 
+#include "stoft/model/fail.h"
+
 namespace stoft::runtime {
 namespace {
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 // Strict reading: every map must hold exactly the listed keys, every scalar the right type;
 // errors name the dotted key.

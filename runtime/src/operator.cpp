@@ -11,14 +11,18 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
+
+#include "stoft/model/fail.h"
 
 namespace stoft::runtime {
 namespace {
 
-std::nullopt_t fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
+// stoft::fail for the parsers that return an optional: names the field in *why, then nothing.
+std::nullopt_t refuse(std::string* why, std::string_view message) {
+  stoft::fail(why, message);
   return std::nullopt;
 }
 
@@ -52,10 +56,10 @@ const char* to_string(OperatorAction a) {
 
 std::optional<OperatorCommand> parse_operator_json(const std::string& text, std::string* why) {
   const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) return fail(why, "operator: not a JSON object");
-  if (!j.contains("cmd") || !j["cmd"].is_string()) return fail(why, "operator: cmd: missing or not a string");
+  if (j.is_discarded() || !j.is_object()) return refuse(why, "operator: not a JSON object");
+  if (!j.contains("cmd") || !j["cmd"].is_string()) return refuse(why, "operator: cmd: missing or not a string");
   const auto action = action_from(j["cmd"].get<std::string>());
-  if (!action) return fail(why, "operator: cmd: unknown '" + j["cmd"].get<std::string>() + "'");
+  if (!action) return refuse(why, "operator: cmd: unknown '" + j["cmd"].get<std::string>() + "'");
   OperatorCommand c;
   c.action = *action;
   std::vector<std::string> allowed{"cmd"};
@@ -63,14 +67,14 @@ std::optional<OperatorCommand> parse_operator_json(const std::string& text, std:
   if (c.action == OperatorAction::kick) allowed = {"cmd", "ball", "target"};
   for (const auto& [key, value] : j.items()) {
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-      return fail(why, "operator: " + key + ": unknown key for " + to_string(c.action));
+      return refuse(why, "operator: " + key + ": unknown key for " + to_string(c.action));
     }
   }
   if (c.action == OperatorAction::walk) {
     for (const auto& [key, out] : {std::pair<const char*, double*>{"vx", &c.vx}, {"vy", &c.vy}, {"yaw", &c.yaw_rate}}) {
       if (!j.contains(key)) continue;
       if (!j[key].is_number() || !speed_ok(j[key].get<double>())) {
-        return fail(why, std::string("operator: ") + key + ": expected a number within +-5");
+        return refuse(why, std::string("operator: ") + key + ": expected a number within +-5");
       }
       *out = j[key].get<double>();
     }
@@ -78,13 +82,13 @@ std::optional<OperatorCommand> parse_operator_json(const std::string& text, std:
   if (c.action == OperatorAction::kick) {
     for (const auto& [key, out] : {std::pair<const char*, Eigen::Vector3d*>{"ball", &c.ball}, {"target", &c.target}}) {
       if (!j.contains(key) || !j[key].is_array() || j[key].size() != 3) {
-        return fail(why, std::string("operator: ") + key + ": expected [x, y, z]");
+        return refuse(why, std::string("operator: ") + key + ": expected [x, y, z]");
       }
       for (int i = 0; i < 3; ++i) {
-        if (!j[key][i].is_number()) return fail(why, std::string("operator: ") + key + ": expected numbers");
+        if (!j[key][i].is_number()) return refuse(why, std::string("operator: ") + key + ": expected numbers");
         (*out)(i) = j[key][i].get<double>();
       }
-      if (!point_ok(*out)) return fail(why, std::string("operator: ") + key + ": expected finite metres within 50");
+      if (!point_ok(*out)) return refuse(why, std::string("operator: ") + key + ": expected finite metres within 50");
     }
   }
   return c;
@@ -95,7 +99,7 @@ std::optional<OperatorCommand> parse_operator_words(const std::string& text, std
   std::string name;
   in >> name;
   const auto action = action_from(name);
-  if (!action) return fail(why, "unknown command '" + name + "' (stand, walk, kick, stop, estop)");
+  if (!action) return refuse(why, "unknown command '" + name + "' (stand, walk, kick, stop, estop)");
   OperatorCommand c;
   c.action = *action;
   std::vector<double> numbers;
@@ -103,30 +107,30 @@ std::optional<OperatorCommand> parse_operator_words(const std::string& text, std
   while (in >> word) {
     char* end = nullptr;
     const double v = std::strtod(word.c_str(), &end);
-    if (end == word.c_str() || *end != '\0' || !std::isfinite(v)) return fail(why, "'" + word + "' is not a number");
+    if (end == word.c_str() || *end != '\0' || !std::isfinite(v)) return refuse(why, "'" + word + "' is not a number");
     numbers.push_back(v);
   }
   const size_t want = c.action == OperatorAction::walk ? 3 : c.action == OperatorAction::kick ? 6 : 0;
   if (numbers.size() != want) {
-    return fail(why, std::string(to_string(c.action)) + " takes " + std::to_string(want) + " numbers");
+    return refuse(why, std::string(to_string(c.action)) + " takes " + std::to_string(want) + " numbers");
   }
   if (c.action == OperatorAction::walk) {
     c.vx = numbers[0];
     c.vy = numbers[1];
     c.yaw_rate = numbers[2];
-    if (!speed_ok(c.vx) || !speed_ok(c.vy) || !speed_ok(c.yaw_rate)) return fail(why, "walk: speeds within +-5");
+    if (!speed_ok(c.vx) || !speed_ok(c.vy) || !speed_ok(c.yaw_rate)) return refuse(why, "walk: speeds within +-5");
   }
   if (c.action == OperatorAction::kick) {
     c.ball = Eigen::Vector3d(numbers[0], numbers[1], numbers[2]);
     c.target = Eigen::Vector3d(numbers[3], numbers[4], numbers[5]);
-    if (!point_ok(c.ball) || !point_ok(c.target)) return fail(why, "kick: positions within 50 m");
+    if (!point_ok(c.ball) || !point_ok(c.target)) return refuse(why, "kick: positions within 50 m");
   }
   return c;
 }
 
 std::optional<std::vector<OperatorCommand>> load_script(const std::string& path, std::string* why) {
   std::ifstream in(path);
-  if (!in) return fail(why, "--script: cannot read '" + path + "'");
+  if (!in) return refuse(why, "--script: cannot read '" + path + "'");
   std::vector<OperatorCommand> commands;
   std::string line;
   int number = 0;
@@ -142,14 +146,14 @@ std::optional<std::vector<OperatorCommand>> load_script(const std::string& path,
     char* end = nullptr;
     const double t = std::strtod(time_text.c_str(), &end);
     if (end == time_text.c_str() || *end != '\0' || !std::isfinite(t) || t < 0.0) {
-      return fail(why, where + "expected a time in seconds first, got '" + time_text + "'");
+      return refuse(why, where + "expected a time in seconds first, got '" + time_text + "'");
     }
-    if (t < last) return fail(why, where + "times must not decrease");
+    if (t < last) return refuse(why, where + "times must not decrease");
     std::string rest;
     std::getline(words, rest);
     std::string reason;
     auto c = parse_operator_words(rest, &reason);
-    if (!c) return fail(why, where + reason);
+    if (!c) return refuse(why, where + reason);
     c->time = t;
     last = t;
     commands.push_back(*c);

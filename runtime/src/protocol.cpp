@@ -2,13 +2,10 @@
 
 #include <cmath>
 
+#include "stoft/model/fail.h"
+
 namespace stoft::runtime {
 namespace {
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 std::uint32_t max_code(int bits) { return (std::uint32_t{1} << bits) - 1u; }
 
