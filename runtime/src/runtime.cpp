@@ -11,14 +11,10 @@
 #include <sstream>
 
 #include "stoft/model/description.h"
+#include "stoft/model/fail.h"
 
 namespace stoft::runtime {
 namespace {
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 constexpr int kRxCapacity = 256;
 
@@ -199,33 +195,38 @@ void Runtime::send_special(SpecialFrame kind) {
   transport_->flush();
 }
 
-bool Runtime::start(std::string* why) {
+bool Runtime::open_io(std::string* why) {
   if (!transport_->start(why)) return false;
   if (!imu_socket_.open_receiver(config_.udp_host, config_.imu_port, why)) return false;
-  if (options_.operator_port && !operator_server_.start(config_.operator_port, why)) return false;
-  if (options_.realtime) {
-    if (::mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-      report_.warnings.push_back(std::string("mlockall failed (errno ") + std::to_string(errno) + ", " +
-                                 std::strerror(errno) + "): memory may page");
-    }
-    sched_param p{};
-    p.sched_priority = config_.realtime_priority;
-    if (::sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
-      report_.warnings.push_back(std::string("SCHED_FIFO not permitted (errno ") + std::to_string(errno) +
-                                 ", " + std::strerror(errno) + "): the loop runs at normal priority");
-    }
-  } else {
+  return !options_.operator_port || operator_server_.start(config_.operator_port, why);
+}
+
+void Runtime::enter_realtime() {
+  if (!options_.realtime) {
     report_.warnings.push_back("--no-realtime: no mlockall, no SCHED_FIFO");
+    return;
   }
-  started_ = true;
-  t0_wall_ = monotonic_seconds();
-  // Enable: enter motor mode until each motor has replied once (re-sent every 10 ms).
+  if (::mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    report_.warnings.push_back(std::string("mlockall failed (errno ") + std::to_string(errno) + ", " +
+                               std::strerror(errno) + "): memory may page");
+  }
+  sched_param p{};
+  p.sched_priority = config_.realtime_priority;
+  if (::sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
+    report_.warnings.push_back(std::string("SCHED_FIFO not permitted (errno ") + std::to_string(errno) +
+                               ", " + std::strerror(errno) + "): the loop runs at normal priority");
+  }
+}
+
+// Enter motor mode until each motor has replied once and the IMU has sent a sample (re-sent
+// every 10 ms); false naming the first silent motor, or the IMU, after enable_timeout.
+bool Runtime::enable_motors(std::string* why) {
   double last_send = -1.0;
   for (;;) {
     const double t = monotonic_seconds() - t0_wall_;
     receive(t);
     const bool all = std::all_of(replied_.begin(), replied_.end(), [](bool b) { return b; });
-    if (all && imu_seen_) break;
+    if (all && imu_seen_) return true;
     if (t > config_.enable_timeout) {
       for (int s = 0; s < model::kBipedDofs; ++s) {
         if (!replied_[s]) {
@@ -233,11 +234,9 @@ bool Runtime::start(std::string* why) {
           std::ostringstream m;
           m << "motor " << j.name << " (" << config_.buses[static_cast<size_t>(j.bus)] << " id "
             << j.motor_id << ") did not reply within " << config_.enable_timeout << " s";
-          shutdown();
           return fail(why, m.str());
         }
       }
-      shutdown();
       return fail(why, "imu: no sample on port " + std::to_string(config_.imu_port) + " within " +
                            std::to_string(config_.enable_timeout) + " s");
     }
@@ -254,47 +253,71 @@ bool Runtime::start(std::string* why) {
     const timespec pause{0, 1000000};
     nanosleep(&pause, nullptr);
   }
+}
+
+// The robot as the motors and the IMU first read it: every joint inside its soft limits and the
+// base no more tilted than safety.max_tilt_deg, or the runtime refuses to move it.
+bool Runtime::check_start_pose(std::string* why) const {
   for (int s = 0; s < model::kBipedDofs; ++s) {
     const JointConfig& j = config_.joints[s];
     if (!j.soft_limits.contains(q_(s))) {
       std::ostringstream m;
       m << "joint " << j.name << " at " << q_(s) << " rad is outside its soft limits [" << j.soft_limits.min
         << ", " << j.soft_limits.max << "]: refusing to start";
-      shutdown();
       return fail(why, m.str());
     }
   }
   const double tilt = std::acos(std::clamp(imu_.orientation.toRotationMatrix()(2, 2), -1.0, 1.0));
   if (tilt > config_.max_tilt) {
-    shutdown();
     return fail(why, "imu: base tilted " + std::to_string(tilt * 180.0 / M_PI) + " deg, past safety.max_tilt_deg");
   }
+  return true;
+}
+
+void Runtime::plan_stand_up() {
   q_start_ = q_;
-  {
-    // Each foot carries half the weight at the stand pose, base upright: tau = -J^T u with
-    // u = (0, 0, m g / 2). Taken at the target, not the measured pose, so that a sagging leg
-    // does not tilt the torque with it.
-    control::BipedLegKinematics legs(*kinematics_);
-    const Eigen::Vector3d u(0.0, 0.0, 0.5 * mass_ * 9.81);
-    for (int leg = 0; leg < control::kLegCount; ++leg) {
-      control::FootKinematics fk;
-      legs.foot(leg, control::leg_joints(q_stand_, leg), &fk);
-      gravity_tau_.segment<control::kLegJoints>(control::kLegJoints * leg) = -fk.jacobian.topRows<3>().transpose() * u;
-    }
+  // Each foot carries half the weight at the stand pose, base upright: tau = -J^T u with
+  // u = (0, 0, m g / 2). Taken at the target, not the measured pose, so that a sagging leg
+  // does not tilt the torque with it.
+  control::BipedLegKinematics legs(*kinematics_);
+  const Eigen::Vector3d u(0.0, 0.0, 0.5 * mass_ * 9.81);
+  for (int leg = 0; leg < control::kLegCount; ++leg) {
+    control::FootKinematics fk;
+    legs.foot(leg, control::leg_joints(q_stand_, leg), &fk);
+    gravity_tau_.segment<control::kLegJoints>(control::kLegJoints * leg) = -fk.jacobian.topRows<3>().transpose() * u;
   }
   // The ramp takes stand_time for a move of kStandRampScale or more, proportionally less for a
   // smaller one: a robot already standing hands over to the controller at once rather than
   // carry its weight on the PD while the feed-forward ramps in.
   stand_duration_ = config_.stand_time * std::min(1.0, (q_stand_ - q_start_).cwiseAbs().maxCoeff() / kStandRampScale);
-  if (mpc_) {
-    // Below the tick (and below the emulated robot's motors, one below the tick).
-    std::string warning;
-    if (!mpc_->start(options_.realtime ? std::max(1, config_.realtime_priority - 2) : 0, &warning,
-                     options_.mpc_thread_init)) {
-      shutdown();
-      return fail(why, warning);
-    }
-    if (!warning.empty()) report_.warnings.push_back(warning);
+}
+
+bool Runtime::start_mpc(std::string* why) {
+  if (!mpc_) return true;
+  // Below the tick (and below the emulated robot's motors, one below the tick).
+  std::string warning;
+  if (!mpc_->start(options_.realtime ? std::max(1, config_.realtime_priority - 2) : 0, &warning,
+                   options_.mpc_thread_init)) {
+    return fail(why, warning);
+  }
+  if (!warning.empty()) report_.warnings.push_back(warning);
+  return true;
+}
+
+bool Runtime::start(std::string* why) {
+  if (!open_io(why)) return false;
+  enter_realtime();
+  started_ = true;
+  t0_wall_ = monotonic_seconds();
+  // From here a refusal leaves motor mode on every motor before it returns.
+  if (!enable_motors(why) || !check_start_pose(why)) {
+    shutdown();
+    return false;
+  }
+  plan_stand_up();
+  if (!start_mpc(why)) {
+    shutdown();
+    return false;
   }
   const double t = monotonic_seconds() - t0_wall_;
   stand_start_ = t;

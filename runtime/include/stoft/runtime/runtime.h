@@ -103,6 +103,13 @@ class Runtime {
 
  private:
   Runtime(const RuntimeConfig& config, const RuntimeOptions& options);
+  // The steps of start(), in order.
+  bool open_io(std::string* why);
+  void enter_realtime();
+  bool enable_motors(std::string* why);
+  bool check_start_pose(std::string* why) const;
+  void plan_stand_up();
+  bool start_mpc(std::string* why);
   void receive(double t);
   void apply(const OperatorCommand& c, double t);
   void begin_end(double t);
