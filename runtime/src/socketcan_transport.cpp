@@ -8,9 +8,9 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <cstring>
 
+#include "frame_core.h"
 #include "stoft/runtime/datagram.h"
 #include "stoft/runtime/socketcan.h"
 #include "stoft/runtime/transport.h"
@@ -112,33 +112,19 @@ class SocketCanTransport final : public Transport {
 
   int receive(int bus, CanFrame* frames, int capacity) override {
     CanBus& b = buses_[bus];
-    int n = 0;
-    while (n < capacity) {
+    return detail::receive_frames(b.counters, frames, capacity, [&b](CanFrame* f) {
       can_frame in{};
       const ssize_t bytes = ::read(b.fd, &in, sizeof in);
-      if (bytes < 0) break;
-      CanFrame f;
-      if (!from_linux_frame(in, bytes, &f)) continue;
-      if (f.error) {
-        ++b.counters.error_frames;
-      } else {
-        ++b.counters.frames_received;
-      }
-      frames[n++] = f;
-    }
-    return n;
+      if (bytes < 0) return detail::Read::none;
+      return from_linux_frame(in, bytes, f) ? detail::Read::frame : detail::Read::skipped;
+    });
   }
 
   const BusCounters& counters(int bus) const override { return buses_[bus].counters; }
 
  private:
   static bool error(const CanBus& b, const char* call, std::string* why) {
-    const int e = errno;
-    if (why) {
-      *why = "socketcan: " + b.config.interface + ": " + call + " failed: errno " +
-             std::to_string(e) + " (" + std::strerror(e) + ")";
-    }
-    return false;
+    return detail::system_error("socketcan: " + b.config.interface, call, why);
   }
   std::vector<CanBus> buses_;
 };

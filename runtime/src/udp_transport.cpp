@@ -11,6 +11,7 @@
 
 #include <array>
 
+#include "frame_core.h"
 #include "stoft/runtime/datagram.h"
 #include "stoft/runtime/transport.h"
 
@@ -83,42 +84,30 @@ class UdpTransport final : public Transport {
 
   int receive(int bus, CanFrame* frames, int capacity) override {
     UdpBus& b = buses_[bus];
-    int n = 0;
-    while (n < capacity) {
-      if (b.next == b.pending) {
-        b.pending = b.next = 0;
-        std::uint8_t buffer[kDatagramMax];
-        const ssize_t size = ::recv(b.fd, buffer, sizeof buffer, MSG_DONTWAIT);
-        if (size < 0) break;  // EAGAIN: nothing waiting (other errors read as nothing too)
-        const int count = decode_datagram(buffer, static_cast<std::size_t>(size), b.in.data(), kQueue);
-        if (count < 0) {
-          ++b.counters.malformed_datagrams;
-          continue;
-        }
-        b.pending = count;
-        continue;
+    return detail::receive_frames(b.counters, frames, capacity, [&b](CanFrame* f) {
+      if (b.next < b.pending) {
+        *f = b.in[b.next++];
+        return detail::Read::frame;
       }
-      const CanFrame& f = b.in[b.next++];
-      if (f.error) {
-        ++b.counters.error_frames;
+      b.pending = b.next = 0;
+      std::uint8_t buffer[kDatagramMax];
+      const ssize_t size = ::recv(b.fd, buffer, sizeof buffer, MSG_DONTWAIT);
+      if (size < 0) return detail::Read::none;  // EAGAIN: nothing waiting (other errors read as nothing too)
+      const int count = decode_datagram(buffer, static_cast<std::size_t>(size), b.in.data(), kQueue);
+      if (count < 0) {
+        ++b.counters.malformed_datagrams;
       } else {
-        ++b.counters.frames_received;
+        b.pending = count;
       }
-      frames[n++] = f;
-    }
-    return n;
+      return detail::Read::skipped;  // the datagram's frames come on the next calls
+    });
   }
 
   const BusCounters& counters(int bus) const override { return buses_[bus].counters; }
 
  private:
   static bool error(const UdpBus& b, const std::string& call, std::string* why) {
-    const int e = errno;
-    if (why) {
-      *why = "udp: bus " + b.ports.name + ": " + call + " failed: errno " + std::to_string(e) +
-             " (" + std::strerror(e) + ")";
-    }
-    return false;
+    return detail::system_error("udp: bus " + b.ports.name, call, why);
   }
 
   void flush_bus(UdpBus& b) {
