@@ -41,106 +41,80 @@ int bad(const std::string& message) {
   return 2;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  using namespace stoft::runtime;
-  CLI::App app{
-      "The deployable runtime: the biped controller at the configured rate driving the motors "
-      "(MIT protocol) over SocketCAN, or over CAN-in-UDP on the loopback against `stoft sim "
-      "--scenario hil`. Prints one JSON object at exit (loop timing, frames, faults). Exit 0 the "
-      "run ended, 1 it could not start, 2 bad input."};
+struct Flags {
   std::string config_path, transport = "udp", log_path, duration_text, script_path, fuzz_text, seed_text = "1";
   bool no_realtime = false, no_operator = false, inline_mpc = false;
-  app.add_option("--config", config_path, "The robot's YAML (runtime/config/pearl.yaml)")->required();
-  app.add_option("--transport", transport, "socketcan (the robot) or udp (the emulator; default)");
-  app.add_option("--log", log_path, "Write one CSV row per tick (and the loop statistics) to FILE");
-  app.add_option("--duration", duration_text, "Seconds from start-up to the end of the run (default: until stopped)");
-  app.add_option("--script", script_path, "Operator commands at times after the stand-up, one per line");
-  app.add_flag("--no-realtime", no_realtime, "Skip mlockall and SCHED_FIFO");
-  app.add_flag("--no-operator", no_operator, "Do not listen for UDP JSON commands");
-  app.add_flag("--inline-mpc", inline_mpc,
+};
+
+void add_flags(CLI::App& app, Flags* f) {
+  app.add_option("--config", f->config_path, "The robot's YAML (runtime/config/pearl.yaml)")->required();
+  app.add_option("--transport", f->transport, "socketcan (the robot) or udp (the emulator; default)");
+  app.add_option("--log", f->log_path, "Write one CSV row per tick (and the loop statistics) to FILE");
+  app.add_option("--duration", f->duration_text, "Seconds from start-up to the end of the run (default: until stopped)");
+  app.add_option("--script", f->script_path, "Operator commands at times after the stand-up, one per line");
+  app.add_flag("--no-realtime", f->no_realtime, "Skip mlockall and SCHED_FIFO");
+  app.add_flag("--no-operator", f->no_operator, "Do not listen for UDP JSON commands");
+  app.add_flag("--inline-mpc", f->inline_mpc,
                "Solve the MPC inside the tick instead of on its own thread (for comparison)");
-  app.add_option("--fuzz-frames", fuzz_text,
+  app.add_option("--fuzz-frames", f->fuzz_text,
                  "Instead of running: decode N random and mutated frames and print the counts");
-  app.add_option("--seed", seed_text, "Seed of --fuzz-frames (default 1)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);
-    return bad(std::string(e.what()) + " (see --help)");
-  }
+  app.add_option("--seed", f->seed_text, "Seed of --fuzz-frames (default 1)");
+}
 
-  std::string why;
-  const auto config = load_config(config_path, &why);
-  if (!config) return bad(why);
+// --fuzz-frames N: the decoders' counts as JSON; exit 1 when a frame decoded out of range.
+int run_fuzz(const stoft::runtime::RuntimeConfig& config, const Flags& f) {
+  double n = 0.0, seed = 0.0;
+  if (!parse_number(f.fuzz_text, &n) || n < 1 || n > 1e9 || n != std::floor(n)) {
+    return bad("--fuzz-frames: expected a count in [1, 1e9], got '" + f.fuzz_text + "'");
+  }
+  if (!parse_number(f.seed_text, &seed) || seed < 0 || seed != std::floor(seed)) {
+    return bad("--seed: expected a non-negative integer, got '" + f.seed_text + "'");
+  }
+  const stoft::runtime::FuzzCounts c =
+      stoft::runtime::fuzz_decoders(config, static_cast<long>(n), static_cast<std::uint64_t>(seed));
+  nlohmann::ordered_json j = {{"frames", c.frames},       {"decoded_in_range", c.decoded},
+                              {"rejected", c.rejected},   {"special", c.special},
+                              {"datagrams", c.datagrams}, {"datagrams_refused", c.datagrams_refused},
+                              {"violations", c.violations}};
+  std::cout << j.dump(2) << '\n';
+  return c.violations == 0 ? 0 : 1;
+}
 
-  if (!fuzz_text.empty()) {
-    double n = 0.0, seed = 0.0;
-    if (!parse_number(fuzz_text, &n) || n < 1 || n > 1e9 || n != std::floor(n)) {
-      return bad("--fuzz-frames: expected a count in [1, 1e9], got '" + fuzz_text + "'");
-    }
-    if (!parse_number(seed_text, &seed) || seed < 0 || seed != std::floor(seed)) {
-      return bad("--seed: expected a non-negative integer, got '" + seed_text + "'");
-    }
-    const FuzzCounts c = fuzz_decoders(*config, static_cast<long>(n), static_cast<std::uint64_t>(seed));
-    nlohmann::ordered_json j = {{"frames", c.frames},       {"decoded_in_range", c.decoded},
-                                {"rejected", c.rejected},   {"special", c.special},
-                                {"datagrams", c.datagrams}, {"datagrams_refused", c.datagrams_refused},
-                                {"violations", c.violations}};
-    std::cout << j.dump(2) << '\n';
-    return c.violations == 0 ? 0 : 1;
+// The run's options from the flags; false with *why naming the flag.
+bool runtime_options(const Flags& f, stoft::runtime::RuntimeOptions* options, std::string* why) {
+  options->transport = f.transport;
+  options->realtime = !f.no_realtime;
+  options->operator_port = !f.no_operator;
+  options->mpc_thread = !f.inline_mpc;
+  options->keep_log = !f.log_path.empty();
+  if (!f.duration_text.empty() && (!parse_number(f.duration_text, &options->duration) || options->duration <= 0.0)) {
+    *why = "--duration: expected seconds > 0, got '" + f.duration_text + "'";
+    return false;
   }
+  if (!f.script_path.empty()) {
+    auto script = stoft::runtime::load_script(f.script_path, why);
+    if (!script) return false;
+    options->script = std::move(*script);
+  }
+  return options->validate(why);
+}
 
-  RuntimeOptions options;
-  options.transport = transport;
-  options.realtime = !no_realtime;
-  options.operator_port = !no_operator;
-  options.mpc_thread = !inline_mpc;
-  options.keep_log = !log_path.empty();
-  if (!duration_text.empty() && (!parse_number(duration_text, &options.duration) || options.duration <= 0.0)) {
-    return bad("--duration: expected seconds > 0, got '" + duration_text + "'");
-  }
-  if (!script_path.empty()) {
-    auto script = load_script(script_path, &why);
-    if (!script) return bad(why);
-    options.script = std::move(*script);
-  }
-  if (!options.validate(&why)) return bad(why);
-  std::ofstream log;
-  if (!log_path.empty()) {
-    log.open(log_path);
-    if (!log) return bad("--log: cannot write '" + log_path + "'");
-  }
-  auto runtime = Runtime::create(*config, options, &why);
-  if (!runtime) return bad(why);
-
-  struct sigaction action {};
-  action.sa_handler = on_signal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-
-  if (!runtime->start(&why)) {
-    for (const std::string& w : runtime->report().warnings) std::cerr << "stoft-runtime: warning: " << w << '\n';
-    std::cerr << "stoft-runtime: " << why << '\n';
-    return 1;
-  }
-  for (const std::string& w : runtime->report().warnings) std::cerr << "stoft-runtime: warning: " << w << '\n';
-  runtime->run(&g_stop);
-  const RuntimeReport r = runtime->report();
+// The JSON printed at exit: loop timing, frames, faults, the MPC and the kick.
+nlohmann::ordered_json report_json(const stoft::runtime::RuntimeReport& r, const std::string& transport,
+                                   double rate_hz) {
+  using namespace stoft::runtime;
+  using json = nlohmann::ordered_json;
   const double overrun_fraction = r.ticks > 0 ? static_cast<double>(r.overruns) / static_cast<double>(r.ticks) : 0.0;
-  nlohmann::ordered_json j = {
+  return {
       {"transport", transport},
       {"duration", r.duration},
       {"ticks", r.ticks},
-      {"rate_hz", config->rate_hz},
+      {"rate_hz", rate_hz},
       {"mode_at_end", to_string(r.mode)},
       {"fault", to_string(r.fault)},
       {"fault_joint", r.fault_joint},
-      {"fault_time", r.fault == Fault::none ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(r.fault_time)},
-      {"damping_time", r.mode == Mode::damping || r.mode == Mode::stopped ? nlohmann::ordered_json(r.fault_time)
-                                                                          : nlohmann::ordered_json(nullptr)},
+      {"fault_time", r.fault == Fault::none ? json(nullptr) : json(r.fault_time)},
+      {"damping_time", r.mode == Mode::damping || r.mode == Mode::stopped ? json(r.fault_time) : json(nullptr)},
       {"stand_up_done", r.stand_up_done},
       {"period_us", timing(r.period_us)},
       {"compute_us", timing(r.compute_us)},
@@ -173,6 +147,59 @@ int main(int argc, char** argv) {
                {"solve_us", timing(r.mpc.solve_us)},
                {"age_us", timing(r.mpc_age_us)}}},
       {"warnings", r.warnings}};
+}
+
+void print_warnings(const stoft::runtime::Runtime& runtime) {
+  for (const std::string& w : runtime.report().warnings) std::cerr << "stoft-runtime: warning: " << w << '\n';
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace stoft::runtime;
+  CLI::App app{
+      "The deployable runtime: the biped controller at the configured rate driving the motors "
+      "(MIT protocol) over SocketCAN, or over CAN-in-UDP on the loopback against `stoft sim "
+      "--scenario hil`. Prints one JSON object at exit (loop timing, frames, faults). Exit 0 the "
+      "run ended, 1 it could not start, 2 bad input."};
+  Flags flags;
+  add_flags(app, &flags);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    return bad(std::string(e.what()) + " (see --help)");
+  }
+
+  std::string why;
+  const auto config = load_config(flags.config_path, &why);
+  if (!config) return bad(why);
+  if (!flags.fuzz_text.empty()) return run_fuzz(*config, flags);
+
+  RuntimeOptions options;
+  if (!runtime_options(flags, &options, &why)) return bad(why);
+  std::ofstream log;
+  if (!flags.log_path.empty()) {
+    log.open(flags.log_path);
+    if (!log) return bad("--log: cannot write '" + flags.log_path + "'");
+  }
+  auto runtime = Runtime::create(*config, options, &why);
+  if (!runtime) return bad(why);
+
+  struct sigaction action {};
+  action.sa_handler = on_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+
+  if (!runtime->start(&why)) {
+    print_warnings(*runtime);
+    std::cerr << "stoft-runtime: " << why << '\n';
+    return 1;
+  }
+  print_warnings(*runtime);
+  runtime->run(&g_stop);
+  const nlohmann::ordered_json j = report_json(runtime->report(), flags.transport, config->rate_hz);
   if (log.is_open()) {
     log << "# " << j.dump() << '\n';
     runtime->write_log(log);
