@@ -8,11 +8,14 @@
 #include <cstring>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
+#include <memory>
 #include <sstream>
 
 #include "stoft/control/so3.h"
+#include "stoft/model/fail.h"
 #include "stoft/runtime/imu.h"
 #include "stoft/runtime/protocol.h"
 #include "stoft/runtime/runtime.h"
@@ -27,11 +30,6 @@ using runtime::FrameStatus;
 using runtime::JointConfig;
 using runtime::MotorCommand;
 using runtime::SpecialFrame;
-
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 bool parse_value(const std::string& text, double* out) {
   char* end = nullptr;
@@ -176,104 +174,115 @@ bool HilConfig::validate(std::string* why) const {
   return true;
 }
 
-std::optional<HilResult> run_hil(const HilConfig& input, const std::atomic<bool>* stop, std::string* why) {
-  if (!input.validate(why)) return std::nullopt;
-  const runtime::RuntimeConfig& robot = input.robot;
-  const HilFaults& faults = input.faults;
-  BipedSceneSpec scene = input.scene;
-  scene.urdf_path = robot.urdf;
-  auto created = BipedSim::create(scene, why);
-  if (!created) return std::nullopt;
-  BipedSim& sim = *created;
-  sim.set_standing_pose(robot.stand_hip_height);
+namespace {
 
-  const int buses = static_cast<int>(robot.buses.size());
+// Per fault: the first damping command each joint received after the fault.
+struct Watch {
+  double time = 0.0;
+  int bus = -1;  // bus-off: the dead bus
+  std::array<double, model::kBipedDofs> first_damping{};
+};
+
+// One run of the emulated robot (run_hil): the world, the motors, the faults and the counts, and
+// the steps of each 1 ms period in the order they happen.
+class Emulator {
+ public:
+  Emulator(const HilConfig& input, BipedSim sim)
+      : input_(input), robot_(input.robot), faults_(input.faults), sim_(std::move(sim)),
+        rng_(derive_seed(input.seed, {13})) {}
+
+  // Opens the transport and the IMU stream and takes the real-time settings; false with *why.
+  bool open(std::string* why);
+  // The 1 ms loop until the run ends, then the summary.
+  HilResult run(const std::atomic<bool>* stop);
+
+ private:
+  void inject_faults(double tr);
+  void serve_bus(int bus, double t, double tr);
+  void serve_frame(int bus, const CanFrame& f, double t, double tr);
+  void answer(int bus, int s, double t);
+  void emit(int bus, const CanFrame& f, double t);
+  void note_damping(int s, double tr);
+  // One physics step under the motors' torques; false when the run ends here (a fall under
+  // control, or a state that is no longer finite).
+  bool step_physics(double t);
+  void measure(const BaseState& b, const Eigen::Matrix3d& R, double run_t);
+  void send_imu(long step, double t);
+  void release_delayed(double t);
+  void summarize();
+  HilDamping damping_of(const Watch& w, size_t k) const;
+
+  const HilConfig& input_;
+  const runtime::RuntimeConfig& robot_;
+  const HilFaults& faults_;
+  BipedSim sim_;
+  Rng rng_;
+  HilResult r_;
+  std::unique_ptr<runtime::Transport> transport_;
+  runtime::ImuSocket imu_;
+  std::array<Motor, model::kBipedDofs> motors_{};
+  std::array<bool, model::kBipedDofs> damped_{};
+  std::deque<Delayed> delayed_;
+  std::vector<CanFrame> rx_ = std::vector<CanFrame>(256);
+  std::vector<Watch> watches_;
+  std::vector<bool> bus_off_sent_;
+  std::vector<double> bus_dead_until_;
+  double start_height_ = 0.0;
+  bool physics_ = false;
+  double phys0_ = 0.0;  // wall seconds (from the loop's start) of the physics start
+  Eigen::Vector3d vel_sum_ = Eigen::Vector3d::Zero();
+  long vel_n_ = 0;
+  double x_from_ = 0.0;
+  bool x_from_set_ = false;
+  model::JointVector tau_joint_ = model::JointVector::Zero();
+  model::JointVector tau_motor_ = model::JointVector::Zero();
+  runtime::ImuSample sample_;
+};
+
+bool Emulator::open(std::string* why) {
+  sim_.set_standing_pose(robot_.stand_hip_height);
+  const int buses = static_cast<int>(robot_.buses.size());
   std::vector<runtime::UdpBusPorts> ports;
   for (int b = 0; b < buses; ++b) {
-    ports.push_back({robot.buses[static_cast<size_t>(b)], robot.robot_port + b, robot.runtime_port + b});
+    ports.push_back({robot_.buses[static_cast<size_t>(b)], robot_.robot_port + b, robot_.runtime_port + b});
   }
-  auto transport = runtime::make_udp_transport(robot.udp_host, ports);
-  if (!transport->start(why)) return std::nullopt;
-  runtime::ImuSocket imu;
-  if (!imu.open_sender(robot.udp_host, robot.imu_port, why)) return std::nullopt;
-
-  Rng rng(derive_seed(input.seed, {13}));
-  HilResult r;
-  if (input.realtime) {
+  transport_ = runtime::make_udp_transport(robot_.udp_host, ports);
+  if (!transport_->start(why)) return false;
+  if (!imu_.open_sender(robot_.udp_host, robot_.imu_port, why)) return false;
+  if (input_.realtime) {
     if (::mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-      r.warnings.push_back(std::string("mlockall failed: ") + std::strerror(errno));
+      r_.warnings.push_back(std::string("mlockall failed: ") + std::strerror(errno));
     }
     sched_param p{};
-    p.sched_priority = std::max(1, robot.realtime_priority - 1);
+    p.sched_priority = std::max(1, robot_.realtime_priority - 1);
     if (::sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
-      r.warnings.push_back(std::string("SCHED_FIFO not permitted (") + std::strerror(errno) +
-                           "): the emulator may fall behind real time on a loaded machine");
+      r_.warnings.push_back(std::string("SCHED_FIFO not permitted (") + std::strerror(errno) +
+                            "): the emulator may fall behind real time on a loaded machine");
     }
   }
-  std::array<Motor, model::kBipedDofs> motors{};
-  std::array<bool, model::kBipedDofs> damped{};
-  std::deque<Delayed> delayed;
-  std::vector<CanFrame> rx(256);
-  const double dt = scene.timestep;
-  const double start_height = sim.base_state().position.z();
-
-  // Per fault: the first damping command each joint received after the fault.
-  struct Watch {
-    double time = 0.0;
-    int bus = -1;  // bus-off: the dead bus
-    std::array<double, model::kBipedDofs> first_damping{};
-  };
-  std::vector<Watch> watches;
-  std::vector<bool> bus_off_sent(faults.bus_off.size(), false);
-  std::vector<double> bus_dead_until(static_cast<size_t>(buses), -1.0);
-  for (const auto& s : faults.silent) {
+  start_height_ = sim_.base_state().position.z();
+  bus_off_sent_.assign(faults_.bus_off.size(), false);
+  bus_dead_until_.assign(static_cast<size_t>(buses), -1.0);
+  for (const auto& s : faults_.silent) {
     Watch w;
     w.time = s.time;
     w.first_damping.fill(-1.0);
-    watches.push_back(w);
+    watches_.push_back(w);
   }
-  for (const auto& b : faults.bus_off) {
+  for (const auto& b : faults_.bus_off) {
     Watch w;
     w.time = b.time;
     w.bus = b.bus;
     w.first_damping.fill(-1.0);
-    watches.push_back(w);
+    watches_.push_back(w);
   }
+  return true;
+}
 
+HilResult Emulator::run(const std::atomic<bool>* stop) {
+  const double dt = input_.scene.timestep;
   const double wall0 = runtime::monotonic_seconds();
   double next = wall0;
-  bool physics = false;
-  double phys0 = 0.0;  // wall seconds (from wall0) of the physics start
-  Eigen::Vector3d vel_sum = Eigen::Vector3d::Zero();
-  long vel_n = 0;
-  double x_from = 0.0;
-  bool x_from_set = false;
-  model::JointVector tau_joint = model::JointVector::Zero();
-  model::JointVector tau_motor = model::JointVector::Zero();
-  runtime::ImuSample sample;
-
-  auto motor_state = [&](int s, runtime::MotorReply* out) {
-    const JointConfig& j = robot.joints[s];
-    out->motor_id = static_cast<std::uint8_t>(j.motor_id);
-    out->position = j.motor_position(sim.joint_positions()(s)) - motors[s].zero;
-    out->velocity = j.motor_velocity(sim.joint_velocities()(s));
-    out->torque = tau_motor(s);
-  };
-  auto emit = [&](int bus, const CanFrame& f, double t) {
-    if (faults.loss > 0.0 && uniform01(rng) < faults.loss) {
-      ++r.lost;
-      return;
-    }
-    if (faults.delay_ms > 0.0 || faults.jitter_ms > 0.0) {
-      const double d = 1e-3 * (faults.delay_ms + (faults.jitter_ms > 0.0 ? uniform(rng, 0.0, faults.jitter_ms) : 0.0));
-      delayed.push_back({t + d, bus, f});
-      ++r.delayed;
-      return;
-    }
-    transport->send(bus, f);
-    ++r.replies_sent;
-  };
-
   for (long step = 0;; ++step) {
     next += dt;
     const timespec deadline = to_timespec(next);
@@ -281,223 +290,290 @@ std::optional<HilResult> run_hil(const HilConfig& input, const std::atomic<bool>
     }
     const double now = runtime::monotonic_seconds();
     const double lag = now - next;
-    r.max_lag_ms = std::max(r.max_lag_ms, 1e3 * lag);
-    if (lag > dt) ++r.late_steps;
+    r_.max_lag_ms = std::max(r_.max_lag_ms, 1e3 * lag);
+    if (lag > dt) ++r_.late_steps;
     if (lag > 0.05) next = now;  // far behind: resynchronise rather than run a burst
     const double t = now - wall0;
-    const double tr = physics ? t - phys0 : -1.0;  // fault time axis
-    if (t >= input.duration || (stop && stop->load())) break;
+    const double tr = physics_ ? t - phys0_ : -1.0;  // fault time axis
+    if (t >= input_.duration || (stop && stop->load())) break;
 
-    for (size_t i = 0; i < faults.silent.size(); ++i) {
-      const auto& s = faults.silent[i];
-      if (physics && tr >= s.time && !motors[s.joint].silent) {
-        motors[s.joint].silent = true;
-        ++r.silent_events;
-      }
-    }
-    for (size_t i = 0; i < faults.bus_off.size(); ++i) {
-      const auto& b = faults.bus_off[i];
-      if (physics && tr >= b.time && !bus_off_sent[i]) {
-        bus_off_sent[i] = true;
-        ++r.bus_off_events;
-        bus_dead_until[static_cast<size_t>(b.bus)] = tr + 1e-3 * faults.bus_off_ms;
-        CanFrame e;
-        e.error = true;
-        e.id = runtime::kCanErrorBusOff;
-        e.length = 8;
-        transport->send(b.bus, e);  // the controller reports it locally, bus or no bus
-      }
-    }
-
-    for (int bus = 0; bus < buses; ++bus) {
-      const bool dead = physics && tr < bus_dead_until[static_cast<size_t>(bus)];
-      for (;;) {
-        const int n = transport->receive(bus, rx.data(), static_cast<int>(rx.size()));
-        if (n == 0) break;
-        for (int i = 0; i < n; ++i) {
-          const CanFrame& f = rx[static_cast<size_t>(i)];
-          if (dead) continue;
-          ++r.frames_received;
-          if (faults.loss > 0.0 && uniform01(rng) < faults.loss) {
-            ++r.lost;
-            continue;
-          }
-          const int s = robot.joint_of(bus, f.id);
-          if (s < 0 || f.error) {
-            ++r.rejected;
-            continue;
-          }
-          const JointConfig& j = robot.joints[s];
-          Motor& m = motors[s];
-          const SpecialFrame special = runtime::special_frame(f);
-          if (special != SpecialFrame::none) {
-            ++r.special_frames;
-            if (special == SpecialFrame::enter_motor_mode) m.enabled = true;
-            if (special == SpecialFrame::exit_motor_mode) {
-              m.enabled = false;
-              m.has_command = false;
-              continue;  // no reply on exit
-            }
-            if (special == SpecialFrame::set_zero) m.zero = j.motor_position(sim.joint_positions()(s));
-          } else {
-            MotorCommand c;
-            if (runtime::unpack_command(f, j.ranges, j.motor_id, &c) != FrameStatus::ok) {
-              ++r.rejected;
-              continue;
-            }
-            ++r.commands;
-            if (!within_limits(c, j)) ++r.commands_out_of_range;
-            if (!m.enabled) continue;  // firmware ignores commands outside motor mode
-            m.command = c;
-            m.has_command = true;
-            m.command_time = t;
-            if (physics && is_damping(c, j) && r.all_damped_time < 0.0) {
-              damped[s] = true;
-              if (std::all_of(damped.begin(), damped.end(), [](bool b) { return b; })) r.all_damped_time = tr;
-            }
-            if (physics && is_damping(c, j)) {
-              for (Watch& w : watches) {
-                if (tr >= w.time && w.first_damping[s] < 0.0) w.first_damping[s] = tr;
-              }
-            }
-          }
-          if (m.silent || !m.enabled) continue;
-          runtime::MotorReply reply;
-          motor_state(s, &reply);
-          CanFrame out;
-          runtime::pack_reply(reply, j.ranges, robot.master_id, &out);
-          if (faults.malformed > 0.0 && uniform01(rng) < faults.malformed) {
-            ++r.malformed;
-            switch (static_cast<int>(uniform01(rng) * 3.0)) {
-              case 0: out.length = static_cast<std::uint8_t>(uniform01(rng) < 0.5 ? 5 : 8); break;
-              case 1: out.data[0] = static_cast<std::uint8_t>(200 + static_cast<int>(uniform01(rng) * 50)); break;
-              default: out.id = robot.master_id + 1 + static_cast<std::uint32_t>(uniform01(rng) * 100); break;
-            }
-          }
-          emit(bus, out, t);
-        }
-      }
-    }
-
+    inject_faults(tr);
+    for (int bus = 0; bus < static_cast<int>(robot_.buses.size()); ++bus) serve_bus(bus, t, tr);
     // The replies leave now, before the physics step: a motor answers within microseconds, and
     // a reply held back for the step may miss the runtime's next tick.
-    transport->flush();
+    transport_->flush();
 
-    if (!physics && std::all_of(motors.begin(), motors.end(), [](const Motor& m) { return m.enabled; })) {
-      physics = true;
-      phys0 = t;
-      r.started = true;
+    if (!physics_ && std::all_of(motors_.begin(), motors_.end(), [](const Motor& m) { return m.enabled; })) {
+      physics_ = true;
+      phys0_ = t;
+      r_.started = true;
     }
-    if (physics) {
-      for (int s = 0; s < model::kBipedDofs; ++s) {
-        const JointConfig& j = robot.joints[s];
-        Motor& m = motors[s];
-        if (m.has_command && t - m.command_time > input.firmware_timeout) {
-          m.has_command = false;
-          ++r.firmware_timeouts;
-        }
-        double tau = 0.0;
-        if (m.enabled && m.has_command) {
-          const double p = j.motor_position(sim.joint_positions()(s)) - m.zero;
-          const double v = j.motor_velocity(sim.joint_velocities()(s));
-          tau = m.command.kp * (m.command.position - p) + m.command.kd * (m.command.velocity - v) + m.command.torque;
-          tau = std::clamp(tau, -j.torque_limit, j.torque_limit);
-        }
-        tau_motor(s) = tau;
-        tau_joint(s) = j.joint_torque(tau);
-      }
-      sim.set_joint_torques(tau_joint);
-      sim.step();
-      r.run_time = sim.time();
-      const BaseState b = sim.base_state();
-      const Eigen::Matrix3d R = b.orientation.normalized().toRotationMatrix();
-      const double run_t = sim.time();
-      if (run_t >= input.measure_from && (input.measure_to < 0.0 || run_t <= input.measure_to)) {
-        const double yaw = control::rpy_from_rotation(R).z();
-        const Eigen::Vector3d v = control::rot_z(yaw).transpose() * b.linear_velocity;
-        vel_sum += Eigen::Vector3d(v.x(), v.y(), (R * b.angular_velocity).z());
-        ++vel_n;
-        if (!x_from_set) {
-          x_from = b.position.x();
-          x_from_set = true;
-        }
-        r.distance_x = b.position.x() - x_from;
-      }
-      const double tilt = std::acos(std::clamp(R(2, 2), -1.0, 1.0));
-      if (!r.fell && (b.position.z() < 0.6 * start_height || tilt > robot.max_tilt || !b.position.allFinite())) {
-        r.fell = true;
-        r.fall_time = run_t;
-        // A fall under control ends the run; after the runtime's damping it is its shutdown,
-        // and the motors are served until they leave motor mode.
-        if (r.all_damped_time < 0.0 || !b.position.allFinite()) break;
-      }
-    }
-    const ImuReading reading = sim.imu();
-    sample.sequence = static_cast<std::uint32_t>(step);
-    sample.time = t;
-    sample.orientation = reading.orientation;
-    sample.angular_rate = reading.angular_velocity;
-    // Before the first step MuJoCo's accelerometer reads nothing: at rest it is gravity.
-    sample.acceleration = physics ? reading.acceleration
-                                  : Eigen::Vector3d(reading.orientation.toRotationMatrix().transpose() *
-                                                    Eigen::Vector3d(0.0, 0.0, 9.81));
-    if (imu.send(sample)) ++r.imu_sent;
-
-    while (!delayed.empty() && delayed.front().release <= t) {
-      transport->send(delayed.front().bus, delayed.front().frame);
-      ++r.replies_sent;
-      delayed.pop_front();
-    }
-    transport->flush();
-    if (physics && std::none_of(motors.begin(), motors.end(), [](const Motor& m) { return m.enabled; })) {
-      r.ended_by_runtime = true;
+    if (physics_ && !step_physics(t)) break;
+    send_imu(step, t);
+    release_delayed(t);
+    transport_->flush();
+    if (physics_ && std::none_of(motors_.begin(), motors_.end(), [](const Motor& m) { return m.enabled; })) {
+      r_.ended_by_runtime = true;
       break;
     }
   }
+  summarize();
+  return r_;
+}
 
-  if (vel_n > 0) {
-    const Eigen::Vector3d mean = vel_sum / static_cast<double>(vel_n);
-    r.mean_vx = mean.x();
-    r.mean_vy = mean.y();
-    r.mean_yaw_rate = mean.z();
-  }
-  size_t k = 0;
-  for (const Watch& w : watches) {
-    HilDamping d;
-    std::ostringstream name;
-    if (k < faults.silent.size()) {
-      name << "silent " << robot.joints[faults.silent[k].joint].name << "@" << w.time;
-    } else {
-      name << "busoff " << robot.buses[static_cast<size_t>(w.bus)] << "@" << w.time;
+void Emulator::inject_faults(double tr) {
+  if (!physics_) return;
+  for (const auto& s : faults_.silent) {
+    if (tr >= s.time && !motors_[s.joint].silent) {
+      motors_[s.joint].silent = true;
+      ++r_.silent_events;
     }
-    ++k;
-    d.fault = name.str();
-    d.expiry = w.time + robot.watchdog;
-    d.already_damped = r.all_damped_time >= 0.0 && r.all_damped_time < w.time;
-    double live_last = -1.0, dead_last = -1.0;
-    bool live_all = true, dead_all = true;
-    for (int s = 0; s < model::kBipedDofs; ++s) {
-      const bool on_dead = robot.joints[s].bus == w.bus;
-      const double f = w.first_damping[s];
-      if (on_dead) {
-        if (f < 0.0) dead_all = false;
-        dead_last = std::max(dead_last, f);
-      } else {
-        if (f < 0.0) {
-          live_all = false;
-        } else {
-          ++d.joints_damped;
-        }
-        live_last = std::max(live_last, f);
+  }
+  for (size_t i = 0; i < faults_.bus_off.size(); ++i) {
+    const auto& b = faults_.bus_off[i];
+    if (tr >= b.time && !bus_off_sent_[i]) {
+      bus_off_sent_[i] = true;
+      ++r_.bus_off_events;
+      bus_dead_until_[static_cast<size_t>(b.bus)] = tr + 1e-3 * faults_.bus_off_ms;
+      CanFrame e;
+      e.error = true;
+      e.id = runtime::kCanErrorBusOff;
+      e.length = 8;
+      transport_->send(b.bus, e);  // the controller reports it locally, bus or no bus
+    }
+  }
+}
+
+void Emulator::serve_bus(int bus, double t, double tr) {
+  const bool dead = physics_ && tr < bus_dead_until_[static_cast<size_t>(bus)];
+  for (;;) {
+    const int n = transport_->receive(bus, rx_.data(), static_cast<int>(rx_.size()));
+    if (n == 0) break;
+    for (int i = 0; i < n; ++i) {
+      if (dead) continue;
+      ++r_.frames_received;
+      if (faults_.loss > 0.0 && uniform01(rng_) < faults_.loss) {
+        ++r_.lost;
+        continue;
       }
+      serve_frame(bus, rx_[static_cast<size_t>(i)], t, tr);
     }
-    if (!d.already_damped && live_all && live_last >= 0.0) d.latency_ms = 1e3 * (live_last - d.expiry);
-    if (!d.already_damped && w.bus >= 0 && dead_all && dead_last >= 0.0) {
-      d.dead_bus_latency_ms = 1e3 * (dead_last - d.expiry);
-    }
-    r.damping.push_back(d);
   }
-  return r;
+}
+
+// A frame that reached its motor: special frames change its mode, commands are checked against
+// the limits and applied in motor mode, and the motor answers unless silent or disabled.
+void Emulator::serve_frame(int bus, const CanFrame& f, double t, double tr) {
+  const int s = robot_.joint_of(bus, f.id);
+  if (s < 0 || f.error) {
+    ++r_.rejected;
+    return;
+  }
+  const JointConfig& j = robot_.joints[s];
+  Motor& m = motors_[s];
+  const SpecialFrame special = runtime::special_frame(f);
+  if (special != SpecialFrame::none) {
+    ++r_.special_frames;
+    if (special == SpecialFrame::enter_motor_mode) m.enabled = true;
+    if (special == SpecialFrame::exit_motor_mode) {
+      m.enabled = false;
+      m.has_command = false;
+      return;  // no reply on exit
+    }
+    if (special == SpecialFrame::set_zero) m.zero = j.motor_position(sim_.joint_positions()(s));
+  } else {
+    MotorCommand c;
+    if (runtime::unpack_command(f, j.ranges, j.motor_id, &c) != FrameStatus::ok) {
+      ++r_.rejected;
+      return;
+    }
+    ++r_.commands;
+    if (!within_limits(c, j)) ++r_.commands_out_of_range;
+    if (!m.enabled) return;  // firmware ignores commands outside motor mode
+    m.command = c;
+    m.has_command = true;
+    m.command_time = t;
+    if (physics_ && is_damping(c, j)) note_damping(s, tr);
+  }
+  if (m.silent || !m.enabled) return;
+  answer(bus, s, t);
+}
+
+void Emulator::note_damping(int s, double tr) {
+  if (r_.all_damped_time < 0.0) {
+    damped_[s] = true;
+    if (std::all_of(damped_.begin(), damped_.end(), [](bool b) { return b; })) r_.all_damped_time = tr;
+  }
+  for (Watch& w : watches_) {
+    if (tr >= w.time && w.first_damping[s] < 0.0) w.first_damping[s] = tr;
+  }
+}
+
+// The motor's reply (position, velocity, torque), garbled at the configured rate.
+void Emulator::answer(int bus, int s, double t) {
+  const JointConfig& j = robot_.joints[s];
+  runtime::MotorReply reply;
+  reply.motor_id = static_cast<std::uint8_t>(j.motor_id);
+  reply.position = j.motor_position(sim_.joint_positions()(s)) - motors_[s].zero;
+  reply.velocity = j.motor_velocity(sim_.joint_velocities()(s));
+  reply.torque = tau_motor_(s);
+  CanFrame out;
+  runtime::pack_reply(reply, j.ranges, robot_.master_id, &out);
+  if (faults_.malformed > 0.0 && uniform01(rng_) < faults_.malformed) {
+    ++r_.malformed;
+    switch (static_cast<int>(uniform01(rng_) * 3.0)) {
+      case 0: out.length = static_cast<std::uint8_t>(uniform01(rng_) < 0.5 ? 5 : 8); break;
+      case 1: out.data[0] = static_cast<std::uint8_t>(200 + static_cast<int>(uniform01(rng_) * 50)); break;
+      default: out.id = robot_.master_id + 1 + static_cast<std::uint32_t>(uniform01(rng_) * 100); break;
+    }
+  }
+  emit(bus, out, t);
+}
+
+// A reply leaves now, later (delay and jitter), or never (loss).
+void Emulator::emit(int bus, const CanFrame& f, double t) {
+  if (faults_.loss > 0.0 && uniform01(rng_) < faults_.loss) {
+    ++r_.lost;
+    return;
+  }
+  if (faults_.delay_ms > 0.0 || faults_.jitter_ms > 0.0) {
+    const double d = 1e-3 * (faults_.delay_ms + (faults_.jitter_ms > 0.0 ? uniform(rng_, 0.0, faults_.jitter_ms) : 0.0));
+    delayed_.push_back({t + d, bus, f});
+    ++r_.delayed;
+    return;
+  }
+  transport_->send(bus, f);
+  ++r_.replies_sent;
+}
+
+bool Emulator::step_physics(double t) {
+  for (int s = 0; s < model::kBipedDofs; ++s) {
+    const JointConfig& j = robot_.joints[s];
+    Motor& m = motors_[s];
+    if (m.has_command && t - m.command_time > input_.firmware_timeout) {
+      m.has_command = false;
+      ++r_.firmware_timeouts;
+    }
+    double tau = 0.0;
+    if (m.enabled && m.has_command) {
+      const double p = j.motor_position(sim_.joint_positions()(s)) - m.zero;
+      const double v = j.motor_velocity(sim_.joint_velocities()(s));
+      tau = m.command.kp * (m.command.position - p) + m.command.kd * (m.command.velocity - v) + m.command.torque;
+      tau = std::clamp(tau, -j.torque_limit, j.torque_limit);
+    }
+    tau_motor_(s) = tau;
+    tau_joint_(s) = j.joint_torque(tau);
+  }
+  sim_.set_joint_torques(tau_joint_);
+  sim_.step();
+  r_.run_time = sim_.time();
+  const BaseState b = sim_.base_state();
+  const Eigen::Matrix3d R = b.orientation.normalized().toRotationMatrix();
+  const double run_t = sim_.time();
+  measure(b, R, run_t);
+  const double tilt = std::acos(std::clamp(R(2, 2), -1.0, 1.0));
+  if (!r_.fell && (b.position.z() < 0.6 * start_height_ || tilt > robot_.max_tilt || !b.position.allFinite())) {
+    r_.fell = true;
+    r_.fall_time = run_t;
+    // A fall under control ends the run; after the runtime's damping it is its shutdown,
+    // and the motors are served until they leave motor mode.
+    if (r_.all_damped_time < 0.0 || !b.position.allFinite()) return false;
+  }
+  return true;
+}
+
+// The mean heading-frame velocities and the distance travelled, inside the window.
+void Emulator::measure(const BaseState& b, const Eigen::Matrix3d& R, double run_t) {
+  if (run_t < input_.measure_from || (input_.measure_to >= 0.0 && run_t > input_.measure_to)) return;
+  const double yaw = control::rpy_from_rotation(R).z();
+  const Eigen::Vector3d v = control::rot_z(yaw).transpose() * b.linear_velocity;
+  vel_sum_ += Eigen::Vector3d(v.x(), v.y(), (R * b.angular_velocity).z());
+  ++vel_n_;
+  if (!x_from_set_) {
+    x_from_ = b.position.x();
+    x_from_set_ = true;
+  }
+  r_.distance_x = b.position.x() - x_from_;
+}
+
+void Emulator::send_imu(long step, double t) {
+  const ImuReading reading = sim_.imu();
+  sample_.sequence = static_cast<std::uint32_t>(step);
+  sample_.time = t;
+  sample_.orientation = reading.orientation;
+  sample_.angular_rate = reading.angular_velocity;
+  // Before the first step MuJoCo's accelerometer reads nothing: at rest it is gravity.
+  sample_.acceleration = physics_ ? reading.acceleration
+                                  : Eigen::Vector3d(reading.orientation.toRotationMatrix().transpose() *
+                                                    Eigen::Vector3d(0.0, 0.0, 9.81));
+  if (imu_.send(sample_)) ++r_.imu_sent;
+}
+
+void Emulator::release_delayed(double t) {
+  while (!delayed_.empty() && delayed_.front().release <= t) {
+    transport_->send(delayed_.front().bus, delayed_.front().frame);
+    ++r_.replies_sent;
+    delayed_.pop_front();
+  }
+}
+
+void Emulator::summarize() {
+  if (vel_n_ > 0) {
+    const Eigen::Vector3d mean = vel_sum_ / static_cast<double>(vel_n_);
+    r_.mean_vx = mean.x();
+    r_.mean_vy = mean.y();
+    r_.mean_yaw_rate = mean.z();
+  }
+  for (size_t k = 0; k < watches_.size(); ++k) r_.damping.push_back(damping_of(watches_[k], k));
+}
+
+// The damping latency of fault k (the silent motors first, then the bus-offs; header).
+HilDamping Emulator::damping_of(const Watch& w, size_t k) const {
+  HilDamping d;
+  std::ostringstream name;
+  if (k < faults_.silent.size()) {
+    name << "silent " << robot_.joints[faults_.silent[k].joint].name << "@" << w.time;
+  } else {
+    name << "busoff " << robot_.buses[static_cast<size_t>(w.bus)] << "@" << w.time;
+  }
+  d.fault = name.str();
+  d.expiry = w.time + robot_.watchdog;
+  d.already_damped = r_.all_damped_time >= 0.0 && r_.all_damped_time < w.time;
+  double live_last = -1.0, dead_last = -1.0;
+  bool live_all = true, dead_all = true;
+  for (int s = 0; s < model::kBipedDofs; ++s) {
+    const bool on_dead = robot_.joints[s].bus == w.bus;
+    const double f = w.first_damping[s];
+    if (on_dead) {
+      if (f < 0.0) dead_all = false;
+      dead_last = std::max(dead_last, f);
+    } else {
+      if (f < 0.0) {
+        live_all = false;
+      } else {
+        ++d.joints_damped;
+      }
+      live_last = std::max(live_last, f);
+    }
+  }
+  if (!d.already_damped && live_all && live_last >= 0.0) d.latency_ms = 1e3 * (live_last - d.expiry);
+  if (!d.already_damped && w.bus >= 0 && dead_all && dead_last >= 0.0) {
+    d.dead_bus_latency_ms = 1e3 * (dead_last - d.expiry);
+  }
+  return d;
+}
+
+}  // namespace
+
+std::optional<HilResult> run_hil(const HilConfig& input, const std::atomic<bool>* stop, std::string* why) {
+  if (!input.validate(why)) return std::nullopt;
+  BipedSceneSpec scene = input.scene;
+  scene.urdf_path = input.robot.urdf;
+  auto created = BipedSim::create(scene, why);
+  if (!created) return std::nullopt;
+  Emulator emulator(input, std::move(*created));
+  if (!emulator.open(why)) return std::nullopt;
+  return emulator.run(stop);
 }
 
 }  // namespace stoft::sim
