@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "stoft/reports/number_text.h"
+#include "stoft/reports/runtime_report.h"
 #include "stoft/model/assets.h"
 #include "stoft/runtime/config.h"
 #include "stoft/sim/hil.h"
@@ -78,48 +79,9 @@ int run_hil_scenario(const HilArgs& a) {
     std::cerr << "stoft: hil: " << why << '\n';
     return 1;
   }
-  const sim::HilResult& r = *result;
-  nlohmann::ordered_json damping = nlohmann::ordered_json::array();
-  for (const sim::HilDamping& d : r.damping) {
-    nlohmann::ordered_json j = {{"fault", d.fault}, {"watchdog_expiry", d.expiry},
-                                {"latency_ms", d.latency_ms}, {"joints_damped", d.joints_damped},
-                                {"already_damped", d.already_damped}};
-    if (d.fault.rfind("busoff", 0) == 0) j["dead_bus_latency_ms"] = d.dead_bus_latency_ms;
-    damping.push_back(j);
-  }
-  nlohmann::ordered_json j = {
-      {"scenario", "hil"},
-      {"transport", "udp"},
-      {"started", r.started},
-      {"fell", r.fell},
-      {"fall_time", r.fall_time},
-      {"all_damped_time", r.all_damped_time},
-      {"fell_before_damping", r.fell && (r.all_damped_time < 0.0 || r.fall_time < r.all_damped_time)},
-      {"run_time", r.run_time},
-      {"ended_by_runtime", r.ended_by_runtime},
-      {"frames_received", r.frames_received},
-      {"commands", r.commands},
-      {"special_frames", r.special_frames},
-      {"rejected", r.rejected},
-      {"commands_out_of_range", r.commands_out_of_range},
-      {"replies_sent", r.replies_sent},
-      {"imu_sent", r.imu_sent},
-      {"faults_injected", {{"total", r.faults_injected()},
-                           {"lost", r.lost},
-                           {"malformed", r.malformed},
-                           {"delayed", r.delayed},
-                           {"silent", r.silent_events},
-                           {"bus_off", r.bus_off_events}}},
-      {"firmware_timeouts", r.firmware_timeouts},
-      {"measure", {{"from", config.measure_from}, {"to", config.measure_to}}},
-      {"mean_vx", r.mean_vx},
-      {"mean_vy", r.mean_vy},
-      {"mean_yaw_rate", r.mean_yaw_rate},
-      {"distance_x", r.distance_x},
-      {"max_lag_ms", r.max_lag_ms},
-      {"late_steps", r.late_steps},
-      {"damping", damping},
-      {"warnings", r.warnings}};
+  nlohmann::ordered_json j = {{"scenario", "hil"}, {"transport", "udp"}};
+  const nlohmann::ordered_json hil = hil_result_json(*result, config.measure_from, config.measure_to);
+  for (const auto& item : hil.items()) j[item.key()] = item.value();
   std::cout << j.dump(2) << '\n';
   return 0;
 }

@@ -1,7 +1,8 @@
 # reports/: the report generators (Markdown + SVG) beside the committed reports they write, and
 # what they are made of: the SVG chart writer, files written whole or not at all, number text,
 # the episode records of `stoft sim`/`stoft sweep`, the accuracy sweep's files, the solver
-# comparison, the bench loop and the paper report. No command-line parsing (cli/ does it).
+# comparison, the bench loop, the paper report and the runtime's acceptance runs. No
+# command-line parsing (cli/ does it).
 #
 # The problem files (JSON/YAML kick specs, problem sets, references) and the seeded dataset
 # generator live here too rather than in a target of their own: every report reads them, and so
@@ -23,5 +24,7 @@ stoft_layer(reports
     src/paper_report.cpp
     src/paper_experiments.cpp
     src/paper_robot.cpp
+    src/runtime_report.cpp
+    src/runtime_report_markdown.cpp
   DEPS stoft::sim stoft::control stoft::planners stoft::solvers nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp)

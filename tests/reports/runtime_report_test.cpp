@@ -1,0 +1,48 @@
+// The runtime report's text from its committed runs (reports/runtime/runs.json, written with
+// report.md by the same `stoft report runtime`): runtime_report_markdown regenerates the
+// committed report.md byte for byte, given the load averages its first paragraph quotes (the
+// machine's, not the runs'); and a run missing its emulator or its runtime is reported as such
+// rather than read.
+
+#include <gtest/gtest.h>
+
+#include <regex>
+
+#include "run_stoft.h"
+#include "stoft/reports/runtime_report.h"
+
+namespace stoft::reports {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+using stoft::testing::read_file;
+
+const std::string kDir = std::string(STOFT_SOURCE_DIR) + "/reports/runtime";
+
+TEST(RuntimeReport, RegeneratesTheCommittedReportFromItsRuns) {
+  const std::string committed = read_file(kDir + "/report.md");
+  const json runs = json::parse(read_file(kDir + "/runs.json"), nullptr, false);
+  ASSERT_FALSE(runs.is_discarded());
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(committed, m, std::regex("Load average before ([0-9. ]+), after ([0-9. ]+) \\(")));
+  const std::string md = runtime_report_markdown(runtime_scenarios(), runs, "stoft report runtime", m[1], m[2]);
+  EXPECT_EQ(md, committed);
+}
+
+TEST(RuntimeReport, ARunThatFailedIsReportedNotRead) {
+  json runs = json::parse(read_file(kDir + "/runs.json"), nullptr, false);
+  ASSERT_FALSE(runs.is_discarded());
+  runs["loss-5"]["runtime"] = nullptr;
+  runs["loss-5"]["hil"] = nullptr;
+  runs["loss-5"]["error"] = "stoft-runtime exit 1";
+  runs["mix"].erase("hil");
+  const std::string md = runtime_report_markdown(runtime_scenarios(), runs, "stoft report runtime", "1 1 1", "1 1 1");
+  EXPECT_NE(md.find("| loss-5 | run failed: stoft-runtime exit 1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| mix | run failed: ? |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("5 % frame loss: keeps standing"), std::string::npos) << md;
+  EXPECT_NE(md.find("1 % frame loss: keeps standing"), std::string::npos) << md;
+}
+
+}  // namespace
+}  // namespace stoft::reports
