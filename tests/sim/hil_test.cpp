@@ -65,21 +65,46 @@ runtime::RuntimeConfig test_config() {
   return config.value_or(runtime::RuntimeConfig{});
 }
 
-TEST(Hil, RuntimeStandsTheEmulatedRobotOverUdp) {
-  const runtime::RuntimeConfig robot = test_config();
-  sim::HilConfig hil;
-  hil.robot = robot;
-  hil.duration = 30.0;  // ends earlier: when the runtime leaves motor mode
-  hil.realtime = false;
-  std::optional<sim::HilResult> emulated;
-  std::string hil_why;
-  std::atomic<bool> stop{false};
-  std::thread emulator([&] { emulated = sim::run_hil(hil, &stop, &hil_why); });
+// The emulated robot of sim/hil.h on a thread of its own, started at construction and joined
+// by join() (or the destructor), which ends when the runtime leaves motor mode or at
+// `duration`.
+class Emulator {
+ public:
+  Emulator(const runtime::RuntimeConfig& robot, double duration) {
+    sim::HilConfig hil;
+    hil.robot = robot;
+    hil.duration = duration;
+    hil.realtime = false;
+    thread_ = std::thread([this, hil] { result = sim::run_hil(hil, nullptr, &why); });
+  }
+  Emulator(const Emulator&) = delete;
+  Emulator& operator=(const Emulator&) = delete;
+  ~Emulator() { join(); }
+  void join() {
+    if (thread_.joinable()) thread_.join();
+  }
 
+  std::optional<sim::HilResult> result;
+  std::string why;
+
+ private:
+  std::thread thread_;
+};
+
+// A runtime of the test's own: normal priority, no operator port, `duration` s (0: until it
+// stops itself).
+runtime::RuntimeOptions test_options(double duration) {
   runtime::RuntimeOptions options;
-  options.duration = 4.0;
+  options.duration = duration;
   options.realtime = false;
   options.operator_port = false;
+  return options;
+}
+
+TEST(Hil, RuntimeStandsTheEmulatedRobotOverUdp) {
+  const runtime::RuntimeConfig robot = test_config();
+  Emulator emulator(robot, 30.0);  // ends earlier: when the runtime leaves motor mode
+  runtime::RuntimeOptions options = test_options(4.0);
   // The MPC thread is counted from its first instruction: it allocates nothing at all.
   options.mpc_thread_init = [] { armed = true; };
   std::string why;
@@ -94,7 +119,7 @@ TEST(Hil, RuntimeStandsTheEmulatedRobotOverUdp) {
   }
   emulator.join();
   ASSERT_TRUE(started) << why;
-  ASSERT_TRUE(emulated) << hil_why;
+  ASSERT_TRUE(emulator.result) << emulator.why;
 
   const runtime::RuntimeReport r = rt->report();
   EXPECT_EQ(allocations.load(), 0);
@@ -105,7 +130,7 @@ TEST(Hil, RuntimeStandsTheEmulatedRobotOverUdp) {
   EXPECT_EQ(r.replies.rejected(), 0);
   EXPECT_GT(r.replies.ok, 10 * 2000);  // 10 a tick; a loaded machine may drop some ticks
 
-  const sim::HilResult& e = *emulated;
+  const sim::HilResult& e = *emulator.result;
   EXPECT_TRUE(e.started);
   EXPECT_TRUE(e.ended_by_runtime);
   EXPECT_EQ(e.commands_out_of_range, 0);
@@ -123,19 +148,8 @@ TEST(Hil, RuntimeStandsTheEmulatedRobotOverUdp) {
 // the way, and no fall while the controller holds it. The emulator has no ball.
 TEST(Hil, RuntimeKicksAndStandsAgainOverUdp) {
   const runtime::RuntimeConfig robot = test_config();
-  sim::HilConfig hil;
-  hil.robot = robot;
-  hil.duration = 30.0;  // ends earlier: when the runtime leaves motor mode
-  hil.realtime = false;
-  std::optional<sim::HilResult> emulated;
-  std::string hil_why;
-  std::atomic<bool> stop{false};
-  std::thread emulator([&] { emulated = sim::run_hil(hil, &stop, &hil_why); });
-
-  runtime::RuntimeOptions options;
-  options.duration = 8.0;
-  options.realtime = false;
-  options.operator_port = false;
+  Emulator emulator(robot, 30.0);  // ends earlier: when the runtime leaves motor mode
+  runtime::RuntimeOptions options = test_options(8.0);
   std::string why;
   const auto kick = runtime::load_script(std::string(STOFT_SOURCE_DIR) + "/runtime/config/kick.txt", &why);
   ASSERT_TRUE(kick) << why;
@@ -149,12 +163,12 @@ TEST(Hil, RuntimeKicksAndStandsAgainOverUdp) {
   if (started) rt->run(nullptr);
   emulator.join();
   ASSERT_TRUE(started) << why;
-  ASSERT_TRUE(emulated) << hil_why;
+  ASSERT_TRUE(emulator.result) << emulator.why;
 
   const runtime::RuntimeReport r = rt->report();
   EXPECT_EQ(r.fault, runtime::Fault::none) << runtime::to_string(r.fault) << " " << r.fault_joint;
   EXPECT_EQ(r.kick_phase, "done") << r.kick_reason;
-  const sim::HilResult& e = *emulated;
+  const sim::HilResult& e = *emulator.result;
   EXPECT_EQ(e.commands_out_of_range, 0);
   EXPECT_TRUE(!e.fell || (e.all_damped_time >= 0.0 && e.fall_time >= e.all_damped_time))
       << "fell at " << e.fall_time;
@@ -162,21 +176,13 @@ TEST(Hil, RuntimeKicksAndStandsAgainOverUdp) {
 
 TEST(Hil, RuntimeRefusesToStartWithAJointOutsideItsLimits) {
   const runtime::RuntimeConfig robot = test_config();
-  sim::HilConfig hil;
-  hil.robot = robot;
-  hil.duration = 20.0;
-  hil.realtime = false;
-  std::optional<sim::HilResult> emulated;
-  std::string hil_why;
-  std::thread emulator([&] { emulated = sim::run_hil(hil, nullptr, &hil_why); });
+  Emulator emulator(robot, 20.0);
   // The runtime believes the left knee's encoder zero is 2 rad off: it reads the standing knee
   // far outside its soft limits.
   runtime::RuntimeConfig shifted = robot;
   runtime::JointConfig& knee = shifted.joints[model::joint_slot(model::Side::left, model::LegJointId::knee)];
   knee.zero_offset -= 2.0 * knee.gear_ratio * knee.direction;
-  runtime::RuntimeOptions options;
-  options.realtime = false;
-  options.operator_port = false;
+  const runtime::RuntimeOptions options = test_options(0.0);
   std::string why;
   auto rt = runtime::Runtime::create(shifted, options, &why);
   ASSERT_TRUE(rt) << why;
@@ -184,11 +190,12 @@ TEST(Hil, RuntimeRefusesToStartWithAJointOutsideItsLimits) {
   emulator.join();
   EXPECT_NE(why.find("joint left_knee at "), std::string::npos) << why;
   EXPECT_NE(why.find("outside its soft limits"), std::string::npos) << why;
-  ASSERT_TRUE(emulated) << hil_why;
+  ASSERT_TRUE(emulator.result) << emulator.why;
+  const sim::HilResult& emulated = *emulator.result;
   // It enabled every motor, read them, and left motor mode without commanding anything.
-  EXPECT_TRUE(emulated->started);
-  EXPECT_TRUE(emulated->ended_by_runtime);
-  EXPECT_EQ(emulated->commands, 0);
+  EXPECT_TRUE(emulated.started);
+  EXPECT_TRUE(emulated.ended_by_runtime);
+  EXPECT_EQ(emulated.commands, 0);
 }
 
 TEST(Hil, FaultSpecsParseAndRefuseByItem) {

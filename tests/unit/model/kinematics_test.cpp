@@ -8,7 +8,6 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
-#include <new>
 #include <random>
 
 #include <Eigen/Geometry>
@@ -18,20 +17,15 @@
 #include "stoft/model/leg.h"
 #include "stoft/solvers/gradient_checker.h"
 
+// Last: its malloc and friends are defined after every header has declared them.
+#include "common/allocation_hook.h"
+
 // Counts heap allocations so a test can show a call makes none.
 namespace {
 std::atomic<long> g_allocations{0};
 }
-// Never inlined: GCC would otherwise see a pointer from `new` reach free() in the inlined
-// delete and call the pair mismatched (-Wmismatched-new-delete, an error in the sanitizer
-// build); as calls they are the matched replacements they are.
-[[gnu::noinline]] void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// Every allocation the binary makes passes here (common/allocation_hook.h).
+void stoft_test_on_allocation() { g_allocations.fetch_add(1, std::memory_order_relaxed); }
 
 namespace stoft::model {
 namespace {
