@@ -57,16 +57,23 @@ ImuSocket::~ImuSocket() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-bool ImuSocket::open_receiver(const std::string& host, int port, std::string* why) {
+// A non-blocking UDP socket into fd_ and the address host:port; false with *why.
+bool ImuSocket::open_socket(const std::string& host, int port, sockaddr_in* address, std::string* why) {
   fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd_ < 0) return socket_error("socket", why);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  if (inet_pton(AF_INET, host.c_str(), &a.sin_addr) != 1) {
+  *address = sockaddr_in{};
+  address->sin_family = AF_INET;
+  address->sin_port = htons(static_cast<std::uint16_t>(port));
+  if (inet_pton(AF_INET, host.c_str(), &address->sin_addr) != 1) {
     if (why) *why = "imu: host '" + host + "' is not an IPv4 address";
     return false;
   }
+  return true;
+}
+
+bool ImuSocket::open_receiver(const std::string& host, int port, std::string* why) {
+  sockaddr_in a;
+  if (!open_socket(host, port, &a, why)) return false;
   if (::bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
     return socket_error("bind port " + std::to_string(port), why);
   }
@@ -74,15 +81,8 @@ bool ImuSocket::open_receiver(const std::string& host, int port, std::string* wh
 }
 
 bool ImuSocket::open_sender(const std::string& host, int port, std::string* why) {
-  fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
-  if (fd_ < 0) return socket_error("socket", why);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  if (inet_pton(AF_INET, host.c_str(), &a.sin_addr) != 1) {
-    if (why) *why = "imu: host '" + host + "' is not an IPv4 address";
-    return false;
-  }
+  sockaddr_in a;
+  if (!open_socket(host, port, &a, why)) return false;
   if (::connect(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
     return socket_error("connect port " + std::to_string(port), why);
   }

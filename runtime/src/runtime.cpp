@@ -186,6 +186,18 @@ void Runtime::receive(double t) {
   }
 }
 
+// What the controller reads at t: the newest IMU sample and the joints' last replies.
+control::Measurements Runtime::measurements(double t) const {
+  control::Measurements m;
+  m.time = t;
+  m.imu_orientation = imu_.orientation;
+  m.imu_angular_rate = imu_.angular_rate;
+  m.imu_acceleration = imu_.acceleration;
+  m.q = q_;
+  m.qd = qd_;
+  return m;
+}
+
 void Runtime::send_special(SpecialFrame kind) {
   for (int s = 0; s < model::kBipedDofs; ++s) {
     CanFrame f;
@@ -386,13 +398,7 @@ void Runtime::tick(double t) {
   safety_.check(t, q_, qd_, tau_measured_, tilt);
   if (safety_.mode() == Mode::standing_up && t - stand_start_ >= stand_duration_) {
     // Hand over: the estimator starts from the feet on flat ground under a level base.
-    control::Measurements m;
-    m.time = t;
-    m.imu_orientation = imu_.orientation;
-    m.imu_angular_rate = imu_.angular_rate;
-    m.imu_acceleration = imu_.acceleration;
-    m.q = q_;
-    m.qd = qd_;
+    const control::Measurements m = measurements(t);
     control::BipedLegKinematics legs(*kinematics_);
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (int leg = 0; leg < control::kLegCount; ++leg) {
@@ -410,13 +416,7 @@ void Runtime::tick(double t) {
   }
   if (safety_.mode() == Mode::running) {
     shape_command(dt);
-    control::Measurements m;
-    m.time = t;
-    m.imu_orientation = imu_.orientation;
-    m.imu_angular_rate = imu_.angular_rate;
-    m.imu_acceleration = imu_.acceleration;
-    m.q = q_;
-    m.qd = qd_;
+    const control::Measurements m = measurements(t);
     control::JointVector tau;
     control::Controller& controller = biped_->controller();
     if (mpc_) {

@@ -15,6 +15,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+struct sockaddr_in;  // <netinet/in.h>
+
 namespace stoft::runtime {
 
 struct ImuSample {
@@ -44,6 +46,7 @@ class ImuSocket {
   long refused() const { return refused_; }
 
  private:
+  bool open_socket(const std::string& host, int port, sockaddr_in* address, std::string* why);
   int fd_ = -1;
   long refused_ = 0;
 };

@@ -111,6 +111,7 @@ class Runtime {
   void plan_stand_up();
   bool start_mpc(std::string* why);
   void receive(double t);
+  control::Measurements measurements(double t) const;
   void apply(const OperatorCommand& c, double t);
   void begin_end(double t);
   void shape_command(double dt);
