@@ -1,6 +1,13 @@
 include(GoogleTest)
 # Shared test helpers (common/*.h).
 include_directories(${CMAKE_CURRENT_SOURCE_DIR})
+# Every per-test TIMEOUT is multiplied by STOFT_TEST_TIMEOUT_SCALE: `make sanitize` raises it, as
+# the instrumented build runs several times slower; 1 everywhere else, CI included.
+set(STOFT_TEST_TIMEOUT_SCALE 1 CACHE STRING "Factor on every test's TIMEOUT (make sanitize raises it)")
+function(stoft_test_timeout var seconds)
+  math(EXPR scaled "${seconds} * ${STOFT_TEST_TIMEOUT_SCALE}")
+  set(${var} ${scaled} PARENT_SCOPE)
+endfunction()
 add_subdirectory(unit/model)
 add_subdirectory(unit/solvers)
 add_subdirectory(unit/planners)

@@ -5,4 +5,5 @@ add_test(NAME Install.AConsumerProjectPlansAKick
           -DCONSUMER=${CMAKE_CURRENT_SOURCE_DIR}/consumer
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer-work -DCXX=${CMAKE_CXX_COMPILER}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
-set_tests_properties(Install.AConsumerProjectPlansAKick PROPERTIES TIMEOUT 600)
+stoft_test_timeout(timeout 600)
+set_tests_properties(Install.AConsumerProjectPlansAKick PROPERTIES TIMEOUT ${timeout})

@@ -10,7 +10,8 @@ target_compile_definitions(stoft_paper_report_test PRIVATE
 add_dependencies(stoft_paper_report_test stoft)
 stoft_target_defaults(stoft_paper_report_test)
 add_test(NAME paper_report_quick COMMAND stoft_paper_report_test)
-set_tests_properties(paper_report_quick PROPERTIES TIMEOUT 900 LABELS paper)
+stoft_test_timeout(timeout 900)
+set_tests_properties(paper_report_quick PROPERTIES TIMEOUT ${timeout} LABELS paper)
 
 # The runtime report's text against its committed runs (reports/runtime/): fast, no run made.
 # (run_stoft.cpp for its read_file; no run of the binary.)
