@@ -27,10 +27,12 @@ stoft_target_defaults(biped_sim_tests)
 gtest_discover_tests(biped_sim_tests DISCOVERY_TIMEOUT 60)
 
 # stoft-runtime's loop against the emulated robot over UDP for a few seconds (its own binary:
-# it interposes the allocator to check the runtime's loop allocates nothing).
+# it interposes the allocator to check the runtime's loop allocates nothing). Real-time closed
+# loops: RUN_SERIAL, so that ctest -j does not run another test beside them (a loaded machine
+# makes the emulator miss steps and the runtime's kick trip a soft limit).
 add_executable(hil_tests hil_test.cpp)
 target_link_libraries(hil_tests PRIVATE stoft::sim stoft::runtime GTest::gtest_main)
 target_compile_definitions(hil_tests PRIVATE STOFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 stoft_target_defaults(hil_tests)
 stoft_test_timeout(timeout 60)
-gtest_discover_tests(hil_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout})
+gtest_discover_tests(hil_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout} RUN_SERIAL TRUE)
