@@ -6,8 +6,6 @@
 
 #include <gtest/gtest.h>
 
-#include <regex>
-
 #include "run_stoft.h"
 #include "stoft/reports/runtime_report.h"
 
@@ -24,9 +22,17 @@ TEST(RuntimeReport, RegeneratesTheCommittedReportFromItsRuns) {
   const std::string committed = read_file(kDir + "/report.md");
   const json runs = json::parse(read_file(kDir + "/runs.json"), nullptr, false);
   ASSERT_FALSE(runs.is_discarded());
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(committed, m, std::regex("Load average before ([0-9. ]+), after ([0-9. ]+) \\(")));
-  const std::string md = runtime_report_markdown(runtime_scenarios(), runs, "stoft report runtime", m[1], m[2]);
+  // "Load average before A B C, after D E F (2 shared cores)."
+  const std::string before = "Load average before ", after = ", after ";
+  const auto a = committed.find(before);
+  ASSERT_NE(a, std::string::npos);
+  const auto b = committed.find(after, a);
+  const auto c = committed.find(" (", b);
+  ASSERT_TRUE(b != std::string::npos && c != std::string::npos);
+  const std::string load_before = committed.substr(a + before.size(), b - a - before.size());
+  const std::string load_after = committed.substr(b + after.size(), c - b - after.size());
+  const std::string md =
+      runtime_report_markdown(runtime_scenarios(), runs, "stoft report runtime", load_before, load_after);
   EXPECT_EQ(md, committed);
 }
 
