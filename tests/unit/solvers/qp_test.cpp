@@ -330,6 +330,41 @@ TEST_P(QpBackends, RowPatternGivesTheDenseAnswer) {
 INSTANTIATE_TEST_SUITE_P(Backends, QpBackends,
                          ::testing::Values("inhouse", "inhouse_dense", "ipopt"));
 
+// validate tests H's finiteness and symmetry in one vectorized pass (4 x 4 tiles, then the
+// columns past the last whole tile): an infinite or NaN entry anywhere, the diagonal of the
+// untiled columns included, is refused naming its column-major index, an infinite pair that
+// is "symmetric" too, and an asymmetric entry names the entry above the diagonal.
+TEST(QpProblem, RefusesNonFiniteOrAsymmetricHessianEntriesByIndex) {
+  for (const int n : {4, 6, 7, 9}) {
+    const QpData qp = random_qp(n, 1, 3);
+    std::string why;
+    ASSERT_TRUE(qp.view().validate(&why)) << why;
+    const double values[] = {kInf, -kInf, std::numeric_limits<double>::quiet_NaN()};
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j <= i; ++j) {
+        for (const double value : values) {
+          QpData bad = qp;
+          bad.hessian(i, j) = value;
+          bad.hessian(j, i) = value;
+          why.clear();
+          EXPECT_FALSE(bad.view().validate(&why)) << n << ' ' << i << ' ' << j;
+          const std::string expected = "hessian: entry " + std::to_string(std::min(i + n * j, j + n * i)) + " is not finite";
+          EXPECT_EQ(why.rfind(expected, 0), 0u) << why << " (expected " << expected << ")";
+        }
+      }
+    }
+    QpData bad = qp;
+    bad.hessian(n - 1, 1) += 1e-3;  // below the diagonal, in the untiled rows when n % 4 != 0
+    why.clear();
+    EXPECT_FALSE(bad.view().validate(&why));
+    const std::string expected = "hessian: entry " + std::to_string(1 + n * (n - 1)) + " is not symmetric";
+    EXPECT_EQ(why.rfind(expected, 0), 0u) << why;
+    bad = qp;
+    bad.hessian(n - 1, 1) += 1e-12 * std::abs(bad.hessian(n - 1, 1));  // within 1e-9 relative
+    EXPECT_TRUE(bad.view().validate(&why)) << why;
+  }
+}
+
 TEST(QpOptions, RefusesBadOptionsNamingTheField) {
   std::string why;
   QpOptions options;
@@ -352,6 +387,32 @@ TEST(QpOptions, RefusesBadOptionsNamingTheField) {
 
 // The in-tree solvers: the one the MPC uses and the dense one it replaced.
 class InTreeQp : public ::testing::TestWithParam<std::string> {};
+
+// A row with no non-zeros (0'x, in the pattern or not): harmless when its bounds hold 0, and an
+// infeasible QP when they exclude it, with or without the caller's row pattern.
+TEST_P(InTreeQp, EmptyRowsAreHarmlessOrInfeasible) {
+  QpData qp = random_qp(5, 2, 4);
+  qp.constraints.row(1).setZero();
+  qp.lower[0] = 0.5;  // row 0 an equality, so the solve does add a constraint
+  qp.upper[0] = 0.5;
+  qp.lower[1] = -1.0;
+  qp.upper[1] = 1.0;
+  QpData patterned = qp;
+  patterned.row_start = {0, 5, 5};
+  patterned.row_columns = {0, 1, 2, 3, 4};
+  for (const QpData* data : {&qp, &patterned}) {
+    auto solver = solver_for(GetParam(), 5, 2);
+    Eigen::VectorXd x(5);
+    Summary summary = solver->solve(data->view(), x);
+    ASSERT_EQ(summary.termination, Termination::converged) << summary.message;
+    EXPECT_NEAR(qp.constraints.row(0).dot(x), 0.5, 1e-9);
+    expect_kkt(qp, *solver, x, 1e-8);
+    QpData infeasible = *data;
+    infeasible.lower[1] = 0.25;  // 0'x >= 0.25
+    summary = solver->solve(infeasible.view(), x);
+    EXPECT_EQ(summary.termination, Termination::infeasible) << summary.message;
+  }
+}
 
 TEST_P(InTreeQp, NotPositiveDefiniteFails) {
   QpData qp = random_qp(3, 0, 4);
