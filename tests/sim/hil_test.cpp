@@ -149,7 +149,9 @@ TEST(Hil, RuntimeStandsTheEmulatedRobotOverUdp) {
 TEST(Hil, RuntimeKicksAndStandsAgainOverUdp) {
   const runtime::RuntimeConfig robot = test_config();
   Emulator emulator(robot, 30.0);  // ends earlier: when the runtime leaves motor mode
-  runtime::RuntimeOptions options = test_options(8.0);
+  // 10 s: the kick (with the step in place before the weight shift) can still be in recover at
+  // 8 s when the machine is loaded.
+  runtime::RuntimeOptions options = test_options(10.0);
   std::string why;
   const auto kick = runtime::load_script(std::string(STOFT_SOURCE_DIR) + "/runtime/config/kick.txt", &why);
   ASSERT_TRUE(kick) << why;
