@@ -9,7 +9,7 @@
 #         whole ctest suite on it; any sanitizer report fails the test that caused it and the
 #         target. Slow, so it is not part of CI's `make test`: on the 2-core build machine, shared
 #         (load 6-8) and with few ccache hits, the instrumented build takes about 70 minutes and
-#         the suite (634 tests, -j2, timeouts scaled by 5) about 6.5 minutes.
+#         the suite (651 tests, -j2, timeouts scaled by 5) 5 to 7 minutes.
 
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
