@@ -154,6 +154,54 @@ bool FootKickConfig::validate(std::string* why) const {
   return true;
 }
 
+namespace {
+
+// The episode's noise, drawn in a fixed order so a seed always means the same episode: the
+// ball's placement, its restitution and rolling, the grass's sliding friction.
+void draw_lab_noise(const FootKickConfig& config, FootKickResult* result) {
+  FootKickResult& r = *result;
+  const planners::BallParams& nominal = config.ball;
+  r.restitution = nominal.restitution;
+  r.rolling_deceleration = nominal.rolling_deceleration;
+  r.sliding_friction = config.contact.ground_sliding_friction;
+  r.ball_offset.setZero();
+  if (!config.noise.enabled) return;
+  Rng rng(config.seed);
+  const NoiseParams& n = config.noise;
+  r.ball_offset.x() = truncated_normal(rng, 0.0, n.ball_position_sigma, 3.0);
+  r.ball_offset.y() = truncated_normal(rng, 0.0, n.ball_position_sigma, 3.0);
+  r.restitution = uniform(rng, nominal.restitution - n.restitution_spread,
+                          nominal.restitution + n.restitution_spread);
+  r.rolling_deceleration =
+      nominal.rolling_deceleration * uniform(rng, 1.0 - n.rolling_spread, 1.0 + n.rolling_spread);
+  r.sliding_friction = uniform(rng, n.sliding_friction_lo, n.sliding_friction_hi);
+}
+
+// The lab's scene with the drawn ball (at its nominal centre plus the drawn offset), the true
+// goal, and the floating foot hung from `hip` starting at `foot_start`.
+SceneSpec lab_scene(const FootKickConfig& config, const FootKickResult& r,
+                    const planners::Goal& true_goal, const model::LegGeometry& leg,
+                    double foot_radius, const Eigen::Vector3d& hip,
+                    const Eigen::Vector3d& foot_start) {
+  SceneSpec scene;
+  scene.ball = config.ball;
+  scene.ball.restitution = r.restitution;
+  scene.ball.rolling_deceleration = r.rolling_deceleration;
+  scene.contact = config.contact;
+  scene.contact.ground_sliding_friction = r.sliding_friction;
+  scene.ball_centre = Eigen::Vector3d(0.0, 0.0, config.ball.radius) + r.ball_offset;
+  scene.goal = true_goal;
+  scene.leg = leg;
+  scene.foot_radius = foot_radius;
+  scene.hip = hip;
+  scene.foot_start = foot_start;
+  scene.timestep = config.timestep;
+  scene.textured = config.textured;
+  return scene;
+}
+
+}  // namespace
+
 bool prepare_foot_kick(const FootKickConfig& config, FootKickSetup* setup, FootKickResult* result,
                        std::string* why) {
   FootKickResult& r = *result;
@@ -163,23 +211,8 @@ bool prepare_foot_kick(const FootKickConfig& config, FootKickSetup* setup, FootK
   r.seed = config.seed;
   if (!config.validate(why)) return false;
 
-  // The noise, drawn in a fixed order so a seed always means the same episode.
+  draw_lab_noise(config, &r);
   const planners::BallParams& nominal = config.ball;
-  r.restitution = nominal.restitution;
-  r.rolling_deceleration = nominal.rolling_deceleration;
-  r.sliding_friction = config.contact.ground_sliding_friction;
-  r.ball_offset.setZero();
-  if (config.noise.enabled) {
-    Rng rng(config.seed);
-    const NoiseParams& n = config.noise;
-    r.ball_offset.x() = truncated_normal(rng, 0.0, n.ball_position_sigma, 3.0);
-    r.ball_offset.y() = truncated_normal(rng, 0.0, n.ball_position_sigma, 3.0);
-    r.restitution = uniform(rng, nominal.restitution - n.restitution_spread,
-                            nominal.restitution + n.restitution_spread);
-    r.rolling_deceleration =
-        nominal.rolling_deceleration * uniform(rng, 1.0 - n.rolling_spread, 1.0 + n.rolling_spread);
-    r.sliding_friction = uniform(rng, n.sliding_friction_lo, n.sliding_friction_hi);
-  }
 
   const model::LegGeometry leg;
   planners::Goal goal = planners::goal_at(config.distance, config.angle);
@@ -242,22 +275,10 @@ bool prepare_foot_kick(const FootKickConfig& config, FootKickSetup* setup, FootK
   r.predicted_ball_speed = setup->planned_ball_velocity.norm();
 
   SceneSpec& scene = setup->scene;
-  scene = SceneSpec{};
-  scene.ball = nominal;
-  scene.ball.restitution = r.restitution;
-  scene.ball.rolling_deceleration = r.rolling_deceleration;
-  scene.contact = config.contact;
-  scene.contact.ground_sliding_friction = r.sliding_friction;
-  scene.ball_centre = ball_centre + r.ball_offset;
-  scene.goal = true_goal;
-  scene.leg = leg;
-  scene.foot_radius = base.foot_radius;
-  scene.hip = ball_centre - decision.ball_in_hip;
-  scene.foot_start = planners::mirror(spec_ok ? spec.start.p : base.start.p, setup->mirrored);
+  scene = lab_scene(config, r, true_goal, leg, base.foot_radius, ball_centre - decision.ball_in_hip,
+                    planners::mirror(spec_ok ? spec.start.p : base.start.p, setup->mirrored));
   scene.strike = strike;
   scene.foot_yaw = decision.strike_yaw;
-  scene.timestep = config.timestep;
-  scene.textured = config.textured;
   return scene.validate(why);
 }
 

@@ -483,6 +483,30 @@ RobotKickResult initial_result(const RobotKickConfig& config) {
   return out;
 }
 
+// Perception::camera: the look that gives the request the ball and the aim point the head
+// camera saw (robot_perception.h); r->ball_offset becomes the perceived ball's error.
+KickEpisode::Look camera_look(const FootKickConfig& kc, BipedSim& sim, const SceneSpec& ball_spec,
+                              const planners::Goal& goal, const Eigen::Vector3d& ball_true,
+                              FootKickResult* r) {
+  return [&kc, &sim, &ball_spec, goal, ball_true, r](control::KickRequest* req, std::string* why_not) {
+    RobotView view;
+    if (!look_from_robot(sim.model(), sim.data(), ball_spec, kc.angle, kc.perception,
+                         derive_seed(kc.seed, {0x63616d}), &view, why_not)) {
+      return false;
+    }
+    if (!view.ball.found) return fail(why_not, "the head camera sees no ball");
+    if (!view.goal.found) return fail(why_not, "the head camera sees no goal");
+    req->ball = Eigen::Vector3d(view.ball.position.x(), view.ball.position.y(), kc.ball.radius);
+    planners::Goal seen_goal = goal;
+    seen_goal.centre = Eigen::Vector3d(view.goal.centre.x(), view.goal.centre.y(), 0.0);
+    seen_goal.normal = view.goal.normal;
+    req->target = planners::aim_point(kc.ball, seen_goal, planners::ShotType::ground);
+    r->ball_offset = ball_true - req->ball;
+    r->ball_offset.z() = 0.0;
+    return true;
+  };
+}
+
 }  // namespace
 
 RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compiler,
@@ -563,27 +587,7 @@ RobotKickResult run_robot_kick(const RobotKickConfig& input, MjcfCompiler& compi
   r.outcome = Outcome::timeout;
   const auto wall_start = std::chrono::steady_clock::now();
   KickEpisode::Look look;
-  if (kc.perception.mode == Perception::camera) {
-    // The request carries the ball and the aim point the head camera saw (robot_perception.h);
-    // ball_offset becomes the perceived ball's error.
-    look = [&](control::KickRequest* req, std::string* why_not) {
-      RobotView view;
-      if (!look_from_robot(sim.model(), sim.data(), ball_spec, kc.angle, kc.perception,
-                           derive_seed(kc.seed, {0x63616d}), &view, why_not)) {
-        return false;
-      }
-      if (!view.ball.found) return fail(why_not, "the head camera sees no ball");
-      if (!view.goal.found) return fail(why_not, "the head camera sees no goal");
-      req->ball = Eigen::Vector3d(view.ball.position.x(), view.ball.position.y(), nominal.radius);
-      planners::Goal seen_goal = goal;
-      seen_goal.centre = Eigen::Vector3d(view.goal.centre.x(), view.goal.centre.y(), 0.0);
-      seen_goal.normal = view.goal.normal;
-      req->target = planners::aim_point(nominal, seen_goal, planners::ShotType::ground);
-      r.ball_offset = ball_true - req->ball;
-      r.ball_offset.z() = 0.0;
-      return true;
-    };
-  }
+  if (kc.perception.mode == Perception::camera) look = camera_look(kc, sim, ball_spec, goal, ball_true, &r);
   const long tick = episode.run(*biped, sensors, request, look, log, on_mpc_solve, observer, &solve_us);
   if (!episode.look_error.empty()) return error("perception: " + episode.look_error);
   const double dt = config.options.controller.control_dt;
