@@ -49,6 +49,27 @@ Eigen::Vector3d mirror(const Eigen::Vector3d& v, bool mirrored) {
 // Renders the episode's head camera at its frame rate from a model of its own (the episode's
 // scene plus the camera), copying the ball's and the foot's state across, and runs
 // perception and the filter on every frame.
+// Draws the detection, the goal (when given), the filter's predicted path and the time/error
+// caption over a watched frame and writes it as DIR/frame-NNN.png, listing it in *pngs.
+void write_annotated_frame(const perception::BallDetection& ball, const perception::GoalDetection* goal,
+                           const perception::BallFilter& filter, const perception::PinholeCamera& camera,
+                           double t, double error, int frame, const std::string& out, perception::RgbImage* image,
+                           std::vector<std::string>* pngs, std::string* why) {
+  perception::draw_ball(ball, image);
+  if (goal) perception::draw_goal(*goal, camera, image);
+  if (filter.initialized()) {
+    perception::draw_path(filter.predicted_path(1.5, 0.05), camera, {0, 200, 255}, 2, image);
+  }
+  perception::draw_text("t " + format_number(std::round(t * 100) / 100) + " s  err " +
+                            (ball.found ? format_number(std::round(error * 1000)) + " mm" : "-"),
+                        8, 18, {255, 255, 255}, image);
+  char name[32];
+  std::snprintf(name, sizeof name, "frame-%03d.png", frame);
+  if (perception::write_png((std::filesystem::path(out) / name).string(), image->view(), why)) {
+    pngs->push_back(name);
+  }
+}
+
 class CameraWatcher : public sim::EpisodeObserver {
  public:
   CameraWatcher(const sim::FootKickSetup& setup, const sim::PerceptionConfig& config,
@@ -138,19 +159,7 @@ class CameraWatcher : public sim::EpisodeObserver {
             n(std::sqrt(P(0, 0))) + "," + n(std::sqrt(P(1, 1))) + "\n";
     // A few annotated frames: every 15th.
     if (frames % 15 == 0 && pngs.size() < 8) {
-      perception::draw_ball(ball, &image);
-      perception::draw_goal(goal, camera, &image);
-      if (filter_.initialized()) {
-        perception::draw_path(filter_.predicted_path(1.5, 0.05), camera, {0, 200, 255}, 2, &image);
-      }
-      perception::draw_text("t " + format_number(std::round(s.t * 100) / 100) + " s  err " +
-                                (ball.found ? format_number(std::round(error * 1000)) + " mm" : "-"),
-                            8, 18, {255, 255, 255}, &image);
-      char name[32];
-      std::snprintf(name, sizeof name, "frame-%03d.png", frames);
-      if (perception::write_png((std::filesystem::path(out_) / name).string(), image.view(), &error_)) {
-        pngs.push_back(name);
-      }
+      write_annotated_frame(ball, &goal, filter_, camera, s.t, error, frames, out_, &image, &pngs, &error_);
     }
     ++frames;
   }
@@ -243,18 +252,7 @@ class RobotCameraWatcher : public sim::EpisodeObserver {
             "," + n(s.ball.z()) + "," + n(error) + "," + n(x(0)) + "," + n(x(1)) + "," + n(x(2)) + "," +
             n(x(3)) + "," + n(s.ball_velocity.x()) + "," + n(s.ball_velocity.y()) + "\n";
     if (frames % 15 == 0 && pngs.size() < 8) {
-      perception::draw_ball(ball, &image);
-      if (filter_.initialized()) {
-        perception::draw_path(filter_.predicted_path(1.5, 0.05), camera, {0, 200, 255}, 2, &image);
-      }
-      perception::draw_text("t " + format_number(std::round(s.t * 100) / 100) + " s  err " +
-                                (ball.found ? format_number(std::round(error * 1000)) + " mm" : "-"),
-                            8, 18, {255, 255, 255}, &image);
-      char name[32];
-      std::snprintf(name, sizeof name, "frame-%03d.png", frames);
-      if (perception::write_png((std::filesystem::path(out_) / name).string(), image.view(), &error_)) {
-        pngs.push_back(name);
-      }
+      write_annotated_frame(ball, nullptr, filter_, camera, s.t, error, frames, out_, &image, &pngs, &error_);
     }
     ++frames;
   }
@@ -270,6 +268,93 @@ class RobotCameraWatcher : public sim::EpisodeObserver {
   std::optional<sim::RobotView> look_;
   std::string csv_, error_;
 };
+
+// The first look, before any plan: what the camera sees from where the robot stands, written as
+// DIR/first_look.png (ball, goal, true ball marker) and DIR/goal_look.png. 0 when written, else the
+// exit code of the refusal.
+int write_first_look(const sim::FootKickConfig& config, const std::filesystem::path& dir, std::string* why) {
+  sim::FootKickConfig truth = config;
+  truth.perception.mode = sim::Perception::truth;
+  sim::FootKickSetup before;
+  sim::FootKickResult ignored;
+  sim::LabView look;
+  if (!sim::prepare_foot_kick(truth, &before, &ignored, why)) return refuse("perceive", *why);
+  if (!sim::look_in_lab(before, config.perception, sim::derive_seed(config.seed, {0x63616d}), &look, why)) {
+    return refuse("perceive", *why);
+  }
+  perception::draw_ball(look.ball, &look.image);
+  perception::draw_goal(look.goal, look.camera, &look.image);
+  perception::draw_marker(before.scene.ball_centre, look.camera, {0, 255, 255}, &look.image);
+  if (!perception::write_png((dir / "first_look.png").string(), look.image.view(), why)) return refuse("--out", *why);
+  perception::draw_goal(look.goal, look.goal_camera, &look.goal_image);
+  if (!perception::write_png((dir / "goal_look.png").string(), look.goal_image.view(), why)) return refuse("--out", *why);
+  return 0;
+}
+
+// DIR/aim.png: the aim look with the detections, the target, the predicted ball path from the
+// planned launch and the planned foot path.
+bool write_aim_image(const sim::FootKickConfig& config, const sim::FootKickSetup& setup, const sim::LabView& view,
+                     const Eigen::Vector3d& ball_belief, const Eigen::Vector3d& target,
+                     const std::filesystem::path& dir, std::string* why) {
+  const planners::BallParams& ball = config.ball;
+  perception::RgbImage image = view.image;
+  perception::draw_ball(view.ball, &image);
+  perception::draw_goal(view.goal, view.camera, &image);
+  perception::draw_marker(target, view.camera, {255, 60, 60}, &image);
+  // The predicted ball path from the planned launch, and the planned foot path.
+  std::vector<Eigen::Vector3d> ball_path, foot_path;
+  planners::BallState launch{ball_belief, setup.planned_ball_velocity};
+  planners::BallParams rolling = ball;
+  for (double t = 0.0; t <= 3.0; t += 0.05) ball_path.push_back(planners::predict(rolling, launch, t).p);
+  if (setup.plan.ok()) {
+    for (double t = 0.0; t <= setup.plan.swing_time; t += 0.01) {
+      foot_path.push_back(setup.scene.hip + mirror(setup.plan.trajectory.at(t).p, setup.mirrored));
+    }
+  }
+  perception::draw_path(ball_path, view.camera, {0, 200, 255}, 2, &image);
+  perception::draw_path(foot_path, view.camera, {255, 80, 0}, 2, &image);
+  perception::draw_text("predicted ball path (cyan), planned foot path (orange), target (red)", 8, 18,
+                        {255, 255, 255}, &image);
+  return perception::write_png((dir / "aim.png").string(), image.view(), why);
+}
+
+// The kick request the plan was made from: perceived ball, target, foot, style and planned speeds.
+nlohmann::ordered_json kick_request(const Eigen::Vector3d& ball_belief, const Eigen::Vector3d& target,
+                                    const sim::FootKickSetup& setup, const sim::FootKickResult& planned) {
+  nlohmann::ordered_json request;
+  request["ball"] = {ball_belief.x(), ball_belief.y(), ball_belief.z()};
+  request["target"] = {target.x(), target.y(), target.z()};
+  request["foot"] = std::string(planners::to_string(setup.choice.foot));
+  request["style"] = std::string(planners::to_string(setup.choice.style));
+  request["impact_speed"] = planned.planned_impact_speed;
+  request["ball_velocity"] = {setup.planned_ball_velocity.x(), setup.planned_ball_velocity.y(),
+                              setup.planned_ball_velocity.z()};
+  request["frame"] = "world of the lab: the perceived ball at its nominal centre";
+  return request;
+}
+
+// The episode's outcome, the aim look's errors and the watched frames' statistics, into the summary.
+void add_episode_results(const sim::FootKickResult& result, const nlohmann::ordered_json& request,
+                         const sim::LabView& view, const planners::Goal& goal_seen, const planners::Goal& goal_true,
+                         const CameraWatcher& watcher, nlohmann::ordered_json* summary) {
+  (*summary)["outcome"] = std::string(sim::to_string(result.outcome));
+  (*summary)["scored"] = result.scored;
+  (*summary)["kick_request"] = request;
+  (*summary)["aim_ball_error_m"] = result.ball_offset.head<2>().norm();
+  (*summary)["aim_ball_detection"] = {{"centre_px", {view.ball.centre.x(), view.ball.centre.y()}},
+                                      {"radius_px", view.ball.radius_px},
+                                      {"confidence", view.ball.confidence}};
+  (*summary)["aim_goal_found"] = view.goal.found;
+  (*summary)["aim_goal_centre_error_m"] = (goal_seen.centre - goal_true.centre).head<2>().norm();
+  (*summary)["aim_goal_heading_error_deg"] =
+      std::acos(std::clamp(goal_seen.normal.dot(goal_true.normal), -1.0, 1.0)) / kDegree;
+  (*summary)["frames"] = watcher.frames;
+  (*summary)["frames_detected"] = watcher.detected;
+  (*summary)["detection_error_median_m"] = median(watcher.errors);
+  (*summary)["filter_error_median_m"] = median(watcher.filter_errors);
+  (*summary)["filter_speed_error_median_mps"] = median(watcher.speed_errors);
+  (*summary)["annotated_frames"] = watcher.pngs;
+}
 
 }  // namespace
 
@@ -332,24 +417,8 @@ int PerceiveCommand::run() const {
   nlohmann::ordered_json summary;
   summary["command"] = "stoft perceive --scenario foot-kick --angle " + angle_ + " --camera " + camera_ +
                        " --seed " + seed_ + " --distance " + distance_ + (frames_.empty() ? "" : " --frames " + frames_) + " --out " + out_;
-  {
-    // The first look, before any plan: what the camera sees from where the robot stands.
-    sim::FootKickConfig truth = config;
-    truth.perception.mode = sim::Perception::truth;
-    sim::FootKickSetup before;
-    sim::FootKickResult ignored;
-    sim::LabView look;
-    if (!sim::prepare_foot_kick(truth, &before, &ignored, &why)) return refuse("perceive", why);
-    if (!sim::look_in_lab(before, config.perception, sim::derive_seed(config.seed, {0x63616d}), &look, &why)) {
-      return refuse("perceive", why);
-    }
-    perception::draw_ball(look.ball, &look.image);
-    perception::draw_goal(look.goal, look.camera, &look.image);
-    perception::draw_marker(before.scene.ball_centre, look.camera, {0, 255, 255}, &look.image);
-    if (!perception::write_png((dir / "first_look.png").string(), look.image.view(), &why)) return refuse("--out", why);
-    perception::draw_goal(look.goal, look.goal_camera, &look.goal_image);
-    if (!perception::write_png((dir / "goal_look.png").string(), look.goal_image.view(), &why)) return refuse("--out", why);
-  }
+  // The first look, before any plan.
+  if (const int code = write_first_look(config, dir, &why)) return code;
   if (!sim::prepare_foot_kick(config, &setup, &planned, &why)) {
     if (why.rfind("perception: ", 0) != 0) return refuse("perceive", why);
     summary["error"] = why;
@@ -367,36 +436,8 @@ int PerceiveCommand::run() const {
   planners::Goal goal_seen, goal_true;
   if (!sim::perceive_ball_and_goal(config, &offset, &goal_seen, &goal_true, &why)) return refuse("perceive", why);
   const Eigen::Vector3d target = planners::aim_point(ball, goal_seen, planners::ShotType::ground);
-  {
-    perception::RgbImage image = view.image;
-    perception::draw_ball(view.ball, &image);
-    perception::draw_goal(view.goal, view.camera, &image);
-    perception::draw_marker(target, view.camera, {255, 60, 60}, &image);
-    // The predicted ball path from the planned launch, and the planned foot path.
-    std::vector<Eigen::Vector3d> ball_path, foot_path;
-    planners::BallState launch{ball_belief, setup.planned_ball_velocity};
-    planners::BallParams rolling = ball;
-    for (double t = 0.0; t <= 3.0; t += 0.05) ball_path.push_back(planners::predict(rolling, launch, t).p);
-    if (setup.plan.ok()) {
-      for (double t = 0.0; t <= setup.plan.swing_time; t += 0.01) {
-        foot_path.push_back(setup.scene.hip + mirror(setup.plan.trajectory.at(t).p, setup.mirrored));
-      }
-    }
-    perception::draw_path(ball_path, view.camera, {0, 200, 255}, 2, &image);
-    perception::draw_path(foot_path, view.camera, {255, 80, 0}, 2, &image);
-    perception::draw_text("predicted ball path (cyan), planned foot path (orange), target (red)", 8, 18,
-                          {255, 255, 255}, &image);
-    if (!perception::write_png((dir / "aim.png").string(), image.view(), &why)) return refuse("--out", why);
-  }
-  nlohmann::ordered_json request;
-  request["ball"] = {ball_belief.x(), ball_belief.y(), ball_belief.z()};
-  request["target"] = {target.x(), target.y(), target.z()};
-  request["foot"] = std::string(planners::to_string(setup.choice.foot));
-  request["style"] = std::string(planners::to_string(setup.choice.style));
-  request["impact_speed"] = planned.planned_impact_speed;
-  request["ball_velocity"] = {setup.planned_ball_velocity.x(), setup.planned_ball_velocity.y(),
-                              setup.planned_ball_velocity.z()};
-  request["frame"] = "world of the lab: the perceived ball at its nominal centre";
+  if (!write_aim_image(config, setup, view, ball_belief, target, dir, &why)) return refuse("--out", why);
+  const nlohmann::ordered_json request = kick_request(ball_belief, target, setup, planned);
   {
     std::ofstream f(dir / "kick_request.json");
     f << request.dump(2) << '\n';
@@ -414,23 +455,7 @@ int PerceiveCommand::run() const {
     f << watcher.csv();
     if (!f) return refuse("--out", "cannot write frames.csv");
   }
-  summary["outcome"] = std::string(sim::to_string(result.outcome));
-  summary["scored"] = result.scored;
-  summary["kick_request"] = request;
-  summary["aim_ball_error_m"] = result.ball_offset.head<2>().norm();
-  summary["aim_ball_detection"] = {{"centre_px", {view.ball.centre.x(), view.ball.centre.y()}},
-                                   {"radius_px", view.ball.radius_px},
-                                   {"confidence", view.ball.confidence}};
-  summary["aim_goal_found"] = view.goal.found;
-  summary["aim_goal_centre_error_m"] = (goal_seen.centre - goal_true.centre).head<2>().norm();
-  summary["aim_goal_heading_error_deg"] =
-      std::acos(std::clamp(goal_seen.normal.dot(goal_true.normal), -1.0, 1.0)) / kDegree;
-  summary["frames"] = watcher.frames;
-  summary["frames_detected"] = watcher.detected;
-  summary["detection_error_median_m"] = median(watcher.errors);
-  summary["filter_error_median_m"] = median(watcher.filter_errors);
-  summary["filter_speed_error_median_mps"] = median(watcher.speed_errors);
-  summary["annotated_frames"] = watcher.pngs;
+  add_episode_results(result, request, view, goal_seen, goal_true, watcher, &summary);
   {
     std::ofstream f(dir / "summary.json");
     f << summary.dump(2) << '\n';
