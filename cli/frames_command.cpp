@@ -216,6 +216,156 @@ int FramesCommand::generate() const {
   return 0;
 }
 
+namespace {
+
+// Writes the frame annotated with the detections, the true ball and the candidate mask into dir
+// (the write's failure is not fatal: the annotation is for debugging).
+void write_annotated_frame(const std::string& dir, const perception::RgbImage& image,
+                           const perception::PinholeCamera& camera, const perception::BallDetector& detector,
+                           const perception::BallDetection& ball, const sim::FrameTruth& t, const FrameRow& row,
+                           const perception::GoalDetectorOptions& goal_options, std::string* why) {
+    std::filesystem::create_directories(dir);
+    perception::RgbImage out = image;
+    perception::GoalDetection goal;
+    perception::detect_goal(detector.last_white_mask(), camera, ball, goal_options, &goal);
+    perception::draw_ball(ball, &out);
+    perception::draw_goal(goal, camera, &out);
+    perception::draw_marker(t.ball, camera, {0, 255, 255}, &out);
+    perception::draw_text("conf " + format_number(std::round(ball.confidence * 100) / 100) + " cands " +
+                              std::to_string(ball.candidates),
+                          8, 18, {255, 255, 255}, &out);
+    // The candidate mask in the lower half's red channel, for debugging the thresholds.
+    const auto& mask = detector.last_mask();
+    for (std::size_t p = 0; p < mask.size(); ++p) {
+      if (mask[p]) out.rgb[3 * p] = 255;
+    }
+    perception::write_png((std::filesystem::path(dir) / row.file).string(), out.view(), why);
+  }
+
+  // The evaluation's tallies over the frames: ball recall, false and wrong detections, the
+  // localization errors by distance, the goal's, and the misses' descriptions.
+  struct EvaluationTally {
+    // Counts one frame's ball detection against its truth (a miss is appended to misses).
+    void count_ball(const FrameRow& row, const perception::BallDetection& ball) {
+      const sim::FrameTruth& t = row.truth;
+      const bool has_ball = t.ball_in_view && t.visible_fraction > 0.0;
+      if (!has_ball) {
+        ++empty;
+        if (ball.found) {
+          ++false_on_empty;
+          misses.push_back(row.file + ": false detection");
+        }
+      } else {
+        const double error = (ball.position - t.ball).head<2>().norm();
+        const bool match = ball.found && error < match_radius(t.distance);
+        if (ball.found && !match) ++wrong;
+        if (t.visible_fraction >= 0.5) {
+          ++half_visible;
+          if (match) {
+            ++recalled;
+          } else {
+            misses.push_back(row.file + (ball.found ? ": wrong place" : ": missed") + " (visible " +
+                             format_number(std::round(t.visible_fraction * 100.0) / 100.0) + ", " + t.occluder + ")");
+          }
+        } else {
+          ++partly;
+          partly_found += match;
+        }
+        // Localization figures over unoccluded balls.
+        if (match && t.visible_fraction >= 0.9) {
+          bins[std::min<std::size_t>(7, static_cast<std::size_t>(t.distance / 0.5))].push_back(error);
+          if (std::abs(t.distance - 1.0) <= 0.25) at1.push_back(error);
+          if (std::abs(t.distance - 3.0) <= 0.5) at3.push_back(error);
+        }
+      }
+    }
+
+    // Counts one frame's goal detection when both posts' feet are in view and unhidden by the
+    // ball; false when the detection fails (why says why).
+    bool count_goal(const sim::FrameTruth& t, const perception::PinholeCamera& camera,
+                    const perception::BallDetector& detector, const perception::BallDetection& ball,
+                    const perception::GoalDetectorOptions& goal_options, std::string* why) {
+    if (t.goal_in_scene) {
+      const Eigen::Vector3d along(-t.goal.normal.y(), t.goal.normal.x(), 0.0);
+      const double half = 0.5 * goal_options.expected_width + goal_options.post_radius;
+      bool in_view = true;
+      for (const double s : {-1.0, 1.0}) {
+        const auto px = camera.project(t.goal.centre + s * half * along);
+        in_view = in_view && px && camera.in_image(*px, 3.0);
+      }
+      if (in_view && t.occluder != "goal") {
+        ++goals;
+        perception::GoalDetection goal;
+        if (!perception::detect_goal(detector.last_white_mask(), camera, ball, goal_options, &goal, why)) {
+          return false;
+        }
+        if (goal.found && (goal.centre - t.goal.centre).head<2>().norm() < 0.3) {
+          ++goals_found;
+          goal_errors.push_back((goal.centre - t.goal.centre).head<2>().norm());
+        }
+      }
+    }
+    return true;
+  }
+
+  // The figures as the --json report.
+  nlohmann::ordered_json json(std::size_t frames) const {
+    nlohmann::ordered_json j;
+    j["frames"] = frames;
+    j["half_visible_frames"] = half_visible;
+    j["recall_half_visible"] = half_visible ? static_cast<double>(recalled) / half_visible : 0.0;
+    j["partly_visible_frames"] = partly;
+    j["partly_visible_found"] = partly_found;
+    j["frames_without_ball"] = empty;
+    j["false_detections_without_ball"] = false_on_empty;
+    j["wrong_place_detections"] = wrong;
+    j["localization_median_m_at_1m"] = percentile(at1, 0.5);
+    j["localization_frames_at_1m"] = at1.size();
+    j["localization_median_m_at_3m"] = percentile(at3, 0.5);
+    j["localization_frames_at_3m"] = at3.size();
+    nlohmann::ordered_json b = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < bins.size(); ++i) {
+      if (bins[i].empty()) continue;
+      b.push_back({{"distance_m", format_number(0.5 * i) + "-" + format_number(0.5 * (i + 1))},
+                   {"frames", bins[i].size()},
+                   {"median_m", percentile(bins[i], 0.5)},
+                   {"p90_m", percentile(bins[i], 0.9)}});
+    }
+    j["localization_by_distance"] = b;
+    j["goal_frames"] = goals;
+    j["goal_found"] = goals_found;
+    j["goal_centre_median_m"] = percentile(goal_errors, 0.5);
+    j["misses"] = misses;
+    return j;
+  }
+
+  // The figures and the misses on stdout.
+  void print(std::size_t frames) const {
+    std::cout << "frames: " << frames << " (" << half_visible << " with >= half the ball visible, "
+              << empty << " without a ball)\n"
+              << "recall (>= half visible): " << recalled << "/" << half_visible << "\n"
+              << "false detections without a ball: " << false_on_empty << "/" << empty << "\n"
+              << "detections in the wrong place (ball frames): " << wrong << "\n"
+              << "localization median at 1 m: " << format_number(percentile(at1, 0.5)) << " m over "
+              << at1.size() << " frames; at 3 m: " << format_number(percentile(at3, 0.5)) << " m over "
+              << at3.size() << "\n"
+              << "goal found: " << goals_found << "/" << goals << ", centre error median "
+              << format_number(percentile(goal_errors, 0.5)) << " m\n";
+    for (const auto& m : misses) std::cout << "  " << m << '\n';
+  }
+
+  int half_visible = 0, recalled = 0, empty = 0, false_on_empty = 0, wrong = 0, partly = 0, partly_found = 0;
+  int goals = 0, goals_found = 0;
+  std::vector<double> goal_errors;
+  // Localization errors (horizontal, m) in 0.5 m bins of camera distance, and around 1 m and
+  // 3 m (+-0.25 m and +-0.5 m).
+  std::vector<std::vector<double>> bins = std::vector<std::vector<double>>(8);
+  std::vector<double> at1, at3;
+  std::vector<std::string> misses;
+};
+
+}  // namespace
+
 int FramesCommand::evaluate() const {
   std::vector<FrameRow> rows;
   std::string why;
@@ -241,14 +391,7 @@ int FramesCommand::evaluate() const {
   perception::BallDetector detector(rc.robot.kick.perception.ball);
   detector.keep_candidates(!misses_.empty());
   const perception::GoalDetectorOptions goal_options = rc.robot.kick.perception.goal;
-  int half_visible = 0, recalled = 0, empty = 0, false_on_empty = 0, wrong = 0, partly = 0, partly_found = 0;
-  int goals = 0, goals_found = 0;
-  std::vector<double> goal_errors;
-  // Localization errors (horizontal, m) in 0.5 m bins of camera distance, and around 1 m and
-  // 3 m (+-0.25 m and +-0.5 m).
-  std::vector<std::vector<double>> bins(8);
-  std::vector<double> at1, at3;
-  std::vector<std::string> misses;
+  EvaluationTally tally;
   for (const FrameRow& row : rows) {
     perception::RgbImage image;
     if (!load_frame(dir_, row, &image, &why)) return refuse("--dir", why);
@@ -257,119 +400,21 @@ int FramesCommand::evaluate() const {
     if (!detector.detect(image.view(), camera, &ball, &why)) return refuse("--dir", row.file + ": " + why);
     const sim::FrameTruth& t = row.truth;
     if (!annotate_.empty()) {
-      std::filesystem::create_directories(annotate_);
-      perception::RgbImage out = image;
-      perception::GoalDetection goal;
-      perception::detect_goal(detector.last_white_mask(), camera, ball, goal_options, &goal);
-      perception::draw_ball(ball, &out);
-      perception::draw_goal(goal, camera, &out);
-      perception::draw_marker(t.ball, camera, {0, 255, 255}, &out);
-      perception::draw_text("conf " + format_number(std::round(ball.confidence * 100) / 100) + " cands " +
-                                std::to_string(ball.candidates),
-                            8, 18, {255, 255, 255}, &out);
-      // The candidate mask in the lower half's red channel, for debugging the thresholds.
-      const auto& mask = detector.last_mask();
-      for (std::size_t p = 0; p < mask.size(); ++p) {
-        if (mask[p]) out.rgb[3 * p] = 255;
-      }
-      perception::write_png((std::filesystem::path(annotate_) / row.file).string(), out.view(), &why);
+      write_annotated_frame(annotate_, image, camera, detector, ball, t, row, goal_options, &why);
     }
-    const bool has_ball = t.ball_in_view && t.visible_fraction > 0.0;
-    const std::size_t misses_before = misses.size();
-    if (!has_ball) {
-      ++empty;
-      if (ball.found) {
-        ++false_on_empty;
-        misses.push_back(row.file + ": false detection");
-      }
-    } else {
-      const double error = (ball.position - t.ball).head<2>().norm();
-      const bool match = ball.found && error < match_radius(t.distance);
-      if (ball.found && !match) ++wrong;
-      if (t.visible_fraction >= 0.5) {
-        ++half_visible;
-        if (match) {
-          ++recalled;
-        } else {
-          misses.push_back(row.file + (ball.found ? ": wrong place" : ": missed") + " (visible " +
-                           format_number(std::round(t.visible_fraction * 100.0) / 100.0) + ", " + t.occluder + ")");
-        }
-      } else {
-        ++partly;
-        partly_found += match;
-      }
-      // Localization figures over unoccluded balls.
-      if (match && t.visible_fraction >= 0.9) {
-        bins[std::min<std::size_t>(7, static_cast<std::size_t>(t.distance / 0.5))].push_back(error);
-        if (std::abs(t.distance - 1.0) <= 0.25) at1.push_back(error);
-        if (std::abs(t.distance - 3.0) <= 0.5) at3.push_back(error);
-      }
-    }
-    if (!misses_.empty() && misses.size() > misses_before) {
-      const perception::RgbImage panel = miss_panel(image, camera, detector, ball, t, misses.back());
+    const std::size_t misses_before = tally.misses.size();
+    tally.count_ball(row, ball);
+    if (!misses_.empty() && tally.misses.size() > misses_before) {
+      const perception::RgbImage panel = miss_panel(image, camera, detector, ball, t, tally.misses.back());
       if (!perception::write_png((std::filesystem::path(misses_) / row.file).string(), panel.view(), &why)) {
         return refuse("--misses", why);
       }
     }
     // The goal, when both posts' feet are in view and unhidden by the ball.
-    if (t.goal_in_scene) {
-      const Eigen::Vector3d along(-t.goal.normal.y(), t.goal.normal.x(), 0.0);
-      const double half = 0.5 * goal_options.expected_width + goal_options.post_radius;
-      bool in_view = true;
-      for (const double s : {-1.0, 1.0}) {
-        const auto px = camera.project(t.goal.centre + s * half * along);
-        in_view = in_view && px && camera.in_image(*px, 3.0);
-      }
-      if (in_view && t.occluder != "goal") {
-        ++goals;
-        perception::GoalDetection goal;
-        if (!perception::detect_goal(detector.last_white_mask(), camera, ball, goal_options, &goal, &why)) {
-          return refuse("--dir", why);
-        }
-        if (goal.found && (goal.centre - t.goal.centre).head<2>().norm() < 0.3) {
-          ++goals_found;
-          goal_errors.push_back((goal.centre - t.goal.centre).head<2>().norm());
-        }
-      }
-    }
+    if (!tally.count_goal(t, camera, detector, ball, goal_options, &why)) return refuse("--dir", why);
   }
-  nlohmann::ordered_json j;
-  j["frames"] = rows.size();
-  j["half_visible_frames"] = half_visible;
-  j["recall_half_visible"] = half_visible ? static_cast<double>(recalled) / half_visible : 0.0;
-  j["partly_visible_frames"] = partly;
-  j["partly_visible_found"] = partly_found;
-  j["frames_without_ball"] = empty;
-  j["false_detections_without_ball"] = false_on_empty;
-  j["wrong_place_detections"] = wrong;
-  j["localization_median_m_at_1m"] = percentile(at1, 0.5);
-  j["localization_frames_at_1m"] = at1.size();
-  j["localization_median_m_at_3m"] = percentile(at3, 0.5);
-  j["localization_frames_at_3m"] = at3.size();
-  nlohmann::ordered_json b = nlohmann::ordered_json::array();
-  for (std::size_t i = 0; i < bins.size(); ++i) {
-    if (bins[i].empty()) continue;
-    b.push_back({{"distance_m", format_number(0.5 * i) + "-" + format_number(0.5 * (i + 1))},
-                 {"frames", bins[i].size()},
-                 {"median_m", percentile(bins[i], 0.5)},
-                 {"p90_m", percentile(bins[i], 0.9)}});
-  }
-  j["localization_by_distance"] = b;
-  j["goal_frames"] = goals;
-  j["goal_found"] = goals_found;
-  j["goal_centre_median_m"] = percentile(goal_errors, 0.5);
-  j["misses"] = misses;
-  std::cout << "frames: " << rows.size() << " (" << half_visible << " with >= half the ball visible, "
-            << empty << " without a ball)\n"
-            << "recall (>= half visible): " << recalled << "/" << half_visible << "\n"
-            << "false detections without a ball: " << false_on_empty << "/" << empty << "\n"
-            << "detections in the wrong place (ball frames): " << wrong << "\n"
-            << "localization median at 1 m: " << format_number(percentile(at1, 0.5)) << " m over "
-            << at1.size() << " frames; at 3 m: " << format_number(percentile(at3, 0.5)) << " m over "
-            << at3.size() << "\n"
-            << "goal found: " << goals_found << "/" << goals << ", centre error median "
-            << format_number(percentile(goal_errors, 0.5)) << " m\n";
-  for (const auto& m : misses) std::cout << "  " << m << '\n';
+  const nlohmann::ordered_json j = tally.json(rows.size());
+  tally.print(rows.size());
   if (!json_.empty()) {
     std::ofstream out(json_);
     out << j.dump(2) << '\n';
