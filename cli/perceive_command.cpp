@@ -70,6 +70,21 @@ void write_annotated_frame(const perception::BallDetection& ball, const percepti
   }
 }
 
+// Feeds a frame's detection to the filter (or predicts it to the frame's time when nothing was
+// found) and counts it; the detection's horizontal error against the truth (NaN when not found).
+double track_detection(const perception::BallDetection& ball, const sim::EpisodeSample& s,
+                       perception::BallFilter* filter, int* detected, std::vector<double>* errors) {
+  const double error = ball.found ? (ball.position - s.ball).head<2>().norm() : std::nan("");
+  if (ball.found) {
+    filter->update(s.t, ball.position, ball.covariance);
+    ++*detected;
+    errors->push_back(error);
+  } else {
+    filter->predict_to(s.t);
+  }
+  return error;
+}
+
 class CameraWatcher : public sim::EpisodeObserver {
  public:
   CameraWatcher(const sim::FootKickSetup& setup, const sim::PerceptionConfig& config,
@@ -136,14 +151,7 @@ class CameraWatcher : public sim::EpisodeObserver {
     detector_.detect(image.view(), camera, &ball);
     perception::GoalDetection goal;
     perception::detect_goal(detector_.last_white_mask(), camera, ball, config_.goal, &goal);
-    const double error = ball.found ? (ball.position - s.ball).head<2>().norm() : std::nan("");
-    if (ball.found) {
-      filter_.update(s.t, ball.position, ball.covariance);
-      ++detected;
-      errors.push_back(error);
-    } else {
-      filter_.predict_to(s.t);
-    }
+    const double error = track_detection(ball, s, &filter_, &detected, &errors);
     const auto& x = filter_.state();
     const auto& P = filter_.covariance();
     if (filter_.initialized()) {
@@ -235,14 +243,7 @@ class RobotCameraWatcher : public sim::EpisodeObserver {
     }
     perception::BallDetection ball;
     detector_.detect(image.view(), camera, &ball);
-    const double error = ball.found ? (ball.position - s.ball).head<2>().norm() : std::nan("");
-    if (ball.found) {
-      filter_.update(s.t, ball.position, ball.covariance);
-      ++detected;
-      errors.push_back(error);
-    } else {
-      filter_.predict_to(s.t);
-    }
+    const double error = track_detection(ball, s, &filter_, &detected, &errors);
     const auto& x = filter_.state();
     if (filter_.initialized()) filter_errors.push_back(Eigen::Vector2d(x(0) - s.ball.x(), x(1) - s.ball.y()).norm());
     auto n = [](double v) { return std::isfinite(v) ? format_number(v) : std::string(); };
