@@ -1,5 +1,5 @@
 #pragma once
-// `stoft report runtime`: the deployable runtime's acceptance runs (issue 13) and their report.
+// `stoft report runtime`: the deployable runtime's acceptance runs and their report.
 //
 //   stoft report runtime [--runtime BIN] [--config FILE] [--out DIR] [--only NAME,...]
 //

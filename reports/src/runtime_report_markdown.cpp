@@ -1,5 +1,5 @@
 // report.md of the runtime's acceptance runs (runtime_report.h), from runs.json's entries: the
-// summary against issue 13's targets, then every run, every fault's damping latency and the list
+// summary against the runtime's acceptance targets, then every run, every fault's damping latency and the list
 // of runs.
 
 #include <iomanip>
@@ -227,7 +227,7 @@ std::string runtime_report_markdown(const std::vector<RuntimeScenario>& runs, co
      << "5 ms). Load average before " << load_before << ", after " << load_after
      << " (2 shared cores).\n\n";
   const Runs in{runs, results};
-  md << "## Summary against the issue's targets\n\n| target | figure | verdict |\n|---|---|---|\n";
+  md << "## Summary against the acceptance targets\n\n| target | figure | verdict |\n|---|---|---|\n";
   summary_long_run(in, md);
   summary_loss(in, md);
   summary_damping(in, md);

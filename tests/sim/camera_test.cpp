@@ -155,7 +155,7 @@ TEST(HeadCamera, DetectorOnCommittedFrames) {
       ++with_ball;
       ASSERT_TRUE(ball.found) << row.file;
       const double error = (ball.position - row.truth.ball).head<2>().norm();
-      // The medians: 1 cm at 1 m, 3 cm at 3 m; one frame each, partly hidden ones
+      // The acceptance medians: 1 cm at 1 m, 3 cm at 3 m; one frame each, partly hidden ones
       // included, so a looser bound that grows with the distance squared.
       EXPECT_LT(error, 0.02 + 0.01 * row.truth.distance * row.truth.distance) << row.file;
     }

@@ -122,7 +122,7 @@ TEST(BallDetector, FindsAndLocalizesARayTracedBall) {
     ASSERT_TRUE(detector.detect(img.view(), camera, &d, &why)) << why;
     ASSERT_TRUE(d.found) << ball.transpose();
     const double distance = (ball - camera.position()).head<2>().norm();
-    // The figures: 1 cm at 1 m, 3 cm at 3 m (here one frame, so with margin).
+    // The acceptance figures: 1 cm at 1 m, 3 cm at 3 m (here one frame, so with margin).
     EXPECT_LT((d.position - ball).head<2>().norm(), 0.01 * std::max(1.0, distance * distance / 3.0))
         << ball.transpose() << " -> " << d.position.transpose();
     EXPECT_FALSE(d.airborne);

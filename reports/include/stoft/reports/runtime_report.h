@@ -1,5 +1,5 @@
 #pragma once
-// The deployable runtime's acceptance runs (issue 13) and their report (`stoft report runtime`).
+// The deployable runtime's acceptance runs and their report (`stoft report runtime`).
 //
 // Each run is the real pair of programs: `stoft-runtime --transport udp` as a child process
 // (its JSON on stdout kept) against the emulated robot of sim/hil.h run in this process, on the
@@ -8,7 +8,7 @@
 // the tick (the overrun reference measured in the same report), 1 % and 5 % frame loss, a
 // silent motor, bus-off on can0 and on can1, a mix of loss, malformed frames, delay and jitter,
 // a kick, and 1e6 fuzzed frames through the decoders. Writes DIR/report.md (the figures against
-// the issue's targets) and DIR/runs.json (both programs' JSON of every run), atomically. Takes
+// the acceptance targets) and DIR/runs.json (both programs' JSON of every run), atomically. Takes
 // about four minutes of wall time.
 
 #include <functional>
