@@ -12,6 +12,7 @@
 #include "stoft/sim/mujoco.h"
 #include "stoft/sim/random.h"
 #include "stoft/sim/render.h"
+#include "camera_render.h"
 #include "stoft/sim/scene.h"
 
 namespace stoft::sim {
@@ -272,18 +273,7 @@ bool render_scene(const FrameScene& f, const model::CameraConfig& camera_config,
   mj_forward(model.get(), data.get());
   t.visible_fraction = t.ball_in_view ? visible_fraction(*model, *data, camera, ball, r) : 0.0;
   thread_local std::unique_ptr<OffscreenRenderer> renderer;
-  if (!renderer) renderer = OffscreenRenderer::create(*model, why);
-  if (!renderer) return false;
-  Image frame;
-  if (!renderer->render_camera(*model, *data, mj_name2id(model.get(), mjOBJ_CAMERA, camera_config.name.c_str()),
-                               &frame, why)) {
-    renderer.reset();
-    return false;
-  }
-  image->width = frame.width;
-  image->height = frame.height;
-  image->rgb = std::move(frame.rgb);
-  return true;
+  return render_named_camera(renderer, *model, *data, camera_config.name, image, why);
 }
 
 }  // namespace

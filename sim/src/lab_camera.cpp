@@ -7,6 +7,7 @@
 #include "stoft/model/description.h"
 #include "stoft/sim/random.h"
 #include "stoft/sim/render.h"
+#include "camera_render.h"
 
 namespace stoft::sim {
 namespace {
@@ -121,18 +122,7 @@ bool render_lab(const FootKickSetup& setup, const model::CameraConfig& camera,
   // One renderer per thread: every lab scene has the same assets (textures, no meshes), so a
   // render context made for one serves the others.
   thread_local std::unique_ptr<OffscreenRenderer> renderer;
-  if (!renderer) renderer = OffscreenRenderer::create(*model, why);
-  if (!renderer) return false;
-  Image frame;
-  const int id = mj_name2id(model.get(), mjOBJ_CAMERA, camera.name.c_str());
-  if (!renderer->render_camera(*model, *data, id, &frame, why)) {
-    renderer.reset();
-    return false;
-  }
-  image->width = frame.width;
-  image->height = frame.height;
-  image->rgb = std::move(frame.rgb);
-  return true;
+  return render_named_camera(renderer, *model, *data, camera.name, image, why);
 }
 
 }  // namespace
