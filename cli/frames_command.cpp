@@ -13,6 +13,7 @@
 
 #include "stoft/reports/number_text.h"
 #include "stoft/reports/frame_io.h"
+#include "stoft/reports/goal_evaluation.h"
 #include "config_command.h"
 #include "stoft/model/camera.h"
 #include "stoft/perception/annotate.h"
@@ -227,7 +228,7 @@ void write_annotated_frame(const std::string& dir, const perception::RgbImage& i
     std::filesystem::create_directories(dir);
     perception::RgbImage out = image;
     perception::GoalDetection goal;
-    perception::detect_goal(detector.last_white_mask(), camera, ball, goal_options, &goal);
+    perception::detect_goal(image.view(), camera, goal_options, &goal);
     perception::draw_ball(ball, &out);
     perception::draw_goal(goal, camera, &out);
     perception::draw_marker(t.ball, camera, {0, 255, 255}, &out);
@@ -280,34 +281,6 @@ void write_annotated_frame(const std::string& dir, const perception::RgbImage& i
       }
     }
 
-    // Counts one frame's goal detection when both posts' feet are in view and unhidden by the
-    // ball; false when the detection fails (why says why).
-    bool count_goal(const sim::FrameTruth& t, const perception::PinholeCamera& camera,
-                    const perception::BallDetector& detector, const perception::BallDetection& ball,
-                    const perception::GoalDetectorOptions& goal_options, std::string* why) {
-    if (t.goal_in_scene) {
-      const Eigen::Vector3d along(-t.goal.normal.y(), t.goal.normal.x(), 0.0);
-      const double half = 0.5 * goal_options.expected_width + goal_options.post_radius;
-      bool in_view = true;
-      for (const double s : {-1.0, 1.0}) {
-        const auto px = camera.project(t.goal.centre + s * half * along);
-        in_view = in_view && px && camera.in_image(*px, 3.0);
-      }
-      if (in_view && t.occluder != "goal") {
-        ++goals;
-        perception::GoalDetection goal;
-        if (!perception::detect_goal(detector.last_white_mask(), camera, ball, goal_options, &goal, why)) {
-          return false;
-        }
-        if (goal.found && (goal.centre - t.goal.centre).head<2>().norm() < 0.3) {
-          ++goals_found;
-          goal_errors.push_back((goal.centre - t.goal.centre).head<2>().norm());
-        }
-      }
-    }
-    return true;
-  }
-
   // The figures as the --json report.
   nlohmann::ordered_json json(std::size_t frames) const {
     nlohmann::ordered_json j;
@@ -332,9 +305,7 @@ void write_annotated_frame(const std::string& dir, const perception::RgbImage& i
                    {"p90_m", percentile(bins[i], 0.9)}});
     }
     j["localization_by_distance"] = b;
-    j["goal_frames"] = goals;
-    j["goal_found"] = goals_found;
-    j["goal_centre_median_m"] = percentile(goal_errors, 0.5);
+    j["goal"] = goal.json();
     j["misses"] = misses;
     return j;
   }
@@ -349,14 +320,12 @@ void write_annotated_frame(const std::string& dir, const perception::RgbImage& i
               << "localization median at 1 m: " << format_number(percentile(at1, 0.5)) << " m over "
               << at1.size() << " frames; at 3 m: " << format_number(percentile(at3, 0.5)) << " m over "
               << at3.size() << "\n"
-              << "goal found: " << goals_found << "/" << goals << ", centre error median "
-              << format_number(percentile(goal_errors, 0.5)) << " m\n";
+              << goal.text();
     for (const auto& m : misses) std::cout << "  " << m << '\n';
   }
 
   int half_visible = 0, recalled = 0, empty = 0, false_on_empty = 0, wrong = 0, partly = 0, partly_found = 0;
-  int goals = 0, goals_found = 0;
-  std::vector<double> goal_errors;
+  GoalTally goal;
   // Localization errors (horizontal, m) in 0.5 m bins of camera distance, and around 1 m and
   // 3 m (+-0.25 m and +-0.5 m).
   std::vector<std::vector<double>> bins = std::vector<std::vector<double>>(8);
@@ -410,8 +379,9 @@ int FramesCommand::evaluate() const {
         return refuse("--misses", why);
       }
     }
-    // The goal, when both posts' feet are in view and unhidden by the ball.
-    if (!tally.count_goal(t, camera, detector, ball, goal_options, &why)) return refuse("--dir", why);
+    perception::GoalDetection goal;
+    if (!perception::detect_goal(image.view(), camera, goal_options, &goal, &why)) return refuse("--set", why);
+    tally.goal.count(row.file, t, camera, goal, goal_options);
   }
   const nlohmann::ordered_json j = tally.json(rows.size());
   tally.print(rows.size());
@@ -455,7 +425,7 @@ int FramesCommand::bench() const {
       perception::BallDetection ball;
       perception::GoalDetection goal;
       detector.detect(images[i].view(), camera, &ball);
-      perception::detect_goal(detector.last_white_mask(), camera, ball, goal_options, &goal);
+      perception::detect_goal(images[i].view(), camera, goal_options, &goal);
       const auto t2 = Clock::now();
       found += ball.found;
       reference.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());

@@ -150,7 +150,7 @@ class CameraWatcher : public sim::EpisodeObserver {
     perception::BallDetection ball;
     detector_.detect(image.view(), camera, &ball);
     perception::GoalDetection goal;
-    perception::detect_goal(detector_.last_white_mask(), camera, ball, config_.goal, &goal);
+    perception::detect_goal(image.view(), camera, config_.goal, &goal);
     const double error = track_detection(ball, s, &filter_, &detected, &errors);
     const auto& x = filter_.state();
     const auto& P = filter_.covariance();

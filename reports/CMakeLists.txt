@@ -31,5 +31,6 @@ stoft_layer(reports
     src/runtime_report_markdown.cpp
     src/command_config.cpp
     src/frame_io.cpp
+    src/goal_evaluation.cpp
   DEPS stoft::config stoft::sim stoft::control stoft::planners stoft::solvers nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp)

@@ -63,7 +63,20 @@ const Table<perception::GoalDetectorOptions>& goal_detector_table() {
     t.number("expected_width", &G::expected_width, "m", 0.0, 20.0, "the goal mouth's width", true);
     t.number("width_tolerance", &G::width_tolerance, "", 0.0, 1.0,
              "accepted relative error of the measured width", true);
-    t.integer("min_height_px", &G::min_height_px, "px", 1, 10000, "a goal's posts at least this tall");
+    t.number("goal_height", &G::goal_height, "m", 0.0, 10.0, "the goal mouth's height under the bar", true);
+    t.integer("min_value", &G::min_value, "", 0, 255, "opaque white: value (max channel) at least this");
+    t.number("max_saturation", &G::max_saturation, "", 0.0, 1.0,
+             "opaque white: saturation (max - min) / max at most this (the net over grass ~0.2)", true);
+    t.integer("min_height_px", &G::min_height_px, "px", 1, 10000, "a post's white run at least this long");
+    t.number("height_tolerance", &G::height_tolerance, "", 0.0, 1.0,
+             "accepted relative error of a post's run against its height seen from its foot", true);
+    t.number("scan_step_px", &G::scan_step_px, "px", 0.1, 4.0, "azimuth step between the posts' scan lines");
+    t.integer("max_gap_px", &G::max_gap_px, "px", 0, 50, "gaps a post's white run bridges");
+    t.number("min_bar_coverage", &G::min_bar_coverage, "", 0.0, 1.0,
+             "share of the bar's projected samples on white at least this", true);
+    t.number("min_bar_px", &G::min_bar_px, "px", 0.0, 10000.0, "the bar at least this long in the image");
+    t.number("max_range", &G::max_range, "m", 0.0, 100.0, "farthest post accepted (horizontal)", true);
+    t.boolean("single_post", &G::single_post, "accept one post with its bar (the other out of the image)");
     t.check([](const G& g, std::string* why) { return g.validate(why); });
     return t;
   }();

@@ -27,9 +27,10 @@ void draw_ball(const BallDetection& ball, RgbImage* image) {
 
 void draw_goal(const GoalDetection& goal, const PinholeCamera& camera, RgbImage* image) {
   if (!goal.found) return;
-  for (const Eigen::Vector3d& post : {goal.left_post, goal.right_post}) {
-    draw_path({post, post + Eigen::Vector3d(0, 0, 0.6)}, camera, Colour{255, 200, 0}, 2, image);
-  }
+  // The frame as detected: both posts to the bar's height and the bar (the lab's goal's 0.63 m).
+  const Eigen::Vector3d bar(0, 0, 0.63);
+  draw_path({goal.left_post, goal.left_post + bar, goal.right_post + bar, goal.right_post}, camera,
+            Colour{255, 200, 0}, 2, image);
   draw_path({goal.centre, goal.centre + 0.5 * goal.normal}, camera, Colour{255, 200, 0}, 1, image);
 }
 

@@ -2,170 +2,437 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
-#include <utility>
+#include <optional>
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
+#include "stoft/model/fail.h"
 
 namespace stoft::perception {
 namespace {
 
-bool fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
+constexpr double kPi = 3.14159265358979323846;
 
-// A candidate region of the label image: its label and bounding box.
-struct Region {
-  int label, x0, y0, w, h;
+// A scan line: the image of the vertical half-plane at one azimuth, p(s) = origin + s * up
+// for s in [0, length] (up: towards higher elevation, the ground's end first).
+struct Scan {
+  double azimuth = 0.0;
+  Eigen::Vector2d origin, up;
+  int steps = 0;  // pixels sampled, s = 0 .. steps - 1
 };
 
-// Candidates: thin regions (a frame of posts and a bar fills little of its box; a ball
-// fills pi / 4 of it), largest first, at most six.
-std::vector<std::pair<int, int>> goal_candidates(const cv::Mat& stats, int n, const GoalDetectorOptions& o) {
-  std::vector<std::pair<int, int>> candidates;  // (area, label)
-  for (int i = 1; i < n; ++i) {
-    const int w = stats.at<int>(i, cv::CC_STAT_WIDTH), h = stats.at<int>(i, cv::CC_STAT_HEIGHT);
-    const int area = stats.at<int>(i, cv::CC_STAT_AREA);
-    if (h < o.min_height_px || w < 4 || area < 20) continue;
-    if (static_cast<double>(area) > 0.45 * w * h) continue;
-    candidates.emplace_back(area, i);
-  }
-  std::sort(candidates.begin(), candidates.end(), std::greater<>());
-  if (candidates.size() > 6) candidates.resize(6);
-  return candidates;
-}
+// A run of white on a scan line that a post of the known height standing at its lower end
+// would fill.
+struct PostHit {
+  int line = 0;
+  double front = 0.0;  // horizontal distance of the post's near side (m)
+  Eigen::Vector2d foot_px, top_px;
+  bool foot_seen = true;  // false: the run starts at the image's edge (placed by its top)
+};
 
-// The lowest pixel of the region in columns c0..c1; the foot is the mean column of the
-// columns within a pixel of it. False when the region is cut by the image's bottom edge.
-bool foot(const cv::Mat& labels, const Region& r, int H, int c0, int c1, Eigen::Vector2d* px) {
-  int lowest = -1;
-  std::vector<int> bottom(static_cast<std::size_t>(c1 - c0 + 1), -1);
-  for (int x = c0; x <= c1; ++x) {
-    for (int y = r.y0 + r.h - 1; y >= r.y0; --y) {
-      if (labels.at<int>(y, x) == r.label) {
-        bottom[static_cast<std::size_t>(x - c0)] = y;
-        lowest = std::max(lowest, y);
-        break;
+// A post: neighbouring scan lines' hits at one distance.
+struct Post {
+  double azimuth = 0.0;
+  Eigen::Vector3d axis;  // on the ground
+  Eigen::Vector2d foot_px;
+  int first = 0, last = 0;
+  double quality = 0.0;  // share of the spanned lines with a hit
+};
+
+Eigen::Vector3d horizontal(double azimuth) { return Eigen::Vector3d(std::cos(azimuth), std::sin(azimuth), 0.0); }
+
+// The post's run bottom-up along one scan line, the goal's candidates and the final choice.
+class GoalFinder {
+ public:
+  GoalFinder(const ImageView& image, const PinholeCamera& camera, const GoalDetectorOptions& o)
+      : image_(image), camera_(camera), o_(o), W_(camera.width()), H_(camera.height()),
+        eye_(camera.position()), R_(camera.world_from_optical()) {}
+
+  void find(GoalDetection* out) {
+    build_mask();
+    std::vector<PostHit> hits;
+    const std::vector<Scan> scans = scan_lines();
+    for (int i = 0; i < static_cast<int>(scans.size()); ++i) line_hits(scans[static_cast<std::size_t>(i)], i, &hits);
+    const std::vector<Post> posts = group_posts(hits, scans);
+    if (pick_pair(posts, out)) return;
+    if (o_.single_post) pick_single(posts, out);
+  }
+
+ private:
+  bool white(int x, int y) const {
+    return x >= 0 && y >= 0 && x < W_ && y < H_ && mask_[static_cast<std::size_t>(y) * W_ + x];
+  }
+  bool white_near(const Eigen::Vector2d& p) const {
+    const int x = static_cast<int>(std::lround(p.x())), y = static_cast<int>(std::lround(p.y()));
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (white(x + dx, y + dy)) return true;
       }
     }
+    return false;
   }
-  if (lowest < 0 || lowest >= H - 1) return false;  // cut by the image's bottom edge
-  double sx = 0.0;
-  int count = 0;
-  for (int x = c0; x <= c1; ++x) {
-    if (bottom[static_cast<std::size_t>(x - c0)] >= lowest - 1) {
-      sx += x;
-      ++count;
+
+  // Opaque white: bright and unsaturated.
+  void build_mask() {
+    mask_.assign(static_cast<std::size_t>(W_) * H_, 0);
+    const int sat_num = static_cast<int>(std::lround(o_.max_saturation * 1024.0));
+    const std::uint8_t* p = image_.rgb;
+    for (std::size_t i = 0; i < mask_.size(); ++i, p += 3) {
+      const int hi = std::max({p[0], p[1], p[2]}), lo = std::min({p[0], p[1], p[2]});
+      mask_[i] = hi >= o_.min_value && (hi - lo) * 1024 <= sat_num * hi;
     }
   }
-  *px = Eigen::Vector2d(sx / count, lowest + 0.5);  // the bottom edge of the lowest row
-  return true;
-}
 
-// A post's axis on the ground: its foot's edge seen from `eye`, a post radius further on.
-Eigen::Vector3d post_axis(const Eigen::Vector3d& eye, const Eigen::Vector3d& edge, double post_radius) {
-  Eigen::Vector3d d = edge - eye;
-  d.z() = 0.0;
-  return (edge + post_radius * d.normalized()).eval();
-}
+  // The pixel of a world direction from the camera (nothing when it points behind).
+  std::optional<Eigen::Vector2d> direction_px(const Eigen::Vector3d& d) const {
+    const Eigen::Vector3d c = R_.transpose() * d;
+    if (!(c.z() > 1e-6)) return std::nullopt;
+    return Eigen::Vector2d(camera_.principal_point().x() + camera_.focal() * c.x() / c.z(),
+                           camera_.principal_point().y() + camera_.focal() * c.y() / c.z());
+  }
 
-// Posts stand: the region reaches up to (near) each post's top (lines on the grass and
-// other flat white things do not). A top above the image cannot be checked: the foot's
-// evidence stands.
-bool posts_stand(const cv::Mat& labels, int label, const PinholeCamera& camera, const Eigen::Vector3d& left,
-                 const Eigen::Vector3d& right) {
-  const int W = camera.width(), H = camera.height();
-  const double post_height = 0.6;  // the mouth's height, planners::Goal's default
-  int tops = 0;
-  for (const Eigen::Vector3d& post : {left, right}) {
-    const auto top = camera.project(post + Eigen::Vector3d(0.0, 0.0, 0.8 * post_height));
-    if (!top || !camera.in_image(*top)) {
-      ++tops;  // above the image: cannot check, the foot's evidence stands
-      continue;
+  // The azimuths the image spans (its border's rays), relative to the optical axis's bearing,
+  // and one scan line per step.
+  std::vector<Scan> scan_lines() const {
+    const Eigen::Vector3d axis = R_.col(2);
+    const double yaw = std::atan2(axis.y(), axis.x());
+    double lo = 0.0, hi = 0.0;
+    auto extend = [&](double u, double v) {
+      const Eigen::Vector3d d = R_ * camera_.optical_ray(u, v);
+      const double a = std::remainder(std::atan2(d.y(), d.x()) - yaw, 2.0 * kPi);
+      lo = std::min(lo, a);
+      hi = std::max(hi, a);
+    };
+    for (int u = 0; u < W_; u += 8) extend(u, 0), extend(u, H_ - 1);
+    for (int v = 0; v < H_; v += 8) extend(0, v), extend(W_ - 1, v);
+    lo = std::max(lo, -1.5);
+    hi = std::min(hi, 1.5);
+    const double step = o_.scan_step_px / camera_.focal();
+    const double elevation = std::asin(std::clamp(axis.z(), -1.0, 1.0));
+    std::vector<Scan> scans;
+    for (double a = lo; a <= hi; a += step) {
+      Scan s;
+      if (make_scan(yaw + a, elevation, &s)) scans.push_back(s);
     }
-    bool found = false;
-    const int tx = static_cast<int>(std::lround(top->x())), ty = static_cast<int>(std::lround(top->y()));
-    for (int y = std::max(0, ty - 3); y <= std::min(H - 1, ty + 3) && !found; ++y) {
-      for (int x = std::max(0, tx - 4); x <= std::min(W - 1, tx + 4) && !found; ++x) {
-        found = labels.at<int>(y, x) == label;
+    return scans;
+  }
+
+  // The scan line at `azimuth`, clipped to the image and cut at the vertical's vanishing
+  // points; false when it misses the image.
+  bool make_scan(double azimuth, double elevation, Scan* s) const {
+    const Eigen::Vector3d h = horizontal(azimuth), z = Eigen::Vector3d::UnitZ();
+    const double e1 = std::clamp(elevation - 0.3, -1.5, 1.5), e2 = std::clamp(elevation + 0.3, -1.5, 1.5);
+    const auto p1 = direction_px(std::cos(e1) * h + std::sin(e1) * z);
+    const auto p2 = direction_px(std::cos(e2) * h + std::sin(e2) * z);
+    if (!p1 || !p2 || (*p2 - *p1).norm() < 1e-6) return false;
+    const Eigen::Vector2d up = (*p2 - *p1).normalized();
+    // Slab clipping of p1 + t up to the image.
+    double t0 = -1e9, t1 = 1e9;
+    const double lo[2] = {0.0, 0.0}, hi[2] = {W_ - 1.0, H_ - 1.0};
+    for (int k = 0; k < 2; ++k) {
+      if (std::abs(up[k]) < 1e-12) {
+        if ((*p1)[k] < lo[k] || (*p1)[k] > hi[k]) return false;
+        continue;
+      }
+      const double a = (lo[k] - (*p1)[k]) / up[k], b = (hi[k] - (*p1)[k]) / up[k];
+      t0 = std::max(t0, std::min(a, b));
+      t1 = std::min(t1, std::max(a, b));
+    }
+    // Beyond the nadir's and the zenith's images the line belongs to the opposite azimuth.
+    if (const auto nadir = direction_px(-z)) t0 = std::max(t0, (*nadir - *p1).dot(up) + 1.0);
+    if (const auto zenith = direction_px(z)) t1 = std::min(t1, (*zenith - *p1).dot(up) - 1.0);
+    if (t1 - t0 < 2.0) return false;
+    s->azimuth = azimuth;
+    s->origin = *p1 + t0 * up;
+    s->up = up;
+    s->steps = static_cast<int>(std::floor(t1 - t0)) + 1;
+    return true;
+  }
+
+  // The white runs of one scan line that a post standing at their feet fills.
+  void line_hits(const Scan& s, int line, std::vector<PostHit>* hits) const {
+    int start = -1, last_white = -1;
+    for (int k = 0; k <= s.steps; ++k) {
+      bool w = false;
+      if (k < s.steps) {
+        const Eigen::Vector2d p = s.origin + k * s.up;
+        w = white(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())));
+      }
+      if (w) {
+        if (start < 0 || k - last_white > o_.max_gap_px + 1) {
+          if (start >= 0) check_run(s, line, start, last_white, hits);
+          start = k;
+        }
+        last_white = k;
       }
     }
-    tops += found;
+    if (start >= 0) check_run(s, line, start, last_white, hits);
   }
-  return tops >= 2;
-}
 
-// The goal from its two posts' axes and feet, facing `eye`.
-void fill_goal(const Eigen::Vector3d& eye, const Eigen::Vector3d& left, const Eigen::Vector3d& right,
-               const Eigen::Vector2d& left_px, const Eigen::Vector2d& right_px, double width,
-               double confidence, GoalDetection* out) {
-  out->found = true;
-  out->left_post = left;
-  out->right_post = right;
-  out->left_foot_px = left_px;
-  out->right_foot_px = right_px;
-  out->centre = 0.5 * (left + right);
-  const Eigen::Vector3d along = (left - right).normalized();
-  Eigen::Vector3d normal(-along.y(), along.x(), 0.0);
-  if (normal.dot(eye - out->centre) < 0.0) normal = -normal;
-  out->normal = normal;
-  out->width = width;
-  out->confidence = confidence;
-}
+  // A run [k0, k1] of scan line s: a post's when its height from its foot matches.
+  void check_run(const Scan& s, int line, int k0, int k1, std::vector<PostHit>* hits) const {
+    const double length = k1 - k0 + 1.0;
+    if (length < o_.min_height_px) return;
+    const bool bottom_cut = k0 == 0, top_cut = k1 == s.steps - 1;
+    if (bottom_cut && top_cut) return;
+    const double top_z = o_.goal_height + 2.0 * o_.post_radius;
+    PostHit hit;
+    hit.line = line;
+    hit.foot_px = s.origin + (k0 - 0.5) * s.up;
+    hit.top_px = s.origin + (k1 + 0.5) * s.up;
+    Eigen::Vector3d ground;
+    if (!bottom_cut) {
+      const auto g = camera_.ground_point(hit.foot_px, 0.0);
+      if (!g) return;
+      ground = *g;
+      const auto top = camera_.project(ground + Eigen::Vector3d(0.0, 0.0, top_z));
+      if (!top) return;
+      const double expected = (*top - hit.foot_px).dot(s.up);
+      if (expected < o_.min_height_px) return;
+      if (top_cut ? expected < length - 1.0 : std::abs(length - expected) > o_.height_tolerance * expected) return;
+    } else {
+      const auto t = camera_.ground_point(hit.top_px, top_z);
+      if (!t) return;
+      ground = *t - Eigen::Vector3d(0.0, 0.0, top_z);
+      hit.foot_seen = false;
+    }
+    hit.front = (ground - eye_).head<2>().norm();
+    if (hit.front > o_.max_range || hit.front < 0.05) return;
+    hits->push_back(hit);
+  }
+
+  // Hits on neighbouring lines (a missed line allowed) at one distance are one post; a post
+  // is as wide as a post at that distance.
+  std::vector<Post> group_posts(const std::vector<PostHit>& hits, const std::vector<Scan>& scans) const {
+    std::vector<std::vector<const PostHit*>> groups;
+    for (const PostHit& h : hits) {
+      std::vector<const PostHit*>* best = nullptr;
+      double best_gap = 1e9;
+      for (auto& g : groups) {
+        const PostHit& tail = *g.back();
+        const double gap = std::abs(tail.front - h.front);
+        if (h.line - tail.line >= 1 && h.line - tail.line <= 2 && gap < std::max(0.05, 0.06 * h.front) &&
+            gap < best_gap) {
+          best = &g;
+          best_gap = gap;
+        }
+      }
+      if (best) {
+        best->push_back(&h);
+      } else {
+        groups.push_back({&h});
+      }
+    }
+    std::vector<Post> posts;
+    const double step = o_.scan_step_px / camera_.focal();
+    for (const auto& g : groups) {
+      Post p;
+      if (make_post(g, scans, step, &p)) posts.push_back(p);
+    }
+    return posts;
+  }
+
+  bool make_post(const std::vector<const PostHit*>& g, const std::vector<Scan>& scans, double step, Post* p) const {
+    p->first = g.front()->line;
+    p->last = g.back()->line;
+    const int n = p->last - p->first + 1;
+    if (n < 2) return false;
+    // The middle third's feet see the post's near side; its axis is a radius behind.
+    std::vector<double> fronts;
+    const int m0 = p->first + n / 3, m1 = p->last - n / 3;
+    for (const PostHit* h : g) {
+      if (h->line >= m0 && h->line <= m1) fronts.push_back(h->front);
+    }
+    if (fronts.empty()) fronts.push_back(g[g.size() / 2]->front);
+    std::nth_element(fronts.begin(), fronts.begin() + static_cast<long>(fronts.size() / 2), fronts.end());
+    const double front = fronts[fronts.size() / 2];
+    const double distance = front + o_.post_radius;
+    const double expected = 2.0 * std::asin(std::min(1.0, o_.post_radius / distance));
+    const double width = n * step;
+    if (width < 0.4 * expected || width > 2.0 * expected + 3.0 * step / o_.scan_step_px) return false;
+    p->azimuth = 0.5 * (scans[static_cast<std::size_t>(p->first)].azimuth + scans[static_cast<std::size_t>(p->last)].azimuth);
+    p->axis = eye_ + distance * horizontal(p->azimuth);
+    p->axis.z() = 0.0;
+    p->foot_px = g[g.size() / 2]->foot_px;
+    p->quality = static_cast<double>(g.size()) / n;
+    return true;
+  }
+
+  // The share of the bar between two posts' axes (world, ground level) on white and its
+  // length in the image (px).
+  double bar_coverage(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double* in_image_px) const {
+    const Eigen::Vector3d lift(0.0, 0.0, o_.goal_height + o_.post_radius);
+    const Eigen::Vector3d u = (b - a).normalized();
+    const Eigen::Vector3d from = a + lift + 2.0 * o_.post_radius * u, to = b + lift - 2.0 * o_.post_radius * u;
+    constexpr int kSamples = 64;
+    int inside = 0, on = 0;
+    Eigen::Vector2d previous = Eigen::Vector2d::Zero();
+    bool has_previous = false;
+    double length = 0.0;
+    for (int i = 0; i <= kSamples; ++i) {
+      const auto px = camera_.project(from + (to - from) * (static_cast<double>(i) / kSamples));
+      if (!px || !camera_.in_image(*px, 1.0)) {
+        has_previous = false;
+        continue;
+      }
+      if (has_previous) length += (*px - previous).norm();
+      previous = *px;
+      has_previous = true;
+      ++inside;
+      on += white_near(*px);
+    }
+    *in_image_px = length;
+    return inside ? static_cast<double>(on) / inside : 0.0;
+  }
+
+  void fill(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Eigen::Vector2d& p_px, const Eigen::Vector2d& q_px,
+            int seen, double confidence, GoalDetection* out) const {
+    // Left as seen from the camera: the larger bearing.
+    const Eigen::Vector2d dp = (p - eye_).head<2>(), dq = (q - eye_).head<2>();
+    const bool p_left = dq.x() * dp.y() - dq.y() * dp.x() > 0.0;
+    out->found = true;
+    out->posts = seen;
+    out->left_post = p_left ? p : q;
+    out->right_post = p_left ? q : p;
+    out->left_foot_px = p_left ? p_px : q_px;
+    out->right_foot_px = p_left ? q_px : p_px;
+    out->centre = 0.5 * (p + q);
+    const Eigen::Vector3d along = (out->left_post - out->right_post).normalized();
+    Eigen::Vector3d normal(-along.y(), along.x(), 0.0);
+    if (normal.head<2>().dot((eye_ - out->centre).head<2>()) < 0.0) normal = -normal;
+    out->normal = normal;
+    out->width = (p - q).norm() - 2.0 * o_.post_radius;
+    out->confidence = std::clamp(confidence, 0.0, 1.0);
+  }
+
+  // Two posts the mouth's width apart with the bar between them: the best bar wins.
+  bool pick_pair(const std::vector<Post>& posts, GoalDetection* out) const {
+    double best = 0.0;
+    const Post *bp = nullptr, *bq = nullptr;
+    for (std::size_t i = 0; i < posts.size(); ++i) {
+      for (std::size_t j = i + 1; j < posts.size(); ++j) {
+        const double spacing = (posts[i].axis - posts[j].axis).norm() - 2.0 * o_.post_radius;
+        const double error = std::abs(spacing / o_.expected_width - 1.0);
+        if (error > o_.width_tolerance) continue;
+        double px = 0.0;
+        const double coverage = bar_coverage(posts[i].axis, posts[j].axis, &px);
+        if (coverage < o_.min_bar_coverage || px < o_.min_bar_px) continue;
+        const double score = coverage * (1.0 - 0.5 * error / o_.width_tolerance) *
+                             std::min(posts[i].quality, posts[j].quality);
+        if (score > best) {
+          best = score;
+          bp = &posts[i];
+          bq = &posts[j];
+        }
+      }
+    }
+    if (!bp) return false;
+    fill(bp->axis, bq->axis, bp->foot_px, bq->foot_px, 2, best, out);
+    return true;
+  }
+
+  // One post and a bar leaving its top towards where the other post stands out of view.
+  bool pick_single(const std::vector<Post>& posts, GoalDetection* out) const {
+    const double spacing = o_.expected_width + 2.0 * o_.post_radius;
+    const double top_z = o_.goal_height + 2.0 * o_.post_radius;
+    double best = 0.0;
+    Eigen::Vector3d best_p, best_q;
+    Eigen::Vector2d best_px;
+    for (const Post& post : posts) {
+      for (int deg = 0; deg < 360; deg += 2) {
+        const double phi = deg * kPi / 180.0;
+        const Eigen::Vector3d other = post.axis + spacing * horizontal(phi);
+        const auto foot = camera_.project(other);
+        const auto top = camera_.project(other + Eigen::Vector3d(0.0, 0.0, top_z));
+        if (foot && top && camera_.in_image(*foot, 2.0) && camera_.in_image(*top, 2.0)) continue;
+        double px = 0.0;
+        const double coverage = bar_coverage(post.axis, other, &px);
+        if (coverage < o_.min_bar_coverage || px < 2.0 * o_.min_bar_px) continue;
+        const double score = coverage * post.quality * std::min(1.0, px / (4.0 * o_.min_bar_px));
+        if (score > best) {
+          best = score;
+          best_p = post.axis;
+          best_q = other;
+          best_px = post.foot_px;
+        }
+      }
+    }
+    if (best <= 0.0) return false;
+    const auto q_px = camera_.project(best_q);
+    fill(best_p, best_q, best_px, q_px ? *q_px : Eigen::Vector2d::Zero(), 1, best, out);
+    out->width = o_.expected_width;
+    return true;
+  }
+
+  const ImageView& image_;
+  const PinholeCamera& camera_;
+  const GoalDetectorOptions& o_;
+  const int W_, H_;
+  const Eigen::Vector3d eye_;
+  const Eigen::Matrix3d R_;
+  std::vector<std::uint8_t> mask_;
+};
 
 }  // namespace
 
 bool GoalDetectorOptions::validate(std::string* why) const {
-  if (!(post_radius > 0.0) || !std::isfinite(post_radius)) return fail(why, "post_radius: must be > 0");
-  if (!(expected_width > 0.0) || !std::isfinite(expected_width)) {
-    return fail(why, "expected_width: must be > 0");
-  }
+  auto positive = [](double v) { return v > 0.0 && std::isfinite(v); };
+  if (!positive(post_radius)) return fail(why, "post_radius: must be > 0");
+  if (!positive(expected_width)) return fail(why, "expected_width: must be > 0");
+  if (!positive(goal_height)) return fail(why, "goal_height: must be > 0");
   if (!(width_tolerance > 0.0 && width_tolerance < 1.0)) return fail(why, "width_tolerance: must be in (0, 1)");
+  if (min_value < 0 || min_value > 255) return fail(why, "min_value: must be in [0, 255]");
+  if (!(max_saturation > 0.0 && max_saturation <= 1.0)) return fail(why, "max_saturation: must be in (0, 1]");
   if (min_height_px < 2) return fail(why, "min_height_px: must be >= 2");
-  if (!(end_fraction > 0.0 && end_fraction <= 0.5)) return fail(why, "end_fraction: must be in (0, 0.5]");
+  if (!(height_tolerance > 0.0 && height_tolerance < 1.0)) return fail(why, "height_tolerance: must be in (0, 1)");
+  if (!(scan_step_px >= 0.1 && scan_step_px <= 4.0)) return fail(why, "scan_step_px: must be in [0.1, 4]");
+  if (max_gap_px < 0 || max_gap_px > 50) return fail(why, "max_gap_px: must be in [0, 50]");
+  if (!(min_bar_coverage > 0.0 && min_bar_coverage <= 1.0)) return fail(why, "min_bar_coverage: must be in (0, 1]");
+  if (!(min_bar_px >= 0.0) || !std::isfinite(min_bar_px)) return fail(why, "min_bar_px: must be >= 0");
+  if (!positive(max_range)) return fail(why, "max_range: must be > 0");
   return true;
 }
 
-bool detect_goal(const std::vector<std::uint8_t>& mask, const PinholeCamera& camera,
-                 const BallDetection& ball, const GoalDetectorOptions& o, GoalDetection* out,
+bool detect_goal(const ImageView& image, const PinholeCamera& camera, const GoalDetectorOptions& o, GoalDetection* out,
                  std::string* why) {
-  (void)ball;  // not used by the detector
   *out = GoalDetection{};
-  const int W = camera.width(), H = camera.height();
-  if (mask.size() != static_cast<std::size_t>(W) * static_cast<std::size_t>(H)) {
-    return fail(why, "mask: size does not match the camera's image");
+  if (!o.validate(why)) return false;
+  if (!check_image(image, why)) return false;
+  if (image.width != camera.width() || image.height != camera.height()) {
+    return fail(why, "image: size " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                         " does not match the camera's " + std::to_string(camera.width()) + "x" +
+                         std::to_string(camera.height()));
   }
-  cv::Mat m(H, W, CV_8U, const_cast<std::uint8_t*>(mask.data()));
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(m, labels, stats, centroids, 8, CV_32S);
-  const Eigen::Vector3d eye(camera.position().x(), camera.position().y(), 0.0);
-  // The first candidate that passes the checks is the goal.
-  for (const auto& candidate : goal_candidates(stats, n, o)) {
-    const int label = candidate.second;
-    const Region r{label, stats.at<int>(label, cv::CC_STAT_LEFT), stats.at<int>(label, cv::CC_STAT_TOP),
-                   stats.at<int>(label, cv::CC_STAT_WIDTH), stats.at<int>(label, cv::CC_STAT_HEIGHT)};
-    const int span = std::max(2, static_cast<int>(std::ceil(o.end_fraction * r.w)));
-    Eigen::Vector2d left_px, right_px;
-    if (!foot(labels, r, H, r.x0, r.x0 + span - 1, &left_px) ||
-        !foot(labels, r, H, r.x0 + r.w - span, r.x0 + r.w - 1, &right_px)) {
-      continue;
-    }
-    const auto left_edge = camera.ground_point(left_px, 0.0);
-    const auto right_edge = camera.ground_point(right_px, 0.0);
-    if (!left_edge || !right_edge) continue;
-    const Eigen::Vector3d left = post_axis(eye, *left_edge, o.post_radius);
-    const Eigen::Vector3d right = post_axis(eye, *right_edge, o.post_radius);
-    const double width = (left - right).norm() - 2.0 * o.post_radius;
-    const double error = std::abs(width / o.expected_width - 1.0);
-    if (error > o.width_tolerance) continue;
-    if (!posts_stand(labels, label, camera, left, right)) continue;
-    fill_goal(eye, left, right, left_px, right_px, width,
-              std::clamp(1.0 - error / o.width_tolerance, 0.0, 1.0), out);
-    return true;
-  }
+  GoalFinder(image, camera, o).find(out);
   return true;
+}
+
+double goal_frame_in_view(const PinholeCamera& camera, const Eigen::Vector3d& centre, const Eigen::Vector3d& normal,
+                          const GoalDetectorOptions& o) {
+  const Eigen::Vector3d along(-normal.y(), normal.x(), 0.0);
+  const double half = 0.5 * o.expected_width + o.post_radius;
+  const Eigen::Vector3d base(centre.x(), centre.y(), 0.0);
+  const Eigen::Vector3d left = base + half * along, right = base - half * along;
+  const Eigen::Vector3d top(0.0, 0.0, o.goal_height + 2.0 * o.post_radius), bar(0.0, 0.0, o.goal_height + o.post_radius);
+  const std::pair<Eigen::Vector3d, Eigen::Vector3d> pieces[] = {
+      {left, left + top}, {right, right + top}, {left + bar, right + bar}};
+  constexpr int kSamples = 100;  // per piece
+  double inside = 0.0, front = 0.0, behind_m = 0.0, front_m = 0.0;
+  for (const auto& [a, b] : pieces) {
+    const double step_m = (b - a).norm() / kSamples;
+    for (int i = 0; i < kSamples; ++i) {
+      const auto p = camera.project(a + (b - a) * (static_cast<double>(i) / kSamples));
+      const auto q = camera.project(a + (b - a) * (static_cast<double>(i + 1) / kSamples));
+      if (!p || !q) {
+        behind_m += step_m;
+        continue;
+      }
+      const double length = (*q - *p).norm();
+      front += length;
+      front_m += step_m;
+      if (camera.in_image(*p) && camera.in_image(*q)) inside += length;
+    }
+  }
+  if (!(front > 0.0)) return 0.0;
+  return inside / (front + behind_m * front / front_m);
 }
 
 }  // namespace stoft::perception

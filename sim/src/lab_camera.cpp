@@ -149,10 +149,7 @@ bool look_in_lab(const FootKickSetup& setup, const PerceptionConfig& config, std
   if (config.effects.any()) perception::apply_effects(config.effects, seed + 1, &goal_image);
   view->goal_camera = perception::PinholeCamera(camera.intrinsics, *goal_pose);
   const perception::PinholeCamera& goal_camera = view->goal_camera;
-  perception::BallDetection ball_in_goal_view;
-  if (!detector.detect(goal_image.view(), goal_camera, &ball_in_goal_view, why)) return false;
-  return perception::detect_goal(detector.last_white_mask(), goal_camera, ball_in_goal_view,
-                                 config.goal, &view->goal, why);
+  return perception::detect_goal(goal_image.view(), goal_camera, config.goal, &view->goal, why);
 }
 
 bool perceive_ball_and_goal(const FootKickConfig& config, Eigen::Vector3d* ball_offset,

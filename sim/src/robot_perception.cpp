@@ -119,10 +119,7 @@ bool look_from_robot(const mjModel& model, const mjData& data, const SceneSpec& 
   }
   if (config.effects.any()) perception::apply_effects(config.effects, seed + 1, &view->goal_image);
   view->goal_camera = perception::PinholeCamera(camera.intrinsics, goal_pose);
-  perception::BallDetection ball_in_goal_view;
-  if (!detector.detect(view->goal_image.view(), view->goal_camera, &ball_in_goal_view, why)) return false;
-  return perception::detect_goal(detector.last_white_mask(), view->goal_camera, ball_in_goal_view,
-                                 config.goal, &view->goal, why);
+  return perception::detect_goal(view->goal_image.view(), view->goal_camera, config.goal, &view->goal, why);
 }
 
 }  // namespace stoft::sim
