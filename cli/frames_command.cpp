@@ -229,17 +229,24 @@ void write_annotated_frame(const std::string& dir, const perception::RgbImage& i
     perception::RgbImage out = image;
     perception::GoalDetection goal;
     perception::detect_goal(image.view(), camera, goal_options, &goal);
-    perception::draw_ball(ball, &out);
-    perception::draw_goal(goal, camera, &out);
-    perception::draw_marker(t.ball, camera, {0, 255, 255}, &out);
-    perception::draw_text("conf " + format_number(std::round(ball.confidence * 100) / 100) + " cands " +
-                              std::to_string(ball.candidates),
-                          8, 18, {255, 255, 255}, &out);
-    // The candidate mask in the lower half's red channel, for debugging the thresholds.
+    // The ball's candidate mask in the red channel, for debugging the thresholds; the
+    // detections and the truth over it.
     const auto& mask = detector.last_mask();
     for (std::size_t p = 0; p < mask.size(); ++p) {
       if (mask[p]) out.rgb[3 * p] = 255;
     }
+    perception::draw_ball(ball, &out);
+    perception::draw_goal(goal, camera, &out);
+    if (t.goal_in_scene) {
+      // The true goal's frame, thin cyan.
+      const Eigen::Vector3d along(-t.goal.normal.y(), t.goal.normal.x(), 0.0), bar(0.0, 0.0, 0.63);
+      const Eigen::Vector3d l = t.goal.centre + 0.48 * along, r = t.goal.centre - 0.48 * along;
+      perception::draw_path({l, l + bar, r + bar, r}, camera, {0, 255, 255}, 1, &out);
+    }
+    perception::draw_marker(t.ball, camera, {0, 255, 255}, &out);
+    perception::draw_text("conf " + format_number(std::round(ball.confidence * 100) / 100) + " cands " +
+                              std::to_string(ball.candidates),
+                          8, 18, {255, 255, 255}, &out);
     perception::write_png((std::filesystem::path(dir) / row.file).string(), out.view(), why);
   }
 

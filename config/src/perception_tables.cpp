@@ -68,8 +68,8 @@ const Table<perception::GoalDetectorOptions>& goal_detector_table() {
     t.number("max_saturation", &G::max_saturation, "", 0.0, 1.0,
              "opaque white: saturation (max - min) / max at most this (the net over grass ~0.2)", true);
     t.integer("min_height_px", &G::min_height_px, "px", 1, 10000, "a post's white run at least this long");
-    t.number("height_tolerance", &G::height_tolerance, "", 0.0, 1.0,
-             "accepted relative error of a post's run against its height seen from its foot", true);
+    t.number("min_post_coverage", &G::min_post_coverage, "", 0.0, 1.0,
+             "share of a post's projected length, foot to top, on white at least this", true);
     t.number("scan_step_px", &G::scan_step_px, "px", 0.1, 4.0, "azimuth step between the posts' scan lines");
     t.integer("max_gap_px", &G::max_gap_px, "px", 0, 50, "gaps a post's white run bridges");
     t.number("min_bar_coverage", &G::min_bar_coverage, "", 0.0, 1.0,

@@ -3,6 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <cstdlib>
+#include <cstdio>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "stoft/model/fail.h"
 
@@ -52,8 +57,21 @@ class GoalFinder {
     const std::vector<Scan> scans = scan_lines();
     for (int i = 0; i < static_cast<int>(scans.size()); ++i) line_hits(scans[static_cast<std::size_t>(i)], i, &hits);
     const std::vector<Post> posts = group_posts(hits, scans);
+    if (std::getenv("STOFT_GOAL_DEBUG")) {  // DEBUG
+      std::fprintf(stderr, "scans %zu hits %zu posts %zu\n", scans.size(), hits.size(), posts.size());
+      for (const Post& p : posts) std::fprintf(stderr, "  post (%.3f %.3f) foot px (%.1f %.1f) lines %d-%d q %.2f\n", p.axis.x(), p.axis.y(), p.foot_px.x(), p.foot_px.y(), p.first, p.last, p.quality);
+      for (std::size_t i = 0; i < posts.size(); ++i) for (std::size_t j = i + 1; j < posts.size(); ++j) {
+        double px = 0; const double c = bar_coverage(posts[i].axis, posts[j].axis, &px);
+        std::fprintf(stderr, "  pair %zu %zu spacing %.3f bar %.2f px %.0f\n", i, j, (posts[i].axis - posts[j].axis).norm(), c, px);
+      }
+    }
     if (pick_pair(posts, out)) return;
     if (o_.single_post) pick_single(posts, out);
+    if (const char* dbg = std::getenv("STOFT_GOAL_DEBUG")) {  // DEBUG (remove)
+      RgbImage im{W_, H_, std::vector<std::uint8_t>(image_.rgb, image_.rgb + 3 * W_ * H_)};
+      for (std::size_t i = 0; i < mask_.size(); ++i) if (mask_[i]) { im.rgb[3*i] = 255; im.rgb[3*i+1] = 0; im.rgb[3*i+2] = 255; }
+      write_png(dbg, im.view(), nullptr);
+    }
   }
 
  private:
@@ -70,11 +88,14 @@ class GoalFinder {
     return false;
   }
 
-  // Opaque white: bright and unsaturated.
+  // Opaque white: bright and unsaturated, on the image smoothed over 3x3 pixels (the sensor's
+  // noise would break a far post's few pixels of width apart).
   void build_mask() {
+    const cv::Mat rgb(H_, W_, CV_8UC3, const_cast<std::uint8_t*>(image_.rgb));
+    cv::blur(rgb, smooth_, cv::Size(3, 3));
     mask_.assign(static_cast<std::size_t>(W_) * H_, 0);
     const int sat_num = static_cast<int>(std::lround(o_.max_saturation * 1024.0));
-    const std::uint8_t* p = image_.rgb;
+    const std::uint8_t* p = smooth_.ptr<std::uint8_t>(0);
     for (std::size_t i = 0; i < mask_.size(); ++i, p += 3) {
       const int hi = std::max({p[0], p[1], p[2]}), lo = std::min({p[0], p[1], p[2]});
       mask_[i] = hi >= o_.min_value && (hi - lo) * 1024 <= sat_num * hi;
@@ -149,51 +170,93 @@ class GoalFinder {
 
   // The white runs of one scan line that a post standing at their feet fills.
   void line_hits(const Scan& s, int line, std::vector<PostHit>* hits) const {
-    int start = -1, last_white = -1;
-    for (int k = 0; k <= s.steps; ++k) {
-      bool w = false;
-      if (k < s.steps) {
-        const Eigen::Vector2d p = s.origin + k * s.up;
-        w = white(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())));
-      }
-      if (w) {
-        if (start < 0 || k - last_white > o_.max_gap_px + 1) {
-          if (start >= 0) check_run(s, line, start, last_white, hits);
-          start = k;
-        }
-        last_white = k;
+    // on[k]: white at step k; count[k]: white steps before k.
+    std::vector<std::uint8_t>& on = line_on_;
+    std::vector<int>& count = line_count_;
+    on.assign(static_cast<std::size_t>(s.steps), 0);
+    count.assign(static_cast<std::size_t>(s.steps) + 1, 0);
+    for (int k = 0; k < s.steps; ++k) {
+      const Eigen::Vector2d p = s.origin + k * s.up;
+      on[static_cast<std::size_t>(k)] = white(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())));
+      count[static_cast<std::size_t>(k) + 1] = count[static_cast<std::size_t>(k)] + on[static_cast<std::size_t>(k)];
+    }
+    // A foot: white above at least two steps of non-white (or the image's edge).
+    for (int k = 0; k < s.steps; ++k) {
+      if (!on[static_cast<std::size_t>(k)]) continue;
+      if (k == 0) {
+        top_placed(s, line, hits);
+      } else if (k >= 2 && !on[static_cast<std::size_t>(k) - 1] && !on[static_cast<std::size_t>(k) - 2]) {
+        foot_placed(s, line, k, hits);
       }
     }
-    if (start >= 0) check_run(s, line, start, last_white, hits);
   }
 
-  // A run [k0, k1] of scan line s: a post's when its height from its foot matches.
-  void check_run(const Scan& s, int line, int k0, int k1, std::vector<PostHit>* hits) const {
-    const double length = k1 - k0 + 1.0;
-    if (length < o_.min_height_px) return;
-    const bool bottom_cut = k0 == 0, top_cut = k1 == s.steps - 1;
-    if (bottom_cut && top_cut) return;
-    const double top_z = o_.goal_height + 2.0 * o_.post_radius;
+  // A post standing at step k0's foot: its projected length from the foot to its top mostly
+  // white (white may go on above: the bar's end, the net's top panel behind it).
+  void foot_placed(const Scan& s, int line, int k0, std::vector<PostHit>* hits) const {
     PostHit hit;
     hit.line = line;
     hit.foot_px = s.origin + (k0 - 0.5) * s.up;
-    hit.top_px = s.origin + (k1 + 0.5) * s.up;
-    Eigen::Vector3d ground;
-    if (!bottom_cut) {
-      const auto g = camera_.ground_point(hit.foot_px, 0.0);
-      if (!g) return;
-      ground = *g;
-      const auto top = camera_.project(ground + Eigen::Vector3d(0.0, 0.0, top_z));
-      if (!top) return;
-      const double expected = (*top - hit.foot_px).dot(s.up);
-      if (expected < o_.min_height_px) return;
-      if (top_cut ? expected < length - 1.0 : std::abs(length - expected) > o_.height_tolerance * expected) return;
-    } else {
-      const auto t = camera_.ground_point(hit.top_px, top_z);
-      if (!t) return;
-      ground = *t - Eigen::Vector3d(0.0, 0.0, top_z);
-      hit.foot_seen = false;
+    const auto g = camera_.ground_point(hit.foot_px, 0.0);
+    if (!g) return;
+    const auto top = camera_.project(*g + Eigen::Vector3d(0.0, 0.0, o_.goal_height + 2.0 * o_.post_radius));
+    if (!top) return;
+    const double expected = (*top - hit.foot_px).dot(s.up);
+    if (expected < o_.min_height_px) return;
+    const int k1 = std::min(s.steps - 1, k0 + static_cast<int>(std::lround(expected)) - 1);
+    if (k1 - k0 + 1 < o_.min_height_px) return;
+    const double covered = line_count_[static_cast<std::size_t>(k1) + 1] - line_count_[static_cast<std::size_t>(k0)];
+    if (std::getenv("STOFT_GOAL_RUNS")) std::fprintf(stderr, "line %d foot %d (%.1f %.1f) front %.3f expected %.1f covered %.0f of %d\n", line, k0, hit.foot_px.x(), hit.foot_px.y(), (*g - eye_).head<2>().norm(), expected, covered, k1 - k0 + 1);
+    if (covered < o_.min_post_coverage * (k1 - k0 + 1)) return;
+    hit.top_px = *top;
+    hit.foot_px = s.origin + foot_edge(s, k0) * s.up;
+    const auto refined = camera_.ground_point(hit.foot_px, 0.0);
+    if (!refined) return;
+    hit.front = (*refined - eye_).head<2>().norm();
+    if (hit.front > o_.max_range || hit.front < 0.05) return;
+    hits->push_back(hit);
+  }
+
+  // The foot's edge along the scan line (in steps), below the first white step k0: where the
+  // smoothed image's least channel (grass dark, white bright) crosses halfway between the grass
+  // below and the post above. The mask's edge itself lies up to a pixel low (the smoothing).
+  double foot_edge(const Scan& s, int k0) const {
+    auto least = [&](double k) {
+      const Eigen::Vector2d p = s.origin + k * s.up;
+      const int x = std::clamp(static_cast<int>(std::lround(p.x())), 0, W_ - 1);
+      const int y = std::clamp(static_cast<int>(std::lround(p.y())), 0, H_ - 1);
+      const std::uint8_t* c = smooth_.ptr<std::uint8_t>(y) + 3 * x;
+      return static_cast<double>(std::min({c[0], c[1], c[2]}));
+    };
+    if (k0 < 3 || k0 + 3 >= s.steps) return k0 - 0.5;
+    const double below = 0.5 * (least(k0 - 3) + least(k0 - 2)), above = 0.5 * (least(k0 + 2) + least(k0 + 3));
+    if (!(above > below + 8.0)) return k0 - 0.5;
+    const double half = 0.5 * (below + above);
+    for (int k = k0 - 2; k <= k0 + 2; ++k) {
+      const double a = least(k), b = least(k + 1);
+      if (a < half && b >= half) return k + (half - a) / (b - a);
     }
+    return k0 - 0.5;
+  }
+
+  // A post whose foot is below the image: placed by the top of the white run from the edge.
+  void top_placed(const Scan& s, int line, std::vector<PostHit>* hits) const {
+    int k1 = 0;
+    for (int k = 1; k < s.steps && k - k1 <= o_.max_gap_px + 1; ++k) {
+      if (line_on_[static_cast<std::size_t>(k)]) k1 = k;
+    }
+    if (k1 + 1 < o_.min_height_px || k1 >= s.steps - 1 - o_.max_gap_px) return;
+    const double top_z = o_.goal_height + 2.0 * o_.post_radius;
+    PostHit hit;
+    hit.line = line;
+    hit.top_px = s.origin + (k1 + 0.5) * s.up;
+    const auto t = camera_.ground_point(hit.top_px, top_z);
+    if (!t) return;
+    const Eigen::Vector3d ground = *t - Eigen::Vector3d(0.0, 0.0, top_z);
+    const auto foot = camera_.project(ground);
+    if (foot && camera_.in_image(*foot, -1.0)) return;  // the foot would be in view
+    hit.foot_px = foot ? *foot : hit.top_px;
+    hit.foot_seen = false;
     hit.front = (ground - eye_).head<2>().norm();
     if (hit.front > o_.max_range || hit.front < 0.05) return;
     hits->push_back(hit);
@@ -368,7 +431,10 @@ class GoalFinder {
   const int W_, H_;
   const Eigen::Vector3d eye_;
   const Eigen::Matrix3d R_;
+  cv::Mat smooth_;
   std::vector<std::uint8_t> mask_;
+  mutable std::vector<std::uint8_t> line_on_;  // the scan line being searched
+  mutable std::vector<int> line_count_;
 };
 
 }  // namespace
@@ -382,7 +448,7 @@ bool GoalDetectorOptions::validate(std::string* why) const {
   if (min_value < 0 || min_value > 255) return fail(why, "min_value: must be in [0, 255]");
   if (!(max_saturation > 0.0 && max_saturation <= 1.0)) return fail(why, "max_saturation: must be in (0, 1]");
   if (min_height_px < 2) return fail(why, "min_height_px: must be >= 2");
-  if (!(height_tolerance > 0.0 && height_tolerance < 1.0)) return fail(why, "height_tolerance: must be in (0, 1)");
+  if (!(min_post_coverage > 0.0 && min_post_coverage <= 1.0)) return fail(why, "min_post_coverage: must be in (0, 1]");
   if (!(scan_step_px >= 0.1 && scan_step_px <= 4.0)) return fail(why, "scan_step_px: must be in [0.1, 4]");
   if (max_gap_px < 0 || max_gap_px > 50) return fail(why, "max_gap_px: must be in [0, 50]");
   if (!(min_bar_coverage > 0.0 && min_bar_coverage <= 1.0)) return fail(why, "min_bar_coverage: must be in (0, 1]");

@@ -35,9 +35,8 @@ struct GoalDetectorOptions {
   int min_value = 55;
   double max_saturation = 0.09;
   int min_height_px = 8;  // a post's run on its scan line at least this long (px)
-  // Accepted relative error of a post's run length against the length the post's height
-  // projects to from its foot.
-  double height_tolerance = 0.2;
+  // At least this share of a post's projected length, from its foot to its top, on white.
+  double min_post_coverage = 0.8;
   double scan_step_px = 0.7;  // azimuth step between scan lines, in pixels at the focal length
   int max_gap_px = 2;         // white runs bridge gaps up to this (px): noise, seams
   // The bar: at least this fraction of its projected samples in the image on white, and at
