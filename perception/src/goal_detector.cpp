@@ -310,7 +310,8 @@ class GoalFinder {
     const double distance = front + o_.post_radius;
     const double expected = 2.0 * std::asin(std::min(1.0, o_.post_radius / distance));
     const double width = n * step;
-    if (width < 0.4 * expected || width > 2.0 * expected + 3.0 * step / o_.scan_step_px) return false;
+    // Far posts are a few pixels wide and their edges blend with the grass: two lines do.
+    if (width < std::min(0.4 * expected, 2.0 * step) || width > 2.0 * expected + 3.0 * step / o_.scan_step_px) return false;
     p->azimuth = 0.5 * (scans[static_cast<std::size_t>(p->first)].azimuth + scans[static_cast<std::size_t>(p->last)].azimuth);
     p->axis = eye_ + distance * horizontal(p->azimuth);
     p->axis.z() = 0.0;
