@@ -60,10 +60,6 @@ class GoalFinder {
     if (std::getenv("STOFT_GOAL_DEBUG")) {  // DEBUG
       std::fprintf(stderr, "scans %zu hits %zu posts %zu\n", scans.size(), hits.size(), posts.size());
       for (const Post& p : posts) std::fprintf(stderr, "  post (%.3f %.3f) foot px (%.1f %.1f) lines %d-%d q %.2f\n", p.axis.x(), p.axis.y(), p.foot_px.x(), p.foot_px.y(), p.first, p.last, p.quality);
-      for (std::size_t i = 0; i < posts.size(); ++i) for (std::size_t j = i + 1; j < posts.size(); ++j) {
-        double px = 0; const double c = bar_coverage(posts[i].axis, posts[j].axis, &px);
-        std::fprintf(stderr, "  pair %zu %zu spacing %.3f bar %.2f px %.0f\n", i, j, (posts[i].axis - posts[j].axis).norm(), c, px);
-      }
     }
     if (pick_pair(posts, out)) return;
     if (o_.single_post) pick_single(posts, out);
@@ -310,13 +306,34 @@ class GoalFinder {
     const double distance = front + o_.post_radius;
     const double expected = 2.0 * std::asin(std::min(1.0, o_.post_radius / distance));
     const double width = n * step;
-    // Far posts are a few pixels wide and their edges blend with the grass: two lines do.
-    if (width < std::min(0.4 * expected, 2.0 * step) || width > 2.0 * expected + 3.0 * step / o_.scan_step_px) return false;
+    // Far posts are a few pixels wide and their edges blend with the grass: a third of the
+    // width does.
+    if (width < 0.35 * expected || width > 2.0 * expected + 3.0 * step / o_.scan_step_px) return false;
     p->azimuth = 0.5 * (scans[static_cast<std::size_t>(p->first)].azimuth + scans[static_cast<std::size_t>(p->last)].azimuth);
     p->axis = eye_ + distance * horizontal(p->azimuth);
     p->axis.z() = 0.0;
     p->foot_px = g[g.size() / 2]->foot_px;
     p->quality = static_cast<double>(g.size()) / n;
+    return stands_alone(*p);
+  }
+
+  // A post stands free: beside it (2.5 radii either side of its axis, across the view) its
+  // height is mostly not white. Parts of a large white thing (a ball at the feet) are not.
+  bool stands_alone(const Post& p) const {
+    const Eigen::Vector3d view = (p.axis - eye_).normalized();
+    const Eigen::Vector3d side(-view.y(), view.x(), 0.0);
+    const double height = o_.goal_height + 2.0 * o_.post_radius;
+    for (const double s : {-2.5, 2.5}) {
+      const Eigen::Vector3d base = p.axis + s * o_.post_radius * side;
+      int inside = 0, on = 0;
+      for (int i = 1; i < 10; ++i) {
+        const auto px = camera_.project(base + Eigen::Vector3d(0.0, 0.0, 0.1 * i * 0.9 * height));
+        if (!px || !camera_.in_image(*px)) continue;
+        ++inside;
+        on += white(static_cast<int>(std::lround(px->x())), static_cast<int>(std::lround(px->y())));
+      }
+      if (inside > 0 && 2 * on > inside) return false;
+    }
     return true;
   }
 
