@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
-#include <cstdlib>
-#include <cstdio>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -57,17 +55,8 @@ class GoalFinder {
     const std::vector<Scan> scans = scan_lines();
     for (int i = 0; i < static_cast<int>(scans.size()); ++i) line_hits(scans[static_cast<std::size_t>(i)], i, &hits);
     const std::vector<Post> posts = group_posts(hits, scans);
-    if (std::getenv("STOFT_GOAL_DEBUG")) {  // DEBUG
-      std::fprintf(stderr, "scans %zu hits %zu posts %zu\n", scans.size(), hits.size(), posts.size());
-      for (const Post& p : posts) std::fprintf(stderr, "  post (%.3f %.3f) foot px (%.1f %.1f) lines %d-%d q %.2f\n", p.axis.x(), p.axis.y(), p.foot_px.x(), p.foot_px.y(), p.first, p.last, p.quality);
-    }
     if (pick_pair(posts, out)) return;
     if (o_.single_post) pick_single(posts, out);
-    if (const char* dbg = std::getenv("STOFT_GOAL_DEBUG")) {  // DEBUG (remove)
-      RgbImage im{W_, H_, std::vector<std::uint8_t>(image_.rgb, image_.rgb + 3 * W_ * H_)};
-      for (std::size_t i = 0; i < mask_.size(); ++i) if (mask_[i]) { im.rgb[3*i] = 255; im.rgb[3*i+1] = 0; im.rgb[3*i+2] = 255; }
-      write_png(dbg, im.view(), nullptr);
-    }
   }
 
  private:
@@ -202,7 +191,6 @@ class GoalFinder {
     const int k1 = std::min(s.steps - 1, k0 + static_cast<int>(std::lround(expected)) - 1);
     if (k1 - k0 + 1 < o_.min_height_px) return;
     const double covered = line_count_[static_cast<std::size_t>(k1) + 1] - line_count_[static_cast<std::size_t>(k0)];
-    if (std::getenv("STOFT_GOAL_RUNS")) std::fprintf(stderr, "line %d foot %d (%.1f %.1f) front %.3f expected %.1f covered %.0f of %d\n", line, k0, hit.foot_px.x(), hit.foot_px.y(), (*g - eye_).head<2>().norm(), expected, covered, k1 - k0 + 1);
     if (covered < o_.min_post_coverage * (k1 - k0 + 1)) return;
     hit.top_px = *top;
     hit.foot_px = s.origin + foot_edge(s, k0) * s.up;

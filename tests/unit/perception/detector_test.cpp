@@ -204,7 +204,7 @@ TEST(BallDetector, NoBallNoDetectionEvenWithGoalPosts) {
   EXPECT_FALSE(d.found) << d.centre.transpose() << " r " << d.radius_px << " c " << d.confidence;
   // The goal is found where it stands, facing the camera.
   GoalDetection g;
-  ASSERT_TRUE(detect_goal(detector.last_white_mask(), camera, d, GoalDetectorOptions{}, &g));
+  ASSERT_TRUE(detect_goal(img.view(), camera, GoalDetectorOptions{}, &g));
   ASSERT_TRUE(g.found);
   EXPECT_LT((g.centre - s.goal_centre).head<2>().norm(), 0.06) << g.centre.transpose();
   EXPECT_LT(g.normal.x(), -0.95);
@@ -236,8 +236,8 @@ TEST(BallDetector, BadInputIsRefusedNamingTheField) {
   EXPECT_FALSE(options.validate(&why));
   EXPECT_NE(why.find("max_saturation"), std::string::npos);
   GoalDetection g;
-  EXPECT_FALSE(detect_goal(std::vector<std::uint8_t>(10), camera, d, GoalDetectorOptions{}, &g, &why));
-  EXPECT_NE(why.find("mask"), std::string::npos);
+  EXPECT_FALSE(detect_goal(small.view(), camera, GoalDetectorOptions{}, &g, &why));
+  EXPECT_NE(why.find("image"), std::string::npos);
 }
 
 TEST(Localization, TwoCuesAgreeOnAGroundBallAndTheSizeCueTakesAnAirborneOne) {

@@ -31,8 +31,9 @@ struct GoalDetectorOptions {
   double goal_height = 0.6;      // mouth height under the bar (m); posts stand this + 2 radii
   double width_tolerance = 0.15;  // accepted relative error of the measured width
   // Opaque white: value (max channel) at least min_value and saturation (max - min) / max at
-  // most max_saturation. The net over the grass has saturation ~0.2; posts ~0 plus noise.
-  int min_value = 55;
+  // most max_saturation, on the image smoothed over 3x3 pixels. The net over the grass has
+  // saturation ~0.2, the grass ~0.55; posts ~0, and as dark as value 40 in the shade.
+  int min_value = 35;
   double max_saturation = 0.09;
   int min_height_px = 8;  // a post's run on its scan line at least this long (px)
   // At least this share of a post's projected length, from its foot to its top, on white.

@@ -1,0 +1,76 @@
+// The goal detector on committed frames of datasets/frames-400 (MuJoCo renders with the
+// blur and noise each frame's row applies): the goal's mouth centre and heading against the
+// frame's truth, and no goal where there is none.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "stoft/model/camera.h"
+#include "stoft/perception/goal_detector.h"
+#include "stoft/reports/frame_io.h"
+
+using namespace stoft;
+
+namespace {
+
+struct Loaded {
+  reports::FrameRow row;
+  perception::RgbImage image;
+  perception::PinholeCamera camera;
+};
+
+std::vector<Loaded> load(const std::vector<std::string>& files) {
+  const std::string dir = std::string(STOFT_SOURCE_DIR) + "/datasets/frames-400";
+  std::vector<reports::FrameRow> rows;
+  std::string why;
+  EXPECT_TRUE(reports::read_frame_csv(dir + "/frames.csv", &rows, &why)) << why;
+  std::vector<Loaded> out;
+  for (const reports::FrameRow& row : rows) {
+    if (std::find(files.begin(), files.end(), row.file) == files.end()) continue;
+    Loaded l;
+    l.row = row;
+    EXPECT_TRUE(perception::read_png(dir + "/" + row.file, &l.image, &why)) << why;
+    perception::apply_effects(row.truth.effects, row.truth.effects_seed, &l.image);
+    l.camera = perception::PinholeCamera(model::find_camera("head")->intrinsics, row.truth.camera);
+    out.push_back(std::move(l));
+  }
+  EXPECT_EQ(out.size(), files.size());
+  return out;
+}
+
+}  // namespace
+
+TEST(GoalFrames, GoalsInViewAreFoundWhereTheyStand) {
+  // Near and far (1.9 to 5 m), facing the camera or turned, both posts in view or one.
+  for (const Loaded& f : load({"frame-0001.png", "frame-0003.png", "frame-0026.png", "frame-0214.png", "frame-0011.png", "frame-0155.png"})) {
+    const sim::FrameTruth& t = f.row.truth;
+    ASSERT_TRUE(t.goal_in_scene) << f.row.file;
+    ASSERT_GE(perception::goal_frame_in_view(f.camera, t.goal.centre, t.goal.normal, {}), 0.5) << f.row.file;
+    perception::GoalDetection g;
+    std::string why;
+    ASSERT_TRUE(perception::detect_goal(f.image.view(), f.camera, {}, &g, &why)) << why;
+    ASSERT_TRUE(g.found) << f.row.file;
+    const double distance = (t.goal.centre - f.camera.position()).head<2>().norm();
+    // A pixel of a foot at distance D moves it D^2 / (f h) along the view (h = 1.4 m): 2 cm at
+    // 3 m; a few pixels' worth.
+    EXPECT_LT((g.centre - t.goal.centre).head<2>().norm(), 0.02 + 0.01 * distance * distance) << f.row.file;
+    // The goal line's direction (the detector's normal faces the camera).
+    const double heading = std::acos(std::min(1.0, std::abs(g.normal.head<2>().dot(t.goal.normal.head<2>()))));
+    EXPECT_LT(heading, 4.0 * M_PI / 180.0) << f.row.file;
+    EXPECT_NEAR(g.width, 0.9, 0.9 * 0.15) << f.row.file;
+  }
+}
+
+TEST(GoalFrames, NoGoalIsFoundWhereThereIsNone) {
+  // 0118 and 0137 hold long white lines and a ball near the feet (what posts and a bar are
+  // made of); 0000 a leg.
+  for (const Loaded& f : load({"frame-0000.png", "frame-0118.png", "frame-0137.png"})) {
+    ASSERT_FALSE(f.row.truth.goal_in_scene) << f.row.file;
+    perception::GoalDetection g;
+    ASSERT_TRUE(perception::detect_goal(f.image.view(), f.camera, {}, &g));
+    EXPECT_FALSE(g.found) << f.row.file << " at " << g.centre.transpose();
+  }
+}
