@@ -160,9 +160,10 @@ class GoalFinder {
     std::vector<int>& count = line_count_;
     on.assign(static_cast<std::size_t>(s.steps), 0);
     count.assign(static_cast<std::size_t>(s.steps) + 1, 0);
-    for (int k = 0; k < s.steps; ++k) {
-      const Eigen::Vector2d p = s.origin + k * s.up;
-      on[static_cast<std::size_t>(k)] = white(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())));
+    // The line lies inside the image (clipped), so rounding is a truncation of x + 0.5.
+    double x = s.origin.x() + 0.5, y = s.origin.y() + 0.5;
+    for (int k = 0; k < s.steps; ++k, x += s.up.x(), y += s.up.y()) {
+      on[static_cast<std::size_t>(k)] = white(static_cast<int>(x), static_cast<int>(y));
       count[static_cast<std::size_t>(k) + 1] = count[static_cast<std::size_t>(k)] + on[static_cast<std::size_t>(k)];
     }
     // A foot: white above at least two steps of non-white (or the image's edge).
