@@ -65,7 +65,7 @@ void GoalTally::count(const std::string& file, const sim::FrameTruth& t, const p
     return;
   }
   ++found;
-  one_post += goal.posts == 1;
+  if (goal.posts == 1) one_post.push_back(file);
   centre_errors.push_back(error);
   const Eigen::Vector2d true_left = left_of(t.goal.centre, t.goal.normal, eye);
   const Eigen::Vector2d seen_left = left_of(goal.centre, goal.normal, eye);
@@ -86,7 +86,8 @@ nlohmann::ordered_json GoalTally::json() const {
   j["found_half_in_view"] = found;
   j["recall_half_in_view"] = in_view ? static_cast<double>(found) / in_view : 0.0;
   j["wrong_place_half_in_view"] = wrong_place;
-  j["found_from_one_post"] = one_post;
+  j["found_from_one_post"] = one_post.size();
+  j["one_post_frames"] = one_post;
   j["seen_from_behind"] = seen_from_behind;
   j["less_than_half_in_view_frames"] = partly;
   j["less_than_half_in_view_found"] = partly_found;
@@ -105,7 +106,7 @@ nlohmann::ordered_json GoalTally::json() const {
 
 std::string GoalTally::text() const {
   std::ostringstream s;
-  s << "goal recall (>= half in view): " << found << "/" << in_view << " (" << one_post << " from one post, "
+  s << "goal recall (>= half in view): " << found << "/" << in_view << " (" << one_post.size() << " from one post, "
     << wrong_place << " in the wrong place, " << seen_from_behind << " seen from behind)\n"
     << "goal false detections without a goal: " << false_goals << "/" << without << "\n"
     << "goal less than half in view: found " << partly_found << "/" << partly << ", wrong place " << partly_wrong

@@ -45,7 +45,8 @@ std::vector<Loaded> load(const std::vector<std::string>& files) {
 
 TEST(GoalFrames, GoalsInViewAreFoundWhereTheyStand) {
   // Near and far (1.9 to 5 m), facing the camera or turned, both posts in view or one.
-  for (const Loaded& f : load({"frame-0001.png", "frame-0003.png", "frame-0026.png", "frame-0214.png", "frame-0011.png", "frame-0155.png"})) {
+  for (const Loaded& f : load({"frame-0001.png", "frame-0003.png", "frame-0026.png", "frame-0214.png", "frame-0011.png", "frame-0155.png",
+                              "frame-0324.png"})) {
     const sim::FrameTruth& t = f.row.truth;
     ASSERT_TRUE(t.goal_in_scene) << f.row.file;
     ASSERT_GE(perception::goal_frame_in_view(f.camera, t.goal.centre, t.goal.normal, {}), 0.5) << f.row.file;
@@ -61,6 +62,8 @@ TEST(GoalFrames, GoalsInViewAreFoundWhereTheyStand) {
     const double heading = std::acos(std::min(1.0, std::abs(g.normal.head<2>().dot(t.goal.normal.head<2>()))));
     EXPECT_LT(heading, 4.0 * M_PI / 180.0) << f.row.file;
     EXPECT_NEAR(g.width, 0.9, 0.9 * 0.15) << f.row.file;
+    // 0324's far post is out of the image: the bar leaving the near post's top places it.
+    if (f.row.file == "frame-0324.png") EXPECT_EQ(g.posts, 1);
   }
 }
 

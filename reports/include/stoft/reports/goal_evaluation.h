@@ -37,7 +37,7 @@ class GoalTally {
   int partly = 0, partly_found = 0, partly_wrong = 0;   // in the scene, less than half in view
   int without = 0, false_goals = 0;                     // no goal in the scene
   int seen_from_behind = 0;                             // in view, the camera behind the goal line
-  int one_post = 0;                                     // matches from one post and the bar
+  std::vector<std::string> one_post;                    // matches from one post and the bar
   std::vector<double> centre_errors, heading_errors_deg, aim_centre_errors, aim_corner_errors;
   std::vector<double> near_aim_errors, far_aim_errors;  // the centre's, goal within / beyond 3 m
   std::vector<std::string> misses;
