@@ -43,6 +43,18 @@ const json& hil_of(const json& r) {
   return r.contains("hil") ? r["hil"] : none;
 }
 
+// A run that lost the robot to its watchdog while an idle thread at the runtime's priority (the
+// probe, which does no work) woke later than the watchdog's 5 ms: the host stopped both, so
+// the verdict says so beside "not met" rather than blaming the runtime's work.
+constexpr double kWatchdogUs = 5000.0;
+std::string stall_note(const json& r) {
+  if (!r.contains("probe") || !r["probe"].is_object() || !runtime_ok(r)) return "";
+  const std::string fault = r["runtime"].value("fault", std::string());
+  const double late = num(r["probe"], "max_late_us");
+  if ((fault != "watchdog" && fault != "imu_timeout") || late <= kWatchdogUs) return "";
+  return " (host stall: the idle probe woke " + fixed(late / 1000.0, 1) + " ms late, longer than the watchdog)";
+}
+
 // The long run: no fall, no fault, the walking speed, the loop period and its overruns.
 void summary_long_run(const Runs& in, std::ostringstream& md) {
   if (const json* r = in.find("stand60-walk30"); r && runtime_ok(*r) && hil_of(*r).is_object()) {
@@ -51,7 +63,7 @@ void summary_long_run(const Runs& in, std::ostringstream& md) {
     const bool kept = !h["fell_before_damping"].get<bool>() && rt["fault"] == "none";
     md << "| stand 60 s then walk 30 s, no fall, no fault | fell before damping: "
        << (h["fell_before_damping"].get<bool>() ? "yes" : "no") << ", runtime fault: " << rt["fault"].get<std::string>()
-       << " | " << verdict(kept) << " |\n";
+       << " | " << verdict(kept) << (kept ? "" : stall_note(*r)) << " |\n";
     const double vx = num(h, "mean_vx");
     md << "| mean speed within 10 % of 0.5 m/s (62-91 s, emulator's ground truth) | " << fixed(vx, 4) << " m/s ("
        << fixed(100.0 * (vx - 0.5) / 0.5, 1) << " %) | " << verdict(std::abs(vx - 0.5) <= 0.05) << " |\n";
@@ -77,7 +89,7 @@ void summary_loss(const Runs& in, std::ostringstream& md) {
       const bool kept = !h["fell_before_damping"].get<bool>() && rt["fault"] == "none";
       md << "| " << (std::string(name) == "loss-1" ? "1 %" : "5 %") << " frame loss: keeps standing (20 s) | "
          << h["faults_injected"]["lost"].get<long>() << " frames lost, runtime fault: "
-         << rt["fault"].get<std::string>() << " | " << verdict(kept) << " |\n";
+         << rt["fault"].get<std::string>() << " | " << verdict(kept) << (kept ? "" : stall_note(*r)) << " |\n";
     }
   }
 }

@@ -50,5 +50,24 @@ TEST(RuntimeReport, ARunThatFailedIsReportedNotRead) {
   EXPECT_NE(md.find("1 % frame loss: keeps standing"), std::string::npos) << md;
 }
 
+// A watchdog trip in a run whose idle probe woke later than the watchdog is marked a host
+// stall; the same trip with a prompt probe is a plain "not met".
+TEST(RuntimeReport, AWatchdogTripDuringAHostStallIsMarked) {
+  json runs = json::parse(read_file(kDir + "/runs.json"), nullptr, false);
+  ASSERT_FALSE(runs.is_discarded());
+  runs["loss-1"]["runtime"]["fault"] = "watchdog";
+  runs["loss-1"]["probe"]["max_late_us"] = 9400.0;
+  runs["stand60-walk30"]["runtime"]["fault"] = "watchdog";
+  runs["stand60-walk30"]["probe"]["max_late_us"] = 4000.0;
+  const std::string md = runtime_report_markdown(runtime_scenarios(), runs, "stoft report runtime", "1 1 1", "1 1 1");
+  EXPECT_NE(md.find("runtime fault: watchdog | **not met** (host stall: the idle probe woke 9.4 ms late, longer "
+                    "than the watchdog) |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("runtime fault: watchdog | **not met** |"), std::string::npos) << md;
+  const auto first = md.find("host stall");
+  EXPECT_EQ(md.find("host stall", first + 1), std::string::npos) << md;  // loss-1's alone
+}
+
 }  // namespace
 }  // namespace stoft::reports
