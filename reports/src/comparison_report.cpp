@@ -221,7 +221,7 @@ std::string comparison_findings(const Comparison& c, const std::vector<SolverSum
            " of " + std::to_string(lbfgs->with_reference) + "; median gap " +
            gap_text(lbfgs->median_gap) + ", worst " + gap_text(lbfgs->worst_gap) + " on problem " +
            (lbfgs->worst_gap_problem.empty() ? "n/a" : lbfgs->worst_gap_problem) +
-           "), so the issue's target (fastest by median, within 1 % on at least 95 %) is " +
+           "), so the acceptance target (fastest by median, within 1 % on at least 95 %) is " +
            (met ? "met" : "not met") + ". ";
   }
 

@@ -62,7 +62,7 @@ Tally tally(const SweepTable& table) {
   return t;
 }
 
-// The figures the acceptance asks for, per planner, over the kicked episodes.
+// The accuracy study's acceptance figures, per planner, over the kicked episodes.
 struct ImpactFigures {
   Spread impact_speed_error;  // |measured foot speed at first contact / planned - 1|
   Spread ball_speed_error;    // |ball speed after / model prediction - 1|

@@ -1,4 +1,4 @@
-// Issue 16's reproducers through the binary: each refusal exits 2 with one stderr line naming
+// Hostile-input reproducers through the binary: each refusal exits 2 with one stderr line naming
 // the field and leaves nothing on disk; what is accepted is bounded and its status honest.
 
 #include <sys/wait.h>
@@ -149,7 +149,7 @@ const Refusal kCases[] = {
     {"sim_log_into_missing_folder",
      {"sim", "--scenario", "foot-kick", "--angle", "0", "--log", "{dir}/missing/log.csv"}, "--log"},
 };
-INSTANTIATE_TEST_SUITE_P(Issue16, HostileInput, ::testing::ValuesIn(kCases),
+INSTANTIATE_TEST_SUITE_P(Refusals, HostileInput, ::testing::ValuesIn(kCases),
                          [](const auto& info) { return info.param.name; });
 
 TEST(HostileOutput, AFailedWriteToStdoutIsAnError) {

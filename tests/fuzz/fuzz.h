@@ -1,5 +1,5 @@
 #pragma once
-// Fuzzing the planner and the parsers (issue 16): seeded random inputs, each outcome checked
+// Fuzzing the planner and the parsers: seeded random inputs, each outcome checked
 // against what the library promises. The short runs are ctest cases (fuzz_test.cpp); the long
 // runs are a command, `stoft_fuzz planner|parsers --count N --seed S`, that prints the counts.
 

@@ -1,5 +1,5 @@
 // The committed reference optimum (datasets/kicks-200-reference.json) and the in-tree L-BFGS
-// plans judged against it (issue 3, "Regression").
+// plans judged against it.
 
 #include <gtest/gtest.h>
 
@@ -28,7 +28,7 @@ constexpr int kSubsetStride = 10;
 // LbfgsPlans.StayCloseToTheReferenceOnTheSubset for what was measured.
 // Measured on the subset: every gap within 0.13 % (most within 1e-4, a few plans slightly
 // below the reference because the constrained form holds the speed and acceleration limits at
-// the samples only). 1 % is the issue's bar.
+// the samples only). 1 % is the acceptance bar.
 constexpr double kObjectiveTolerance = 0.01;
 
 struct Fixture {

@@ -20,7 +20,7 @@ namespace {
 
 using nlohmann::json;
 
-// The experiments the issue lists, by the report's anchors.
+// The paper's experiments, by the report's anchors.
 const std::vector<std::string> kExperiments = {
     "trajectory-shape", "toe-kick",     "inside-kick",       "hardware-kick", "accuracy-robot",
     "accuracy-distance", "planning-time", "solver-comparison", "calibration"};

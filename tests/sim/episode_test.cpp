@@ -1,4 +1,4 @@
-// One short episode of the foot-kick lab per planner, checked against the acceptance
+// One short episode of the foot-kick lab per planner, checked against the lab's acceptance
 // figures for a single kick.
 
 #include <gtest/gtest.h>

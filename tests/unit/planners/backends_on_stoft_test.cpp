@@ -1,4 +1,4 @@
-// Every registered solver backend on the STOFT building blocks (issue 3, "Tests per backend"):
+// Every registered solver backend on the STOFT building blocks:
 // the M = 1 quintic's optimal duration, whose closed form is independent of MINCO and of the
 // solvers, and a kick too fast for T_max and a_max together, which no backend may call
 // feasible and the hard-constrained ones must call infeasible.

@@ -1,4 +1,4 @@
-// check_trajectory's figures bound the trajectory between its samples (issue 16): on paths whose
+// check_trajectory's figures bound the trajectory between its samples: on paths whose
 // extremes fall between two check samples they still bound the closed-form extremes, and a
 // non-finite trajectory gives NaN figures that plan_swing never calls ok.
 

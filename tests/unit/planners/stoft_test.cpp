@@ -20,7 +20,7 @@ namespace {
 using test::uniform;
 
 // Independent of check_trajectory: samples the trajectory through Trajectory::at on a grid of
-// its own and asserts the limits.
+// its own and asserts the spec's limits.
 void expect_within_limits(const SwingSpec& spec, const SwingPlan& plan, const std::string& what) {
   ASSERT_TRUE(plan.ok()) << what << ": " << to_string(plan.status) << " " << plan.reason;
   const int n = 3001;

@@ -8,8 +8,8 @@
 // shank backwards). At all-zero joints the leg hangs straight down.
 //
 // These are the planner-side defaults for a 1.5 m, 40 kg biped (leg length about 0.8 m, hips
-// 0.2 m apart). The full robot description (URDF) arrives with the locomotion issue; these
-// numbers then come from it.
+// 0.2 m apart). BipedKinematics reads the same dimensions from the robot's URDF
+// (BipedKinematics::geometry()); these defaults serve code that has no description loaded.
 
 #include <Eigen/Core>
 

@@ -123,8 +123,8 @@ struct FootState {
 
 enum class SwingMode { kick, walk };
 
-// Shape of the penalty on a normalized violation g (planners/penalty.h). The issue asks for a C2
-// penalty. The paper's max(g, 0)^3 is C2 but vanishes so fast near zero that holding a limit to
+// Shape of the penalty on a normalized violation g (planners/penalty.h). A C2 penalty is
+// required. The paper's max(g, 0)^3 is C2 but vanishes so fast near zero that holding a limit to
 // 1 % needs weights near 1e9 (NOTES.md: with weak weights the optimum cheats). The default is
 // the C2 "smoothed L1" of GCOPTER: cubic-quartic on (0, mu), linear beyond, an exact penalty
 // (a finite weight holds the limit to within mu) with bounded curvature.

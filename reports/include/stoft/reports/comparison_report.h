@@ -42,7 +42,7 @@ std::string comparison_csv(const Comparison& comparison);
 std::string comparison_markdown(const Comparison& comparison,
                                 const std::vector<SolverSummary>& summaries,
                                 const RunContext& context);
-// Generated sentences: which solver is fastest, the target for lbfgs, where another
+// Generated sentences: which solver is fastest, the acceptance target for lbfgs, where another
 // solver wins.
 std::string comparison_findings(const Comparison& comparison,
                                 const std::vector<SolverSummary>& summaries);

@@ -1,6 +1,6 @@
 #pragma once
 // The solver comparison behind `stoft compare` and the reference optimum behind
-// `stoft dataset reference` (issue 3, "The report" and "Regression").
+// `stoft dataset reference` (the comparison report and the regression tests' reference).
 //
 // The reference of a problem is its hard-constrained optimum: plan_swing with a constraint
 // handling backend (ipopt-hard by default), which solves Formulation::constrained, at the
@@ -145,7 +145,7 @@ Comparison run_comparison(const std::vector<NamedProblem>& problems,
                           const std::vector<ReferenceEntry>& references, int repeats,
                           const std::function<void(int, int)>& progress);
 
-// The target of issue 3: within 1 % of the reference.
+// The comparison's acceptance target: within 1 % of the reference.
 inline constexpr double kGapTarget = 0.01;
 
 // One solver's figures over the whole comparison.
