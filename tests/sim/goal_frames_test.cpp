@@ -63,7 +63,9 @@ TEST(GoalFrames, GoalsInViewAreFoundWhereTheyStand) {
     EXPECT_LT(heading, 4.0 * M_PI / 180.0) << f.row.file;
     EXPECT_NEAR(g.width, 0.9, 0.9 * 0.15) << f.row.file;
     // 0324's far post is out of the image: the bar leaving the near post's top places it.
-    if (f.row.file == "frame-0324.png") EXPECT_EQ(g.posts, 1);
+    if (f.row.file == "frame-0324.png") {
+      EXPECT_EQ(g.posts, 1);
+    }
   }
 }
 
