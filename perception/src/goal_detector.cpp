@@ -328,7 +328,8 @@ class GoalFinder {
 
   // The share of the bar between two posts' axes (world, ground level) on white and its
   // length in the image (px).
-  double bar_coverage(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double* in_image_px) const {
+  // `exact`: the sample's own pixel only (no 3x3 neighbourhood), to refine the bar's direction.
+  double bar_coverage(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double* in_image_px, bool exact = false) const {
     const Eigen::Vector3d lift(0.0, 0.0, o_.goal_height + o_.post_radius);
     const Eigen::Vector3d u = (b - a).normalized();
     const Eigen::Vector3d from = a + lift + 2.0 * o_.post_radius * u, to = b + lift - 2.0 * o_.post_radius * u;
@@ -347,7 +348,8 @@ class GoalFinder {
       previous = *px;
       has_previous = true;
       ++inside;
-      on += white_near(*px);
+      on += exact ? white(static_cast<int>(std::lround(px->x())), static_cast<int>(std::lround(px->y())))
+                  : white_near(*px);
     }
     *in_image_px = length;
     return inside ? static_cast<double>(on) / inside : 0.0;
@@ -403,9 +405,8 @@ class GoalFinder {
   bool pick_single(const std::vector<Post>& posts, GoalDetection* out) const {
     const double spacing = o_.expected_width + 2.0 * o_.post_radius;
     const double top_z = o_.goal_height + 2.0 * o_.post_radius;
-    double best = 0.0;
-    Eigen::Vector3d best_p, best_q;
-    Eigen::Vector2d best_px;
+    double best = 0.0, best_phi = 0.0;
+    const Post* best_post = nullptr;
     for (const Post& post : posts) {
       for (int deg = 0; deg < 360; deg += 2) {
         const double phi = deg * kPi / 180.0;
@@ -419,15 +420,29 @@ class GoalFinder {
         const double score = coverage * post.quality * std::min(1.0, px / (4.0 * o_.min_bar_px));
         if (score > best) {
           best = score;
-          best_p = post.axis;
-          best_q = other;
-          best_px = post.foot_px;
+          best_phi = phi;
+          best_post = &post;
         }
       }
     }
-    if (best <= 0.0) return false;
-    const auto q_px = camera_.project(best_q);
-    fill(best_p, best_q, best_px, q_px ? *q_px : Eigen::Vector2d::Zero(), 1, best, out);
+    if (!best_post) return false;
+    // The bar's direction to a quarter degree: the middle of the directions whose samples'
+    // own pixels are most often white.
+    double top = -1.0, lo = best_phi, hi = best_phi;
+    for (int k = -12; k <= 12; ++k) {
+      const double phi = best_phi + k * 0.25 * kPi / 180.0;
+      double px = 0.0;
+      const double c = bar_coverage(best_post->axis, best_post->axis + spacing * horizontal(phi), &px, true);
+      if (c > top + 1e-9) {
+        top = c;
+        lo = hi = phi;
+      } else if (c > top - 1e-9) {
+        hi = phi;
+      }
+    }
+    const Eigen::Vector3d other = best_post->axis + spacing * horizontal(0.5 * (lo + hi));
+    const auto q_px = camera_.project(other);
+    fill(best_post->axis, other, best_post->foot_px, q_px ? *q_px : Eigen::Vector2d::Zero(), 1, best, out);
     out->width = o_.expected_width;
     return true;
   }
