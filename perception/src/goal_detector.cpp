@@ -14,21 +14,19 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// A scan line: the image of the vertical half-plane at one azimuth, p(s) = origin + s * up
-// for s in [0, length] (up: towards higher elevation, the ground's end first).
+// A scan line: the image of the vertical half-plane at one azimuth, p(k) = origin + k * up for
+// the steps k (up: unit, towards higher elevation; the ground's end first).
 struct Scan {
   double azimuth = 0.0;
   Eigen::Vector2d origin, up;
   int steps = 0;  // pixels sampled, s = 0 .. steps - 1
 };
 
-// A run of white on a scan line that a post of the known height standing at its lower end
-// would fill.
+// A foot on a scan line whose post (of the known height) would be mostly white in the image.
 struct PostHit {
   int line = 0;
   double front = 0.0;  // horizontal distance of the post's near side (m)
-  Eigen::Vector2d foot_px, top_px;
-  bool foot_seen = true;  // false: the run starts at the image's edge (placed by its top)
+  Eigen::Vector2d foot_px;  // seen, or (below the image) projected from the post's top
 };
 
 // A post: neighbouring scan lines' hits at one distance.
@@ -42,7 +40,7 @@ struct Post {
 
 Eigen::Vector3d horizontal(double azimuth) { return Eigen::Vector3d(std::cos(azimuth), std::sin(azimuth), 0.0); }
 
-// The post's run bottom-up along one scan line, the goal's candidates and the final choice.
+// One frame's search: the mask, the scan lines' post feet, the posts, then the goal.
 class GoalFinder {
  public:
   GoalFinder(const ImageView& image, const PinholeCamera& camera, const GoalDetectorOptions& o)
@@ -193,7 +191,6 @@ class GoalFinder {
     if (k1 - k0 + 1 < o_.min_height_px) return;
     const double covered = line_count_[static_cast<std::size_t>(k1) + 1] - line_count_[static_cast<std::size_t>(k0)];
     if (covered < o_.min_post_coverage * (k1 - k0 + 1)) return;
-    hit.top_px = *top;
     hit.foot_px = s.origin + foot_edge(s, k0) * s.up;
     const auto refined = camera_.ground_point(hit.foot_px, 0.0);
     if (!refined) return;
@@ -234,14 +231,13 @@ class GoalFinder {
     const double top_z = o_.goal_height + 2.0 * o_.post_radius;
     PostHit hit;
     hit.line = line;
-    hit.top_px = s.origin + (k1 + 0.5) * s.up;
-    const auto t = camera_.ground_point(hit.top_px, top_z);
+    const Eigen::Vector2d top_px = s.origin + (k1 + 0.5) * s.up;
+    const auto t = camera_.ground_point(top_px, top_z);
     if (!t) return;
     const Eigen::Vector3d ground = *t - Eigen::Vector3d(0.0, 0.0, top_z);
     const auto foot = camera_.project(ground);
     if (foot && camera_.in_image(*foot, -1.0)) return;  // the foot would be in view
-    hit.foot_px = foot ? *foot : hit.top_px;
-    hit.foot_seen = false;
+    hit.foot_px = foot ? *foot : top_px;
     hit.front = (ground - eye_).head<2>().norm();
     if (hit.front > o_.max_range || hit.front < 0.05) return;
     hits->push_back(hit);
