@@ -149,7 +149,9 @@ FramesCommand::FramesCommand(CLI::App& app) {
   evaluate_ = frames->add_subcommand(
       "evaluate",
       "Detection recall (frames with at least half the ball visible), false detections "
-      "(frames without a ball), localization error by distance, goal detection");
+      "(frames without a ball), localization error by distance; goal recall (frames with at "
+      "least half the goal's frame in view), false goals (frames without one), the goal's "
+      "centre, heading and aim-point errors");
   evaluate_->add_option("--dir", dir_, "A frame set's directory (with frames.csv)")->required();
   evaluate_->add_option("--json", json_, "Also write the figures to this JSON file");
   evaluate_->add_option("--annotate", annotate_,

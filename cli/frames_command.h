@@ -1,8 +1,9 @@
 #pragma once
 // `stoft frames generate|evaluate|bench`: the head camera's frame set (sim/frame_set.h) and
 // the perception figures measured on it: detection recall where at least half the ball is
-// visible, false detections on frames without a ball, localization error by distance, goal
-// detection, and the time per frame of detection + localization.
+// visible, false detections on frames without a ball, localization error by distance, the
+// goal's figures (reports/goal_evaluation.h), and the time per frame of detection +
+// localization.
 
 #include <string>
 #include <vector>
