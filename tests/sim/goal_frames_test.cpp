@@ -11,6 +11,7 @@
 #include "stoft/model/camera.h"
 #include "stoft/perception/goal_detector.h"
 #include "stoft/reports/frame_io.h"
+#include "stoft/reports/goal_evaluation.h"
 
 using namespace stoft;
 
@@ -78,4 +79,51 @@ TEST(GoalFrames, NoGoalIsFoundWhereThereIsNone) {
     ASSERT_TRUE(perception::detect_goal(f.image.view(), f.camera, {}, &g));
     EXPECT_FALSE(g.found) << f.row.file << " at " << g.centre.transpose();
   }
+}
+
+// The evaluation's goal figures from made-up detections with known errors: a goal 3 m ahead of
+// a level camera (wholly in view), one detected 0.1 m too far, one turned 10 deg about its
+// centre; a goal behind the camera (not in view); a false goal on a frame without one.
+TEST(GoalFrames, TheTallyMeasuresWhatTheDetectionsGotWrong) {
+  const perception::PinholeCamera camera(model::CameraIntrinsics{},
+                                         perception::look_pose(Eigen::Vector3d(0.0, 0.0, 0.33), 0.0, 0.0));
+  sim::FrameTruth t;
+  t.goal_in_scene = true;
+  t.goal.centre = Eigen::Vector3d(3.0, 0.0, 0.0);
+  t.goal.normal = -Eigen::Vector3d::UnitX();
+  t.occluder = "none";
+  const perception::GoalDetectorOptions o;
+  perception::GoalDetection far;
+  far.found = true;
+  far.posts = 2;
+  far.centre = Eigen::Vector3d(3.1, 0.0, 0.0);
+  far.normal = -Eigen::Vector3d::UnitX();
+  perception::GoalDetection turned = far;
+  turned.centre = t.goal.centre;
+  const double a = 10.0 * M_PI / 180.0;
+  turned.normal = Eigen::Vector3d(-std::cos(a), std::sin(a), 0.0);
+  reports::GoalTally tally;
+  tally.count("far", t, camera, far, o);
+  tally.count("turned", t, camera, turned, o);
+  sim::FrameTruth behind = t;
+  behind.goal.centre = Eigen::Vector3d(-3.0, 0.0, 0.0);
+  tally.count("behind", behind, camera, perception::GoalDetection{}, o);
+  sim::FrameTruth none;
+  tally.count("none", none, camera, far, o);
+  EXPECT_EQ(tally.in_view, 2);
+  EXPECT_EQ(tally.found, 2);
+  EXPECT_EQ(tally.partly, 1);
+  EXPECT_EQ(tally.without, 1);
+  EXPECT_EQ(tally.false_goals, 1);
+  ASSERT_EQ(tally.centre_errors.size(), 2U);
+  EXPECT_NEAR(tally.centre_errors[0], 0.1, 1e-12);
+  EXPECT_NEAR(tally.centre_errors[1], 0.0, 1e-12);
+  EXPECT_NEAR(tally.heading_errors_deg[0], 0.0, 1e-9);
+  EXPECT_NEAR(tally.heading_errors_deg[1], 10.0, 1e-9);
+  // The points 0.3 m either side of the centre: 0.1 m off with the shift; on the turned goal a
+  // chord of the 10 deg turn, 2 * 0.3 * sin(5 deg).
+  ASSERT_EQ(tally.aim_corner_errors.size(), 4U);
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR(tally.aim_corner_errors[i], 0.1, 1e-12);
+  for (int i = 2; i < 4; ++i) EXPECT_NEAR(tally.aim_corner_errors[i], 0.6 * std::sin(a / 2.0), 1e-12);
+  EXPECT_EQ(tally.json()["false_goals_without_goal"], 1);
 }
