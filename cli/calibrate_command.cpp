@@ -8,6 +8,7 @@
 
 #include "command_support.h"
 #include "stoft/reports/command_config.h"
+#include "stoft/reports/config_record.h"
 #include "stoft/reports/problem_io.h"
 #include "stoft/planners/calibration.h"
 #include "stoft/planners/kick_log.h"
@@ -103,7 +104,11 @@ int CalibrateCommand::run(std::ostream& out, std::ostream& err) const {
       std::vector<planners::KickLog> logs;
       std::string why;
       if (!planners::synthetic_kick_logs(o, &logs, &why)) throw Refusal{"--generate: " + why};
-      write_text(generate_.option, generate_.value, planners::kick_logs_csv(logs));
+      // The logs and their sidecar FILE.config.json (reruns with --config and --generate).
+      write_texts(generate_.option,
+                  {{generate_.value, planners::kick_logs_csv(logs)},
+                   {reports::config_sidecar(generate_.value),
+                    reports::config_text(reports::calibrate_schema().to_tree(settings))}});
       return 0;
     }
 
@@ -141,7 +146,7 @@ int CalibrateCommand::run(std::ostream& out, std::ostream& err) const {
     report["iterations"] = fit.iterations;
     report["data"] = path;
     report["units"] = "alpha 1; rolling m/s^2; impact_rms m/s; rolling_rms m; stds 1 sigma";
-    if (config_.given()) report["config"] = reports::calibrate_schema().to_tree(settings);
+    reports::record_config(&report, reports::calibrate_schema().to_tree(settings));
     const std::string json = report.dump(2) + "\n";
     if (given(out_.option)) write_text(out_.option, out_.value, json);
     out << json;

@@ -12,6 +12,7 @@
 #include "stoft/reports/atomic_output.h"
 #include "command_support.h"
 #include "stoft/reports/command_config.h"
+#include "stoft/reports/config_record.h"
 #include "stoft/reports/comparison_report.h"
 #include "stoft/reports/problem_io.h"
 #include "stoft/reports/solver_comparison.h"
@@ -208,19 +209,19 @@ int CompareCommand::run_compare() const {
   context.load_end = load_average();
 
   const std::vector<SolverSummary> summaries = summarize(comparison);
-  // The four files or none (cli/atomic_output.h); with --config/--set a fifth, config.json,
-  // the effective tree that reruns the comparison.
+  // The five files or none (cli/atomic_output.h); config.json is the effective tree that
+  // reruns the comparison (its paths as the report shows them).
+  s = {context.problems_file, names, context.reference_file, repeats, shown_path(out_dir.string())};
+  context.config_line = reports::configuration_line(
+      shown_path((out_dir / reports::kConfigFile).string()), "stoft compare");
   std::vector<std::pair<std::string, std::string>> files = {
       {(out_dir / "solver-comparison.csv").string(), comparison_csv(comparison)},
       {(out_dir / kSolveTimeFigure).string(), solve_time_svg(comparison)},
       {(out_dir / kCostGapFigure).string(), cost_gap_svg(comparison)},
       {(out_dir / "solver-comparison.md").string(),
-       comparison_markdown(comparison, summaries, context)}};
-  if (compare_config_.given()) {
-    s = {problems_path, names, reference_path, repeats, out_dir.string()};
-    files.emplace_back((out_dir / "config.json").string(),
-                       reports::compare_schema().to_tree(settings).dump(2) + "\n");
-  }
+       comparison_markdown(comparison, summaries, context)},
+      {(out_dir / reports::kConfigFile).string(),
+       reports::config_text(reports::compare_schema().to_tree(settings))}};
   write_texts(out_dir_.option, files);
   folder.keep();
   return 0;

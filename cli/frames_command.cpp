@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "stoft/reports/config_record.h"
 #include "stoft/reports/number_text.h"
 #include "stoft/reports/frame_io.h"
 #include "config_command.h"
@@ -413,7 +414,8 @@ int FramesCommand::evaluate() const {
     // The goal, when both posts' feet are in view and unhidden by the ball.
     if (!tally.count_goal(t, camera, detector, ball, goal_options, &why)) return refuse("--dir", why);
   }
-  const nlohmann::ordered_json j = tally.json(rows.size());
+  nlohmann::ordered_json j = tally.json(rows.size());
+  reports::record_config(&j, config::run_schema().to_tree(rc));  // reruns with --config
   tally.print(rows.size());
   if (!json_.empty()) {
     std::ofstream out(json_);

@@ -1,32 +1,14 @@
 #include "kick_report_command.h"
 
 #include <cstdint>
-#include <filesystem>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 
-#include "stoft/reports/atomic_output.h"
 #include "stoft/reports/command_config.h"
 #include "stoft/reports/number_text.h"
 
 namespace stoft::cli {
-namespace {
-
-// With --config/--set: the effective tree as DIR/config.json beside the report (it reruns the
-// report with --config). 0, or 2 with the refusal printed.
-int record_config(const ConfigFlags& flags, const std::string& dir, const config::Json& tree) {
-  if (!flags.given()) return 0;
-  std::string why;
-  if (!reports::write_file_atomically((std::filesystem::path(dir) / "config.json").string(),
-                                      tree.dump(2) + "\n", &why)) {
-    std::cerr << "stoft: --out: " << why << '\n';
-    return 2;
-  }
-  return 0;
-}
-
-}  // namespace
 
 KickReportCommand::KickReportCommand(CLI::App& report) {
   command_ = report.add_subcommand(
@@ -50,12 +32,10 @@ int KickReportCommand::run() const {
   }
   if (command_->count("--out") > 0) tree.report.out = options_.out;
   if (command_->count("--only") > 0) tree.report.only = options_.only;
+  // The report writes its config.json beside report.md (reports/config_record.h).
   const int code = reports::write_kick_report(tree.report, std::cout, &why);
-  if (code != 0) {
-    std::cerr << "stoft: " << why << '\n';
-    return code;
-  }
-  return record_config(config_, tree.report.out, reports::kick_report_schema().to_tree(tree));
+  if (code != 0) std::cerr << "stoft: " << why << '\n';
+  return code;
 }
 
 PaperReportCommand::PaperReportCommand(CLI::App& report) {
@@ -98,12 +78,10 @@ int PaperReportCommand::run() const {
     std::cerr << "stoft: " << why << '\n';
     return 2;
   }
+  // The report writes its config.json beside report.md (reports/config_record.h).
   const int code = reports::write_paper_report(options, std::cout, &why);
-  if (code != 0) {
-    std::cerr << "stoft: " << why << '\n';
-    return code;
-  }
-  return record_config(config_, options.out, reports::paper_report_schema().to_tree(tree));
+  if (code != 0) std::cerr << "stoft: " << why << '\n';
+  return code;
 }
 
 }  // namespace stoft::cli

@@ -28,6 +28,7 @@
 #include "stoft/reports/bench.h"
 #include "stoft/reports/command_config.h"
 #include "stoft/reports/comparison_report.h"
+#include "stoft/reports/config_record.h"
 #include "command_support.h"
 #include "calibrate_command.h"
 #include "compare_command.h"
@@ -223,9 +224,47 @@ void add_plan_options(CLI::App* app, PlanArgs& a) {
 }
 
 
-// The problem: --problem or --config (the same keys; a plan's own output too) onto the default
-// of `mode` (the file's own mode when none is given), or the default alone.
-SwingSpec problem_file(const PlanArgs& a, const std::optional<SwingMode>& mode) {
+// What a plan's record (its JSON output, or a --grid CSV's sidecar FILE.csv.config.json) holds
+// beside its problem, which `--config RECORD` reruns with unless a flag says otherwise.
+struct PlanRecord {
+  std::optional<std::string> solver;      // "solver"
+  std::optional<double> time_limit_s;     // "solver_options": {"time_limit_s"}
+  std::vector<std::string> grid;          // "grid": the --grid texts of a sidecar
+};
+
+// The record's fields beside "problem" into *record; a wrong type is refused naming the field.
+void read_plan_record(const nlohmann::json& document, PlanRecord* record) {
+  const std::string flag = "--config";
+  if (document.contains("solver")) {
+    const auto& v = document["solver"];
+    if (!v.is_string() || stoft::solvers::find_backend(v.get<std::string>()) == nullptr) {
+      refuse(flag, "solver: expected one of " + joined(stoft::solvers::backend_names()));
+    }
+    record->solver = v.get<std::string>();
+  }
+  if (document.contains("solver_options") && document["solver_options"].is_object() &&
+      document["solver_options"].contains("time_limit_s")) {
+    const auto& v = document["solver_options"]["time_limit_s"];
+    if (!v.is_number() || !(v.get<double>() > 0.0) || v.get<double>() > kMaxPlanTimeLimit) {
+      refuse(flag, "solver_options.time_limit_s: expected seconds in (0, " +
+                       std::to_string(int(kMaxPlanTimeLimit)) + "]");
+    }
+    record->time_limit_s = v.get<double>();
+  }
+  if (document.contains("grid")) {
+    const auto& v = document["grid"];
+    if (!v.is_array()) refuse(flag, "grid: expected a list of KEY=VALUES texts");
+    for (const auto& g : v) {
+      if (!g.is_string()) refuse(flag, "grid: expected a list of KEY=VALUES texts");
+      record->grid.push_back(g.get<std::string>());
+    }
+  }
+}
+
+// The problem: --problem or --config (the same keys; a plan's own record too, whose solver,
+// time limit and grid go into *record) onto the default of `mode` (the file's own mode when
+// none is given), or the default alone.
+SwingSpec problem_file(const PlanArgs& a, const std::optional<SwingMode>& mode, PlanRecord* record) {
   SwingSpec spec = stoft::reports::default_spec(mode.value_or(SwingMode::kick));
   if (a.problem.given() && a.config.given()) {
     refuse("--config", "give --problem or --config, not both (they read the same keys)");
@@ -237,6 +276,7 @@ SwingSpec problem_file(const PlanArgs& a, const std::optional<SwingMode>& mode) 
     // A plan's own output holds its effective problem under "problem".
     if (a.config.given() && document.is_object() && document.contains("problem") &&
         document["problem"].is_object()) {
+      read_plan_record(document, record);
       document = nlohmann::json(document["problem"]);
     }
     if (mode) {
@@ -272,15 +312,17 @@ void apply_problem_sets(const std::vector<std::string>& sets, SwingSpec* out) {
   }
 }
 
-// `stoft plan --grid`: every cell of the problem keys' product planned, one CSV row each.
-int plan_grid_command(const PlanArgs& a, const SwingSpec& spec, const stoft::solvers::Options& options) {
+// `stoft plan --grid`: every cell of the problem keys' product planned, one CSV row each, and
+// the sidecar FILE.csv.config.json (the base problem, solver and grid) that reruns it.
+int plan_grid_command(const PlanArgs& a, const std::vector<std::string>& grid, const SwingSpec& spec,
+                      const stoft::solvers::Options& options) {
   std::string why;
   if (!a.out.given()) refuse("--grid", "needs --out FILE.csv");
   if (a.samples.given()) refuse("--samples", "not with --grid");
   const nlohmann::json document = stoft::reports::problem_to_json(spec);
   std::vector<stoft::cli::PlanAxis> axes;
   double cells = 1.0;
-  for (const auto& text : a.grid) {
+  for (const auto& text : grid) {
     stoft::cli::PlanAxis axis;
     if (!stoft::cli::parse_plan_axis(document, text, false, &axis, &why)) throw BadInput{why};
     for (const auto& other : axes) {
@@ -292,7 +334,16 @@ int plan_grid_command(const PlanArgs& a, const SwingSpec& spec, const stoft::sol
   // A million plans is minutes with the penalty backends; more is several runs.
   if (cells > 1e6) refuse("--grid", "more than 1000000 cells");
   const std::string csv = stoft::cli::run_plan_grid(spec, options, axes);
-  if (!stoft::reports::write_file_atomically(a.out.value, csv, &why)) refuse(a.out.name(), why);
+  const nlohmann::ordered_json record = {{"problem", document},
+                                         {"solver", options.backend},
+                                         {"solver_options", stoft::reports::solver_options_to_json(options)},
+                                         {"grid", grid}};
+  stoft::reports::AtomicFiles files;
+  if (!files.stage(a.out.value, csv, &why) ||
+      !files.stage(stoft::reports::config_sidecar(a.out.value), stoft::reports::config_text(record), &why) ||
+      !files.commit(&why)) {
+    refuse(a.out.name(), why);
+  }
   std::cout << "plan: " << static_cast<long long>(cells) << " cells; " << a.out.value << '\n';
   return 0;
 }
@@ -344,7 +395,10 @@ int run_plan(const PlanArgs& a) {
         int(integer_flag(a.extra_waypoints, 0, stoft::planners::kMaxExtraWaypoints));
   }
 
-  SwingSpec spec = problem_file(a, mode);
+  PlanRecord record;
+  SwingSpec spec = problem_file(a, mode, &record);
+  if (record.solver && !a.solver.given()) options.backend = *record.solver;
+  if (record.time_limit_s && !a.time_limit.given()) options.time_limit_s = *record.time_limit_s;
   apply_problem_sets(a.sets, &spec);
   if (mode) spec.mode = *mode;
   if (kick_pos) spec.via = *kick_pos;
@@ -359,7 +413,9 @@ int run_plan(const PlanArgs& a) {
   spec.vector_unit = g_vector_unit;
 
   std::string why;
-  if (!a.grid.empty()) return plan_grid_command(a, spec, options);
+  if (const auto& grid = a.grid.empty() ? record.grid : a.grid; !grid.empty()) {
+    return plan_grid_command(a, grid, spec, options);
+  }
   if (a.out.given()) refuse(a.out.name(), "only with --grid");
   if (!spec.validate(&why)) throw BadInput{"invalid problem: " + in_user_terms(why)};
 
@@ -442,7 +498,7 @@ int run_bench_plan(const BenchArgs& a) {
   // The sampled penalties' vector kernels on this machine (the plans are the same with either).
   out["sample_kernels"] = std::string(stoft::planners::to_string(stoft::planners::resolve(g_vector_unit)));
   out["timing"] = "wall time of one plan_swing call; percentiles nearest-rank over all solves";
-  if (a.config.given()) out["config"] = stoft::reports::bench_plan_schema().to_tree(settings);
+  stoft::reports::record_config(&out, stoft::reports::bench_plan_schema().to_tree(settings));
   std::cout << out.dump(2, ' ', false, kReplaceInvalidUtf8) << '\n';
   return 0;
 }
@@ -583,11 +639,8 @@ int run_dataset_kicks(const DatasetArgs& a) {
   }
   nlohmann::json dataset;
   if (!stoft::reports::generate_kick_dataset(count, seed, &dataset, &why)) refuse("dataset kicks", why);
-  if (a.config.given()) {
-    settings.dataset = {count, seed};
-    dataset["config"] = nlohmann::json::parse(
-        stoft::reports::kick_dataset_schema().to_tree(settings).dump());
-  }
+  settings.dataset = {count, seed};
+  stoft::reports::record_config(&dataset, stoft::reports::kick_dataset_schema().to_tree(settings));
   const std::string text = stoft::reports::kick_dataset_text(dataset);
   if (!stoft::reports::write_file_atomically(a.out.value, text, &why)) refuse(a.out.name(), why);
   return 0;

@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "stoft/reports/atomic_output.h"
+#include "stoft/reports/config_record.h"
 #include "stoft/reports/number_text.h"
 #include "stoft/reports/problem_io.h"
 #include "sim_command.h"
@@ -125,12 +126,10 @@ int SimCommand::run_robot_kick() const {
   if (want_render && !recorder.ok(&why)) return refuse_flag("--render", why);
   if (!outputs.commit(&why)) return refuse_flag(want_log ? "--log" : "--render", why);
   auto out = robot_episode_json(angle_deg, r);
-  if (configured()) {
-    // The effective configuration, flags applied: what reruns this episode with --config.
-    tree.robot = config;
-    tree.scenario = "kick";
-    out["config"] = config::run_schema().to_tree(tree);
-  }
+  // The effective configuration, flags applied: what reruns this episode with --config.
+  tree.robot = config;
+  tree.scenario = "kick";
+  reports::record_config(&out, config::run_schema().to_tree(tree));
   std::cout << out.dump(2) << '\n';
   return r.shot.outcome == sim::Outcome::not_kicked ? 1 : 0;
 }

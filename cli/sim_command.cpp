@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "stoft/reports/atomic_output.h"
+#include "stoft/reports/config_record.h"
 #include "stoft/reports/number_text.h"
 #include "config_command.h"
 #include "hil_command.h"
@@ -294,13 +295,11 @@ int SimCommand::run() const {
   }
   if (!outputs.commit(&why)) return refuse(want_log ? "--log" : "--render", why);
   auto out = episode_json(angle_deg, result);
-  if (configured()) {
-    // The effective configuration, flags applied: what reruns this episode with --config.
-    tree.robot.kick = config;
-    tree.robot.kick.textured = false;
-    tree.scenario = "foot-kick";
-    out["config"] = config::run_schema().to_tree(tree);
-  }
+  // The effective configuration, flags applied: what reruns this episode with --config.
+  tree.robot.kick = config;
+  tree.robot.kick.textured = false;
+  tree.scenario = "foot-kick";
+  reports::record_config(&out, config::run_schema().to_tree(tree));
   std::cout << out.dump(2) << '\n';
   return result.outcome == sim::Outcome::not_kicked ? kExitRefused : 0;
 }

@@ -30,6 +30,7 @@ stoft_layer(reports
     src/runtime_report.cpp
     src/runtime_report_markdown.cpp
     src/command_config.cpp
+    src/config_record.cpp
     src/frame_io.cpp
   DEPS stoft::config stoft::sim stoft::control stoft::planners stoft::solvers nlohmann_json::nlohmann_json
   PRIVATE_DEPS yaml-cpp)

@@ -41,7 +41,10 @@ const Table<RunConfig>& run_schema() {
 }
 
 bool sweepable(const std::string& key) {
-  return key != "scenario.name" && key.rfind("sweep.", 0) != 0 && run_schema().find(key) != nullptr;
+  // scenario.planner and scenario.seed are sim's alone: a sweep runs sweep.planners and derives
+  // every episode's seed from sweep.seed.
+  return key != "scenario.name" && key != "scenario.planner" && key != "scenario.seed" &&
+         key.rfind("sweep.", 0) != 0 && run_schema().find(key) != nullptr;
 }
 
 bool load(const Json& document, const std::vector<std::string>& sets, RunConfig* config,

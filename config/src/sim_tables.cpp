@@ -74,6 +74,17 @@ const Table<FootKickConfig>& foot_kick_table() {
              "episode end after the swing starts", true);
     t.number("scenario.rest_speed", &FootKickConfig::rest_speed, "m/s", 0.0, 10.0,
              "the ball is at rest below this speed", true);
+    // stoft sim's planner and episode seed, so that its record reruns it; a sweep runs each
+    // of sweep.planners and derives each episode's seed.
+    t.choice<KickPlannerKind>(
+        "scenario.planner", &FootKickConfig::planner, {"stoft", "baseline"},
+        [](KickPlannerKind k) { return std::string(planners::to_string(k)); },
+        [](const std::string& s) { return *planners::kick_planner_from_string(s); },
+        "the episode's kick planner (stoft sim --planner); a sweep runs each of sweep.planners");
+    t.add(KeyInfo{"scenario.seed", Kind::integer, "", 0, 9007199254740992.0, false, false, {},
+                  "the episode's seed (stoft sim --seed); a sweep derives each one's from sweep.seed"},
+          [](const FootKickConfig& c) { return Json(c.seed); },
+          [](FootKickConfig& c, const Json& v) { c.seed = v.get<std::uint64_t>(); });
     // planner.* and limits.* are both fields of the swing spec.
     Table<planners::SwingSpec> swing;
     for (const auto& k : swing_table().keys()) {
@@ -152,6 +163,14 @@ const Table<RobotKickConfig>& robot_kick_table() {
     t.mount("", &RobotKickConfig::chain, chain);
     t.number("robot.impact_speed", &RobotKickConfig::impact_speed, "m/s", 0.0, 20.0,
              "foot speed at impact the request asks for (0: the shot's)");
+    t.choice<std::optional<planners::KickStyle>>(
+        "robot.style", &RobotKickConfig::style, {"strategy", "toe", "inside"},
+        [](std::optional<planners::KickStyle> s) { return s ? std::string(planners::to_string(*s)) : "strategy"; },
+        [](const std::string& s) {
+          return s == "strategy" ? std::nullopt
+                                 : std::optional(s == "toe" ? planners::KickStyle::toe : planners::KickStyle::inside);
+        },
+        "the kick style the request asks for (stoft sim --style; strategy: the strategy's choice)");
     t.number("robot.settle_time", &RobotKickConfig::settle_time, "s", 0.0, 60.0,
              "standing before the kick request");
     t.number("robot.stand_after", &RobotKickConfig::stand_after, "s", 0.0, 60.0,

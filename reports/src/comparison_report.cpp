@@ -291,6 +291,7 @@ std::string comparison_markdown(const Comparison& c, const std::vector<SolverSum
 
   md += "## How it was produced\n\n";
   md += "- Command: `" + ctx.command_line + "`\n";
+  if (!ctx.config_line.empty()) md += "- " + ctx.config_line + "\n";
   md += "- Date: " + ctx.date_utc + "; the run took " + printf_text("%.0f s", ctx.elapsed_s) + ".\n";
   md += "- Machine: " + ctx.machine.cpu_model + ", " + std::to_string(ctx.machine.cores) +
         " cores online (nproc). Load average (1, 5, 15 min) at the start " +

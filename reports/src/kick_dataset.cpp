@@ -190,7 +190,7 @@ std::string kick_dataset_text(const nlohmann::json& dataset) {
   for (const char* key : {"generator", "seed", "count"}) {
     text += "  \"" + std::string(key) + "\": " + dataset.at(key).dump() + ",\n";
   }
-  // The effective configuration when --config/--set made it (reports/command_config.h).
+  // The effective configuration the command records (reports/config_record.h).
   if (dataset.contains("config")) text += "  \"config\": " + dataset.at("config").dump() + ",\n";
   text += "  \"problems\": [\n";
   const auto& problems = dataset.at("problems");

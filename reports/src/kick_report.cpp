@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "stoft/reports/atomic_output.h"
+#include "stoft/reports/command_config.h"
+#include "stoft/reports/config_record.h"
 #include "stoft/reports/number_text.h"
 #include "stoft/reports/episode_records.h"
 #include "stoft/sim/robot_kick_experiments.h"
@@ -215,7 +217,8 @@ int write_kick_report(const KickReportOptions& options, std::ostream& progress, 
         "figure shows the striking point (the centre of the foot's striker sphere) in the kick "
         "frame: origin at the kicking hip at lift-off, x along the heading, y left, z up; "
         "references dashed, measurements solid. Regenerate with `stoft report kicks --out "
-     << out_ << "`; each kick alone with the command under its title.\n\n";
+     << out_ << "`; each kick alone with the command under its title.\n\n"
+     << configuration_line(dir + kConfigFile, "stoft report kicks") << "\n\n";
   for (const sim::RobotKickExperiment& e : experiments) {
     std::ostringstream log_text;
     log_text.precision(6);
@@ -259,7 +262,9 @@ int write_kick_report(const KickReportOptions& options, std::ostream& progress, 
              << number_or_dash(r.shot.planned_impact_speed, 3) << "), swing "
              << number_or_dash(r.single_support, 3) << " s\n";
   }
-  if (!files.stage(dir + "report.md", md.str(), why) || !files.commit(why)) {
+  const config::Json tree = kick_report_schema().to_tree(KickReportConfig{options});
+  if (!files.stage(dir + "report.md", md.str(), why) ||
+      !files.stage(dir + kConfigFile, config_text(tree), why) || !files.commit(why)) {
     *why = "--out: " + *why;
     return 2;
   }

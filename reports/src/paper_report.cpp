@@ -7,7 +7,9 @@
 #include <nlohmann/json.hpp>
 
 #include "paper_report_parts.h"
+#include "stoft/reports/command_config.h"
 #include "stoft/reports/comparison_report.h"
+#include "stoft/reports/config_record.h"
 
 namespace stoft::reports {
 
@@ -83,6 +85,7 @@ std::string markdown(const Context& c, const std::vector<Experiment>& experiment
      << " --jobs " << c.options.jobs << "`" << (c.options.quick ? " (the reduced CI study)" : "")
      << ". Each experiment's own command is under its title; the sub-folders are exactly what "
         "those commands write.\n\n"
+     << configuration_line(c.dir + kConfigFile, "stoft report paper") << "\n\n"
      << "Machine: " << machine.cpu_model << ", " << machine.cores << " cores, load average "
      << fixed(load[0], 2) << " at the end; the paper's is an Intel Core i7-12700H (l. 552). "
      << "Wall time of this run: " << fixed(elapsed_s, 0) << " s. Date: " << utc_now() << ".\n\n";
@@ -178,7 +181,9 @@ int write_paper_report(const PaperReportOptions& options, std::ostream& progress
              << " s\n";
   }
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  const config::Json tree = paper_report_schema().to_tree(PaperReportConfig{options});
   if (!files.stage(c.dir + "report.md", paper::markdown(c, experiments, elapsed), why) ||
+      !files.stage(c.dir + kConfigFile, config_text(tree), why) ||
       !files.stage(c.dir + "results.json",
                    paper::results_json(experiments, options.quick).dump(2) + "\n", why) ||
       !files.commit(why)) {

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "stoft/reports/bench.h"
+#include "stoft/reports/command_config.h"
 #include "stoft/solvers/registry.h"
 
 namespace stoft::reports {
@@ -211,6 +212,8 @@ std::string reference_set_text(const std::string& problems_file, const Reference
   text += "  \"generator\": \"stoft dataset reference\",\n";
   text += "  \"problems_file\": " + json(problems_file).dump(-1, ' ', false, replace) + ",\n";
   text += "  \"settings\": " + settings_to_json(settings).dump() + ",\n";
+  // The effective tree that reruns it with --config (reports/config_record.h).
+  text += "  \"config\": " + reference_schema().to_tree(ReferenceConfig{problems_file, settings}).dump(-1, ' ', false, replace) + ",\n";
   text += "  \"count\": " + std::to_string(entries.size()) + ",\n";
   text += "  \"converged\": " + std::to_string(converged) + ",\n";
   text += "  \"references\": [\n";

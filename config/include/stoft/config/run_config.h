@@ -50,7 +50,8 @@ const Table<RunConfig>& run_schema();
 bool load(const Json& document, const std::vector<std::string>& sets, RunConfig* config,
           std::string* why);
 
-// The keys a grid may sweep: every key but scenario.name and sweep.*.
+// The keys a grid may sweep: every key but scenario.name, scenario.planner, scenario.seed and
+// sweep.*.
 bool sweepable(const std::string& key);
 
 }  // namespace stoft::config

@@ -28,6 +28,7 @@ std::string utc_now();
 // What the Markdown says about how the run was made.
 struct RunContext {
   std::string command_line;
+  std::string config_line;  // report.md's pointer to config.json (config_record.h); "": none
   std::string problems_file;
   std::string reference_file;  // empty: no reference file was read
   std::string reference_settings;
