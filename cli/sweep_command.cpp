@@ -360,13 +360,15 @@ int check_size(const config::RunConfig& rc, const std::vector<config::GridAxis>&
                                 " a sweep may run (run several sweeps with their own --seed)");
 }
 
-// Settings from --config/--set that an angle-only sweep's record does not hold.
+// Settings from --config/--set that an angle-only sweep's record does not hold (the keys a
+// sweep sets itself, such as sim's scenario.seed, are not settings of the sweep).
 nlohmann::ordered_json unrecorded_settings(const config::RunConfig& rc) {
   const auto now = config::run_schema().to_values(rc);
   const auto defaults = config::run_schema().to_values(config::RunConfig{});
   nlohmann::ordered_json settings = nlohmann::ordered_json::object();
   for (std::size_t i = 0; i < now.size(); ++i) {
-    if (!recorded_by_angle_sweep(now[i].first) && now[i].second != defaults[i].second) {
+    if (!recorded_by_angle_sweep(now[i].first) && config::sweepable(now[i].first) &&
+        now[i].second != defaults[i].second) {
       settings[now[i].first] = now[i].second;
     }
   }

@@ -11,7 +11,8 @@ add_executable(stoft_cli_tests
   hostile_input_test.cpp
   kick_report_test.cpp
   plan_grid_test.cpp
-  command_config_test.cpp)
+  command_config_test.cpp
+  config_record_test.cpp)
 target_link_libraries(stoft_cli_tests PRIVATE stoft::reports stoft::config GTest::gtest_main)
 target_compile_definitions(stoft_cli_tests PRIVATE
   STOFT_EXE="$<TARGET_FILE:stoft>"

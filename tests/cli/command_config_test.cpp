@@ -64,10 +64,11 @@ TEST(CommandConfig, DatasetKicksPrecedence) {
     EXPECT_EQ(configured.at("problems"), plain.at("problems"));
     EXPECT_EQ(configured.at("count"), plain.at("count"));
     EXPECT_EQ(configured.at("seed"), plain.at("seed"));
-    // The record holds the effective values, flags included; without --config/--set none.
+    // The record holds the effective values, flags included, and the flags alone record the
+    // same tree.
     EXPECT_EQ(configured.at("config").at("dataset").at("count"), plain.at("count"));
     EXPECT_EQ(configured.at("config").at("dataset").at("seed"), plain.at("seed"));
-    EXPECT_FALSE(plain.contains("config"));
+    EXPECT_EQ(plain.at("config"), configured.at("config"));
   }
   // The output reruns itself.
   ASSERT_EQ(run_stoft({"dataset", "kicks", "--config", file, "--out", dir + "/a.json"}).exit_code, 0);
@@ -101,7 +102,10 @@ TEST(CommandConfig, BenchPlanPrecedenceAndRecord) {
   EXPECT_EQ(flagged.at("repeats"), 4);
   EXPECT_EQ(flagged.at("config").at("bench").at("repeats"), 4);
   EXPECT_EQ(flagged.at("config").at("bench").at("problems"), problems);
-  EXPECT_FALSE(repeats({"--repeats", "2"}).contains("config"));
+  // Without --config/--set the record holds the defaults and the flags.
+  const json plain = repeats({"--repeats", "2"});
+  EXPECT_EQ(plain.at("config").at("bench").at("repeats"), 2);
+  EXPECT_EQ(plain.at("config").at("bench").at("solvers"), json::array({"lbfgs"}));
   expect_refused(run_stoft({"bench", "plan", "--set", "bench.solvers=lbfgs;simplex"}), "bench.solvers");
   expect_refused(run_stoft({"bench", "plan", "--set", "bench.repeat=3"}), "bench.repeat");
 }
@@ -130,7 +134,7 @@ TEST(CommandConfig, CalibratePrecedenceAndRecord) {
   EXPECT_EQ(c.at("alpha"), p.at("alpha"));
   EXPECT_EQ(c.at("kicks"), 6);
   EXPECT_EQ(c.at("config").at("calibrate").at("data"), dir + "/b.csv");
-  EXPECT_FALSE(p.contains("config"));
+  EXPECT_EQ(p.at("config"), c.at("config"));  // the flag's run records the same tree
 
   expect_refused(run_stoft({"calibrate", "--generate", dir + "/x.csv", "--set",
                             "calibrate.synthetic.noise=-1"}), "calibrate.synthetic.noise");
@@ -155,7 +159,10 @@ TEST(CommandConfig, ComparePrecedenceAndRecord) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 3);
   ASSERT_EQ(run_stoft({"compare", "--problems", problems, "--solvers", "lbfgs", "--repeats", "1",
                        "--out", dir + "/plain"}).exit_code, 0);
-  EXPECT_FALSE(exists(dir + "/plain/config.json"));
+  // The flags alone record their tree too (the problems as given, the flag's one solver).
+  const json plain = parse(read_file(dir + "/plain/config.json"));
+  EXPECT_EQ(plain.at("compare").at("solvers"), json::array({"lbfgs"}));
+  EXPECT_EQ(plain.at("compare").at("problems"), problems);
 
   expect_refused(run_stoft({"compare", "--set", "compare.repeats=0", "--out", dir + "/bad"}),
                  "compare.repeats");

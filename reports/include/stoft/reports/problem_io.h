@@ -68,7 +68,8 @@ struct NamedProblem {
 };
 
 // A problem set: a JSON/YAML object with a "problems" array (the dataset files), or a bare
-// array. Each entry is applied onto default_kick_spec() and must pass SwingSpec::validate.
+// array (beside it the generator's generator, seed, count, config and description). Each entry
+// is applied onto default_kick_spec() and must pass SwingSpec::validate.
 bool load_problem_set(const std::string& path, std::vector<NamedProblem>* problems,
                       std::string* why);
 
