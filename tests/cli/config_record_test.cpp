@@ -1,7 +1,8 @@
 // Every output records its full effective configuration (defaults included, flags applied)
 // whether or not --config/--set was given, and `--config <that record>` reruns the command to
 // the same files, the wall-clock timings aside: sim (the lab and the robot), the default
-// angle-only sweep, compare, plan, plan --grid and calibrate --generate, through the binary.
+// angle-only sweep, compare, plan, plan --grid, calibrate --generate and frames evaluate --json,
+// through the binary.
 
 #include <gtest/gtest.h>
 
@@ -175,6 +176,18 @@ TEST(ConfigRecord, SyntheticLogsHaveASidecarThatRerunsThem) {
   ASSERT_EQ(run_stoft({"calibrate", "--config", dir + "/a.csv.config.json", "--generate", dir + "/b.csv"})
                 .exit_code, 0);
   EXPECT_EQ(read_file(dir + "/b.csv"), read_file(dir + "/a.csv"));
+}
+
+TEST(ConfigRecord, FramesEvaluateJsonRerunsFromItsRecord) {
+  const std::string dir = test_dir();
+  const std::string frames = std::string(STOFT_SOURCE_DIR) + "/datasets/frames-small";
+  ASSERT_EQ(run_stoft({"frames", "evaluate", "--dir", frames, "--set",
+                       "perception.ball_detector.min_value=60", "--json", dir + "/a.json"}).exit_code, 0);
+  const json a = json::parse(read_file(dir + "/a.json"));
+  EXPECT_EQ(a.at("config"), run_json({"config", "show", "--set", "perception.ball_detector.min_value=60"}));
+  ASSERT_EQ(run_stoft({"frames", "evaluate", "--dir", frames, "--config", dir + "/a.json", "--json",
+                       dir + "/b.json"}).exit_code, 0);
+  EXPECT_EQ(read_file(dir + "/b.json"), read_file(dir + "/a.json"));
 }
 
 }  // namespace
