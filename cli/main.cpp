@@ -334,13 +334,14 @@ int plan_grid_command(const PlanArgs& a, const std::vector<std::string>& grid, c
   // A million plans is minutes with the penalty backends; more is several runs.
   if (cells > 1e6) refuse("--grid", "more than 1000000 cells");
   const std::string csv = stoft::cli::run_plan_grid(spec, options, axes);
+  namespace reports = stoft::reports;
   const nlohmann::ordered_json record = {{"problem", document},
                                          {"solver", options.backend},
-                                         {"solver_options", stoft::reports::solver_options_to_json(options)},
+                                         {"solver_options", reports::solver_options_to_json(options)},
                                          {"grid", grid}};
-  stoft::reports::AtomicFiles files;
+  reports::AtomicFiles files;
   if (!files.stage(a.out.value, csv, &why) ||
-      !files.stage(stoft::reports::config_sidecar(a.out.value), stoft::reports::config_text(record), &why) ||
+      !files.stage(reports::config_sidecar(a.out.value), reports::config_text(record), &why) ||
       !files.commit(&why)) {
     refuse(a.out.name(), why);
   }

@@ -165,10 +165,12 @@ const Table<RobotKickConfig>& robot_kick_table() {
              "foot speed at impact the request asks for (0: the shot's)");
     t.choice<std::optional<planners::KickStyle>>(
         "robot.style", &RobotKickConfig::style, {"strategy", "toe", "inside"},
-        [](std::optional<planners::KickStyle> s) { return s ? std::string(planners::to_string(*s)) : "strategy"; },
-        [](const std::string& s) {
-          return s == "strategy" ? std::nullopt
-                                 : std::optional(s == "toe" ? planners::KickStyle::toe : planners::KickStyle::inside);
+        [](std::optional<planners::KickStyle> s) {
+          return s ? std::string(planners::to_string(*s)) : std::string("strategy");
+        },
+        [](const std::string& s) -> std::optional<planners::KickStyle> {
+          if (s == "strategy") return std::nullopt;
+          return s == "toe" ? planners::KickStyle::toe : planners::KickStyle::inside;
         },
         "the kick style the request asks for (stoft sim --style; strategy: the strategy's choice)");
     t.number("robot.settle_time", &RobotKickConfig::settle_time, "s", 0.0, 60.0,

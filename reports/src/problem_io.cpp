@@ -731,7 +731,8 @@ bool load_problem_set(const std::string& path, std::vector<NamedProblem>* proble
   if (document.is_object()) {
     std::string detail;
     Reader checker(&detail);
-    if (!checker.object(document, "", {"generator", "seed", "count", "config", "description", "problems"})) {
+    if (!checker.object(document, "",
+                        {"generator", "seed", "count", "config", "description", "problems"})) {
       *why = "'" + path + "': " + detail;
       return false;
     }

@@ -213,7 +213,8 @@ std::string reference_set_text(const std::string& problems_file, const Reference
   text += "  \"problems_file\": " + json(problems_file).dump(-1, ' ', false, replace) + ",\n";
   text += "  \"settings\": " + settings_to_json(settings).dump() + ",\n";
   // The effective tree that reruns it with --config (reports/config_record.h).
-  text += "  \"config\": " + reference_schema().to_tree(ReferenceConfig{problems_file, settings}).dump(-1, ' ', false, replace) + ",\n";
+  const auto tree = reference_schema().to_tree(ReferenceConfig{problems_file, settings});
+  text += "  \"config\": " + tree.dump(-1, ' ', false, replace) + ",\n";
   text += "  \"count\": " + std::to_string(entries.size()) + ",\n";
   text += "  \"converged\": " + std::to_string(converged) + ",\n";
   text += "  \"references\": [\n";

@@ -116,7 +116,9 @@ TEST(ConfigRecord, DefaultAngleSweepRerunsFromItsRunJson) {
     EXPECT_EQ(read_file(dir + "/a/" + f), read_file(dir + "/b/" + f)) << f;
   }
   // report.md differs only in the Run section: the command line and the wall time.
-  auto made = [](const std::string& text) { return without_lines(without_lines(text, "stoft sweep"), "Wall time"); };
+  auto made = [](const std::string& text) {
+    return without_lines(without_lines(text, "stoft sweep"), "Wall time");
+  };
   EXPECT_EQ(made(read_file(dir + "/a/report.md")), made(read_file(dir + "/b/report.md")));
   EXPECT_EQ(json::parse(read_file(dir + "/b/run.json")).at("config"), run.at("config"));
 }
