@@ -51,6 +51,11 @@ TEST(KickReport, HardwareKickWritesItsLogEpisodeFiguresAndReport) {
   EXPECT_NE(report.find("stoft sim --scenario kick --angle 0 --impact-speed 3"), std::string::npos);
   EXPECT_NE(report.find("(hardware-foot-position.svg)"), std::string::npos);
   EXPECT_EQ(report.find("## Toe kick"), std::string::npos) << "--only hardware";
+  // Without --config/--set the report records its tree beside it, and report.md points to it.
+  const json config = json::parse(read_file(out + "/config.json"));
+  EXPECT_EQ(config["report"]["only"], json::array({"hardware"}));
+  EXPECT_EQ(config["report"]["out"], out);
+  EXPECT_NE(report.find("Configuration: `config.json` beside this report"), std::string::npos);
 }
 
 TEST(KickReport, UnknownExperimentExitsTwoAndWritesNothing) {

@@ -101,7 +101,12 @@ TEST(PaperReport, QuickRunWritesEveryExperimentsRowsAndFigures) {
 
   const json results = json::parse(read_file(out + "/results.json"));
   EXPECT_TRUE(results["quick"].get<bool>());
+  // The effective tree beside the report (flags applied), named by report.md.
+  const json config = json::parse(read_file(out + "/config.json"));
+  EXPECT_TRUE(config["report"]["quick"].get<bool>());
+  EXPECT_EQ(config["report"]["jobs"], 2);
   const std::string md = read_file(out + "/report.md");
+  EXPECT_NE(md.find("`stoft report paper --config " + out + "/config.json` reruns it"), std::string::npos);
   const auto by_id = sections(md);
   std::set<std::string> seen;
   for (const json& e : results["experiments"]) {

@@ -3,9 +3,9 @@
 // (config/run_config.h): each command's settings and the Options structs it uses, as dotted
 // keys under the command's name, through the same schema and loader (config::load_tree), so
 // that `--config FILE` and `--set KEY=VALUE` mean the same everywhere. Precedence, lowest first:
-// the defaults here, --config, --set, the command's flags. When either was given, the command's
-// outputs record the effective tree under "config" (a directory report: config.json), which
-// reruns it with --config.
+// the defaults here, --config, --set, the command's flags. Every output records the effective
+// tree, given flags or not, where reports/config_record.h says (a JSON output under "config", a
+// directory report in config.json), which reruns it with --config.
 //
 //   compare.*           stoft compare              (CompareSettings)
 //   reference.*         stoft dataset reference    (ReferenceSettings, its gradient_tolerances
