@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "stoft/reports/config_record.h"
 #include "stoft/reports/number_text.h"
 #include "stoft/reports/frame_io.h"
 #include "stoft/reports/goal_evaluation.h"
@@ -392,7 +393,8 @@ int FramesCommand::evaluate() const {
     if (!perception::detect_goal(image.view(), camera, goal_options, &goal, &why)) return refuse("--set", why);
     tally.goal.count(row.file, t, camera, goal, goal_options);
   }
-  const nlohmann::ordered_json j = tally.json(rows.size());
+  nlohmann::ordered_json j = tally.json(rows.size());
+  reports::record_config(&j, config::run_schema().to_tree(rc));  // reruns with --config
   tally.print(rows.size());
   if (!json_.empty()) {
     std::ofstream out(json_);
