@@ -32,6 +32,8 @@ const Table<perception::BallDetectorOptions>& ball_detector_table() {
     t.number("max_saturation", &B::max_saturation, "", 0.0, 1.0,
              "white mask: pixels at most this saturated", true, true);
     t.integer("min_value", &B::min_value, "levels", 0, 255, "white mask: pixels at least this bright");
+    t.integer("white_min_value", &B::white_min_value, "levels", 0, 255,
+              "opaque-white mask (goal detector, thickness check): pixels at least this bright");
     t.number("strict_saturation", &B::strict_saturation, "", 0.0, 1.0,
              "the strict pass through a net: pixels at most this saturated", true);
     t.integer("open_px", &B::open_px, "px", 0, 31, "opening that cuts thin parts (lines, posts) off a region");

@@ -126,6 +126,7 @@ bool BallDetectorOptions::validate(std::string* why) const {
   if (!std::isfinite(ball_radius) || ball_radius <= 0.0) return fail(why, "ball_radius: must be > 0");
   if (!(max_saturation > 0.0 && max_saturation < 1.0)) return fail(why, "max_saturation: must be in (0, 1)");
   if (min_value < 0 || min_value > 255) return fail(why, "min_value: must be in [0, 255]");
+  if (white_min_value < 0 || white_min_value > 255) return fail(why, "white_min_value: must be in [0, 255]");
   if (!(strict_saturation > 0.0 && strict_saturation <= max_saturation)) {
     return fail(why, "strict_saturation: must be in (0, max_saturation]");
   }
@@ -312,7 +313,7 @@ struct DetectPass {
     // stricter white mask (three quarters of the saturation) keeps the opaque posts, shaded
     // ones too, and drops the translucent net, for the goal detector.
     const int sat_num = static_cast<int>(std::lround(o.max_saturation * 1024.0));
-    const int white_value = o.min_value;  // and three quarters of the saturation
+    const int white_value = o.white_min_value;  // and three quarters of the saturation
     for (int y = 0; y < H; ++y) {
       const std::uint8_t* p = image.rgb + static_cast<std::size_t>(y) * W * 3;
       std::uint8_t* m = s.mask.ptr<std::uint8_t>(y);

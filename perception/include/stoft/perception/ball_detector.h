@@ -32,9 +32,15 @@ struct BallDetectorOptions {
   double ball_radius = 0.1125;  // m (planners::BallParams' default)
   // Candidate pixels: saturation (max - min) / max at most this and value (max channel,
   // 0-255) at least min_value. Grass has saturation ~0.55 (lit or shaded), the goal's
-  // translucent net over grass ~0.21, the white ball ~0 plus the sensor noise.
+  // translucent net over grass ~0.21, the white ball ~0 plus the sensor noise. The value bound
+  // only drops pixels so dark that a few levels of noise decide their saturation: the shaded
+  // side of a ball in a shadow (the goal's, a leg's) is 40-60, and cutting it shrinks the
+  // fitted circle (the size cue then disagrees with the ground cue).
   double max_saturation = 0.12;
-  int min_value = 55;
+  int min_value = 35;
+  // The opaque-white mask (posts, lines, the ball's lit side; the goal detector's input and the
+  // thickness check's): three quarters of max_saturation and value at least this.
+  int white_min_value = 55;
   // A region with no ball is searched again at this saturation of the image smoothed over
   // 3x3 pixels: a ball behind the goal's net stays (~0.01), the net over grass goes (>= 0.06).
   double strict_saturation = 0.04;
