@@ -45,6 +45,10 @@ const Table<perception::BallDetectorOptions>& ball_detector_table() {
     t.number("min_confidence", &B::min_confidence, "", 0.0, 1.0, "a whole region's candidate needs this");
     t.number("min_part_confidence", &B::min_part_confidence, "", 0.0, 1.0,
              "a candidate opened out of a region or found by the strict pass needs this");
+    t.number("outlined_part_coverage", &B::outlined_part_coverage, "", 0.0, 1.0,
+             "a part whose inliers cover this much of its circle and whose size agrees with its range...");
+    t.number("min_outlined_part_confidence", &B::min_outlined_part_confidence, "", 0.0, 1.0,
+             "...needs only this confidence (a ball through the net or beside a post)");
     t.number("min_thickness", &B::min_thickness, "", 0.0, 1.0,
              "a candidate's opaque-white disc over its radius (pieces of a post or bar are thinner)");
     t.number("min_part_thickness", &B::min_part_thickness, "", 0.0, 1.0,

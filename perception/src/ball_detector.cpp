@@ -144,6 +144,12 @@ bool BallDetectorOptions::validate(std::string* why) const {
   if (!(min_part_confidence >= 0.0 && min_part_confidence <= 1.0)) {
     return fail(why, "min_part_confidence: must be in [0, 1]");
   }
+  if (!(outlined_part_coverage >= 0.0 && outlined_part_coverage <= 1.0)) {
+    return fail(why, "outlined_part_coverage: must be in [0, 1]");
+  }
+  if (!(min_outlined_part_confidence >= 0.0 && min_outlined_part_confidence <= 1.0)) {
+    return fail(why, "min_outlined_part_confidence: must be in [0, 1]");
+  }
   if (!(min_thickness >= 0.0 && min_thickness <= 1.0)) return fail(why, "min_thickness: must be in [0, 1]");
   if (!(min_part_thickness >= 0.0 && min_part_thickness <= 1.0)) {
     return fail(why, "min_part_thickness: must be in [0, 1]");
@@ -504,6 +510,14 @@ struct DetectPass {
     }
   }
 
+  // The confidence a candidate of `source` needs: a whole region min_confidence; a part
+  // min_part_confidence, or less when its outline is seen and its size agrees with its range.
+  double min_confidence_of(int source, const BallDetection& d) const {
+    if (source == 0) return o.min_confidence;
+    const bool outlined = !d.airborne && !d.size_mismatch && d.coverage >= o.outlined_part_coverage;
+    return outlined ? std::min(o.min_part_confidence, o.min_outlined_part_confidence) : o.min_part_confidence;
+  }
+
   // One region's boundary `contour`: the cone fit and its checks against `check` (the
   // mask the region came from, closed). True when it made an accepted candidate.
   bool examine(const std::vector<cv::Point>& contour, const cv::Mat& check, int source) {
@@ -576,7 +590,7 @@ struct DetectPass {
     cand.confidence = d.confidence;
     // Parts left by the opening and regions of the strict pass are pieces of something
     // larger (a goal's corner, a line's end can pass for a ball): they need more.
-    if (d.confidence < (source == 0 ? o.min_confidence : o.min_part_confidence)) {
+    if (d.confidence < min_confidence_of(source, d)) {
       drop(cand, "confidence under min_confidence");
       return false;
     }

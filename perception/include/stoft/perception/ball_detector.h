@@ -63,6 +63,13 @@ struct BallDetectorOptions {
   // The same for a part of a region left by opening its thin parts away and for a region of
   // the strict pass (pieces of larger white things: a goal's corner, a line's end).
   double min_part_confidence = 0.85;
+  // A part whose two range cues agree and whose inliers cover at least outlined_part_coverage
+  // of its circle needs only min_outlined_part_confidence: a ball seen through the goal's net
+  // or beside a post keeps its whole outline and its size, only the ring around it is not all
+  // background; the pieces of the goal's frame that the opening cuts out lose the part of their
+  // outline that joined the post or the bar (about two thirds is left) or disagree in size.
+  double outlined_part_coverage = 0.75;
+  double min_outlined_part_confidence = 0.7;
   // The candidate's opaque-white pixels must hold a disc of at least this fraction of its
   // radius within the radius of the centre (a ball half hidden by a leg holds about half; a
   // piece of the goal's frame only the post's width).
