@@ -21,8 +21,8 @@ stoft_target_defaults(sim_tests)
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60)
 
 # The head camera against MuJoCo's camera and a rendered frame, the detector on the committed
-# frames (datasets/frames-small), the camera perception's refusals.
-add_executable(camera_sim_tests camera_test.cpp robot_camera_test.cpp ${PROJECT_SOURCE_DIR}/tests/cli/run_stoft.cpp)
+# frames (datasets/frames-small; frames-400's earlier misses), the camera perception's refusals.
+add_executable(camera_sim_tests camera_test.cpp robot_camera_test.cpp ball_recall_test.cpp ${PROJECT_SOURCE_DIR}/tests/cli/run_stoft.cpp)
 target_include_directories(camera_sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cli)
 target_link_libraries(camera_sim_tests PRIVATE stoft::sim stoft::reports nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(camera_sim_tests PRIVATE STOFT_EXE="$<TARGET_FILE:stoft>"
