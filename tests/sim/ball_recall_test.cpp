@@ -1,7 +1,8 @@
 // The ball detector on committed frames of datasets/frames-400 that its earlier thresholds
 // missed: dim balls whose shaded side fell under the old value bound (the fitted circle shrank and
-// the size cue disagreed), and far balls seen through the goal's net or beside a post (parts whose
-// ring is partly white). And frames without a ball where a goal corner comes closest to passing.
+// the size cue disagreed), far balls seen through the goal's net or beside a post (parts whose
+// ring is partly white), a ball whose middle a leg hides (a thin crescent). And frames without a
+// ball where a goal corner comes closest to passing.
 
 #include <gtest/gtest.h>
 
@@ -49,13 +50,15 @@ perception::BallDetection detect(const perception::BallDetectorOptions& options,
 
 // 157 and 314: whole balls, dim (in the goal's shadow, or grey under noise and motion blur).
 // 286 and 327: far balls (3.7-3.9 m) behind the goal's bar and net, 327 half hidden by a leg.
+// 338: a leg across the ball's middle leaves a crescent 0.45 of the radius deep.
 // Each is found where it is; with the earlier bounds (candidate value 55, parts always at
-// 0.85) each was missed, which is what this test guards.
-TEST(BallRecall, FindsDimBallsAndBallsBehindTheNetTheEarlierBoundsMissed) {
+// 0.85, whole regions 0.5 thick) each was missed, which is what this test guards.
+TEST(BallRecall, FindsTheBallsTheEarlierBoundsMissed) {
   perception::BallDetectorOptions earlier;
   earlier.min_value = 55;
   earlier.min_outlined_part_confidence = earlier.min_part_confidence;
-  for (const auto& [row, image] : frames({"frame-0157.png", "frame-0286.png", "frame-0314.png", "frame-0327.png"})) {
+  earlier.min_thickness = 0.5;
+  for (const auto& [row, image] : frames({"frame-0157.png", "frame-0286.png", "frame-0314.png", "frame-0327.png", "frame-0338.png"})) {
     ASSERT_TRUE(row.truth.ball_in_view && row.truth.visible_fraction >= 0.5) << row.file;
     const perception::BallDetection ball = detect(perception::BallDetectorOptions{}, row, image);
     ASSERT_TRUE(ball.found) << row.file;

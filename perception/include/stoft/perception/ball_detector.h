@@ -71,9 +71,10 @@ struct BallDetectorOptions {
   double outlined_part_coverage = 0.75;
   double min_outlined_part_confidence = 0.7;
   // The candidate's opaque-white pixels must hold a disc of at least this fraction of its
-  // radius within the radius of the centre (a ball half hidden by a leg holds about half; a
-  // piece of the goal's frame only the post's width).
-  double min_thickness = 0.5;
+  // radius within the radius of the centre (a piece of the goal's frame holds only the post's
+  // width). A ball half hidden by a leg across its middle keeps a crescent about 0.45 deep, so
+  // whole regions need less than that; the frame's pieces come from parts (next).
+  double min_thickness = 0.3;
   // The same for parts opened out of a region and regions of the strict pass (pieces of the
   // goal's frame come from there).
   double min_part_thickness = 0.7;
