@@ -31,7 +31,7 @@ const Table<perception::BallDetectorOptions>& ball_detector_table() {
     using B = perception::BallDetectorOptions;
     t.number("max_saturation", &B::max_saturation, "", 0.0, 1.0,
              "white mask: pixels at most this saturated", true, true);
-    t.integer("min_value", &B::min_value, "levels", 0, 255, "white mask: pixels at least this bright");
+    t.integer("min_value", &B::min_value, "levels", 0, 255, "candidate mask: pixels at least this bright");
     t.integer("white_min_value", &B::white_min_value, "levels", 0, 255,
               "opaque-white mask (goal detector, thickness check): pixels at least this bright");
     t.number("strict_saturation", &B::strict_saturation, "", 0.0, 1.0,
@@ -46,9 +46,9 @@ const Table<perception::BallDetectorOptions>& ball_detector_table() {
     t.number("min_part_confidence", &B::min_part_confidence, "", 0.0, 1.0,
              "a candidate opened out of a region or found by the strict pass needs this");
     t.number("outlined_part_coverage", &B::outlined_part_coverage, "", 0.0, 1.0,
-             "a part whose inliers cover this much of its circle and whose size agrees with its range...");
+             "a part covering this much of its circle, its size agreeing, needs min_outlined_part_confidence");
     t.number("min_outlined_part_confidence", &B::min_outlined_part_confidence, "", 0.0, 1.0,
-             "...needs only this confidence (a ball through the net or beside a post)");
+             "that part's confidence bound (a ball through the net or beside a post)");
     t.number("min_thickness", &B::min_thickness, "", 0.0, 1.0,
              "a candidate's opaque-white disc over its radius (pieces of a post or bar are thinner)");
     t.number("min_part_thickness", &B::min_part_thickness, "", 0.0, 1.0,
