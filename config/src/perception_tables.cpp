@@ -77,7 +77,7 @@ const Table<perception::GoalDetectorOptions>& goal_detector_table() {
     t.number("min_post_coverage", &G::min_post_coverage, "", 0.0, 1.0,
              "share of a post's projected length, foot to top, on white at least this", true);
     t.number("scan_step_px", &G::scan_step_px, "px", 0.1, 4.0, "azimuth step between the posts' scan lines");
-    t.integer("max_gap_px", &G::max_gap_px, "px", 0, 50, "gaps a post's white run bridges");
+    t.integer("max_gap_px", &G::max_gap_px, "px", 0, 50, "gaps bridged by a post's white run from the image's bottom edge");
     t.number("min_bar_coverage", &G::min_bar_coverage, "", 0.0, 1.0,
              "share of the bar's projected samples on white at least this", true);
     t.number("min_bar_px", &G::min_bar_px, "px", 0.0, 10000.0, "the bar at least this long in the image");

@@ -39,7 +39,7 @@ struct GoalDetectorOptions {
   // At least this share of a post's projected length, from its foot to its top, on white.
   double min_post_coverage = 0.8;
   double scan_step_px = 0.7;  // azimuth step between scan lines, in pixels at the focal length
-  int max_gap_px = 2;         // white runs bridge gaps up to this (px): noise, seams
+  int max_gap_px = 2;  // a post cut by the image's bottom: its white run from the edge bridges gaps this long (px)
   // The bar: at least this fraction of its projected samples in the image on white, and at
   // least min_bar_px pixels of it in the image.
   double min_bar_coverage = 0.7;
