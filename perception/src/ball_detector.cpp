@@ -174,7 +174,7 @@ struct DetectBuffers {
   std::vector<Eigen::Vector3d> rays;
   std::vector<Eigen::Vector2d> pixels;
   std::vector<char> use;
-  std::vector<std::uint8_t> mask_bytes, white_bytes;
+  std::vector<std::uint8_t> mask_bytes;
   bool keep = false;
   std::vector<BallCandidate> kept;
   // Region opening (examine_region) and the strict pass through the net.
@@ -195,7 +195,6 @@ BallDetector::BallDetector(BallDetector&&) noexcept = default;
 BallDetector& BallDetector::operator=(BallDetector&&) noexcept = default;
 
 const std::vector<std::uint8_t>& BallDetector::last_mask() const { return scratch_->mask_bytes; }
-const std::vector<std::uint8_t>& BallDetector::last_white_mask() const { return scratch_->white_bytes; }
 const std::vector<BallCandidate>& BallDetector::last_candidates() const { return scratch_->kept; }
 void BallDetector::keep_candidates(bool keep) { scratch_->keep = keep; }
 
@@ -331,10 +330,9 @@ struct DetectPass {
         w[x] = (hi >= white_value && (hi - lo) * 4096 <= 3 * sat_num * hi) ? 255 : 0;
       }
     }
-    s.white_bytes.assign(s.white.data, s.white.data + static_cast<std::size_t>(W) * H);
   }
 
-  // Closes the candidate mask (kept for the goal detector), opens it and finds its regions.
+  // Closes the candidate mask, opens it and finds its regions.
   void clean_mask() {
     if (s.kernel.empty() || s.kernel.rows != o.close_px) {
       s.kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(o.close_px, o.close_px));

@@ -136,12 +136,8 @@ class BallDetector {
   bool detect(const ImageView& image, const PinholeCamera& camera, BallDetection* out,
               std::string* why = nullptr);
 
-  // The candidate mask of the last detect() (0/255, one byte per pixel), for the goal
-  // detector and for debugging.
+  // The candidate mask of the last detect() (0/255, one byte per pixel), for debugging.
   const std::vector<std::uint8_t>& last_mask() const;
-  // The stricter white mask of the last detect() (opaque white: posts, lines, the ball's
-  // lit side), for the goal detector.
-  const std::vector<std::uint8_t>& last_white_mask() const;
   // The regions of the last detect() (kept only while keep_candidates is set: it allocates).
   const std::vector<BallCandidate>& last_candidates() const;
   void keep_candidates(bool keep);
