@@ -239,37 +239,17 @@ SwingSpec problem_file(const PlanArgs& a, const std::optional<SwingMode>& mode) 
         document["problem"].is_object()) {
       document = nlohmann::json(document["problem"]);
     }
-    if (mode) {
-      spec = stoft::reports::default_spec(*mode);
-      if (!stoft::reports::problem_from_json(document, &spec, &why)) {
-        refuse("problem file '" + file.value + "'", why);
-      }
-    } else if (!stoft::reports::spec_from_document(document, &spec, &why)) {
+    if (!stoft::cli::problem_from_document(document, mode, &spec, &why)) {
       refuse("problem file '" + file.value + "'", why);
     }
   }
   return spec;
 }
 
-// --set KEY=VALUE over the problem's keys (each key once), as the problem file spells them.
-void apply_problem_sets(const std::vector<std::string>& sets, SwingSpec* out) {
-  SwingSpec& spec = *out;
-  if (!sets.empty()) {
-    nlohmann::json document = stoft::reports::problem_to_json(spec);
-    std::vector<std::string> seen;
-    for (const auto& text : sets) {
-      stoft::cli::PlanAxis value;
-      std::string why;
-      if (!stoft::cli::parse_plan_axis(document, text, true, &value, &why)) throw BadInput{why};
-      if (std::find(seen.begin(), seen.end(), value.key) != seen.end()) {
-        refuse("--set " + value.key, "given twice");
-      }
-      seen.push_back(value.key);
-      stoft::cli::set_problem_key(&document, value.key, value.values.front());
-    }
-    std::string why;
-    if (!stoft::reports::spec_from_document(document, &spec, &why)) refuse("--set", why);
-  }
+// --set KEY=VALUE over the problem's keys (each key once): cli/plan_grid.h.
+void apply_problem_sets(const std::vector<std::string>& sets, SwingSpec* spec) {
+  std::string why;
+  if (!stoft::cli::apply_problem_sets(sets, spec, &why)) throw BadInput{why};
 }
 
 // `stoft plan --grid`: every cell of the problem keys' product planned, one CSV row each.
@@ -277,12 +257,11 @@ int plan_grid_command(const PlanArgs& a, const SwingSpec& spec, const stoft::sol
   std::string why;
   if (!a.out.given()) refuse("--grid", "needs --out FILE.csv");
   if (a.samples.given()) refuse("--samples", "not with --grid");
-  const nlohmann::json document = stoft::reports::problem_to_json(spec);
-  std::vector<stoft::cli::PlanAxis> axes;
+  std::vector<stoft::config::GridAxis> axes;
   double cells = 1.0;
   for (const auto& text : a.grid) {
-    stoft::cli::PlanAxis axis;
-    if (!stoft::cli::parse_plan_axis(document, text, false, &axis, &why)) throw BadInput{why};
+    stoft::config::GridAxis axis;
+    if (!stoft::cli::parse_plan_axis(text, &axis, &why)) throw BadInput{why};
     for (const auto& other : axes) {
       if (other.key == axis.key) refuse("--grid " + axis.key, "swept twice");
     }

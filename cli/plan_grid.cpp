@@ -2,8 +2,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 
-#include "stoft/config/grid.h"
+#include "stoft/config/tables.h"
 #include "stoft/reports/number_text.h"
 #include "stoft/reports/problem_io.h"
 #include "stoft/model/fail.h"
@@ -15,16 +16,18 @@ namespace {
 
 using nlohmann::json;
 
-const json* leaf(const json& problem, const std::string& key) {
-  const json* node = &problem;
-  for (const auto& part : config::split(key, '.')) {
-    if (!node->is_object() || !node->contains(part)) return nullptr;
-    node = &node->at(part);
+constexpr const char* kNotAKey = "not a problem key (see `stoft config schema --command plan`)";
+
+// The table's generic hint, pointed at plan's tree.
+std::string plan_hint(std::string message) {
+  const std::string generic = "(see `stoft config schema`)";
+  if (const auto at = message.find(generic); at != std::string::npos) {
+    message.replace(at, generic.size(), "(see `stoft config schema --command plan`)");
   }
-  return node;
+  return message;
 }
 
-std::string field_text(const json& v) {
+std::string field_text(const config::Json& v) {
   if (v.is_string()) return v.get<std::string>();
   if (v.is_number()) return format_number(v.get<double>());
   if (v.is_array()) {
@@ -48,85 +51,66 @@ std::string plain(std::string text) {
 
 }  // namespace
 
-bool parse_plan_axis(const json& problem, const std::string& text, bool single, PlanAxis* axis,
-                     std::string* why) {
-  const std::string flag = single ? "--set" : "--grid";
-  const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0) {
-    return fail(why, flag + ": expected KEY=" + (single ? "VALUE" : "V1,V2,...") + ", got '" + text + "'");
+bool problem_from_document(const json& document, const std::optional<planners::SwingMode>& base_mode,
+                           planners::SwingSpec* spec, std::string* why) {
+  if (!document.is_object()) {
+    return fail(why, std::string("expected a mapping of problem keys, got ") + document.type_name());
   }
-  axis->key = text.substr(0, eq);
-  axis->values.clear();
-  const std::string body = text.substr(eq + 1);
-  const std::string where = flag + " " + axis->key + ": ";
-  const json* current = leaf(problem, axis->key);
-  if (current == nullptr || current->is_object() || axis->key == "other_leg" ||
-      axis->key == "name" || axis->key == "id") {
-    return fail(why, where + "not a problem key (see the \"problem\" of `stoft plan`'s output)");
+  config::Json rest = config::Json::parse(document.dump());
+  if (rest.contains("name") && !rest["name"].is_string()) return fail(why, "name: expected a string");
+  if (rest.contains("id") && !rest["id"].is_string() && !rest["id"].is_number_integer()) {
+    return fail(why, "id: expected a string or an integer");
   }
-  const bool vector = current->is_array();
-  const bool text_key = current->is_string();
-  const bool integer = current->is_number_integer();
-  auto number = [&](const std::string& s, double* x) { return parse_finite(s, x); };
-  const auto range = config::split(body, ':');
-  if (!single && range.size() == 3 && !vector && !text_key) {
-    double a = 0, b = 0, step = 0;
-    if (!number(range[0], &a) || !number(range[1], &b) || !number(range[2], &step) ||
-        !(step > 0.0) || b < a) {
-      return fail(why, where + "expected START:STOP:STEP with STEP > 0 and STOP >= START, got '" + body + "'");
-    }
-    const double count = std::floor((b - a) / step + 1e-9) + 1.0;
-    if (count > 10000) return fail(why, where + "more than 10000 values");
-    for (int k = 0; k < static_cast<int>(count); ++k) {
-      const double x = std::round((a + k * step) * 1e9) / 1e9;
-      if (integer && x != std::floor(x)) return fail(why, where + "expected integers");
-      axis->values.push_back(integer ? json(static_cast<long long>(x)) : json(x));
-    }
-  } else {
-    const auto parts = single ? std::vector<std::string>{body} : config::split(body, vector ? ';' : ',');
-    for (const auto& part : parts) {
-      if (text_key) {
-        axis->values.push_back(part);
-      } else if (vector) {
-        Eigen::Vector3d v;
-        if (!parse_vector3(part, &v)) return fail(why, where + "expected X,Y,Z vectors, got '" + part + "'");
-        axis->values.push_back(json::array({v.x(), v.y(), v.z()}));
-      } else {
-        double x = 0;
-        if (!number(part, &x)) return fail(why, where + "expected a finite number, got '" + part + "'");
-        if (integer && x != std::floor(x)) return fail(why, where + "expected an integer, got '" + part + "'");
-        axis->values.push_back(integer ? json(static_cast<long long>(x)) : json(x));
-      }
-    }
+  rest.erase("name");
+  rest.erase("id");
+  // JSON cannot spell the planner's "no floor" (-inf): null stands for it, and YAML's -.inf too.
+  if (rest.contains("floor_height") && rest["floor_height"].is_number() &&
+      rest["floor_height"].get<double>() == -std::numeric_limits<double>::infinity()) {
+    rest["floor_height"] = nullptr;
   }
-  for (std::size_t i = 0; i < axis->values.size(); ++i) {
-    for (std::size_t j = 0; j < i; ++j) {
-      if (axis->values[i] == axis->values[j]) {
-        return fail(why, where + "value " + field_text(axis->values[i]) + " listed twice");
-      }
-    }
+  config::Values values;
+  if (!config::flatten(rest, &values, why)) return false;
+  planners::SwingMode mode = base_mode.value_or(planners::SwingMode::kick);
+  if (!base_mode && rest.contains("mode") && rest["mode"] == "walk") mode = planners::SwingMode::walk;
+  planners::SwingSpec s = default_spec(mode);
+  std::erase_if(values, [](const auto& v) { return v.first == "other_leg"; });
+  std::string reason;
+  if (!config::problem_table().apply(values, &s, &reason)) return fail(why, plan_hint(reason));
+  // The capsules of the other leg: the problem files' own reader (not a table's setting).
+  if (document.contains("other_leg") &&
+      !problem_from_json(json{{"other_leg", document.at("other_leg")}}, &s, why)) {
+    return false;
   }
-  // Each value must make a problem the reader accepts (types and finiteness; ranges are the
-  // planner's, and a refused cell is a row of its own).
-  for (const auto& v : axis->values) {
-    json probe = problem;
-    set_problem_key(&probe, axis->key, v);
-    planners::SwingSpec spec;
-    std::string reason;
-    if (!spec_from_document(probe, &spec, &reason)) return fail(why, where + reason);
-  }
+  *spec = std::move(s);
   return true;
 }
 
-void set_problem_key(json* problem, const std::string& key, const json& value) {
-  json* node = problem;
-  for (const auto& part : config::split(key, '.')) node = &(*node)[part];
-  *node = value;
+bool apply_problem_sets(const std::vector<std::string>& sets, planners::SwingSpec* spec, std::string* why) {
+  for (const auto& text : sets) {
+    const auto eq = text.find('=');
+    if (eq == std::string::npos || eq == 0) return fail(why, "--set: expected KEY=VALUE, got '" + text + "'");
+    if (config::problem_table().find(text.substr(0, eq)) == nullptr) {
+      return fail(why, "--set " + text.substr(0, eq) + ": " + kNotAKey);
+    }
+  }
+  std::string reason;
+  if (config::load_tree(config::problem_table(), config::Json(), sets, spec, &reason)) return true;
+  return fail(why, reason.rfind("--set", 0) == 0 ? reason : "--set " + reason);
+}
+
+bool parse_plan_axis(const std::string& text, config::GridAxis* axis, std::string* why) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    return fail(why, "--grid: expected KEY=V1,V2,... or KEY=START:STOP:STEP, got '" + text + "'");
+  }
+  axis->key = text.substr(0, eq);
+  const config::Key<planners::SwingSpec>* key = config::problem_table().find(axis->key);
+  if (key == nullptr) return fail(why, "--grid " + axis->key + ": " + kNotAKey);
+  return config::parse_axis_values(key->info, text.substr(eq + 1), axis, why);
 }
 
 std::string run_plan_grid(const planners::SwingSpec& base, const solvers::Options& options,
-                          const std::vector<PlanAxis>& axes) {
-  const json problem = problem_to_json(base);
+                          const std::vector<config::GridAxis>& axes) {
   std::string csv = "cell";
   for (const auto& a : axes) csv += "," + a.key;
   csv += ",status,extra_waypoints,impact_time,swing_time,durations,cost,objective,max_speed,"
@@ -134,22 +118,18 @@ std::string run_plan_grid(const planners::SwingSpec& base, const solvers::Option
   std::size_t cells = 1;
   for (const auto& a : axes) cells *= a.values.size();
   for (std::size_t c = 0; c < cells; ++c) {
-    json doc = problem;
     std::string row = std::to_string(c);
-    std::size_t rest = c;
-    std::vector<std::size_t> at(axes.size());
-    for (std::size_t k = axes.size(); k-- > 0;) {
-      at[k] = rest % axes[k].values.size();
-      rest /= axes[k].values.size();
-    }
+    const std::vector<int> at = config::cell_at(axes, static_cast<int>(c));
+    config::Values values;
     for (std::size_t k = 0; k < axes.size(); ++k) {
-      set_problem_key(&doc, axes[k].key, axes[k].values[at[k]]);
+      values.emplace_back(axes[k].key, axes[k].values[static_cast<std::size_t>(at[k])]);
       row += ',';
-      row += field_text(axes[k].values[at[k]]);
+      row += field_text(values.back().second);
     }
-    planners::SwingSpec spec;
+    planners::SwingSpec spec = base;
     std::string why;
-    if (!spec_from_document(doc, &spec, &why) || !spec.validate(&why)) {
+    // Every value passed its key's check when the axis was read: only validate() can refuse.
+    if (!config::problem_table().apply(values, &spec, &why) || !spec.validate(&why)) {
       csv += row + ",invalid_input,,,,,,,,,,,," + plain(why) + "\n";
       continue;
     }

@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "stoft/runtime/config_tree.h"
 #include "stoft/runtime/fuzz.h"
 #include "stoft/runtime/runtime.h"
 
@@ -43,11 +44,22 @@ int bad(const std::string& message) {
 
 struct Flags {
   std::string config_path, transport = "udp", log_path, duration_text, script_path, fuzz_text, seed_text = "1";
+  std::vector<std::string> sets;
   bool no_realtime = false, no_operator = false, inline_mpc = false;
 };
 
 void add_flags(CLI::App& app, Flags* f) {
-  app.add_option("--config", f->config_path, "The robot's YAML (runtime/config/pearl.yaml)")->required();
+  app.add_option("--config", f->config_path,
+                 "The robot's YAML (runtime/config/pearl.yaml), or the JSON a run printed (its "
+                 "\"config\" reruns it)")
+      ->required();
+  app.add_option("--set", f->sets,
+                 "KEY=VALUE over the file (repeatable; runtime.safety.watchdog_ms=4, "
+                 "runtime.joints.left_knee.kp=200, controller.mpc_every=5; lists of numbers "
+                 "MIN,MAX, of names ';'-separated): `stoft config schema --command runtime` lists "
+                 "every key")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
   app.add_option("--transport", f->transport, "socketcan (the robot) or udp (the emulator; default)");
   app.add_option("--log", f->log_path, "Write one CSV row per tick (and the loop statistics) to FILE");
   app.add_option("--duration", f->duration_text, "Seconds from start-up to the end of the run (default: until stopped)");
@@ -99,9 +111,10 @@ bool runtime_options(const Flags& f, stoft::runtime::RuntimeOptions* options, st
   return options->validate(why);
 }
 
-// The JSON printed at exit: loop timing, frames, faults, the MPC and the kick.
+// The JSON printed at exit: loop timing, frames, faults, the MPC and the kick, and the run's
+// effective configuration tree (--config on this JSON reruns it).
 nlohmann::ordered_json report_json(const stoft::runtime::RuntimeReport& r, const std::string& transport,
-                                   double rate_hz) {
+                                   const stoft::runtime::RuntimeConfig& config) {
   using namespace stoft::runtime;
   using json = nlohmann::ordered_json;
   const double overrun_fraction = r.ticks > 0 ? static_cast<double>(r.overruns) / static_cast<double>(r.ticks) : 0.0;
@@ -109,7 +122,7 @@ nlohmann::ordered_json report_json(const stoft::runtime::RuntimeReport& r, const
       {"transport", transport},
       {"duration", r.duration},
       {"ticks", r.ticks},
-      {"rate_hz", rate_hz},
+      {"rate_hz", config.rate_hz},
       {"mode_at_end", to_string(r.mode)},
       {"fault", to_string(r.fault)},
       {"fault_joint", r.fault_joint},
@@ -146,7 +159,8 @@ nlohmann::ordered_json report_json(const stoft::runtime::RuntimeReport& r, const
                {"failed", r.mpc.failed},
                {"solve_us", timing(r.mpc.solve_us)},
                {"age_us", timing(r.mpc_age_us)}}},
-      {"warnings", r.warnings}};
+      {"warnings", r.warnings},
+      {"config", stoft::runtime::runtime_tree(config)}};
 }
 
 void print_warnings(const stoft::runtime::Runtime& runtime) {
@@ -172,7 +186,7 @@ int main(int argc, char** argv) {
   }
 
   std::string why;
-  const auto config = load_config(flags.config_path, &why);
+  const auto config = load_config(flags.config_path, &why, flags.sets);
   if (!config) return bad(why);
   if (!flags.fuzz_text.empty()) return run_fuzz(*config, flags);
 
@@ -199,7 +213,7 @@ int main(int argc, char** argv) {
   }
   print_warnings(*runtime);
   runtime->run(&g_stop);
-  const nlohmann::ordered_json j = report_json(runtime->report(), flags.transport, config->rate_hz);
+  const nlohmann::ordered_json j = report_json(runtime->report(), flags.transport, *config);
   if (log.is_open()) {
     log << "# " << j.dump() << '\n';
     runtime->write_log(log);

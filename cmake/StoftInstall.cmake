@@ -2,7 +2,7 @@
 # headers in P/include/stoft, `stoft` and `stoft-runtime` in P/bin, the run-time assets in
 # P/share/stoft (laid out as in the source tree, stoft/model/assets.h) and the CMake package in
 # P/lib/cmake/stoft: find_package(stoft) gives stoft::model, solvers, planners, control,
-# runtime, perception, sim, config and reports.
+# runtime, perception, sim, schema, config and reports.
 
 include(CMakePackageConfigHelpers)
 
@@ -15,6 +15,10 @@ foreach(layer IN LISTS STOFT_EXPORTED_LAYERS)
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${layer}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
+# stoft::schema (config/'s table machinery, below runtime/) shares config/'s headers, installed above.
+install(TARGETS stoft_schema EXPORT stoftTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS stoft stoft-runtime RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # What the binaries read at run time (the test data stays in the source tree).

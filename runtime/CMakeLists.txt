@@ -1,6 +1,6 @@
 # runtime/: what drives the real robot from the same controller: the MIT motor protocol, CAN
 # transports (SocketCAN for the robot, CAN frames over UDP on the loopback for the emulator),
-# the YAML configuration, the watchdog and damping state machine, the real-time loop and the
+# the configuration (its tree through config/'s stoft::schema, which needs no sim/), the watchdog and damping state machine, the real-time loop and the
 # operator commands. No MuJoCo, no sim/ (DESIGN.md); sim/'s emulated motors use this layer.
 find_package(Threads REQUIRED)
 stoft_layer(runtime
@@ -10,6 +10,7 @@ stoft_layer(runtime
     src/udp_transport.cpp
     src/socketcan_transport.cpp
     src/config.cpp
+    src/config_tree.cpp
     src/safety.cpp
     src/loop_stats.cpp
     src/operator.cpp
@@ -17,5 +18,4 @@ stoft_layer(runtime
     src/runtime.cpp
     src/fuzz.cpp
     src/mpc_worker.cpp
-  DEPS stoft::control stoft::model Eigen3::Eigen Threads::Threads
-  PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json)
+  DEPS stoft::schema stoft::control stoft::model Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json)

@@ -2,7 +2,7 @@
 // fields the robot's description fills (hips, torque limits, the MPC's mass and inertia, leg
 // geometry) are not settings: sim/ and the runtime overwrite them from the model.
 
-#include "stoft/config/tables.h"
+#include "stoft/config/control_tables.h"
 
 namespace stoft::config {
 

@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cstdio>
 #include <set>
-#include "stoft/config/grid.h"
+#include "stoft/config/axis.h"
 #include "stoft/model/fail.h"
 
 namespace stoft::config {
@@ -55,6 +55,7 @@ std::string_view to_string(Kind kind) {
     case Kind::choice: return "choice";
     case Kind::vector3: return "vector3";
     case Kind::list: return "list";
+    case Kind::numbers: return "numbers";
     case Kind::text: return "text";
   }
   return "?";
@@ -67,6 +68,7 @@ bool KeyInfo::check(const Json& value, std::string* why) const {
   auto out_of_range = [this, why](const std::string& got) {
     return fail(why, "must be in " + range_text() + (unit.empty() ? "" : " " + unit) + ", got " + got);
   };
+  if (nullable && value.is_null()) return true;
   switch (kind) {
     case Kind::number:
       if (!value.is_number()) return fail(why, "expected a number, got " + value.dump());
@@ -107,6 +109,20 @@ bool KeyInfo::check(const Json& value, std::string* why) const {
         if (!in_range(v.get<double>())) return out_of_range(value.dump());
       }
       return true;
+    case Kind::numbers: {
+      const std::string expected =
+          entries > 0 ? "a list of " + std::to_string(entries) + " finite numbers" : "a list of finite numbers";
+      if (!value.is_array() || value.empty() || (entries > 0 && value.size() != entries)) {
+        return fail(why, "expected " + expected + ", got " + value.dump());
+      }
+      for (const auto& v : value) {
+        if (!v.is_number() || !std::isfinite(v.get<double>())) {
+          return fail(why, "expected " + expected + ", got " + value.dump());
+        }
+        if (!in_range(v.get<double>())) return out_of_range(value.dump());
+      }
+      return true;
+    }
     case Kind::list: {
       if (!value.is_array()) return fail(why, "expected a list of strings, got " + value.dump());
       std::set<std::string> seen;
@@ -140,10 +156,14 @@ std::string KeyInfo::range_text() const {
     return out;
   }
   return std::string(lo_open ? "(" : "[") + number_text(lo) + ", " + number_text(hi) +
-         (hi_open ? ")" : "]");
+         (hi_open ? ")" : "]") + (nullable ? " or none" : "");
 }
 
 bool parse_text(const KeyInfo& key, const std::string& text, Json* value, std::string* why) {
+  if (key.nullable && text == "none") {
+    *value = nullptr;
+    return true;
+  }
   switch (key.kind) {
     case Kind::number: {
       double x = 0.0;
@@ -181,6 +201,16 @@ bool parse_text(const KeyInfo& key, const std::string& text, Json* value, std::s
         if (parts.size() != 3 || !parse_double(p, &x)) {
           return fail(why, "expected X,Y,Z (3 finite numbers), got '" + text + "'");
         }
+        v.push_back(x);
+      }
+      *value = v;
+      return true;
+    }
+    case Kind::numbers: {
+      Json v = Json::array();
+      for (const auto& p : split(text, ',')) {
+        double x = 0.0;
+        if (!parse_double(p, &x)) return fail(why, "expected A,B,... (finite numbers), got '" + text + "'");
         v.push_back(x);
       }
       *value = v;

@@ -4,7 +4,10 @@
 #include <map>
 
 #include "stoft/config/grid.h"
+#include "stoft/config/tables.h"
+#include "stoft/reports/problem_io.h"
 #include "stoft/model/fail.h"
+#include "stoft/runtime/config_tree.h"
 #include "stoft/solvers/registry.h"
 
 namespace stoft::reports {
@@ -91,6 +94,8 @@ const Table<ReferenceConfig>& reference_schema() {
                   "a backend that handles constraints"},
           [](const ReferenceSettings& r) { return Json(r.solver); },
           [](ReferenceSettings& r, const Json& v) { r.solver = v.get<std::string>(); });
+    s.numbers("gradient_tolerances", &ReferenceSettings::gradient_tolerances, "", 0.0, 1.0,
+              "gradient tolerances tried in order until a plan converges");
     s.number("constraint_tolerance", &ReferenceSettings::constraint_tolerance, "", 0.0, 1.0,
              "constraint tolerance (normalized constraints)", true);
     s.number("relative_cost_tolerance", &ReferenceSettings::relative_cost_tolerance, "", 0.0, 1.0,
@@ -192,7 +197,8 @@ const Table<PaperReportConfig>& paper_report_schema() {
 
 const std::vector<std::string>& command_config_names() {
   static const std::vector<std::string> names = {"compare", "reference", "bench", "dataset",
-                                                 "calibrate", "report-kicks", "report-paper"};
+                                                 "calibrate", "report-kicks", "report-paper",
+                                                 "runtime", "plan"};
   return names;
 }
 
@@ -204,6 +210,8 @@ bool describe_command(const std::string& name, std::vector<std::vector<std::stri
   else if (name == "calibrate") *rows = config::describe(calibrate_schema(), CalibrateConfig{});
   else if (name == "report-kicks") *rows = config::describe(kick_report_schema(), KickReportConfig{});
   else if (name == "report-paper") *rows = config::describe(paper_report_schema(), PaperReportConfig{});
+  else if (name == "runtime") *rows = runtime::describe_runtime();
+  else if (name == "plan") *rows = config::describe(config::problem_table(), default_spec(planners::SwingMode::kick));
   else return false;
   return true;
 }

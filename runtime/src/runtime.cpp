@@ -84,6 +84,8 @@ std::unique_ptr<Runtime> Runtime::create(const RuntimeConfig& config, const Runt
   if (!srb) return nullptr;
   r->mass_ = srb->mass;
   control::BipedControllerOptions bo;
+  bo.controller = config.controller;
+  bo.mpc = config.mpc;
   bo.controller.control_dt = 1.0 / config.rate_hz;
   bo.controller.estimator.kind = control::EstimatorKind::kf;
   bo.controller.external_mpc = options.mpc_thread;

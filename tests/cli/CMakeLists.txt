@@ -1,5 +1,5 @@
 # The `stoft` command line, exercised as a user runs it (the built binary, through
-# posix_spawn) plus the problem I/O library directly.
+# posix_spawn) plus the problem I/O library and plan's problem reader (cli/plan_grid.cpp) directly.
 add_executable(stoft_cli_tests
   run_stoft.cpp
   plan_command_test.cpp
@@ -11,7 +11,9 @@ add_executable(stoft_cli_tests
   hostile_input_test.cpp
   kick_report_test.cpp
   plan_grid_test.cpp
-  command_config_test.cpp)
+  command_config_test.cpp
+  plan_problem_table_test.cpp
+  ${PROJECT_SOURCE_DIR}/cli/plan_grid.cpp)
 target_link_libraries(stoft_cli_tests PRIVATE stoft::reports stoft::config GTest::gtest_main)
 target_compile_definitions(stoft_cli_tests PRIVATE
   STOFT_EXE="$<TARGET_FILE:stoft>"

@@ -79,7 +79,7 @@ INSTANTIATE_TEST_SUITE_P(Flags, BadInputTest, ::testing::ValuesIn(kFlagCases),
 const std::vector<std::string> kPlanFile = {"plan", "--problem", "{file}"};
 
 const BadInput kFileCases[] = {
-    {"unknown_key", kPlanFile, "unknown key 'kick_speed'", "p.yaml", "kick_speed: 3\n"},
+    {"unknown_key", kPlanFile, "kick_speed: unknown key", "p.yaml", "kick_speed: 3\n"},
     {"unknown_nested_key", kPlanFile, "limits.vmax", "p.json", R"({"limits": {"vmax": 3}})"},
     {"unknown_capsule_key", kPlanFile, "other_leg[0].r", "p.yaml",
      "other_leg: [{a: [0, 0.2, 0], b: [0, 0.2, -0.7], r: 0.05}]\n"},
@@ -92,7 +92,7 @@ const BadInput kFileCases[] = {
     {"wrong_type_number", kPlanFile, "rho", "p.json", R"({"rho": "fast"})"},
     {"quoted_number_in_yaml", kPlanFile, "limits.v_max", "p.yaml", "limits: {v_max: \"5\"}\n"},
     {"short_vector_in_file", kPlanFile, "kick_pos", "p.json", R"({"kick_pos": [0.3, 0]})"},
-    {"nan_in_yaml", kPlanFile, "kick_pos[2]", "p.yaml", "kick_pos: [0.3, 0, .nan]\n"},
+    {"nan_in_yaml", kPlanFile, "kick_pos: expected a list of 3 finite numbers", "p.yaml", "kick_pos: [0.3, 0, .nan]\n"},
     {"inf_in_yaml", kPlanFile, "limits.a_max", "p.yaml", "limits: {a_max: .inf}\n"},
     {"fractional_integer", kPlanFile, "samples_per_piece", "p.yaml", "samples_per_piece: 8.5\n"},
     {"unknown_mode", kPlanFile, "mode", "p.yaml", "mode: run\n"},

@@ -218,7 +218,7 @@ TEST(CommandConfig, PlanConfigIsItsProblemFile) {
 
 TEST(CommandConfig, SchemaListsEveryCommandsTree) {
   for (const char* command : {"compare", "reference", "bench", "dataset", "calibrate",
-                              "report-kicks", "report-paper"}) {
+                              "report-kicks", "report-paper", "runtime"}) {
     const RunResult r = run_stoft({"config", "schema", "--command", command, "--format", "tsv"});
     ASSERT_EQ(r.exit_code, 0) << command << ": " << r.err;
     EXPECT_GT(std::count(r.out.begin(), r.out.end(), '\n'), 1) << command;
@@ -226,6 +226,38 @@ TEST(CommandConfig, SchemaListsEveryCommandsTree) {
   const RunResult dataset = run_stoft({"config", "schema", "--command", "dataset", "--format", "tsv"});
   EXPECT_NE(dataset.out.find("dataset.count\tinteger\t\t200\t"), std::string::npos) << dataset.out;
   expect_refused(run_stoft({"config", "schema", "--command", "volley"}), "--command");
+  const RunResult reference = run_stoft({"config", "schema", "--command", "reference", "--format", "tsv"});
+  EXPECT_NE(reference.out.find("reference.gradient_tolerances\tnumbers\t\t1e-10 1e-09 1e-08 1e-07\t[0, 1]\t"),
+            std::string::npos)
+      << reference.out;
+  const RunResult runtime = run_stoft({"config", "schema", "--command", "runtime", "--format", "tsv"});
+  EXPECT_NE(runtime.out.find("runtime.safety.watchdog_ms\tnumber\tms\t5\t(0, 500]\t"), std::string::npos)
+      << runtime.out;
+  EXPECT_NE(runtime.out.find("runtime.joints.left_knee.ranges.kp\tnumbers[2]\tN m/rad\t0 500\t"),
+            std::string::npos);
+  EXPECT_NE(runtime.out.find("\nmpc.mu\tnumber\t"), std::string::npos);
+}
+
+// reference.gradient_tolerances, a list of numbers: a file's list and --set's "A,B,..." land
+// on the ladder in order, an entry out of range or not a number is refused by the key.
+TEST(CommandConfig, GradientTolerancesAreAListOfNumbers) {
+  const auto& table = reports::reference_schema();
+  reports::ReferenceConfig c;
+  std::string why;
+  const config::Json file = {{"reference", {{"gradient_tolerances", {1e-9, 1e-8}}}}};
+  ASSERT_TRUE(config::load_tree(table, file, {}, &c, &why)) << why;
+  EXPECT_EQ(c.reference.gradient_tolerances, (std::vector<double>{1e-9, 1e-8}));
+  ASSERT_TRUE(config::load_tree(table, file, {"reference.gradient_tolerances=1e-6,1e-7,1e-8"}, &c, &why)) << why;
+  EXPECT_EQ(c.reference.gradient_tolerances, (std::vector<double>{1e-6, 1e-7, 1e-8}));
+  EXPECT_EQ(table.to_tree(c).at("reference").at("gradient_tolerances"), config::Json({1e-6, 1e-7, 1e-8}));
+  EXPECT_FALSE(config::load_tree(table, nullptr, {"reference.gradient_tolerances=1e-8,2"}, &c, &why));
+  EXPECT_EQ(why, "reference.gradient_tolerances: must be in [0, 1], got [1e-08,2.0]");
+  EXPECT_FALSE(config::load_tree(table, nullptr, {"reference.gradient_tolerances=1e-8;1e-7"}, &c, &why));
+  EXPECT_EQ(why, "--set reference.gradient_tolerances: expected A,B,... (finite numbers), got '1e-8;1e-7'");
+  EXPECT_FALSE(config::load_tree(table, config::Json{{"reference.gradient_tolerances", config::Json::array()}}, {},
+                                 &c, &why));
+  EXPECT_EQ(why, "reference.gradient_tolerances: expected a list of finite numbers, got []");
+  EXPECT_EQ(c.reference.gradient_tolerances, (std::vector<double>{1e-6, 1e-7, 1e-8}));  // unchanged
 }
 
 // Every key of a command's tree reads back what it wrote: the defaults' tree loads onto a

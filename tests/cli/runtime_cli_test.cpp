@@ -39,7 +39,9 @@ TEST(RuntimeCli, BadInputExitsTwoNamingTheField) {
   RunResult r = run_stoft({"--config", write_file("bad.yaml", yaml)});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(r.out.empty());
-  EXPECT_EQ(r.err, "stoft-runtime: config: safety.max_roll: unknown key\n");
+  EXPECT_EQ(r.err,
+            "stoft-runtime: config: runtime.safety.max_roll: unknown key (see `stoft config schema "
+            "--command runtime`)\n");
 
   r = run_stoft({"--config", kConfig, "--transport", "can"});
   EXPECT_EQ(r.exit_code, 2);
@@ -56,6 +58,26 @@ TEST(RuntimeCli, BadInputExitsTwoNamingTheField) {
   r = run_stoft({});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err_lines(), 1);
+}
+
+// --set KEY=VALUE over the robot's file: a good value is taken (the fuzz command runs on the
+// loaded configuration), an unknown key, a wrong type and an out-of-range value exit 2 naming
+// the dotted key.
+TEST(RuntimeCli, SetOverridesTheFileByDottedKey) {
+  RunResult r = run_stoft({"--config", kConfig, "--set", "runtime.safety.watchdog_ms=4", "--set",
+                           "controller.mpc_every=5", "--fuzz-frames", "100"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = run_stoft({"--config", kConfig, "--set", "runtime.watchdog_ms=4"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err,
+            "stoft-runtime: --set runtime.watchdog_ms: unknown key (did you mean "
+            "'runtime.safety.watchdog_ms'?)\n");
+  r = run_stoft({"--config", kConfig, "--set", "runtime.loop.rate_hz=fast"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "stoft-runtime: --set runtime.loop.rate_hz: expected a finite number, got 'fast'\n");
+  r = run_stoft({"--config", kConfig, "--set", "runtime.loop.rate_hz=5000"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "stoft-runtime: config: runtime.loop.rate_hz: must be in [100, 4000] Hz, got 5000.0\n");
 }
 
 TEST(RuntimeCli, FuzzCommandPrintsCounts) {

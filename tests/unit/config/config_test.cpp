@@ -45,6 +45,11 @@ Json other_value(const stoft::config::Key<RunConfig>& key, const Json& current) 
       const double x = inside(current[0].get<double>());
       return Json::array({x, x, x});
     }
+    case Kind::numbers: {
+      Json v = current;
+      for (auto& x : v) x = inside(x.get<double>());
+      return v;
+    }
     case Kind::list:
       if (!k.choices.empty()) return Json::array({k.choices.back()});
       return Json::array({"angle=0"});

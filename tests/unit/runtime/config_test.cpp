@@ -50,29 +50,29 @@ TEST(Config, TheCommittedConfigLoads) {
 }
 
 TEST(Config, MissingKeyIsNamed) {
-  EXPECT_EQ(refusal(edit("    velocity_limit: 20\n", "")), "config: joints.left_hip_yaw.velocity_limit: missing");
-  EXPECT_EQ(refusal(edit("  watchdog_ms: 5", "")), "config: safety.watchdog_ms: missing");
-  EXPECT_EQ(refusal(edit("kd: [0, 5]}", "}")), "config: joints.left_hip_yaw.ranges.kd: missing");
+  EXPECT_EQ(refusal(edit("    velocity_limit: 20\n", "")), "config: runtime.joints.left_hip_yaw.velocity_limit: missing");
+  EXPECT_EQ(refusal(edit("  watchdog_ms: 5", "")), "config: runtime.safety.watchdog_ms: missing");
+  EXPECT_EQ(refusal(edit("kd: [0, 5]}", "}")), "config: runtime.joints.left_hip_yaw.ranges.kd: missing");
 }
 
 TEST(Config, UnknownKeyIsNamed) {
-  EXPECT_EQ(refusal("extra: 1\n" + pearl()), "config: extra: unknown key");
-  EXPECT_EQ(refusal(edit("  watchdog_ms: 5", "  watchdog_ms: 5\n  watchdg: 3")), "config: safety.watchdg: unknown key");
+  EXPECT_EQ(refusal("extra: 1\n" + pearl()), "config: runtime.extra: unknown key (see `stoft config schema --command runtime`)");
+  EXPECT_EQ(refusal(edit("  watchdog_ms: 5", "  watchdog_ms: 5\n  watchdg: 3")), "config: runtime.safety.watchdg: unknown key (see `stoft config schema --command runtime`)");
   EXPECT_EQ(refusal(edit("  left_hip_roll:", "  left_elbow:\n    bus: can0\n  left_hip_roll:")),
-            "config: joints.left_elbow: unknown key (not a joint of the biped)");
+            "config: runtime.joints.left_elbow: not a joint of the biped");
 }
 
 TEST(Config, WrongTypesAndValuesAreNamed) {
-  EXPECT_EQ(refusal(edit("rate_hz: 1000", "rate_hz: fast")), "config: loop.rate_hz: expected a number, got 'fast'");
+  EXPECT_EQ(refusal(edit("rate_hz: 1000", "rate_hz: fast")), "config: runtime.loop.rate_hz: expected a number, got \"fast\"");
   EXPECT_EQ(refusal(edit("torque_limit: 60", "torque_limit: 100")),
-            "config: joints.left_hip_yaw.torque_limit: must be > 0 and inside ranges.torque");
-  EXPECT_EQ(refusal(edit("bus: can0", "bus: can7")), "config: joints.left_hip_yaw.bus: 'can7' is not in can.buses");
+            "config: runtime.joints.left_hip_yaw.torque_limit: must be > 0 and inside ranges.torque");
+  EXPECT_EQ(refusal(edit("bus: can0", "bus: can7")), "config: runtime.joints.left_hip_yaw.bus: 'can7' is not in can.buses");
   EXPECT_EQ(refusal(edit("motor_id: 2", "motor_id: 1")),
-            "config: joints.left_hip_roll.motor_id: also used by left_hip_yaw on the same bus");
-  EXPECT_EQ(refusal(edit("direction: 1", "direction: 0")), "config: joints.left_hip_yaw.direction: expected 1 or -1");
+            "config: runtime.joints.left_hip_roll.motor_id: also used by left_hip_yaw on the same bus");
+  EXPECT_EQ(refusal(edit("direction: 1", "direction: 0")), "config: runtime.joints.left_hip_yaw.direction: expected 1 or -1");
   EXPECT_EQ(refusal(edit("position: [-12.5, 12.5]", "position: [-0.2, 0.2]")),
-            "config: joints.left_hip_yaw.soft_limits: outside ranges.position at the motor");
-  EXPECT_NE(refusal("{{{").find("config: not YAML"), std::string::npos);
+            "config: runtime.joints.left_hip_yaw.soft_limits: outside ranges.position at the motor");
+  EXPECT_NE(refusal("{{{").find("is not valid YAML"), std::string::npos);
 }
 
 }  // namespace

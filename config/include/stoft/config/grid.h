@@ -12,34 +12,15 @@
 #include <string>
 #include <vector>
 
+#include "stoft/config/axis.h"
 #include "stoft/config/run_config.h"
 
 namespace stoft::config {
 
-// The most values one axis may take, and the most cells a grid may have.
-inline constexpr int kMaxAxisValues = 10'000;
-inline constexpr int kMaxCells = 20'000;
-
-struct GridAxis {
-  std::string key;
-  std::vector<Json> values;  // each passed the key's check
-};
-
-// "KEY=V1,V2,..." or, for number and integer keys, "KEY=START:STOP:STEP" (STOP included when
-// the steps reach it within 1e-9 of a step; values rounded to 1e-9). Vector keys take
-// ';'-separated "X,Y,Z" values. The key must be sweepable(); values are checked against the
-// key's type and range, and a value listed twice is refused. *why names the key.
-// The fields of `text` between each `sep` (one empty field for empty text; no trimming).
-std::vector<std::string> split(const std::string& text, char sep);
-
+// "KEY=VALUES" as parse_axis_values (config/axis.h) reads them; the key must be sweepable().
 bool parse_axis(const std::string& text, GridAxis* axis, std::string* why);
 // Every axis of settings.grid, in order; a key swept twice is refused.
 bool parse_grid(const std::vector<std::string>& grid, std::vector<GridAxis>* axes, std::string* why);
-
-// The number of cells (1 for no axes); 0 when over kMaxCells.
-int cell_count(const std::vector<GridAxis>& axes);
-// Cell `index`'s value index on every axis (first axis slowest).
-std::vector<int> cell_at(const std::vector<GridAxis>& axes, int index);
 
 // `base` with cell `index`'s values set, every check run; *why names the key and the value.
 bool cell_config(const RunConfig& base, const std::vector<GridAxis>& axes, int index,

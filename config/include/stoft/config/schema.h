@@ -33,6 +33,8 @@ enum class Kind {
   choice,   // one of KeyInfo::choices
   vector3,  // three finite numbers ([x, y, z]; text "x,y,z")
   list,     // a list of strings (text: ';'-separated)
+  numbers,  // a list of finite numbers ([a, b, ...]; text "a,b,...", as a vector3's), each
+            // in the key's range, KeyInfo::entries of them when set
   text,     // a string (a path, a name)
 };
 std::string_view to_string(Kind kind);
@@ -50,6 +52,10 @@ struct KeyInfo {
   bool hi_open = false;
   std::vector<std::string> choices;  // Kind::choice (and each entry of a Kind::list when set)
   std::string description;
+  // Kind::numbers: exactly this many entries; 0: any number of them, at least one.
+  std::size_t entries = 0;
+  // null (text "none") is a value too: the setting is off (a problem's floor_height).
+  bool nullable = false;
 
   // The value has this key's type and lies in its range; *why says why not (without the key).
   bool check(const Json& value, std::string* why) const;
@@ -59,7 +65,7 @@ struct KeyInfo {
 
 // Text as a command line gives it (--set, --grid) into the JSON value a file would hold:
 // numbers strictly (the whole text, finite), integers whole, booleans true/false, vectors
-// "x,y,z", lists ';'-separated. The value is then check()ed by the caller.
+// "x,y,z", number lists "a,b,...", string lists ';'-separated, "none" for a nullable key's null. The value is then check()ed by the caller.
 bool parse_text(const KeyInfo& key, const std::string& text, Json* value, std::string* why);
 
 // A value as one CSV/label field: numbers in their shortest round-trip form, vectors with
@@ -136,6 +142,14 @@ class Table {
         [field](T& t, const Json& v) {
           t.*field = Eigen::Vector3d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
         });
+  }
+  Table& numbers(std::string name, std::vector<double> T::*field, std::string unit, double lo,
+                 double hi, std::string description, std::size_t entries = 0,
+                 bool lo_open = false, bool hi_open = false) {
+    KeyInfo k{std::move(name), Kind::numbers, std::move(unit), lo, hi, lo_open, hi_open, {},
+              std::move(description), entries};
+    return add(std::move(k), [field](const T& t) { return Json(t.*field); },
+               [field](T& t, const Json& v) { t.*field = v.get<std::vector<double>>(); });
   }
   // An enum (or any type with a text form): `to` gives its name, `from` sets it from one of
   // `choices` (the only values it is called with).
@@ -324,7 +338,13 @@ template <class T>
 std::vector<std::vector<std::string>> describe(const Table<T>& table, const T& defaults) {
   std::vector<std::vector<std::string>> rows;
   for (const auto& k : table.keys()) {
-    rows.push_back({k.info.name, std::string(to_string(k.info.kind)), k.info.unit,
+    std::string type(to_string(k.info.kind));
+    if (k.info.kind == Kind::numbers && k.info.entries > 0) {
+      type += '[';
+      type += std::to_string(k.info.entries);
+      type += ']';
+    }
+    rows.push_back({k.info.name, type, k.info.unit,
                     value_text(k.get(defaults)), k.info.range_text(), k.info.description});
   }
   return rows;

@@ -3,8 +3,8 @@
 // grouped by the layer that owns the struct. Each returns the same table every call. Names are
 // relative to the struct; run_config.h mounts them into the tree.
 
+#include "stoft/config/control_tables.h"
 #include "stoft/config/schema.h"
-#include "stoft/control/biped_controller.h"
 #include "stoft/planners/ball.h"
 #include "stoft/planners/bezier.h"
 #include "stoft/planners/kick.h"
@@ -25,16 +25,15 @@ const Table<planners::BallParams>& ball_table();
 const Table<planners::StrategyParams>& strategy_table();
 const Table<planners::KickPlacement>& placement_table();
 const Table<planners::BezierKickOptions>& baseline_table();
+// `stoft plan`'s problem: the keys of a problem file (mode, start.*, kick_pos, kick_vel,
+// foothold.*, limits.*, rho, weights.*, ...), which its --problem, --set and --grid read.
+// other_leg (a list of capsules) and the datasets' name/id are not settings of this table.
+const Table<planners::SwingSpec>& problem_table();
 
 // solvers/
 const Table<solvers::Options>& solver_table();
 
-// control/
-const Table<control::GaitOptions>& gait_table();
-const Table<control::SwingGains>& swing_gains_table();
-const Table<control::FootholdOptions>& foothold_table();
-const Table<control::ControllerOptions>& controller_table();
-const Table<control::SrbMpcOptions>& mpc_table();
+// control/: config/control_tables.h
 
 // perception/ (through sim::PerceptionConfig, config/src/perception_tables.cpp)
 const Table<perception::ImageEffects>& image_effects_table();

@@ -8,13 +8,14 @@
 // reruns it with --config.
 //
 //   compare.*           stoft compare              (CompareSettings)
-//   reference.*         stoft dataset reference    (ReferenceSettings, its gradient_tolerances
-//                                                   ladder apart: a list of numbers)
+//   reference.*         stoft dataset reference    (ReferenceSettings)
 //   bench.*             stoft bench plan           (BenchPlanSettings)
 //   dataset.*           stoft dataset kicks        (KickDatasetSettings)
 //   calibrate.*         stoft calibrate            (CalibrateSettings; synthetic logs under
 //                                                   calibrate.synthetic.*: SyntheticKickOptions)
 //   report.*            stoft report kicks / paper (KickReportOptions, PaperReportOptions)
+//   runtime.*, controller.*, mpc.*   stoft-runtime (runtime/config_tree.h)
+//   the problem's keys  stoft plan                 (plan_schema(): rho, limits.*, kick_pos, ...)
 
 #include <cstdint>
 #include <string>

@@ -2,15 +2,19 @@
 // The runtime's configuration (runtime/config/pearl.yaml): which bus and motor drives each
 // joint and how (direction, zero offset, gear ratio, the motor's protocol ranges and torque
 // limit), the joint's soft limits and default gains, the IMU source, the loop rate, the
-// transports' ports, start-up and the safety thresholds.
+// transports' ports, start-up and the safety thresholds; and the controller's and the MPC's
+// tuning.
 //
 // Joint and motor units: q_joint = direction (p_motor - zero_offset) / gear_ratio, so
 // qd_joint = direction v_motor / gear_ratio, tau_joint = direction gear_ratio t_motor, and a
 // joint gain k maps to k / gear_ratio^2 at the motor.
 //
-// The loader refuses, with one line naming the dotted key ("joints.left_knee.ranges.kp"), a
-// missing key, an unknown key, a value of the wrong type and a value validate() refuses. Every
-// key is required: the file is the whole record of how the robot was driven.
+// The file is the runtime.* part of the runtime's configuration tree (runtime/config_tree.h):
+// its key safety.watchdog_ms is the tree's runtime.safety.watchdog_ms. The loader refuses, with
+// one line naming the dotted key ("runtime.joints.left_knee.ranges.kp"), a missing key, an
+// unknown key, a value of the wrong type or range and a value validate() refuses. Every
+// runtime.* key is required: the file is the whole record of how the robot was driven;
+// controller.* and mpc.* keep the controller's defaults unless given.
 
 #include <array>
 #include <cstdint>
@@ -18,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "stoft/control/biped_controller.h"
 #include "stoft/model/biped.h"
 #include "stoft/runtime/protocol.h"
 
@@ -25,7 +30,8 @@ namespace stoft::runtime {
 
 struct JointConfig {
   std::string name;        // model::joint_name(slot)
-  int bus = 0;             // index into RuntimeConfig::buses
+  int bus = 0;             // index into RuntimeConfig::buses (-1: bus_name is not one of them)
+  std::string bus_name;    // the bus's interface name, as the file gives it
   std::uint32_t motor_id = 1;
   int direction = 1;       // +1 or -1
   double zero_offset = 0.0;  // motor position at joint zero (rad, motor units)
@@ -68,15 +74,24 @@ struct RuntimeConfig {
   double watchdog = 0.005;      // s without a motor's reply (or an IMU sample) before damping
   double damping_kd = 1.0;      // joint N m s/rad in damping
   double max_tilt = 0.7853981633974483;  // rad (the YAML takes degrees)
-  std::array<JointConfig, model::kBipedDofs> joints;  // model::joint_slot order
+  std::array<JointConfig, model::kBipedDofs> joints = named_joints();  // model::joint_slot order
+  // The controller's tuning (its rate, estimator, kick chain and the robot's own figures are
+  // set by the runtime from this file and the URDF).
+  control::ControllerOptions controller;
+  control::SrbMpcOptions mpc;
+
+  // Default joints named by their slots.
+  static std::array<JointConfig, model::kBipedDofs> named_joints();
 
   bool validate(std::string* why) const;
   // Joint slot of (bus, motor id), -1 if none.
   int joint_of(int bus, std::uint32_t motor_id) const;
 };
 
-// Reads and validates the YAML file; relative paths inside are taken from the file's folder.
-std::optional<RuntimeConfig> load_config(const std::string& path, std::string* why);
+// Reads and validates the YAML (or JSON) file, then the --set KEY=VALUE texts over it
+// (runtime/config_tree.h); relative paths inside are taken from the file's folder.
+std::optional<RuntimeConfig> load_config(const std::string& path, std::string* why,
+                                         const std::vector<std::string>& sets = {});
 std::optional<RuntimeConfig> parse_config(const std::string& yaml, const std::string& base_dir,
                                           std::string* why);
 
