@@ -239,7 +239,12 @@ config::Json runtime_tree(const RuntimeConfig& config) { return runtime_schema()
 
 std::vector<std::vector<std::string>> describe_runtime() {
   const RuntimeConfig defaults;
-  return config::describe(runtime_schema(), defaults);
+  auto rows = config::describe(runtime_schema(), defaults);
+  // A file must give every runtime.* key: the struct's in-code value is no default of the file's.
+  for (auto& row : rows) {
+    if (starts_with(row[0], "runtime.")) row[3] = "required";
+  }
+  return rows;
 }
 
 }  // namespace stoft::runtime

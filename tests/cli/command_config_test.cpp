@@ -231,9 +231,9 @@ TEST(CommandConfig, SchemaListsEveryCommandsTree) {
             std::string::npos)
       << reference.out;
   const RunResult runtime = run_stoft({"config", "schema", "--command", "runtime", "--format", "tsv"});
-  EXPECT_NE(runtime.out.find("runtime.safety.watchdog_ms\tnumber\tms\t5\t(0, 500]\t"), std::string::npos)
+  EXPECT_NE(runtime.out.find("runtime.safety.watchdog_ms\tnumber\tms\trequired\t(0, 500]\t"), std::string::npos)
       << runtime.out;
-  EXPECT_NE(runtime.out.find("runtime.joints.left_knee.ranges.kp\tnumbers[2]\tN m/rad\t0 500\t"),
+  EXPECT_NE(runtime.out.find("runtime.joints.left_knee.ranges.kp\tnumbers[2]\tN m/rad\trequired\t"),
             std::string::npos);
   EXPECT_NE(runtime.out.find("\nmpc.mu\tnumber\t"), std::string::npos);
 }

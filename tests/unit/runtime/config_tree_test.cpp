@@ -161,8 +161,11 @@ TEST(ConfigTree, SchemaRowsCarryTypeUnitDefaultRange) {
     if (r[0] == "runtime.safety.watchdog_ms") {
       EXPECT_EQ(r[1], "number");
       EXPECT_EQ(r[2], "ms");
-      EXPECT_EQ(r[3], "5");
+      EXPECT_EQ(r[3], "required");
       EXPECT_EQ(r[4], "(0, 500]");
+    }
+    if (r[0] == "mpc.mu") {
+      EXPECT_EQ(r[3], config::value_text(config::Json(control::SrbMpcOptions{}.mu)));
     }
     if (r[0] == "runtime.joints.left_knee.soft_limits") {
       EXPECT_EQ(r[1], "numbers[2]");

@@ -27,10 +27,10 @@
 
 namespace stoft::reports {
 
-// Reads a YAML or JSON document into JSON. The format follows the extension (.json, .yaml,
-// .yml) and otherwise the content (a leading '{' or '[' means JSON). YAML scalars become
-// integers, floats (.inf/.nan included, so they can be refused by name later), booleans, null
-// or strings; quoted scalars always stay strings.
+// Reads a YAML or JSON document into JSON (config/document.h's reader). The format follows
+// the extension (.json, .yaml, .yml) and otherwise the content (a leading '{' or '[' means
+// JSON). YAML scalars become integers, floats (.inf/.nan included, so they can be refused by
+// name later), booleans, null or strings; quoted scalars always stay strings.
 bool read_document(const std::string& path, nlohmann::json* document, std::string* why);
 
 // Overwrites the fields of *spec that `problem` names. Refuses unknown keys, wrong types,

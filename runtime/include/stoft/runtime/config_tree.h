@@ -35,7 +35,8 @@ bool load_runtime_tree(const nlohmann::json& document, const std::string& base_d
 // The effective tree of `config`, nested by the dots.
 config::Json runtime_tree(const RuntimeConfig& config);
 
-// `stoft config schema --command runtime`'s rows (config::describe over a default RuntimeConfig).
+// `stoft config schema --command runtime`'s rows (config::describe over a default
+// RuntimeConfig), the default of every runtime.* key shown as "required".
 std::vector<std::vector<std::string>> describe_runtime();
 
 }  // namespace stoft::runtime
