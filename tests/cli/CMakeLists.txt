@@ -31,3 +31,8 @@ target_compile_definitions(stoft_runtime_cli_tests PRIVATE
 add_dependencies(stoft_runtime_cli_tests stoft-runtime)
 stoft_target_defaults(stoft_runtime_cli_tests)
 gtest_discover_tests(stoft_runtime_cli_tests DISCOVERY_TIMEOUT 60)
+
+# The deployable runtime links no MuJoCo, EGL or OpenCV (DESIGN.md: runtime/ without sim/): its
+# configuration tree comes from stoft::schema, below sim/.
+add_test(NAME RuntimeCli.LinksNoSimulatorLibraries
+  COMMAND sh -c "ldd \"$1\" > /dev/null && ! ldd \"$1\" | grep -iE 'mujoco|libEGL|opencv'" sh $<TARGET_FILE:stoft-runtime>)
