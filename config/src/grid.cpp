@@ -1,8 +1,7 @@
 #include "stoft/config/grid.h"
 
-
-#include "stoft/sim/random.h"
 #include "stoft/model/fail.h"
+#include "stoft/sim/random.h"
 
 namespace stoft::config {
 
