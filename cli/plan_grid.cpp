@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <limits>
 
 #include "stoft/config/tables.h"
 #include "stoft/reports/number_text.h"
@@ -17,15 +16,6 @@ namespace {
 using nlohmann::json;
 
 constexpr const char* kNotAKey = "not a problem key (see `stoft config schema --command plan`)";
-
-// The table's generic hint, pointed at plan's tree.
-std::string plan_hint(std::string message) {
-  const std::string generic = "(see `stoft config schema`)";
-  if (const auto at = message.find(generic); at != std::string::npos) {
-    message.replace(at, generic.size(), "(see `stoft config schema --command plan`)");
-  }
-  return message;
-}
 
 std::string field_text(const config::Json& v) {
   if (v.is_string()) return v.get<std::string>();
@@ -53,34 +43,9 @@ std::string plain(std::string text) {
 
 bool problem_from_document(const json& document, const std::optional<planners::SwingMode>& base_mode,
                            planners::SwingSpec* spec, std::string* why) {
-  if (!document.is_object()) {
-    return fail(why, std::string("expected a mapping of problem keys, got ") + document.type_name());
-  }
-  config::Json rest = config::Json::parse(document.dump());
-  if (rest.contains("name") && !rest["name"].is_string()) return fail(why, "name: expected a string");
-  if (rest.contains("id") && !rest["id"].is_string() && !rest["id"].is_number_integer()) {
-    return fail(why, "id: expected a string or an integer");
-  }
-  rest.erase("name");
-  rest.erase("id");
-  // JSON cannot spell the planner's "no floor" (-inf): null stands for it, and YAML's -.inf too.
-  if (rest.contains("floor_height") && rest["floor_height"].is_number() &&
-      rest["floor_height"].get<double>() == -std::numeric_limits<double>::infinity()) {
-    rest["floor_height"] = nullptr;
-  }
-  config::Values values;
-  if (!config::flatten(rest, &values, why)) return false;
-  planners::SwingMode mode = base_mode.value_or(planners::SwingMode::kick);
-  if (!base_mode && rest.contains("mode") && rest["mode"] == "walk") mode = planners::SwingMode::walk;
-  planners::SwingSpec s = default_spec(mode);
-  std::erase_if(values, [](const auto& v) { return v.first == "other_leg"; });
-  std::string reason;
-  if (!config::problem_table().apply(values, &s, &reason)) return fail(why, plan_hint(reason));
-  // The capsules of the other leg: the problem files' own reader (not a table's setting).
-  if (document.contains("other_leg") &&
-      !problem_from_json(json{{"other_leg", document.at("other_leg")}}, &s, why)) {
-    return false;
-  }
+  if (!base_mode) return spec_from_document(document, spec, why);
+  planners::SwingSpec s = default_spec(*base_mode);
+  if (!problem_from_json(document, &s, why)) return false;
   *spec = std::move(s);
   return true;
 }

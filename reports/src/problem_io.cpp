@@ -14,6 +14,7 @@
 #include <string_view>
 
 #include "stoft/config/document.h"
+#include "stoft/config/tables.h"
 
 namespace stoft::reports {
 namespace {
@@ -60,23 +61,6 @@ class Reader {
     return true;
   }
 
-  bool integer(const json& value, const std::string& field, int* out) {
-    if (!value.is_number_integer()) {
-      return fail(field, "expected an integer, got " +
-                             (value.is_number() ? "a fractional number" : describe(value)));
-    }
-    // Limits far beyond any sane count keep the int conversion defined; validate() judges
-    // the actual range.
-    constexpr std::int64_t kBound = 1'000'000'000;
-    const bool out_of_range =
-        value.is_number_unsigned()
-            ? value.get<std::uint64_t>() > std::uint64_t(kBound)
-            : value.get<std::int64_t>() < -kBound || value.get<std::int64_t>() > kBound;
-    if (out_of_range) return fail(field, "integer out of range (got " + value.dump() + ")");
-    *out = static_cast<int>(value.get<std::int64_t>());
-    return true;
-  }
-
   bool vector3(const json& value, const std::string& field, Eigen::Vector3d* out) {
     if (!value.is_array() || value.size() != 3) {
       return fail(field, "expected a list of 3 numbers, got " +
@@ -88,16 +72,6 @@ class Reader {
       if (!number(value[i], field + "[" + std::to_string(i) + "]", &v[i])) return false;
     }
     *out = v;
-    return true;
-  }
-
-  bool foot_state(const json& value, const std::string& field, FootState* out) {
-    if (!object(value, field, {"p", "v", "a"})) return false;
-    FootState s = *out;
-    if (value.contains("p") && !vector3(value["p"], field + ".p", &s.p)) return false;
-    if (value.contains("v") && !vector3(value["v"], field + ".v", &s.v)) return false;
-    if (value.contains("a") && !vector3(value["a"], field + ".a", &s.a)) return false;
-    *out = s;
     return true;
   }
 
@@ -122,6 +96,28 @@ json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); 
 
 json foot_state_json(const FootState& s) {
   return json{{"p", vec(s.p)}, {"v", vec(s.v)}, {"a", vec(s.a)}};
+}
+
+// The other leg's capsules (a list, replacing the whole list): not a table's setting.
+bool read_other_leg(Reader& r, const json& value, std::vector<planners::Capsule>* out) {
+  if (!value.is_array()) return r.fail("other_leg", "expected a list of capsules, got " + describe(value));
+  std::vector<planners::Capsule> capsules;
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    const std::string field = "other_leg[" + std::to_string(i) + "]";
+    const json& c = value[i];
+    planners::Capsule capsule;
+    if (!r.object(c, field, {"a", "b", "radius"})) return false;
+    for (const char* part : {"a", "b", "radius"}) {
+      if (!c.contains(part)) return r.fail(field + "." + part, "missing");
+    }
+    if (!r.vector3(c["a"], field + ".a", &capsule.a) || !r.vector3(c["b"], field + ".b", &capsule.b) ||
+        !r.number(c["radius"], field + ".radius", &capsule.radius)) {
+      return false;
+    }
+    capsules.push_back(capsule);
+  }
+  *out = std::move(capsules);
+  return true;
 }
 
 bool peek_mode(const json& problem, SwingMode* mode, std::string* why) {
@@ -160,114 +156,34 @@ bool read_document(const std::string& path, json* document, std::string* why) {
 
 bool problem_from_json(const json& problem, SwingSpec* spec, std::string* why) {
   Reader r(why);
-  if (!r.object(problem, "",
-                {"mode", "start", "kick_pos", "kick_vel", "foothold", "limits", "rho", "weights",
-                 "samples_per_piece", "foot_radius", "hip_center", "workspace_radius",
-                 "floor_height", "extra_waypoints", "max_extra_waypoints", "penalty_shape",
-                 "penalty_smoothing", "penalty_rounds", "penalty_growth", "other_leg", "name",
-                 "id"})) {
-    return false;
+  if (!problem.is_object()) return r.fail("", "expected a mapping, got " + describe(problem));
+  if (problem.contains("name") && !problem["name"].is_string()) {
+    return r.fail("name", "expected a string, got " + describe(problem["name"]));
   }
+  if (problem.contains("id") && !problem["id"].is_string() && !problem["id"].is_number_integer()) {
+    return r.fail("id", "expected a string or an integer, got " + describe(problem["id"]));
+  }
+  // Every key but the bookkeeping and the capsules through the problem's schema table.
+  config::Json settings(problem);
+  for (const char* key : {"name", "id", "other_leg"}) settings.erase(key);
+  // JSON cannot spell -inf, the planner's "no floor": null stands for it (YAML's -.inf too).
+  if (settings.contains("floor_height") && settings["floor_height"].is_number() &&
+      settings["floor_height"].get<double>() == -std::numeric_limits<double>::infinity()) {
+    settings["floor_height"] = nullptr;
+  }
+  config::Values values;
+  if (!config::flatten(settings, &values, why)) return false;
   // Fill a copy so that a refused document leaves *spec untouched.
   SwingSpec s = *spec;
-  for (const auto& item : problem.items()) {
-    const std::string& key = item.key();
-    const json& value = item.value();
-    bool ok = true;
-    if (key == "mode") {
-      ok = read_mode(r, value, &s.mode);
-    } else if (key == "start") {
-      ok = r.foot_state(value, key, &s.start);
-    } else if (key == "kick_pos") {
-      ok = r.vector3(value, key, &s.via);
-    } else if (key == "kick_vel") {
-      ok = r.vector3(value, key, &s.via_velocity);
-    } else if (key == "foothold") {
-      ok = r.foot_state(value, key, &s.end);
-    } else if (key == "limits") {
-      auto& l = s.limits;
-      ok = r.object(value, key, {"v_max", "a_max", "t_max"}) &&
-           (!value.contains("v_max") || r.number(value["v_max"], "limits.v_max", &l.v_max)) &&
-           (!value.contains("a_max") || r.number(value["a_max"], "limits.a_max", &l.a_max)) &&
-           (!value.contains("t_max") || r.number(value["t_max"], "limits.t_max", &l.t_max));
-    } else if (key == "rho") {
-      ok = r.number(value, key, &s.rho);
-    } else if (key == "weights") {
-      auto& w = s.weights;
-      const std::pair<const char*, double*> fields[] = {
-          {"time_bound", &w.time_bound}, {"velocity", &w.velocity},
-          {"acceleration", &w.acceleration}, {"collision", &w.collision},
-          {"workspace", &w.workspace}, {"floor", &w.floor}};
-      ok = r.object(value, key,
-                    {"time_bound", "velocity", "acceleration", "collision", "workspace", "floor"});
-      for (const auto& [name, target] : fields) {
-        if (ok && value.contains(name)) {
-          ok = r.number(value[name], std::string("weights.") + name, target);
-        }
-      }
-    } else if (key == "samples_per_piece") {
-      ok = r.integer(value, key, &s.samples_per_piece);
-    } else if (key == "foot_radius") {
-      ok = r.number(value, key, &s.foot_radius);
-    } else if (key == "hip_center") {
-      ok = r.vector3(value, key, &s.hip_center);
-    } else if (key == "workspace_radius") {
-      ok = r.number(value, key, &s.workspace_radius);
-    } else if (key == "floor_height") {
-      // JSON cannot spell -inf, the planner's "no floor": null stands for it.
-      if (value.is_null() ||
-          (value.is_number() && value.get<double>() == -std::numeric_limits<double>::infinity())) {
-        s.floor_height = -std::numeric_limits<double>::infinity();
-      } else {
-        ok = r.number(value, key, &s.floor_height);
-      }
-    } else if (key == "extra_waypoints") {
-      ok = r.integer(value, key, &s.extra_waypoints);
-    } else if (key == "max_extra_waypoints") {
-      ok = r.integer(value, key, &s.max_extra_waypoints);
-    } else if (key == "penalty_shape") {
-      const std::string shape = value.is_string() ? value.get<std::string>() : std::string();
-      if (shape == "smoothed_l1") {
-        s.penalty_shape = planners::PenaltyShape::smoothed_l1;
-      } else if (shape == "cubic") {
-        s.penalty_shape = planners::PenaltyShape::cubic;
-      } else {
-        ok = r.fail(key, "expected \"smoothed_l1\" or \"cubic\", got " + describe(value));
-      }
-    } else if (key == "penalty_smoothing") {
-      ok = r.number(value, key, &s.penalty_smoothing);
-    } else if (key == "penalty_rounds") {
-      ok = r.integer(value, key, &s.penalty_rounds);
-    } else if (key == "penalty_growth") {
-      ok = r.number(value, key, &s.penalty_growth);
-    } else if (key == "other_leg") {
-      if (!value.is_array()) {
-        ok = r.fail(key, "expected a list of capsules, got " + describe(value));
-      }
-      std::vector<planners::Capsule> capsules;
-      for (std::size_t i = 0; ok && i < value.size(); ++i) {
-        const std::string field = "other_leg[" + std::to_string(i) + "]";
-        const json& c = value[i];
-        planners::Capsule capsule;
-        ok = r.object(c, field, {"a", "b", "radius"});
-        for (const char* part : {"a", "b", "radius"}) {
-          if (ok && !c.contains(part)) ok = r.fail(field + "." + part, "missing");
-        }
-        ok = ok && r.vector3(c["a"], field + ".a", &capsule.a) &&
-             r.vector3(c["b"], field + ".b", &capsule.b) &&
-             r.number(c["radius"], field + ".radius", &capsule.radius);
-        if (ok) capsules.push_back(capsule);
-      }
-      if (ok) s.other_leg = std::move(capsules);
-    } else if (key == "name") {
-      if (!value.is_string()) ok = r.fail(key, "expected a string, got " + describe(value));
-    } else if (key == "id") {
-      if (!value.is_string() && !value.is_number_integer()) {
-        ok = r.fail(key, "expected a string or an integer, got " + describe(value));
-      }
+  std::string reason;
+  if (!config::problem_table().apply(values, &s, &reason)) {
+    const std::string generic = "(see `stoft config schema`)";
+    if (const auto at = reason.find(generic); at != std::string::npos) {
+      reason.replace(at, generic.size(), "(see `stoft config schema --command plan`)");
     }
-    if (!ok) return false;
+    return r.fail("", reason);
   }
+  if (problem.contains("other_leg") && !read_other_leg(r, problem["other_leg"], &s.other_leg)) return false;
   *spec = std::move(s);
   return true;
 }
@@ -423,7 +339,7 @@ bool load_problem_set(const std::string& path, std::vector<NamedProblem>* proble
   for (std::size_t i = 0; i < list->size(); ++i) {
     const json& entry = (*list)[i];
     NamedProblem named;
-    named.id = "#" + std::to_string(i);
+    named.id = std::string("#") + std::to_string(i);
     if (entry.is_object() && entry.contains("id")) {
       const json& id = entry["id"];
       named.id = id.is_string() ? id.get<std::string>() : id.dump();

@@ -1,7 +1,7 @@
-// `stoft plan`'s problem table (config::problem_table(), read by cli/plan_grid.h): the committed
-// problem sets load through it to the same spec as through the problem files' own reader
-// (reports::problem_from_json), its tree is the "problem" a plan writes (other_leg apart),
-// and every key round-trips and refuses by name.
+// The problem's table (config::problem_table(), through which reports::problem_from_json and
+// `stoft plan`'s --problem, --set and --grid read, cli/plan_grid.h): the committed problem sets
+// load to what they hold, its tree is the "problem" a plan writes (other_leg apart), and keys
+// are set and refused by name.
 
 #include <gtest/gtest.h>
 
@@ -23,17 +23,22 @@ json without_other_leg(json problem) {
   return problem;
 }
 
-TEST(PlanProblemTable, CommittedProblemSetsLoadAsTheirReaderLoadsThem) {
+// The committed sets were written by problem_to_json (the dataset generator): each problem
+// loads to a spec that writes back every key the file gives, value for value.
+TEST(PlanProblemTable, CommittedProblemSetsLoadToWhatTheyHold) {
   for (const char* set : {"kicks-200.json", "kicks-holdout-200.json"}) {
     json document;
     std::string why;
     ASSERT_TRUE(reports::read_document(std::string(STOFT_SOURCE_DIR) + "/datasets/" + set, &document, &why)) << why;
     ASSERT_GE(document.at("problems").size(), 200u) << set;
     for (const json& problem : document.at("problems")) {
-      SwingSpec expected, loaded;
-      ASSERT_TRUE(reports::spec_from_document(problem, &expected, &why)) << why;
+      SwingSpec loaded;
       ASSERT_TRUE(cli::problem_from_document(problem, std::nullopt, &loaded, &why)) << set << ": " << why;
-      ASSERT_EQ(reports::problem_to_json(loaded), reports::problem_to_json(expected)) << problem.dump();
+      const json written = reports::problem_to_json(loaded);
+      for (const auto& [key, value] : problem.items()) {
+        if (key == "name" || key == "id") continue;
+        ASSERT_EQ(written.at(key), value) << set << " " << problem.at("id") << " " << key;
+      }
     }
   }
 }
@@ -57,8 +62,14 @@ TEST(PlanProblemTable, FilesSetsAndRefusals) {
                      {"limits", {{"v_max", 4.0}}}, {"name", "w"}, {"id", 3}};
   ASSERT_TRUE(cli::problem_from_document(walk, std::nullopt, &spec, &why)) << why;
   SwingSpec expected = reports::default_spec(SwingMode::walk);
-  ASSERT_TRUE(reports::problem_from_json(walk, &expected, &why)) << why;
+  expected.rho = 900.0;
+  expected.floor_height = -std::numeric_limits<double>::infinity();
+  expected.limits.v_max = 4.0;
   EXPECT_EQ(reports::problem_to_json(spec), reports::problem_to_json(expected));
+  // A --mode given first is the base instead of the file's (which then sets the mode alone).
+  ASSERT_TRUE(cli::problem_from_document(json{{"rho", 900.0}}, SwingMode::walk, &spec, &why)) << why;
+  EXPECT_EQ(spec.mode, SwingMode::walk);
+  EXPECT_EQ(spec.via, reports::default_spec(SwingMode::walk).via);
   ASSERT_TRUE(cli::apply_problem_sets({"kick_pos=0.1,0,-0.5", "floor_height=none", "penalty_shape=cubic"}, &spec, &why))
       << why;
   EXPECT_EQ(spec.via, Eigen::Vector3d(0.1, 0.0, -0.5));

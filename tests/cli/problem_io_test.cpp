@@ -113,7 +113,7 @@ TEST(ProblemJson, AbsentKeysKeepTheBaseAndRefusalsLeaveItUntouched) {
 
   const SwingSpec before = s;
   EXPECT_FALSE(problem_from_json(json{{"rho", 5.0}, {"weights", {{"colision", 1.0}}}}, &s, &why));
-  EXPECT_EQ(why, "unknown key 'weights.colision'");
+  EXPECT_EQ(why, "weights.colision: unknown key (see `stoft config schema --command plan`)");
   expect_same_spec(before, s);
 }
 

@@ -2,7 +2,9 @@
 // Problem files and plan output for the `stoft` command line: one place maps YAML/JSON onto
 // planners::SwingSpec (refusing unknown keys by name) and one maps a plan back to JSON.
 //
-// Problem schema (every key optional; absent keys keep the value of the spec passed in):
+// Problem schema (every key optional; absent keys keep the value of the spec passed in), the
+// keys of config::problem_table() (typed and range-checked there; `stoft config schema
+// --command plan`) but other_leg and the bookkeeping name/id, which are read here:
 //   mode: "kick" | "walk"
 //   start:    {p: [3], v: [3], a: [3]}        A, the current foot state
 //   kick_pos: [3]                             B (SwingSpec::via): kick point, or walking apex
@@ -33,9 +35,10 @@ namespace stoft::reports {
 // name later), booleans, null or strings; quoted scalars always stay strings.
 bool read_document(const std::string& path, nlohmann::json* document, std::string* why);
 
-// Overwrites the fields of *spec that `problem` names. Refuses unknown keys, wrong types,
-// non-finite numbers and malformed vectors with the dotted key in *why ("limits.v_max: ...").
-// Range checks belong to SwingSpec::validate, which the caller runs on the final spec.
+// Overwrites the fields of *spec that `problem` names (nested or dotted). Refuses unknown keys,
+// wrong types, non-finite numbers, malformed vectors and values outside a key's range with the
+// dotted key in *why ("limits.v_max: ..."). Checks across keys belong to SwingSpec::validate,
+// which the caller runs on the final spec.
 bool problem_from_json(const nlohmann::json& problem, planners::SwingSpec* spec, std::string* why);
 
 // The base a problem document is applied onto: default_kick_spec() for kicks; for walks
