@@ -55,7 +55,7 @@ bool config_document(const ConfigFlags& flags, config::Json* out, std::string* w
       return false;
     }
   }
-  *out = document.is_null() ? config::Json() : config::Json::parse(document.dump());
+  *out = document.is_null() ? config::Json() : config::Json(document);
   return true;
 }
 

@@ -28,7 +28,7 @@ std::string field_text(const config::Json& v) {
     }
     return out;
   }
-  return v.dump();
+  return v.dump(-1, ' ', false, config::Json::error_handler_t::replace);
 }
 
 // CSV-safe free text: no separators or line breaks.

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <set>
 #include "stoft/config/axis.h"
+#include "stoft/config/document.h"
 #include "stoft/model/fail.h"
 
 namespace stoft::config {
@@ -27,6 +28,11 @@ bool parse_double(const std::string& text, double* x) {
   const char* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(text.data(), end, *x);
   return ec == std::errc() && ptr == end && std::isfinite(*x);
+}
+
+// A value as a message shows it: one line, short, invalid UTF-8 replaced (dump() would throw).
+std::string shown(const Json& value) {
+  return shown_text(value.dump(-1, ' ', false, Json::error_handler_t::replace));
 }
 
 bool flatten_into(const Json& tree, const std::string& prefix, Values* values,
@@ -71,28 +77,28 @@ bool KeyInfo::check(const Json& value, std::string* why) const {
   if (nullable && value.is_null()) return true;
   switch (kind) {
     case Kind::number:
-      if (!value.is_number()) return fail(why, "expected a number, got " + value.dump());
+      if (!value.is_number()) return fail(why, "expected a number, got " + shown(value));
       if (!std::isfinite(value.get<double>())) return fail(why, "must be finite");
-      if (!in_range(value.get<double>())) return out_of_range(value.dump());
+      if (!in_range(value.get<double>())) return out_of_range(shown(value));
       return true;
     case Kind::integer:
       if (!value.is_number_integer()) {
         // 3.0 from a file is an integer-valued float: accepted, 3.5 is not.
         if (!value.is_number_float() || std::floor(value.get<double>()) != value.get<double>() ||
             std::abs(value.get<double>()) > 1e15) {
-          return fail(why, "expected an integer, got " + value.dump());
+          return fail(why, "expected an integer, got " + shown(value));
         }
       }
       if (value.is_number_unsigned() && value.get<std::uint64_t>() > (1ULL << 53)) {
-        return out_of_range(value.dump());
+        return out_of_range(shown(value));
       }
-      if (!in_range(value.get<double>())) return out_of_range(value.dump());
+      if (!in_range(value.get<double>())) return out_of_range(shown(value));
       return true;
     case Kind::boolean:
-      if (!value.is_boolean()) return fail(why, "expected true or false, got " + value.dump());
+      if (!value.is_boolean()) return fail(why, "expected true or false, got " + shown(value));
       return true;
     case Kind::choice: {
-      if (!value.is_string()) return fail(why, "expected one of " + range_text() + ", got " + value.dump());
+      if (!value.is_string()) return fail(why, "expected one of " + range_text() + ", got " + shown(value));
       for (const auto& c : choices) {
         if (value.get<std::string>() == c) return true;
       }
@@ -100,34 +106,34 @@ bool KeyInfo::check(const Json& value, std::string* why) const {
     }
     case Kind::vector3:
       if (!value.is_array() || value.size() != 3) {
-        return fail(why, "expected a list of 3 numbers, got " + value.dump());
+        return fail(why, "expected a list of 3 numbers, got " + shown(value));
       }
       for (const auto& v : value) {
         if (!v.is_number() || !std::isfinite(v.get<double>())) {
-          return fail(why, "expected a list of 3 finite numbers, got " + value.dump());
+          return fail(why, "expected a list of 3 finite numbers, got " + shown(value));
         }
-        if (!in_range(v.get<double>())) return out_of_range(value.dump());
+        if (!in_range(v.get<double>())) return out_of_range(shown(value));
       }
       return true;
     case Kind::numbers: {
       const std::string expected =
           entries > 0 ? "a list of " + std::to_string(entries) + " finite numbers" : "a list of finite numbers";
       if (!value.is_array() || value.empty() || (entries > 0 && value.size() != entries)) {
-        return fail(why, "expected " + expected + ", got " + value.dump());
+        return fail(why, "expected " + expected + ", got " + shown(value));
       }
       for (const auto& v : value) {
         if (!v.is_number() || !std::isfinite(v.get<double>())) {
-          return fail(why, "expected " + expected + ", got " + value.dump());
+          return fail(why, "expected " + expected + ", got " + shown(value));
         }
-        if (!in_range(v.get<double>())) return out_of_range(value.dump());
+        if (!in_range(v.get<double>())) return out_of_range(shown(value));
       }
       return true;
     }
     case Kind::list: {
-      if (!value.is_array()) return fail(why, "expected a list of strings, got " + value.dump());
+      if (!value.is_array()) return fail(why, "expected a list of strings, got " + shown(value));
       std::set<std::string> seen;
       for (const auto& v : value) {
-        if (!v.is_string()) return fail(why, "expected a list of strings, got " + value.dump());
+        if (!v.is_string()) return fail(why, "expected a list of strings, got " + shown(value));
         if (!choices.empty()) {
           bool known = false;
           for (const auto& c : choices) known = known || c == v.get<std::string>();
@@ -142,7 +148,7 @@ bool KeyInfo::check(const Json& value, std::string* why) const {
       return true;
     }
     case Kind::text:
-      if (!value.is_string()) return fail(why, "expected a string, got " + value.dump());
+      if (!value.is_string()) return fail(why, "expected a string, got " + shown(value));
       return true;
   }
   return fail(why, "unknown kind");

@@ -180,7 +180,7 @@ std::string unknown_key(const std::string& name) {
 // The document's values under their tree names, the file's urdf taken from base_dir, every
 // runtime.* key present; false with the message (no "config: " yet).
 bool file_values(const nlohmann::json& document, const std::string& base_dir, Json* flat, std::string* why) {
-  Json tree = Json::parse(document.dump());
+  Json tree(document);
   if (tree.is_object() && tree.contains("config") && tree.at("config").is_object()) tree = tree.at("config");
   config::Values values;
   if (!config::flatten(tree, &values, why)) return false;
