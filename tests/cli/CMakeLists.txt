@@ -12,6 +12,7 @@ add_executable(stoft_cli_tests
   kick_report_test.cpp
   plan_grid_test.cpp
   command_config_test.cpp
+  config_record_test.cpp
   plan_problem_table_test.cpp
   ${PROJECT_SOURCE_DIR}/cli/plan_grid.cpp)
 target_link_libraries(stoft_cli_tests PRIVATE stoft::reports stoft::config GTest::gtest_main)
