@@ -32,9 +32,15 @@ struct BallDetectorOptions {
   double ball_radius = 0.1125;  // m (planners::BallParams' default)
   // Candidate pixels: saturation (max - min) / max at most this and value (max channel,
   // 0-255) at least min_value. Grass has saturation ~0.55 (lit or shaded), the goal's
-  // translucent net over grass ~0.21, the white ball ~0 plus the sensor noise.
+  // translucent net over grass ~0.21, the white ball ~0 plus the sensor noise. The value bound
+  // only drops pixels so dark that a few levels of noise decide their saturation: the shaded
+  // side of a ball in a shadow (the goal's, a leg's) is 40-60, and cutting it shrinks the
+  // fitted circle (the size cue then disagrees with the ground cue).
   double max_saturation = 0.12;
-  int min_value = 55;
+  int min_value = 35;
+  // The opaque-white mask (posts, lines, the ball's lit side; the goal detector's input and the
+  // thickness check's): three quarters of max_saturation and value at least this.
+  int white_min_value = 55;
   // A region with no ball is searched again at this saturation of the image smoothed over
   // 3x3 pixels: a ball behind the goal's net stays (~0.01), the net over grass goes (>= 0.06).
   double strict_saturation = 0.04;
@@ -57,10 +63,18 @@ struct BallDetectorOptions {
   // The same for a part of a region left by opening its thin parts away and for a region of
   // the strict pass (pieces of larger white things: a goal's corner, a line's end).
   double min_part_confidence = 0.85;
+  // A part whose two range cues agree and whose inliers cover at least outlined_part_coverage
+  // of its circle needs only min_outlined_part_confidence: a ball seen through the goal's net
+  // or beside a post keeps its whole outline and its size, only the ring around it is not all
+  // background; the pieces of the goal's frame that the opening cuts out lose the part of their
+  // outline that joined the post or the bar (about two thirds is left) or disagree in size.
+  double outlined_part_coverage = 0.75;
+  double min_outlined_part_confidence = 0.7;
   // The candidate's opaque-white pixels must hold a disc of at least this fraction of its
-  // radius within the radius of the centre (a ball half hidden by a leg holds about half; a
-  // piece of the goal's frame only the post's width).
-  double min_thickness = 0.5;
+  // radius within the radius of the centre (a piece of the goal's frame holds only the post's
+  // width). A ball half hidden by a leg across its middle keeps a crescent about 0.45 deep, so
+  // whole regions need less than that; the frame's pieces come from parts (next).
+  double min_thickness = 0.3;
   // The same for parts opened out of a region and regions of the strict pass (pieces of the
   // goal's frame come from there).
   double min_part_thickness = 0.7;
