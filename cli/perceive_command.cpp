@@ -10,6 +10,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "stoft/config/run_config.h"
+#include "stoft/reports/config_record.h"
 #include "stoft/reports/number_text.h"
 #include "stoft/reports/problem_io.h"
 #include "stoft/model/camera.h"
@@ -377,6 +379,7 @@ PerceiveCommand::PerceiveCommand(CLI::App& app) {
   command_->add_option("--frames", frames_,
                        "Watch at most this many frames of the episode (default: all of it; the kick "
                        "request's looks are made either way)");
+  add_config_flags(command_, &config_);
 }
 
 bool PerceiveCommand::parsed() const { return command_->parsed(); }
@@ -396,13 +399,11 @@ int PerceiveCommand::run() const {
   const int max_frames = static_cast<int>(frames);
   const auto camera = model::find_camera(camera_);
   if (!camera) return refuse("--camera", "no camera '" + camera_ + "' on the robot (known: " + model::camera_names() + ")");
-  if (scenario_ == "kick") return run_kick(angle_deg, *camera, max_frames);
-  sim::FootKickConfig config;
+  config::RunConfig tree;
+  if (const int code = load_tree(&tree)) return code;
+  if (scenario_ == "kick") return run_kick(tree, angle_deg, *camera, max_frames);
+  sim::FootKickConfig config = tree.robot.kick;
   config.angle = angle_deg * kDegree;
-  if (!parse_finite(distance_, &config.distance) || config.distance <= 0.0 || config.distance > 50.0) {
-    return refuse("--distance", "expected metres in (0, 50], got '" + distance_ + "'");
-  }
-  if (!parse_seed(seed_, &config.seed)) return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
   config.perception.mode = sim::Perception::camera;
   config.perception.camera = camera_;
   config.textured = true;
@@ -416,8 +417,7 @@ int PerceiveCommand::run() const {
   sim::FootKickResult planned;
   std::string why;
   nlohmann::ordered_json summary;
-  summary["command"] = "stoft perceive --scenario foot-kick --angle " + angle_ + " --camera " + camera_ +
-                       " --seed " + seed_ + " --distance " + distance_ + (frames_.empty() ? "" : " --frames " + frames_) + " --out " + out_;
+  summary["command"] = command_text(config.seed, config.distance);
   // The first look, before any plan.
   if (const int code = write_first_look(config, dir, &why)) return code;
   if (!sim::prepare_foot_kick(config, &setup, &planned, &why)) {
@@ -457,6 +457,10 @@ int PerceiveCommand::run() const {
     if (!f) return refuse("--out", "cannot write frames.csv");
   }
   add_episode_results(result, request, view, goal_seen, goal_true, watcher, &summary);
+  tree.scenario = "foot-kick";
+  tree.robot.kick = config;
+  tree.robot.kick.textured = false;
+  reports::record_config(&summary, config::run_schema().to_tree(tree));
   {
     std::ofstream f(dir / "summary.json");
     f << summary.dump(2) << '\n';
@@ -465,14 +469,36 @@ int PerceiveCommand::run() const {
   return 0;
 }
 
-// --scenario kick: the whole robot, its own head camera (the biped's `head`).
-int PerceiveCommand::run_kick(double angle_deg, const model::CameraConfig& camera, int max_frames) const {
-  sim::RobotKickConfig config;
-  config.kick.angle = angle_deg * kDegree;
-  if (!parse_finite(distance_, &config.kick.distance) || config.kick.distance <= 0.0 || config.kick.distance > 50.0) {
+// The episode as one command line, its seed and distance as the tree resolved them (the rest
+// of the tree is under "config").
+std::string PerceiveCommand::command_text(std::uint64_t seed, double distance) const {
+  return "stoft perceive --scenario " + scenario_ + " --angle " + angle_ + " --camera " + camera_ + " --seed " +
+         std::to_string(seed) + " --distance " + reports::format_number(distance) +
+         (frames_.empty() ? "" : " --frames " + frames_) + " --out " + out_;
+}
+
+int PerceiveCommand::load_tree(config::RunConfig* tree) const {
+  std::string why;
+  if (!load_config(config_, tree, &why)) {
+    std::cerr << "stoft: " << why << '\n';
+    return kExitBadInput;
+  }
+  sim::FootKickConfig& kick = tree->robot.kick;
+  if (command_->count("--distance") > 0 &&
+      (!parse_finite(distance_, &kick.distance) || kick.distance <= 0.0 || kick.distance > 50.0)) {
     return refuse("--distance", "expected metres in (0, 50], got '" + distance_ + "'");
   }
-  if (!parse_seed(seed_, &config.kick.seed)) return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
+  if (command_->count("--seed") > 0 && !parse_seed(seed_, &kick.seed)) {
+    return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
+  }
+  return 0;
+}
+
+// --scenario kick: the whole robot, its own head camera (the biped's `head`).
+int PerceiveCommand::run_kick(config::RunConfig tree, double angle_deg, const model::CameraConfig& camera,
+                              int max_frames) const {
+  sim::RobotKickConfig config = tree.robot;
+  config.kick.angle = angle_deg * kDegree;
   config.kick.perception.mode = sim::Perception::camera;
   config.kick.perception.camera = camera.name;
   config.kick.textured = true;
@@ -483,8 +509,7 @@ int PerceiveCommand::run_kick(double angle_deg, const model::CameraConfig& camer
   if (ec || !std::filesystem::is_directory(out_)) return refuse("--out", "cannot create directory '" + out_ + "'");
   const std::filesystem::path dir(out_);
   nlohmann::ordered_json summary;
-  summary["command"] = "stoft perceive --scenario kick --angle " + angle_ + " --camera " + camera_ + " --seed " +
-                       seed_ + " --distance " + distance_ + (frames_.empty() ? "" : " --frames " + frames_) + " --out " + out_;
+  summary["command"] = command_text(config.kick.seed, config.kick.distance);
   RobotCameraWatcher watcher(config, camera, out_);
   watcher.max_frames = max_frames;
   sim::MjcfCompiler compiler;
@@ -542,6 +567,10 @@ int PerceiveCommand::run_kick(double angle_deg, const model::CameraConfig& camer
   summary["detection_error_median_m"] = median(watcher.errors);
   summary["filter_error_median_m"] = median(watcher.filter_errors);
   summary["annotated_frames"] = watcher.pngs;
+  tree.scenario = "kick";
+  tree.robot = config;
+  tree.robot.kick.textured = false;
+  reports::record_config(&summary, config::run_schema().to_tree(tree));
   {
     std::ofstream f(dir / "summary.json");
     f << summary.dump(2) << '\n';

@@ -221,7 +221,10 @@ TEST(HeadCamera, PerceiveRefusesBadInputNamingTheFlag) {
                         Case{{"--scenario", "kick", "--angle", "30", "--camera", "tail"}, "--camera"},
                         Case{{"--scenario", "walk", "--angle", "0"}, "--scenario"},
                         Case{{"--scenario", "foot-kick", "--angle", "0", "--distance", "-1"}, "--distance"},
-                        Case{{"--scenario", "foot-kick", "--angle", "0", "--frames", "many"}, "--frames"}}) {
+                        Case{{"--scenario", "foot-kick", "--angle", "0", "--frames", "many"}, "--frames"},
+                        Case{{"--scenario", "foot-kick", "--angle", "0", "--set", "perception.ball_detector.min_value=dim"},
+                             "perception.ball_detector.min_value"},
+                        Case{{"--scenario", "kick", "--angle", "0", "--set", "robot.no_such_key=1"}, "robot.no_such_key"}}) {
     std::vector<std::string> args = {"perceive", "--out", out};
     args.insert(args.end(), c.args.begin(), c.args.end());
     const stoft::testing::RunResult r = stoft::testing::run_stoft(args);
@@ -253,6 +256,34 @@ TEST(HeadCamera, PerceiveRunsBothScenarios) {
       EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << scenario << ": " << file;
     }
   }
+}
+
+// --set reaches the episode, summary.json records the effective tree, and --config with that
+// summary reruns the same episode (the same summary but for the command line it quotes).
+TEST(HeadCamera, PerceiveRecordsItsConfigurationAndRerunsFromIt) {
+  const std::string dir = stoft::testing::test_dir();
+  const stoft::testing::RunResult first = stoft::testing::run_stoft(
+      {"perceive", "--scenario", "foot-kick", "--angle", "30", "--frames", "2", "--set", "scenario.distance=4",
+       "--out", dir + "/first"});
+  if (first.exit_code != 0 && first.err.find("EGL") != std::string::npos) GTEST_SKIP() << "no EGL here: " << first.err;
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  auto read = [](const std::string& path) {
+    std::ifstream in(path);
+    return nlohmann::json::parse(in, nullptr, false);
+  };
+  nlohmann::json a = read(dir + "/first/summary.json");
+  ASSERT_TRUE(a.is_object());
+  EXPECT_DOUBLE_EQ(a.at("config").at("scenario").at("distance").get<double>(), 4.0);
+  EXPECT_NE(a.at("command").get<std::string>().find("--distance 4 "), std::string::npos) << a.at("command");
+  const stoft::testing::RunResult again = stoft::testing::run_stoft(
+      {"perceive", "--scenario", "foot-kick", "--angle", "30", "--frames", "2", "--config", dir + "/first/summary.json",
+       "--out", dir + "/again"});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  nlohmann::json b = read(dir + "/again/summary.json");
+  ASSERT_TRUE(b.is_object());
+  a.erase("command");
+  b.erase("command");
+  EXPECT_EQ(a, b);
 }
 
 TEST(HeadCamera, CameraPerceptionRefusesAnUnknownCamera) {
