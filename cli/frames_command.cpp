@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "stoft/reports/command_config.h"
 #include "stoft/reports/config_record.h"
 #include "stoft/reports/number_text.h"
 #include "stoft/reports/frame_io.h"
@@ -172,6 +173,7 @@ FramesCommand::FramesCommand(CLI::App& app) {
       "conversion of the frame) timed in the same run");
   bench_->add_option("--dir", dir_, "A frame set's directory (with frames.csv)")->required();
   bench_->add_option("--repeats", repeats_, "Passes over the set (default 5)");
+  add_config_flags(generate_, &generate_config_);
   add_config_flags(evaluate_, &config_);
   add_config_flags(bench_, &bench_config_);
 }
@@ -185,17 +187,25 @@ int FramesCommand::run() const {
 }
 
 int FramesCommand::generate() const {
-  int count = 0;
-  if (!parse_count(count_, 1, 100000, &count)) {
+  reports::FrameGenerateConfig settings;
+  std::string why;
+  if (!load_config(generate_config_, reports::frame_generate_schema(), &settings, &why)) {
+    std::cerr << "stoft: " << why << '\n';
+    return kExitBadInput;
+  }
+  int& count = settings.frames.count;
+  sim::FrameSetOptions& options = settings.frames.scenes;
+  if (generate_->count("--count") > 0 && !parse_count(count_, 1, 100000, &count)) {
     return refuse("--count", "expected an integer in [1, 100000], got '" + count_ + "'");
   }
-  sim::FrameSetOptions options;
-  if (!parse_seed(seed_, &options.seed)) return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
+  if (generate_->count("--seed") > 0 && !parse_seed(seed_, &options.seed)) {
+    return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
+  }
+  if (!options.validate(&why)) return refuse("frames generate", why);
   std::error_code ec;
   std::filesystem::create_directories(out_, ec);
   if (ec || !std::filesystem::is_directory(out_)) return refuse("--out", "cannot create directory '" + out_ + "'");
   std::string csv = frame_csv_header() + "\n";
-  std::string why;
   for (int i = 0; i < count; ++i) {
     FrameRow row;
     char name[32];
@@ -215,8 +225,12 @@ int FramesCommand::generate() const {
   std::ofstream file(std::filesystem::path(out_) / "frames.csv");
   file << csv;
   if (!file) return refuse("--out", "cannot write frames.csv");
+  // The set's record: `stoft frames generate --config DIR/config.json` renders it again.
+  std::ofstream record(std::filesystem::path(out_) / reports::kConfigFile);
+  record << reports::config_text(reports::frame_generate_schema().to_tree(settings));
+  if (!record) return refuse("--out", std::string("cannot write ") + reports::kConfigFile);
   std::cout << "frames: " << count << " frames in " << out_ << " (stoft frames generate --count "
-            << count << " --seed " << seed_ << ")\n";
+            << count << " --seed " << options.seed << ")\n";
   return 0;
 }
 

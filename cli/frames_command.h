@@ -31,7 +31,7 @@ class FramesCommand {
   CLI::App* evaluate_ = nullptr;
   CLI::App* bench_ = nullptr;
   // evaluate, bench: --config/--set, whose perception.* keys set the detectors' options.
-  ConfigFlags config_, bench_config_;
+  ConfigFlags config_, bench_config_, generate_config_;  // generate's: frames.* (reports/command_config.h)
   std::string out_, count_ = "400", seed_ = "1", dir_, json_, annotate_, misses_, files_, repeats_ = "5";
 };
 

@@ -195,10 +195,40 @@ const Table<PaperReportConfig>& paper_report_schema() {
   return t;
 }
 
+const Table<FrameGenerateConfig>& frame_generate_schema() {
+  static const Table<FrameGenerateConfig> t = [] {
+    using S = FrameGenerateSettings;
+    using O = sim::FrameSetOptions;
+    Table<S> s;
+    s.integer("count", &S::count, "", 1, 100'000, "frames rendered");
+    s.add(seed_key("seed", "seed of the frames' scenes"),
+          [](const S& f) { return Json(f.scenes.seed); },
+          [](S& f, const Json& v) { f.scenes.seed = v.get<std::uint64_t>(); });
+    auto number = [&s](const char* name, double O::*field, const char* unit, double lo, double hi,
+                       const char* description) {
+      s.add(KeyInfo{name, Kind::number, unit, lo, hi, false, false, {}, description},
+            [field](const S& f) { return Json(f.scenes.*field); },
+            [field](S& f, const Json& v) { f.scenes.*field = v.get<double>(); });
+    };
+    number("min_distance", &O::min_distance, "m", 0.0, 10.0, "nearest ball, horizontal from the camera");
+    number("max_distance", &O::max_distance, "m", 0.0, 10.0, "farthest ball, horizontal from the camera");
+    number("no_ball_fraction", &O::no_ball_fraction, "", 0.0, 1.0, "share of frames without a ball");
+    number("occluder_fraction", &O::occluder_fraction, "", 0.0, 1.0,
+           "share of ball frames with a foot, a leg or the goal drawn before the ball");
+    number("line_fraction", &O::line_fraction, "", 0.0, 1.0, "share of frames with field lines");
+    number("goal_fraction", &O::goal_fraction, "", 0.0, 1.0, "share of frames with a goal in the scene");
+    s.check([](const S& f, std::string* why) { return f.scenes.validate(why); });
+    Table<FrameGenerateConfig> t;
+    t.mount("frames", &FrameGenerateConfig::frames, s);
+    return t;
+  }();
+  return t;
+}
+
 const std::vector<std::string>& command_config_names() {
   static const std::vector<std::string> names = {"compare", "reference", "bench", "dataset",
                                                  "calibrate", "report-kicks", "report-paper",
-                                                 "runtime", "plan"};
+                                                 "runtime", "plan", "frames-generate"};
   return names;
 }
 
@@ -211,6 +241,7 @@ bool describe_command(const std::string& name, std::vector<std::vector<std::stri
   else if (name == "report-kicks") *rows = config::describe(kick_report_schema(), KickReportConfig{});
   else if (name == "report-paper") *rows = config::describe(paper_report_schema(), PaperReportConfig{});
   else if (name == "runtime") *rows = runtime::describe_runtime();
+  else if (name == "frames-generate") *rows = config::describe(frame_generate_schema(), FrameGenerateConfig{});
   else if (name == "plan") *rows = config::describe(config::problem_table(), default_spec(planners::SwingMode::kick));
   else return false;
   return true;

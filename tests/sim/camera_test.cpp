@@ -286,6 +286,41 @@ TEST(HeadCamera, PerceiveRecordsItsConfigurationAndRerunsFromIt) {
   EXPECT_EQ(a, b);
 }
 
+// `stoft frames generate` takes its settings from --set (frames.*), writes them as DIR/config.json,
+// and --config with that record renders the same set; a bad value is refused by its key before
+// anything is written.
+TEST(HeadCamera, FrameGenerationRecordsItsSettingsAndRerunsFromThem) {
+  const std::string dir = stoft::testing::test_dir();
+  const stoft::testing::RunResult first = stoft::testing::run_stoft(
+      {"frames", "generate", "--count", "3", "--seed", "7", "--set", "frames.goal_fraction=1", "--out", dir + "/a"});
+  if (first.exit_code != 0 && first.err.find("EGL") != std::string::npos) GTEST_SKIP() << "no EGL here: " << first.err;
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  std::ifstream in(dir + "/a/config.json");
+  const nlohmann::json record = nlohmann::json::parse(in, nullptr, false);
+  ASSERT_TRUE(record.is_object());
+  EXPECT_EQ(record.at("frames").at("count").get<int>(), 3);
+  EXPECT_EQ(record.at("frames").at("seed").get<int>(), 7);
+  EXPECT_DOUBLE_EQ(record.at("frames").at("goal_fraction").get<double>(), 1.0);
+  std::vector<reports::FrameRow> rows;
+  std::string why;
+  ASSERT_TRUE(reports::read_frame_csv(dir + "/a/frames.csv", &rows, &why)) << why;
+  ASSERT_EQ(rows.size(), 3U);
+  for (const auto& row : rows) EXPECT_TRUE(row.truth.goal_in_scene) << row.file;
+
+  const stoft::testing::RunResult again =
+      stoft::testing::run_stoft({"frames", "generate", "--config", dir + "/a/config.json", "--out", dir + "/b"});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(stoft::testing::read_file(dir + "/a/frames.csv"), stoft::testing::read_file(dir + "/b/frames.csv"));
+  EXPECT_EQ(stoft::testing::read_file(dir + "/a/config.json"), stoft::testing::read_file(dir + "/b/config.json"));
+
+  const stoft::testing::RunResult bad = stoft::testing::run_stoft(
+      {"frames", "generate", "--set", "frames.no_ball_fraction=2", "--out", dir + "/c"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.err_lines(), 1) << bad.err;
+  EXPECT_NE(bad.err.find("frames.no_ball_fraction"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/c"));
+}
+
 TEST(HeadCamera, CameraPerceptionRefusesAnUnknownCamera) {
   FootKickConfig config;
   config.perception.mode = Perception::camera;

@@ -14,6 +14,8 @@
 //   calibrate.*         stoft calibrate            (CalibrateSettings; synthetic logs under
 //                                                   calibrate.synthetic.*: SyntheticKickOptions)
 //   report.*            stoft report kicks / paper (KickReportOptions, PaperReportOptions)
+//   frames.*            stoft frames generate      (FrameGenerateSettings: the count and
+//                                                   sim::FrameSetOptions)
 //   runtime.*, controller.*, mpc.*   stoft-runtime (runtime/config_tree.h)
 //   the problem's keys  stoft plan                 (plan_schema(): rho, limits.*, kick_pos, ...)
 
@@ -26,6 +28,7 @@
 #include "stoft/reports/kick_report.h"
 #include "stoft/reports/paper_report.h"
 #include "stoft/reports/solver_comparison.h"
+#include "stoft/sim/frame_set.h"
 
 namespace stoft::reports {
 
@@ -70,6 +73,14 @@ struct CalibrateConfig {
   CalibrateSettings calibrate;
 };
 
+struct FrameGenerateSettings {
+  int count = 400;              // frames rendered
+  sim::FrameSetOptions scenes;  // what each frame's scene draws (its keys sit beside count)
+};
+struct FrameGenerateConfig {
+  FrameGenerateSettings frames;
+};
+
 struct KickReportConfig {
   KickReportOptions report;
 };
@@ -84,6 +95,7 @@ const config::Table<KickDatasetConfig>& kick_dataset_schema();
 const config::Table<CalibrateConfig>& calibrate_schema();
 const config::Table<KickReportConfig>& kick_report_schema();
 const config::Table<PaperReportConfig>& paper_report_schema();
+const config::Table<FrameGenerateConfig>& frame_generate_schema();
 
 // Every command's tree by name (`stoft config schema --command NAME`): its rows as
 // config::describe gives them; false for an unknown name. command_config_names() lists them.
