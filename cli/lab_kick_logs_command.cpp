@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "stoft/reports/command_config.h"
+#include "stoft/reports/config_record.h"
 #include "stoft/reports/number_text.h"
 #include "command_support.h"
 #include "stoft/planners/kick_log.h"
@@ -40,13 +42,17 @@ LabKickLogsCommand::LabKickLogsCommand(CLI::App& dataset) {
   add(jobs_, "--jobs", "N", "Threads (default: the number of cores; the file does not depend on it)");
   add(out_, "--out", "FILE", "Output file (kick-log CSV)");
   out_.option->required();
+  add_config_flags(command_, &config_);
 }
 
 bool LabKickLogsCommand::parsed() const { return command_->parsed(); }
 
 int LabKickLogsCommand::run() const {
   try {
-    sim::LabKickLogOptions options;
+    reports::LabKickLogsConfig tree;
+    std::string why;
+    if (!load_config(config_, reports::lab_kick_logs_schema(), &tree, &why)) throw Refusal{why};
+    sim::LabKickLogOptions& options = tree.lab_logs;
     if (given(count_.option)) options.count = bounded_integer(count_.option, count_.value, 1, 100'000);
     if (given(seed_.option) && !parse_seed(seed_.value, &options.seed)) {
       throw Refusal{"--seed: expected a non-negative integer, got '" + seed_.value + "'"};
@@ -55,13 +61,15 @@ int LabKickLogsCommand::run() const {
     if (given(jobs_.option)) jobs = bounded_integer(jobs_.option, jobs_.value, 1, 256);
 
     sim::LabKickLogs set;
-    std::string why;
     if (!options.validate(&why)) throw Refusal{"dataset lab-kick-logs: " + why};
     if (!sim::lab_kick_logs(options, jobs, &set, &why)) {
       std::cerr << "stoft: dataset lab-kick-logs: " << why << '\n';
       return kExitNoSet;
     }
-    write_text(out_.option, out_.value, planners::kick_logs_csv(set.logs));
+    // The CSV and its record (FILE.config.json: `--config` with it records the same set).
+    const config::Json record = reports::lab_kick_logs_schema().to_tree(tree);
+    write_texts(out_.option, {{out_.value, planners::kick_logs_csv(set.logs)},
+                              {reports::config_sidecar(out_.value), reports::config_text(record)}});
 
     const sim::FootKickConfig& base = options.base;
     nlohmann::ordered_json summary;
@@ -97,6 +105,7 @@ int LabKickLogsCommand::run() const {
     summary["skidded_samples_left_out"] = skidded;
     summary["track_ends"] = ends;
     summary["kicks"] = kicks;
+    reports::record_config(&summary, record);
     std::cout << summary.dump(2) << '\n';
     return 0;
   } catch (const Refusal& refusal) {

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "command_support.h"
+#include "config_command.h"
 
 namespace CLI {
 class App;
@@ -35,6 +36,7 @@ class LabKickLogsCommand {
  private:
   CLI::App* command_ = nullptr;
   Flag count_, seed_, jobs_, out_;
+  ConfigFlags config_;  // lab_logs.* (stoft/reports/command_config.h)
 };
 
 }  // namespace stoft::cli

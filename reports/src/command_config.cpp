@@ -225,10 +225,45 @@ const Table<FrameGenerateConfig>& frame_generate_schema() {
   return t;
 }
 
+const Table<LabKickLogsConfig>& lab_kick_logs_schema() {
+  static const Table<LabKickLogsConfig> t = [] {
+    using R = sim::KickLogRecorderOptions;
+    Table<R> r;
+    r.number("sample_period", &R::sample_period, "s", 0.0, 10.0, "time between tracked ball positions", true);
+    r.number("slip_tolerance", &R::slip_tolerance, "m/s", 0.0, 10.0,
+             "speed of the ball's lowest point below which it rolls without skidding");
+    r.number("ground_tolerance", &R::ground_tolerance, "m", 0.0, 1.0, "centre height above its radius that is still on the grass");
+    r.number("field_half_extent", &R::field_half_extent, "m", 0.0, 1000.0, "the field's half width and length", true);
+    r.number("min_track_speed", &R::min_track_speed, "m/s", 0.0, 100.0, "the track ends below this ball speed");
+    r.check([](const R& o, std::string* why) { return o.validate(why); });
+
+    using O = sim::LabKickLogOptions;
+    Table<O> s;
+    s.integer("count", &O::count, "", 1, 100'000, "kicks in the set");
+    s.add(seed_key("seed", "seed of every draw"), [](const O& o) { return Json(o.seed); },
+          [](O& o, const Json& v) { o.seed = v.get<std::uint64_t>(); });
+    s.number("angle_max", &O::angle_max, "rad", 0.0, 1.5707963267948966, "goal angles drawn in [-angle_max, angle_max]");
+    s.number("distance_min", &O::distance_min, "m", 0.0, 50.0, "nearest goal drawn", true);
+    s.number("distance_max", &O::distance_max, "m", 0.0, 50.0, "farthest goal drawn", true);
+    s.number("arrival_speed_min", &O::arrival_speed_min, "m/s", 0.0, 20.0, "slowest arrival at the goal line drawn");
+    s.number("arrival_speed_max", &O::arrival_speed_max, "m/s", 0.0, 20.0, "fastest arrival at the goal line drawn");
+    s.integer("max_attempts", &O::max_attempts, "", 1, 1000, "draws per kick before the set fails");
+    s.integer("min_track_samples", &O::min_track_samples, "", 1, 1000, "tracked positions a kick needs");
+    s.mount("base", &O::base, config::foot_kick_table());
+    s.mount("recorder", &O::recorder, r);
+    s.check([](const O& o, std::string* why) { return o.validate(why); });
+    Table<LabKickLogsConfig> t;
+    t.mount("lab_logs", &LabKickLogsConfig::lab_logs, s);
+    return t;
+  }();
+  return t;
+}
+
 const std::vector<std::string>& command_config_names() {
   static const std::vector<std::string> names = {"compare", "reference", "bench", "dataset",
                                                  "calibrate", "report-kicks", "report-paper",
-                                                 "runtime", "plan", "frames-generate"};
+                                                 "runtime", "plan", "frames-generate",
+                                                 "lab-kick-logs"};
   return names;
 }
 
@@ -241,6 +276,7 @@ bool describe_command(const std::string& name, std::vector<std::vector<std::stri
   else if (name == "report-kicks") *rows = config::describe(kick_report_schema(), KickReportConfig{});
   else if (name == "report-paper") *rows = config::describe(paper_report_schema(), PaperReportConfig{});
   else if (name == "runtime") *rows = runtime::describe_runtime();
+  else if (name == "lab-kick-logs") *rows = config::describe(lab_kick_logs_schema(), LabKickLogsConfig{});
   else if (name == "frames-generate") *rows = config::describe(frame_generate_schema(), FrameGenerateConfig{});
   else if (name == "plan") *rows = config::describe(config::problem_table(), default_spec(planners::SwingMode::kick));
   else return false;

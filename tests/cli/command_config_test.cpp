@@ -295,6 +295,7 @@ TEST(CommandConfig, EveryKeyRoundTrips) {
   expect_round_trip(reports::kick_report_schema());
   expect_round_trip(reports::paper_report_schema());
   expect_round_trip(reports::frame_generate_schema());
+  expect_round_trip(reports::lab_kick_logs_schema());
 }
 
 }  // namespace

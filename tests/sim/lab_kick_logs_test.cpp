@@ -10,9 +10,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <limits>
 #include <numbers>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "run_stoft.h"
 #include "stoft/planners/calibration.h"
@@ -283,6 +286,39 @@ TEST(LabKickLogs, RefusalsNameTheFlag) {
                                         testing::test_dir() + "/x.csv"});
   EXPECT_EQ(seed.exit_code, 2);
   EXPECT_NE(seed.err.find("--seed"), std::string::npos) << seed.err;
+}
+
+// --set reaches the set's draws and the lab's episode, FILE.config.json records the settings,
+// and --config with that record writes the same CSV; a bad value is refused by its dotted key
+// and nothing is written.
+TEST(LabKickLogs, RecordsItsSettingsAndRerunsFromThem) {
+  const std::string dir = testing::test_dir();
+  const auto first = testing::run_stoft({"dataset", "lab-kick-logs", "--count", "2", "--seed", "3", "--set",
+                                         "lab_logs.distance_max=2.5", "--out", dir + "/a.csv"});
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const nlohmann::json record = nlohmann::json::parse(testing::read_file(dir + "/a.csv.config.json"), nullptr, false);
+  ASSERT_TRUE(record.is_object());
+  EXPECT_EQ(record.at("lab_logs").at("count").get<int>(), 2);
+  EXPECT_DOUBLE_EQ(record.at("lab_logs").at("distance_max").get<double>(), 2.5);
+  EXPECT_DOUBLE_EQ(record.at("lab_logs").at("base").at("ball").at("restitution").get<double>(),
+                   lab_kick_config().ball.restitution);
+  const nlohmann::json summary = nlohmann::json::parse(first.out, nullptr, false);
+  ASSERT_TRUE(summary.is_object()) << first.out;
+  for (const auto& kick : summary.at("kicks")) EXPECT_LE(kick.at("distance").get<double>(), 2.5);
+  EXPECT_EQ(summary.at("config"), record);
+
+  const auto again = testing::run_stoft(
+      {"dataset", "lab-kick-logs", "--config", dir + "/a.csv.config.json", "--out", dir + "/b.csv"});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(testing::read_file(dir + "/a.csv"), testing::read_file(dir + "/b.csv"));
+
+  const auto bad = testing::run_stoft(
+      {"dataset", "lab-kick-logs", "--set", "lab_logs.base.ball.restitution=2", "--out", dir + "/c.csv"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.err_lines(), 1) << bad.err;
+  EXPECT_NE(bad.err.find("lab_logs.base.ball.restitution"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/c.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/c.csv.config.json"));
 }
 
 }  // namespace

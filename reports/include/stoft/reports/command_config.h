@@ -16,6 +16,8 @@
 //   report.*            stoft report kicks / paper (KickReportOptions, PaperReportOptions)
 //   frames.*            stoft frames generate      (FrameGenerateSettings: the count and
 //                                                   sim::FrameSetOptions)
+//   lab_logs.*          stoft dataset lab-kick-logs (sim::LabKickLogOptions; base.* is the
+//                                                   lab's episode tree, whose shot each kick draws)
 //   runtime.*, controller.*, mpc.*   stoft-runtime (runtime/config_tree.h)
 //   the problem's keys  stoft plan                 (plan_schema(): rho, limits.*, kick_pos, ...)
 
@@ -29,6 +31,7 @@
 #include "stoft/reports/paper_report.h"
 #include "stoft/reports/solver_comparison.h"
 #include "stoft/sim/frame_set.h"
+#include "stoft/sim/kick_log_recorder.h"
 
 namespace stoft::reports {
 
@@ -81,6 +84,10 @@ struct FrameGenerateConfig {
   FrameGenerateSettings frames;
 };
 
+struct LabKickLogsConfig {
+  sim::LabKickLogOptions lab_logs;
+};
+
 struct KickReportConfig {
   KickReportOptions report;
 };
@@ -96,6 +103,7 @@ const config::Table<CalibrateConfig>& calibrate_schema();
 const config::Table<KickReportConfig>& kick_report_schema();
 const config::Table<PaperReportConfig>& paper_report_schema();
 const config::Table<FrameGenerateConfig>& frame_generate_schema();
+const config::Table<LabKickLogsConfig>& lab_kick_logs_schema();
 
 // Every command's tree by name (`stoft config schema --command NAME`): its rows as
 // config::describe gives them; false for an unknown name. command_config_names() lists them.
