@@ -7,12 +7,22 @@
 #include <charconv>
 #include <cstring>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 namespace stoft::cli {
 
 // The libraries this command calls (stoft/reports/...).
 using namespace stoft::reports;
+
+int refuse_field(const std::string& field, const std::string& reason) {
+  std::string line = field + ": " + reason;
+  for (char& c : line) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  std::cerr << "stoft: " << line << '\n';
+  return 2;
+}
 
 bool given(const CLI::Option* option) { return option != nullptr && option->count() > 0; }
 

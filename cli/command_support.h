@@ -19,6 +19,10 @@ struct Refusal {
   std::string message;
 };
 
+// Prints "stoft: FIELD: REASON" on stderr as one line (newlines in an echoed value become
+// spaces) and returns exit code 2, for the commands that refuse by returning.
+int refuse_field(const std::string& field, const std::string& reason);
+
 // The flag was given on the command line.
 bool given(const CLI::Option* option);
 

@@ -16,6 +16,7 @@
 #include "stoft/reports/number_text.h"
 #include "stoft/reports/frame_io.h"
 #include "stoft/reports/goal_evaluation.h"
+#include "command_support.h"
 #include "config_command.h"
 #include "stoft/model/camera.h"
 #include "stoft/perception/annotate.h"
@@ -31,11 +32,6 @@ namespace {
 
 constexpr int kExitFailed = 1;
 constexpr int kExitBadInput = 2;
-
-int refuse(const std::string& field, const std::string& reason) {
-  std::cerr << "stoft: " << field << ": " << reason << '\n';
-  return kExitBadInput;
-}
 
 bool parse_count(const std::string& text, int lo, int hi, int* value) {
   std::uint64_t v = 0;
@@ -196,15 +192,15 @@ int FramesCommand::generate() const {
   int& count = settings.frames.count;
   sim::FrameSetOptions& options = settings.frames.scenes;
   if (generate_->count("--count") > 0 && !parse_count(count_, 1, 100000, &count)) {
-    return refuse("--count", "expected an integer in [1, 100000], got '" + count_ + "'");
+    return refuse_field("--count", "expected an integer in [1, 100000], got '" + count_ + "'");
   }
   if (generate_->count("--seed") > 0 && !parse_seed(seed_, &options.seed)) {
-    return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
+    return refuse_field("--seed", "expected a non-negative integer, got '" + seed_ + "'");
   }
-  if (!options.validate(&why)) return refuse("frames generate", why);
+  if (!options.validate(&why)) return refuse_field("frames generate", why);
   std::error_code ec;
   std::filesystem::create_directories(out_, ec);
-  if (ec || !std::filesystem::is_directory(out_)) return refuse("--out", "cannot create directory '" + out_ + "'");
+  if (ec || !std::filesystem::is_directory(out_)) return refuse_field("--out", "cannot create directory '" + out_ + "'");
   std::string csv = frame_csv_header() + "\n";
   for (int i = 0; i < count; ++i) {
     FrameRow row;
@@ -217,18 +213,18 @@ int FramesCommand::generate() const {
       return kExitFailed;
     }
     if (!perception::write_png((std::filesystem::path(out_) / name).string(), image.view(), &why)) {
-      return refuse("--out", why);
+      return refuse_field("--out", why);
     }
     csv += frame_csv_row(row) + "\n";
     if ((i + 1) % 50 == 0) std::cerr << "frames: " << i + 1 << "/" << count << '\n';
   }
   std::ofstream file(std::filesystem::path(out_) / "frames.csv");
   file << csv;
-  if (!file) return refuse("--out", "cannot write frames.csv");
+  if (!file) return refuse_field("--out", "cannot write frames.csv");
   // The set's record: `stoft frames generate --config DIR/config.json` renders it again.
   std::ofstream record(std::filesystem::path(out_) / reports::kConfigFile);
   record << reports::config_text(reports::frame_generate_schema().to_tree(settings));
-  if (!record) return refuse("--out", std::string("cannot write ") + reports::kConfigFile);
+  if (!record) return refuse_field("--out", std::string("cannot write ") + reports::kConfigFile);
   std::cout << "frames: " << count << " frames in " << out_ << " (stoft frames generate --count "
             << count << " --seed " << options.seed << ")\n";
   return 0;
@@ -363,7 +359,7 @@ int FramesCommand::evaluate() const {
   std::vector<FrameRow> rows;
   std::string why;
   if (!read_frame_csv((std::filesystem::path(dir_) / "frames.csv").string(), &rows, &why)) {
-    return refuse("--dir", why);
+    return refuse_field("--dir", why);
   }
   if (!files_.empty()) {
     std::vector<FrameRow> picked;
@@ -371,26 +367,26 @@ int FramesCommand::evaluate() const {
     for (const FrameRow& row : rows) {
       if (list.find("," + row.file + ",") != std::string::npos) picked.push_back(row);
     }
-    if (picked.empty()) return refuse("--files", "none of '" + files_ + "' is in " + dir_ + "/frames.csv");
+    if (picked.empty()) return refuse_field("--files", "none of '" + files_ + "' is in " + dir_ + "/frames.csv");
     rows = std::move(picked);
   }
   if (!misses_.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(misses_, ec);
-    if (ec || !std::filesystem::is_directory(misses_)) return refuse("--misses", "cannot create directory '" + misses_ + "'");
+    if (ec || !std::filesystem::is_directory(misses_)) return refuse_field("--misses", "cannot create directory '" + misses_ + "'");
   }
   config::RunConfig rc;
-  if (config_.given() && !load_config(config_, &rc, &why)) return refuse("--set", why);
+  if (config_.given() && !load_config(config_, &rc, &why)) return refuse_field("--set", why);
   perception::BallDetector detector(rc.robot.kick.perception.ball);
   detector.keep_candidates(!misses_.empty());
   const perception::GoalDetectorOptions goal_options = rc.robot.kick.perception.goal;
   EvaluationTally tally;
   for (const FrameRow& row : rows) {
     perception::RgbImage image;
-    if (!load_frame(dir_, row, &image, &why)) return refuse("--dir", why);
+    if (!load_frame(dir_, row, &image, &why)) return refuse_field("--dir", why);
     const perception::PinholeCamera camera = frame_camera(row);
     perception::BallDetection ball;
-    if (!detector.detect(image.view(), camera, &ball, &why)) return refuse("--dir", row.file + ": " + why);
+    if (!detector.detect(image.view(), camera, &ball, &why)) return refuse_field("--dir", row.file + ": " + why);
     const sim::FrameTruth& t = row.truth;
     if (!annotate_.empty()) {
       write_annotated_frame(annotate_, image, camera, detector, ball, t, row, goal_options, &why);
@@ -400,11 +396,11 @@ int FramesCommand::evaluate() const {
     if (!misses_.empty() && tally.misses.size() > misses_before) {
       const perception::RgbImage panel = miss_panel(image, camera, detector, ball, t, tally.misses.back());
       if (!perception::write_png((std::filesystem::path(misses_) / row.file).string(), panel.view(), &why)) {
-        return refuse("--misses", why);
+        return refuse_field("--misses", why);
       }
     }
     perception::GoalDetection goal;
-    if (!perception::detect_goal(image.view(), camera, goal_options, &goal, &why)) return refuse("--set", why);
+    if (!perception::detect_goal(image.view(), camera, goal_options, &goal, &why)) return refuse_field("--set", why);
     tally.goal.count(row.file, t, camera, goal, goal_options);
   }
   nlohmann::ordered_json j = tally.json(rows.size());
@@ -413,7 +409,7 @@ int FramesCommand::evaluate() const {
   if (!json_.empty()) {
     std::ofstream out(json_);
     out << j.dump(2) << '\n';
-    if (!out) return refuse("--json", "cannot write '" + json_ + "'");
+    if (!out) return refuse_field("--json", "cannot write '" + json_ + "'");
   }
   return 0;
 }
@@ -421,19 +417,19 @@ int FramesCommand::evaluate() const {
 int FramesCommand::bench() const {
   int repeats = 0;
   if (!parse_count(repeats_, 1, 1000, &repeats)) {
-    return refuse("--repeats", "expected an integer in [1, 1000], got '" + repeats_ + "'");
+    return refuse_field("--repeats", "expected an integer in [1, 1000], got '" + repeats_ + "'");
   }
   std::vector<FrameRow> rows;
   std::string why;
   if (!read_frame_csv((std::filesystem::path(dir_) / "frames.csv").string(), &rows, &why)) {
-    return refuse("--dir", why);
+    return refuse_field("--dir", why);
   }
   std::vector<perception::RgbImage> images(rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    if (!load_frame(dir_, rows[i], &images[i], &why)) return refuse("--dir", why);
+    if (!load_frame(dir_, rows[i], &images[i], &why)) return refuse_field("--dir", why);
   }
   config::RunConfig rc;
-  if (bench_config_.given() && !load_config(bench_config_, &rc, &why)) return refuse("--set", why);
+  if (bench_config_.given() && !load_config(bench_config_, &rc, &why)) return refuse_field("--set", why);
   perception::BallDetector detector(rc.robot.kick.perception.ball);
   const perception::GoalDetectorOptions goal_options = rc.robot.kick.perception.goal;
   std::vector<double> times, reference;

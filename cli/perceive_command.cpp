@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "command_support.h"
 #include "stoft/config/run_config.h"
 #include "stoft/reports/config_record.h"
 #include "stoft/reports/number_text.h"
@@ -31,11 +32,6 @@ namespace {
 constexpr int kExitNoPlan = 1;
 constexpr int kExitBadInput = 2;
 constexpr double kDegree = std::numbers::pi / 180.0;
-
-int refuse(const std::string& field, const std::string& reason) {
-  std::cerr << "stoft: " << field << ": " << reason << '\n';
-  return kExitBadInput;
-}
 
 double median(std::vector<double> v) {
   if (v.empty()) return std::nan("");
@@ -281,16 +277,16 @@ int write_first_look(const sim::FootKickConfig& config, const std::filesystem::p
   sim::FootKickSetup before;
   sim::FootKickResult ignored;
   sim::LabView look;
-  if (!sim::prepare_foot_kick(truth, &before, &ignored, why)) return refuse("perceive", *why);
+  if (!sim::prepare_foot_kick(truth, &before, &ignored, why)) return refuse_field("perceive", *why);
   if (!sim::look_in_lab(before, config.perception, sim::derive_seed(config.seed, {0x63616d}), &look, why)) {
-    return refuse("perceive", *why);
+    return refuse_field("perceive", *why);
   }
   perception::draw_ball(look.ball, &look.image);
   perception::draw_goal(look.goal, look.camera, &look.image);
   perception::draw_marker(before.scene.ball_centre, look.camera, {0, 255, 255}, &look.image);
-  if (!perception::write_png((dir / "first_look.png").string(), look.image.view(), why)) return refuse("--out", *why);
+  if (!perception::write_png((dir / "first_look.png").string(), look.image.view(), why)) return refuse_field("--out", *why);
   perception::draw_goal(look.goal, look.goal_camera, &look.goal_image);
-  if (!perception::write_png((dir / "goal_look.png").string(), look.goal_image.view(), why)) return refuse("--out", *why);
+  if (!perception::write_png((dir / "goal_look.png").string(), look.goal_image.view(), why)) return refuse_field("--out", *why);
   return 0;
 }
 
@@ -386,19 +382,19 @@ bool PerceiveCommand::parsed() const { return command_->parsed(); }
 
 int PerceiveCommand::run() const {
   if (scenario_ != "foot-kick" && scenario_ != "kick") {
-    return refuse("--scenario", "expected foot-kick or kick, got '" + scenario_ + "'");
+    return refuse_field("--scenario", "expected foot-kick or kick, got '" + scenario_ + "'");
   }
   double angle_deg = 0.0;
   if (!parse_finite(angle_, &angle_deg) || std::abs(angle_deg) > 90.0) {
-    return refuse("--angle", "expected degrees in [-90, 90], got '" + angle_ + "'");
+    return refuse_field("--angle", "expected degrees in [-90, 90], got '" + angle_ + "'");
   }
   std::uint64_t frames = 0;
   if (!frames_.empty() && (!parse_seed(frames_, &frames) || frames > 100000)) {
-    return refuse("--frames", "expected an integer in [0, 100000], got '" + frames_ + "'");
+    return refuse_field("--frames", "expected an integer in [0, 100000], got '" + frames_ + "'");
   }
   const int max_frames = static_cast<int>(frames);
   const auto camera = model::find_camera(camera_);
-  if (!camera) return refuse("--camera", "no camera '" + camera_ + "' on the robot (known: " + model::camera_names() + ")");
+  if (!camera) return refuse_field("--camera", "no camera '" + camera_ + "' on the robot (known: " + model::camera_names() + ")");
   config::RunConfig tree;
   if (const int code = load_tree(&tree)) return code;
   if (scenario_ == "kick") return run_kick(tree, angle_deg, *camera, max_frames);
@@ -409,7 +405,7 @@ int PerceiveCommand::run() const {
   config.textured = true;
   std::error_code ec;
   std::filesystem::create_directories(out_, ec);
-  if (ec || !std::filesystem::is_directory(out_)) return refuse("--out", "cannot create directory '" + out_ + "'");
+  if (ec || !std::filesystem::is_directory(out_)) return refuse_field("--out", "cannot create directory '" + out_ + "'");
   const std::filesystem::path dir(out_);
 
   // Visual aiming: the plan made from the camera, drawn over the frame it was made from.
@@ -421,40 +417,40 @@ int PerceiveCommand::run() const {
   // The first look, before any plan.
   if (const int code = write_first_look(config, dir, &why)) return code;
   if (!sim::prepare_foot_kick(config, &setup, &planned, &why)) {
-    if (why.rfind("perception: ", 0) != 0) return refuse("perceive", why);
+    if (why.rfind("perception: ", 0) != 0) return refuse_field("perceive", why);
     summary["error"] = why;
     std::cout << summary.dump(2) << '\n';
     return kExitNoPlan;
   }
   sim::LabView view;
   if (!sim::look_in_lab(setup, config.perception, sim::derive_seed(config.seed, {0x61696d}), &view, &why)) {
-    return refuse("perceive", why);
+    return refuse_field("perceive", why);
   }
   const planners::BallParams& ball = config.ball;
   const Eigen::Vector3d ball_belief(0.0, 0.0, ball.radius);
   // The target the plan aimed at: on the perceived goal's mouth.
   Eigen::Vector3d offset;
   planners::Goal goal_seen, goal_true;
-  if (!sim::perceive_ball_and_goal(config, &offset, &goal_seen, &goal_true, &why)) return refuse("perceive", why);
+  if (!sim::perceive_ball_and_goal(config, &offset, &goal_seen, &goal_true, &why)) return refuse_field("perceive", why);
   const Eigen::Vector3d target = planners::aim_point(ball, goal_seen, planners::ShotType::ground);
-  if (!write_aim_image(config, setup, view, ball_belief, target, dir, &why)) return refuse("--out", why);
+  if (!write_aim_image(config, setup, view, ball_belief, target, dir, &why)) return refuse_field("--out", why);
   const nlohmann::ordered_json request = kick_request(ball_belief, target, setup, planned);
   {
     std::ofstream f(dir / "kick_request.json");
     f << request.dump(2) << '\n';
-    if (!f) return refuse("--out", "cannot write kick_request.json");
+    if (!f) return refuse_field("--out", "cannot write kick_request.json");
   }
 
   CameraWatcher watcher(setup, config.perception, *camera, config.seed, out_);
   watcher.max_frames = max_frames;
   sim::MjcfCompiler compiler;
   const sim::FootKickResult result = sim::run_foot_kick(config, compiler, &watcher);
-  if (result.outcome == sim::Outcome::error) return refuse("perceive", result.error);
-  if (!watcher.ok(&why)) return refuse("perceive", why);
+  if (result.outcome == sim::Outcome::error) return refuse_field("perceive", result.error);
+  if (!watcher.ok(&why)) return refuse_field("perceive", why);
   {
     std::ofstream f(dir / "frames.csv");
     f << watcher.csv();
-    if (!f) return refuse("--out", "cannot write frames.csv");
+    if (!f) return refuse_field("--out", "cannot write frames.csv");
   }
   add_episode_results(result, request, view, goal_seen, goal_true, watcher, &summary);
   tree.scenario = "foot-kick";
@@ -486,10 +482,10 @@ int PerceiveCommand::load_tree(config::RunConfig* tree) const {
   sim::FootKickConfig& kick = tree->robot.kick;
   if (command_->count("--distance") > 0 &&
       (!parse_finite(distance_, &kick.distance) || kick.distance <= 0.0 || kick.distance > 50.0)) {
-    return refuse("--distance", "expected metres in (0, 50], got '" + distance_ + "'");
+    return refuse_field("--distance", "expected metres in (0, 50], got '" + distance_ + "'");
   }
   if (command_->count("--seed") > 0 && !parse_seed(seed_, &kick.seed)) {
-    return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
+    return refuse_field("--seed", "expected a non-negative integer, got '" + seed_ + "'");
   }
   return 0;
 }
@@ -503,10 +499,10 @@ int PerceiveCommand::run_kick(config::RunConfig tree, double angle_deg, const mo
   config.kick.perception.camera = camera.name;
   config.kick.textured = true;
   std::string why;
-  if (!config.validate(&why)) return refuse("perceive", why);
+  if (!config.validate(&why)) return refuse_field("perceive", why);
   std::error_code ec;
   std::filesystem::create_directories(out_, ec);
-  if (ec || !std::filesystem::is_directory(out_)) return refuse("--out", "cannot create directory '" + out_ + "'");
+  if (ec || !std::filesystem::is_directory(out_)) return refuse_field("--out", "cannot create directory '" + out_ + "'");
   const std::filesystem::path dir(out_);
   nlohmann::ordered_json summary;
   summary["command"] = command_text(config.kick.seed, config.kick.distance);
@@ -514,14 +510,14 @@ int PerceiveCommand::run_kick(config::RunConfig tree, double angle_deg, const mo
   watcher.max_frames = max_frames;
   sim::MjcfCompiler compiler;
   const sim::RobotKickResult result = sim::run_robot_kick(config, compiler, nullptr, {}, &watcher);
-  if (!watcher.ok(&why)) return refuse("perceive", why);
+  if (!watcher.ok(&why)) return refuse_field("perceive", why);
   if (result.shot.outcome == sim::Outcome::error && result.shot.error.rfind("perception: ", 0) != 0) {
-    return refuse("perceive", result.shot.error);
+    return refuse_field("perceive", result.shot.error);
   }
   {
     std::ofstream f(dir / "frames.csv");
     f << watcher.csv();
-    if (!f) return refuse("--out", "cannot write frames.csv");
+    if (!f) return refuse_field("--out", "cannot write frames.csv");
   }
   const planners::Goal goal_true = planners::goal_at(config.kick.distance, config.kick.angle);
   if (const auto& look = watcher.look()) {
@@ -550,9 +546,9 @@ int PerceiveCommand::run_kick(config::RunConfig tree, double angle_deg, const mo
     perception::draw_goal(view.goal, view.goal_camera, &view.goal_image);
     perception::draw_text("the head camera at the request: detected ball, path to the aim point (cyan)", 8, 18,
                           {255, 255, 255}, &view.image);
-    if (!perception::write_png((dir / "aim.png").string(), view.image.view(), &why)) return refuse("--out", why);
+    if (!perception::write_png((dir / "aim.png").string(), view.image.view(), &why)) return refuse_field("--out", why);
     if (!perception::write_png((dir / "goal_look.png").string(), view.goal_image.view(), &why)) {
-      return refuse("--out", why);
+      return refuse_field("--out", why);
     }
     summary["aim_ball_found"] = view.ball.found;
     summary["aim_goal_found"] = view.goal.found;

@@ -17,6 +17,7 @@
 #include "stoft/reports/atomic_output.h"
 #include "stoft/reports/config_record.h"
 #include "stoft/reports/number_text.h"
+#include "command_support.h"
 #include "config_command.h"
 #include "hil_command.h"
 #include "stoft/reports/episode_records.h"
@@ -33,18 +34,6 @@ namespace {
 constexpr int kExitRefused = 1;
 constexpr int kExitBadInput = 2;
 constexpr double kDegree = std::numbers::pi / 180.0;
-
-std::string one_line(std::string text) {
-  for (char& c : text) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  return text;
-}
-
-int refuse(const std::string& field, const std::string& reason) {
-  std::cerr << "stoft: " << one_line(field + ": " + reason) << '\n';
-  return kExitBadInput;
-}
 
 nlohmann::ordered_json number_or_null(double x) {
   return std::isfinite(x) ? nlohmann::ordered_json(x) : nlohmann::ordered_json(nullptr);
@@ -218,39 +207,39 @@ int SimCommand::run() const {
     for (const char* flag : {"--angle", "--distance", "--planner", "--render", "--vx", "--vy", "--yaw-rate",
                              "--push", "--estimator", "--qp", "--swing", "--gait", "--swing-height", "--log",
                              "--approach", "--impact-speed", "--style", "--ball-ahead", "--a-max", "--rho"}) {
-      if (command_->count(flag) > 0) return refuse(flag, "not for --scenario hil");
+      if (command_->count(flag) > 0) return refuse_field(flag, "not for --scenario hil");
     }
     HilArgs args = hil_;
     args.duration = duration_;
     args.seed = seed_;
     return run_hil_scenario(args);
   }
-  if (scenario_ == "hil" && command_->count("--set") > 0) return refuse("--set", "not for --scenario hil");
+  if (scenario_ == "hil" && command_->count("--set") > 0) return refuse_field("--set", "not for --scenario hil");
   for (const char* flag : {"--transport", "--faults", "--measure"}) {
-    if (command_->count(flag) > 0) return refuse(flag, "only for --scenario hil");
+    if (command_->count(flag) > 0) return refuse_field(flag, "only for --scenario hil");
   }
   if (sim::locomotion_scenario_from_string(scenario_)) {
     for (const char* flag : {"--config", "--set"}) {
-      if (command_->count(flag) > 0) return refuse(flag, "only for --scenario foot-kick, kick or hil");
+      if (command_->count(flag) > 0) return refuse_field(flag, "only for --scenario foot-kick, kick or hil");
     }
     return run_locomotion();
   }
   if (scenario_ == "kick") return run_robot_kick();
   for (const char* flag : {"--approach", "--impact-speed", "--style", "--ball-ahead", "--a-max", "--rho"}) {
-    if (command_->count(flag) > 0) return refuse(flag, "only for --scenario kick");
+    if (command_->count(flag) > 0) return refuse_field(flag, "only for --scenario kick");
   }
   const auto& scenarios = scenario_names();
   if (std::find(scenarios.begin(), scenarios.end(), scenario_) == scenarios.end()) {
     std::string list;
     for (const auto& s : scenarios) list += (list.empty() ? "" : ", ") + s;
-    return refuse("--scenario",
+    return refuse_field("--scenario",
                   "unknown scenario '" + scenario_ + "' (valid: " + list + ", stand, walk, hil)");
   }
   for (const char* flag : {"--vx", "--vy", "--yaw-rate", "--duration", "--push", "--estimator",
                            "--qp", "--mpc-rate", "--swing", "--gait", "--swing-height"}) {
-    if (command_->count(flag) > 0) return refuse(flag, "only for --scenario stand or walk");
+    if (command_->count(flag) > 0) return refuse_field(flag, "only for --scenario stand or walk");
   }
-  if (command_->count("--angle") == 0 && !configured()) return refuse("--angle", "required for foot-kick");
+  if (command_->count("--angle") == 0 && !configured()) return refuse_field("--angle", "required for foot-kick");
   config::RunConfig tree;
   if (int code = 0; configured() && !run_config(&tree, &code)) return code;
   sim::FootKickConfig config = tree.robot.kick;
@@ -258,7 +247,7 @@ int SimCommand::run() const {
   if (const int code = apply_shot_flags(&config, &angle_deg)) return code;
   std::string why;
   const bool want_log = command_->count("--log") > 0;
-  if (want_log && !can_create(log_, &why)) return refuse("--log", why);
+  if (want_log && !can_create(log_, &why)) return refuse_field("--log", why);
   const bool want_render = command_->count("--render") > 0;
   bool video = false;
   if (const int refused = check_render(&video)) return refused;
@@ -288,12 +277,12 @@ int SimCommand::run() const {
   sim::MjcfCompiler compiler;
   const sim::FootKickResult result =
       sim::run_foot_kick(config, compiler, want_log || want_render ? &watchers : nullptr);
-  if (result.outcome == sim::Outcome::error) return refuse("sim", result.error);
-  if (want_log && !outputs.stage(log_, log.text.str(), &why)) return refuse("--log", why);
+  if (result.outcome == sim::Outcome::error) return refuse_field("sim", result.error);
+  if (want_log && !outputs.stage(log_, log.text.str(), &why)) return refuse_field("--log", why);
   if (want_render && result.outcome != sim::Outcome::not_kicked && !recorder.ok(&why)) {
-    return refuse("--render", why);
+    return refuse_field("--render", why);
   }
-  if (!outputs.commit(&why)) return refuse(want_log ? "--log" : "--render", why);
+  if (!outputs.commit(&why)) return refuse_field(want_log ? "--log" : "--render", why);
   auto out = episode_json(angle_deg, result);
   // The effective configuration, flags applied: what reruns this episode with --config.
   tree.robot.kick = config;
@@ -307,30 +296,30 @@ int SimCommand::run() const {
 int SimCommand::apply_shot_flags(sim::FootKickConfig* config, double* angle_deg) const {
   if (command_->count("--angle") > 0) {
     if (!parse_finite(angle_, angle_deg)) {
-      return refuse("--angle", "expected a finite number of degrees, got '" + angle_ + "'");
+      return refuse_field("--angle", "expected a finite number of degrees, got '" + angle_ + "'");
     }
     if (std::abs(*angle_deg) > 90.0) {
-      return refuse("--angle", "must be within [-90, 90] degrees, got " + angle_);
+      return refuse_field("--angle", "must be within [-90, 90] degrees, got " + angle_);
     }
     config->angle = *angle_deg * kDegree;
   }
   if (!distance_.empty() || command_->count("--distance") > 0) {
     if (!parse_finite(distance_, &config->distance) || config->distance <= 0.0 ||
         config->distance > 50.0) {
-      return refuse("--distance", "expected a number of metres in (0, 50], got '" + distance_ + "'");
+      return refuse_field("--distance", "expected a number of metres in (0, 50], got '" + distance_ + "'");
     }
   }
   if (command_->count("--planner") > 0) {
     const auto planner = planners::kick_planner_from_string(planner_);
-    if (!planner) return refuse("--planner", "expected stoft or baseline, got '" + planner_ + "'");
+    if (!planner) return refuse_field("--planner", "expected stoft or baseline, got '" + planner_ + "'");
     config->planner = *planner;
   }
   if (command_->count("--seed") > 0 && !parse_seed(seed_, &config->seed)) {
-    return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
+    return refuse_field("--seed", "expected a non-negative integer, got '" + seed_ + "'");
   }
   if (command_->count("--perception") > 0) {
     const auto perception = sim::perception_from_string(perception_);
-    if (!perception) return refuse("--perception", "expected truth or camera, got '" + perception_ + "'");
+    if (!perception) return refuse_field("--perception", "expected truth or camera, got '" + perception_ + "'");
     config->perception.mode = *perception;
   }
   return 0;
@@ -347,29 +336,29 @@ int SimCommand::apply_motion_flags(sim::LocomotionConfig* config) const {
                               NumberFlag{"--vy", &vy_, &config->vy},
                               NumberFlag{"--yaw-rate", &yaw_rate_, &config->yaw_rate}}) {
     if (command_->count(f.name) == 0) continue;
-    if (!walk) return refuse(f.name, "only for --scenario walk");
+    if (!walk) return refuse_field(f.name, "only for --scenario walk");
     if (!parse_finite(*f.text, f.value)) {
-      return refuse(f.name, "expected a finite number, got '" + *f.text + "'");
+      return refuse_field(f.name, "expected a finite number, got '" + *f.text + "'");
     }
   }
   if (command_->count("--duration") > 0 &&
       (!parse_finite(duration_, &config->duration) || config->duration <= 0.0 ||
        config->duration > 3600.0)) {
-    return refuse("--duration", "expected seconds in (0, 3600], got '" + duration_ + "'");
+    return refuse_field("--duration", "expected seconds in (0, 3600], got '" + duration_ + "'");
   }
   if (command_->count("--seed") > 0 && !parse_seed(seed_, &config->seed)) {
-    return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
+    return refuse_field("--seed", "expected a non-negative integer, got '" + seed_ + "'");
   }
   if (command_->count("--push") > 0) {
     Eigen::Vector3d p;
     if (!parse_vector3(push_, &p)) {
-      return refuse("--push", "expected FORCE,DURATION,PERIOD (three numbers), got '" + push_ + "'");
+      return refuse_field("--push", "expected FORCE,DURATION,PERIOD (three numbers), got '" + push_ + "'");
     }
     config->push.force = p.x();
     config->push.duration = p.y();
     config->push.period = p.z();
     std::string why;
-    if (!config->push.validate(&why)) return refuse("--push", why);
+    if (!config->push.validate(&why)) return refuse_field("--push", why);
   }
   return 0;
 }
@@ -379,14 +368,14 @@ int SimCommand::check_render(bool* video) const {
   if (command_->count("--render") == 0) return 0;
   *video = ends_with(render_, ".mp4");
   if (!*video && !ends_with(render_, ".png")) {
-    return refuse("--render", "expected a FILE.png or FILE.mp4, got '" + render_ + "'");
+    return refuse_field("--render", "expected a FILE.png or FILE.mp4, got '" + render_ + "'");
   }
   if (*video && !sim::ffmpeg_available()) {
-    return refuse("--render", "writing .mp4 needs ffmpeg on PATH (Debian: apt-get install "
+    return refuse_field("--render", "writing .mp4 needs ffmpeg on PATH (Debian: apt-get install "
                               "ffmpeg); a .png snapshot works without it");
   }
   std::string why;
-  if (!can_create(render_, &why)) return refuse("--render", why);
+  if (!can_create(render_, &why)) return refuse_field("--render", why);
   return 0;
 }
 
@@ -396,19 +385,19 @@ int SimCommand::run_locomotion() const {
   for (const char* flag : {"--angle", "--distance", "--planner", "--render", "--approach",
                            "--impact-speed", "--style", "--ball-ahead", "--a-max", "--rho",
                            "--perception"}) {
-    if (command_->count(flag) > 0) return refuse(flag, "only for --scenario foot-kick or kick");
+    if (command_->count(flag) > 0) return refuse_field(flag, "only for --scenario foot-kick or kick");
   }
   if (const int code = apply_motion_flags(&config)) return code;
   control::ControllerOptions& c = config.options.controller;
   if (command_->count("--estimator") > 0) {
     const auto kind = control::estimator_from_string(estimator_);
-    if (!kind) return refuse("--estimator", "expected truth or kf, got '" + estimator_ + "'");
+    if (!kind) return refuse_field("--estimator", "expected truth or kf, got '" + estimator_ + "'");
     c.estimator.kind = *kind;
   }
   if (command_->count("--qp") > 0) {
     const auto names = solvers::qp_backend_names();
     if (std::find(names.begin(), names.end(), qp_) == names.end()) {
-      return refuse("--qp", "expected inhouse, inhouse_dense or ipopt, got '" + qp_ + "'");
+      return refuse_field("--qp", "expected inhouse, inhouse_dense or ipopt, got '" + qp_ + "'");
     }
     config.options.mpc.qp.backend = qp_;
   }
@@ -418,7 +407,7 @@ int SimCommand::run_locomotion() const {
     const bool number = parse_finite(mpc_rate_, &hz);
     const long every = number && hz > 0.0 ? std::lround(ticks_per_second / hz) : 0;
     if (!number || every < 1 || every > 100 || std::abs(every * hz - ticks_per_second) > 1e-6 * hz) {
-      return refuse("--mpc-rate", "expected a divisor of " + std::to_string(ticks_per_second) +
+      return refuse_field("--mpc-rate", "expected a divisor of " + std::to_string(ticks_per_second) +
                                       " Hz between " + std::to_string(ticks_per_second / 100) +
                                       " and " + std::to_string(ticks_per_second) + ", got '" +
                                       mpc_rate_ + "'");
@@ -427,36 +416,36 @@ int SimCommand::run_locomotion() const {
   }
   if (command_->count("--swing") > 0) {
     const auto planner = control::swing_planner_from_string(swing_);
-    if (!planner) return refuse("--swing", "expected stoft or bezier, got '" + swing_ + "'");
+    if (!planner) return refuse_field("--swing", "expected stoft or bezier, got '" + swing_ + "'");
     c.swing_planner = *planner;
   }
   if (command_->count("--gait") > 0) {
     Eigen::Vector3d g;
     if (!parse_vector3(gait_, &g)) {
-      return refuse("--gait", "expected SWING,STANCE,HOLD (three numbers), got '" + gait_ + "'");
+      return refuse_field("--gait", "expected SWING,STANCE,HOLD (three numbers), got '" + gait_ + "'");
     }
     c.gait.swing_duration = g.x();
     c.gait.stance_duration = g.y();
     c.gait.stance_hold_duration = g.z();
     std::string why;
-    if (!c.gait.validate(&why)) return refuse("--gait", why);
+    if (!c.gait.validate(&why)) return refuse_field("--gait", why);
   }
   if (command_->count("--swing-height") > 0) {
     if (!parse_finite(swing_height_, &c.swing_height) || c.swing_height < 0.0 ||
         c.swing_height > 0.4) {
-      return refuse("--swing-height", "expected metres in [0, 0.4], got '" + swing_height_ + "'");
+      return refuse_field("--swing-height", "expected metres in [0, 0.4], got '" + swing_height_ + "'");
     }
   }
   std::string why;
   const bool want_log = command_->count("--log") > 0;
-  if (want_log && !can_create(log_, &why)) return refuse("--log", why);
+  if (want_log && !can_create(log_, &why)) return refuse_field("--log", why);
   AtomicFiles outputs;
   std::ostream* log = want_log ? outputs.open(log_, &why) : nullptr;
-  if (want_log && log == nullptr) return refuse("--log", why);
+  if (want_log && log == nullptr) return refuse_field("--log", why);
   if (log != nullptr) log->precision(9);
   const auto result = sim::run_locomotion(config, log, &why);
-  if (!result) return refuse("sim", why);
-  if (!outputs.commit(&why)) return refuse("--log", why);
+  if (!result) return refuse_field("sim", why);
+  if (!outputs.commit(&why)) return refuse_field("--log", why);
   std::cout << locomotion_json(*result, config).dump(2) << '\n';
   return 0;
 }

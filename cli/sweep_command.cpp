@@ -13,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "command_support.h"
 #include "stoft/reports/number_text.h"
 #include "stoft/reports/grid_sweep.h"
 #include "stoft/config/grid.h"
@@ -32,15 +33,6 @@ constexpr int kExitBadInput = 2;
 // on two cores. A larger study is several sweeps with their own --seed.
 constexpr int kMaxEpisodes = 20'000;
 constexpr int kMaxTrials = 1'000;
-
-int refuse(const std::string& field, const std::string& reason) {
-  std::string line = field + ": " + reason;  // one line, whatever the echoed value holds
-  for (char& c : line) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  std::cerr << "stoft: " << line << '\n';
-  return kExitBadInput;
-}
 
 // "A:B:S" (A to B inclusive in steps of S), a comma list, or one angle; degrees in [-90, 90].
 bool parse_angles(const std::string& text, std::vector<double>* angles, std::string* why) {
@@ -203,29 +195,29 @@ int SweepCommand::apply_scenario_flags(bool configured, config::RunConfig* rc) c
     if (std::find(scenarios.begin(), scenarios.end(), scenario_) == scenarios.end()) {
       std::string list;
       for (const auto& s : scenarios) list += (list.empty() ? "" : ", ") + s;
-      return refuse("--scenario", "unknown scenario '" + scenario_ + "' (valid: " + list + ")");
+      return refuse_field("--scenario", "unknown scenario '" + scenario_ + "' (valid: " + list + ")");
     }
     rc->scenario = scenario_;
   }
   if (given("--perception") || !configured) {
     const auto perception = sim::perception_from_string(perception_);
-    if (!perception) return refuse("--perception", "expected truth or camera, got '" + perception_ + "'");
+    if (!perception) return refuse_field("--perception", "expected truth or camera, got '" + perception_ + "'");
     rc->robot.kick.perception.mode = *perception;
   }
   if (rc->scenario != "kick") {
     for (const char* flag : {"--approach", "--estimator"}) {
-      if (given(flag)) return refuse(flag, "only for --scenario kick");
+      if (given(flag)) return refuse_field(flag, "only for --scenario kick");
     }
     return 0;
   }
   if (given("--approach") || !configured) {
     const auto approach = sim::kick_approach_from_string(approach_);
-    if (!approach) return refuse("--approach", "expected stand or walk, got '" + approach_ + "'");
+    if (!approach) return refuse_field("--approach", "expected stand or walk, got '" + approach_ + "'");
     rc->robot.approach = *approach;
   }
   if (given("--estimator") || !configured) {
     const auto estimator = control::estimator_from_string(estimator_);
-    if (!estimator) return refuse("--estimator", "expected truth or kf, got '" + estimator_ + "'");
+    if (!estimator) return refuse_field("--estimator", "expected truth or kf, got '" + estimator_ + "'");
     rc->robot.estimator = *estimator;
   }
   return 0;
@@ -235,7 +227,7 @@ int SweepCommand::apply_axis_flags(bool configured, config::RunConfig* rc) const
   std::string why;
   if (given("--angles") || !configured) {
     std::vector<double> angles;
-    if (!parse_angles(angles_, &angles, &why)) return refuse("--angles", why);
+    if (!parse_angles(angles_, &angles, &why)) return refuse_field("--angles", why);
     std::string text = "angle=";
     for (std::size_t i = 0; i < angles.size(); ++i) text += (i ? "," : "") + config::value_text(config::Json(angles[i]));
     for (auto& g : rc->sweep.grid) {
@@ -249,11 +241,11 @@ int SweepCommand::apply_axis_flags(bool configured, config::RunConfig* rc) const
   // --grid flags replace the configuration's axes of the same keys and add the others.
   for (const auto& g : grid_) {
     const std::string key = grid_key(g);
-    if (key == "angle" && given("--angles")) return refuse("--grid", "angle: give --angles or --grid angle=..., not both");
+    if (key == "angle" && given("--angles")) return refuse_field("--grid", "angle: give --angles or --grid angle=..., not both");
     auto same = std::find_if(rc->sweep.grid.begin(), rc->sweep.grid.end(),
                              [&key](const std::string& e) { return grid_key(e) == key; });
     for (const auto* h = grid_.data(); h != &g; ++h) {
-      if (grid_key(*h) == key) return refuse("--grid " + key, "swept twice");
+      if (grid_key(*h) == key) return refuse_field("--grid " + key, "swept twice");
     }
     if (same != rc->sweep.grid.end()) {
       *same = g;
@@ -267,30 +259,30 @@ int SweepCommand::apply_axis_flags(bool configured, config::RunConfig* rc) const
 int SweepCommand::apply_study_flags(bool configured, config::RunConfig* rc) const {
   if (given("--trials") || !configured) {
     if (!parse_int(trials_, 1, kMaxTrials, &rc->sweep.trials)) {
-      return refuse("--trials", "expected an integer in [1, " + std::to_string(kMaxTrials) +
+      return refuse_field("--trials", "expected an integer in [1, " + std::to_string(kMaxTrials) +
                                     "], got '" + trials_ + "'");
     }
   }
   if (given("--distance") || !configured) {
     if (!parse_finite(distance_, &rc->robot.kick.distance) || rc->robot.kick.distance <= 0.0 ||
         rc->robot.kick.distance > 50.0) {
-      return refuse("--distance", "expected a number of metres in (0, 50], got '" + distance_ + "'");
+      return refuse_field("--distance", "expected a number of metres in (0, 50], got '" + distance_ + "'");
     }
   }
   if (given("--planners") || !configured) {
     rc->sweep.planners.clear();
     for (const auto& name : config::split(planners_, ',')) {
       if (!planners::kick_planner_from_string(name)) {
-        return refuse("--planners", "unknown planner '" + name + "' (known: stoft, baseline)");
+        return refuse_field("--planners", "unknown planner '" + name + "' (known: stoft, baseline)");
       }
       if (std::find(rc->sweep.planners.begin(), rc->sweep.planners.end(), name) != rc->sweep.planners.end()) {
-        return refuse("--planners", "planner '" + name + "' listed twice");
+        return refuse_field("--planners", "planner '" + name + "' listed twice");
       }
       rc->sweep.planners.push_back(name);
     }
   }
   if ((given("--seed") || !configured) && !parse_seed(seed_, &rc->sweep.seed)) {
-    return refuse("--seed", "expected a non-negative integer, got '" + seed_ + "'");
+    return refuse_field("--seed", "expected a non-negative integer, got '" + seed_ + "'");
   }
   return 0;
 }
@@ -298,7 +290,7 @@ int SweepCommand::apply_study_flags(bool configured, config::RunConfig* rc) cons
 int SweepCommand::parse_execution(int* jobs, std::optional<sim::Shard>* shard) const {
   *jobs = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
   if (!jobs_.empty() && !parse_int(jobs_, 1, 256, jobs)) {
-    return refuse("--jobs", "expected an integer in [1, 256], got '" + jobs_ + "'");
+    return refuse_field("--jobs", "expected an integer in [1, 256], got '" + jobs_ + "'");
   }
   if (given("--shard")) {
     const auto parts = config::split(shard_, '/');
@@ -306,7 +298,7 @@ int SweepCommand::parse_execution(int* jobs, std::optional<sim::Shard>* shard) c
     std::string why;
     if (parts.size() != 2 || !parse_int(parts[0], 1, kMaxEpisodes, &s.index) ||
         !parse_int(parts[1], 1, kMaxEpisodes, &s.count) || !s.validate(&why)) {
-      return refuse("--shard", "expected I/N with 1 <= I <= N, got '" + shard_ + "'");
+      return refuse_field("--shard", "expected I/N with 1 <= I <= N, got '" + shard_ + "'");
     }
     *shard = s;
   }
@@ -351,7 +343,7 @@ int check_size(const config::RunConfig& rc, const std::vector<config::GridAxis>&
   const double episodes_total =
       cells * rc.sweep.trials * static_cast<double>(rc.sweep.planners.size());
   if (episodes_total <= kMaxEpisodes && cells != 0) return 0;
-  return refuse("--trials", (angle_only ? std::to_string(axes.front().values.size()) + " angles x "
+  return refuse_field("--trials", (angle_only ? std::to_string(axes.front().values.size()) + " angles x "
                                         : format_number(cells) + " grid cells x ") +
                                 std::to_string(rc.sweep.trials) + " trials x " +
                                 std::to_string(rc.sweep.planners.size()) + " planners is " +
@@ -391,20 +383,20 @@ int run_angle_sweep(const config::RunConfig& rc, const config::GridAxis& angles,
   spec.base = rc.robot.kick;
   spec.base.angle = 0.0;
   std::string why;
-  if (!spec.validate(&why)) return refuse("sweep", why);
+  if (!spec.validate(&why)) return refuse_field("sweep", why);
   std::vector<sim::SweepEpisode> episodes;
   for (const auto& e : sim::sweep_episodes(spec)) {
     if (!shard || shard->contains(e.index)) episodes.push_back(e);
   }
   SweepTable table;
   if (!run_sweep_table(spec, rc.scenario, rc.robot, episodes, jobs, progress, &table, &why)) {
-    return refuse("sweep", why);
+    return refuse_field("sweep", why);
   }
   if (const auto settings = unrecorded_settings(rc); !settings.empty()) {
     table.config["settings"] = settings;
   }
   run->wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!write_sweep(out, table, shard, *run, &why)) return refuse("--out", why);
+  if (!write_sweep(out, table, shard, *run, &why)) return refuse_field("--out", why);
   *ran = episodes.size();
   return 0;
 }
@@ -451,9 +443,9 @@ int SweepCommand::run() const {
     }
   } else {
     GridTable table{rc, axes, {}};
-    if (!run_grid_sweep(&table, shard, jobs, progress, &why)) return refuse("sweep", why);
+    if (!run_grid_sweep(&table, shard, jobs, progress, &why)) return refuse_field("sweep", why);
     run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (!write_grid_sweep(out_, table, shard, run, &why)) return refuse("--out", why);
+    if (!write_grid_sweep(out_, table, shard, run, &why)) return refuse_field("--out", why);
     ran = table.rows.size();
   }
   std::cout << "sweep: " << ran << " episodes in " << std::lround(run.wall_time_s) << " s; report "
@@ -479,14 +471,14 @@ int MergeCommand::run() const {
   std::string why;
   if (!dirs_.empty() && is_grid_sweep(dirs_.front())) {
     GridTable grid;
-    if (!merge_grid_sweeps(dirs_, &grid, &run, &why)) return refuse("merge", why);
-    if (!write_grid_sweep(out_, grid, std::nullopt, run, &why)) return refuse("--out", why);
+    if (!merge_grid_sweeps(dirs_, &grid, &run, &why)) return refuse_field("merge", why);
+    if (!write_grid_sweep(out_, grid, std::nullopt, run, &why)) return refuse_field("--out", why);
     std::cout << "merge: " << grid.rows.size() << " episodes from " << dirs_.size()
               << " directories; report " << out_ << "/report.md\n";
     return 0;
   }
-  if (!merge_sweeps(dirs_, &table, &run, &why)) return refuse("merge", why);
-  if (!write_sweep(out_, table, std::nullopt, run, &why)) return refuse("--out", why);
+  if (!merge_sweeps(dirs_, &table, &run, &why)) return refuse_field("merge", why);
+  if (!write_sweep(out_, table, std::nullopt, run, &why)) return refuse_field("--out", why);
   std::cout << "merge: " << table.rows.size() << " episodes from " << dirs_.size()
             << " directories; report " << out_ << "/report.md\n";
   return 0;
