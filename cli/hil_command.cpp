@@ -8,10 +8,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "stoft/reports/config_record.h"
 #include "stoft/reports/number_text.h"
 #include "stoft/reports/runtime_report.h"
 #include "stoft/model/assets.h"
 #include "stoft/runtime/config.h"
+#include "stoft/runtime/config_tree.h"
 #include "stoft/sim/hil.h"
 
 
@@ -45,7 +47,7 @@ int run_hil_scenario(const HilArgs& a) {
   }
   const std::string path = a.config.empty() ? model::asset_path("runtime/config/pearl.yaml") : a.config;
   std::string why;
-  const auto robot = runtime::load_config(path, &why);
+  const auto robot = runtime::load_config(path, &why, a.sets);
   if (!robot) return refuse(why);
   sim::HilConfig config;
   config.robot = *robot;
@@ -82,6 +84,8 @@ int run_hil_scenario(const HilArgs& a) {
   nlohmann::ordered_json j = {{"scenario", "hil"}, {"transport", "udp"}};
   const nlohmann::ordered_json hil = hil_result_json(*result, config.measure_from, config.measure_to);
   for (const auto& item : hil.items()) j[item.key()] = item.value();
+  // The emulated robot's effective tree (file and --set), as stoft-runtime records its own.
+  reports::record_config(&j, runtime::runtime_tree(*robot));
   std::cout << j.dump(2) << '\n';
   return 0;
 }

@@ -4,6 +4,7 @@
 // input (one line naming the flag).
 
 #include <string>
+#include <vector>
 
 namespace stoft::cli {
 
@@ -14,6 +15,7 @@ struct HilArgs {
   std::string duration;   // empty: 30 s
   std::string measure;    // FROM,TO
   std::string seed;
+  std::vector<std::string> sets;  // --set KEY=VALUE over the robot's tree (runtime/config_tree.h)
 };
 
 int run_hil_scenario(const HilArgs& args);

@@ -487,6 +487,7 @@ int run_bench_plan(const BenchArgs& a) {
 
 struct BenchMpcArgs {
   Flag count, seed, repeats, ipopt_every, sim_seconds, qp, out;
+  stoft::cli::ConfigFlags config;  // bench_mpc.*, controller.*, mpc.* (stoft/reports/command_config.h)
 };
 
 // The 1, 5 and 15 minute load averages: the machine is shared, so timings travel with them.
@@ -497,67 +498,76 @@ nlohmann::json load_average() {
   return nlohmann::json::array({one, five, fifteen});
 }
 
-int run_bench_mpc(const BenchMpcArgs& a) {
-  const long long count = a.count.given() ? integer_flag(a.count, 1, 10'000) : 20;
-  const long long seed = a.seed.given() ? integer_flag(a.seed, 0, 1LL << 62) : 1;
-  const long long repeats = a.repeats.given() ? integer_flag(a.repeats, 1, 100'000) : 20;
-  const long long ipopt_every = a.ipopt_every.given() ? integer_flag(a.ipopt_every, 1, 100'000) : 1;
-  // Every phase's QPs are solved `repeats` times: at most a million timed solves per phase.
-  if (static_cast<double>(count) * static_cast<double>(repeats) > 1e6) {
-    refuse(a.repeats.name(), "--count " + std::to_string(count) + " x --repeats " +
-                                 std::to_string(repeats) + " is more than 1000000 solves per phase");
+// The defaults, --config, --set, then the flags (which win); every check run on the result.
+stoft::reports::BenchMpcConfig bench_mpc_settings(const BenchMpcArgs& a) {
+  stoft::reports::BenchMpcConfig settings;
+  std::string why;
+  if (a.config.given() &&
+      !stoft::cli::load_config(a.config, stoft::reports::bench_mpc_schema(), &settings, &why)) {
+    throw BadInput{why};
   }
-  double sim_seconds = 3.0;
+  stoft::reports::BenchMpcSettings& b = settings.bench_mpc;
+  if (a.count.given()) b.count = int(integer_flag(a.count, 1, 10'000));
+  if (a.seed.given()) b.seed = std::uint64_t(integer_flag(a.seed, 0, 1LL << 53));
+  if (a.repeats.given()) b.repeats = int(integer_flag(a.repeats, 1, 100'000));
+  if (a.ipopt_every.given()) b.ipopt_every = int(integer_flag(a.ipopt_every, 1, 100'000));
   if (a.sim_seconds.given()) {
-    sim_seconds = number_flag(a.sim_seconds);
-    if (!(sim_seconds >= 0.0 && sim_seconds <= 60.0)) {
+    b.sim_seconds = number_flag(a.sim_seconds);
+    if (!(b.sim_seconds >= 0.0 && b.sim_seconds <= 60.0)) {
       refuse(a.sim_seconds.name(), "must be in [0, 60] s, got " + a.sim_seconds.value);
     }
   }
-  std::vector<std::string> backends{"inhouse", "inhouse_dense", "ipopt"};
   if (a.qp.given()) {
-    backends.clear();
+    b.backends.clear();
     const auto known = stoft::solvers::qp_backend_names();
     std::size_t begin = 0;
     for (;;) {
       const std::size_t comma = a.qp.value.find(',', begin);
-      const std::string b = a.qp.value.substr(begin, comma == std::string::npos ? comma : comma - begin);
-      if (std::find(known.begin(), known.end(), b) == known.end()) {
-        refuse(a.qp.name(), "unknown QP backend '" + b + "' (valid: " + joined(known) + ")");
+      const std::string name = a.qp.value.substr(begin, comma == std::string::npos ? comma : comma - begin);
+      if (std::find(known.begin(), known.end(), name) == known.end()) {
+        refuse(a.qp.name(), "unknown QP backend '" + name + "' (valid: " + joined(known) + ")");
       }
-      if (std::find(backends.begin(), backends.end(), b) != backends.end()) {
-        refuse(a.qp.name(), "QP backend '" + b + "' listed twice");
-      }
-      backends.push_back(b);
+      b.backends.push_back(name);
       if (comma == std::string::npos) break;
       begin = comma + 1;
     }
   }
+  // The flags' values through the table's checks (a backend twice, count x repeats).
+  if (!stoft::reports::bench_mpc_schema().apply({}, &settings, &why)) {
+    const std::string key = why.substr(0, why.find(':'));
+    const Flag* flag = key == "bench_mpc.backends" ? &a.qp : key == "bench_mpc.seed" ? &a.seed : &a.repeats;
+    refuse(flag->name(), why);
+  }
+  return settings;
+}
+
+int run_bench_mpc(const BenchMpcArgs& a) {
+  const stoft::reports::BenchMpcConfig settings = bench_mpc_settings(a);
+  const stoft::reports::BenchMpcSettings& b = settings.bench_mpc;
   // The report folder is made (and checked writable) before the minutes of measuring.
   stoft::reports::OutputFolder folder;
   std::string why;
   if (a.out.given() && !folder.create(a.out.value, &why)) refuse(a.out.name(), why);
   nlohmann::json out{{"load_average_before", load_average()}};
-  const auto sets = stoft::cli::make_mpc_bench_sets(int(count), std::uint64_t(seed), sim_seconds,
-                                                    &why);
+  const auto sets = stoft::cli::make_mpc_bench_sets(b.count, b.seed, b.sim_seconds, settings.options, &why);
   if (!sets) {
     std::cerr << "stoft: " << why << '\n';
     return 1;
   }
   const auto results =
-      stoft::reports::run_mpc_bench(*sets, backends, int(repeats), int(ipopt_every), &why);
+      stoft::reports::run_mpc_bench(*sets, b.backends, b.repeats, b.ipopt_every, &why);
   if (results.empty() && !sets->empty()) {
     std::cerr << "stoft: " << why << '\n';
     return 1;
   }
   out["sets"] = stoft::reports::mpc_bench_to_json(results);
   out["load_average_after"] = load_average();
-  out["backends"] = backends;
-  out["per_scenario"] = count;
-  out["seed"] = seed;
-  out["repeats"] = repeats;
-  out["ipopt_every"] = ipopt_every;
-  out["sim_seconds"] = sim_seconds;
+  out["backends"] = b.backends;
+  out["per_scenario"] = b.count;
+  out["seed"] = b.seed;
+  out["repeats"] = b.repeats;
+  out["ipopt_every"] = b.ipopt_every;
+  out["sim_seconds"] = b.sim_seconds;
   out["timing"] =
       "one QpSolver::solve per sample, wall and thread CPU time; generated QPs cold (reset "
       "first), closed-loop sequences in order warm-started and replayed `repeats` times; "
@@ -565,22 +575,28 @@ int run_bench_mpc(const BenchMpcArgs& a) {
       "before its solve, as the MPC hands over the QP it has just built; percentiles "
       "nearest-rank; previous_over_new = "
       "inhouse_dense / inhouse";
+  const stoft::config::Json tree = stoft::reports::bench_mpc_schema().to_tree(settings);
+  stoft::reports::record_config(&out, tree);
   std::cerr << stoft::reports::mpc_bench_table(results);
   const std::string json = out.dump(2, ' ', false, kReplaceInvalidUtf8);
   std::cout << json << '\n';
   if (a.out.given()) {
     // The command as given (every flag that was), so the report says how to make it again.
     std::string command = "stoft bench mpc";
+    if (a.config.file_option->count() > 0) command += " --config " + a.config.file;
+    for (const std::string& set : a.config.sets) command += " --set " + set;
     for (const Flag* f : {&a.count, &a.seed, &a.repeats, &a.ipopt_every, &a.sim_seconds, &a.qp, &a.out}) {
       if (f->given()) command += " " + f->name() + " " + f->value;
     }
     const auto machine = stoft::reports::machine_info();
     const std::string md = stoft::reports::mpc_bench_markdown(
         out, command, machine.cpu_model + " (" + std::to_string(machine.cores) + " cores)",
-        stoft::reports::utc_now());
+        stoft::reports::utc_now(),
+        stoft::reports::configuration_line(a.out.value + "/" + stoft::reports::kConfigFile, "stoft bench mpc"));
     stoft::reports::AtomicFiles files;
     const std::string dir = a.out.value + "/";
     if (!files.stage(dir + "report.md", md, &why) || !files.stage(dir + "results.json", json + "\n", &why) ||
+        !files.stage(dir + stoft::reports::kConfigFile, stoft::reports::config_text(tree), &why) ||
         !files.commit(&why)) {
       refuse(a.out.name(), why);
     }
@@ -695,6 +711,7 @@ int run(int argc, char** argv) {
   add_flag(bench_mpc, bench_mpc_args.out, "--out", "DIR",
            "Also write DIR/report.md (per-phase verdicts against the bounds) and DIR/results.json "
            "(the committed one: reports/mpc-bench)");
+  stoft::cli::add_config_flags(bench_mpc, &bench_mpc_args.config);
 
   DatasetArgs dataset_args;
   CLI::App* dataset = app.add_subcommand("dataset", "Generate problem sets");

@@ -66,11 +66,11 @@ const std::vector<MpcPhase>& mpc_phases() {
   return phases;
 }
 
-std::optional<std::vector<MpcBenchSet>> make_mpc_bench_sets(int per_scenario, std::uint64_t seed,
-                                                            double sim_seconds, std::string* why) {
-  const control::SrbMpcOptions options;
-  const auto cases = control::make_mpc_cases(options, per_scenario, seed);
-  const auto recorded = control::record_mpc_qps(options, cases);
+std::optional<std::vector<MpcBenchSet>> make_mpc_bench_sets(
+    int per_scenario, std::uint64_t seed, double sim_seconds,
+    const control::BipedControllerOptions& options, std::string* why) {
+  const auto cases = control::make_mpc_cases(options.mpc, per_scenario, seed);
+  const auto recorded = control::record_mpc_qps(options.mpc, cases);
   std::vector<MpcBenchSet> sets;
   // The kick phases share one kick, at a goal 30 degrees off the heading, 3 m away, from
   // standing: its QPs are recorded once with their phase and time since the impact.
@@ -86,6 +86,7 @@ std::optional<std::vector<MpcBenchSet>> make_mpc_bench_sets(int per_scenario, st
       kick_qps.emplace();
       sim::RobotKickConfig kick;
       kick.kick.angle = 30.0 * M_PI / 180.0;
+      kick.options = options;
       sim::MjcfCompiler compiler;
       const sim::RobotKickResult r = sim::run_robot_kick(
           kick, compiler, nullptr,
@@ -132,7 +133,9 @@ std::optional<std::vector<MpcBenchSet>> make_mpc_bench_sets(int per_scenario, st
     if (phase.keep_kick) {
       if (!kick_run(loop.qps, phase)) return std::nullopt;
     } else {
-      const auto run = sim::run_locomotion(phase.config(sim_seconds), nullptr, why, record);
+      sim::LocomotionConfig config = phase.config(sim_seconds);
+      config.options = options;
+      const auto run = sim::run_locomotion(config, nullptr, why, record);
       if (!run) return std::nullopt;
     }
     if (!loop.qps.empty()) sets.push_back(std::move(loop));

@@ -31,9 +31,11 @@ struct MpcPhase {
 const std::vector<MpcPhase>& mpc_phases();
 
 // The sets of every phase: `per_scenario` generated states per scenario (seed `seed`) and the
-// closed-loop sequences of `sim_seconds` each (none when 0; a kick phase runs one whole kick). Nothing, with *why, when a
-// simulation could not run.
-std::optional<std::vector<reports::MpcBenchSet>> make_mpc_bench_sets(int per_scenario, std::uint64_t seed,
-                                                            double sim_seconds, std::string* why);
+// closed-loop sequences of `sim_seconds` each (none when 0; a kick phase runs one whole kick),
+// all with `options`' MPC, the closed-loop runs under its controller. Nothing, with *why, when
+// a simulation could not run.
+std::optional<std::vector<reports::MpcBenchSet>> make_mpc_bench_sets(
+    int per_scenario, std::uint64_t seed, double sim_seconds,
+    const control::BipedControllerOptions& options, std::string* why);
 
 }  // namespace stoft::cli

@@ -41,7 +41,14 @@ RuntimeReportCommand::RuntimeReportCommand(CLI::App& report) {
       "robot in this one, on the config's loopback ports; about four minutes) and their report: "
       "DIR/report.md and DIR/runs.json.");
   command_->add_option("--runtime", runtime_, "The stoft-runtime binary (default: beside this one)");
-  command_->add_option("--config", config_, "The robot's runtime YAML (default: runtime/config/pearl.yaml)");
+  command_->add_option("--config", config_,
+                       "The robot's runtime YAML, or a report's config.json (default: "
+                       "runtime/config/pearl.yaml)");
+  command_->add_option("--set", sets_,
+                       "KEY=VALUE over the robot's configuration (keys of `stoft config schema "
+                       "--command runtime`; repeatable), for every run and the emulated robot")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
   command_->add_option("--out", out_, "Output folder (default reports/runtime)");
   command_->add_option("--only", only_, "Comma list of run names to make (default: all)");
 }
@@ -55,6 +62,9 @@ int RuntimeReportCommand::run(const char* argv0) const {
   options.runtime = runtime_.empty() ? runtime_beside(argv0) : runtime_;
   options.out = out_;
   options.only = split_names(only_);
+  options.sets = sets_;
+  if (!config_.empty()) options.command += " --config " + config_;
+  for (const std::string& set : sets_) options.command += " --set " + set;
   if (!out_.empty() && out_ != "reports/runtime") options.command += " --out " + out_;
   if (!only_.empty()) options.command += " --only " + only_;
   options.on_run = [](const std::string& name) { std::cerr << "report runtime: " << name << " ..." << std::endl; };

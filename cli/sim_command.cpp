@@ -22,6 +22,7 @@
 #include "hil_command.h"
 #include "stoft/reports/episode_records.h"
 #include "stoft/reports/problem_io.h"
+#include "stoft/config/tables.h"
 #include "stoft/sim/locomotion.h"
 #include "stoft/sim/render.h"
 
@@ -170,12 +171,13 @@ SimCommand::SimCommand(CLI::App& app) {
                        "hil: e.g. loss=0.05,delay_ms=2,jitter_ms=1,malformed=0.01,"
                        "silent=right_knee@5,busoff@8 (times in s after the physics start)");
   command_->add_option("--config", hil_.config,
-                       "foot-kick, kick: a configuration file (keys of `stoft config schema`; the "
-                       "flags override it); hil: the robot's YAML (default "
-                       "runtime/config/pearl.yaml)");
+                       "A configuration file: foot-kick, kick: keys of `stoft config schema`; "
+                       "stand, walk: of `stoft config schema --command sim-locomotion` (the flags "
+                       "override it; an episode's printed JSON reruns it); hil: the robot's YAML "
+                       "(default runtime/config/pearl.yaml)");
   command_->add_option("--set", sets_,
-                       "foot-kick, kick: KEY=VALUE over the configuration (repeatable; the flags "
-                       "override it)")
+                       "KEY=VALUE over the configuration (repeatable; the flags override it); "
+                       "hil: over the robot's YAML (`stoft config schema --command runtime`)")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false);
   command_->add_option("--measure", hil_.measure, "hil: FROM,TO window of the mean velocities (s)");
@@ -187,19 +189,26 @@ bool SimCommand::configured() const {
   return command_->count("--config") > 0 || command_->count("--set") > 0;
 }
 
-bool SimCommand::run_config(config::RunConfig* config, int* code) const {
+template <class T>
+bool SimCommand::load_tree(const config::Table<T>& table, T* config, int* code) const {
+  std::string why;
+  if (load_config(config_flags(), table, config, &why)) return true;
+  std::cerr << "stoft: " << why << '\n';
+  *code = kExitBadInput;
+  return false;
+}
+
+ConfigFlags SimCommand::config_flags() const {
   ConfigFlags flags;
   flags.file = hil_.config;
   flags.sets = sets_;
   flags.file_option = command_->get_option("--config");
   flags.set_option = command_->get_option("--set");
-  std::string why;
-  if (!load_config(flags, config, &why)) {
-    std::cerr << "stoft: " << why << '\n';
-    *code = kExitBadInput;
-    return false;
-  }
-  return true;
+  return flags;
+}
+
+bool SimCommand::run_config(config::RunConfig* config, int* code) const {
+  return load_tree(config::run_schema(), config, code);
 }
 
 int SimCommand::run() const {
@@ -210,20 +219,15 @@ int SimCommand::run() const {
       if (command_->count(flag) > 0) return refuse_field(flag, "not for --scenario hil");
     }
     HilArgs args = hil_;
+    args.sets = sets_;
     args.duration = duration_;
     args.seed = seed_;
     return run_hil_scenario(args);
   }
-  if (scenario_ == "hil" && command_->count("--set") > 0) return refuse_field("--set", "not for --scenario hil");
   for (const char* flag : {"--transport", "--faults", "--measure"}) {
     if (command_->count(flag) > 0) return refuse_field(flag, "only for --scenario hil");
   }
-  if (sim::locomotion_scenario_from_string(scenario_)) {
-    for (const char* flag : {"--config", "--set"}) {
-      if (command_->count(flag) > 0) return refuse_field(flag, "only for --scenario foot-kick, kick or hil");
-    }
-    return run_locomotion();
-  }
+  if (sim::locomotion_scenario_from_string(scenario_)) return run_locomotion();
   if (scenario_ == "kick") return run_robot_kick();
   for (const char* flag : {"--approach", "--impact-speed", "--style", "--ball-ahead", "--a-max", "--rho"}) {
     if (command_->count(flag) > 0) return refuse_field(flag, "only for --scenario kick");
@@ -379,16 +383,8 @@ int SimCommand::check_render(bool* video) const {
   return 0;
 }
 
-int SimCommand::run_locomotion() const {
-  sim::LocomotionConfig config;
-  config.scenario = *sim::locomotion_scenario_from_string(scenario_);
-  for (const char* flag : {"--angle", "--distance", "--planner", "--render", "--approach",
-                           "--impact-speed", "--style", "--ball-ahead", "--a-max", "--rho",
-                           "--perception"}) {
-    if (command_->count(flag) > 0) return refuse_field(flag, "only for --scenario foot-kick or kick");
-  }
-  if (const int code = apply_motion_flags(&config)) return code;
-  control::ControllerOptions& c = config.options.controller;
+int SimCommand::apply_controller_flags(sim::LocomotionConfig* config) const {
+  control::ControllerOptions& c = config->options.controller;
   if (command_->count("--estimator") > 0) {
     const auto kind = control::estimator_from_string(estimator_);
     if (!kind) return refuse_field("--estimator", "expected truth or kf, got '" + estimator_ + "'");
@@ -399,7 +395,7 @@ int SimCommand::run_locomotion() const {
     if (std::find(names.begin(), names.end(), qp_) == names.end()) {
       return refuse_field("--qp", "expected inhouse, inhouse_dense or ipopt, got '" + qp_ + "'");
     }
-    config.options.mpc.qp.backend = qp_;
+    config->options.mpc.qp.backend = qp_;
   }
   if (command_->count("--mpc-rate") > 0) {
     const int ticks_per_second = static_cast<int>(std::lround(1.0 / c.control_dt));
@@ -436,6 +432,27 @@ int SimCommand::run_locomotion() const {
       return refuse_field("--swing-height", "expected metres in [0, 0.4], got '" + swing_height_ + "'");
     }
   }
+  return 0;
+}
+
+int SimCommand::run_locomotion() const {
+  for (const char* flag : {"--angle", "--distance", "--planner", "--render", "--approach",
+                           "--impact-speed", "--style", "--ball-ahead", "--a-max", "--rho",
+                           "--perception"}) {
+    if (command_->count(flag) > 0) return refuse_field(flag, "only for --scenario foot-kick or kick");
+  }
+  // The tree of config/tables.h's locomotion_table(); --scenario alone says stand or walk.
+  sim::LocomotionConfig config;
+  if (int code = 0; configured() && !load_tree(config::locomotion_table(), &config, &code)) return code;
+  config.scenario = *sim::locomotion_scenario_from_string(scenario_);
+  if (const int code = apply_motion_flags(&config)) return code;
+  if (const int code = apply_controller_flags(&config)) return code;
+  if (config.scenario == sim::LocomotionScenario::stand) {
+    for (const auto& [key, value] : {std::pair{"command.vx", config.vx}, std::pair{"command.vy", config.vy},
+                                     std::pair{"command.yaw_rate", config.yaw_rate}}) {
+      if (value != 0.0) return refuse_field(key, "only for --scenario walk (stand holds a zero command)");
+    }
+  }
   std::string why;
   const bool want_log = command_->count("--log") > 0;
   if (want_log && !can_create(log_, &why)) return refuse_field("--log", why);
@@ -446,7 +463,10 @@ int SimCommand::run_locomotion() const {
   const auto result = sim::run_locomotion(config, log, &why);
   if (!result) return refuse_field("sim", why);
   if (!outputs.commit(&why)) return refuse_field("--log", why);
-  std::cout << locomotion_json(*result, config).dump(2) << '\n';
+  auto out = locomotion_json(*result, config);
+  // The effective configuration, flags applied: `--scenario S --config` on this output reruns it.
+  reports::record_config(&out, config::locomotion_table().to_tree(config));
+  std::cout << out.dump(2) << '\n';
   return 0;
 }
 

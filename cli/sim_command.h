@@ -6,12 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "stoft/config/run_config.h"
-#include <vector>
-
 #include <nlohmann/json.hpp>
 
+#include "config_command.h"
 #include "hil_command.h"
+#include "stoft/config/run_config.h"
 #include "stoft/sim/foot_kick.h"
 #include "stoft/sim/locomotion.h"
 
@@ -47,6 +46,8 @@ class SimCommand {
   // printed.
   int apply_shot_flags(sim::FootKickConfig* config, double* angle_deg) const;
   int apply_motion_flags(sim::LocomotionConfig* config) const;
+  // stand and walk: --estimator, --qp, --mpc-rate, --swing, --gait, --swing-height.
+  int apply_controller_flags(sim::LocomotionConfig* config) const;
   std::string scenario_, angle_, distance_, planner_, seed_, log_, render_, approach_,
       impact_speed_, style_, ball_ahead_, a_max_, rho_, perception_;
   // stand | walk
@@ -54,10 +55,14 @@ class SimCommand {
   HilArgs hil_;  // hil
   std::string mpc_rate_;
   // --set KEY=VALUE, and --config FILE outside hil (hil's --config is the robot's YAML): the
-  // configuration tree of config/run_config.h for foot-kick and kick.
+  // configuration tree of config/run_config.h for foot-kick and kick, config/tables.h's
+  // locomotion_table() for stand and walk.
   std::vector<std::string> sets_;
   bool configured() const;
-  // Defaults, --config, --set; false with the refusal printed (*code its exit code).
+  ConfigFlags config_flags() const;
+  // Defaults, --config, --set onto *config; false with the refusal printed (*code its exit code).
+  template <class T>
+  bool load_tree(const config::Table<T>& table, T* config, int* code) const;
   bool run_config(config::RunConfig* config, int* code) const;
 };
 

@@ -1,6 +1,7 @@
-// Schema tables of control/ (gait, swing gains, footholds, the controller, the SRB MPC). The
-// fields the robot's description fills (hips, torque limits, the MPC's mass and inertia, leg
-// geometry) are not settings: sim/ and the runtime overwrite them from the model.
+// Schema tables of control/ (gait, swing gains, footholds, the estimator, the controller, the
+// SRB MPC and its QP). The fields the robot's description fills (hips, torque limits, the
+// MPC's mass and inertia, leg geometry) are not settings: sim/ and the runtime overwrite them
+// from the model.
 
 #include "stoft/config/control_tables.h"
 
@@ -50,6 +51,52 @@ const Table<FootholdOptions>& foothold_table() {
   return t;
 }
 
+const Table<EstimatorOptions>& estimator_table() {
+  static const Table<EstimatorOptions> t = [] {
+    Table<EstimatorOptions> t;
+    t.number("position_noise", &EstimatorOptions::position_noise, "m/s^2/sqrt(Hz)", 0.0, 1e3,
+             "kf process noise: white acceleration on the base position's integrator", true);
+    t.number("acceleration_noise", &EstimatorOptions::acceleration_noise, "m/s^2/sqrt(Hz)", 0.0, 1e3,
+             "kf process noise: white acceleration on the base velocity", true);
+    t.number("stance_foot_noise", &EstimatorOptions::stance_foot_noise, "m/sqrt(s)", 0.0, 1e3,
+             "kf process noise: random walk of a foot in contact", true);
+    t.number("swing_foot_noise", &EstimatorOptions::swing_foot_noise, "m/sqrt(s)", 0.0, 1e6,
+             "kf process noise: random walk of a foot in the air", true);
+    t.number("kinematics_noise", &EstimatorOptions::kinematics_noise, "m", 0.0, 10.0,
+             "kf measurement: foot position from the leg kinematics (sigma)", true);
+    t.number("velocity_noise", &EstimatorOptions::velocity_noise, "m/s", 0.0, 10.0,
+             "kf measurement: base velocity from a standing foot (sigma)", true);
+    t.number("height_noise", &EstimatorOptions::height_noise, "m", 0.0, 10.0,
+             "kf measurement: a standing foot's height (sigma)", true);
+    t.number("ground_height", &EstimatorOptions::ground_height, "m", -10.0, 10.0,
+             "height of a standing foot's contact point above the ground");
+    return t;
+  }();
+  return t;
+}
+
+const Table<solvers::QpOptions>& qp_table() {
+  static const Table<solvers::QpOptions> t = [] {
+    using solvers::QpOptions;
+    Table<QpOptions> t;
+    t.add(KeyInfo{"backend", Kind::choice, "", -kUnbounded, kUnbounded, false, false,
+                  solvers::qp_backend_names(), "the MPC's QP solver (stoft sim --qp)"},
+          [](const QpOptions& o) { return Json(o.backend); },
+          [](QpOptions& o, const Json& v) { o.backend = v.get<std::string>(); });
+    t.integer("max_iterations", &QpOptions::max_iterations, "", 1, 1e6,
+              "active-set changes (in-tree) or interior-point iterations (ipopt) per solve");
+    t.number("constraint_tolerance", &QpOptions::constraint_tolerance, "", 0.0, 1.0,
+             "a row counts as violated past this (the MPC's rows are in N)", true);
+    t.number("optimality_tolerance", &QpOptions::optimality_tolerance, "", 0.0, 1.0,
+             "ipopt: the scaled KKT error it stops at", true);
+    t.boolean("warm_start", &QpOptions::warm_start,
+              "in-tree backends start from the previous solve's active set");
+    t.check([](const QpOptions& o, std::string* why) { return o.validate(why); });
+    return t;
+  }();
+  return t;
+}
+
 const Table<ControllerOptions>& controller_table() {
   static const Table<ControllerOptions> t = [] {
     Table<ControllerOptions> t;
@@ -69,6 +116,8 @@ const Table<ControllerOptions>& controller_table() {
              "walking swing apex above the higher end");
     t.mount("foothold", &ControllerOptions::foothold, foothold_table());
     t.mount("swing_gains", &ControllerOptions::swing_gains, swing_gains_table());
+    // The estimator's noise model; its kind (truth or kf) is each command's own key.
+    t.mount("estimator", &ControllerOptions::estimator, estimator_table());
     t.number("swing_joint_damping", &ControllerOptions::swing_joint_damping, "N m s/rad", 0.0, 100.0,
              "joint damping added to a swinging leg");
     t.number("max_position_error", &ControllerOptions::max_position_error, "m", 0.0, 10.0,
@@ -97,7 +146,18 @@ const Table<SrbMpcOptions>& mpc_table() {
     t.number("weight_moment", &SrbMpcOptions::weight_moment, "1/(N m)^2", 0.0, 1e3, "R: tau_y and tau_z");
     t.boolean("regularize_about_weight", &SrbMpcOptions::regularize_about_weight,
               "R penalizes u - u_weight (true) or u itself (the paper's)");
+    t.mount("qp", &SrbMpcOptions::qp, qp_table());
     t.check([](const SrbMpcOptions& o, std::string* why) { return o.validate(why); });
+    return t;
+  }();
+  return t;
+}
+
+const Table<BipedControllerOptions>& biped_controller_table() {
+  static const Table<BipedControllerOptions> t = [] {
+    Table<BipedControllerOptions> t;
+    t.mount("controller", &BipedControllerOptions::controller, controller_table());
+    t.mount("mpc", &BipedControllerOptions::mpc, mpc_table());
     return t;
   }();
   return t;

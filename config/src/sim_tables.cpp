@@ -6,6 +6,9 @@
 //   strategy.*, placement.*, baseline.*
 //   perception.*                 where the kick takes the ball and goal from (the camera's)
 //   robot.*, controller.*, mpc.* the whole robot (scenario kick)
+// and, apart, the standing and walking robot's (stoft sim --scenario stand|walk, which the
+// flag alone chooses: the tree has no scenario.name):
+//   scenario.*, command.*, push.*, sensor_noise.*, scene.*, controller.*, mpc.*
 
 #include <cmath>
 #include <numbers>
@@ -178,10 +181,7 @@ const Table<RobotKickConfig>& robot_kick_table() {
     t.number("robot.stand_after", &RobotKickConfig::stand_after, "s", 0.0, 60.0,
              "the robot must stand this long after the kick");
     t.number("robot.timeout", &RobotKickConfig::timeout, "s", 0.0, 600.0, "simulated time in all", true);
-    Table<control::BipedControllerOptions> biped;
-    biped.mount("controller", &control::BipedControllerOptions::controller, controller_table());
-    biped.mount("mpc", &control::BipedControllerOptions::mpc, mpc_table());
-    t.mount("", &RobotKickConfig::options, biped);
+    t.mount("", &RobotKickConfig::options, biped_controller_table());
     std::vector<std::pair<std::string, std::string>> renames;
     for (const char* field : {"placement_spread", "start_offset", "approach_distance", "approach_speed",
                               "impact_speed", "settle_time", "stand_after", "timeout"}) {
@@ -190,6 +190,88 @@ const Table<RobotKickConfig>& robot_kick_table() {
     // RobotKickConfig::validate names the chain's fields "chain.<field>".
     renames.emplace_back("chain.", "robot.");
     t.check([](const RobotKickConfig& c, std::string* why) { return c.validate(why); }, renames);
+    return t;
+  }();
+  return t;
+}
+
+const Table<LocomotionConfig>& locomotion_table() {
+  static const Table<LocomotionConfig> t = [] {
+    using C = LocomotionConfig;
+    constexpr double kDeg = std::numbers::pi / 180.0;
+    Table<C> t;
+    t.number("scenario.duration", &C::duration, "s", 0.0, 3600.0, "simulated time", true);
+    t.add(KeyInfo{"scenario.seed", Kind::integer, "", 0, 9007199254740992.0, false, false, {},
+                  "seed of the kf's sensor noise draws"},
+          [](const C& c) { return Json(c.seed); },
+          [](C& c, const Json& v) { c.seed = v.get<std::uint64_t>(); });
+    t.add(KeyInfo{"scenario.estimator", Kind::choice, "", -kUnbounded, kUnbounded, false, false,
+                  {"truth", "kf"}, "truth, or kf (IMU + encoders through the Kalman filter)"},
+          [](const C& c) { return Json(std::string(control::to_string(c.options.controller.estimator.kind))); },
+          [](C& c, const Json& v) {
+            c.options.controller.estimator.kind = *control::estimator_from_string(v.get<std::string>());
+          });
+    t.number("scenario.settle_time", &C::settle_time, "s", 0.0, 3600.0,
+             "the mean velocities leave out this much of the start");
+    t.number("scenario.fall_height_fraction", &C::fall_height_fraction, "", 0.0, 1.0,
+             "fell: the base below this fraction of its starting height", true, true);
+    // In degrees, rounded to 1e-9 on the way out so that 45 reads back as 45.
+    t.add(KeyInfo{"scenario.max_tilt", Kind::number, "deg", 0.0, 90.0, true, false, {},
+                  "fell: the trunk tilted past this"},
+          [kDeg](const C& c) { return Json(std::round(c.max_tilt / kDeg * 1e9) / 1e9); },
+          [kDeg](C& c, const Json& v) { c.max_tilt = v.get<double>() * kDeg; });
+    t.number("scenario.recovery_tilt", &C::recovery_tilt, "rad", 0.0, std::numbers::pi / 2.0,
+             "a push is recovered once the trunk's tilt stays below this until the next push", true);
+    t.number("command.vx", &C::vx, "m/s", -10.0, 10.0, "walk: forward speed (heading frame; clipped to the gait's reach)");
+    t.number("command.vy", &C::vy, "m/s", -10.0, 10.0, "walk: sideways speed, positive left");
+    t.number("command.yaw_rate", &C::yaw_rate, "rad/s", -10.0, 10.0, "walk: turning rate, positive left");
+    Table<PushSpec> push;
+    push.number("force", &PushSpec::force, "N", 0.0, 2000.0, "horizontal push on the trunk (0: none)");
+    push.number("duration", &PushSpec::duration, "s", 0.0, 60.0, "each push lasts this long");
+    push.number("period", &PushSpec::period, "s", 0.0, 3600.0, "a push starts every this many seconds");
+    t.mount("push", &C::push, push);
+    Table<SensorNoise> noise;
+    noise.number("gyro", &SensorNoise::gyro, "rad/s", 0.0, 10.0, "kf's inputs: gyro noise per sample (sigma)");
+    noise.number("accelerometer", &SensorNoise::accelerometer, "m/s^2", 0.0, 100.0,
+                 "kf's inputs: accelerometer noise per sample (sigma)");
+    noise.number("encoder", &SensorNoise::encoder, "rad", 0.0, 1.0, "kf's inputs: joint angle noise (sigma)");
+    noise.number("encoder_rate", &SensorNoise::encoder_rate, "rad/s", 0.0, 100.0,
+                 "kf's inputs: joint rate noise (sigma)");
+    t.mount("sensor_noise", &C::noise, noise);
+    Table<BipedSceneSpec> scene;
+    // "" stands for the committed biped, so that a record names no machine's asset path.
+    scene.add(KeyInfo{"urdf", Kind::text, "", -kUnbounded, kUnbounded, false, false, {},
+                      "the robot description ('': the committed PEARL-like biped)"},
+              [](const BipedSceneSpec& s) {
+                return Json(s.urdf_path == model::default_urdf_path() ? std::string() : s.urdf_path);
+              },
+              [](BipedSceneSpec& s, const Json& v) {
+                const std::string path = v.get<std::string>();
+                s.urdf_path = path.empty() ? model::default_urdf_path() : path;
+              });
+    scene.number("ground_friction", &BipedSceneSpec::ground_friction, "", 0.0, 5.0,
+                 "sliding friction of the ground and the robot's geoms", true);
+    scene.number("contact_timeconst", &BipedSceneSpec::contact_timeconst, "s", 0.002, 1.0,
+                 "time constant of the robot-ground contact (MuJoCo solref, damping ratio 1)");
+    scene.number("joint_armature", &BipedSceneSpec::joint_armature, "kg m^2", 0.0, 1.0,
+                 "reflected rotor inertia added to every leg joint");
+    scene.number("stand_hip_height", &BipedSceneSpec::stand_hip_height, "m", 0.0, 2.0,
+                 "hip height of the starting stand pose", true);
+    t.mount("scene", &C::scene, scene);
+    t.mount("", &C::options, biped_controller_table());
+    t.check([](const C& c, std::string* why) { return c.push.validate(why); });
+    t.check([](const C& c, std::string* why) { return c.noise.validate(why); }, {{"noise:", "sensor_noise:"}});
+    t.check([](const C& c, std::string* why) { return c.scene.validate(why); },
+            {{"urdf_path", "scene.urdf:"},
+             {"ground_friction", "scene.ground_friction:"},
+             {"contact_timeconst", "scene.contact_timeconst:"},
+             {"joint_armature", "scene.joint_armature:"},
+             {"stand_hip_height", "scene.stand_hip_height:"}});
+    // The rest of the episode's own check (the tables above cover its parts).
+    t.check([](const C& c, std::string* why) { return c.validate(why); },
+            {{"duration:", "scenario.duration:"},
+             {"settle_time:", "scenario.settle_time:"},
+             {"recovery_tilt:", "scenario.recovery_tilt:"}});
     return t;
   }();
   return t;

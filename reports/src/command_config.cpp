@@ -3,11 +3,13 @@
 #include <functional>
 #include <map>
 
+#include "stoft/config/control_tables.h"
 #include "stoft/config/grid.h"
 #include "stoft/config/tables.h"
 #include "stoft/reports/problem_io.h"
 #include "stoft/model/fail.h"
 #include "stoft/runtime/config_tree.h"
+#include "stoft/solvers/qp.h"
 #include "stoft/solvers/registry.h"
 
 namespace stoft::reports {
@@ -126,6 +128,43 @@ const Table<BenchPlanConfig>& bench_plan_schema() {
     });
     Table<BenchPlanConfig> t;
     t.mount("bench", &BenchPlanConfig::bench, s);
+    return t;
+  }();
+  return t;
+}
+
+const Table<BenchMpcConfig>& bench_mpc_schema() {
+  static const Table<BenchMpcConfig> t = [] {
+    using B = BenchMpcSettings;
+    Table<B> s;
+    s.integer("count", &B::count, "", 1, 10'000, "generated MPC states per scenario (stand, single-left/right, walk, ...)");
+    s.add(seed_key("seed", "seed of the MPC state generator"), [](const B& b) { return Json(b.seed); },
+          [](B& b, const Json& v) { b.seed = v.get<std::uint64_t>(); });
+    s.integer("repeats", &B::repeats, "", 1, 100'000, "timed in-tree solves per QP");
+    s.integer("ipopt_every", &B::ipopt_every, "", 1, 100'000,
+              "Ipopt (the accuracy reference) solves every this many QPs of each set once");
+    s.number("sim_seconds", &B::sim_seconds, "s", 0.0, 60.0,
+             "simulated seconds of each closed-loop phase (0: generated QPs only)");
+    s.add(list_key("backends", solvers::qp_backend_names(), "QP backends, the first timed against inhouse_dense"),
+          [](const B& b) { return Json(b.backends); },
+          [](B& b, const Json& v) { b.backends = v.get<std::vector<std::string>>(); });
+    s.check([](const B& b, std::string* why) {
+      if (b.backends.empty()) return fail(why, "backends: at least one QP backend");
+      for (std::size_t i = 0; i < b.backends.size(); ++i) {
+        for (std::size_t j = 0; j < i; ++j) {
+          if (b.backends[i] == b.backends[j]) return fail(why, "backends: '" + b.backends[i] + "' listed twice");
+        }
+      }
+      // Every phase's QPs are solved `repeats` times: at most a million timed solves per phase.
+      if (static_cast<double>(b.count) * b.repeats > 1e6) {
+        return fail(why, "repeats: count " + std::to_string(b.count) + " x repeats " + std::to_string(b.repeats) +
+                             " is more than 1000000 solves per phase");
+      }
+      return true;
+    });
+    Table<BenchMpcConfig> t;
+    t.mount("bench_mpc", &BenchMpcConfig::bench_mpc, s);
+    t.mount("", &BenchMpcConfig::options, config::biped_controller_table());
     return t;
   }();
   return t;
@@ -263,7 +302,7 @@ const std::vector<std::string>& command_config_names() {
   static const std::vector<std::string> names = {"compare", "reference", "bench", "dataset",
                                                  "calibrate", "report-kicks", "report-paper",
                                                  "runtime", "plan", "frames-generate",
-                                                 "lab-kick-logs"};
+                                                 "lab-kick-logs", "sim-locomotion", "bench-mpc"};
   return names;
 }
 
@@ -277,6 +316,8 @@ bool describe_command(const std::string& name, std::vector<std::vector<std::stri
   else if (name == "report-paper") *rows = config::describe(paper_report_schema(), PaperReportConfig{});
   else if (name == "runtime") *rows = runtime::describe_runtime();
   else if (name == "lab-kick-logs") *rows = config::describe(lab_kick_logs_schema(), LabKickLogsConfig{});
+  else if (name == "bench-mpc") *rows = config::describe(bench_mpc_schema(), BenchMpcConfig{});
+  else if (name == "sim-locomotion") *rows = config::describe(config::locomotion_table(), sim::LocomotionConfig{});
   else if (name == "frames-generate") *rows = config::describe(frame_generate_schema(), FrameGenerateConfig{});
   else if (name == "plan") *rows = config::describe(config::problem_table(), default_spec(planners::SwingMode::kick));
   else return false;

@@ -23,6 +23,8 @@
 
 #include "stoft/model/assets.h"
 #include "stoft/reports/atomic_output.h"
+#include "stoft/reports/config_record.h"
+#include "stoft/runtime/config_tree.h"
 #include "stoft/runtime/config.h"
 
 extern char** environ;
@@ -166,6 +168,7 @@ class EmulatorRun {
 
 std::vector<std::string> runtime_args(const RuntimeReportOptions& o, const RuntimeScenario& s) {
   std::vector<std::string> args = {o.runtime, "--config", o.config};
+  for (const std::string& set : o.sets) args.insert(args.end(), {"--set", set});
   if (s.fuzz_frames > 0) {
     args.insert(args.end(), {"--fuzz-frames", std::to_string(s.fuzz_frames), "--seed", "1"});
     return args;
@@ -209,6 +212,24 @@ bool make_run(const RuntimeReportOptions& o, const runtime::RuntimeConfig& robot
     if (exit_code != 0) (*entry)["error"] = "stoft-runtime exit " + std::to_string(exit_code);
   }
   return true;
+}
+
+// The robot description as the report's config.json names it: relative to the report's folder
+// (as a file's relative path is read), so that the record names no machine's checkout. An
+// asset's copy under the asset root (build/share/stoft/...) is named by the same asset in the
+// working directory's tree when that exists (the repository's model/assets/...).
+std::string recorded_urdf(const std::string& urdf, const std::string& out) {
+  namespace fs = std::filesystem;
+  const fs::path file = fs::absolute(urdf).lexically_normal();
+  const fs::path root = fs::absolute(model::asset_root()).lexically_normal();
+  const fs::path inside = file.lexically_relative(root);
+  fs::path named = file;
+  if (!inside.empty() && *inside.begin() != "..") {
+    std::error_code ec;
+    const fs::path source = fs::current_path(ec) / inside;
+    if (!ec && fs::exists(source, ec)) named = source.lexically_normal();
+  }
+  return named.lexically_relative(fs::absolute(out).lexically_normal()).string();
 }
 
 // The runs named in `only` (every run when empty), in the report's order of names given.
@@ -304,7 +325,7 @@ nlohmann::ordered_json hil_result_json(const sim::HilResult& r, double measure_f
 }
 
 RuntimeReportStatus write_runtime_report(const RuntimeReportOptions& o, std::string* markdown, std::string* why) {
-  const auto robot = runtime::load_config(o.config, why);
+  const auto robot = runtime::load_config(o.config, why, o.sets);
   if (!robot) return RuntimeReportStatus::bad_input;
   if (access(o.runtime.c_str(), X_OK) != 0) {
     *why = "--runtime: '" + o.runtime + "' is not an executable";
@@ -331,13 +352,18 @@ RuntimeReportStatus write_runtime_report(const RuntimeReportOptions& o, std::str
     results[s.name] = entry;
   }
   const std::string load_after = load_average();
-  const std::string md = runtime_report_markdown(runs, results, o.command, load_before, load_after);
+  const std::string record = o.out + "/" + kConfigFile;
+  const std::string md = runtime_report_markdown(runs, results, o.command, load_before, load_after,
+                                                 configuration_line(record, "stoft report runtime"));
   std::filesystem::remove_all(scratch);
+  config::Json tree = runtime::runtime_tree(*robot);
+  tree["runtime"]["robot"]["urdf"] = recorded_urdf(robot->urdf, o.out);
 
   OutputFolder folder;
   AtomicFiles files;
   if (!folder.create(o.out, why) || !files.stage(o.out + "/report.md", md, why) ||
-      !files.stage(o.out + "/runs.json", results.dump(2) + "\n", why) || !files.commit(why)) {
+      !files.stage(o.out + "/runs.json", results.dump(2) + "\n", why) ||
+      !files.stage(record, config_text(tree), why) || !files.commit(why)) {
     *why = "report runtime: " + *why;
     return RuntimeReportStatus::bad_input;
   }

@@ -203,6 +203,59 @@ TEST(BenchCommand, MpcOutWritesTheReportWithVerdicts) {
   std::filesystem::remove_all(dir);
 }
 
+// --config/--set over bench_mpc.*, controller.* and mpc.* (the flags win): results.json and
+// DIR/config.json record the effective tree, and --config with that record measures the same
+// QPs (the same sets, sizes and active-set changes) with the same settings.
+TEST(BenchCommand, MpcConfigIsRecordedAndReruns) {
+  const std::string dir = ::testing::TempDir() + "bench-mpc-config", again = dir + "-again";
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(again);
+  const RunResult r = run_stoft({"bench", "mpc", "--set", "bench_mpc.count=3", "--set", "bench_mpc.repeats=1",
+                                 "--set", "bench_mpc.sim_seconds=0", "--set", "bench_mpc.backends=inhouse",
+                                 "--set", "mpc.weight_force=2e-5", "--count", "2", "--out", dir});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json printed = json::parse(r.out);
+  const json& config = printed.at("config");
+  EXPECT_EQ(config.at("bench_mpc").at("count"), 2);  // the flag over --set
+  EXPECT_EQ(config.at("bench_mpc").at("backends"), json::array({"inhouse"}));
+  EXPECT_EQ(config.at("mpc").at("weight_force"), 2e-5);
+  EXPECT_EQ(printed.at("per_scenario"), 2);
+  std::ifstream record(dir + "/config.json");
+  ASSERT_TRUE(record.good());
+  EXPECT_EQ(json::parse(record), config);
+  std::ifstream in(dir + "/report.md");
+  const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(md.find("Configuration: `config.json`"), std::string::npos) << md;
+  EXPECT_NE(md.find("--set mpc.weight_force=2e-5 --count 2"), std::string::npos) << md;
+
+  const RunResult rerun = run_stoft({"bench", "mpc", "--config", dir + "/config.json", "--out", again});
+  ASSERT_EQ(rerun.exit_code, 0) << rerun.err;
+  const json second = json::parse(rerun.out);
+  EXPECT_EQ(second.at("config"), config);
+  ASSERT_EQ(second.at("sets").size(), printed.at("sets").size());
+  for (std::size_t i = 0; i < printed.at("sets").size(); ++i) {
+    const json &a = printed["sets"][i], &b = second["sets"][i];
+    EXPECT_EQ(a["phase"], b["phase"]);
+    EXPECT_EQ(a["qps"], b["qps"]);
+    EXPECT_EQ(a["mean_rows"], b["mean_rows"]);
+    EXPECT_EQ(a["backends"][0]["mean_iterations"], b["backends"][0]["mean_iterations"]) << a["phase"];
+  }
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(again);
+}
+
+TEST(BenchCommand, MpcConfigRefusalsNameTheKeyOrTheFlag) {
+  const RunResult twice = run_stoft({"bench", "mpc", "--set", "bench_mpc.backends=inhouse;inhouse"});
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_NE(twice.err.find("bench_mpc.backends: 'inhouse' listed twice"), std::string::npos) << twice.err;
+  const RunResult many = run_stoft({"bench", "mpc", "--set", "bench_mpc.count=2000", "--repeats", "1000"});
+  EXPECT_EQ(many.exit_code, 2);
+  EXPECT_EQ(many.err.rfind("stoft: --repeats: ", 0), 0u) << many.err;
+  const RunResult key = run_stoft({"bench", "mpc", "--set", "mpc.weight_forse=1"});
+  EXPECT_EQ(key.exit_code, 2);
+  EXPECT_NE(key.err.find("mpc.weight_forse: unknown key"), std::string::npos) << key.err;
+}
+
 TEST(BenchCommand, MpcOutRefusesAFolderItCannotMake) {
   const RunResult r = run_stoft({"bench", "mpc", "--count", "1", "--sim-seconds", "0", "--out",
                                  "/proc/no/such/folder"});

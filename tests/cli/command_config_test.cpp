@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "stoft/config/tables.h"
 #include "stoft/reports/command_config.h"
 #include "run_stoft.h"
 
@@ -224,8 +225,8 @@ TEST(CommandConfig, PlanConfigIsItsProblemFile) {
 }
 
 TEST(CommandConfig, SchemaListsEveryCommandsTree) {
-  for (const char* command : {"compare", "reference", "bench", "dataset", "calibrate",
-                              "report-kicks", "report-paper", "runtime"}) {
+  for (const char* command : {"compare", "reference", "bench", "dataset", "calibrate", "report-kicks",
+                              "report-paper", "runtime", "sim-locomotion", "bench-mpc"}) {
     const RunResult r = run_stoft({"config", "schema", "--command", command, "--format", "tsv"});
     ASSERT_EQ(r.exit_code, 0) << command << ": " << r.err;
     EXPECT_GT(std::count(r.out.begin(), r.out.end(), '\n'), 1) << command;
@@ -296,6 +297,8 @@ TEST(CommandConfig, EveryKeyRoundTrips) {
   expect_round_trip(reports::paper_report_schema());
   expect_round_trip(reports::frame_generate_schema());
   expect_round_trip(reports::lab_kick_logs_schema());
+  expect_round_trip(reports::bench_mpc_schema());
+  expect_round_trip(config::locomotion_table());
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "run_stoft.h"
+#include "stoft/reports/config_record.h"
 #include "stoft/reports/runtime_report.h"
 
 namespace stoft::reports {
@@ -32,7 +33,8 @@ TEST(RuntimeReport, RegeneratesTheCommittedReportFromItsRuns) {
   const std::string load_before = committed.substr(a + before.size(), b - a - before.size());
   const std::string load_after = committed.substr(b + after.size(), c - b - after.size());
   const std::string md =
-      runtime_report_markdown(runtime_scenarios(), runs, "stoft report runtime", load_before, load_after);
+      runtime_report_markdown(runtime_scenarios(), runs, "stoft report runtime", load_before, load_after,
+                              configuration_line("reports/runtime/config.json", "stoft report runtime"));
   EXPECT_EQ(md, committed);
 }
 
@@ -43,7 +45,7 @@ TEST(RuntimeReport, ARunThatFailedIsReportedNotRead) {
   runs["loss-5"]["hil"] = nullptr;
   runs["loss-5"]["error"] = "stoft-runtime exit 1";
   runs["mix"].erase("hil");
-  const std::string md = runtime_report_markdown(runtime_scenarios(), runs, "stoft report runtime", "1 1 1", "1 1 1");
+  const std::string md = runtime_report_markdown(runtime_scenarios(), runs, "stoft report runtime", "1 1 1", "1 1 1", "");
   EXPECT_NE(md.find("| loss-5 | run failed: stoft-runtime exit 1 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| mix | run failed: ? |"), std::string::npos) << md;
   EXPECT_EQ(md.find("5 % frame loss: keeps standing"), std::string::npos) << md;
@@ -59,7 +61,7 @@ TEST(RuntimeReport, AWatchdogTripDuringAHostStallIsMarked) {
   runs["loss-1"]["probe"]["max_late_us"] = 9400.0;
   runs["stand60-walk30"]["runtime"]["fault"] = "watchdog";
   runs["stand60-walk30"]["probe"]["max_late_us"] = 4000.0;
-  const std::string md = runtime_report_markdown(runtime_scenarios(), runs, "stoft report runtime", "1 1 1", "1 1 1");
+  const std::string md = runtime_report_markdown(runtime_scenarios(), runs, "stoft report runtime", "1 1 1", "1 1 1", "");
   EXPECT_NE(md.find("runtime fault: watchdog | **not met** (host stall: the idle probe woke 9.4 ms late, longer "
                     "than the watchdog) |"),
             std::string::npos)

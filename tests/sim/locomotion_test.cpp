@@ -1,6 +1,7 @@
 // The biped under the controller in MuJoCo, a few simulated seconds each: standing, walking in
 // place and forward, with the simulator's state and with the Kalman filter; the same seed gives
-// the same run; and `stoft sim --scenario stand|walk` refuses bad flags.
+// the same run; and `stoft sim --scenario stand|walk` refuses bad flags and keys, records its
+// configuration and reruns from the record.
 #include "stoft/sim/locomotion.h"
 
 #include <cmath>
@@ -9,6 +10,8 @@
 
 #include <cctype>
 #include <ostream>
+
+#include <nlohmann/json.hpp>
 
 #include "run_stoft.h"
 
@@ -174,7 +177,15 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFlag{{"--scenario", "walk", "--swing", "spline"}, "--swing"},
                       BadFlag{{"--scenario", "walk", "--angle", "10"}, "--angle"},
                       BadFlag{{"--scenario", "foot-kick", "--angle", "0", "--vx", "1"}, "--vx"},
-                      BadFlag{{"--scenario", "walk", "--log", "/nonexistent/dir/x.csv"}, "--log"}),
+                      BadFlag{{"--scenario", "walk", "--log", "/nonexistent/dir/x.csv"}, "--log"},
+                      // The configuration tree (config/tables.h's locomotion_table()).
+                      BadFlag{{"--scenario", "walk", "--set", "command.vz=1"}, "command.vz: unknown key"},
+                      BadFlag{{"--scenario", "stand", "--set", "command.vx=0.2"}, "command.vx"},
+                      BadFlag{{"--scenario", "walk", "--set", "mpc.qp.backend=osqp"}, "mpc.qp.backend"},
+                      BadFlag{{"--scenario", "walk", "--set", "push.force=60"}, "push.duration"},
+                      BadFlag{{"--scenario", "walk", "--config", "/nonexistent/walk.yaml"}, "--config"},
+                      BadFlag{{"--scenario", "hil", "--set", "runtime.loop.rate_hzz=500"}, "runtime.loop.rate_hzz"},
+                      BadFlag{{"--scenario", "hil", "--set", "runtime.udp.robot_port=80"}, "runtime.udp.robot_port"}),
     [](const ::testing::TestParamInfo<BadFlag>& info) {
       // The case's index and the flag it is about: "3_vx".
       std::string name = std::to_string(info.index) + "_";
@@ -193,6 +204,35 @@ TEST(LocomotionCommand, PrintsTheReportAndClipsAnExcessiveCommand) {
                             "\"realtime_factor\"", "\"swing_time\"", "\"stance_time\"",
                             "\"double_support_time\"", "command clipped"}) {
     EXPECT_NE(r.out.find(field), std::string::npos) << field << "\n" << r.out;
+  }
+}
+
+// The printed JSON records the effective tree (flags over --set over the defaults), and
+// `--scenario walk --config` on that JSON runs the same episode again.
+TEST(LocomotionCommand, RecordsItsConfigurationAndRerunsFromIt) {
+  const testing::RunResult r = testing::run_stoft(
+      {"sim", "--scenario", "walk", "--set", "scenario.duration=5", "--set", "command.vx=0.3", "--set",
+       "controller.swing_height=0.08", "--set", "scenario.estimator=kf", "--duration", "0.6", "--seed", "3"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json first = nlohmann::json::parse(r.out);
+  const nlohmann::json& config = first.at("config");
+  EXPECT_EQ(config.at("scenario").at("duration"), 0.6);  // --duration over --set
+  EXPECT_EQ(config.at("scenario").at("seed"), 3);
+  EXPECT_EQ(config.at("scenario").at("estimator"), "kf");
+  EXPECT_EQ(config.at("command").at("vx"), 0.3);
+  EXPECT_EQ(config.at("controller").at("swing_height"), 0.08);
+  EXPECT_EQ(first.at("estimator"), "kf");
+  EXPECT_EQ(first.at("duration"), 0.6);
+
+  const std::string record = testing::write_file("walk-record.json", r.out);
+  const testing::RunResult again = testing::run_stoft({"sim", "--scenario", "walk", "--config", record});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const nlohmann::json second = nlohmann::json::parse(again.out);
+  EXPECT_EQ(second.at("config"), config);
+  // The same episode; the solve times and the real-time factor are the machine's.
+  for (const char* field : {"duration", "fell", "command", "mean_vx", "mean_vy", "gait", "max_tilt_deg",
+                            "max_position_estimate_error", "seed", "torque_clipped_ticks"}) {
+    EXPECT_EQ(second.at(field), first.at(field)) << field;
   }
 }
 

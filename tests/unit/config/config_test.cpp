@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <map>
 #include <set>
 #include <string>
@@ -19,7 +20,8 @@ using stoft::config::RunConfig;
 using stoft::config::run_schema;
 
 // A valid value of the key other than its default (inside its range, a different choice).
-Json other_value(const stoft::config::Key<RunConfig>& key, const Json& current) {
+template <class T>
+Json other_value(const stoft::config::Key<T>& key, const Json& current) {
   const auto& k = key.info;
   auto inside = [&k](double x) {
     const double lo = std::isfinite(k.lo) ? k.lo : -1e3, hi = std::isfinite(k.hi) ? k.hi : 1e3;
@@ -80,17 +82,20 @@ TEST(ConfigSchema, DefaultsAreTheStructsOwn) {
   EXPECT_EQ(get("sweep.grid"), Json::array({"angle=-90:90:10"}));
 }
 
-TEST(ConfigSchema, EveryKeyRoundTrips) {
-  const RunConfig defaults;
-  ASSERT_GT(run_schema().keys().size(), 80u);
+// Each key of `table` set alone to another valid value reads back that value and moves no
+// other key.
+template <class T>
+void expect_every_key_round_trips(const stoft::config::Table<T>& table, std::size_t min_keys) {
+  const T defaults{};
+  ASSERT_GT(table.keys().size(), min_keys);
   std::set<std::string> names;
-  for (const auto& key : run_schema().keys()) {
+  for (const auto& key : table.keys()) {
     EXPECT_TRUE(names.insert(key.info.name).second) << key.info.name << " listed twice";
     const Json value = other_value(key, key.get(defaults));
     ASSERT_NE(value, key.get(defaults)) << key.info.name;
     std::string why;
     ASSERT_TRUE(key.info.check(value, &why)) << key.info.name << ": " << why;
-    RunConfig c;
+    T c{};
     key.set(c, value);
     const Json back = key.get(c);
     if (value.is_number()) {
@@ -100,14 +105,63 @@ TEST(ConfigSchema, EveryKeyRoundTrips) {
       EXPECT_EQ(back, value) << key.info.name;
     }
     // Setting one key moves no other.
-    const auto before = run_schema().to_values(defaults);
-    const auto after = run_schema().to_values(c);
+    const auto before = table.to_values(defaults);
+    const auto after = table.to_values(c);
     for (std::size_t i = 0; i < before.size(); ++i) {
       if (before[i].first != key.info.name) {
         EXPECT_EQ(before[i].second, after[i].second) << key.info.name << " moved " << before[i].first;
       }
     }
   }
+}
+
+TEST(ConfigSchema, EveryKeyRoundTrips) { expect_every_key_round_trips(run_schema(), 80u); }
+
+// The standing and walking robot's tree (stoft sim --scenario stand|walk).
+TEST(LocomotionSchema, EveryKeyRoundTrips) {
+  expect_every_key_round_trips(stoft::config::locomotion_table(), 40u);
+}
+
+TEST(LocomotionSchema, DefaultsAreTheStructsOwnAndChecksNameTheKey) {
+  using stoft::config::locomotion_table;
+  const stoft::sim::LocomotionConfig d;
+  auto get = [&d](const std::string& key) {
+    const auto* k = locomotion_table().find(key);
+    EXPECT_NE(k, nullptr) << key;
+    return k ? k->get(d) : Json();
+  };
+  EXPECT_EQ(get("scenario.duration").get<double>(), d.duration);
+  EXPECT_NEAR(get("scenario.max_tilt").get<double>(), 45.0, 1e-12);
+  EXPECT_EQ(get("scenario.estimator").get<std::string>(), "truth");
+  EXPECT_EQ(get("scene.urdf").get<std::string>(), "");  // the committed biped
+  EXPECT_EQ(get("sensor_noise.gyro").get<double>(), stoft::sim::SensorNoise{}.gyro);
+  EXPECT_EQ(get("mpc.qp.backend").get<std::string>(), stoft::solvers::QpOptions{}.backend);
+  EXPECT_EQ(get("controller.estimator.kinematics_noise").get<double>(),
+            stoft::control::EstimatorOptions{}.kinematics_noise);
+  stoft::sim::LocomotionConfig c;
+  std::string why;
+  ASSERT_TRUE(stoft::config::load_tree(locomotion_table(), Json{{"push", {{"force", 60.0}, {"duration", 0.1}, {"period", 1.0}}}},
+                                       {"scenario.estimator=kf", "scenario.max_tilt=30", "mpc.qp.backend=inhouse_dense"},
+                                       &c, &why))
+      << why;
+  EXPECT_EQ(c.push.force, 60.0);
+  EXPECT_EQ(c.options.controller.estimator.kind, stoft::control::EstimatorKind::kf);
+  EXPECT_NEAR(c.max_tilt, std::numbers::pi / 6.0, 1e-12);
+  EXPECT_EQ(c.options.mpc.qp.backend, "inhouse_dense");
+  // The structs' own checks, named by the tree's keys.
+  c = stoft::sim::LocomotionConfig{};
+  EXPECT_FALSE(stoft::config::load_tree(locomotion_table(), Json{{"push.force", 60.0}}, {}, &c, &why));
+  EXPECT_EQ(why.rfind("push.duration: ", 0), 0u) << why;
+  EXPECT_FALSE(stoft::config::load_tree(locomotion_table(), nullptr, {"scene.contact_timeconst=0.0015"}, &c, &why));
+  EXPECT_NE(why.find("scene.contact_timeconst: "), std::string::npos) << why;
+  EXPECT_FALSE(stoft::config::load_tree(locomotion_table(), nullptr, {"controller.estimator.velocity_noise=0"}, &c, &why));
+  EXPECT_NE(why.find("controller.estimator.velocity_noise: "), std::string::npos) << why;
+  EXPECT_FALSE(stoft::config::load_tree(locomotion_table(), nullptr, {"mpc.qp.backend=osqp"}, &c, &why));
+  EXPECT_NE(why.find("mpc.qp.backend: "), std::string::npos) << why;
+  EXPECT_FALSE(stoft::config::load_tree(locomotion_table(), nullptr, {"mpc.qp.max_iterations=0"}, &c, &why));
+  EXPECT_NE(why.find("mpc.qp.max_iterations: "), std::string::npos) << why;
+  EXPECT_FALSE(stoft::config::load_tree(locomotion_table(), nullptr, {"scenario.name=walk"}, &c, &why));
+  EXPECT_EQ(why.rfind("--set scenario.name: unknown key", 0), 0u) << why;
 }
 
 TEST(ConfigSchema, TheTreeLoadsBackToTheSameConfiguration) {

@@ -10,6 +10,7 @@
 #include "stoft/planners/kick.h"
 #include "stoft/planners/stoft.h"
 #include "stoft/sim/foot_kick.h"
+#include "stoft/sim/locomotion.h"
 #include "stoft/sim/robot_kick.h"
 #include "stoft/solvers/options.h"
 
@@ -50,5 +51,8 @@ const Table<sim::ContactParams>& contact_table();
 const Table<sim::FootKickConfig>& foot_kick_table();
 // The whole robot: the lab's tree plus robot.*, controller.* and mpc.*.
 const Table<sim::RobotKickConfig>& robot_kick_table();
+// The standing and walking robot (stoft sim --scenario stand|walk): scenario.*, command.*,
+// push.*, sensor_noise.*, scene.*, controller.*, mpc.*.
+const Table<sim::LocomotionConfig>& locomotion_table();
 
 }  // namespace stoft::config

@@ -159,11 +159,13 @@ inline constexpr double kMpcP99BoundUs = 200.0;
 inline constexpr double kMpcIpoptBound = 1e-6;
 
 // reports/mpc-bench/report.md from the JSON `stoft bench mpc` prints (`run`, with its
-// load averages and settings), the command that made it, the machine and the date: a table per
+// load averages and settings), the command that made it, the machine, the date and the line
+// naming its config.json (reports/config_record.h's configuration_line): a table per
 // set with wall and CPU percentiles of every backend, the difference to Ipopt, the ratio to the
 // previous solver, and each set's verdict against the bounds above (wall and CPU apart, since
 // on a shared machine the wall-time tail is preemption).
 std::string mpc_bench_markdown(const nlohmann::json& run, const std::string& command,
-                               const std::string& machine, const std::string& date_utc);
+                               const std::string& machine, const std::string& date_utc,
+                               const std::string& config_line);
 
 }  // namespace stoft::reports

@@ -10,6 +10,7 @@
 //   compare.*           stoft compare              (CompareSettings)
 //   reference.*         stoft dataset reference    (ReferenceSettings)
 //   bench.*             stoft bench plan           (BenchPlanSettings)
+//   bench_mpc.*         stoft bench mpc            (BenchMpcSettings; with controller.*, mpc.*)
 //   dataset.*           stoft dataset kicks        (KickDatasetSettings)
 //   calibrate.*         stoft calibrate            (CalibrateSettings; synthetic logs under
 //                                                   calibrate.synthetic.*: SyntheticKickOptions)
@@ -19,6 +20,8 @@
 //   lab_logs.*          stoft dataset lab-kick-logs (sim::LabKickLogOptions; base.* is the
 //                                                   lab's episode tree, whose shot each kick draws)
 //   runtime.*, controller.*, mpc.*   stoft-runtime (runtime/config_tree.h)
+//   scenario.*, command.*, push.*, ... stoft sim --scenario stand|walk (config/tables.h's
+//                                      locomotion_table(), "sim-locomotion")
 //   the problem's keys  stoft plan                 (plan_schema(): rho, limits.*, kick_pos, ...)
 
 #include <cstdint>
@@ -26,6 +29,7 @@
 #include <vector>
 
 #include "stoft/config/schema.h"
+#include "stoft/control/biped_controller.h"
 #include "stoft/planners/kick_log.h"
 #include "stoft/reports/kick_report.h"
 #include "stoft/reports/paper_report.h"
@@ -58,6 +62,21 @@ struct BenchPlanSettings {
 };
 struct BenchPlanConfig {
   BenchPlanSettings bench;
+};
+
+struct BenchMpcSettings {
+  int count = 20;           // generated MPC states per scenario
+  std::uint64_t seed = 1;   // of the generator (control/mpc_scenarios.h)
+  int repeats = 20;         // timed in-tree solves per QP
+  int ipopt_every = 1;      // Ipopt solves every this many QPs of each set once
+  double sim_seconds = 3.0; // simulated seconds of each closed-loop phase (0: generated only)
+  std::vector<std::string> backends = {"inhouse", "inhouse_dense", "ipopt"};  // the first is timed
+};
+// The MPC whose QPs are measured (generated and closed loop) and the controller of the
+// closed-loop runs sit beside the bench's own settings.
+struct BenchMpcConfig {
+  BenchMpcSettings bench_mpc;
+  control::BipedControllerOptions options;
 };
 
 struct KickDatasetSettings {
@@ -98,6 +117,7 @@ struct PaperReportConfig {
 const config::Table<CompareConfig>& compare_schema();
 const config::Table<ReferenceConfig>& reference_schema();
 const config::Table<BenchPlanConfig>& bench_plan_schema();
+const config::Table<BenchMpcConfig>& bench_mpc_schema();
 const config::Table<KickDatasetConfig>& kick_dataset_schema();
 const config::Table<CalibrateConfig>& calibrate_schema();
 const config::Table<KickReportConfig>& kick_report_schema();

@@ -42,16 +42,18 @@ std::vector<RuntimeScenario> runtime_scenarios();
 nlohmann::ordered_json hil_result_json(const sim::HilResult& r, double measure_from, double measure_to);
 
 // report.md from the runs made (in order) and runs.json's object of their entries; `command`
-// and the load averages go into its first paragraph.
+// and the load averages go into its first paragraph, `config_line` (config_record.h's
+// configuration_line) after it.
 std::string runtime_report_markdown(const std::vector<RuntimeScenario>& runs, const nlohmann::ordered_json& results,
                                     const std::string& command, const std::string& load_before,
-                                    const std::string& load_after);
+                                    const std::string& load_after, const std::string& config_line);
 
 struct RuntimeReportOptions {
   std::string runtime;                  // the stoft-runtime binary
   std::string config;                   // the robot's runtime YAML
   std::string out = "reports/runtime";  // the output folder
   std::vector<std::string> only;        // the names of the runs to make; empty: every run
+  std::vector<std::string> sets;        // --set KEY=VALUE over the config, for every run and the emulator
   std::string command = "stoft report runtime";  // the invocation quoted in report.md
   std::function<void(const std::string& run)> on_run;  // told each run's name as it begins
 };
