@@ -68,7 +68,7 @@ CalibrateCommand::CalibrateCommand(CLI::App& app) {
       "With --generate: measurement noise, standard deviation in m/s and m (default 0.02)");
   add(kicks_, "--kicks", "K", "With --generate: number of kicks (default 40, at most 100000)");
   data_.option->excludes(generate_.option);
-  add_config_flags(command_, &config_);
+  add_config_flags(command_, &config_, "calibrate");
 }
 
 bool CalibrateCommand::parsed() const { return command_->parsed(); }

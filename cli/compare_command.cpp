@@ -118,8 +118,8 @@ CompareCommand::CompareCommand(CLI::App& app, CLI::App& dataset) {
       "A backend that handles constraints (default ipopt-hard)");
   add_flag(reference_, reference_out_, "--out", "FILE", "Output file (JSON)");
   reference_out_.option->required();
-  add_config_flags(compare_, &compare_config_);
-  add_config_flags(reference_, &reference_config_);
+  add_config_flags(compare_, &compare_config_, "compare");
+  add_config_flags(reference_, &reference_config_, "reference");
 }
 
 bool CompareCommand::parsed() const { return compare_->parsed() || reference_->parsed(); }

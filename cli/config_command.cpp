@@ -1,6 +1,7 @@
 #include "config_command.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -32,7 +33,8 @@ bool ConfigFlags::given() const {
          (set_option != nullptr && set_option->count() > 0);
 }
 
-void add_config_flags(CLI::App* app, ConfigFlags* flags) {
+void add_config_flags(CLI::App* app, ConfigFlags* flags, const std::string& tree) {
+  flags->tree = tree;
   flags->file_option =
       app->add_option("--config", flags->file,
                       "Configuration file (YAML or JSON; keys as `stoft config schema` lists them, "
@@ -59,7 +61,13 @@ bool config_document(const ConfigFlags& flags, config::Json* out, std::string* w
   return true;
 }
 
-std::string config_refusal(const ConfigFlags& flags, const std::string& reason) {
+std::string config_refusal(const ConfigFlags& flags, const std::string& given) {
+  // An unknown key's hint names the command's own tree.
+  std::string reason = given;
+  const std::string generic = "(see `stoft config schema`)";
+  if (const auto at = reason.find(generic); at != std::string::npos && !flags.tree.empty()) {
+    reason.replace(at, generic.size(), "(see `stoft config schema --command " + flags.tree + "`)");
+  }
   // A --set's message names its flag already; the rest came from the file.
   const bool file = flags.file_option != nullptr && flags.file_option->count() > 0;
   if (reason.rfind("--set", 0) == 0) return reason;
@@ -73,11 +81,17 @@ bool load_config(const ConfigFlags& flags, config::RunConfig* out, std::string* 
 }
 
 ConfigCommand::ConfigCommand(CLI::App& app) {
-  CLI::App* c = app.add_subcommand("config", "The configuration tree of `stoft sim` and `stoft sweep`");
+  CLI::App* c = app.add_subcommand("config", "The configuration trees: `stoft sim`'s and `stoft sweep`'s, or another command's with --command NAME");
   c->require_subcommand(1);
   show_ = c->add_subcommand(
       "show", "Print the full effective configuration (defaults, then --config, then --set) as JSON");
   add_config_flags(show_, &flags_);
+  std::string show_names;
+  for (const auto& n : command_config_names()) show_names += (show_names.empty() ? "" : ", ") + n;
+  show_->add_option("--command", show_command_,
+                    "Another command's tree instead of sim's and sweep's (runtime: --config is the "
+                    "robot's YAML, default runtime/config/pearl.yaml): " +
+                        show_names);
   schema_ = c->add_subcommand(
       "schema", "Print every key: name, type, unit, default, range and a one-line description");
   schema_->add_option("--format", format_, "text (aligned columns, default), md (a Markdown table) or tsv");
@@ -92,8 +106,27 @@ bool ConfigCommand::parsed() const { return show_->parsed() || schema_->parsed()
 
 int ConfigCommand::run() const {
   if (show_->parsed()) {
-    config::RunConfig c;
     std::string why;
+    if (show_->count("--command") > 0) {
+      config::Json document, tree;
+      if (!config_document(flags_, &document, &why)) return refuse(why);
+      const std::string base = std::filesystem::path(flags_.file).parent_path().string();
+      switch (show_command(show_command_, document, base, flags_.sets, &tree, &why)) {
+        case ShowStatus::shown:
+          std::cout << tree.dump(2) << '\n';
+          return 0;
+        case ShowStatus::refused: {
+          ConfigFlags named = flags_;
+          named.tree = show_command_;
+          return refuse(config_refusal(named, why));
+        }
+        case ShowStatus::unknown_command: break;
+      }
+      std::string names;
+      for (const auto& n : command_config_names()) names += (names.empty() ? "" : ", ") + n;
+      return refuse("--command: unknown command '" + show_command_ + "' (valid: " + names + ")");
+    }
+    config::RunConfig c;
     if (!load_config(flags_, &c, &why)) return refuse(why);
     std::cout << config::run_schema().to_tree(c).dump(2) << '\n';
     return 0;

@@ -1,7 +1,9 @@
 #pragma once
 // `stoft config show` (the full effective configuration tree, defaults included) and `stoft
 // config schema` (every key: type, unit, default, range, description), both from
-// config/run_config.h's table; and the --config FILE / --set KEY=VALUE flags the commands share.
+// config/run_config.h's table or, with --command NAME, another command's
+// (stoft/reports/command_config.h); and the --config FILE / --set KEY=VALUE flags the commands
+// share.
 
 #include <string>
 #include <vector>
@@ -18,13 +20,16 @@ namespace stoft::cli {
 struct ConfigFlags {
   std::string file;
   std::vector<std::string> sets;
+  // `stoft config schema --command NAME`'s name of the tree (empty: sim's and sweep's), which
+  // a refusal's hint names.
+  std::string tree;
   CLI::Option* file_option = nullptr;
   CLI::Option* set_option = nullptr;
   bool given() const;
 };
 
-// Adds --config FILE and --set KEY=VALUE (repeatable) to `app`.
-void add_config_flags(CLI::App* app, ConfigFlags* flags);
+// Adds --config FILE and --set KEY=VALUE (repeatable) to `app`; `tree` as ConfigFlags::tree.
+void add_config_flags(CLI::App* app, ConfigFlags* flags, const std::string& tree = "");
 
 // Defaults, then the file (YAML or JSON, a run.json too), then the --set values, onto *config.
 // False with one line in *why naming the flag and the dotted key.
@@ -58,7 +63,8 @@ class ConfigCommand {
   CLI::App* schema_ = nullptr;
   ConfigFlags flags_;
   std::string format_ = "text";
-  std::string command_;  // schema --command NAME: that command's tree
+  std::string command_;       // schema --command NAME: that command's tree
+  std::string show_command_;  // show --command NAME
 };
 
 }  // namespace stoft::cli

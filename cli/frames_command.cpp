@@ -169,7 +169,7 @@ FramesCommand::FramesCommand(CLI::App& app) {
       "conversion of the frame) timed in the same run");
   bench_->add_option("--dir", dir_, "A frame set's directory (with frames.csv)")->required();
   bench_->add_option("--repeats", repeats_, "Passes over the set (default 5)");
-  add_config_flags(generate_, &generate_config_);
+  add_config_flags(generate_, &generate_config_, "frames-generate");
   add_config_flags(evaluate_, &config_);
   add_config_flags(bench_, &bench_config_);
 }

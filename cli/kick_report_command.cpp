@@ -18,7 +18,7 @@ KickReportCommand::KickReportCommand(CLI::App& report) {
       "report.md in --out");
   command_->add_option("--out", options_.out, "Output folder (default reports/robot-kicks)");
   command_->add_option("--only", options_.only, "Comma-separated experiment names (toe, inside, hardware)");
-  add_config_flags(command_, &config_);
+  add_config_flags(command_, &config_, "report-kicks");
 }
 
 bool KickReportCommand::parsed() const { return command_->parsed(); }
@@ -51,7 +51,7 @@ PaperReportCommand::PaperReportCommand(CLI::App& report) {
                      "The reduced study for CI (fewer angles, trials, problems and repeats; a few "
                      "minutes)");
   command_->add_option("--jobs", jobs_, "Threads for the sweeps (default 2)");
-  add_config_flags(command_, &config_);
+  add_config_flags(command_, &config_, "report-paper");
 }
 
 bool PaperReportCommand::parsed() const { return command_->parsed(); }

@@ -42,7 +42,7 @@ LabKickLogsCommand::LabKickLogsCommand(CLI::App& dataset) {
   add(jobs_, "--jobs", "N", "Threads (default: the number of cores; the file does not depend on it)");
   add(out_, "--out", "FILE", "Output file (kick-log CSV)");
   out_.option->required();
-  add_config_flags(command_, &config_);
+  add_config_flags(command_, &config_, "lab-kick-logs");
 }
 
 bool LabKickLogsCommand::parsed() const { return command_->parsed(); }

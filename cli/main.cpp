@@ -686,7 +686,7 @@ int run(int argc, char** argv) {
   add_flag(bench_plan, bench_args.repeats, "--repeats", "N",
            "Solves per problem and solver (default: enough for 2000 solves per solver; at most "
            "1000000 solves in all)");
-  stoft::cli::add_config_flags(bench_plan, &bench_args.config);
+  stoft::cli::add_config_flags(bench_plan, &bench_args.config, "bench");
 
   BenchMpcArgs bench_mpc_args;
   CLI::App* bench_mpc = bench->add_subcommand(
@@ -711,7 +711,7 @@ int run(int argc, char** argv) {
   add_flag(bench_mpc, bench_mpc_args.out, "--out", "DIR",
            "Also write DIR/report.md (per-phase verdicts against the bounds) and DIR/results.json "
            "(the committed one: reports/mpc-bench)");
-  stoft::cli::add_config_flags(bench_mpc, &bench_mpc_args.config);
+  stoft::cli::add_config_flags(bench_mpc, &bench_mpc_args.config, "bench-mpc");
 
   DatasetArgs dataset_args;
   CLI::App* dataset = app.add_subcommand("dataset", "Generate problem sets");
@@ -721,7 +721,7 @@ int run(int argc, char** argv) {
   add_flag(kicks, dataset_args.count, "--count", "N", "Number of problems (default 200, at most 100000)");
   add_flag(kicks, dataset_args.seed, "--seed", "SEED", "Seed of std::mt19937_64 (default 1)");
   add_flag(kicks, dataset_args.out, "--out", "FILE", "Output file (JSON)").option->required();
-  stoft::cli::add_config_flags(kicks, &dataset_args.config);
+  stoft::cli::add_config_flags(kicks, &dataset_args.config, "dataset");
 
   stoft::cli::CalibrateCommand calibrate(app);  // cli/calibrate_command.h
   stoft::cli::CompareCommand compare(app, *dataset);  // cli/compare_command.h

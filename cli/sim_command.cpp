@@ -190,9 +190,11 @@ bool SimCommand::configured() const {
 }
 
 template <class T>
-bool SimCommand::load_tree(const config::Table<T>& table, T* config, int* code) const {
+bool SimCommand::load_tree(const config::Table<T>& table, T* config, int* code, const std::string& tree) const {
   std::string why;
-  if (load_config(config_flags(), table, config, &why)) return true;
+  ConfigFlags flags = config_flags();
+  flags.tree = tree;
+  if (load_config(flags, table, config, &why)) return true;
   std::cerr << "stoft: " << why << '\n';
   *code = kExitBadInput;
   return false;
@@ -443,7 +445,9 @@ int SimCommand::run_locomotion() const {
   }
   // The tree of config/tables.h's locomotion_table(); --scenario alone says stand or walk.
   sim::LocomotionConfig config;
-  if (int code = 0; configured() && !load_tree(config::locomotion_table(), &config, &code)) return code;
+  if (int code = 0; configured() && !load_tree(config::locomotion_table(), &config, &code, "sim-locomotion")) {
+    return code;
+  }
   config.scenario = *sim::locomotion_scenario_from_string(scenario_);
   if (const int code = apply_motion_flags(&config)) return code;
   if (const int code = apply_controller_flags(&config)) return code;

@@ -60,9 +60,10 @@ class SimCommand {
   std::vector<std::string> sets_;
   bool configured() const;
   ConfigFlags config_flags() const;
-  // Defaults, --config, --set onto *config; false with the refusal printed (*code its exit code).
+  // Defaults, --config, --set onto *config; false with the refusal printed (*code its exit code;
+  // `tree` names the table's `stoft config schema --command` in an unknown key's hint).
   template <class T>
-  bool load_tree(const config::Table<T>& table, T* config, int* code) const;
+  bool load_tree(const config::Table<T>& table, T* config, int* code, const std::string& tree = "") const;
   bool run_config(config::RunConfig* config, int* code) const;
 };
 

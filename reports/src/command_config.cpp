@@ -2,11 +2,13 @@
 
 #include <functional>
 #include <map>
+#include <optional>
 
 #include "stoft/config/control_tables.h"
 #include "stoft/config/grid.h"
 #include "stoft/config/tables.h"
 #include "stoft/reports/problem_io.h"
+#include "stoft/model/assets.h"
 #include "stoft/model/fail.h"
 #include "stoft/runtime/config_tree.h"
 #include "stoft/solvers/qp.h"
@@ -322,6 +324,48 @@ bool describe_command(const std::string& name, std::vector<std::vector<std::stri
   else if (name == "plan") *rows = config::describe(config::problem_table(), default_spec(planners::SwingMode::kick));
   else return false;
   return true;
+}
+
+namespace {
+
+template <class T>
+ShowStatus show(const Table<T>& table, T start, const config::Json& document, const std::vector<std::string>& sets,
+                config::Json* tree, std::string* why) {
+  if (!config::load_tree(table, document, sets, &start, why)) return ShowStatus::refused;
+  *tree = table.to_tree(start);
+  return ShowStatus::shown;
+}
+
+}  // namespace
+
+ShowStatus show_command(const std::string& name, const config::Json& document, const std::string& base_dir,
+                        const std::vector<std::string>& sets, config::Json* tree, std::string* why) {
+  const config::Json& d = document;
+  if (name == "compare") return show(compare_schema(), CompareConfig{}, d, sets, tree, why);
+  if (name == "reference") return show(reference_schema(), ReferenceConfig{}, d, sets, tree, why);
+  if (name == "bench") return show(bench_plan_schema(), BenchPlanConfig{}, d, sets, tree, why);
+  if (name == "bench-mpc") return show(bench_mpc_schema(), BenchMpcConfig{}, d, sets, tree, why);
+  if (name == "dataset") return show(kick_dataset_schema(), KickDatasetConfig{}, d, sets, tree, why);
+  if (name == "calibrate") return show(calibrate_schema(), CalibrateConfig{}, d, sets, tree, why);
+  if (name == "report-kicks") return show(kick_report_schema(), KickReportConfig{}, d, sets, tree, why);
+  if (name == "report-paper") return show(paper_report_schema(), PaperReportConfig{}, d, sets, tree, why);
+  if (name == "frames-generate") return show(frame_generate_schema(), FrameGenerateConfig{}, d, sets, tree, why);
+  if (name == "lab-kick-logs") return show(lab_kick_logs_schema(), LabKickLogsConfig{}, d, sets, tree, why);
+  if (name == "sim-locomotion") return show(config::locomotion_table(), sim::LocomotionConfig{}, d, sets, tree, why);
+  if (name == "plan") return show(config::problem_table(), default_spec(planners::SwingMode::kick), d, sets, tree, why);
+  if (name == "runtime") {
+    std::optional<runtime::RuntimeConfig> robot;
+    if (document.is_null()) {
+      robot = runtime::load_config(model::asset_path("runtime/config/pearl.yaml"), why, sets);
+    } else {
+      runtime::RuntimeConfig c;
+      if (runtime::load_runtime_tree(nlohmann::json::parse(document.dump()), base_dir, sets, &c, why)) robot = c;
+    }
+    if (!robot) return ShowStatus::refused;
+    *tree = runtime::runtime_tree(*robot);
+    return ShowStatus::shown;
+  }
+  return ShowStatus::unknown_command;
 }
 
 }  // namespace stoft::reports

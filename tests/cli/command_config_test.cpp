@@ -246,6 +246,38 @@ TEST(CommandConfig, SchemaListsEveryCommandsTree) {
   EXPECT_NE(runtime.out.find("\nmpc.mu\tnumber\t"), std::string::npos);
 }
 
+// `config show --command NAME` prints that command's effective tree (defaults, the file, --set),
+// the same one the command itself records; an unknown key's hint names the command's tree.
+TEST(CommandConfig, ShowPrintsAnyCommandsEffectiveTree) {
+  const RunResult bench = run_stoft({"config", "show", "--command", "bench-mpc", "--set", "bench_mpc.count=4"});
+  ASSERT_EQ(bench.exit_code, 0) << bench.err;
+  const json b = parse(bench.out);
+  EXPECT_EQ(b.at("bench_mpc").at("count"), 4);
+  EXPECT_EQ(b.at("mpc").at("qp").at("backend"), "inhouse");
+  EXPECT_EQ(b, reports::bench_mpc_schema().to_tree([] {
+    reports::BenchMpcConfig c;
+    c.bench_mpc.count = 4;
+    return c;
+  }()));
+  const std::string file = write_file("walk.yaml", "command:\n  vx: 0.4\npush: {force: 50, duration: 0.1, period: 2}\n");
+  const RunResult walk = run_stoft({"config", "show", "--command", "sim-locomotion", "--config", file});
+  ASSERT_EQ(walk.exit_code, 0) << walk.err;
+  EXPECT_EQ(parse(walk.out).at("command").at("vx"), 0.4);
+  EXPECT_EQ(parse(walk.out).at("push").at("period"), 2.0);
+  // The runtime's tree needs the robot's file: the committed one by default.
+  const RunResult runtime = run_stoft({"config", "show", "--command", "runtime", "--set", "runtime.safety.watchdog_ms=4"});
+  ASSERT_EQ(runtime.exit_code, 0) << runtime.err;
+  EXPECT_EQ(parse(runtime.out).at("runtime").at("safety").at("watchdog_ms"), 4.0);
+  EXPECT_EQ(parse(runtime.out).at("runtime").at("loop").at("rate_hz"), 1000.0);
+
+  expect_refused(run_stoft({"config", "show", "--command", "volley"}), "--command");
+  const RunResult unknown = run_stoft({"config", "show", "--command", "sim-locomotion", "--set", "command.vq=1"});
+  expect_refused(unknown, "command.vq: unknown key (see `stoft config schema --command sim-locomotion`)");
+  expect_refused(run_stoft({"bench", "mpc", "--set", "bench_mpc.cont=1"}), "(see `stoft config schema --command bench-mpc`)");
+  expect_refused(run_stoft({"sim", "--scenario", "walk", "--set", "command.vq=1"}),
+                 "(see `stoft config schema --command sim-locomotion`)");
+}
+
 // reference.gradient_tolerances, a list of numbers: a file's list and --set's "A,B,..." land
 // on the ladder in order, an entry out of range or not a number is refused by the key.
 TEST(CommandConfig, GradientTolerancesAreAListOfNumbers) {

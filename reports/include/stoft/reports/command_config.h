@@ -130,4 +130,12 @@ const config::Table<LabKickLogsConfig>& lab_kick_logs_schema();
 const std::vector<std::string>& command_config_names();
 bool describe_command(const std::string& name, std::vector<std::vector<std::string>>* rows);
 
+enum class ShowStatus { shown, unknown_command, refused };
+// `stoft config show --command NAME`: the command's effective tree, its defaults with the
+// `document` (null for none) and then the --set texts applied, as load_tree gives it (*why
+// names the key when refused). The runtime's tree needs its file: `document` is then the
+// robot's YAML (null: the committed runtime/config/pearl.yaml), read from `base_dir`.
+ShowStatus show_command(const std::string& name, const config::Json& document, const std::string& base_dir,
+                        const std::vector<std::string>& sets, config::Json* tree, std::string* why);
+
 }  // namespace stoft::reports
