@@ -20,6 +20,15 @@ double percentile(std::vector<double> samples, double p) {
   return samples[rank - 1];
 }
 
+namespace {
+// The calling thread's CPU time (us): the wall time less the preemption.
+double thread_cpu_us() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e6 * static_cast<double>(t.tv_sec) + 1e-3 * static_cast<double>(t.tv_nsec);
+}
+}  // namespace
+
 void run_interleaved_plans(const std::vector<NamedProblem>& problems,
                            const std::vector<std::string>& solvers, int repeats,
                            const std::function<void(const TimedPlan&)>& on_plan,
@@ -39,11 +48,14 @@ void run_interleaved_plans(const std::vector<NamedProblem>& problems,
     for (int r = 0; r < repeats; ++r) {
       for (std::size_t k = 0; k < backend_count; ++k) {
         const std::size_t s = (k + static_cast<std::size_t>(r)) % backend_count;
+        // The CPU clock's reads sit outside the wall-time window.
+        const double cpu_begin = thread_cpu_us();
         const auto begin = Clock::now();
         const planners::SwingPlan plan = planners::plan_swing(problems[i].spec, options[s]);
         const auto end = Clock::now();
+        const double cpu_us = thread_cpu_us() - cpu_begin;
         const double wall_us = std::chrono::duration<double, std::micro>(end - begin).count();
-        on_plan(TimedPlan{i, s, r, wall_us, &plan});
+        on_plan(TimedPlan{i, s, r, wall_us, cpu_us, &plan});
       }
     }
     if (progress) progress(static_cast<int>(i + 1), static_cast<int>(problems.size()));
@@ -55,6 +67,7 @@ std::vector<BenchResult> run_plan_bench(const std::vector<NamedProblem>& problem
                                         const std::function<void(int, int)>& progress) {
   struct Accumulator {
     std::vector<double> wall_us;
+    std::vector<double> cpu_us;
     std::vector<double> solver_us;
     std::vector<double> two_piece_us;
     std::vector<double> refined_us;
@@ -79,6 +92,7 @@ std::vector<BenchResult> run_plan_bench(const std::vector<NamedProblem>& problem
     if (t.repeat == 0) a.ok = true;
     const planners::SwingPlan& plan = *t.plan;
     a.wall_us.push_back(t.wall_us);
+    a.cpu_us.push_back(t.cpu_us);
     a.solver_us.push_back(plan.summary.wall_time_s * 1e6);
     (plan.extra_waypoints > 0 ? a.refined_us : a.two_piece_us).push_back(t.wall_us);
     if (t.repeat + 1 == repeats && plan.extra_waypoints > 0) ++a.refined;
@@ -112,6 +126,9 @@ std::vector<BenchResult> run_plan_bench(const std::vector<NamedProblem>& problem
     r.p90_us = percentile(a.wall_us, 90);
     r.p99_us = percentile(a.wall_us, 99);
     r.max_us = percentile(a.wall_us, 100);
+    r.cpu_median_us = percentile(a.cpu_us, 50);
+    r.cpu_p99_us = percentile(a.cpu_us, 99);
+    r.cpu_max_us = percentile(a.cpu_us, 100);
     r.solver_median_us = percentile(a.solver_us, 50);
     r.mean_iterations = a.iterations / solves;
     r.mean_evaluations = a.evaluations / solves;
@@ -150,6 +167,9 @@ nlohmann::json bench_result_to_json(const BenchResult& r, const BenchResult* ref
       {"p90_us", r.p90_us},
       {"p99_us", r.p99_us},
       {"max_us", r.max_us},
+      {"cpu_median_us", r.cpu_median_us},
+      {"cpu_p99_us", r.cpu_p99_us},
+      {"cpu_max_us", r.cpu_max_us},
       {"solver_median_us", r.solver_median_us},
       {"mean_iterations", r.mean_iterations},
       {"mean_evaluations", r.mean_evaluations},
@@ -170,13 +190,6 @@ nlohmann::json bench_result_to_json(const BenchResult& r, const BenchResult* ref
 
 namespace stoft::reports {
 
-namespace {
-double thread_cpu_us() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return 1e6 * static_cast<double>(t.tv_sec) + 1e-3 * static_cast<double>(t.tv_nsec);
-}
-}  // namespace
 
 namespace {
 

@@ -194,10 +194,12 @@ bool planning_time(Context& c, std::vector<Experiment>* out, std::string* why) {
   const std::vector<std::string> solvers = {"lbfgs", "nlopt"};
   std::vector<std::vector<double>> ms(solvers.size());
   std::vector<double> two_piece, refined;  // ours, by whether the plan needed free waypoints
+  std::vector<double> cpu_ms;                // ours, the planning thread's CPU time
   run_interleaved_plans(problems, solvers, repeats,
                         [&](const TimedPlan& t) {
                           ms[t.solver].push_back(t.wall_us / 1000.0);
                           if (t.solver == 0) {
+                            cpu_ms.push_back(t.cpu_us / 1000.0);
                             (t.plan->extra_waypoints > 0 ? refined : two_piece).push_back(t.wall_us / 1000.0);
                           }
                         },
@@ -208,6 +210,7 @@ bool planning_time(Context& c, std::vector<Experiment>* out, std::string* why) {
   };
   const std::vector<double>& l = ms[0];
   const double p50 = percentile(l, 50), p99 = percentile(l, 99), worst = percentile(l, 100);
+  const double cpu_worst = percentile(cpu_ms, 100);
   const double ratio = percentile(ms[1], 50) / p50;
 
   svg::Axis x{"wall time of one plan (ms)", svg::Scale::log10, 0.01, 10.0, 1.0, {}, {}};
@@ -223,9 +226,19 @@ bool planning_time(Context& c, std::vector<Experiment>* out, std::string* why) {
     chart.add_steps(static_cast<int>(s), solvers[s] == "lbfgs" ? "in-tree L-BFGS (STOFT)" : "NLopt L-BFGS",
                     cdf);
   }
+  {
+    std::vector<double> sorted = cpu_ms;
+    std::sort(sorted.begin(), sorted.end());
+    std::vector<svg::Point> cdf;
+    for (std::size_t i = 0; i < sorted.size(); ++i) {
+      cdf.push_back({sorted[i], static_cast<double>(i + 1) / static_cast<double>(sorted.size())});
+    }
+    chart.add_steps(static_cast<int>(solvers.size()), "in-tree L-BFGS, the thread's CPU time", cdf);
+  }
   chart.add_vertical_line(1.0, "paper: under 1 ms");
   const MachineInfo machine = machine_info();
-  chart.add_note("Empirical CDF of the wall time of one whole plan_swing call (every solve of the plan), " +
+  chart.add_note("Empirical CDF of the wall time of one whole plan_swing call (every solve of the plan; "
+                 "for ours also the planning thread's CPU time over the same call), " +
                  std::to_string(problems.size()) + " problems of datasets/kicks-200.json x " +
                  std::to_string(repeats) + " repeats per backend, interleaved. Machine: " +
                  machine.cpu_model + ", " + std::to_string(machine.cores) + " cores, load average " +
@@ -254,14 +267,22 @@ bool planning_time(Context& c, std::vector<Experiment>* out, std::string* why) {
   const auto over = [](const std::vector<double>& v) {
     return std::count_if(v.begin(), v.end(), [](double x) { return x >= 1.0; });
   };
+  // The wall time decides (the paper's measure); the thread's CPU time beside it tells the
+  // computation from the preemption of a shared machine.
+  const std::string cpu_text = "the planning thread's CPU time: " + fixed(fraction_under(cpu_ms, 1.0), 2) +
+                               " % under 1 ms, slowest " + fixed(cpu_worst, 2) + " ms";
+  std::string share_why = "every plan; " + cpu_text;
+  if (worst >= 1.0) {
+    share_why = std::to_string(over(two_piece)) + " two-piece and " + std::to_string(over(refined)) +
+                " refined plans take 1 ms or more, wall time on a shared " + std::to_string(machine.cores) +
+                "-core machine at load average " + fixed(load_average()[0], 1) + "; " + cpu_text +
+                (cpu_worst < 1.0 ? " (the excess is the machine's, not the computation's)"
+                                 : " (the computation itself exceeds it)");
+  }
   e.rows.push_back(row("share of plans under 1 ms", "every plan (l. 581)", fraction_under(l, 1.0), "%",
-                       fixed(fraction_under(l, 1.0), 1) + " %, slowest " + fixed(worst, 2) + " ms",
-                       worst < 1.0,
-                       worst < 1.0 ? std::string("every plan")
-                                   : std::to_string(over(two_piece)) + " two-piece and " +
-                                         std::to_string(over(refined)) + " refined plans take 1 ms or more, "
-                                         "wall time on a shared " + std::to_string(machine.cores) +
-                                         "-core machine at load average " + fixed(load_average()[0], 1)));
+                       fixed(fraction_under(l, 1.0), 2) + " %, slowest " + fixed(worst, 2) + " ms (CPU time: slowest " +
+                           fixed(cpu_worst, 2) + " ms)",
+                       worst < 1.0, share_why));
   e.rows.push_back(extra_row("NLopt L-BFGS median / ours, same run", "- (the paper uses LBFGS-Lite, l. 507)",
                              ratio, "1", fixed(ratio, 2) + " x", "a reference measured in the same run"));
   e.figures.push_back({"planning-time.svg", "Distribution of the planning time, against the paper's 1 ms."});

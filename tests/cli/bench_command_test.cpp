@@ -44,6 +44,15 @@ void expect_bench_keys(const json& j, int problems, int solves) {
   EXPECT_GT(j["median_us"].get<double>(), 0.0);
   EXPECT_LE(j["median_us"].get<double>(), j["p90_us"].get<double>());
   EXPECT_LE(j["p90_us"].get<double>(), j["p99_us"].get<double>());
+  // The planning thread's CPU time over each call is at most its wall time (one thread) plus
+  // the two CPU-clock reads around it (system calls of a few microseconds), so every order
+  // statistic is too; a unit slip (ms for us) or another thread's time would break it.
+  for (const char* p : {"median", "p99", "max"}) {
+    const std::string cpu = std::string("cpu_") + p + "_us", wall = std::string(p) + "_us";
+    ASSERT_TRUE(j.contains(cpu)) << cpu;
+    EXPECT_GT(j[cpu].get<double>(), 0.0) << cpu;
+    EXPECT_LE(j[cpu].get<double>(), 1.05 * j[wall].get<double>() + 10.0) << cpu;
+  }
 }
 
 TEST(BenchCommand, PrintsTheSummaryKeys) {

@@ -35,6 +35,9 @@ struct BenchResult {
   double p90_us = 0.0;
   double p99_us = 0.0;
   double max_us = 0.0;
+  double cpu_median_us = 0.0;  // the planning thread's CPU time per call (TimedPlan::cpu_us)
+  double cpu_p99_us = 0.0;
+  double cpu_max_us = 0.0;
   double solver_median_us = 0.0;  // Summary::wall_time_s only (the backend's own loop)
   double mean_iterations = 0.0;
   double mean_evaluations = 0.0;
@@ -68,6 +71,9 @@ struct TimedPlan {
   std::size_t solver = 0;
   int repeat = 0;
   double wall_us = 0.0;
+  // The planning thread's CPU time over the same call: what the wall time is without the
+  // preemption of a shared machine.
+  double cpu_us = 0.0;
   const planners::SwingPlan* plan = nullptr;
 };
 
