@@ -186,6 +186,31 @@ bool trajectory_shape(Context& c, std::vector<Experiment>* out, std::string* why
   return true;
 }
 
+namespace {
+
+// The planning-time figure: the empirical CDF of each named series (ms) on a log axis, with
+// the paper's 1 ms.
+std::string planning_time_figure(const std::vector<std::pair<std::string, std::vector<double>>>& series,
+                                 const std::string& note) {
+  svg::Axis x{"time of one plan (ms)", svg::Scale::log10, 0.01, 10.0, 1.0, {}, {}};
+  svg::Axis y{"share of plans at most this long", svg::Scale::linear, 0.0, 1.0, 1.0, {}, {}};
+  svg::Chart chart("Planning time over the kick problem set", x, y);
+  for (std::size_t s = 0; s < series.size(); ++s) {
+    std::vector<double> sorted = series[s].second;
+    std::sort(sorted.begin(), sorted.end());
+    std::vector<svg::Point> cdf;
+    for (std::size_t i = 0; i < sorted.size(); ++i) {
+      cdf.push_back({sorted[i], static_cast<double>(i + 1) / static_cast<double>(sorted.size())});
+    }
+    chart.add_steps(static_cast<int>(s), series[s].first, cdf);
+  }
+  chart.add_vertical_line(1.0, "paper: under 1 ms");
+  chart.add_note(note);
+  return chart.render();
+}
+
+}  // namespace
+
 bool planning_time(Context& c, std::vector<Experiment>* out, std::string* why) {
   const std::string path = model::asset_path("datasets/kicks-200.json");
   std::vector<NamedProblem> problems;
@@ -213,37 +238,16 @@ bool planning_time(Context& c, std::vector<Experiment>* out, std::string* why) {
   const double cpu_worst = percentile(cpu_ms, 100);
   const double ratio = percentile(ms[1], 50) / p50;
 
-  svg::Axis x{"wall time of one plan (ms)", svg::Scale::log10, 0.01, 10.0, 1.0, {}, {}};
-  svg::Axis y{"share of plans at most this long", svg::Scale::linear, 0.0, 1.0, 1.0, {}, {}};
-  svg::Chart chart("Planning time over the kick problem set", x, y);
-  for (std::size_t s = 0; s < solvers.size(); ++s) {
-    std::vector<double> sorted = ms[s];
-    std::sort(sorted.begin(), sorted.end());
-    std::vector<svg::Point> cdf;
-    for (std::size_t i = 0; i < sorted.size(); ++i) {
-      cdf.push_back({sorted[i], static_cast<double>(i + 1) / static_cast<double>(sorted.size())});
-    }
-    chart.add_steps(static_cast<int>(s), solvers[s] == "lbfgs" ? "in-tree L-BFGS (STOFT)" : "NLopt L-BFGS",
-                    cdf);
-  }
-  {
-    std::vector<double> sorted = cpu_ms;
-    std::sort(sorted.begin(), sorted.end());
-    std::vector<svg::Point> cdf;
-    for (std::size_t i = 0; i < sorted.size(); ++i) {
-      cdf.push_back({sorted[i], static_cast<double>(i + 1) / static_cast<double>(sorted.size())});
-    }
-    chart.add_steps(static_cast<int>(solvers.size()), "in-tree L-BFGS, the thread's CPU time", cdf);
-  }
-  chart.add_vertical_line(1.0, "paper: under 1 ms");
   const MachineInfo machine = machine_info();
-  chart.add_note("Empirical CDF of the wall time of one whole plan_swing call (every solve of the plan; "
-                 "for ours also the planning thread's CPU time over the same call), " +
-                 std::to_string(problems.size()) + " problems of datasets/kicks-200.json x " +
-                 std::to_string(repeats) + " repeats per backend, interleaved. Machine: " +
-                 machine.cpu_model + ", " + std::to_string(machine.cores) + " cores, load average " +
-                 fixed(load_average()[0], 1) + "; the paper's: Intel Core i7-12700H.");
-  if (!c.files->stage(c.dir + "planning-time.svg", chart.render(), why)) return false;
+  const std::string figure = planning_time_figure(
+      {{"in-tree L-BFGS (STOFT)", ms[0]}, {"NLopt L-BFGS", ms[1]}, {"in-tree L-BFGS, the thread's CPU time", cpu_ms}},
+      "Empirical CDF of the wall time of one whole plan_swing call (every solve of the plan; for ours "
+      "also the planning thread's CPU time over the same call), " +
+          std::to_string(problems.size()) + " problems of datasets/kicks-200.json x " + std::to_string(repeats) +
+          " repeats per backend, interleaved. Machine: " + machine.cpu_model + ", " +
+          std::to_string(machine.cores) + " cores, load average " + fixed(load_average()[0], 1) +
+          "; the paper's: Intel Core i7-12700H.");
+  if (!c.files->stage(c.dir + "planning-time.svg", figure, why)) return false;
 
   Experiment e;
   e.id = "planning-time";
