@@ -11,6 +11,7 @@
 //   scenario.*, command.*, push.*, sensor_noise.*, scene.*, controller.*, mpc.*
 
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 
 #include "stoft/config/tables.h"
@@ -257,6 +258,12 @@ const Table<LocomotionConfig>& locomotion_table() {
                  "reflected rotor inertia added to every leg joint");
     scene.number("stand_hip_height", &BipedSceneSpec::stand_hip_height, "m", 0.0, 2.0,
                  "hip height of the starting stand pose", true);
+    scene.check([](const BipedSceneSpec& s, std::string* why) {
+      std::error_code ec;
+      if (std::filesystem::is_regular_file(s.urdf_path, ec)) return true;
+      if (why) *why = "urdf: no such file '" + s.urdf_path + "'";
+      return false;
+    });
     t.mount("scene", &C::scene, scene);
     t.mount("", &C::options, biped_controller_table());
     t.check([](const C& c, std::string* why) { return c.push.validate(why); });

@@ -152,6 +152,8 @@ TEST(LocomotionSchema, DefaultsAreTheStructsOwnAndChecksNameTheKey) {
   c = stoft::sim::LocomotionConfig{};
   EXPECT_FALSE(stoft::config::load_tree(locomotion_table(), Json{{"push.force", 60.0}}, {}, &c, &why));
   EXPECT_EQ(why.rfind("push.duration: ", 0), 0u) << why;
+  EXPECT_FALSE(stoft::config::load_tree(locomotion_table(), nullptr, {"scene.urdf=/nonexistent/robot.urdf"}, &c, &why));
+  EXPECT_EQ(why, "scene.urdf: no such file '/nonexistent/robot.urdf'");
   EXPECT_FALSE(stoft::config::load_tree(locomotion_table(), nullptr, {"scene.contact_timeconst=0.0015"}, &c, &why));
   EXPECT_NE(why.find("scene.contact_timeconst: "), std::string::npos) << why;
   EXPECT_FALSE(stoft::config::load_tree(locomotion_table(), nullptr, {"controller.estimator.velocity_noise=0"}, &c, &why));
