@@ -278,6 +278,18 @@ TEST(CommandConfig, ShowPrintsAnyCommandsEffectiveTree) {
                  "(see `stoft config schema --command sim-locomotion`)");
 }
 
+// report runtime's --set is stoft-runtime's: a bad key or value is refused by its name before
+// any run starts or its folder is made.
+TEST(CommandConfig, ReportRuntimeRefusesABadSetBeforeWriting) {
+  const std::string out = test_dir() + "/runtime-report";
+  std::filesystem::remove_all(out);
+  expect_refused(run_stoft({"report", "runtime", "--set", "runtime.loop.rate_hzz=500", "--out", out}),
+                 "runtime.loop.rate_hzz: unknown key");
+  expect_refused(run_stoft({"report", "runtime", "--set", "runtime.loop.rate_hz=5", "--out", out}),
+                 "runtime.loop.rate_hz: must be in [100, 4000]");
+  EXPECT_FALSE(exists(out));
+}
+
 // reference.gradient_tolerances, a list of numbers: a file's list and --set's "A,B,..." land
 // on the ladder in order, an entry out of range or not a number is refused by the key.
 TEST(CommandConfig, GradientTolerancesAreAListOfNumbers) {
