@@ -219,10 +219,15 @@ const Table<RuntimeConfig>& runtime_schema() {
 
 bool load_runtime_tree(const nlohmann::json& document, const std::string& base_dir,
                        const std::vector<std::string>& sets, RuntimeConfig* config, std::string* why) {
-  auto refuse = [why](std::string message) {
+  auto refuse = [why, &sets](std::string message) {
     const std::string generic = "(see `stoft config schema`)";
     if (const auto at = message.find(generic); at != std::string::npos) {
       message.replace(at, generic.size(), "(see `stoft config schema --command runtime`)");
+    }
+    // A value a --set gave, refused after parsing (its range), is named as that --set's.
+    for (const std::string& set : sets) {
+      const std::string key = set.substr(0, set.find('='));
+      if (!key.empty() && starts_with(message, key + ":")) return fail(why, "--set " + message);
     }
     return fail(why, starts_with(message, "--set") ? message : "config: " + message);
   };

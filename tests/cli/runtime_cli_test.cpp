@@ -77,7 +77,7 @@ TEST(RuntimeCli, SetOverridesTheFileByDottedKey) {
   EXPECT_EQ(r.err, "stoft-runtime: --set runtime.loop.rate_hz: expected a finite number, got 'fast'\n");
   r = run_stoft({"--config", kConfig, "--set", "runtime.loop.rate_hz=5000"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "stoft-runtime: config: runtime.loop.rate_hz: must be in [100, 4000] Hz, got 5000.0\n");
+  EXPECT_EQ(r.err, "stoft-runtime: --set runtime.loop.rate_hz: must be in [100, 4000] Hz, got 5000.0\n");
 }
 
 TEST(RuntimeCli, FuzzCommandPrintsCounts) {
