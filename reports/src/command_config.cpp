@@ -352,7 +352,20 @@ ShowStatus show_command(const std::string& name, const config::Json& document, c
   if (name == "frames-generate") return show(frame_generate_schema(), FrameGenerateConfig{}, d, sets, tree, why);
   if (name == "lab-kick-logs") return show(lab_kick_logs_schema(), LabKickLogsConfig{}, d, sets, tree, why);
   if (name == "sim-locomotion") return show(config::locomotion_table(), sim::LocomotionConfig{}, d, sets, tree, why);
-  if (name == "plan") return show(config::problem_table(), default_spec(planners::SwingMode::kick), d, sets, tree, why);
+  if (name == "plan") {
+    // A problem file as `stoft plan --problem` reads it (other_leg too), or a plan's record.
+    planners::SwingSpec spec = default_spec(planners::SwingMode::kick);
+    if (!d.is_null()) {
+      nlohmann::json problem = nlohmann::json::parse(d.dump());
+      if (problem.is_object() && problem.contains("problem") && problem.at("problem").is_object()) {
+        problem = problem.at("problem");
+      }
+      if (!spec_from_document(problem, &spec, why)) return ShowStatus::refused;
+    }
+    if (!config::load_tree(config::problem_table(), nullptr, sets, &spec, why)) return ShowStatus::refused;
+    *tree = config::Json::parse(problem_to_json(spec).dump());
+    return ShowStatus::shown;
+  }
   if (name == "runtime") {
     std::optional<runtime::RuntimeConfig> robot;
     if (document.is_null()) {

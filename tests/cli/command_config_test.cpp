@@ -270,6 +270,14 @@ TEST(CommandConfig, ShowPrintsAnyCommandsEffectiveTree) {
   EXPECT_EQ(parse(runtime.out).at("runtime").at("safety").at("watchdog_ms"), 4.0);
   EXPECT_EQ(parse(runtime.out).at("runtime").at("loop").at("rate_hz"), 1000.0);
 
+  // plan's tree is the problem `stoft plan` echoes for the same settings.
+  const RunResult shown = run_stoft({"config", "show", "--command", "plan", "--set", "rho=123"});
+  ASSERT_EQ(shown.exit_code, 0) << shown.err;
+  const RunResult planned = run_stoft({"plan", "--set", "rho=123"});
+  ASSERT_LE(planned.exit_code, 1) << planned.err;
+  EXPECT_EQ(parse(shown.out), parse(planned.out).at("problem"));
+  EXPECT_EQ(parse(shown.out).at("rho"), 123.0);
+
   expect_refused(run_stoft({"config", "show", "--command", "volley"}), "--command");
   const RunResult unknown = run_stoft({"config", "show", "--command", "sim-locomotion", "--set", "command.vq=1"});
   expect_refused(unknown, "command.vq: unknown key (see `stoft config schema --command sim-locomotion`)");

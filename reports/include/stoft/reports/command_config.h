@@ -134,7 +134,8 @@ enum class ShowStatus { shown, unknown_command, refused };
 // `stoft config show --command NAME`: the command's effective tree, its defaults with the
 // `document` (null for none) and then the --set texts applied, as load_tree gives it (*why
 // names the key when refused). The runtime's tree needs its file: `document` is then the
-// robot's YAML (null: the committed runtime/config/pearl.yaml), read from `base_dir`.
+// robot's YAML (null: the committed runtime/config/pearl.yaml), read from `base_dir`. plan's
+// is a problem file (or a plan's record) and prints the whole problem, as `stoft plan` echoes it.
 ShowStatus show_command(const std::string& name, const config::Json& document, const std::string& base_dir,
                         const std::vector<std::string>& sets, config::Json* tree, std::string* why);
 
