@@ -122,6 +122,8 @@ const Table<ControllerOptions>& controller_table() {
              "joint damping added to a swinging leg");
     t.number("max_position_error", &ControllerOptions::max_position_error, "m", 0.0, 10.0,
              "largest error the position reference may run ahead of the estimate", true);
+    t.number("balance_step_speed", &ControllerOptions::balance_step_speed, "m/s", 0.0, 10.0,
+             "a standing robot steps in place while its base runs off faster than this (0: never)");
     t.check([](const ControllerOptions& o, std::string* why) { return o.validate(why); });
     return t;
   }();

@@ -25,6 +25,9 @@ bool ControllerOptions::validate(std::string* why) const {
     return fail(why, "mpc_knot_dt: must be in [control_dt, 0.2] s");
   }
   if (!gait.validate(why) || !foothold.validate(why) || !estimator.validate(why)) return false;
+  if (!std::isfinite(balance_step_speed) || balance_step_speed < 0.0) {
+    return fail(why, "balance_step_speed: must be finite and >= 0 m/s");
+  }
   if (!std::isfinite(swing_height) || swing_height < 0.0 || swing_height > 0.4) {
     return fail(why, "swing_height: must be in [0, 0.4] m");
   }
@@ -298,6 +301,21 @@ void Controller::finish_report(const Measurements& m, const BaseState& s) {
   report_.yaw_reference = yaw_ref_;
 }
 
+void Controller::balance_step(Command* c) {
+  // Standing: no walk command and no kick under way (its recovery stands on both feet by design).
+  const bool standing = !c->walk && (kick_.phase == KickPhase::idle || kick_.phase == KickPhase::done ||
+                                     kick_.phase == KickPhase::refused);
+  if (!standing || options_.balance_step_speed <= 0.0) {
+    balance_stepping_ = false;
+    return;
+  }
+  const double speed = estimator_.state().velocity.head<2>().norm();
+  if (speed > options_.balance_step_speed) balance_stepping_ = true;
+  // Back to standing once slow, with both feet down (the gait finishes a swing under way).
+  if (balance_stepping_ && speed < 0.5 * options_.balance_step_speed) balance_stepping_ = false;
+  if (balance_stepping_) c->walk = true;
+}
+
 void Controller::update(const Measurements& m, const BaseState* truth, const Command& command,
                         JointVector* torque) {
   report_.mpc_solved = wrenches_handed_over_;
@@ -312,6 +330,7 @@ void Controller::update(const Measurements& m, const BaseState* truth, const Com
     begin_kick(command.kick);
   }
   step_kick(&c);
+  balance_step(&c);
   if (!c.walk) c.vx = c.vy = c.yaw_rate = 0.0;
   command_ = c;
   report_.command = c;

@@ -18,6 +18,8 @@
 namespace stoft::sim {
 namespace {
 
+using ControllerDefaults = control::ControllerOptions;
+
 LocomotionResult run(const LocomotionConfig& config) {
   std::string why;
   const auto r = run_locomotion(config, nullptr, &why);
@@ -121,6 +123,29 @@ TEST(Locomotion, TakesPushesWithTheMpcEveryTick) {
   EXPECT_GT(r.push_recovery_mean, 0.0);
   EXPECT_LE(r.push_recovery_mean, r.push_recovery_max);
   EXPECT_LE(r.push_recovery_max, 1.0 + 1e-9);
+}
+
+// A standing robot pushed harder than its feet's wrenches can absorb in double support steps in
+// place (ControllerOptions::balance_step_speed) and stays up; without the step the same push
+// topples it, and a push the feet absorb takes no step.
+TEST(Locomotion, StandingRobotStepsToCatchAHardPush) {
+  LocomotionConfig c;
+  c.scenario = LocomotionScenario::stand;
+  c.duration = 3.4;
+  c.push = PushSpec{200.0, 0.1, 2.0};
+  const LocomotionResult stepped = run(c);
+  EXPECT_EQ(stepped.pushes, 1);
+  EXPECT_FALSE(stepped.fell);
+  EXPECT_GE(stepped.steps, 1);
+  c.options.controller.balance_step_speed = 0.0;
+  const LocomotionResult stood = run(c);
+  EXPECT_TRUE(stood.fell) << "the push is one the standing robot cannot take without a step";
+  EXPECT_EQ(stood.steps, 0);
+  c.options.controller.balance_step_speed = ControllerDefaults().balance_step_speed;
+  c.push.force = 100.0;
+  const LocomotionResult light = run(c);
+  EXPECT_FALSE(light.fell);
+  EXPECT_EQ(light.steps, 0);
 }
 
 TEST(LocomotionConfig, ValidateNamesTheField) {

@@ -128,17 +128,17 @@ TEST(ConfigTree, RefusalsNameTheDottedKey) {
   EXPECT_EQ(refusal({"runtime.safety.watchdog_ms=fast"}),
             "--set runtime.safety.watchdog_ms: expected a finite number, got 'fast'");
   EXPECT_EQ(refusal({"runtime.safety.watchdog_ms=600"}),
-            "config: runtime.safety.watchdog_ms: must be in (0, 500] ms, got 600.0");
+            "--set runtime.safety.watchdog_ms: must be in (0, 500] ms, got 600.0");
   EXPECT_EQ(refusal({"runtime.safety.watchdog_ms=0.5"}),
-            "config: runtime.safety.watchdog_ms: shorter than one loop period");
+            "--set runtime.safety.watchdog_ms: shorter than one loop period");
   EXPECT_EQ(refusal({"runtime.joints.left_knee.motor_id=3.5"}),
             "--set runtime.joints.left_knee.motor_id: expected an integer, got '3.5'");
   EXPECT_EQ(refusal({"runtime.joints.left_knee.ranges.kd=0"}),
-            "config: runtime.joints.left_knee.ranges.kd: expected a list of 2 finite numbers, got [0.0]");
+            "--set runtime.joints.left_knee.ranges.kd: expected a list of 2 finite numbers, got [0.0]");
   EXPECT_EQ(refusal({"runtime.joints.left_knee.soft_limits=1,0.5"}),
-            "config: runtime.joints.left_knee.soft_limits: needs finite min < max");
-  EXPECT_EQ(refusal({"controller.mpc_every=0"}), "config: controller.mpc_every: must be in [1, 1000] ticks, got 0");
-  EXPECT_EQ(refusal({"runtime.imu.source=can"}), "config: runtime.imu.source: expected one of udp, got 'can'");
+            "--set runtime.joints.left_knee.soft_limits: needs finite min < max");
+  EXPECT_EQ(refusal({"controller.mpc_every=0"}), "--set controller.mpc_every: must be in [1, 1000] ticks, got 0");
+  EXPECT_EQ(refusal({"runtime.imu.source=can"}), "--set runtime.imu.source: expected one of udp, got 'can'");
   EXPECT_EQ(refusal({"runtime.safety.watchdog_ms=4", "runtime.safety.watchdog_ms=5"}),
             "--set runtime.safety.watchdog_ms: given twice");
 }

@@ -65,6 +65,10 @@ struct ControllerOptions {
   // Largest position error the reference may run ahead of the estimate (m): the reference is
   // integrated from the commanded velocity and must not wind up when the robot lags.
   double max_position_error = 0.08;
+  // A standing robot (no walk command, no kick under way) whose base runs off faster than this
+  // (m/s, horizontal) steps in place until it slows below half of it: the footholds catch what
+  // the feet's wrenches in double support cannot. 0: never.
+  double balance_step_speed = 0.25;
   // Command limits; a larger command is clipped and reported.
   double max_vx = 1.2, max_vy = 0.4, max_yaw_rate = 1.0;
   // The robot's centre of mass in the base frame (m); the model provides it (the kick's weight
@@ -150,6 +154,8 @@ class Controller {
   void begin_kick(const KickRequest& request);
   void refuse_kick(const std::string& reason);
   void step_kick(Command* c);
+  // Walks in place while a standing robot runs off (ControllerOptions::balance_step_speed).
+  void balance_step(Command* c);
   // The steps of step_kick: what every phase reads this tick (the time, the time in the
   // phase, the base's yaw and its error, the legs, the kick frame's rotation, the base's
   // distance from its stance target), then one step per phase.
@@ -215,6 +221,7 @@ class Controller {
   int shift_stage_ = 0;  // 0 blending in, 1 settling, 2 lift scheduled (pushing off)
   bool approach_stopping_ = false;
   bool kick_refused_late_ = false;
+  bool balance_stepping_ = false;  // stepping in place to catch the base (balance_step_speed)
   bool kick_lifted_ = false;  // the kicking leg lifted this tick: solve the MPC at once  // refused at lift-off: recover, then report refused
   std::string kick_late_reason_;
 };
