@@ -26,6 +26,17 @@ int refuse(const std::string& message) {
   return kExitBadInput;
 }
 
+// The commands with a tree of their own, comma-separated (for --command's help and refusal).
+std::string command_names() {
+  std::string names;
+  for (const auto& n : command_config_names()) names += (names.empty() ? "" : ", ") + n;
+  return names;
+}
+
+int refuse_unknown_command(const std::string& name) {
+  return refuse("--command: unknown command '" + name + "' (valid: " + command_names() + ")");
+}
+
 }  // namespace
 
 bool ConfigFlags::given() const {
@@ -86,20 +97,16 @@ ConfigCommand::ConfigCommand(CLI::App& app) {
   show_ = c->add_subcommand(
       "show", "Print the full effective configuration (defaults, then --config, then --set) as JSON");
   add_config_flags(show_, &flags_);
-  std::string show_names;
-  for (const auto& n : command_config_names()) show_names += (show_names.empty() ? "" : ", ") + n;
   show_->add_option("--command", show_command_,
                     "Another command's tree instead of sim's and sweep's (runtime: --config is the "
                     "robot's YAML, default runtime/config/pearl.yaml): " +
-                        show_names);
+                        command_names());
   schema_ = c->add_subcommand(
       "schema", "Print every key: name, type, unit, default, range and a one-line description");
   schema_->add_option("--format", format_, "text (aligned columns, default), md (a Markdown table) or tsv");
-  std::string names;
-  for (const auto& n : command_config_names()) names += (names.empty() ? "" : ", ") + n;
   schema_->add_option("--command", command_,
                       "The tree of another command's --config/--set instead of sim's and sweep's: " +
-                          names);
+                          command_names());
 }
 
 bool ConfigCommand::parsed() const { return show_->parsed() || schema_->parsed(); }
@@ -122,9 +129,7 @@ int ConfigCommand::run() const {
         }
         case ShowStatus::unknown_command: break;
       }
-      std::string names;
-      for (const auto& n : command_config_names()) names += (names.empty() ? "" : ", ") + n;
-      return refuse("--command: unknown command '" + show_command_ + "' (valid: " + names + ")");
+      return refuse_unknown_command(show_command_);
     }
     config::RunConfig c;
     if (!load_config(flags_, &c, &why)) return refuse(why);
@@ -137,9 +142,7 @@ int ConfigCommand::run() const {
   const std::vector<std::string> header = {"key", "type", "unit", "default", "range", "description"};
   auto rows = config::describe(config::run_schema(), config::RunConfig{});
   if (schema_->count("--command") > 0 && !describe_command(command_, &rows)) {
-    std::string names;
-    for (const auto& n : command_config_names()) names += (names.empty() ? "" : ", ") + n;
-    return refuse("--command: unknown command '" + command_ + "' (valid: " + names + ")");
+    return refuse_unknown_command(command_);
   }
   if (format_ == "tsv" || format_ == "md") {
     const std::string sep = format_ == "tsv" ? "\t" : " | ";

@@ -266,17 +266,16 @@ const Table<LocomotionConfig>& locomotion_table() {
     });
     t.mount("scene", &C::scene, scene);
     t.mount("", &C::options, biped_controller_table());
-    t.check([](const C& c, std::string* why) { return c.push.validate(why); });
-    t.check([](const C& c, std::string* why) { return c.noise.validate(why); }, {{"noise:", "sensor_noise:"}});
-    t.check([](const C& c, std::string* why) { return c.scene.validate(why); },
-            {{"urdf_path", "scene.urdf:"},
+    // The episode's own check (push, sensor noise, scene and the rest), its fields renamed into
+    // the tree's keys; push.* messages are named so already.
+    t.check([](const C& c, std::string* why) { return c.validate(why); },
+            {{"noise:", "sensor_noise:"},
+             {"urdf_path", "scene.urdf:"},
              {"ground_friction", "scene.ground_friction:"},
              {"contact_timeconst", "scene.contact_timeconst:"},
              {"joint_armature", "scene.joint_armature:"},
-             {"stand_hip_height", "scene.stand_hip_height:"}});
-    // The rest of the episode's own check (the tables above cover its parts).
-    t.check([](const C& c, std::string* why) { return c.validate(why); },
-            {{"duration:", "scenario.duration:"},
+             {"stand_hip_height", "scene.stand_hip_height:"},
+             {"duration:", "scenario.duration:"},
              {"settle_time:", "scenario.settle_time:"},
              {"recovery_tilt:", "scenario.recovery_tilt:"}});
     return t;
